@@ -286,18 +286,17 @@ def test_values_not_allowed_and_bounds():
 
 
 def test_unsupported_values_given_or_by_default():
-    found = errors("DYNA_TRAN_MODAL", **transient(SCHEMA_TEMPS={"SCHEMA": "NEWMARK"}))
-    assert [(d.code, d.path) for d in found] == [
-        ("E-NOT-SUPPORTED", "DYNA_TRAN_MODAL / SCHEMA_TEMPS / SCHEMA")]
-    assert "NEWMARK" in found[0].message and "'EULER'" in found[0].hint
+    for scheme in ("NEWMARK", "DEVOGE", "ADAPT_ORDRE1", "ADAPT_ORDRE2", "RUNGE_KUTTA_54",
+                   "RUNGE_KUTTA_32", "EULER"):
+        catalog.bind("DYNA_TRAN_MODAL", transient(SCHEMA_TEMPS={"SCHEMA": scheme}), span=SPAN)
     keywords = transient()
-    del keywords["SCHEMA_TEMPS"]  # the 2011+ default scheme is NEWMARK
-    found = errors("DYNA_TRAN_MODAL", **keywords)
-    assert [d.code for d in found] == ["E-NOT-SUPPORTED"] and "defaults to 'NEWMARK'" in \
-        found[0].message
-    for scheme in ("DEVOGE", "ADAPT_ORDRE1", "ADAPT_ORDRE2", "ITMI"):
-        assert codes("DYNA_TRAN_MODAL", **transient(SCHEMA_TEMPS={"SCHEMA": scheme})) == [
-            ("E-NOT-SUPPORTED", "DYNA_TRAN_MODAL / SCHEMA_TEMPS / SCHEMA")]
+    del keywords["SCHEMA_TEMPS"]  # the 2011+ default scheme is NEWMARK: it runs
+    bound = catalog.bind("DYNA_TRAN_MODAL", keywords, span=SPAN)
+    assert bound["SCHEMA_TEMPS"][0]["SCHEMA"] == "NEWMARK"
+    found = errors("DYNA_TRAN_MODAL", **transient(SCHEMA_TEMPS={"SCHEMA": "ITMI"}))
+    assert [(d.code, d.path) for d in found][0] == (
+        "E-NOT-SUPPORTED", "DYNA_TRAN_MODAL / SCHEMA_TEMPS / SCHEMA")
+    assert "ADAPT_ORDRE2" in found[0].hint
 
 
 def test_unsupported_features_of_the_transient():

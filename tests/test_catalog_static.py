@@ -236,11 +236,11 @@ CASES = [
      "NUME_DDL(RIGI_ELE, MATR_RIGI=RIGI_ELE)", "E-CATALOG-POSITIONAL", "RIGI_ELE,", None,
      "NUME_DDL", "KEYWORD="),
     ("scheme-not-supported", "SCHEMA_TEMPS=_F(SCHEMA='EULER'),\n                      MATR",
-     "SCHEMA_TEMPS=_F(SCHEMA='NEWMARK'),\n                      MATR", "E-NOT-SUPPORTED",
-     "'NEWMARK'", None, "DYNA_VIBRA / SCHEMA_TEMPS / SCHEMA", "EULER"),
-    ("default-scheme-not-supported", "SCHEMA_TEMPS=_F(SCHEMA='EULER'),\n                   "
-     "        MATR", "MATR", "E-NOT-SUPPORTED", "DYNA_TRAN_MODAL", "TRAN_GE1 = ",
-     "DYNA_TRAN_MODAL / SCHEMA_TEMPS / SCHEMA", "EULER"),
+     "SCHEMA_TEMPS=_F(SCHEMA='WILSON'),\n                      MATR", "E-NOT-SUPPORTED",
+     "'WILSON'", None, "DYNA_VIBRA / SCHEMA_TEMPS / SCHEMA", "NEWMARK"),
+    ("default-scheme-refuses-choc", "SCHEMA_TEMPS=_F(SCHEMA='EULER'),\n                   "
+     "        MATR", "MATR", "E-SCHEME-CHOC", "CHOC", "TRAN_GE1 = ",
+     "DYNA_TRAN_MODAL / CHOC", "DEVOGE"),
     ("analysis-type-not-supported", "TYPE_CALCUL='TRAN'", "TYPE_CALCUL='HARM'",
      "E-NOT-SUPPORTED", "'HARM'", None, "DYNA_VIBRA / TYPE_CALCUL", "TRAN"),
     ("feature-not-supported", "PARA_LAME_FLUI=_F(NMAX_ITER=30, RESI_RELA=1.2E-2),",

@@ -157,14 +157,24 @@ def test_excitation_outside_its_function_with_exclu(tmp_path: Path) -> None:
         assert f["concepts/TRAN/INST"][-1] == pytest.approx(0.05, abs=2e-5)
 
 
-def test_other_schemes_are_refused_before_running(tmp_path: Path) -> None:
+def test_newmark_with_choc_is_refused_before_running(tmp_path: Path) -> None:
     text = (DECKS / "sdnd111a.comm").read_text().replace("SCHEMA='EULER'", "SCHEMA='NEWMARK'")
     deck = tmp_path / "newmark.comm"
     deck.write_text(text)
     result = run_deck(deck, {20: DECKS / "sdnd111a.mail"}, tmp_path / "newmark.h5")
     codes = {d.code for d in errors_of(result)}
-    assert codes == {"E-NOT-SUPPORTED"}
+    assert codes == {"E-SCHEME-CHOC"}
     assert not (tmp_path / "newmark.h5").exists()
+
+
+def test_itmi_is_refused_before_running(tmp_path: Path) -> None:
+    text = (DECKS / "sdnd111a.comm").read_text().replace("SCHEMA='EULER'", "SCHEMA='ITMI'")
+    deck = tmp_path / "itmi.comm"
+    deck.write_text(text)
+    result = run_deck(deck, {20: DECKS / "sdnd111a.mail"}, tmp_path / "itmi.h5")
+    codes = {d.code for d in errors_of(result)}
+    assert codes == {"E-NOT-SUPPORTED", "E-SCHEME-ITMI"}
+    assert not (tmp_path / "itmi.h5").exists()
 
 
 def test_sigint_leaves_a_valid_file_marked_interrupted(tmp_path: Path) -> None:

@@ -69,8 +69,20 @@ class Checker:
         if command.unsupported:
             self._report("E-NOT-SUPPORTED", f"{command.name} is not supported by Ressort",
                          self.span, [command.name], hint=command.unsupported)
-        return self._level(command.entries, command.rules, dict(args), [command.name],
-                           parent=None, is_open=False, partial=partial, where=self.span)
+        bound = self._level(command.entries, command.rules, dict(args), [command.name],
+                            parent=None, is_open=False, partial=partial, where=self.span)
+        for check in command.checks:  # rules across levels (e.g. a scheme against CHOC)
+            check(bound, self._cross_report(args))
+        return bound
+
+    def _cross_report(self, args: Mapping[str, Arg]):
+        """``report(code, message, keyword_path, hint)`` for a command's ``checks``: the
+        diagnostic points at the first keyword of the path when the deck gives it."""
+        def report(code: str, message: str, keywords: tuple[str, ...], hint: str) -> None:
+            arg = args.get(keywords[0]) if keywords else None
+            span = (arg.name_span if arg is not None else None) or self.span
+            self._report(code, message, span, [self.command.name, *keywords], hint=hint)
+        return report
 
     # ------------------------------------------------------------------ one level
     def _level(self, entries: tuple, rules: tuple[Rule, ...], args: dict[str, Arg],

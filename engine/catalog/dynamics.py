@@ -15,12 +15,18 @@ Facts, and where they come from (the reference code's public catalogs):
   converter removes LAME_FLUIDE and PARA_LAME_FLUI, so versions 11.0–11.x had them.
 - The 2010 SOLVEUR of DYNA_TRAN_MODAL (LDLT by default).
 
-Ressort integrates with EULER; every other scheme is a valid value reported as not
-supported, and so are the features listed with a reason below (imposed support motion,
-static correction, buckling, seismic devices, nonlinear relations...).
+Ressort integrates with EULER, NEWMARK (the default), DEVOGE, ADAPT_ORDRE2/1 and
+RUNGE_KUTTA_54/32. The combinations the 2013 reference refuses (schemes.md §7) are
+refused here before anything runs, each with its own code and a hint naming a scheme
+that accepts it (``scheme_checks``). ITMI (it needs CALC_FLUI_STRU's fluid-elastic
+basis) is a valid value reported as not supported, and so are the features listed with
+a reason below (imposed support motion, static correction, buckling, seismic devices,
+nonlinear relations...).
 """
 
 from __future__ import annotations
+
+from typing import Any
 
 from engine.catalog.common import criterion, info, title, yes_no
 from engine.catalog.schema import (
@@ -67,7 +73,12 @@ DEFI_OBSTACLE = Command(
 
 # ----------------------------------------------------------------------------- transients
 
-_NOT_YET = "not yet supported by Ressort (it integrates with EULER only)"
+_NOT_YET = {"ITMI": "ITMI needs a fluid-elastic modal basis (CALC_FLUI_STRU), which "
+                    "Ressort does not compute; use ADAPT_ORDRE2 or EULER",
+            "WILSON": "WILSON is refused on a generalized basis (BASE_CALCUL='GENE'), as by "
+                      "the reference; use NEWMARK",
+            "DIFF_CENTRE": "DIFF_CENTRE is refused on a generalized basis "
+                           "(BASE_CALCUL='GENE'), as by the reference; use EULER"}
 _SUPPORT_MOTION = "imposed support motion (multi-support excitation) is not supported"
 _STATIC_CORRECTION = "static correction modes are not supported"
 _ROTOR = "rotor dynamics (gyroscopic coupling, cracked rotors, EDYOS bearings) is not " \
@@ -99,7 +110,7 @@ def _schemes(schemes: tuple[str, ...]) -> Factor:
     return Factor(
         "SCHEMA_TEMPS",
         Simple("SCHEMA", TEXT, default="NEWMARK", into=schemes,
-               unsupported={s: _NOT_YET for s in schemes if s != "EULER"},
+               unsupported={s: _NOT_YET[s] for s in schemes if s in _NOT_YET},
                doc="time integration scheme; the default is NEWMARK since 2011 (the older "
                    "METHODE defaulted to EULER)"),
         *blocks,
@@ -311,6 +322,71 @@ def _transient_keywords(schemes: tuple[str, ...], increments: int | None) -> tup
 
 
 _TRANSIENT_RULES = (EXCLUS("AMOR_MODAL", "MATR_AMOR"), PRESENT_ABSENT("MODE_STAT", "MODE_CORR"))
+ADAPTIVE = ("ADAPT_ORDRE2", "ADAPT_ORDRE1", "RUNGE_KUTTA_54", "RUNGE_KUTTA_32")
+
+
+def _occurrences(value: Any) -> list[dict]:
+    if isinstance(value, dict):
+        return [value]
+    if isinstance(value, list | tuple):
+        return [v for v in value if isinstance(v, dict)]
+    return []
+
+
+def _number(value: Any) -> float | None:
+    return float(value) if isinstance(value, int | float) and not isinstance(value, bool) \
+        else None
+
+
+def scheme_checks(bound: dict, report) -> None:
+    """What the 2013 reference refuses per scheme (schemes.md §7.2, §7.3, §7.5).
+
+    ``report(code, message, keyword_path, hint)``; values the static check cannot know
+    (UNKNOWN) are skipped — the run-time binding checks them again.
+    """
+    schema = _occurrences(bound.get("SCHEMA_TEMPS"))
+    scheme = schema[0].get("SCHEMA") if schema else None
+    if not isinstance(scheme, str):
+        return
+    chocs = _occurrences(bound.get("CHOC"))
+    increment = _occurrences(bound.get("INCREMENT"))
+    if scheme == "NEWMARK" and chocs:
+        report("E-SCHEME-CHOC", "NEWMARK does not take CHOC (the reference refuses it: "
+               "ALGORITH5_75)", ("CHOC",),
+               "use DEVOGE, EULER, ADAPT_ORDRE2 or RUNGE_KUTTA_54, which accept CHOC")
+    if scheme in ("RUNGE_KUTTA_54", "RUNGE_KUTTA_32", "DEVOGE") and any(
+            c.get("LAME_FLUIDE") == "OUI" for c in chocs):
+        report("E-SCHEME-FLUID", f"{scheme} does not take a fluid film (CHOC / "
+               "LAME_FLUIDE='OUI'); the reference refuses it with RUNGE_KUTTA (ALGORITH5_21) "
+               "and leaves it undefined with DEVOGE", ("CHOC",),
+               "use ADAPT_ORDRE2 or EULER, which integrate the fluid film")
+    if scheme == "DEVOGE" and bound.get("MATR_AMOR") is not None:
+        report("E-SCHEME-AMOR", "DEVOGE does not take MATR_AMOR (the reference refuses it: "
+               "ALGORITH5_67); it only knows modal damping", ("MATR_AMOR",),
+               "give AMOR_MODAL instead, or use NEWMARK, EULER, ADAPT_ORDRE2 or "
+               "RUNGE_KUTTA_54, which accept MATR_AMOR")
+    if scheme == "ITMI" and schema[0].get("BASE_ELAS_FLUI") is None:
+        report("E-SCHEME-ITMI", "ITMI needs a fluid-elastic basis: SCHEMA_TEMPS / "
+               "BASE_ELAS_FLUI with NUME_VITE_FLUI (the reference: ALGORITH5_69)",
+               ("SCHEMA_TEMPS", "BASE_ELAS_FLUI"),
+               "use ADAPT_ORDRE2 or EULER, which need no fluid-elastic basis")
+    if scheme == "NEWMARK" and _number(schema[0].get("BETA")) == 0.0:
+        report("E-SCHEME-NEWMARK-BETA", "NEWMARK needs BETA != 0 (its implicit form "
+               "divides by BETA; the reference: ALGORITH9_2)", ("SCHEMA_TEMPS", "BETA"),
+               "use BETA=0.25 (average acceleration), or the explicit DEVOGE or EULER")
+    if scheme in ADAPTIVE and increment:
+        first = increment[0]
+        if "LIST_INST" in first and "PAS" not in first:
+            report("E-SCHEME-PAS", f"{scheme} needs INCREMENT / PAS, its initial step; "
+                   "LIST_INST is refused (the reference: ALGORITH3_11)",
+                   ("INCREMENT", "LIST_INST"),
+                   "give PAS and INST_FIN, or use NEWMARK or EULER, which accept LIST_INST")
+        step, maxi = _number(first.get("PAS")), _number(first.get("PAS_MAXI"))
+        if step is not None and maxi is not None and maxi < step:
+            report("E-DYNA-PAS-MAXI", f"PAS_MAXI = {maxi:g} is smaller than PAS = {step:g} "
+                   "(the reference: DYNAMIQUE_15)", ("INCREMENT", "PAS_MAXI"),
+                   "give PAS <= PAS_MAXI, or use NEWMARK, whose step is fixed")
+
 
 DYNA_TRAN_MODAL = Command(
     "DYNA_TRAN_MODAL",
@@ -318,6 +394,7 @@ DYNA_TRAN_MODAL = Command(
     result="tran_gene",
     reuse="optional",
     rules=_TRANSIENT_RULES,
+    checks=(scheme_checks,),
     doc="Transient response in generalized (modal) coordinates, with localised "
         "nonlinearities (CHOC, LAME_FLUIDE).")
 
@@ -337,6 +414,7 @@ DYNA_VIBRA = Command(
     Block(AnyOf(Not(Eq("TYPE_CALCUL", "TRAN")), Not(Eq("BASE_CALCUL", "GENE"))), open=True,
           doc="other branches: not supported, their keywords are not checked"),
     kind="macro",
+    checks=(scheme_checks,),
     result=ByCondition((
         (All(Eq("BASE_CALCUL", "PHYS"), Eq("TYPE_CALCUL", "TRAN")), "dyna_trans"),
         (All(Eq("BASE_CALCUL", "PHYS"), Eq("TYPE_CALCUL", "HARM")), "dyna_harmo"),

@@ -603,18 +603,20 @@ class Command:
     doc: str = ""
     unsupported: str | None = None
     family: str = ""
+    checks: tuple[Callable[..., None], ...] = ()
 
     def __init__(self, name: str, *entries: Any, kind: str = "operator",
                  result: str | ResultRule | None = None, reuse: str = "no",
                  rules: tuple[Rule, ...] = (), doc: str = "", unsupported: str | None = None,
-                 family: str = ""):
+                 family: str = "", checks: tuple[Callable[..., None], ...] = ()):
         if kind not in KINDS:
             raise ValueError(f"command {name}: kind must be one of {KINDS}")
         if reuse not in REUSE:
             raise ValueError(f"command {name}: reuse must be one of {REUSE}")
         for key, value in dict(name=name, entries=tuple(entries), kind=kind, result=result,
                                reuse=reuse, rules=tuple(rules), doc=doc,
-                               unsupported=unsupported, family=family).items():
+                               unsupported=unsupported, family=family,
+                               checks=tuple(checks)).items():
             object.__setattr__(self, key, value)
 
     def with_family(self, family: str) -> Command:

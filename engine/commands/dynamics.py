@@ -29,10 +29,14 @@ from engine.numerics.driver import ArchiveChunk, run_transient
 from engine.numerics.errors import ProblemError, TransientError
 from engine.numerics.frames import local_frame
 from engine.numerics.problem import Choc, Excitation, TransientProblem
-from engine.numerics.timestep import admissible_step
+from engine.numerics.schemes.driver import run_scheme
+from engine.numerics.schemes.setup import SchemeSettings
+from engine.numerics.timestep import admissible_step, problem_limit_period
 from engine.runtime import RunContext
 
-SUPPORTED_SCHEMES = ("EULER",)
+SUPPORTED_SCHEMES = ("EULER", "NEWMARK", "ADAPT_ORDRE2", "ADAPT_ORDRE1", "RUNGE_KUTTA_54",
+                     "RUNGE_KUTTA_32", "DEVOGE")
+ADAPTIVE_SCHEMES = ("ADAPT_ORDRE2", "ADAPT_ORDRE1", "RUNGE_KUTTA_54", "RUNGE_KUTTA_32")
 CHUNK_ROWS = 8192
 STEPS_PER_CALL = 50_000  # bounds the latency of progress reports and of Ctrl-C
 MAX_STEPS = 1e12  # far beyond any real run; keeps step counts exact integers
@@ -41,6 +45,7 @@ FAILURE_CODES = {
     "FixedPointDivergence": "E-DYNA-FIXED-POINT",
     "ExcitationOutOfRange": "E-DYNA-EXCIT-RANGE",
     "NonFiniteState": "E-DYNA-NON-FINITE",
+    "StepTooSmall": "E-DYNA-PAS-MINI",
 }
 
 
@@ -67,8 +72,16 @@ def dyna_tran_modal(args: dict[str, Any], ctx: RunContext) -> GeneralizedTransie
                   path=f"{ctx.current_command} / SCHEMA_TEMPS / SCHEMA")
     mass: GeneralizedMatrix = args["MATR_MASS"]
     basis = mass.basis
-    problem, chosen = build_problem(args, basis, ctx)
-    _check_time_step(problem, args, ctx)
+    problem, chosen = build_problem(args, basis, ctx, scheme)
+    settings = None
+    if scheme == "EULER":
+        _check_time_step(problem, args, ctx)
+    else:
+        settings = _scheme_settings(scheme, problem, args, ctx)
+        if scheme.startswith("RUNGE_KUTTA") or (scheme.startswith("ADAPT") and
+                                                chosen is not None):
+            _warn_archive_ignored(scheme, args, ctx)
+            chosen = None
     chocs = [_description(choc, basis) for choc in problem.chocs]
     labels = [c.label for c in chocs]
     for label in sorted({x for x in labels if labels.count(x) > 1}):
@@ -77,15 +90,15 @@ def dyna_tran_modal(args: dict[str, Any], ctx: RunContext) -> GeneralizedTransie
                  hint="give each CHOC its own INTITULE")
     result = GeneralizedTransient(basis=basis, chocs=chocs, scheme=scheme, step=problem.dt,
                                   n_steps=problem.n_steps)
-    _integrate(problem, result, ctx, chosen)
+    _integrate(problem, result, ctx, chosen, settings)
     return result
 
 
 # ----------------------------------------------------------------------------- the problem
 
 
-def build_problem(args: dict[str, Any], basis: ModalBasis,
-                  ctx: RunContext) -> tuple[TransientProblem, np.ndarray | None]:
+def build_problem(args: dict[str, Any], basis: ModalBasis, ctx: RunContext,
+                  scheme: str = "EULER") -> tuple[TransientProblem, np.ndarray | None]:
     """Validated keywords → arrays of the transient (generalized matrices, loads, chocs),
     and the steps to archive when ARCHIVAGE names instants (None: every PAS_ARCH steps)."""
     command = ctx.current_command
@@ -98,13 +111,21 @@ def build_problem(args: dict[str, Any], basis: ModalBasis,
                       f"{mass.values.shape}: the matrices must be on the same modal basis",
                       path=f"{command} / {keyword}")
     diagonal = all(m.storage == "DIAG" for m in (mass, stiffness))
+    if scheme != "EULER":
+        # the reference picks the path from the storage of the MASS alone (schemes.md
+        # §1.2); DEVOGE keeps the diagonals whatever the storage; a MATR_AMOR is dense
+        diagonal = mass.storage == "DIAG" or scheme == "DEVOGE"
+        if (args.get("MATR_AMOR") is not None and scheme != "NEWMARK"
+                and args["MATR_AMOR"].storage != "DIAG"):
+            diagonal = False
     m = _as_storage(mass.values, diagonal)
     k = _as_storage(stiffness.values, diagonal)
     c = _damping(args, m, k, n, diagonal, ctx)
     increment = _first(args, "INCREMENT")
     t0, dt, t_end = _time_grid(increment, args, ctx)
     archive = _first(args, "ARCHIVAGE")
-    n_steps = TransientProblem.steps_between(t0, t_end, dt)
+    n_steps = (TransientProblem.steps_between(t0, t_end, dt) if scheme == "EULER"
+               else int(math.floor((t_end - t0) / dt + 0.5)))  # NINT, halves away from 0
     chosen = _archived_steps(archive, t0, dt, n_steps, ctx)
     fluid = _first(args, "PARA_LAME_FLUI")
     state = _first(args, "ETAT_INIT")
@@ -175,29 +196,39 @@ def _damping(args: dict[str, Any], m: np.ndarray, k: np.ndarray, n: int, diagona
     """Generalized damping: MATR_AMOR, or c_j = 2 ξ_j ω_j m_j from AMOR_MODAL, or none."""
     if args.get("MATR_AMOR") is not None:
         return _as_storage(args["MATR_AMOR"].values, diagonal)
-    modal = args.get("AMOR_MODAL") or []
-    if not modal:
+    ratios = _reduced_damping(args, n, ctx)
+    if ratios is None:
         return np.zeros_like(m)
+    m_j = m if diagonal else np.diag(m)
+    k_j = k if diagonal else np.diag(k)
+    c_j = 2.0 * ratios * np.sqrt(np.maximum(k_j, 0.0) / m_j) * m_j
+    return c_j if diagonal else np.diag(c_j)
+
+
+def _reduced_damping(args: dict[str, Any], n: int, ctx: RunContext | None) -> np.ndarray | None:
+    """ξ per mode from AMOR_MODAL (the last value repeated, extra values dropped), or
+    None without modal damping. ``ctx`` None: no messages (second reading)."""
+    modal = args.get("AMOR_MODAL") or []
+    if not modal or args.get("MATR_AMOR") is not None:
+        return None
     occurrence = modal[0]
     if "LIST_AMOR" in occurrence:
         ratios = np.asarray(occurrence["LIST_AMOR"].values, dtype=np.float64)
     else:
         ratios = np.atleast_1d(np.asarray(occurrence.get("AMOR_REDUIT", ()), dtype=np.float64))
-    path = f"{ctx.current_command} / AMOR_MODAL"
     if len(ratios) == 0:
-        return np.zeros_like(m)
+        return None
     if len(ratios) < n:
-        ctx.info(f"{len(ratios)} damping ratios for {n} modes: the last one, "
-                 f"{ratios[-1]!r}, is used for the remaining modes")
+        if ctx is not None:
+            ctx.info(f"{len(ratios)} damping ratios for {n} modes: the last one, "
+                     f"{ratios[-1]!r}, is used for the remaining modes")
         ratios = np.concatenate([ratios, np.full(n - len(ratios), ratios[-1])])
     elif len(ratios) > n:
-        ctx.warn("W-DYNA-AMOR", f"{len(ratios)} damping ratios for {n} modes: the extra "
-                 "values are ignored", path=path)
+        if ctx is not None:
+            ctx.warn("W-DYNA-AMOR", f"{len(ratios)} damping ratios for {n} modes: the extra "
+                     "values are ignored", path=f"{ctx.current_command} / AMOR_MODAL")
         ratios = ratios[:n]
-    m_j = m if diagonal else np.diag(m)
-    k_j = k if diagonal else np.diag(k)
-    c_j = 2.0 * ratios * np.sqrt(np.maximum(k_j, 0.0) / m_j) * m_j
-    return c_j if diagonal else np.diag(c_j)
+    return ratios
 
 
 def _time_grid(increment: dict[str, Any], args: dict[str, Any],
@@ -366,19 +397,99 @@ def _choc(occurrence: dict[str, Any], index: int, basis: ModalBasis, ctx: RunCon
     )
 
 
-def _check_time_step(problem: TransientProblem, args: dict[str, Any], ctx: RunContext) -> None:
-    """VERI_PAS (fluid_film.md §6b): PAS above T_s/20 is an error, or a warning with 'NON'."""
-    limit_period, admissible = admissible_step(problem, scheme="EULER")
+def _check_time_step(problem: TransientProblem, args: dict[str, Any], ctx: RunContext,
+                     scheme: str = "EULER") -> None:
+    """VERI_PAS (fluid_film.md §6b, schemes.md §1.4): PAS above T_s/20 (EULER) or T_s/10
+    (DEVOGE, NEWMARK) is an error, or a warning with 'NON'; NEWMARK and the adaptive
+    schemes only warn, whatever VERI_PAS says."""
+    limit_period, admissible = admissible_step(problem, scheme=scheme)
     if not math.isfinite(admissible) or problem.dt <= admissible:
         return
     increment = _first(args, "INCREMENT")
+    fraction = "T_s/10" if scheme in ("NEWMARK", "DEVOGE") else "T_s/20"
     message = (f"the time step PAS = {problem.dt:.6g} s is larger than the admissible step "
-               f"{admissible:.6g} s (T_s/20, T_s = {limit_period:.6g} s)")
+               f"{admissible:.6g} s ({fraction}, T_s = {limit_period:.6g} s)")
     path = f"{ctx.current_command} / INCREMENT / PAS"
+    if scheme.startswith("RUNGE_KUTTA"):
+        return  # RUNGE_KUTTA starts from PAS whatever the limit (schemes.md §1.4.4)
+    if scheme == "NEWMARK" or scheme in ADAPTIVE_SCHEMES:
+        ctx.warn("W-DYNA-PAS", message + f"; {scheme} keeps it (precision at risk)",
+                 path=path)
+        return
     if increment.get("VERI_PAS", "OUI") == "OUI":
         ctx.error("E-DYNA-PAS", message, hint=f"use PAS <= {admissible:.6g}, or "
                   "VERI_PAS='NON' to keep your step (at your own risk)", path=path)
     ctx.warn("W-DYNA-PAS", message + "; kept because VERI_PAS='NON'", path=path)
+
+
+def _scheme_settings(scheme: str, problem: TransientProblem, args: dict[str, Any],
+                     ctx: RunContext) -> SchemeSettings:
+    """SCHEMA_TEMPS and INCREMENT of a scheme other than EULER (schemes.md §1.4, §6)."""
+    command = ctx.current_command
+    schema = _first(args, "SCHEMA_TEMPS")
+    increment = _first(args, "INCREMENT")
+    archive = _first(args, "ARCHIVAGE")
+    if scheme in ADAPTIVE_SCHEMES and "PAS" not in increment:
+        ctx.error("E-SCHEME-PAS", f"{scheme} needs INCREMENT / PAS (its initial step)",
+                  hint="give PAS and INST_FIN, or use NEWMARK / EULER with LIST_INST",
+                  path=f"{command} / INCREMENT")
+    period = problem_limit_period(problem)
+    limit20 = period / 20.0
+    dt_max = increment.get("PAS_MAXI")
+    path_maxi = f"{command} / INCREMENT / PAS_MAXI"
+    if scheme in ADAPTIVE_SCHEMES and dt_max is not None:
+        dt_max = float(dt_max)
+        if dt_max < problem.dt:
+            ctx.error("E-DYNA-PAS-MAXI", f"PAS_MAXI = {dt_max:.6g} s is smaller than PAS = "
+                      f"{problem.dt:.6g} s", hint="give PAS <= PAS_MAXI", path=path_maxi)
+        if math.isfinite(limit20) and dt_max > limit20:
+            ctx.warn("W-DYNA-PAS-MAXI", f"PAS_MAXI = {dt_max:.6g} s is larger than T_s/20 = "
+                     f"{limit20:.6g} s (T_s = {period:.6g} s): precision at risk",
+                     path=path_maxi)
+    elif scheme not in ADAPTIVE_SCHEMES:
+        dt_max = None
+    dt_min = increment.get("PAS_MINI") if scheme in ADAPTIVE_SCHEMES else None
+    beta = float(schema.get("BETA", 0.25))
+    if scheme == "NEWMARK" and beta == 0.0:
+        ctx.error("E-SCHEME-NEWMARK-BETA", "NEWMARK needs BETA != 0 (its implicit form "
+                  "divides by BETA)", hint="use BETA=0.25 (average acceleration), or the "
+                  "explicit EULER or DEVOGE scheme", path=f"{command} / SCHEMA_TEMPS / BETA")
+    mass: GeneralizedMatrix = args["MATR_MASS"]
+    damping = args.get("MATR_AMOR")
+    _check_time_step(problem, args, ctx, scheme)
+    n = problem.n_modes
+    return SchemeSettings(
+        scheme=scheme,
+        t_end=problem.t0 + problem.n_steps * problem.dt if scheme in ("NEWMARK", "DEVOGE")
+        else _time_grid(increment, args, ctx)[2],
+        diagonal_mass=mass.storage == "DIAG" or scheme == "DEVOGE",
+        reduced_damping=_reduced_damping(args, n, None),
+        damping_matrix=None if damping is None else _as_storage(damping.values, False),
+        beta=beta, gamma=float(schema.get("GAMMA", 0.5)),
+        tolerance=float(schema.get("TOLERANCE", 1.0e-3)),
+        dt_max=dt_max, dt_min=None if dt_min is None else float(dt_min),
+        coef_mult=float(increment.get("COEF_MULT_PAS", 1.1)),
+        coef_divi=float(increment.get("COEF_DIVI_PAS", 1.3333334)),
+        pas_limi_rela=float(increment.get("PAS_LIMI_RELA", 1.0e-6)),
+        points_per_period=int(increment.get("NB_POIN_PERIODE", 50)),
+        max_reductions=int(increment.get("NMAX_ITER_PAS", 16)),
+        vite_min=str(increment.get("VITE_MIN", "NORM")),
+        pas_arch=int(archive.get("PAS_ARCH", 1)),
+        limit_period=period)
+
+
+def _warn_archive_ignored(scheme: str, args: dict[str, Any], ctx: RunContext) -> None:
+    """RUNGE_KUTTA stores every accepted step; ADAPT archives on its own grid: the
+    reference ignores ARCHIVAGE instants (and PAS_ARCH for RUNGE_KUTTA)."""
+    archive = _first(args, "ARCHIVAGE")
+    given = [k for k in ("LIST_INST", "INST", "PAS_ARCH") if k in archive
+             and (k != "PAS_ARCH" or scheme.startswith("RUNGE_KUTTA"))]
+    if given:
+        ctx.warn("W-DYNA-ARCHIVE-IGNORED", f"ARCHIVAGE / {given[0]} is ignored by {scheme}: "
+                 + ("every accepted step is stored" if scheme.startswith("RUNGE_KUTTA")
+                    else "it archives every PAS_MAXI·PAS_ARCH"),
+                 hint="use REST_GENE_PHYS(INTERPOL='LIN') to read chosen instants",
+                 path=f"{ctx.current_command} / ARCHIVAGE / {given[0]}")
 
 
 # ----------------------------------------------------------------------------- integration
@@ -387,6 +498,7 @@ def _check_time_step(problem: TransientProblem, args: dict[str, Any], ctx: RunCo
 def _columns(n: int, nc: int) -> dict[str, tuple[tuple[int, ...], Any]]:
     columns: dict[str, tuple[tuple[int, ...], Any]] = {
         "INST": ((), np.float64), "ORDRE": ((), np.int64),
+        "PAS": ((), np.float64),
         "DEPL": ((n,), np.float64), "VITE": ((n,), np.float64), "ACCE": ((n,), np.float64),
     }
     for name in CHOC_COLUMNS if nc else ():  # HDF5 refuses zero-size chunk dimensions
@@ -394,9 +506,11 @@ def _columns(n: int, nc: int) -> dict[str, tuple[tuple[int, ...], Any]]:
     return columns
 
 
-def _chunk_columns(chunk: ArchiveChunk) -> dict[str, np.ndarray]:
-    columns = {"INST": chunk.t, "ORDRE": chunk.order, "DEPL": chunk.q, "VITE": chunk.v,
-               "ACCE": chunk.a}
+def _chunk_columns(chunk: ArchiveChunk, dt: float) -> dict[str, np.ndarray]:
+    steps = getattr(chunk, "dt", None)
+    columns = {"INST": chunk.t, "ORDRE": chunk.order,
+               "PAS": steps if steps is not None else np.full(chunk.rows, dt),
+               "DEPL": chunk.q, "VITE": chunk.v, "ACCE": chunk.a}
     if chunk.choc.shape[1]:
         columns.update({"choc/FORCE_NORMALE": chunk.force_normal,
                         "choc/DISTANCE": chunk.distance,
@@ -406,7 +520,8 @@ def _chunk_columns(chunk: ArchiveChunk) -> dict[str, np.ndarray]:
 
 
 def _integrate(problem: TransientProblem, result: GeneralizedTransient, ctx: RunContext,
-               chosen: np.ndarray | None = None) -> None:
+               chosen: np.ndarray | None = None,
+               settings: SchemeSettings | None = None) -> None:
     """Run the kernel, streaming each chunk to the store (or to memory without a store).
 
     ``chosen``: the only steps to keep (ARCHIVAGE by instants; the kernel then archives
@@ -424,7 +539,7 @@ def _integrate(problem: TransientProblem, result: GeneralizedTransient, ctx: Run
     started = time.perf_counter()
 
     def on_chunk(chunk: ArchiveChunk) -> bool:
-        columns = _chunk_columns(chunk)
+        columns = _chunk_columns(chunk, problem.dt)
         if chosen is not None:
             keep = np.isin(chunk.order, chosen)
             columns = {key: value[keep] for key, value in columns.items()}
@@ -433,20 +548,42 @@ def _integrate(problem: TransientProblem, result: GeneralizedTransient, ctx: Run
         else:
             pieces.append({key: np.array(value) for key, value in columns.items()})
         if progress is not None:
-            progress(chunk.steps_done, chunk.n_steps, problem.t0 + chunk.steps_done * problem.dt,
-                     time.perf_counter() - started)
+            reached = float(chunk.t[-1]) if chunk.rows else problem.t0
+            progress(chunk.steps_done, chunk.n_steps, reached, time.perf_counter() - started)
         return not ctx.interrupted  # Ctrl-C: stop here, every row so far written
 
     complete = False
     try:
-        summary = run_transient(problem, on_chunk, chunk_rows=CHUNK_ROWS,
-                                steps_per_call=STEPS_PER_CALL,
-                                interpreted=bool(ctx.options.get("interpreted")) or None)
+        interpreted = bool(ctx.options.get("interpreted")) or None
+        if settings is None:
+            summary = run_transient(problem, on_chunk, chunk_rows=CHUNK_ROWS,
+                                    steps_per_call=STEPS_PER_CALL, interpreted=interpreted)
+            counts = {"steps": summary.steps_done, "rejected_steps": 0}
+            if not problem.has_fluid:  # one evaluation per step (fixed point: not counted)
+                counts["acceleration_evaluations"] = summary.steps_done + 1
+        else:
+            summary = run_scheme(problem, settings, on_chunk, chunk_rows=CHUNK_ROWS,
+                                 steps_per_call=STEPS_PER_CALL, interpreted=interpreted)
+            counts = {"steps": summary.steps_done, "rejected_steps": summary.rejected,
+                      "acceleration_evaluations": summary.evaluations}
+            if summary.forced:
+                ctx.warn("W-DYNA-NMAX-ITER-PAS", f"{summary.forced} steps were accepted after "
+                         f"NMAX_ITER_PAS = {settings.max_reductions} step reductions without "
+                         "meeting the apparent-frequency criterion",
+                         hint="raise NMAX_ITER_PAS or lower PAS",
+                         path=f"{ctx.current_command} / INCREMENT")
+            result.n_steps = summary.steps_done
         complete = summary.completed
+        if writer is not None:
+            writer.attrs({**counts, "n_steps": counts["steps"]})
         ctx.stop_if_interrupted()
-        ctx.info(f"{summary.steps_done} steps, {summary.rows} archived instants in "
-                 f"{summary.seconds:.3f} s ({'compiled' if summary.compiled else 'interpreted'}"
-                 " time loop)", code="I-DYNA-STEPS")
+        evaluations = counts.get("acceleration_evaluations")
+        ctx.info(f"{result.scheme}: {counts['steps']} steps ({counts['rejected_steps']} "
+                 "rejected), " + (f"{evaluations} acceleration evaluations, "
+                                  if evaluations is not None else "")
+                 + f"{summary.rows} archived instants in {summary.seconds:.3f} s "
+                 f"({'compiled' if summary.compiled else 'interpreted'} time loop)",
+                 code="I-DYNA-STEPS")
     except TransientError as failure:
         ctx.error(FAILURE_CODES.get(type(failure).__name__, "E-DYNA-FAILURE"), str(failure),
                   hint="the instants archived before this one are saved in the results file")

@@ -55,3 +55,17 @@ class NonFiniteState(TransientError):
 
 class ProblemError(ValueError):
     """The problem description is inconsistent (shapes, unsupported combination)."""
+
+
+class StepTooSmall(TransientError):
+    """An adaptive scheme (ADAPT_*, RUNGE_KUTTA_*) needed a step at or below PAS_MINI
+    before reaching INST_FIN (the reference's ALGORITH5_23)."""
+
+    def __init__(self, t: float, step: float, minimum: float, scheme: str) -> None:
+        super().__init__(
+            f"{scheme}: the time step fell to {step:.6g} s at t = {t:.12g}, at or below the "
+            f"minimal step PAS_MINI = {minimum:.6g} s",
+            t,
+        )
+        self.step = step
+        self.minimum = minimum

@@ -1,0 +1,259 @@
+"""ADAPT_ORDRE2 / ADAPT_ORDRE1 (adaptive.md): centred differences, step from an
+apparent frequency of the motion. Same forces and fluid-film fixed point as EULER.
+
+```
+start: a = ONE evaluation from a = 0 (as EULER); archive order 0; tarch = t0 + dtarch
+dt1 = 0; dt2 = PAS; vmin_j = 1e-15
+while t < tfin:
+    err = 100; nr = 0; if t + dt2 > tfin: dt2 = tfin − t
+    while err > 1 and nr < NMAX_ITER_PAS:
+        pas1 = (dt1 + dt2)/2 ; pas2 = dt2/2        ORDRE1: pas1 = dt2 on the first step
+        v2 = v + pas1 a ; q2 = q + dt2 v2 ; vp2 = v2 + pas2 a      ORDRE1: vp2 = v2
+        a2 = accelerations at (t + dt2, q2, vp2) (fluid: fixed point from a)
+        f = sqrt(max(eps, max_j |a2_j − a_j| / b_j)) / 2π,  b_j = max(vmin_j dt2, |q2_j − q_j|)
+        err = NB_POIN_PERIODE · f · dt2 ; if err > 1: dt2 /= COEF_DIVI_PAS (a rejection)
+        if dt2 ≤ dtmin and |tfin − (t + dt2)| > eps: stop (step too small)
+        nr += 1
+    dt1 = dt2 ; t2 = t + dt2
+    err < 0.75: after 5 quiet steps dt2 = min(COEF_MULT_PAS dt2, dtmax) ; else quiet = 0
+    if t + dt2 > tfin: dt2 = tfin − t
+    if t ≤ tarch ≤ t2: archive the closer of (t2: q2, vp2, a2) and (t: q, vp, a)
+                       (t2 on a tie); tarch += dtarch          (one slot per step at most)
+    vmin: NORM → 0.01 ‖v2‖ for every j ; MAXI → max(vmin_j, 0.01 |v2_j|)
+    (t, q, v, vp, a) ← (t2, q2, v2, vp2, a2)
+slots still empty at the end get the final state (time = final t)
+```
+
+The archived velocity is the predicted one (vp). The order number of a record is the
+number of accepted steps that led to its state (our choice: the reference numbers its
+slots, and a slot's state is one of the two ends of a step). Choc states are committed
+once per accepted step (rejected attempts all start from the same committed state).
+"""
+
+from __future__ import annotations
+
+import math
+
+from .. import layout as L
+from .._jit import kernel
+from ..forces import reset_choc_states
+from ..reference import commit, evaluate, excitation_force, sums_of_squares
+from . import codes as S
+from .archive import store_record
+
+EPS = 2.220446049250313e-16  # DBL_EPSILON, the reference's r8prem
+TINY = 2.2250738585072014e-308  # the reference's r8miem
+
+
+@kernel
+def fixed_point(full, modal_diag, modal_full, choc_flags, choc_params, choc_modes,
+                choc_geometry, added_mass_shape, q, v, a_start, fext, state, trial, scratch,
+                kin, choc_out, fluid, nmax_iter, resi_rela, a_out):
+    """Accelerations at (q, v): one evaluation, or the added-mass fixed point from
+    ``a_start`` when a choc is fluid. Returns (evaluations, status, residual)."""
+    n = q.shape[0]
+    r = scratch[1]
+    mass = scratch[2]
+    work = scratch[3]
+    a_new = scratch[4]
+    for j in range(n):
+        a_out[j] = a_start[j]
+    iterations = nmax_iter if fluid else 1
+    change = 0.0
+    size = 0.0
+    for k in range(iterations):
+        evaluate(full, modal_diag, modal_full, choc_flags, choc_params, choc_modes,
+                 choc_geometry, added_mass_shape, q, v, a_out, fext, state, trial, r, mass,
+                 kin, choc_out, work, a_new)
+        change, size = sums_of_squares(a_new, a_out)
+        if not math.isfinite(size):
+            return k + 1, L.STATUS_NON_FINITE, 0.0
+        for j in range(n):
+            a_out[j] = a_new[j]
+        if not fluid:
+            return 1, L.STATUS_OK, 0.0
+        if change <= resi_rela * size:
+            return k + 1, L.STATUS_OK, 0.0
+    return iterations, L.STATUS_DIVERGED, change / size if size > 0.0 else math.inf
+
+
+@kernel
+def apparent_frequency(q, q2, a, a2, vmin, dt2):
+    """sqrt(max(eps, max_j |a2_j − a_j| / b_j)) / 2π (routine frqapp, adaptive.md C2)."""
+    ratio = EPS
+    for j in range(q.shape[0]):
+        b = max(vmin[j] * dt2, abs(q2[j] - q[j]))
+        if b <= TINY:
+            b = EPS
+        value = abs(a2[j] - a[j]) / b
+        if value > ratio:
+            ratio = value
+    return math.sqrt(ratio) / (2.0 * math.pi)
+
+
+@kernel
+def advance(full, modal_diag, modal_full, exc_table, exc_coef, exc_vectors, exc_x, exc_y,
+            choc_flags, choc_params, choc_modes, choc_geometry, added_mass_shape,
+            t0, dt, n_steps, archive_every, nmax_iter, resi_rela,
+            coef, mats, rparams, iparams,
+            progress, tstate, q, v, a, work, state, scratch, kin, trial, choc_out, choc_saved,
+            max_steps, out_t, out_order, out_dt, out_q, out_v, out_a, out_choc):
+    """Advance ADAPT_ORDRE2/1; the common scheme signature (``driver.py``)."""
+    n = q.shape[0]
+    nc = state.shape[0]
+    capacity = out_t.shape[0]
+    dtmax = rparams[S.R_DTMAX]
+    dtmin = rparams[S.R_DTMIN]
+    cmp = rparams[S.R_CMP]
+    cdp = rparams[S.R_CDP]
+    nper = rparams[S.R_NPER]
+    dtarch = rparams[S.R_DTARCH]
+    tfin = rparams[S.R_TFIN]
+    nrmax = iparams[S.I_NRMAX]
+    order1 = iparams[S.I_ORDER1] == 1
+    vmin_maxi = iparams[S.I_VMIN_MAXI] == 1
+    slots = iparams[S.I_SLOTS]
+    fext = scratch[0]
+    q2 = work[S.W_Q2]
+    v2 = work[S.W_V2]
+    vp2 = work[S.W_VP2]
+    a2 = work[S.W_A2]
+    vp = work[S.W_VP]
+    vmin = work[S.W_VMIN]
+    fluid = False
+    for i in range(nc):
+        if choc_flags[i, L.F_FLUID] == 1:
+            fluid = True
+    rows = 0
+    if progress[S.P_STARTED] == 0:
+        t = t0
+        reset_choc_states(q, v, choc_flags, choc_modes, choc_geometry, state, kin)
+        bad = excitation_force(t, exc_table, exc_coef, exc_vectors, exc_x, exc_y, fext)
+        if bad >= 0:
+            return rows, L.STATUS_OUT_OF_RANGE, t, bad, 0.0
+        for j in range(n):
+            a[j] = 0.0
+            vp[j] = v[j]
+            vmin[j] = 1.0e-15
+        # ONE evaluation, no iteration (as EULER)
+        count, status, residual = fixed_point(
+            full, modal_diag, modal_full, choc_flags, choc_params, choc_modes, choc_geometry,
+            added_mass_shape, q, v, a, fext, state, trial, scratch, kin, choc_out, False, 1,
+            resi_rela, a2)
+        progress[S.P_EVALUATIONS] += count
+        if status != L.STATUS_OK:
+            return rows, status, t, 0, 0.0
+        for j in range(n):
+            a[j] = a2[j]
+        commit(trial, state)
+        for i in range(nc):
+            for k in range(L.N_OUT):
+                choc_saved[i, k] = choc_out[i, k]
+        tstate[S.T_NOW] = t
+        tstate[S.T_DT1] = 0.0
+        tstate[S.T_DT2] = dt
+        tstate[S.T_ARCH] = t0 + dtarch
+        progress[S.P_STARTED] = 1
+        store_record(rows, t, 0, dt, q, vp, a, choc_saved, out_t, out_order, out_dt, out_q,
+                     out_v, out_a, out_choc)
+        rows += 1
+        progress[S.P_SLOTS] = 1
+    t = tstate[S.T_NOW]
+    dt1 = tstate[S.T_DT1]
+    dt2 = tstate[S.T_DT2]
+    tarch = tstate[S.T_ARCH]
+    steps = 0
+    while t < tfin and steps < max_steps and rows < capacity:
+        err = 100.0
+        nr = 0
+        if t + dt2 > tfin:
+            dt2 = tfin - t
+        while err > 1.0 and nr < nrmax:
+            pas1 = 0.5 * (dt1 + dt2)
+            if order1 and dt1 == 0.0:
+                pas1 = dt2
+            pas2 = 0.5 * dt2
+            for j in range(n):
+                v2[j] = v[j] + a[j] * pas1
+                q2[j] = q[j] + dt2 * v2[j]
+                vp2[j] = v2[j] if order1 else v2[j] + pas2 * a[j]
+            t_new = t + dt2
+            bad = excitation_force(t_new, exc_table, exc_coef, exc_vectors, exc_x, exc_y, fext)
+            if bad >= 0:
+                return rows, L.STATUS_OUT_OF_RANGE, t_new, bad, 0.0
+            count, status, residual = fixed_point(
+                full, modal_diag, modal_full, choc_flags, choc_params, choc_modes,
+                choc_geometry, added_mass_shape, q2, vp2, a, fext, state, trial, scratch, kin,
+                choc_out, fluid, nmax_iter, resi_rela, a2)
+            progress[S.P_EVALUATIONS] += count
+            if status == L.STATUS_DIVERGED:
+                return rows, status, t_new, nmax_iter, residual
+            if status != L.STATUS_OK:
+                return rows, status, t_new, 0, 0.0
+            err = nper * apparent_frequency(q, q2, a, a2, vmin, dt2) * dt2
+            if err > 1.0:
+                dt2 = dt2 / cdp
+                progress[S.P_REJECTED] += 1
+            if dt2 <= dtmin and abs(tfin - (t + dt2)) > EPS:
+                tstate[S.T_NOW] = t
+                return rows, S.STATUS_STEP_TOO_SMALL, t, nr + 1, dt2
+            nr += 1
+        if err > 1.0 and nr == nrmax:
+            progress[S.P_FORCED] += 1
+        commit(trial, state)
+        dt1 = dt2
+        t2 = t + dt2
+        if err < 0.75:
+            if progress[S.P_QUIET] == 5:
+                dt2 = min(cmp * dt2, dtmax)
+                progress[S.P_QUIET] = 4
+            progress[S.P_QUIET] += 1
+        else:
+            progress[S.P_QUIET] = 0
+        if t + dt2 > tfin:
+            dt2 = tfin - t
+        step = progress[S.P_STEPS] + 1
+        if t <= tarch <= t2 and progress[S.P_SLOTS] < slots:
+            if t2 - tarch <= tarch - t:
+                store_record(rows, t2, step, dt1, q2, vp2, a2, choc_out, out_t, out_order,
+                             out_dt, out_q, out_v, out_a, out_choc)
+            else:
+                store_record(rows, t, step - 1, tstate[S.T_DT1], q, vp, a, choc_saved, out_t,
+                             out_order, out_dt, out_q, out_v, out_a, out_choc)
+            rows += 1
+            progress[S.P_SLOTS] += 1
+            tarch += dtarch
+        if vmin_maxi:
+            for j in range(n):
+                vmin[j] = max(vmin[j], 0.01 * abs(v2[j]))
+        else:
+            norm = 0.0
+            for j in range(n):
+                norm += v2[j] * v2[j]
+            norm = 0.01 * math.sqrt(norm)
+            for j in range(n):
+                vmin[j] = norm
+        for j in range(n):
+            q[j] = q2[j]
+            v[j] = v2[j]
+            vp[j] = vp2[j]
+            a[j] = a2[j]
+        for i in range(nc):
+            for k in range(L.N_OUT):
+                choc_saved[i, k] = choc_out[i, k]
+        t = t2
+        progress[S.P_STEPS] = step
+        steps += 1
+        tstate[S.T_NOW] = t
+        tstate[S.T_DT1] = dt1
+        tstate[S.T_DT2] = dt2
+        tstate[S.T_ARCH] = tarch
+    if t >= tfin:
+        while progress[S.P_SLOTS] < slots and rows < capacity:
+            store_record(rows, t, progress[S.P_STEPS], dt1, q, vp, a, choc_saved, out_t,
+                         out_order, out_dt, out_q, out_v, out_a, out_choc)
+            rows += 1
+            progress[S.P_SLOTS] += 1
+        if progress[S.P_SLOTS] >= slots:
+            progress[S.P_DONE] = 1
+    return rows, L.STATUS_OK, 0.0, 0, 0.0

@@ -1,0 +1,203 @@
+"""RUNGE_KUTTA_54 (Dormand–Prince 5(4)) and RUNGE_KUTTA_32 (Bogacki–Shampine 3(2)),
+schemes.md §4: embedded pairs, FSAL, the higher-order solution propagated.
+
+```
+y = (q, v), y' = (v, a(t, q, v)); a from the equilibrium equation with F(t) + F_NL
+start: a = accelerations(F(t0) + F_NL(q0, v0)) — with modal damping WITHOUT the −c v0
+       term (the reference's quirk, §4.6: kept); archive order 0 with step h
+h = PAS, capped by PAS_MAXI (if given), at least dtmin
+while t < tfin:
+    if t + h >= tfin: h = tfin − t
+    stages s = 2..S+1: Q_s = q + h Σ a_sj kq_j, V_s = v + h Σ a_sj kv_j;
+        kq_s = V_s, kv_s = accelerations at (t + c_s h, Q_s, V_s)   (choc history advanced)
+    err = max(sqrt((Σ(e_q/sq)² + Σ(e_v/sv)²)/(2N)), 100 eps), s = TOL max(|new|, |old|, 100 eps)
+    accept if err < 1 or h ≤ dtmin: (q, v, a) ← new; t += h; archive (every accepted step)
+    h ← 0.9 h err^(−pow), within [0.2 h, 5 h]
+    if h ≤ dtmin and |tfin − (t + h)| > eps: stop (minimal step reached)
+    cap h by PAS_MAXI when given
+```
+"""
+
+from __future__ import annotations
+
+import math
+
+from .. import layout as L
+from .._jit import kernel
+from ..forces import reset_choc_states
+from ..reference import commit, evaluate, excitation_force
+from . import codes as S
+from .archive import store_record
+
+EPS = 2.220446049250313e-16
+
+# Dormand–Prince 5(4): nodes, lower-triangular coefficients, error weights (schemes.md §4.2)
+DP_C = (0.0, 1.0 / 5.0, 3.0 / 10.0, 4.0 / 5.0, 8.0 / 9.0, 1.0, 1.0)
+DP_A = ((0.0, 0.0, 0.0, 0.0, 0.0, 0.0),
+        (1.0 / 5.0, 0.0, 0.0, 0.0, 0.0, 0.0),
+        (3.0 / 40.0, 9.0 / 40.0, 0.0, 0.0, 0.0, 0.0),
+        (44.0 / 45.0, -56.0 / 15.0, 32.0 / 9.0, 0.0, 0.0, 0.0),
+        (19372.0 / 6561.0, -25360.0 / 2187.0, 64448.0 / 6561.0, -212.0 / 729.0, 0.0, 0.0),
+        (9017.0 / 3168.0, -355.0 / 33.0, 46732.0 / 5247.0, 49.0 / 176.0, -5103.0 / 18656.0,
+         0.0),
+        (35.0 / 384.0, 0.0, 500.0 / 1113.0, 125.0 / 192.0, -2187.0 / 6784.0, 11.0 / 84.0))
+DP_E = (71.0 / 57600.0, 0.0, -71.0 / 16695.0, 71.0 / 1920.0, -17253.0 / 339200.0,
+        22.0 / 525.0, -1.0 / 40.0)
+# Bogacki–Shampine 3(2); the first three error weights as the reference computes them
+BS_C = (0.0, 1.0 / 2.0, 3.0 / 4.0, 1.0, 0.0, 0.0, 0.0)
+BS_A = ((0.0, 0.0, 0.0, 0.0, 0.0, 0.0),
+        (1.0 / 2.0, 0.0, 0.0, 0.0, 0.0, 0.0),
+        (0.0, 3.0 / 4.0, 0.0, 0.0, 0.0, 0.0),
+        (2.0 / 9.0, 1.0 / 3.0, 4.0 / 9.0, 0.0, 0.0, 0.0),
+        (0.0, 0.0, 0.0, 0.0, 0.0, 0.0),
+        (0.0, 0.0, 0.0, 0.0, 0.0, 0.0),
+        (0.0, 0.0, 0.0, 0.0, 0.0, 0.0))
+BS_E = (7.0 / 24.0 - 2.0 / 9.0, 1.0 / 4.0 - 1.0 / 3.0, 1.0 / 3.0 - 4.0 / 9.0, 1.0 / 8.0,
+        0.0, 0.0, 0.0)
+
+
+@kernel
+def stage_accelerations(full, modal_diag, modal_full, choc_flags, choc_params, choc_modes,
+                        choc_geometry, added_mass_shape, t, q, v, exc_table, exc_coef,
+                        exc_vectors, exc_x, exc_y, state, trial, scratch, kin, choc_out, a_out):
+    """Accelerations at (t, q, v); the choc history is advanced (committed) at once, as
+    the reference does at every stage, rejected attempts included. Returns the index of
+    an excitation out of its range, or −1."""
+    fext = scratch[0]
+    bad = excitation_force(t, exc_table, exc_coef, exc_vectors, exc_x, exc_y, fext)
+    if bad >= 0:
+        return bad
+    evaluate(full, modal_diag, modal_full, choc_flags, choc_params, choc_modes, choc_geometry,
+             added_mass_shape, q, v, v, fext, state, trial, scratch[1], scratch[2], kin,
+             choc_out, scratch[3], a_out)
+    commit(trial, state)
+    return -1
+
+
+@kernel
+def advance(full, modal_diag, modal_full, exc_table, exc_coef, exc_vectors, exc_x, exc_y,
+            choc_flags, choc_params, choc_modes, choc_geometry, added_mass_shape,
+            t0, dt, n_steps, archive_every, nmax_iter, resi_rela,
+            coef, mats, rparams, iparams,
+            progress, tstate, q, v, a, work, state, scratch, kin, trial, choc_out, choc_saved,
+            max_steps, out_t, out_order, out_dt, out_q, out_v, out_a, out_choc):
+    """Advance RUNGE_KUTTA_54/32; the common scheme signature (``driver.py``).
+
+    ``coef`` holds, for the initial acceleration only, the damping actually used (rows of
+    ``modal_diag``/``modal_full`` layout in ``mats[0]``/``coef``): see ``setup.py``.
+    """
+    n = q.shape[0]
+    capacity = out_t.shape[0]
+    rk54 = iparams[S.I_RK54] == 1
+    capped = iparams[S.I_CAP] == 1
+    stages = 6 if rk54 else 3
+    power = 1.0 / 6.0 if rk54 else 0.25
+    tol = rparams[S.R_TOL]
+    dtmax = rparams[S.R_DTMAX]
+    dtmin = rparams[S.R_DTMIN]
+    tfin = rparams[S.R_TFIN]
+    floor = 100.0 * EPS
+    qs = work[S.W_Q2]
+    vs = work[S.W_V2]
+    rows = 0
+    if progress[S.P_STARTED] == 0:
+        t = t0
+        h = dt
+        if capped and h > dtmax:
+            h = dtmax
+        if h < dtmin:
+            h = dtmin
+        reset_choc_states(q, v, choc_flags, choc_modes, choc_geometry, state, kin)
+        # the initial acceleration uses the start damping (zero for modal damping, §4.6)
+        fext = scratch[0]
+        bad = excitation_force(t, exc_table, exc_coef, exc_vectors, exc_x, exc_y, fext)
+        if bad >= 0:
+            return rows, L.STATUS_OUT_OF_RANGE, t, bad, 0.0
+        evaluate(full, coef, mats, choc_flags, choc_params, choc_modes, choc_geometry,
+                 added_mass_shape, q, v, v, fext, state, trial, scratch[1], scratch[2], kin,
+                 choc_out, scratch[3], a)
+        commit(trial, state)
+        progress[S.P_EVALUATIONS] += 1
+        progress[S.P_STARTED] = 1
+        tstate[S.T_NOW] = t
+        tstate[S.T_DT2] = h
+        store_record(rows, t, 0, h, q, v, a, choc_out, out_t, out_order, out_dt, out_q, out_v,
+                     out_a, out_choc)
+        rows += 1
+    t = tstate[S.T_NOW]
+    h = tstate[S.T_DT2]
+    steps = 0
+    while t < tfin and steps < max_steps and rows < capacity:
+        if t + h >= tfin:
+            h = tfin - t
+        for j in range(n):
+            work[S.W_KQ, j] = v[j]
+            work[S.W_KV, j] = a[j]
+        for s in range(1, stages + 1):
+            for j in range(n):
+                dq = 0.0
+                dv = 0.0
+                for k in range(s):
+                    c = DP_A[s][k] if rk54 else BS_A[s][k]
+                    dq += c * work[S.W_KQ + k, j]
+                    dv += c * work[S.W_KV + k, j]
+                qs[j] = q[j] + h * dq
+                vs[j] = v[j] + h * dv
+            node = DP_C[s] if rk54 else BS_C[s]
+            t_stage = t + node * h
+            bad = stage_accelerations(full, modal_diag, modal_full, choc_flags, choc_params,
+                                      choc_modes, choc_geometry, added_mass_shape, t_stage, qs,
+                                      vs, exc_table, exc_coef, exc_vectors, exc_x, exc_y, state,
+                                      trial, scratch, kin, choc_out, work[S.W_KV + s])
+            progress[S.P_EVALUATIONS] += 1
+            if bad >= 0:
+                return rows, L.STATUS_OUT_OF_RANGE, t_stage, bad, 0.0
+            for j in range(n):
+                work[S.W_KQ + s, j] = vs[j]
+        total = 0.0
+        for j in range(n):
+            eq = 0.0
+            ev = 0.0
+            for k in range(stages + 1):
+                e = DP_E[k] if rk54 else BS_E[k]
+                eq += e * work[S.W_KQ + k, j]
+                ev += e * work[S.W_KV + k, j]
+            eq = h * eq
+            ev = h * ev
+            sq = tol * max(abs(qs[j]), abs(q[j]), floor)
+            sv = tol * max(abs(vs[j]), abs(v[j]), floor)
+            total += (eq / sq) * (eq / sq) + (ev / sv) * (ev / sv)
+        err = max(math.sqrt(total / (2.0 * n)), floor)
+        if not math.isfinite(err):
+            return rows, L.STATUS_NON_FINITE, t + h, 0, 0.0
+        accepted = err < 1.0 or h <= dtmin
+        if accepted:
+            for j in range(n):
+                q[j] = qs[j]
+                v[j] = vs[j]
+                a[j] = work[S.W_KV + stages, j]
+            t = t + h
+            progress[S.P_STEPS] += 1
+            store_record(rows, t, progress[S.P_STEPS], h, q, v, a, choc_out, out_t, out_order,
+                         out_dt, out_q, out_v, out_a, out_choc)
+            rows += 1
+        else:
+            progress[S.P_REJECTED] += 1
+        steps += 1
+        h_try = 0.9 * h * (1.0 / err) ** power
+        if h_try > 5.0 * h:
+            h = 5.0 * h
+        elif h_try < 0.2 * h:
+            h = 0.2 * h
+        else:
+            h = h_try
+        tstate[S.T_NOW] = t
+        tstate[S.T_DT2] = h
+        if h <= dtmin and abs(tfin - (t + h)) > EPS:
+            return rows, S.STATUS_STEP_TOO_SMALL, t, 0, h
+        if capped and h > dtmax:
+            h = dtmax
+        tstate[S.T_DT2] = h
+    if t >= tfin:
+        progress[S.P_DONE] = 1
+    return rows, L.STATUS_OK, 0.0, 0, 0.0
