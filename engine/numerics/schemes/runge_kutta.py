@@ -193,7 +193,8 @@ def advance(full, modal_diag, modal_full, exc_table, exc_coef, exc_vectors, exc_
             h = h_try
         tstate[S.T_NOW] = t
         tstate[S.T_DT2] = h
-        if h <= dtmin and abs(tfin - (t + h)) > EPS:
+        if h <= dtmin and abs(tfin - (t + h)) > EPS and t < tfin:
+            # (once INST_FIN is reached the run is over: no failure, our choice)
             return rows, S.STATUS_STEP_TOO_SMALL, t, 0, h
         if capped and h > dtmax:
             h = dtmax
