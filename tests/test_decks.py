@@ -25,6 +25,9 @@ EXPECTED_COMPARISONS = {
     "free_vibration_film": 8,
     "oscillator_step": 48,
     "oscillator_harmonic": 36,
+    "sdnd111_adapt": 26,
+    "impact_schemes": 16,
+    "two_masses_film": 42,
 }
 
 
