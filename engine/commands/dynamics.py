@@ -448,6 +448,11 @@ def _scheme_settings(scheme: str, problem: TransientProblem, args: dict[str, Any
                      path=path_maxi)
     elif scheme not in ADAPTIVE_SCHEMES:
         dt_max = None
+    elif scheme.startswith("ADAPT") and not math.isfinite(limit20):
+        ctx.warn("W-DYNA-PAS-MAXI", "no non-zero frequency limits the step (T_s is "
+                 "infinite): PAS_MAXI and the archive interval default to 5e8 s, so only "
+                 "the initial and the final states are archived",
+                 hint="give INCREMENT / PAS_MAXI", path=f"{command} / INCREMENT")
     dt_min = increment.get("PAS_MINI") if scheme in ADAPTIVE_SCHEMES else None
     beta = float(schema.get("BETA", 0.25))
     if scheme == "NEWMARK" and beta == 0.0:
