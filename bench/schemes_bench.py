@@ -1,0 +1,104 @@
+"""Nanoseconds per step of every time scheme, beside EULER, in one run.
+
+Run: ``python bench/schemes_bench.py [--quick]``. Not a test: the figures depend on the
+machine. Compiled kernels only (numba); each figure is the best of three runs, warm.
+Cases: the seed (SDND111 run 1: one mode, one fluid choc), the seed without its choc
+(for the schemes that refuse a fluid film or any choc), and chains of 10 and 100 modes
+with 1 or 10 chocs — dry chocs with friction (every scheme but NEWMARK takes them) and
+fluid chocs (EULER and ADAPT_* only). Step: PAS = 1e-5 s everywhere; RUNGE_KUTTA with
+TOLERANCE = 1e-6 and PAS_MAXI = PAS; ADAPT_* with its defaults (PAS_MAXI = T_s/20).
+For the adaptive schemes a "step" is an accepted step (its rejected attempts and extra
+evaluations are inside the figure); the evaluations per step are shown beside it.
+"""
+
+from __future__ import annotations
+
+import argparse
+import dataclasses
+import time
+
+from engine.numerics.cases import chain_problem, seed_problem
+from engine.numerics.driver import run_transient
+from engine.numerics.schemes.driver import run_scheme
+from engine.numerics.schemes.setup import SchemeSettings
+from engine.numerics.timestep import problem_limit_period
+
+SCHEMES = ("EULER", "NEWMARK", "DEVOGE", "RUNGE_KUTTA_54", "RUNGE_KUTTA_32",
+           "ADAPT_ORDRE2", "ADAPT_ORDRE1")
+
+
+def accepts(scheme: str, problem) -> bool:
+    if scheme == "NEWMARK":
+        return not problem.chocs
+    if scheme in ("DEVOGE", "RUNGE_KUTTA_54", "RUNGE_KUTTA_32"):
+        return not problem.has_fluid
+    return True
+
+
+def settings(scheme: str, problem) -> SchemeSettings:
+    return SchemeSettings(scheme=scheme, t_end=problem.t0 + problem.n_steps * problem.dt,
+                          tolerance=1.0e-6, limit_period=problem_limit_period(problem),
+                          dt_max=problem.dt if scheme.startswith("RUNGE") else None)
+
+
+def measure(scheme: str, problem) -> tuple[float, float]:
+    """(ns per step, evaluations per step), best of three warm runs."""
+    best = float("inf")
+    evaluations = 1.0
+    for attempt in range(4):
+        started = time.perf_counter()
+        if scheme == "EULER":
+            summary = run_transient(problem, lambda chunk: None)
+            steps = summary.steps_done
+        else:
+            summary = run_scheme(problem, settings(scheme, problem), lambda chunk: None)
+            steps = summary.steps_done
+            evaluations = summary.evaluations / max(steps, 1)
+        elapsed = time.perf_counter() - started
+        if attempt:  # the first run loads the compiled code
+            best = min(best, elapsed / max(steps, 1))
+    return best * 1e9, evaluations
+
+
+def dry(problem):
+    return dataclasses.replace(problem, chocs=[dataclasses.replace(c, fluid=False,
+                                                                   coulomb=0.3)
+                                               for c in problem.chocs])
+
+
+def cases(quick: bool):
+    scale = 0.2 if quick else 1.0
+    seed_steps = int(200_000 * scale)
+    seed = seed_problem(1, t_end=seed_steps * 1e-5)
+    yield "seed: 1 mode, 1 fluid choc", seed
+    yield "seed without its choc", dataclasses.replace(seed, chocs=[])
+    for modes in (10, 100):
+        steps = max(2_000, int(scale * 1_000_000 / modes))
+        yield f"{modes} modes, no choc", chain_problem(modes, 0, n_steps=steps)
+        for chocs in (1, 10):
+            steps = max(1_000, int(scale * 2_000_000 / (modes * (1 + chocs))))
+            fluid = chain_problem(modes, chocs, n_steps=steps)
+            yield f"{modes} modes, {chocs} dry chocs", dry(fluid)
+            yield f"{modes} modes, {chocs} fluid chocs", fluid
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--quick", action="store_true", help="fewer steps (a smoke run)")
+    quick = parser.parse_args().quick
+    print("ns per step (evaluations of the accelerations per step in brackets)")
+    print(f"{'case':28s}" + "".join(f"{s:>18s}" for s in SCHEMES))
+    for label, problem in cases(quick):
+        cells = []
+        for scheme in SCHEMES:
+            if not accepts(scheme, problem):
+                cells.append(f"{'-':>18s}")
+                continue
+            ns, evaluations = measure(scheme, problem)
+            text = f"{ns:8.0f}" + ("" if scheme in ("EULER",) else f" ({evaluations:4.1f})")
+            cells.append(f"{text:>18s}")
+        print(f"{label:28s}" + "".join(cells), flush=True)
+
+
+if __name__ == "__main__":
+    main()
