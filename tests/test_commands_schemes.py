@@ -214,3 +214,25 @@ def test_verbose_run_reports_steps_rejections_and_evaluations(tmp_path: Path) ->
         attrs = f["concepts/TRAN"].attrs
         assert f"{int(attrs['steps'])} steps ({int(attrs['rejected_steps'])} rejected), " \
                f"{int(attrs['acceleration_evaluations'])} acceleration evaluations" in line
+
+
+@pytest.mark.parametrize("scheme", ["NEWMARK", "EULER", "DEVOGE"])
+def test_restart_from_a_previous_transient(tmp_path: Path, scheme: str) -> None:
+    """ETAT_INIT=_F(RESULTAT=...): the state and instant of the last archived record (or
+    of INST_INIT / NUME_ORDRE); the continued run matches one run over the whole span."""
+    whole = transient(scheme, "PAS=1.E-3", name="WHOLE")
+    first = transient(scheme, "PAS=1.E-3", name="FIRST").replace("INST_FIN=0.75",
+                                                                 "INST_FIN=0.375")
+    second = transient(scheme, "PAS=1.E-3", name="SECOND").replace(
+        "EXCIT=", "ETAT_INIT=_F(RESULTAT=FIRST),\n                    EXCIT=")
+    third = transient(scheme, "PAS=1.E-3", name="THIRD").replace(
+        "EXCIT=", "ETAT_INIT=_F(RESULTAT=WHOLE, NUME_ORDRE=375),\n                    EXCIT=")
+    path = deck(tmp_path, whole + first + second + third)
+    result = run(path)
+    assert result.status == "ok", errors_of(result)
+    with h5py.File(path.with_suffix(".h5"), "r") as f:
+        one, two, three = (f[f"concepts/{name}"] for name in ("WHOLE", "SECOND", "THIRD"))
+        assert two["INST"][0] == pytest.approx(0.375) and two["INST"][-1] == pytest.approx(0.75)
+        assert len(two["INST"]) == 376
+        assert np.allclose(two["DEPL"][:], one["DEPL"][375:], rtol=1e-9, atol=1e-15)
+        assert np.allclose(three["DEPL"][:], one["DEPL"][375:], rtol=1e-9, atol=1e-15)

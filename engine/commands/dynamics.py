@@ -123,14 +123,21 @@ def build_problem(args: dict[str, Any], basis: ModalBasis, ctx: RunContext,
     c = _damping(args, m, k, n, diagonal, ctx)
     increment = _first(args, "INCREMENT")
     t0, dt, t_end = _time_grid(increment, args, ctx)
+    state = _first(args, "ETAT_INIT")
+    restart = _restart(state, n, ctx)
+    if restart is not None:
+        t0 = restart[0]
+        if not t_end > t0:
+            ctx.error("E-DYNA-TIME", f"INST_FIN = {t_end!r} is not after the initial state's "
+                      f"instant {t0!r} (ETAT_INIT / RESULTAT)",
+                      path=f"{command} / INCREMENT / INST_FIN")
     archive = _first(args, "ARCHIVAGE")
     n_steps = (TransientProblem.steps_between(t0, t_end, dt) if scheme == "EULER"
                else int(math.floor((t_end - t0) / dt + 0.5)))  # NINT, halves away from 0
     chosen = _archived_steps(archive, t0, dt, n_steps, ctx)
     fluid = _first(args, "PARA_LAME_FLUI")
-    state = _first(args, "ETAT_INIT")
-    q0 = _initial(state, "DEPL", n, ctx)
-    v0 = _initial(state, "VITE", n, ctx)
+    q0 = _initial(state, "DEPL", n, ctx) if restart is None else restart[1]
+    v0 = _initial(state, "VITE", n, ctx) if restart is None else restart[2]
     try:
         problem = TransientProblem(
             mass=m, stiffness=k, damping=c, t0=t0, dt=dt,
@@ -256,6 +263,50 @@ def _time_grid(increment: dict[str, Any], args: dict[str, Any],
         ctx.error("E-DYNA-TIME", f"{(t_end - t0) / dt:.3g} time steps requested; at most "
                   f"{MAX_STEPS:.0e} are allowed", hint="check PAS and INST_FIN", path=path)
     return t0, dt, t_end
+
+
+def _restart(state: dict[str, Any], n: int,
+             ctx: RunContext) -> tuple[float, np.ndarray, np.ndarray] | None:
+    """ETAT_INIT / RESULTAT (schemes.md §1.4, §1.7): the instant, q and v of a previous
+    transient — at NUME_ORDRE, at INST_INIT (matched within PRECISION / CRITERE, no
+    interpolation) or at its last archived instant. Its acceleration is not reused.
+    The reference's mdinit takes the last instant even with NUME_ORDRE (while its time
+    grid starts at NUME_ORDRE's instant); Ressort takes NUME_ORDRE's state and instant."""
+    previous = state.get("RESULTAT")
+    if previous is None:
+        return None
+    path = f"{ctx.current_command} / ETAT_INIT / RESULTAT"
+    if previous.basis.n_modes != n:
+        ctx.error("E-DYNA-SHAPE", f"the initial transient has {previous.basis.n_modes} modes, "
+                  f"the basis {n}", path=path)
+    instants = np.asarray(previous.instants, dtype=np.float64)
+    if len(instants) == 0:
+        ctx.error("E-DYNA-ARCHIVE", "the initial transient holds no archived instant",
+                  path=path)
+    row = len(instants) - 1
+    if "NUME_ORDRE" in state:
+        orders = np.asarray(previous.column("ORDRE"), dtype=np.int64)
+        found = np.flatnonzero(orders == int(state["NUME_ORDRE"]))
+        if len(found) == 0:
+            ctx.error("E-DYNA-ARCHIVE", f"order number {int(state['NUME_ORDRE'])} was not "
+                      "archived in the initial transient",
+                      path=f"{ctx.current_command} / ETAT_INIT / NUME_ORDRE")
+        row = int(found[0])
+    elif "INST_INIT" in state:
+        wanted = float(state["INST_INIT"])
+        precision = float(state.get("PRECISION", 1.0e-6))
+        relative = state.get("CRITERE", "RELATIF") == "RELATIF"
+        tolerance = precision * abs(wanted) if relative and wanted != 0.0 else precision
+        found = np.flatnonzero(np.abs(instants - wanted) <= tolerance)
+        if len(found) != 1:
+            ctx.error("E-DYNA-ARCHIVE", f"{len(found)} archived instants of the initial "
+                      f"transient match INST_INIT = {wanted!r} within {tolerance:.3g}",
+                      hint="exactly one must match: adjust PRECISION / CRITERE",
+                      path=f"{ctx.current_command} / ETAT_INIT / INST_INIT")
+        row = int(found[0])
+    rows = np.array([row])
+    return (float(instants[row]), np.asarray(previous.rows("DEPL", rows), float)[0].copy(),
+            np.asarray(previous.rows("VITE", rows), float)[0].copy())
 
 
 def _initial(state: dict[str, Any], keyword: str, n: int, ctx: RunContext) -> np.ndarray:
