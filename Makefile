@@ -11,6 +11,7 @@ $(STAMP): pyproject.toml
 	$(BIN)/python -m pip install --quiet --upgrade pip
 	$(BIN)/python -m pip install --quiet -e '.[test]'
 	$(BIN)/python -m engine.numerics.kernel
+	$(BIN)/python -m engine.numerics.schemes.driver
 	touch $(STAMP)
 
 run: $(STAMP)

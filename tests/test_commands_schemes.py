@@ -195,11 +195,14 @@ def test_unattainable_runge_kutta_tolerance(tmp_path: Path) -> None:
     a 1 ms step is about 1e-11): the reference's ALGORITH5_23 stop."""
     path = deck(tmp_path, transient("RUNGE_KUTTA_54", "PAS=1.E-2, PAS_MINI=1.E-3",
                                     ", TOLERANCE=1.E-14"))
-    status, output = exit_status(path)
-    assert status == 2, output
-    assert "E-DYNA-PAS-MINI" in output and "PAS_MINI" in output and "Traceback" not in output
+    result = run(path)
+    assert result.status == "error"  # exit status 2
+    (error,) = errors_of(result)
+    assert error.code == "E-DYNA-PAS-MINI" and "PAS_MINI" in error.message
+    assert error.span.line == HEAD.count("\n") + 2  # the DYNA_TRAN_MODAL call
     with h5py.File(path.with_suffix(".h5"), "r") as f:
         assert len(f["concepts/TRAN/INST"]) >= 1  # at least the initial state
+        assert f.attrs["status"] == "error"
 
 
 def test_verbose_run_reports_steps_rejections_and_evaluations(tmp_path: Path) -> None:

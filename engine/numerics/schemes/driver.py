@@ -161,3 +161,41 @@ def run_scheme_in_memory(problem: TransientProblem, settings: SchemeSettings, *,
                          steps_per_call=steps_per_call, interpreted=interpreted)
     joined = [np.concatenate([p[k] for p in pieces]) for k in range(7)]
     return SchemeArrays(*joined, summary=summary)
+
+
+def warm_up() -> bool:
+    """Compile every scheme's kernel now (or load it from numba's on-disk cache), so that
+    the first deck using a scheme does not pay for its compilation. Run at install time
+    (``make``) after EULER's ``engine.numerics.kernel``. Returns whether compiled."""
+    import numpy as np
+
+    from ..cases import mixed_problem
+    from ..problem import Excitation
+    from ..timestep import problem_limit_period
+
+    compiled = True
+    linear = TransientProblem(mass=np.array([1.0]), stiffness=np.array([100.0]),
+                              damping=np.array([0.1]), t0=0.0, dt=1.0e-3, n_steps=4,
+                              excitations=[Excitation(vector=np.array([1.0]))])
+    choc = mixed_problem(n_steps=4)
+    for scheme in MODULES:
+        problem = linear if scheme == "NEWMARK" else choc
+        if scheme.startswith(("RUNGE", "DEVOGE")):
+            problem = dataclasses_replace_fluid(problem)
+        settings = SchemeSettings(scheme=scheme, t_end=problem.n_steps * problem.dt,
+                                  limit_period=problem_limit_period(problem))
+        summary = run_scheme(problem, settings, lambda chunk: None, interpreted=False)
+        compiled = compiled and summary.compiled
+    return compiled
+
+
+def dataclasses_replace_fluid(problem: TransientProblem) -> TransientProblem:
+    import dataclasses
+
+    return dataclasses.replace(problem, chocs=[dataclasses.replace(c, fluid=False)
+                                               for c in problem.chocs])
+
+
+if __name__ == "__main__":
+    print("time schemes compiled:" if warm_up() else "time schemes run in plain Python:",
+          "ready")
