@@ -246,7 +246,8 @@ def _time_grid(increment: dict[str, Any], args: dict[str, Any],
         steps = np.diff(instants)
         if len(steps) == 0 or np.ptp(steps) > 1e-9 * abs(steps[0]):
             ctx.error("E-NOT-SUPPORTED", "INCREMENT / LIST_INST must be a uniform list of "
-                      "instants (EULER uses a constant step)", path=path)
+                      "instants (the fixed-step schemes use one constant step)",
+                      hint="use PAS with INST_FIN, or a list of equal steps", path=path)
         t0 = float(increment.get("INST_INIT", instants[0]))
         return t0, float(steps[0]), float(increment.get("INST_FIN", instants[-1]))
     if "PAS" not in increment:

@@ -43,6 +43,11 @@ D_Q4 = 7
 D_V4 = 8
 D_F4 = 9
 D_VSTAR = 10
+D_G1 = 11  # g of the half level behind (= g3 of the previous step: same inputs)
+D_G2 = 12  # g of the current level (= g4 of the previous step)
+D_G3 = 13
+D_R4 = 14  # 4/(4 + h c), per mode (a constant of the run)
+D_R6 = 15  # 6/(6 + h c)
 
 
 @kernel
@@ -88,6 +93,11 @@ def advance(full, modal_diag, modal_full, exc_table, exc_coef, exc_vectors, exc_
     v4 = work[D_V4]
     f4 = work[D_F4]
     vstar = work[D_VSTAR]
+    g1 = work[D_G1]
+    g2 = work[D_G2]
+    g3 = work[D_G3]
+    r4 = work[D_R4]
+    r6 = work[D_R6]
     m = coef[S.C_MASS]
     w2 = coef[S.C_OMEGA2]
     c = coef[S.C_DAMP]
@@ -102,24 +112,26 @@ def advance(full, modal_diag, modal_full, exc_table, exc_coef, exc_vectors, exc_
             return rows, L.STATUS_OUT_OF_RANGE, t0, bad, 0.0
         for j in range(n):
             f1[j] = f2[j]
-            g2 = f2[j] / m[j] - w2[j] * q[j]
-            q1[j] = q[j] - (h / 2.0) * v[j] + (h * h / 8.0) * (g2 - c[j] * v[j])
-            g1 = f1[j] / m[j] - w2[j] * q1[j]
-            v1[j] = ((4.0 + h * c[j]) * v[j] - h * (g1 + g2)) / (4.0 - h * c[j])
-            a[j] = g2 - c[j] * v[j]
+            g2[j] = f2[j] / m[j] - w2[j] * q[j]
+            q1[j] = q[j] - (h / 2.0) * v[j] + (h * h / 8.0) * (g2[j] - c[j] * v[j])
+            g1[j] = f1[j] / m[j] - w2[j] * q1[j]
+            v1[j] = ((4.0 + h * c[j]) * v[j] - h * (g1[j] + g2[j])) / (4.0 - h * c[j])
+            a[j] = g2[j] - c[j] * v[j]
         progress[S.P_STARTED] = 1
         tstate[S.T_NOW] = t0 + h / 2.0
         store_record(rows, t0, 0, h, q, v, a, choc_out, out_t, out_order, out_dt, out_q,
                      out_v, out_a, out_choc)
         rows += 1
+    for j in range(n):  # constants of the run (recomputed on resumption: same values)
+        r4[j] = 4.0 / (4.0 + h * c[j])
+        r6[j] = 6.0 / (6.0 + h * c[j])
     t = tstate[S.T_NOW]
     steps = 0
     while progress[S.P_STEPS] < n_steps and steps < max_steps and rows < capacity:
+        # g1 = F1/m − ω² q1 and g2 = F2/m − ω² q2 are g3 and g4 of the previous step
         for j in range(n):
-            g1 = f1[j] / m[j] - w2[j] * q1[j]
-            g2 = f2[j] / m[j] - w2[j] * q[j]
             q3[j] = q[j] + (h / 2.0) * v[j] + (h * h / 24.0) * (
-                4.0 * g2 - g1 - c[j] * (4.0 * v[j] - v1[j]))
+                4.0 * g2[j] - g1[j] - c[j] * (4.0 * v[j] - v1[j]))
             vstar[j] = (q3[j] - q[j]) / (h / 2.0)
         bad = total_force(t, q3, vstar, exc_table, exc_coef, exc_vectors, exc_x, exc_y,
                           choc_flags, choc_params, choc_modes, choc_geometry,
@@ -128,11 +140,10 @@ def advance(full, modal_diag, modal_full, exc_table, exc_coef, exc_vectors, exc_
         if bad >= 0:
             return rows, L.STATUS_OUT_OF_RANGE, t, bad, 0.0
         for j in range(n):
-            g2 = f2[j] / m[j] - w2[j] * q[j]
-            g3 = f3[j] / m[j] - w2[j] * q3[j]
-            v3[j] = 4.0 / (4.0 + h * c[j]) * (v[j] + (h / 4.0) * (g2 + g3 - c[j] * v[j]))
+            g3[j] = f3[j] / m[j] - w2[j] * q3[j]
+            v3[j] = r4[j] * (v[j] + (h / 4.0) * (g2[j] + g3[j] - c[j] * v[j]))
             q4[j] = q[j] + h * v[j] + (h * h / 6.0) * (
-                g2 + 2.0 * g3 - c[j] * (v[j] + 2.0 * v3[j]))
+                g2[j] + 2.0 * g3[j] - c[j] * (v[j] + 2.0 * v3[j]))
             vstar[j] = (q4[j] - q3[j]) / (h / 2.0)
         t = t + h / 2.0
         bad = total_force(t, q4, vstar, exc_table, exc_coef, exc_vectors, exc_x, exc_y,
@@ -143,12 +154,12 @@ def advance(full, modal_diag, modal_full, exc_table, exc_coef, exc_vectors, exc_
             return rows, L.STATUS_OUT_OF_RANGE, t, bad, 0.0
         finite = True
         for j in range(n):
-            g2 = f2[j] / m[j] - w2[j] * q[j]
-            g3 = f3[j] / m[j] - w2[j] * q3[j]
             g4 = f4[j] / m[j] - w2[j] * q4[j]
-            v4[j] = 6.0 / (6.0 + h * c[j]) * (
-                v[j] + (h / 6.0) * (g4 + 4.0 * g3 + g2 - c[j] * (4.0 * v3[j] + v[j])))
+            v4[j] = r6[j] * (
+                v[j] + (h / 6.0) * (g4 + 4.0 * g3[j] + g2[j] - c[j] * (4.0 * v3[j] + v[j])))
             a[j] = g4 - c[j] * v4[j]
+            g1[j] = g3[j]
+            g2[j] = g4
             q1[j] = q3[j]
             v1[j] = v3[j]
             f1[j] = f3[j]

@@ -22,6 +22,8 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
+
 from .. import layout as L
 from .._jit import kernel
 from ..forces import reset_choc_states
@@ -54,6 +56,11 @@ BS_A = ((0.0, 0.0, 0.0, 0.0, 0.0, 0.0),
         (0.0, 0.0, 0.0, 0.0, 0.0, 0.0))
 BS_E = (7.0 / 24.0 - 2.0 / 9.0, 1.0 / 4.0 - 1.0 / 3.0, 1.0 / 3.0 - 4.0 / 9.0, 1.0 / 8.0,
         0.0, 0.0, 0.0)
+# The two tableaux as arrays (index 0: BS32, 1: DP54); numba freezes global arrays into
+# the compiled code as constants.
+TABLE_A = np.array([BS_A, DP_A])
+TABLE_C = np.array([BS_C, DP_C])
+TABLE_E = np.array([BS_E, DP_E])
 
 
 @kernel
@@ -89,6 +96,10 @@ def advance(full, modal_diag, modal_full, exc_table, exc_coef, exc_vectors, exc_
     n = q.shape[0]
     capacity = out_t.shape[0]
     rk54 = iparams[S.I_RK54] == 1
+    pair = 1 if rk54 else 0
+    coef_a = TABLE_A[pair]
+    coef_c = TABLE_C[pair]
+    coef_e = TABLE_E[pair]
     capped = iparams[S.I_CAP] == 1
     stages = 6 if rk54 else 3
     power = 1.0 / 6.0 if rk54 else 0.25
@@ -138,13 +149,12 @@ def advance(full, modal_diag, modal_full, exc_table, exc_coef, exc_vectors, exc_
                 dq = 0.0
                 dv = 0.0
                 for k in range(s):
-                    c = DP_A[s][k] if rk54 else BS_A[s][k]
+                    c = coef_a[s, k]
                     dq += c * work[S.W_KQ + k, j]
                     dv += c * work[S.W_KV + k, j]
                 qs[j] = q[j] + h * dq
                 vs[j] = v[j] + h * dv
-            node = DP_C[s] if rk54 else BS_C[s]
-            t_stage = t + node * h
+            t_stage = t + coef_c[s] * h
             bad = stage_accelerations(full, modal_diag, modal_full, choc_flags, choc_params,
                                       choc_modes, choc_geometry, added_mass_shape, t_stage, qs,
                                       vs, exc_table, exc_coef, exc_vectors, exc_x, exc_y, state,
@@ -159,7 +169,7 @@ def advance(full, modal_diag, modal_full, exc_table, exc_coef, exc_vectors, exc_
             eq = 0.0
             ev = 0.0
             for k in range(stages + 1):
-                e = DP_E[k] if rk54 else BS_E[k]
+                e = coef_e[k]
                 eq += e * work[S.W_KQ + k, j]
                 ev += e * work[S.W_KV + k, j]
             eq = h * eq
