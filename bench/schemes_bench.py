@@ -41,23 +41,30 @@ def settings(scheme: str, problem) -> SchemeSettings:
                           dt_max=problem.dt if scheme.startswith("RUNGE") else None)
 
 
+def run_once(scheme: str, problem, chosen: SchemeSettings | None) -> tuple[float, int, int]:
+    """(seconds, accepted steps, evaluations) of one run."""
+    started = time.perf_counter()
+    if scheme == "EULER":
+        summary = run_transient(problem, lambda chunk: None)
+        return time.perf_counter() - started, summary.steps_done, summary.steps_done
+    result = run_scheme(problem, chosen, lambda chunk: None)
+    return time.perf_counter() - started, result.steps_done, result.evaluations
+
+
 def measure(scheme: str, problem) -> tuple[float, float]:
-    """(ns per step, evaluations per step), best of three warm runs."""
-    best = float("inf")
-    evaluations = 1.0
-    for attempt in range(4):
-        started = time.perf_counter()
-        if scheme == "EULER":
-            summary = run_transient(problem, lambda chunk: None)
-            steps = summary.steps_done
-        else:
-            summary = run_scheme(problem, settings(scheme, problem), lambda chunk: None)
-            steps = summary.steps_done
-            evaluations = summary.evaluations / max(steps, 1)
-        elapsed = time.perf_counter() - started
-        if attempt:  # the first run loads the compiled code
-            best = min(best, elapsed / max(steps, 1))
-    return best * 1e9, evaluations
+    """(ns per step, evaluations per step): the difference between a run over the span
+    and a run over twice the span, best of three each, so that the fixed cost of a run
+    (packing the problem, allocating the buffers) is not counted in the steps."""
+    longer = dataclasses.replace(problem, n_steps=2 * problem.n_steps)
+    timings = []
+    for case in (problem, longer):
+        chosen = None if scheme == "EULER" else settings(scheme, case)
+        run_once(scheme, case, chosen)  # load the compiled code, warm the caches
+        timings.append(min((run_once(scheme, case, chosen) for _ in range(3)),
+                           key=lambda r: r[0]))
+    (t1, s1, e1), (t2, s2, e2) = timings
+    steps = max(s2 - s1, 1)
+    return max(t2 - t1, 0.0) / steps * 1e9, (e2 - e1) / steps
 
 
 def dry(problem):

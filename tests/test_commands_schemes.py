@@ -239,3 +239,13 @@ def test_restart_from_a_previous_transient(tmp_path: Path, scheme: str) -> None:
         assert len(two["INST"]) == 376
         assert np.allclose(two["DEPL"][:], one["DEPL"][375:], rtol=1e-9, atol=1e-15)
         assert np.allclose(three["DEPL"][:], one["DEPL"][375:], rtol=1e-9, atol=1e-15)
+
+
+def test_newmark_notice_of_conditional_stability(tmp_path: Path) -> None:
+    """γ = 0.4 < 0.5: the reference's notice (an information), and the run goes on."""
+    path = deck(tmp_path, transient("NEWMARK", "PAS=1.E-3", ", BETA=0.25, GAMMA=0.4") +
+                transient("NEWMARK", "PAS=1.E-3", name="PLAIN"))
+    result = run(path)
+    assert result.status == "ok", errors_of(result)
+    notices = [d for d in result.messages if d.code == "I-DYNA-NEWMARK"]
+    assert len(notices) == 1 and "GAMMA = 0.4" in notices[0].message

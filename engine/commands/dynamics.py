@@ -511,6 +511,12 @@ def _scheme_settings(scheme: str, problem: TransientProblem, args: dict[str, Any
         ctx.error("E-SCHEME-NEWMARK-BETA", "NEWMARK needs BETA != 0 (its implicit form "
                   "divides by BETA)", hint="use BETA=0.25 (average acceleration), or the "
                   "explicit EULER or DEVOGE scheme", path=f"{command} / SCHEMA_TEMPS / BETA")
+    gamma = float(schema.get("GAMMA", 0.5))
+    if scheme == "NEWMARK" and (gamma < 0.5 - 1.0e-8 or
+                                beta < 0.25 * (0.5 + gamma) * (0.5 * gamma) - 1.0e-8):
+        # the reference's test, its bound written as printed there (schemes.md §2.1)
+        ctx.info(f"NEWMARK with BETA = {beta!r}, GAMMA = {gamma!r} is only conditionally "
+                 "stable", code="I-DYNA-NEWMARK")
     mass: GeneralizedMatrix = args["MATR_MASS"]
     damping = args.get("MATR_AMOR")
     _check_time_step(problem, args, ctx, scheme)
@@ -522,7 +528,7 @@ def _scheme_settings(scheme: str, problem: TransientProblem, args: dict[str, Any
         diagonal_mass=mass.storage == "DIAG" or scheme == "DEVOGE",
         reduced_damping=_reduced_damping(args, n, None),
         damping_matrix=None if damping is None else _as_storage(damping.values, False),
-        beta=beta, gamma=float(schema.get("GAMMA", 0.5)),
+        beta=beta, gamma=gamma,
         tolerance=float(schema.get("TOLERANCE", 1.0e-3)),
         dt_max=dt_max, dt_min=None if dt_min is None else float(dt_min),
         coef_mult=float(increment.get("COEF_MULT_PAS", 1.1)),
