@@ -28,6 +28,7 @@ EXPECTED_COMPARISONS = {
     "sdnd111_adapt": 26,
     "impact_schemes": 16,
     "two_masses_film": 42,
+    "friction_slide": 32,
 }
 
 
