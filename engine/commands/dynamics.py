@@ -15,6 +15,16 @@ from typing import Any
 import numpy as np
 
 from engine.commands import implements
+from engine.commands.transient_time import (
+    as_storage,
+    check_time_step,
+    first,
+    reduced_damping,
+    restart,
+    scheme_settings,
+    time_grid,
+    warn_archive_ignored,
+)
 from engine.concepts import (
     CHOC_COLUMNS,
     COMPONENTS,
@@ -31,15 +41,12 @@ from engine.numerics.frames import local_frame
 from engine.numerics.problem import Choc, Excitation, TransientProblem
 from engine.numerics.schemes.driver import run_scheme
 from engine.numerics.schemes.setup import SchemeSettings
-from engine.numerics.timestep import admissible_step, problem_limit_period
 from engine.runtime import RunContext
 
 SUPPORTED_SCHEMES = ("EULER", "NEWMARK", "ADAPT_ORDRE2", "ADAPT_ORDRE1", "RUNGE_KUTTA_54",
                      "RUNGE_KUTTA_32", "DEVOGE")
-ADAPTIVE_SCHEMES = ("ADAPT_ORDRE2", "ADAPT_ORDRE1", "RUNGE_KUTTA_54", "RUNGE_KUTTA_32")
 CHUNK_ROWS = 8192
 STEPS_PER_CALL = 50_000  # bounds the latency of progress reports and of Ctrl-C
-MAX_STEPS = 1e12  # far beyond any real run; keeps step counts exact integers
 # What each failure of the time integration is called in diagnostics.
 FAILURE_CODES = {
     "FixedPointDivergence": "E-DYNA-FIXED-POINT",
@@ -65,7 +72,7 @@ def dyna_vibra(args: dict[str, Any], ctx: RunContext) -> GeneralizedTransient:
 
 @implements("DYNA_TRAN_MODAL")
 def dyna_tran_modal(args: dict[str, Any], ctx: RunContext) -> GeneralizedTransient:
-    scheme = _first(args, "SCHEMA_TEMPS")["SCHEMA"]  # the catalog's default: NEWMARK
+    scheme = first(args, "SCHEMA_TEMPS")["SCHEMA"]  # the catalog's default: NEWMARK
     if scheme not in SUPPORTED_SCHEMES:
         ctx.error("E-NOT-SUPPORTED", f"time scheme {scheme} is not supported yet",
                   hint="use SCHEMA_TEMPS=_F(SCHEMA='EULER')",
@@ -75,12 +82,12 @@ def dyna_tran_modal(args: dict[str, Any], ctx: RunContext) -> GeneralizedTransie
     problem, chosen = build_problem(args, basis, ctx, scheme)
     settings = None
     if scheme == "EULER":
-        _check_time_step(problem, args, ctx)
+        check_time_step(problem, args, ctx)
     else:
-        settings = _scheme_settings(scheme, problem, args, ctx)
+        settings = scheme_settings(scheme, problem, args, ctx)
         if scheme.startswith("RUNGE_KUTTA") or (scheme.startswith("ADAPT") and
                                                 chosen is not None):
-            _warn_archive_ignored(scheme, args, ctx)
+            warn_archive_ignored(scheme, args, ctx)
             chosen = None
     chocs = [_description(choc, basis) for choc in problem.chocs]
     labels = [c.label for c in chocs]
@@ -118,26 +125,26 @@ def build_problem(args: dict[str, Any], basis: ModalBasis, ctx: RunContext,
         if (args.get("MATR_AMOR") is not None and scheme != "NEWMARK"
                 and args["MATR_AMOR"].storage != "DIAG"):
             diagonal = False
-    m = _as_storage(mass.values, diagonal)
-    k = _as_storage(stiffness.values, diagonal)
+    m = as_storage(mass.values, diagonal)
+    k = as_storage(stiffness.values, diagonal)
     c = _damping(args, m, k, n, diagonal, ctx)
-    increment = _first(args, "INCREMENT")
-    t0, dt, t_end = _time_grid(increment, args, ctx)
-    state = _first(args, "ETAT_INIT")
-    restart = _restart(state, n, ctx)
-    if restart is not None:
-        t0 = restart[0]
+    increment = first(args, "INCREMENT")
+    t0, dt, t_end = time_grid(increment, args, ctx)
+    state = first(args, "ETAT_INIT")
+    previous = restart(state, n, ctx)
+    if previous is not None:
+        t0 = previous[0]
         if not t_end > t0:
             ctx.error("E-DYNA-TIME", f"INST_FIN = {t_end!r} is not after the initial state's "
                       f"instant {t0!r} (ETAT_INIT / RESULTAT)",
                       path=f"{command} / INCREMENT / INST_FIN")
-    archive = _first(args, "ARCHIVAGE")
+    archive = first(args, "ARCHIVAGE")
     n_steps = (TransientProblem.steps_between(t0, t_end, dt) if scheme == "EULER"
                else int(math.floor((t_end - t0) / dt + 0.5)))  # NINT, halves away from 0
     chosen = _archived_steps(archive, t0, dt, n_steps, ctx)
-    fluid = _first(args, "PARA_LAME_FLUI")
-    q0 = _initial(state, "DEPL", n, ctx) if restart is None else restart[1]
-    v0 = _initial(state, "VITE", n, ctx) if restart is None else restart[2]
+    fluid = first(args, "PARA_LAME_FLUI")
+    q0 = _initial(state, "DEPL", n, ctx) if previous is None else previous[1]
+    v0 = _initial(state, "VITE", n, ctx) if previous is None else previous[2]
     try:
         problem = TransientProblem(
             mass=m, stiffness=k, damping=c, t0=t0, dt=dt,
@@ -186,128 +193,18 @@ def _archived_steps(archive: dict[str, Any], t0: float, dt: float, n_steps: int,
     return np.unique(np.concatenate([[0, n_steps], steps]))
 
 
-def _first(args: dict[str, Any], factor: str) -> dict[str, Any]:
-    occurrences = args.get(factor) or [{}]
-    return occurrences[0]
-
-
-def _as_storage(values: np.ndarray, diagonal: bool) -> np.ndarray:
-    values = np.asarray(values, dtype=np.float64)
-    if diagonal:
-        return np.ascontiguousarray(np.diag(values) if values.ndim == 2 else values)
-    return np.ascontiguousarray(values if values.ndim == 2 else np.diag(values))
-
-
 def _damping(args: dict[str, Any], m: np.ndarray, k: np.ndarray, n: int, diagonal: bool,
              ctx: RunContext) -> np.ndarray:
     """Generalized damping: MATR_AMOR, or c_j = 2 ξ_j ω_j m_j from AMOR_MODAL, or none."""
     if args.get("MATR_AMOR") is not None:
-        return _as_storage(args["MATR_AMOR"].values, diagonal)
-    ratios = _reduced_damping(args, n, ctx)
+        return as_storage(args["MATR_AMOR"].values, diagonal)
+    ratios = reduced_damping(args, n, ctx)
     if ratios is None:
         return np.zeros_like(m)
     m_j = m if diagonal else np.diag(m)
     k_j = k if diagonal else np.diag(k)
     c_j = 2.0 * ratios * np.sqrt(np.maximum(k_j, 0.0) / m_j) * m_j
     return c_j if diagonal else np.diag(c_j)
-
-
-def _reduced_damping(args: dict[str, Any], n: int, ctx: RunContext | None) -> np.ndarray | None:
-    """ξ per mode from AMOR_MODAL (the last value repeated, extra values dropped), or
-    None without modal damping. ``ctx`` None: no messages (second reading)."""
-    modal = args.get("AMOR_MODAL") or []
-    if not modal or args.get("MATR_AMOR") is not None:
-        return None
-    occurrence = modal[0]
-    if "LIST_AMOR" in occurrence:
-        ratios = np.asarray(occurrence["LIST_AMOR"].values, dtype=np.float64)
-    else:
-        ratios = np.atleast_1d(np.asarray(occurrence.get("AMOR_REDUIT", ()), dtype=np.float64))
-    if len(ratios) == 0:
-        return None
-    if len(ratios) < n:
-        if ctx is not None:
-            ctx.info(f"{len(ratios)} damping ratios for {n} modes: the last one, "
-                     f"{ratios[-1]!r}, is used for the remaining modes")
-        ratios = np.concatenate([ratios, np.full(n - len(ratios), ratios[-1])])
-    elif len(ratios) > n:
-        if ctx is not None:
-            ctx.warn("W-DYNA-AMOR", f"{len(ratios)} damping ratios for {n} modes: the extra "
-                     "values are ignored", path=f"{ctx.current_command} / AMOR_MODAL")
-        ratios = ratios[:n]
-    return ratios
-
-
-def _time_grid(increment: dict[str, Any], args: dict[str, Any],
-               ctx: RunContext) -> tuple[float, float, float]:
-    path = f"{ctx.current_command} / INCREMENT"
-    if "LIST_INST" in increment:
-        instants = np.asarray(increment["LIST_INST"].values, dtype=np.float64)
-        steps = np.diff(instants)
-        if len(steps) == 0 or np.ptp(steps) > 1e-9 * abs(steps[0]):
-            ctx.error("E-NOT-SUPPORTED", "INCREMENT / LIST_INST must be a uniform list of "
-                      "instants (the fixed-step schemes use one constant step)",
-                      hint="use PAS with INST_FIN, or a list of equal steps", path=path)
-        t0 = float(increment.get("INST_INIT", instants[0]))
-        return t0, float(steps[0]), float(increment.get("INST_FIN", instants[-1]))
-    if "PAS" not in increment:
-        ctx.error("E-CATALOG-MISSING", "the time step PAS is required", path=path)
-    t0 = float(increment.get("INST_INIT", 0.0))
-    dt = float(increment["PAS"])
-    if "INST_FIN" not in increment:
-        ctx.error("E-CATALOG-MISSING", "INST_FIN is required", path=path)
-    t_end = float(increment["INST_FIN"])
-    if not all(math.isfinite(x) for x in (t0, dt, t_end)) or dt <= 0.0 or t_end <= t0:
-        ctx.error("E-DYNA-TIME", f"need finite values with PAS > 0 and INST_FIN > INST_INIT "
-                  f"(PAS={dt!r}, INST_INIT={t0!r}, INST_FIN={t_end!r})", path=path)
-    if (t_end - t0) / dt > MAX_STEPS:
-        ctx.error("E-DYNA-TIME", f"{(t_end - t0) / dt:.3g} time steps requested; at most "
-                  f"{MAX_STEPS:.0e} are allowed", hint="check PAS and INST_FIN", path=path)
-    return t0, dt, t_end
-
-
-def _restart(state: dict[str, Any], n: int,
-             ctx: RunContext) -> tuple[float, np.ndarray, np.ndarray] | None:
-    """ETAT_INIT / RESULTAT (schemes.md §1.4, §1.7): the instant, q and v of a previous
-    transient — at NUME_ORDRE, at INST_INIT (matched within PRECISION / CRITERE, no
-    interpolation) or at its last archived instant. Its acceleration is not reused.
-    The reference's mdinit takes the last instant even with NUME_ORDRE (while its time
-    grid starts at NUME_ORDRE's instant); Ressort takes NUME_ORDRE's state and instant."""
-    previous = state.get("RESULTAT")
-    if previous is None:
-        return None
-    path = f"{ctx.current_command} / ETAT_INIT / RESULTAT"
-    if previous.basis.n_modes != n:
-        ctx.error("E-DYNA-SHAPE", f"the initial transient has {previous.basis.n_modes} modes, "
-                  f"the basis {n}", path=path)
-    instants = np.asarray(previous.instants, dtype=np.float64)
-    if len(instants) == 0:
-        ctx.error("E-DYNA-ARCHIVE", "the initial transient holds no archived instant",
-                  path=path)
-    row = len(instants) - 1
-    if "NUME_ORDRE" in state:
-        orders = np.asarray(previous.column("ORDRE"), dtype=np.int64)
-        found = np.flatnonzero(orders == int(state["NUME_ORDRE"]))
-        if len(found) == 0:
-            ctx.error("E-DYNA-ARCHIVE", f"order number {int(state['NUME_ORDRE'])} was not "
-                      "archived in the initial transient",
-                      path=f"{ctx.current_command} / ETAT_INIT / NUME_ORDRE")
-        row = int(found[0])
-    elif "INST_INIT" in state:
-        wanted = float(state["INST_INIT"])
-        precision = float(state.get("PRECISION", 1.0e-6))
-        relative = state.get("CRITERE", "RELATIF") == "RELATIF"
-        tolerance = precision * abs(wanted) if relative and wanted != 0.0 else precision
-        found = np.flatnonzero(np.abs(instants - wanted) <= tolerance)
-        if len(found) != 1:
-            ctx.error("E-DYNA-ARCHIVE", f"{len(found)} archived instants of the initial "
-                      f"transient match INST_INIT = {wanted!r} within {tolerance:.3g}",
-                      hint="exactly one must match: adjust PRECISION / CRITERE",
-                      path=f"{ctx.current_command} / ETAT_INIT / INST_INIT")
-        row = int(found[0])
-    rows = np.array([row])
-    return (float(instants[row]), np.asarray(previous.rows("DEPL", rows), float)[0].copy(),
-            np.asarray(previous.rows("VITE", rows), float)[0].copy())
 
 
 def _initial(state: dict[str, Any], keyword: str, n: int, ctx: RunContext) -> np.ndarray:
@@ -447,112 +344,6 @@ def _choc(occurrence: dict[str, Any], index: int, basis: ModalBasis, ctx: RunCon
         name=str(occurrence.get("INTITULE", f"CHOC_{index + 1}")),
         nodes=(n1, n2),
     )
-
-
-def _check_time_step(problem: TransientProblem, args: dict[str, Any], ctx: RunContext,
-                     scheme: str = "EULER") -> None:
-    """VERI_PAS (fluid_film.md §6b, schemes.md §1.4): PAS above T_s/20 (EULER) or T_s/10
-    (DEVOGE, NEWMARK) is an error, or a warning with 'NON'; NEWMARK and the adaptive
-    schemes only warn, whatever VERI_PAS says."""
-    limit_period, admissible = admissible_step(problem, scheme=scheme)
-    if not math.isfinite(admissible) or problem.dt <= admissible:
-        return
-    increment = _first(args, "INCREMENT")
-    fraction = "T_s/10" if scheme in ("NEWMARK", "DEVOGE") else "T_s/20"
-    message = (f"the time step PAS = {problem.dt:.6g} s is larger than the admissible step "
-               f"{admissible:.6g} s ({fraction}, T_s = {limit_period:.6g} s)")
-    path = f"{ctx.current_command} / INCREMENT / PAS"
-    if scheme.startswith("RUNGE_KUTTA"):
-        return  # RUNGE_KUTTA starts from PAS whatever the limit (schemes.md §1.4.4)
-    if scheme == "NEWMARK" or scheme in ADAPTIVE_SCHEMES:
-        ctx.warn("W-DYNA-PAS", message + f"; {scheme} keeps it (precision at risk)",
-                 path=path)
-        return
-    if increment.get("VERI_PAS", "OUI") == "OUI":
-        ctx.error("E-DYNA-PAS", message, hint=f"use PAS <= {admissible:.6g}, or "
-                  "VERI_PAS='NON' to keep your step (at your own risk)", path=path)
-    ctx.warn("W-DYNA-PAS", message + "; kept because VERI_PAS='NON'", path=path)
-
-
-def _scheme_settings(scheme: str, problem: TransientProblem, args: dict[str, Any],
-                     ctx: RunContext) -> SchemeSettings:
-    """SCHEMA_TEMPS and INCREMENT of a scheme other than EULER (schemes.md §1.4, §6)."""
-    command = ctx.current_command
-    schema = _first(args, "SCHEMA_TEMPS")
-    increment = _first(args, "INCREMENT")
-    archive = _first(args, "ARCHIVAGE")
-    if scheme in ADAPTIVE_SCHEMES and "PAS" not in increment:
-        ctx.error("E-SCHEME-PAS", f"{scheme} needs INCREMENT / PAS (its initial step)",
-                  hint="give PAS and INST_FIN, or use NEWMARK / EULER with LIST_INST",
-                  path=f"{command} / INCREMENT")
-    period = problem_limit_period(problem)
-    limit20 = period / 20.0
-    dt_max = increment.get("PAS_MAXI")
-    path_maxi = f"{command} / INCREMENT / PAS_MAXI"
-    if scheme in ADAPTIVE_SCHEMES and dt_max is not None:
-        dt_max = float(dt_max)
-        if dt_max < problem.dt:
-            ctx.error("E-DYNA-PAS-MAXI", f"PAS_MAXI = {dt_max:.6g} s is smaller than PAS = "
-                      f"{problem.dt:.6g} s", hint="give PAS <= PAS_MAXI", path=path_maxi)
-        if math.isfinite(limit20) and dt_max > limit20:
-            ctx.warn("W-DYNA-PAS-MAXI", f"PAS_MAXI = {dt_max:.6g} s is larger than T_s/20 = "
-                     f"{limit20:.6g} s (T_s = {period:.6g} s): precision at risk",
-                     path=path_maxi)
-    elif scheme not in ADAPTIVE_SCHEMES:
-        dt_max = None
-    elif scheme.startswith("ADAPT") and not math.isfinite(limit20):
-        ctx.warn("W-DYNA-PAS-MAXI", "no non-zero frequency limits the step (T_s is "
-                 "infinite): PAS_MAXI and the archive interval default to 5e8 s, so only "
-                 "the initial and the final states are archived",
-                 hint="give INCREMENT / PAS_MAXI", path=f"{command} / INCREMENT")
-    dt_min = increment.get("PAS_MINI") if scheme in ADAPTIVE_SCHEMES else None
-    beta = float(schema.get("BETA", 0.25))
-    if scheme == "NEWMARK" and beta == 0.0:
-        ctx.error("E-SCHEME-NEWMARK-BETA", "NEWMARK needs BETA != 0 (its implicit form "
-                  "divides by BETA)", hint="use BETA=0.25 (average acceleration), or the "
-                  "explicit EULER or DEVOGE scheme", path=f"{command} / SCHEMA_TEMPS / BETA")
-    gamma = float(schema.get("GAMMA", 0.5))
-    if scheme == "NEWMARK" and (gamma < 0.5 - 1.0e-8 or
-                                beta < 0.25 * (0.5 + gamma) * (0.5 * gamma) - 1.0e-8):
-        # the reference's test, its bound written as printed there (schemes.md §2.1)
-        ctx.info(f"NEWMARK with BETA = {beta!r}, GAMMA = {gamma!r} is only conditionally "
-                 "stable", code="I-DYNA-NEWMARK")
-    mass: GeneralizedMatrix = args["MATR_MASS"]
-    damping = args.get("MATR_AMOR")
-    _check_time_step(problem, args, ctx, scheme)
-    n = problem.n_modes
-    return SchemeSettings(
-        scheme=scheme,
-        t_end=problem.t0 + problem.n_steps * problem.dt if scheme in ("NEWMARK", "DEVOGE")
-        else _time_grid(increment, args, ctx)[2],
-        diagonal_mass=mass.storage == "DIAG" or scheme == "DEVOGE",
-        reduced_damping=_reduced_damping(args, n, None),
-        damping_matrix=None if damping is None else _as_storage(damping.values, False),
-        beta=beta, gamma=gamma,
-        tolerance=float(schema.get("TOLERANCE", 1.0e-3)),
-        dt_max=dt_max, dt_min=None if dt_min is None else float(dt_min),
-        coef_mult=float(increment.get("COEF_MULT_PAS", 1.1)),
-        coef_divi=float(increment.get("COEF_DIVI_PAS", 1.3333334)),
-        pas_limi_rela=float(increment.get("PAS_LIMI_RELA", 1.0e-6)),
-        points_per_period=int(increment.get("NB_POIN_PERIODE", 50)),
-        max_reductions=int(increment.get("NMAX_ITER_PAS", 16)),
-        vite_min=str(increment.get("VITE_MIN", "NORM")),
-        pas_arch=int(archive.get("PAS_ARCH", 1)),
-        limit_period=period)
-
-
-def _warn_archive_ignored(scheme: str, args: dict[str, Any], ctx: RunContext) -> None:
-    """RUNGE_KUTTA stores every accepted step; ADAPT archives on its own grid: the
-    reference ignores ARCHIVAGE instants (and PAS_ARCH for RUNGE_KUTTA)."""
-    archive = _first(args, "ARCHIVAGE")
-    given = [k for k in ("LIST_INST", "INST", "PAS_ARCH") if k in archive
-             and (k != "PAS_ARCH" or scheme.startswith("RUNGE_KUTTA"))]
-    if given:
-        ctx.warn("W-DYNA-ARCHIVE-IGNORED", f"ARCHIVAGE / {given[0]} is ignored by {scheme}: "
-                 + ("every accepted step is stored" if scheme.startswith("RUNGE_KUTTA")
-                    else "it archives every PAS_MAXI·PAS_ARCH"),
-                 hint="use REST_GENE_PHYS(INTERPOL='LIN') to read chosen instants",
-                 path=f"{ctx.current_command} / ARCHIVAGE / {given[0]}")
 
 
 # ----------------------------------------------------------------------------- integration
