@@ -50,8 +50,7 @@ def build_parser() -> argparse.ArgumentParser:
     check.add_argument("--verbose", action="store_true",
                        help="also print notes (e.g. each dialect rewrite applied)")
 
-    for sub_parser in (check,):
-        _dialect_option(sub_parser)
+    _dialect_option(check)
 
     run = sub.add_parser("run", help="run a deck (.comm) or a case (.export)",
                          epilog=EPILOG, formatter_class=argparse.RawDescriptionHelpFormatter)
@@ -82,6 +81,7 @@ def build_parser() -> argparse.ArgumentParser:
                          help="only tell: exit 0 if the deck is modern, 1 if it is not")
     upgrade.add_argument("--verbose", action="store_true",
                          help="print a note for every rewrite rule applied")
+    _reading_options(upgrade)
     return parser
 
 
@@ -89,6 +89,39 @@ def _dialect_option(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--dialect", choices=("auto", "modern"), default="auto",
                         help="auto: rewrite older syntax (1990s-2012) per construct "
                              "(default); modern: refuse it (E-DIALECT-OLD)")
+    _reading_options(parser)
+
+
+def _reading_options(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("--python", type=int, choices=(2, 3), default=2,
+                        help="the Python the deck was written for: 2 (default, as the "
+                             "reference ran decks up to 2013: Python 2 syntax accepted, "
+                             "integer / floor-divides) or 3")
+    parser.add_argument("--era", metavar="DATE|VERSION",
+                        help="the version the deck was written for (e.g. 10.3, 11.0.8, "
+                             "2008-06): decides the old defaults written out, instead of "
+                             "dating the deck by its own constructs")
+
+
+def _dialect(args: argparse.Namespace, export_version: str | None = None):
+    """DialectOptions from --python and --era (else the .export's ``P version``, when it
+    is a version number: names such as 'stable' date nothing)."""
+    from engine.dialects import DialectOptions
+    from engine.dialects.era import EraError, era_date
+
+    era = None
+    if not getattr(args, "era", None) and export_version:
+        try:
+            era = era_date(export_version)
+        except EraError:
+            era = None
+    elif getattr(args, "era", None):
+        try:
+            era = era_date(args.era)
+        except EraError as error:
+            raise DeckError(Diagnostic("E-CLI", str(error), hint="--era 2008-06 or --era "
+                                       "10.3")) from None
+    return DialectOptions(python=getattr(args, "python", 2) or 2, era=era)
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -100,7 +133,8 @@ def main(argv: list[str] | None = None) -> int:
         if args.action == "upgrade":
             from engine.dialects.command import upgrade_command
 
-            return upgrade_command(args.deck, args.output, args.check, colour, args.verbose)
+            return upgrade_command(args.deck, args.output, args.check, colour, args.verbose,
+                                   _dialect(args))
         return _run(args, colour)
     except DeckError as error:
         return _fail(args, error.diagnostics, ExitStatus.USER_ERROR, colour)
@@ -140,15 +174,18 @@ def _fail(args: argparse.Namespace, diagnostics: list[Diagnostic], status: int,
 
 def _check(args: argparse.Namespace, colour: bool) -> int:
     from engine.interpreter.pipeline import check_deck
+    from engine.report import reading_summary
 
     all_ok = True
+    dialect = _dialect(args)
     for path in args.decks:
         result = check_deck(path, syntax_only=args.syntax_only,
-                            strict_dialect=args.dialect == "modern")
+                            strict_dialect=args.dialect == "modern", dialect=dialect)
         all_ok &= result.ok
         if args.json:
             print(json.dumps({"path": str(path), "ok": result.ok,
-                              "diagnostics": [d.to_json() for d in result.diagnostics]}))
+                              "diagnostics": [d.to_json() for d in result.diagnostics],
+                              "reading": reading_summary(result.diagnostics, dialect)}))
         else:
             shown = [d for d in result.diagnostics if args.verbose or d.severity != "info"]
             _print_diagnostics(shown, result.source, colour)
@@ -168,14 +205,17 @@ def _print_diagnostics(diagnostics: list[Diagnostic], source: SourceText | None,
 
 
 def _units(args: argparse.Namespace,
-           deck: Path) -> tuple[Path, dict[int, Path], dict[int, Path]]:
-    """The deck to run, its input units and its output units (.export ``R`` files)."""
+           deck: Path) -> tuple[Path, dict[int, Path], dict[int, Path], str | None]:
+    """The deck to run, its input units, its output units (.export ``R`` files) and the
+    version the .export names (``P version``), if any."""
     units: dict[int, Path] = {}
     outputs: dict[int, Path] = {}
+    version = None
     if deck.suffix == ".export":
         from engine.formats.export import read_export
 
         case = read_export(deck)
+        version = case.parameters.get("version") or None
         deck = case.comm
         units.update(case.units)
         outputs.update({unit: path for unit, path in case.result_units.items()
@@ -191,7 +231,7 @@ def _units(args: argparse.Namespace,
         if not number.strip().isdigit() or not file:
             raise DeckError(Diagnostic("E-CLI", f"--unit expects N=FILE, got '{item}'"))
         units[int(number)] = Path(file)
-    return deck, units, outputs
+    return deck, units, outputs, version
 
 
 def _write_output_units(outputs: dict[int, Path], result, deck: Path) -> None:
@@ -263,7 +303,7 @@ def _run_one(deck_argument: Path, args: argparse.Namespace, colour: bool):
     from engine import report
     from engine.interpreter.pipeline import run_deck
 
-    deck, units, outputs = _units(args, deck_argument)
+    deck, units, outputs, version = _units(args, deck_argument)
     for unit, path in outputs.items():  # a fresh run starts fresh result files
         path.parent.mkdir(parents=True, exist_ok=True)
         path.write_text("", encoding="utf-8")
@@ -291,7 +331,9 @@ def _run_one(deck_argument: Path, args: argparse.Namespace, colour: bool):
                               (diagnostic.severity == "info" and args.verbose)):
             print(render(diagnostic, colour=colour), file=sys.stderr, flush=True)
 
+    dialect = _dialect(args, version)
     options = {"interpreted": args.interpreted, "strict_dialect": args.dialect == "modern",
+               "python": dialect.python, "era": dialect.era,
                "progress_callback": progress.update if progress is not None else None}
     result = run_deck(deck, units, results_path, on_command=on_command, on_message=on_message,
                       options=options)

@@ -494,6 +494,9 @@ class PhysicalTransient(Concept):
     numbering: DofNumbering
     instants: np.ndarray
     fields: dict[str, np.ndarray]  # 'DEPL' → (n_instants, ndof)
+    # requested instants outside the computed interval, restored from its nearest end
+    # (a leniency of the reference, W-REST-INST-OUTSIDE); TEST_RESU refuses to test them
+    outside: tuple[float, ...] = ()
 
     def field(self, nom_cham: str) -> np.ndarray:
         return self.fields[nom_cham]
@@ -503,5 +506,8 @@ class PhysicalTransient(Concept):
         return np.arange(1, len(self.instants) + 1, dtype=np.int64)
 
     def to_store(self) -> Stored:
-        return Stored(arrays={"INST": self.instants, "NUME_ORDRE": self.order_numbers,
-                              **{name: values for name, values in self.fields.items()}})
+        stored = Stored(arrays={"INST": self.instants, "NUME_ORDRE": self.order_numbers,
+                                **{name: values for name, values in self.fields.items()}})
+        if self.outside:
+            stored.arrays["INST_OUTSIDE"] = np.asarray(self.outside, dtype=np.float64)
+        return stored

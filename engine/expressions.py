@@ -74,9 +74,16 @@ class Evaluator:
     """
 
     def __init__(self, names: Mapping[str, Any],
-                 call: Callable[[ast.Call, Evaluator], Any] | None = None):
+                 call: Callable[[ast.Call, Evaluator], Any] | None = None,
+                 python: int = 3,
+                 on_division: Callable[[ast.BinOp, Any, Any, Any, Any], None] | None = None):
         self.names = names
         self.call_hook = call
+        # Python 2 (the decks' language up to 2013) floor-divides int / int; see
+        # engine/dialects/division.py. ``on_division(node, left, right, used, other)``
+        # hears of each int / int whose value differs between the two languages.
+        self.python = python
+        self.on_division = on_division
 
     def lookup(self, name: str, span: Span) -> Any:
         if name in self.names:
@@ -146,7 +153,16 @@ class Evaluator:
         if node.op == "*" and _repeated_size(left, right) > _MAX_SEQUENCE:
             raise fail("E-EVAL", f"a sequence of more than {_MAX_SEQUENCE:,} items",
                        node.span, hint="decks build lists of values, not of gigabytes")
+        if node.op == "/" and isinstance(left, int) and isinstance(right, int):
+            return self._integer_division(node, left, right)
         return function(left, right)
+
+    def _integer_division(self, node: ast.BinOp, left: int, right: int) -> int | float:
+        floor, true = left // right, left / right
+        used, other = (floor, true) if self.python == 2 else (true, floor)
+        if floor != true and self.on_division is not None:
+            self.on_division(node, left, right, used, other)
+        return used
 
     def eval_BoolOp(self, node: ast.BoolOp) -> Any:
         value: Any = None
@@ -214,7 +230,7 @@ class Evaluator:
 
     def _comprehension(self, element: ast.Expr, generators: list[ast.Comprehension]):
         scope = dict(self.names)
-        inner = Evaluator(scope, self.call_hook)
+        inner = Evaluator(scope, self.call_hook, self.python, self.on_division)
 
         def produce(level: int):
             if level == len(generators):

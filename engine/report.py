@@ -315,7 +315,38 @@ def run_to_json(deck: str | Path, status: str, commands: Iterable[Any],
         "commands": [_command_json(c) for c in commands],
         "tests": [outcome_to_json(t) for t in tests],
         "diagnostics": [d.to_json() for d in diagnostics],
+        "reading": reading_summary(diagnostics),
     }
+
+
+# Warnings that stand for a leniency of the reference code: what it tolerated, Ressort
+# tolerates with a located warning (docs/dialects.md, "Leniencies").
+LENIENCIES = frozenset({"W-REST-INST-OUTSIDE", "W-PY2-DIVISION"})
+
+
+def reading_summary(diagnostics: Iterable[Diagnostic], dialect: Any = None) -> dict[str, Any]:
+    """How the deck was read: every rewrite rule applied (with all its places), how the
+    deck was dated, and every leniency used, located. Built from the notes themselves."""
+    rules: list[dict[str, Any]] = []
+    leniencies: list[dict[str, Any]] = []
+    era = None
+    for diagnostic in diagnostics:
+        where = str(diagnostic.span) if diagnostic.span else None
+        if diagnostic.code == "I-DIALECT" and "rule '" in diagnostic.message:
+            name = diagnostic.message.split("rule '", 1)[1].split("'", 1)[0]
+            places = [where] + [n[len("also at "):] for n in diagnostic.notes
+                                if n.startswith("also at ")]
+            rules.append({"rule": name, "message": diagnostic.message, "places": places})
+        elif diagnostic.code == "I-DIALECT-ERA":
+            era = {"message": diagnostic.message, "at": where}
+        elif diagnostic.code in LENIENCIES:
+            leniencies.append({"code": diagnostic.code, "message": diagnostic.message,
+                               "at": where})
+    summary: dict[str, Any] = {"rules": rules, "era": era, "leniencies": leniencies}
+    if dialect is not None:
+        summary["python"] = dialect.python
+        summary["era_given"] = dialect.era
+    return summary
 
 
 # ----------------------------------------------------------------------------- JUnit XML

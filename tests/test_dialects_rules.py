@@ -39,8 +39,9 @@ def test_rule_example(rule):
     if rule.after == rule.before:
         assert codes == {"E-DIALECT-LOSS"}
     else:
-        assert codes == {"I-DIALECT"}
-        assert all(rule.name in n.message and n.severity == "info" for n in notes)
+        assert codes == ({"I-DIALECT", "I-DIALECT-ERA"} if rule.changed else {"I-DIALECT"})
+        assert all(rule.name in n.message and n.severity == "info" for n in notes
+                   if n.code == "I-DIALECT")
 
 
 def test_rules_are_data_with_names_eras_and_examples():

@@ -33,7 +33,8 @@ def rest_gene_phys(args: dict[str, Any], ctx: RunContext) -> PhysicalTransient:
     archived = np.asarray(result.instants, dtype=np.float64)
     if len(archived) == 0:
         ctx.error("E-REST-EMPTY", f"the transient {result.name} holds no archived instant")
-    instants, lower, weight = _requested(args, result, archived, ctx)
+    outside: list[float] = []
+    instants, lower, weight = _requested(args, result, archived, ctx, outside)
     needed = np.unique(np.concatenate([lower, np.minimum(lower + 1, len(archived) - 1)]))
     restored: dict[str, np.ndarray] = {}
     for name in fields:
@@ -43,11 +44,13 @@ def rest_gene_phys(args: dict[str, Any], ctx: RunContext) -> PhysicalTransient:
         above = rows[[position[int(min(i + 1, len(archived) - 1))] for i in lower]]
         generalized = below + weight[:, None] * (above - below)
         restored[name] = generalized @ basis.shapes.T
-    return PhysicalTransient(numbering=basis.numbering, instants=instants, fields=restored)
+    return PhysicalTransient(numbering=basis.numbering, instants=instants, fields=restored,
+                             outside=tuple(outside))
 
 
 def _requested(args: dict[str, Any], result: GeneralizedTransient, archived: np.ndarray,
-               ctx: RunContext) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+               ctx: RunContext, outside: list[float]
+               ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Requested instants, index of the archived instant at or below each, and weights."""
     command = ctx.current_command
     count = len(archived)
@@ -73,8 +76,31 @@ def _requested(args: dict[str, Any], result: GeneralizedTransient, archived: np.
         return archived.copy(), np.arange(count), np.zeros(count)
     path = f"{command} / {keyword}"
     if args.get("INTERPOL", "NON") == "LIN":
-        return _interpolation_points(wanted, archived, ctx, path)
-    return _matching_points(wanted, archived, args, ctx, path)
+        return _interpolation_points(wanted, archived, ctx, path, outside)
+    return _matching_points(wanted, archived, args, ctx, path, outside)
+
+
+def _outside_interval(wanted: np.ndarray, archived: np.ndarray, ctx: RunContext, path: str,
+                      outside: list[float], tolerance: np.ndarray) -> np.ndarray:
+    """Mask of the instants outside the computed interval, with W-REST-INST-OUTSIDE.
+
+    The reference code's interpolation returned an error flag there that its caller
+    ignored, and restored the nearest end of the interval; real decks ask for instants
+    a little past the end of their transient. Ressort does the same, with a warning;
+    TEST_RESU refuses to test such an instant (the reference never tested one).
+    """
+    first, last = float(archived[0]), float(archived[-1])
+    mask = (wanted < first - tolerance) | (wanted > last + tolerance)
+    if mask.any():
+        shown = ", ".join(repr(float(t)) for t in wanted[mask][:5])
+        more = f" and {int(mask.sum()) - 5} more" if mask.sum() > 5 else ""
+        ctx.warn("W-REST-INST-OUTSIDE", f"instant(s) {shown}{more} outside the computed "
+                 f"interval [{first!r}, {last!r}]: the fields of the nearest end are restored "
+                 "there, as the reference code did", path=path,
+                 hint="TEST_RESU cannot test these instants; compute the transient up to "
+                      "the last instant wanted")
+        outside.extend(float(t) for t in wanted[mask])
+    return mask
 
 
 def _sample(values: np.ndarray) -> str:
@@ -84,12 +110,10 @@ def _sample(values: np.ndarray) -> str:
 
 
 def _interpolation_points(wanted: np.ndarray, archived: np.ndarray, ctx: RunContext,
-                          path: str) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    first, last = float(archived[0]), float(archived[-1])
-    outside = wanted[(wanted < first - 1e-12 * abs(first)) | (wanted > last + 1e-12 * abs(last))]
-    if len(outside):
-        ctx.error("E-REST-INST", f"instant {float(outside[0])!r} is outside the computed "
-                  f"interval [{first!r}, {last!r}]", path=path)
+                          path: str, outside: list[float]
+                          ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    tolerance = 1e-12 * np.maximum(np.abs(archived[0]), np.abs(archived[-1]))
+    _outside_interval(wanted, archived, ctx, path, outside, np.full(len(wanted), tolerance))
     lower = np.clip(np.searchsorted(archived, wanted, side="right") - 1, 0, len(archived) - 1)
     upper = np.minimum(lower + 1, len(archived) - 1)
     span = archived[upper] - archived[lower]
@@ -99,13 +123,19 @@ def _interpolation_points(wanted: np.ndarray, archived: np.ndarray, ctx: RunCont
 
 
 def _matching_points(wanted: np.ndarray, archived: np.ndarray, args: dict[str, Any],
-                     ctx: RunContext, path: str) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+                     ctx: RunContext, path: str, outside: list[float]
+                     ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     precision = float(args.get("PRECISION", 1.0e-6))
     relative = args.get("CRITERE", "RELATIF") == "RELATIF"
+    tolerances = np.where(relative & (wanted != 0.0), precision * np.abs(wanted), precision)
+    beyond = _outside_interval(wanted, archived, ctx, path, outside, tolerances)
     lower = np.empty(len(wanted), dtype=np.int64)
     for k, t in enumerate(wanted):
-        tolerance = precision * abs(t) if relative and t != 0.0 else precision
+        tolerance = tolerances[k]
         nearest = int(np.argmin(np.abs(archived - t)))
+        if beyond[k]:
+            lower[k] = nearest  # the nearest end of the interval
+            continue
         if abs(archived[nearest] - t) > tolerance:
             inside = archived[0] <= t <= archived[-1]
             ctx.error("E-REST-INST", f"instant {float(t)!r} was not archived (nearest "
@@ -115,4 +145,6 @@ def _matching_points(wanted: np.ndarray, archived: np.ndarray, args: dict[str, A
                            f"the transient covers [{float(archived[0])!r}, "
                            f"{float(archived[-1])!r}]", path=path)
         lower[k] = nearest
-    return archived[lower], lower, np.zeros(len(wanted))
+    instants = archived[lower]
+    instants[beyond] = wanted[beyond]  # labelled with the instant asked for
+    return instants, lower, np.zeros(len(wanted))

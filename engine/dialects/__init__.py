@@ -16,29 +16,70 @@ silent drops; each rule that fired is reported once as an I-DIALECT note.
 
 from __future__ import annotations
 
+import dataclasses
+
 from engine.diagnostics import DeckError, Diagnostic
 from engine.dialects.edits import LineIndex
 from engine.dialects.passes import Outcome, remap_spans, run_rules
-from engine.dialects.rule import Rule
+from engine.dialects.python2 import TEXT_RULES, Prepass, prepass
+from engine.dialects.rule import DialectOptions, Rule
 from engine.dialects.rules import BY_NAME, RULES
 from engine.syntax import ast
 from engine.syntax.parser import parse
+from engine.syntax.source import normalise_newlines
 
-__all__ = ["RULES", "Rule", "rewrite", "upgrade_text", "notes_of"]
+__all__ = ["RULES", "TEXT_RULES", "DialectOptions", "Rule", "parse_deck", "rewrite",
+           "upgrade_text", "notes_of"]
+
+_ALL_RULES = {**{rule.name: rule for rule in TEXT_RULES}, **BY_NAME}
+
+
+def parse_deck(text: str, filename: str,
+               options: DialectOptions | None = None) -> tuple[ast.Module, Prepass | None]:
+    """Parse a deck as its Python read it: Python 2 (the default) goes through the
+    pre-pass first. The module's text is the Python 3 one; pass the pre-pass to
+    ``rewrite`` so that spans lead back to the user's text. A syntax error is reported
+    at the user's text. Raises DeckError.
+    """
+    options = options or DialectOptions()
+    if options.python != 2:
+        return parse(text, filename), None
+    text = normalise_newlines(text)
+    if text.startswith("\ufeff"):
+        text = text[1:]
+    before = prepass(text)
+    if not before.changed:
+        return parse(text, filename), None
+    try:
+        return parse(before.text, filename), before
+    except DeckError as error:
+        raise DeckError([_back(d, before, filename) for d in error.diagnostics]) from None
+
+
+def _back(diagnostic: Diagnostic, before: Prepass, filename: str) -> Diagnostic:
+    """A diagnostic about the pre-pass's text, located in the user's text."""
+    if diagnostic.span is None or before.mapping is None:
+        return diagnostic
+    new_lines, old_lines = LineIndex(before.text), LineIndex(before.original)
+    start, end = new_lines.region(diagnostic.span)
+    span = old_lines.span(diagnostic.span.file or filename, before.mapping.start(start),
+                          max(before.mapping.end(end), before.mapping.start(start)))
+    return dataclasses.replace(diagnostic, span=span)
 
 
 def rewrite(module: ast.Module, *, strict: bool = False,
-            rules: tuple[Rule, ...] = RULES) -> tuple[ast.Module, list[Diagnostic]]:
+            rules: tuple[Rule, ...] = RULES, options: DialectOptions | None = None,
+            prelude: Prepass | None = None) -> tuple[ast.Module, list[Diagnostic]]:
     """Apply the ordered rewrite rules; return the modern module and the rules' notes.
 
     ``strict=True`` turns every rewrite into an error (E-DIALECT-OLD): for users who want
-    their decks kept in the modern syntax.
+    their decks kept in the modern syntax. ``prelude``: what ``parse_deck`` returned.
     """
     filename = module.span.file if module.span else "<deck>"
     if not module.source:  # a tree built without its text: nothing to edit
         return module, []
     try:
-        outcome = run_rules(module, filename, rules)
+        outcome = run_rules(module, filename, rules, options, prelude)
     except DeckError as error:
         return module, list(error.diagnostics)
     notes = notes_of(outcome, filename, strict=strict)
@@ -51,23 +92,32 @@ def rewrite(module: ast.Module, *, strict: bool = False,
     return modern, notes
 
 
-def upgrade_text(text: str, filename: str,
-                 rules: tuple[Rule, ...] = RULES) -> tuple[str, list[Diagnostic]]:
+def upgrade_text(text: str, filename: str, rules: tuple[Rule, ...] = RULES,
+                 options: DialectOptions | None = None) -> tuple[str, list[Diagnostic]]:
     """The deck ``text`` in modern syntax (untouched parts kept as written), and the notes.
 
     Raises DeckError if ``text`` does not parse.
     """
-    module = parse(text, filename)
-    outcome = run_rules(module, filename, rules)
+    module, before = parse_deck(text, filename, options)
+    outcome = run_rules(module, filename, rules, options, before)
     return outcome.text, notes_of(outcome, filename)
 
 
 def notes_of(outcome: Outcome, filename: str, strict: bool = False) -> list[Diagnostic]:
-    """One note per rule that fired (where first, the other places as notes), then losses."""
+    """One note per rule that fired (where first, the other places as notes), then losses;
+    an I-DIALECT-ERA note says how the deck was dated when an old default was written."""
     lines = LineIndex(outcome.original)
     notes: list[Diagnostic] = []
+    dated = [name for name in outcome.fired if getattr(_ALL_RULES.get(name), "changed", None)]
+    if dated:
+        first = min(r for name in dated for r in outcome.fired[name])
+        notes.append(Diagnostic(
+            "I-DIALECT-ERA", f"old defaults written out ({', '.join(dated)}): the deck is "
+            f"{outcome.era.describe()}", lines.span(filename, *first), severity="info",
+            hint="give the deck's version with --era (e.g. --era 11.2 or --era 2012-06) if "
+                 "this guess is wrong"))
     for name, regions in outcome.fired.items():
-        rule = BY_NAME.get(name)
+        rule = _ALL_RULES.get(name)
         era = rule.era if rule else "older versions"
         summary = rule.summary if rule else name
         first, *others = sorted(regions)

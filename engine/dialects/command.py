@@ -14,15 +14,16 @@ import sys
 from pathlib import Path
 
 from engine.diagnostics import ExitStatus, render
-from engine.dialects import upgrade_text
+from engine.dialects import DialectOptions, upgrade_text
 from engine.syntax.source import read_source
 
 
 def upgrade_command(deck: Path, output: Path | None = None, check: bool = False,
-                    colour: bool = False, verbose: bool = False) -> int:
+                    colour: bool = False, verbose: bool = False,
+                    options: DialectOptions | None = None) -> int:
     """Run ``ressort upgrade``; see the module docstring. DeckError propagates (status 2)."""
     source = read_source(deck)
-    modern, notes = upgrade_text(source.text, str(deck))
+    modern, notes = upgrade_text(source.text, str(deck), options=options)
     sources = {source.path: source}
     for note in notes:
         if verbose or note.severity != "info":  # which rules applied: only when asked

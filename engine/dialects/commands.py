@@ -49,8 +49,8 @@ def _storage_per_matrix(step: Pass, args: ArgList, call: ast.Call,
         profil = occurrence.get("PROFIL")
         if profil is not None:
             found.append((occurrence, profil))
-    if not found:
-        return "'DIAG'"  # MACRO_PROJ_BASE's default; PROJ_BASE's is 'PLEIN'
+    if not found:  # the default of the deck's version: DIAG until 2011-06-22, then PLEIN
+        return "'DIAG'" if step.era.is_before("2011-06-29") else "'PLEIN'"
     texts = {occurrence.value_text(profil) for occurrence, profil in found}
     if len(texts) != 1:
         step.loss("MACRO_PROJ_BASE gives different PROFIL values to its matrices; PROJ_BASE "
@@ -65,9 +65,11 @@ def _storage_per_matrix(step: Pass, args: ArgList, call: ast.Call,
 MACRO_PROJ_BASE_RULE = Rule(
     name="macro-proj-base",
     era="≤ 2011 (versions ≤ 10)",
-    summary="MACRO_PROJ_BASE becomes PROJ_BASE; PROFIL becomes STOCKAGE, written 'DIAG' "
-            "when absent (the old default; PROJ_BASE defaults to 'PLEIN')",
+    summary="MACRO_PROJ_BASE becomes PROJ_BASE; PROFIL becomes STOCKAGE, written out when "
+            "absent: 'DIAG', its default until 2011-06-22, unless the deck is recognisably "
+            "later (then 'PLEIN', as PROJ_BASE)",
     apply=_macro_proj_base,
+    changed="2011-06-29",
     before="MACRO_PROJ_BASE(BASE=MODES,\n"
            "                MATR_ASSE_GENE=_F(MATRICE=CO('MGEN'), MATR_ASSE=M_AS))\n",
     after="PROJ_BASE(BASE=MODES, STOCKAGE='DIAG',\n"

@@ -5,6 +5,7 @@
 
 from __future__ import annotations
 
+from engine.dialects.python2 import TEXT_RULES, TextRule
 from engine.dialects.rule import Rule
 from engine.dialects.rules import RULES
 
@@ -16,13 +17,35 @@ def _cell(text: str) -> str:
     return text.replace("|", "\\|").replace("\n", " ")
 
 
-def rule_table(rules: tuple[Rule, ...] = RULES) -> str:
+def _dates(rule: Rule | TextRule) -> str:
+    first, last = rule.valid
+    text = f"{first} → {last}"
+    changed = getattr(rule, "changed", None)
+    if changed:
+        text += f"; default changed {changed}"
+    return text
+
+
+def _how(rule: Rule | TextRule) -> str:
+    if isinstance(rule, TextRule):
+        return "pre-pass (Python 2 text)"
+    if getattr(rule, "changed", None):
+        return "old default, if the deck is dated before the change"
+    return "dates the deck" if rule.marker else "rewrite"
+
+
+def rule_table(rules: tuple[Rule, ...] = RULES,
+               text_rules: tuple[TextRule, ...] = TEXT_RULES) -> str:
     """The overview table, then one section per rule with its example before/after."""
-    lines = [BEGIN, "", "| # | rule | era | what it does |", "|---|---|---|---|"]
-    for number, rule in enumerate(rules, 1):
-        lines.append(f"| {number} | `{rule.name}` | {_cell(rule.era)} | {_cell(rule.summary)} |")
-    for number, rule in enumerate(rules, 1):
-        lines += ["", f"### {number}. `{rule.name}` — {rule.era}", "", rule.summary + ".", "",
+    every: list[Rule | TextRule] = [*text_rules, *rules]
+    lines = [BEGIN, "", "| # | rule | era | valid (old form) | kind | what it does |",
+             "|---|---|---|---|---|---|"]
+    for number, rule in enumerate(every, 1):
+        lines.append(f"| {number} | `{rule.name}` | {_cell(rule.era)} | {_dates(rule)} | "
+                     f"{_how(rule)} | {_cell(rule.summary)} |")
+    for number, rule in enumerate(every, 1):
+        lines += ["", f"### {number}. `{rule.name}` — {rule.era}", "",
+                  f"Valid: {_dates(rule)}. {rule.summary}.", "",
                   "Before:", "", "```python", rule.before.rstrip("\n"), "```", ""]
         if rule.after == rule.before:
             lines += ["After: unchanged, and an `E-DIALECT-LOSS` error names the construct.", ""]

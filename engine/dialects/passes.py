@@ -16,7 +16,9 @@ from dataclasses import dataclass, field
 
 from engine.diagnostics import DeckError, Diagnostic
 from engine.dialects.edits import EditChain, LineIndex, apply_edits
-from engine.dialects.rule import Pass, Rule
+from engine.dialects.era import Era, modern_bounds
+from engine.dialects.python2 import Prepass
+from engine.dialects.rule import DialectOptions, Pass, Rule
 from engine.syntax import ast
 from engine.syntax.parser import parse
 
@@ -34,22 +36,36 @@ class Outcome:
     fired: dict[str, list[tuple[int, int]]] = field(default_factory=dict)
     losses: list[tuple[str, str, tuple[int, int], str, str]] = field(default_factory=list)
     passes: int = 0
+    era: Era = field(default_factory=Era)
 
     @property
     def changed(self) -> bool:
         return self.text != self.original
 
 
-def run_rules(module: ast.Module, filename: str, rules: Sequence[Rule]) -> Outcome:
-    """Rewrite ``module`` (parsed from ``module.source``) with ``rules``; see the module doc."""
-    original = module.source
-    text = original
+def run_rules(module: ast.Module, filename: str, rules: Sequence[Rule],
+              options: DialectOptions | None = None,
+              prelude: Prepass | None = None) -> Outcome:
+    """Rewrite ``module`` (parsed from ``module.source``) with ``rules``; see the module doc.
+
+    ``prelude`` is the Python 2 pre-pass that produced ``module.source`` from the user's
+    text: its map starts the chain, so every region leads back to what the user wrote.
+    """
+    options = options or DialectOptions()
+    text = module.source
     chain = EditChain()
-    outcome = Outcome(original, text, module, chain)
+    original = text
+    fired: dict[str, list[tuple[int, int]]] = {}
+    if prelude is not None and prelude.changed:
+        original = prelude.original
+        chain.maps.append(prelude.mapping)
+        fired = {name: list(regions) for name, regions in prelude.fired.items()}
+    outcome = Outcome(original, text, module, chain, fired=fired)
+    outcome.era = estimate_era(module, rules, options)
     seen_losses: set[tuple[str, tuple[int, int]]] = set()
     current = module
     for number in range(MAX_PASSES + 1):
-        step = Pass(current, text)
+        step = Pass(current, text, options=options, era=outcome.era)
         for rule in rules:
             step.current_rule = rule.name
             rule.apply(step)
@@ -79,6 +95,30 @@ def run_rules(module: ast.Module, filename: str, rules: Sequence[Rule]) -> Outco
     outcome.text = text
     outcome.module = current
     return outcome
+
+
+def estimate_era(module: ast.Module, rules: Sequence[Rule],
+                 options: DialectOptions) -> Era:
+    """The dates the deck's constructs allow (see era.py): which dated rules would fire on
+    the deck as written, and which modern forms it uses."""
+    from engine.dialects.rules import RULES  # every dated rule dates, whichever ones run
+
+    era = Era(given=options.era)
+    dry = Pass(module, module.source, options=options)
+    for rule in RULES:
+        if not rule.marker:
+            continue
+        before = (len(dry.accepted), len(dry.losses), dry.deferred)
+        dry.current_rule = rule.name
+        rule.apply(dry)
+        if (len(dry.accepted), len(dry.losses), dry.deferred) != before:
+            era.old_forms.append(rule.name)
+            era.low = max(era.low, rule.valid[0])
+            era.high = min(era.high, rule.valid[1])
+    for form, first in modern_bounds(module):
+        era.modern_forms.append(form)
+        era.low = max(era.low, first)
+    return era
 
 
 def remap_spans(module: ast.Module, outcome: Outcome, filename: str) -> None:

@@ -15,6 +15,7 @@ from dataclasses import dataclass, field
 
 from engine.dialects.calls import ArgList, Source, command_calls, occurrences
 from engine.dialects.edits import TextEdit
+from engine.dialects.era import Era
 from engine.syntax import ast
 
 
@@ -28,6 +29,9 @@ class Rule:
     apply: Callable[[Pass], None]
     before: str
     after: str
+    valid: tuple[str, str] = ("2001-01-01", "2013-09-27")  # first and last date of the old form
+    marker: bool = True  # a deck where it fires is dated by ``valid`` (see era.py)
+    changed: str | None = None  # an old default made explicit: the date the default changed
 
 
 @dataclass
@@ -48,6 +52,14 @@ class Loss:
     hint: str
 
 
+@dataclass(frozen=True)
+class DialectOptions:
+    """How to read a deck: its Python (2, as the reference ran it, or 3) and its era."""
+
+    python: int = 2
+    era: str | None = None  # an ISO date (``--era``, an .export's version): overrides the estimate
+
+
 @dataclass
 class Pass:
     """One parse of the deck that every rule looks at in turn."""
@@ -59,6 +71,8 @@ class Pass:
     deferred: int = 0
     losses: list[Loss] = field(default_factory=list)
     current_rule: str = ""
+    options: DialectOptions = field(default_factory=DialectOptions)
+    era: Era = field(default_factory=Era)
     _variables: set[str] | None = None
 
     def __post_init__(self) -> None:

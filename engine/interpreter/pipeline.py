@@ -16,12 +16,11 @@ from pathlib import Path
 
 from engine import catalog
 from engine.diagnostics import DeckError, Diagnostic, SourceText
-from engine.dialects import rewrite
+from engine.dialects import DialectOptions, parse_deck, rewrite
 from engine.interpreter.session import CommandEvent, Session
 from engine.interpreter.support import unsupported_constructs
 from engine.runtime import RunContext, TestOutcome
 from engine.syntax import ast
-from engine.syntax.parser import parse
 from engine.syntax.source import read_source
 
 
@@ -37,23 +36,25 @@ class CheckResult:
         return not any(d.is_error for d in self.diagnostics)
 
 
-def check_deck(path: Path, syntax_only: bool = False, strict_dialect: bool = False) -> CheckResult:
+def check_deck(path: Path, syntax_only: bool = False, strict_dialect: bool = False,
+               dialect: DialectOptions | None = None) -> CheckResult:
     """Parse (and unless ``syntax_only``, rewrite and validate) one deck.
 
-    ``strict_dialect`` refuses older syntax instead of rewriting it (``--dialect modern``).
+    ``strict_dialect`` refuses older syntax instead of rewriting it (``--dialect modern``);
+    ``dialect`` says which Python the deck is read as and, optionally, its era.
     """
     try:
         source = read_source(path)
     except DeckError as error:
         return CheckResult(path, None, None, error.diagnostics)
     try:
-        module = parse(source.text, str(path))
+        module, before = parse_deck(source.text, str(path), dialect)
     except DeckError as error:
         return CheckResult(path, source, None, error.diagnostics)
     module.encoding = source.encoding
     if syntax_only:
         return CheckResult(path, source, module)
-    module, notes = rewrite(module, strict=strict_dialect)
+    module, notes = rewrite(module, strict=strict_dialect, options=dialect, prelude=before)
     diagnostics = list(notes)
     diagnostics += unsupported_constructs(module)
     diagnostics += catalog.validate(module)
@@ -81,7 +82,8 @@ def run_deck(path: Path, units: dict[int, Path], results_path: Path,
     from engine.store.hdf5 import ResultsStore
 
     started = time.perf_counter()
-    checked = check_deck(path, strict_dialect=bool((options or {}).get("strict_dialect")))
+    checked = check_deck(path, strict_dialect=bool((options or {}).get("strict_dialect")),
+                         dialect=dialect_options(options))
     if not checked.ok:
         return RunResult(checked, "error", [], [], [], None, time.perf_counter() - started)
     assert checked.module is not None and checked.source is not None
@@ -120,6 +122,12 @@ def run_deck(path: Path, units: dict[int, Path], results_path: Path,
             store.close(status, error=error_text)
     return RunResult(checked, status, ctx.tests, ctx.messages, session.events, results_path,
                      time.perf_counter() - started, sources)
+
+
+def dialect_options(options: dict | None) -> DialectOptions:
+    """The run options ``python`` (2 or 3) and ``era`` (an ISO date) as DialectOptions."""
+    options = options or {}
+    return DialectOptions(python=int(options.get("python") or 2), era=options.get("era"))
 
 
 def _stop_softly_on_sigint(ctx: RunContext) -> Callable[[], None]:

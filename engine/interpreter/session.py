@@ -217,7 +217,25 @@ class Session:
 
     # ------------------------------------------------------------------ expressions
     def evaluator(self, names: dict[str, Any] | None = None) -> Evaluator:
-        return Evaluator(self.namespace if names is None else names, self._call_hook)
+        return Evaluator(self.namespace if names is None else names, self._call_hook,
+                         python=int(self.ctx.options.get("python") or 2),
+                         on_division=self._division_differs)
+
+    def _division_differs(self, node: ast.BinOp, left: int, right: int, used: object,
+                          other: object) -> None:
+        """W-PY2-DIVISION once per place: int / int gives different values in Python 2 and
+        3 (a division the upgrade could not prove to be between integers)."""
+        seen = self.ctx.options.setdefault("_divisions_reported", set())
+        if node.span in seen:
+            return
+        seen.add(node.span)
+        language = int(self.ctx.options.get("python") or 2)
+        self.ctx._emit(Diagnostic(
+            "W-PY2-DIVISION", f"{left} / {right} is {used!r} in Python {language}, the "
+            f"deck's language (Python {5 - language} gives {other!r}); {used!r} is used",
+            node.span, severity="warning",
+            hint="write // for floor division or a float (1./2) for true division; "
+                 "--python 3 reads the deck as Python 3"))
 
     def _call_hook(self, node: ast.Call, evaluator: Evaluator) -> Any:
         if not isinstance(node.func, ast.Name):
