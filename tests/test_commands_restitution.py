@@ -54,8 +54,8 @@ def transient() -> GeneralizedTransient:
     return GeneralizedTransient(basis=basis, chocs=[], columns=columns)
 
 
-def restore(**args):
-    ctx = RunContext(deck_path=Path("t.comm"), current_command="REST_GENE_PHYS")
+def restore(ctx: RunContext | None = None, **args):
+    ctx = ctx or RunContext(deck_path=Path("t.comm"), current_command="REST_GENE_PHYS")
     return rest_gene_phys({"RESU_GENE": transient(), "NOM_CHAM": ("DEPL", "VITE"), **args}, ctx)
 
 
@@ -100,7 +100,21 @@ def test_order_numbers_and_every_instant() -> None:
     assert "0, 10, 20, 30, …, 100" in error.value.diagnostics[0].hint
 
 
-def test_instant_outside_the_computed_interval() -> None:
+@pytest.mark.parametrize("interpol", ["LIN", "NON"])
+def test_instant_outside_the_computed_interval_restores_the_nearest_end(interpol) -> None:
+    """The reference's leniency: past the end (or before the start) the fields of the
+    nearest end are restored, with a warning; the instant asked for labels them."""
+    ctx = RunContext(deck_path=Path("t.comm"), current_command="REST_GENE_PHYS")
+    result = restore(ctx, INST=(0.5, 1.05, -0.2), INTERPOL=interpol)
+    assert dx_of_no1(result) == pytest.approx([0.25, 1.0, 0.0])  # q = t², ends 0 and 1
+    assert dx_of_no1(result, "VITE") == pytest.approx([1.0, 2.0, 0.0])
+    assert list(result.instants) == pytest.approx([0.5, 1.05, -0.2])
+    assert result.outside == (1.05, -0.2)
+    warnings = [m for m in ctx.messages if m.code == "W-REST-INST-OUTSIDE"]
+    assert len(warnings) == 1 and warnings[0].severity == "warning"
+    assert "1.05" in warnings[0].message and "-0.2" in warnings[0].message
+    assert "[0.0, 1.0]" in warnings[0].message
+    # inside the interval nothing changes: an unarchived instant is still an error
     with pytest.raises(DeckError) as error:
-        restore(INST=(1.5,), INTERPOL="LIN")
-    assert "outside the computed interval" in error.value.diagnostics[0].message
+        restore(INST=(0.25, 1.5), INTERPOL="NON")
+    assert error.value.diagnostics[0].code == "E-REST-INST"

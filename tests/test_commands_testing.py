@@ -384,3 +384,23 @@ def test_outcomes_land_in_the_real_results_store(tmp_path):
     assert len(rows) == len(ctx.tests) == 3
     assert [row["line"] for row in rows] == [212, 212, 212]
     assert rows[0]["value"] == ctx.tests[0].value and rows[1]["expected"] == 1.0
+
+
+def test_an_instant_restored_outside_the_transient_cannot_be_tested():
+    """REST_GENE_PHYS restores the nearest end past the transient (W-REST-INST-OUTSIDE);
+    the reference never tested such an instant, and TEST_RESU refuses to (E-TEST-OUTSIDE)."""
+    from engine.concepts import PhysicalTransient
+
+    fake = transient()
+    physical = PhysicalTransient(numbering=fake.numbering, instants=INSTANTS.copy(),
+                                 fields={"DEPL": fake.field("DEPL")},
+                                 outside=(float(INSTANTS[-1]),))
+    physical.name = "DYNATRAN"
+    ctx = run_resu(resu(RESULTAT=physical, INST=float(INSTANTS[0]), VALE_CALC=DX_NO1[0]))
+    assert [t.ok for t in ctx.tests] == [True]  # inside: tested as usual
+    code, message, _ = error_of(lambda: run_resu(resu(
+        RESULTAT=physical, INST=float(INSTANTS[-1]), VALE_CALC=DX_NO1[-1])))
+    assert code == "E-TEST-OUTSIDE" and "outside the computed transient" in message
+    code, _, _ = error_of(lambda: run_resu(resu(RESULTAT=physical, NUME_ORDRE=4,
+                                                VALE_CALC=DX_NO1[-1])))
+    assert code == "E-TEST-OUTSIDE"

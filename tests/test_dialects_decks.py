@@ -65,7 +65,25 @@ def _assert_identical(arrays: dict[str, np.ndarray], reference: dict[str, np.nda
         assert np.array_equal(arrays[key], value), key
 
 
-@pytest.mark.parametrize("deck", ["sdnd111_2002", "sdnd111_1995"])
+# The rules each old deck must fire: the constructs of its era.
+FIRED = {
+    "sdnd111_1995": {"affe-cham-no", "choc-noeu", "choc-frottement", "defi-valeur",
+                     "eval-expression", "formule-reel", "dtm-schema", "dtm-para-lame-flui",
+                     "rest-base-phys", "test-resu-vale"},
+    "sdnd111_2002": {"defi-valeur", "eval-expression", "formule-reel", "dtm-schema",
+                     "dtm-para-lame-flui", "rest-base-phys", "test-resu-vale",
+                     "macro-proj-base"},
+    "sdnd111_2008": {"py2-print", "py2-division", "macro-proj-base", "mode-iter-matrices",
+                     "dtm-schema", "dtm-matrices", "dtm-amor-modal", "dtm-excit",
+                     "dtm-para-lame-flui", "choc-frottement", "rest-base-phys",
+                     "test-resu-vale"},
+    "sdnd111_2011": {"py2-print", "macro-proj-base", "mode-iter-matrices", "excit-vect-asse",
+                     "dtm-para-lame-flui", "test-resu-vale"},
+    "sdnd111_2012": {"mode-iter-matrices", "excit-vect-asse", "test-resu-vale"},
+}
+
+
+@pytest.mark.parametrize("deck", sorted(FIRED))
 def test_old_deck_gives_the_modern_numbers_bit_for_bit(deck, modern, tmp_path):
     modern_result, modern_arrays = modern
     result = _run(DECKS / f"{deck}.comm", DECKS / f"{deck}.mail", tmp_path)
@@ -78,22 +96,22 @@ def test_old_deck_gives_the_modern_numbers_bit_for_bit(deck, modern, tmp_path):
     # the old deck was really rewritten: its notes name the rules
     fired = {d.message.split("rule '")[1].split("'")[0]
              for d in result.check.diagnostics if d.code == "I-DIALECT"}
-    assert {"defi-valeur", "eval-expression", "formule-reel", "dtm-schema",
-            "dtm-para-lame-flui", "rest-base-phys", "test-resu-vale"} <= fired
-    if deck == "sdnd111_1995":
-        assert {"affe-cham-no", "choc-noeu", "choc-frottement"} <= fired
-    else:
-        assert "macro-proj-base" in fired
+    assert FIRED[deck] <= fired, FIRED[deck] - fired
 
 
-def test_upgraded_text_runs_bit_identically(tmp_path):
-    deck = DECKS / "sdnd111_2002.comm"
-    original = _run(deck, DECKS / "sdnd111_2002.mail", tmp_path / "original")
-    modern_text, notes = upgrade_text(deck.read_text(encoding="utf-8"), str(deck))
+@pytest.mark.parametrize("deck", ["sdnd111_2002", "sdnd111_2008", "sdnd111_2011",
+                                  "sdnd111_2012"])
+def test_upgraded_text_runs_bit_identically(deck, tmp_path):
+    path = DECKS / f"{deck}.comm"
+    mesh = DECKS / f"{deck}.mail"
+    original = _run(path, mesh, tmp_path / "original")
+    modern_text, notes = upgrade_text(path.read_text(encoding="utf-8"), str(path))
     assert not any(n.is_error for n in notes)
+    # re-upgrading the upgraded text changes nothing, and says nothing
+    assert upgrade_text(modern_text, str(path)) == (modern_text, [])
     upgraded = tmp_path / "upgraded.comm"
     upgraded.write_text(modern_text, encoding="utf-8")
-    result = _run(upgraded, DECKS / "sdnd111_2002.mail", tmp_path / "upgraded")
+    result = _run(upgraded, mesh, tmp_path / "upgraded")
     assert not any(d.code == "I-DIALECT" for d in result.check.diagnostics)  # modern now
     _assert_identical(_arrays(result.results_path), _arrays(original.results_path))
     assert _tested(result) == _tested(original)
