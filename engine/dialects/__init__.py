@@ -113,7 +113,8 @@ def notes_of(outcome: Outcome, filename: str, strict: bool = False) -> list[Diag
         first = min(r for name in dated for r in outcome.fired[name])
         notes.append(Diagnostic(
             "I-DIALECT-ERA", f"rules whose defaults depend on the deck's era applied "
-            f"({', '.join(dated)}): the deck is {outcome.era.describe()}", lines.span(filename, *first), severity="info",
+            f"({', '.join(dated)}): the deck is {outcome.era.describe()}",
+            lines.span(filename, *first), severity="info",
             hint="give the deck's version with --era (e.g. --era 11.2 or --era 2012-06) if "
                  "this guess is wrong"))
     for name, regions in outcome.fired.items():
