@@ -1,7 +1,9 @@
 """What a dialect rule is, and the pass it works in.
 
-A ``Rule`` is data — a name, the versions it comes from, a one-line summary, an example
-before/after pair (used by its test and by ``docs/dialects.md``) — plus a function that
+A ``Rule`` is data — a name, the versions it comes from, the dates its old form was
+valid (``valid``: they date a deck where it fires, see era.py; ``changed``: for a rule
+writing out an old default, the date the default changed), a one-line summary, an
+example before/after pair (used by its test and by ``docs/dialects.md``) — plus a function that
 looks at one parsed pass of the deck and proposes edits. Each proposal is a group of
 edits that belong together (renaming a keyword and making an old default explicit, for
 example): the pass accepts the whole group or, when it would touch text that an earlier
