@@ -18,6 +18,7 @@ import h5py
 import numpy as np
 import pytest
 
+from engine import report
 from engine.dialects import upgrade_text
 from engine.interpreter.pipeline import run_deck
 
@@ -97,10 +98,25 @@ def test_old_deck_gives_the_modern_numbers_bit_for_bit(deck, modern, tmp_path):
     fired = {d.message.split("rule '")[1].split("'")[0]
              for d in result.check.diagnostics if d.code == "I-DIALECT"}
     assert FIRED[deck] <= fired, FIRED[deck] - fired
+    if deck == "sdnd111_2012":  # the run report lists the leniency it used, located
+        record = report.run_to_json(deck, result.status, result.events, result.tests,
+                                    result.check.diagnostics + result.messages)
+        leniencies = record["reading"]["leniencies"]
+        assert [item["code"] for item in leniencies] == ["W-REST-INST-OUTSIDE"]
+        assert leniencies[0]["at"].endswith("sdnd111_2012.comm:132:63")
+        assert "excit-vect-asse" in {r["rule"] for r in record["reading"]["rules"]}
 
 
-@pytest.mark.parametrize("deck", ["sdnd111_2002", "sdnd111_2008", "sdnd111_2011",
-                                  "sdnd111_2012"])
+@pytest.mark.parametrize("deck", ["sdnd111_2011", "sdnd111_2012", "sdnd111_1995"])
+def test_upgrade_round_trips(deck):
+    """Upgrading the upgraded text is a no-op; the run of the others is checked below."""
+    path = DECKS / f"{deck}.comm"
+    modern_text, notes = upgrade_text(path.read_text(encoding="utf-8"), str(path))
+    assert not any(n.is_error for n in notes) and modern_text != path.read_text("utf-8")
+    assert upgrade_text(modern_text, str(path)) == (modern_text, [])
+
+
+@pytest.mark.parametrize("deck", ["sdnd111_2002", "sdnd111_2008"])
 def test_upgraded_text_runs_bit_identically(deck, tmp_path):
     path = DECKS / f"{deck}.comm"
     mesh = DECKS / f"{deck}.mail"

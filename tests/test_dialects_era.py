@@ -155,16 +155,6 @@ def test_check_json_lists_every_rule_with_its_places_and_the_era(capsys):
     assert reading["era"] is not None and "macro-proj-base" in reading["era"]["message"]
 
 
-def test_run_json_lists_the_leniencies(tmp_path, capsys):
-    status = main(["run", "--json", "--out", str(tmp_path), str(DECKS / "sdnd111_2012.export")])
-    record = json.loads(capsys.readouterr().out)
-    assert status == 0
-    leniencies = record["reading"]["leniencies"]
-    assert [item["code"] for item in leniencies] == ["W-REST-INST-OUTSIDE"]
-    assert leniencies[0]["at"].endswith("sdnd111_2012.comm:132:63")
-    assert "excit-vect-asse" in {r["rule"] for r in record["reading"]["rules"]}
-
-
 def test_era_and_python_options(capsys, tmp_path):
     assert main(["check", "--era", "yesterday", str(DECKS / "sdnd111a.comm")]) == 2
     assert "E-CLI" in capsys.readouterr().err
