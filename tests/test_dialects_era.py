@@ -165,3 +165,27 @@ def test_era_and_python_options(capsys, tmp_path):
                     "               CHOC=_F(NOEUD_1='N1', RIGI_TAN=1.E6))\n", encoding="utf-8")
     assert main(["upgrade", "--era", "2008", str(deck)]) == 0
     assert "AMOR_TAN=0." in capsys.readouterr().out
+
+
+def test_mode_stat_inside_excit_moves_back_to_the_top_level():
+    text = ("T = DYNA_VIBRA(BASE_CALCUL='GENE', TYPE_CALCUL='TRAN', MATR_MASS=M,\n"
+            "               EXCIT=(_F(VECT_ASSE_GENE=F, MODE_STAT=S, MODE_CORR=C),\n"
+            "                      _F(VECT_ASSE_GENE=G, MODE_STAT=S)))\n")
+    out, notes = upgrade_text(text, "m.comm")
+    assert out == ("T = DYNA_VIBRA(BASE_CALCUL='GENE', TYPE_CALCUL='TRAN', MATR_MASS=M,\n"
+                   "               EXCIT=(_F(VECT_ASSE_GENE=F),\n"
+                   "                      _F(VECT_ASSE_GENE=G)),\n"
+                   "               MODE_STAT=S, MODE_CORR=C)\n")
+    assert [n.code for n in notes] == ["I-DIALECT"]
+    different = text.replace("_F(VECT_ASSE_GENE=G, MODE_STAT=S)", "_F(VECT_ASSE_GENE=G, "
+                             "MODE_STAT=S2)")
+    out, notes = upgrade_text(different, "m.comm")
+    loss = [n for n in notes if n.code == "E-DIALECT-LOSS"]
+    assert out == different and len(loss) == 1 and loss[0].path == "MODE_STAT"
+
+
+def test_old_field_names_become_the_short_ones():
+    text = ("P = REST_BASE_PHYS(RESU_GENE=T, NOM_CHAM=('DEPL', \"EFGE_ELNO_DEPL\"))\n"
+            "TEST_RESU(RESU=_F(RESULTAT=P, NOM_CHAM='SIEF_ELNO_ELGA', VALE=1.))\n")
+    out, _ = upgrade_text(text, "f.comm")
+    assert "NOM_CHAM=('DEPL', \"EFGE_ELNO\")" in out and "NOM_CHAM='SIEF_ELNO'" in out

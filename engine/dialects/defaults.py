@@ -196,3 +196,102 @@ PRECISION_RULE = Rule(
     marker=False,
     changed=PRECISION_CHANGED,
 )
+
+
+# ----------------------------------------------------------------------------- MODE_STAT
+
+_STATIC_MODES = ("MODE_STAT", "MODE_CORR")
+
+
+def _excit_mode_stat(step: Pass) -> None:
+    for call in step.calls("DYNA_TRAN_MODAL", "DYNA_VIBRA"):
+        args = step.args(call)
+        found: dict[str, list[tuple[ArgList, object]]] = {}
+        for occurrence in _occurrences(step, args, "EXCIT"):
+            for name in _STATIC_MODES:
+                arg = occurrence.get(name)
+                if arg is not None:
+                    found.setdefault(name, []).append((occurrence, arg))
+        if not found:
+            continue
+        edits: list[TextEdit] = []
+        moved: list[str] = []
+        dropped: dict[int, tuple[ArgList, list]] = {}
+        lost = False
+        for name, places in found.items():
+            texts = {occurrence.value_text(arg) for occurrence, arg in places}
+            top = args.get(name)
+            if len(texts) > 1 or (top is not None and {args.value_text(top)} != texts):
+                step.loss(f"EXCIT occurrences give different {name} values; the modern "
+                          f"{name} is one keyword of the command", places[0][1].value, name,
+                          hint=f"give one {name} at the top level of the command")
+                lost = True
+                continue
+            for occurrence, arg in places:  # one deletion per occurrence: adjacent runs merge
+                dropped.setdefault(id(occurrence), (occurrence, []))[1].append(arg)
+            if top is None:
+                moved.append(args.keyword(name, texts.pop()))
+        if lost:
+            continue
+        for occurrence, chosen in dropped.values():
+            edits += occurrence.delete(chosen)
+        if moved:
+            edits.append(args.append(", ".join(moved)))
+        step.propose(edits, call)
+
+
+MODE_STAT_RULE = Rule(
+    name="excit-mode-stat",
+    era="2011-06 → 2012-04 (versions 11.0.9 → 11.1.18)",
+    summary="DYNA_TRAN_MODAL / DYNA_VIBRA: MODE_STAT and MODE_CORR given inside EXCIT (their "
+            "place from 11.0.9 to 11.1.18) move back to the top level of the command",
+    apply=_excit_mode_stat,
+    before="T = DYNA_TRAN_MODAL(MATR_MASS=M,\n"
+           "                    EXCIT=_F(VECT_ASSE=F, ACCE=A, MULT_APPUI='OUI', "
+           "MODE_STAT=MSTA))\n",
+    after="T = DYNA_TRAN_MODAL(MATR_MASS=M,\n"
+          "                    EXCIT=_F(VECT_ASSE=F, ACCE=A, MULT_APPUI='OUI'),\n"
+          "                    MODE_STAT=MSTA)\n",
+    valid=("2011-06-01", "2012-04-18"),
+)
+
+
+# ----------------------------------------------------------------------------- field names
+
+# The field names shortened between 10.3.6 (2011-01-14) and 11.0 (dialects.md §2.5).
+FIELD_NAMES = {
+    "SIEF_ELNO_ELGA": "SIEF_ELNO", "SIGM_ELNO_DEPL": "SIGM_ELNO",
+    "SIEF_NOEU_ELGA": "SIEF_NOEU", "EPSI_ELNO_DEPL": "EPSI_ELNO",
+    "EFGE_ELNO_DEPL": "EFGE_ELNO", "VARI_ELNO_ELGA": "VARI_ELNO",
+    "SIEF_ELGA_DEPL": "SIEF_ELGA", "SIPO_ELNO_DEPL": "SIPO_ELNO",
+}
+_FIELD_COMMANDS = ("REST_GENE_PHYS", "REST_BASE_PHYS", "TEST_RESU", "IMPR_RESU", "CREA_CHAMP")
+
+
+def _field_names(step: Pass) -> None:
+    for call in step.calls(*_FIELD_COMMANDS):
+        edits: list[TextEdit] = []
+        for keyword in ast.walk(call):
+            if not (isinstance(keyword, ast.Keyword) and keyword.name == "NOM_CHAM"):
+                continue
+            values = keyword.value.elts if isinstance(keyword.value, ast.Tuple | ast.List) \
+                else [keyword.value]
+            for value in values:
+                if isinstance(value, ast.Constant) and value.value in FIELD_NAMES:
+                    start, end = step.region(value)
+                    quote = step.text[start]
+                    edits.append(TextEdit(start, end, quote + FIELD_NAMES[value.value] + quote))
+        step.propose(edits, call)
+
+
+FIELD_NAMES_RULE = Rule(
+    name="field-names",
+    era="≤ 2011 (versions ≤ 10.3)",
+    summary="NOM_CHAM values of the old field names (SIGM_ELNO_DEPL, SIEF_ELNO_ELGA, "
+            "EFGE_ELNO_DEPL…) become the short modern ones (SIGM_ELNO, SIEF_ELNO, EFGE_ELNO…) "
+            "in REST_GENE_PHYS, TEST_RESU, IMPR_RESU and CREA_CHAMP",
+    apply=_field_names,
+    before="PHYS = REST_GENE_PHYS(RESU_GENE=T, NOM_CHAM=('DEPL', 'SIGM_ELNO_DEPL'))\n",
+    after="PHYS = REST_GENE_PHYS(RESU_GENE=T, NOM_CHAM=('DEPL', 'SIGM_ELNO'))\n",
+    valid=("2002-11-27", "2011-02-02"),
+)

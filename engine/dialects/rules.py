@@ -16,7 +16,14 @@ from engine.dialects.commands import (
     MODE_ITER_RULE,
     REST_BASE_PHYS_RULE,
 )
-from engine.dialects.defaults import AMOR_TAN_RULE, PRECISION_RULE, STOCKAGE_RULE, VECT_ASSE_RULE
+from engine.dialects.defaults import (
+    AMOR_TAN_RULE,
+    FIELD_NAMES_RULE,
+    MODE_STAT_RULE,
+    PRECISION_RULE,
+    STOCKAGE_RULE,
+    VECT_ASSE_RULE,
+)
 from engine.dialects.division import DIVISION_RULE
 from engine.dialects.dynamics import (
     AMOR_MODAL_RULE,
@@ -86,6 +93,7 @@ RULES: tuple[Rule, ...] = tuple(_dated(rule) for rule in (
     PARA_LAME_FLUI_RULE,
     EXCIT_RULE,
     VECT_ASSE_RULE,
+    MODE_STAT_RULE,
     ETAT_INIT_RULE,
     ARCHIVAGE_RULE,
     CHOC_NODES_RULE,
@@ -93,6 +101,7 @@ RULES: tuple[Rule, ...] = tuple(_dated(rule) for rule in (
     AMOR_TAN_RULE,
     STOCKAGE_RULE,
     PRECISION_RULE,
+    FIELD_NAMES_RULE,
     TEST_RESU_RULE,
     TEST_FONCTION_RULE,
 ))
