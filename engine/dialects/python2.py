@@ -73,7 +73,8 @@ class TextRule:
 PRINT = TextRule(
     "py2-print", PYTHON2_ERA,
     "the print statement `print a, b` becomes the call `print(a, b)` (the same output: items "
-    "separated by blanks); a bare `print` becomes `print()`",
+    "separated by blanks); a bare `print` becomes `print()`, `print >>f, x` becomes "
+    "`print(x, file=f)`",
     "print 'frequency', F1\nprint\n", "print('frequency', F1)\nprint()\n")
 EXCEPT = TextRule(
     "py2-except", PYTHON2_ERA, "`except X, e:` becomes `except X as e:`",
@@ -302,7 +303,9 @@ def _statement(statement: list[Token], text: str, add) -> None:
         colon = _depth0(statement, ":")
         if commas and colon and commas[0] < colon[0]:
             comma = statement[commas[0]]
-            add(EXCEPT, [TextEdit(comma.start, comma.end, " as")], (head.start, comma.end))
+            spaced = comma.end < len(text) and text[comma.end] in " \t"
+            add(EXCEPT, [TextEdit(comma.start, comma.end, " as" if spaced else " as ")],
+                (head.start, comma.end))
     elif head.text == "raise":
         commas = _depth0(statement, ",")
         if len(commas) == 1 and commas[0] > 1:
@@ -335,7 +338,8 @@ def _print(statement: list[Token], text: str, add) -> None:
     inner_end = last.end
     trailing = last.kind == "OP" and last.text == "," and last.depth == head.depth
     if first.kind == "OP" and first.text == ">>":
-        return  # print >>f, x: left to the parser (no deck of the suite uses it)
+        _print_to_file(statement, text, add)
+        return
     gap_end = first.start
     edits = [TextEdit(head.end, gap_end, "(", (head.start, gap_end))]
     if trailing:
@@ -343,3 +347,26 @@ def _print(statement: list[Token], text: str, add) -> None:
     else:
         edits.append(TextEdit(inner_end, inner_end, ")", (head.start, inner_end)))
     add(PRINT, edits, (head.start, inner_end))
+
+
+def _print_to_file(statement: list[Token], text: str, add) -> None:
+    """``print >>f, a, b`` → ``print(a, b, file=f)`` (no deck of the 2013 suite has one)."""
+    head, arrow = statement[0], statement[1]
+    commas = _depth0(statement, ",")
+    last = statement[-1]
+    if not commas or len(statement) < 3:
+        return
+    comma = statement[commas[0]]
+    target = text[statement[2].start:comma.start].strip()
+    if commas[-1] == len(statement) - 1 and len(commas) > 1:
+        tail = ", end=' '"
+        inner_end = statement[commas[-1]].start
+    else:
+        tail = ""
+        inner_end = last.end
+    body_start = statement[commas[0] + 1].start if commas[0] + 1 < len(statement) else None
+    if body_start is None:
+        return
+    body = text[body_start:inner_end]
+    add(PRINT, [TextEdit(head.end, last.end, f"({body}{tail}, file={target})",
+                         (head.start, last.end))], (head.start, last.end))
