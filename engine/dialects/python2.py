@@ -351,7 +351,7 @@ def _print(statement: list[Token], text: str, add) -> None:
 
 def _print_to_file(statement: list[Token], text: str, add) -> None:
     """``print >>f, a, b`` → ``print(a, b, file=f)`` (no deck of the 2013 suite has one)."""
-    head, arrow = statement[0], statement[1]
+    head = statement[0]
     commas = _depth0(statement, ",")
     last = statement[-1]
     if not commas or len(statement) < 3:
