@@ -170,3 +170,30 @@ def test_the_2008_deck_needs_python2_division():
     read_as_3 = check_deck(deck, dialect=PYTHON3)
     assert not read_as_3.ok
     assert read_as_3.diagnostics[0].code == "E-PY2"  # its print statements, first
+
+
+# ----------------------------------------------------------------------------- robustness
+
+from hypothesis import HealthCheck, given, settings  # noqa: E402
+from hypothesis import strategies as st  # noqa: E402
+
+PY2_SNIPPETS = st.sampled_from([
+    "print ", "print >>", "except ", "raise ", ", e:", "0755", "07", "10L", "<>", "`",
+    "'\\N'", "u'\\N{A}'", "ur'", "xrange(", "\n", "\n    ", "(", ")", ",", ":", ";", "'",
+    '"', "#", "\\\n", "x", " ", "=", "if x: ", "try:\n", "1/2", "N/2",
+])
+
+
+@settings(max_examples=200, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(st.lists(PY2_SNIPPETS, max_size=30).map("".join))
+def test_python2_reading_only_ever_gives_located_diagnostics(text):
+    """Whatever the text, the pre-pass + parse + rewrite give a tree or DeckError, located
+    in the user's text (never a traceback, never an internal-error code)."""
+    try:
+        module, before = parse_deck(text, "fuzz")
+        rewrite(module, prelude=before)
+    except DeckError as error:
+        lines = text.count("\n") + 2
+        for diagnostic in error.diagnostics:
+            assert "INTERNAL" not in diagnostic.code, diagnostic.message
+            assert diagnostic.span is not None and 1 <= diagnostic.span.line <= lines

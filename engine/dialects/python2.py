@@ -197,6 +197,10 @@ def propose(text: str) -> tuple[list[TextEdit], dict[str, list[tuple[int, int]]]
     fired: dict[str, list[tuple[int, int]]] = {}
 
     def add(rule: TextRule, new_edits: list[TextEdit], where: tuple[int, int]) -> None:
+        # two constructs touching the same text (only in broken text): the first one wins,
+        # and the parser reports what is left
+        if any(new.conflicts_with(old) for new in new_edits for old in edits):
+            return
         edits.extend(new_edits)
         fired.setdefault(rule.name, []).append(where)
 
@@ -293,6 +297,8 @@ def _depth0(statement: list[Token], text: str) -> list[int]:
 
 
 def _statement(statement: list[Token], text: str, add) -> None:
+    if not statement:
+        return
     head = statement[0]
     if head.kind != "NAME":
         return
