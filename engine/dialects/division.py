@@ -108,7 +108,7 @@ def _operator_position(step: Pass, node: ast.BinOp) -> int | None:
 
 
 def _division(step: Pass) -> None:
-    if step.options.python != 2:
+    if step.options.python != 2 or "/" not in step.text:
         return
     integers = integer_names(step.module)
     for node in ast.walk(step.module):

@@ -181,8 +181,15 @@ def _inside_lambda(tokens_so_far: list[Token]) -> bool:
     return any(t.kind == "NAME" and t.text == "lambda" and t.depth == 0 for t in tokens_so_far)
 
 
+# Text without any of these cannot hold a Python 2 construct: the scan is skipped.
+_MAYBE_PYTHON2 = re.compile(r"\b(?:print|except|raise|xrange|unicode|long)\b|<>|`"
+                            r"|(?<![\w.])(?<![eE][-+])0\d|\d[lL]\b|\\[NuU]|\b[uU][rR]['\"]")
+
+
 def prepass(text: str) -> Prepass:
     """Rewrite the Python 2 constructs of ``text``; see the module docstring."""
+    if _MAYBE_PYTHON2.search(text) is None:
+        return Prepass(text, text, None)
     edits, fired = propose(text)
     if not edits:
         return Prepass(text, text, None)

@@ -15,7 +15,7 @@ from __future__ import annotations
 from collections.abc import Callable
 from dataclasses import dataclass, field
 
-from engine.dialects.calls import ArgList, Source, command_calls, occurrences
+from engine.dialects.calls import ArgList, Source, command_calls_any, occurrences
 from engine.dialects.edits import TextEdit
 from engine.dialects.era import Era
 from engine.syntax import ast
@@ -76,6 +76,7 @@ class Pass:
     options: DialectOptions = field(default_factory=DialectOptions)
     era: Era = field(default_factory=Era)
     _variables: set[str] | None = None
+    _calls: dict[str, list[tuple[int, ast.Call]]] | None = None
 
     def __post_init__(self) -> None:
         self.source = Source(self.text)
@@ -83,7 +84,19 @@ class Pass:
     # ------------------------------------------------------------------- reading
 
     def calls(self, *names: str) -> list[ast.Call]:
-        return list(command_calls(self.module, set(names)))
+        """Every call of the commands ``names``, in the order of a walk of the deck.
+
+        The deck is walked once per pass (every rule asks), not once per rule.
+        """
+        if self._calls is None:
+            index: dict[str, list[tuple[int, ast.Call]]] = {}
+            for number, node in enumerate(command_calls_any(self.module)):
+                index.setdefault(node.func.id, []).append((number, node))
+            self._calls = index
+        if len(names) == 1:
+            return [call for _, call in self._calls.get(names[0], ())]
+        found = [item for name in set(names) for item in self._calls.get(name, ())]
+        return [call for _, call in sorted(found, key=lambda item: item[0])]
 
     def args(self, owner: ast.Call | ast.Dict) -> ArgList:
         return ArgList(owner, self.source)
