@@ -349,6 +349,10 @@ def _run_one(deck_argument: Path, args: argparse.Namespace, colour: bool):
             print(render(diagnostic, sources, colour=colour), file=sys.stderr)
         if result.tests:
             print(report.format_test_report(result.tests, colour=colour))
+        reading = report.format_reading(report.reading_summary(
+            result.check.diagnostics + result.messages))
+        if reading and not args.quiet:
+            print(reading)
         where = f"; results in {result.results_path}" if result.results_path else ""
         print(f"{deck}: {result.status.upper()} in {report.format_duration(result.seconds)}"
               f"{where}")

@@ -349,6 +349,27 @@ def reading_summary(diagnostics: Iterable[Diagnostic], dialect: Any = None) -> d
     return summary
 
 
+def format_reading(summary: dict[str, Any]) -> str:
+    """How the deck was read, for the terminal: the rules applied (each with its first
+    places) and the leniencies used; empty for a modern deck that needed none."""
+    lines: list[str] = []
+    if summary["rules"]:
+        lines.append(f"read as its own version ran it: {len(summary['rules'])} rewrite "
+                     "rule(s) applied (ressort upgrade shows the modern deck)")
+        for rule in summary["rules"]:
+            places = rule["places"]
+            shown = ", ".join(places[:3]) + (f" and {len(places) - 3} more"
+                                             if len(places) > 3 else "")
+            lines.append(f"  {rule['rule']:<24} {shown}")
+    if summary.get("era"):
+        lines.append(f"  dated: {summary['era']['message']}")
+    if summary["leniencies"]:
+        lines.append(f"{len(summary['leniencies'])} leniency(ies) of the reference used:")
+        for item in summary["leniencies"]:
+            lines.append(f"  {item['code']:<24} {item['at']}")
+    return "\n".join(lines)
+
+
 # ----------------------------------------------------------------------------- JUnit XML
 
 

@@ -189,3 +189,15 @@ def test_old_field_names_become_the_short_ones():
             "TEST_RESU(RESU=_F(RESULTAT=P, NOM_CHAM='SIEF_ELNO_ELGA', VALE=1.))\n")
     out, _ = upgrade_text(text, "f.comm")
     assert "NOM_CHAM=('DEPL', \"EFGE_ELNO\")" in out and "NOM_CHAM='SIEF_ELNO'" in out
+
+
+def test_the_terminal_report_says_how_the_deck_was_read():
+    from engine.interpreter.pipeline import check_deck
+    from engine.report import format_reading, reading_summary
+
+    checked = check_deck(DECKS / "sdnd111_2008.comm")
+    text = format_reading(reading_summary(checked.diagnostics))
+    assert "rewrite rule(s) applied" in text
+    assert "py2-print" in text and "sdnd111_2008.comm:44:1" in text
+    assert "dated: " in text and "leniency" not in text
+    assert format_reading(reading_summary(check_deck(DECKS / "sdnd111a.comm").diagnostics)) == ""
