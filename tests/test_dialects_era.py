@@ -199,5 +199,6 @@ def test_the_terminal_report_says_how_the_deck_was_read():
     text = format_reading(reading_summary(checked.diagnostics))
     assert "rewrite rule(s) applied" in text
     assert "py2-print" in text and "sdnd111_2008.comm:44:1" in text
-    assert "dated: " in text and "leniency" not in text
+    assert "dated: " in text
+    assert "1 leniency(ies)" in text and "W-PY2-DIVISION" in text  # its 1/2, kept as 0
     assert format_reading(reading_summary(check_deck(DECKS / "sdnd111a.comm").diagnostics)) == ""

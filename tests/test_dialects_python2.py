@@ -128,8 +128,10 @@ def test_integer_inference():
     ("X = 1 / \\\n    2  # 1/2 here\n", "X = 1 // \\\n    2  # 1/2 here\n"),
 ])
 def test_division_rule(before, after):
-    out, _ = upgrade_text(before, "d.comm")
+    out, notes = upgrade_text(before, "d.comm")
     assert out == after
+    warned = [n for n in notes if n.code == "W-PY2-DIVISION"]
+    assert len(warned) == (1 if before.startswith(("X = 1/2", "X = 1 /")) else 0)
     assert upgrade_text(before, "d.comm", options=PYTHON3)[0] == before
 
 
@@ -150,13 +152,16 @@ DYNAMIC = ("DEBUT()\n"
 
 
 def test_integer_division_follows_the_decks_python(tmp_path):
-    """Python 2 (default): floors, with a located warning where Python 3 differs; the
-    literal 1/3 became 1//3 in the text (no warning: the upgrade shows it)."""
+    """Python 2 (default): floors, with a located warning where Python 3 differs: at run
+    time for N/2 (a parameter), at check time for the literal 1/3 (written 1//3)."""
     result = _run(tmp_path, DYNAMIC.format(a=3, b=4, c=0), 2)
     assert result.status == "ok", [m.message for m in result.messages]
     warned = [m for m in result.messages if m.code == "W-PY2-DIVISION"]
     assert len(warned) == 1 and (warned[0].span.line, warned[0].span.col) == (3, 12)
     assert "7 / 2 is 3 in Python 2" in warned[0].message and "3.5" in warned[0].message
+    static = [d for d in result.check.diagnostics if d.code == "W-PY2-DIVISION"]
+    assert [(d.span.line, d.span.col) for d in static] == [(6, 5)]
+    assert "1/3 is 0 in Python 2" in static[0].message
     result = _run(tmp_path, DYNAMIC.format(a=3.5, b=4.0, c=1 / 3), 3)
     assert result.status == "ok", [m.message for m in result.messages]
     warned = [m for m in result.messages if m.code == "W-PY2-DIVISION"]

@@ -39,7 +39,10 @@ def test_rule_example(rule):
     if rule.after == rule.before:
         assert codes == {"E-DIALECT-LOSS"}
     else:
-        assert codes == ({"I-DIALECT", "I-DIALECT-ERA"} if rule.changed else {"I-DIALECT"})
+        expected = {"I-DIALECT", "I-DIALECT-ERA"} if rule.changed else {"I-DIALECT"}
+        if rule.name == "py2-division":  # its example has 1/3: the Python 2 value, warned
+            expected.add("W-PY2-DIVISION")
+        assert codes == expected
         assert all(rule.name in n.message and n.severity == "info" for n in notes
                    if n.code == "I-DIALECT")
 

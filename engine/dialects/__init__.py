@@ -136,9 +136,9 @@ def notes_of(outcome: Outcome, filename: str, strict: bool = False) -> list[Diag
             notes.append(Diagnostic(
                 "I-DIALECT", f"older syntax rewritten ({era}, rule '{name}', {where}): "
                 f"{summary}", lines.span(filename, *first), severity="info", notes=also))
-    for rule_name, message, region, keyword, hint in outcome.losses:
+    for rule_name, message, region, keyword, hint, code, severity in outcome.losses:
         notes.append(Diagnostic(
-            "E-DIALECT-LOSS", f"{message} (rule '{rule_name}')", lines.span(filename, *region),
-            hint=hint, severity="error", path=keyword))
+            code, f"{message} (rule '{rule_name}')", lines.span(filename, *region),
+            hint=hint, severity=severity, path=keyword or None))
     notes.sort(key=lambda d: (d.span.line, d.span.col) if d.span else (0, 0))
     return notes

@@ -119,7 +119,37 @@ def _division(step: Pass) -> None:
         position = _operator_position(step, node)
         if position is None:
             continue
-        step.propose([TextEdit(position, position + 1, "//")], node)
+        if step.propose([TextEdit(position, position + 1, "//")], node):
+            _warn_if_different(step, node)
+
+
+def _literal_int(node: ast.Expr) -> int | None:
+    """The value of an integer expression made of literals only (``8``, ``-1``, ``2*3``)."""
+    if isinstance(node, ast.Constant) and type(node.value) is int:
+        return node.value
+    if isinstance(node, ast.UnaryOp) and node.op in ("-", "+"):
+        value = _literal_int(node.operand)
+        return None if value is None else (-value if node.op == "-" else value)
+    if isinstance(node, ast.BinOp) and node.op in ("+", "-", "*"):
+        left, right = _literal_int(node.left), _literal_int(node.right)
+        if left is None or right is None:
+            return None
+        return left + right if node.op == "+" else left - right if node.op == "-" \
+            else left * right
+    return None
+
+
+def _warn_if_different(step: Pass, node: ast.BinOp) -> None:
+    """W-PY2-DIVISION where the literal ratio has a different value in Python 3 (``1/3``
+    is 0 here, 0.333… there): the rewrite keeps the Python 2 value, visibly."""
+    left, right = _literal_int(node.left), _literal_int(node.right)
+    if left is None or right is None or right == 0 or left % right == 0:
+        return
+    step.warn("W-PY2-DIVISION", f"{step.text_of(node)} is {left // right} in Python 2, the "
+              f"deck's language ({left / right!r} in Python 3); written //, the Python 2 "
+              "value is used", node,
+              hint=f"write {left}./{right} for true division, or read the deck as Python 3 "
+                   "with --python 3")
 
 
 DIVISION_RULE = Rule(

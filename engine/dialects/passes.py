@@ -34,7 +34,9 @@ class Outcome:
     module: ast.Module
     chain: EditChain
     fired: dict[str, list[tuple[int, int]]] = field(default_factory=dict)
-    losses: list[tuple[str, str, tuple[int, int], str, str]] = field(default_factory=list)
+    # (rule, message, region, keyword, hint, code, severity)
+    losses: list[tuple[str, str, tuple[int, int], str, str, str, str]] = field(
+        default_factory=list)
     passes: int = 0
     era: Era = field(default_factory=Era)
 
@@ -74,7 +76,8 @@ def run_rules(module: ast.Module, filename: str, rules: Sequence[Rule],
             key = (loss.message, where)
             if key not in seen_losses:
                 seen_losses.add(key)
-                outcome.losses.append((loss.rule, loss.message, where, loss.keyword, loss.hint))
+                outcome.losses.append((loss.rule, loss.message, where, loss.keyword, loss.hint,
+                                       loss.code, loss.severity))
         if not step.accepted:
             if step.deferred:
                 raise _internal(filename, "rules deferred edits but none was applied")

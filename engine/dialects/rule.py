@@ -52,6 +52,8 @@ class Loss:
     where: tuple[int, int]
     keyword: str
     hint: str
+    code: str = "E-DIALECT-LOSS"
+    severity: str = "error"  # 'warning' for what a rule tells without stopping
 
 
 @dataclass(frozen=True)
@@ -147,6 +149,13 @@ class Pass:
              hint: str) -> None:
         region = where if isinstance(where, tuple) else self.region(where)
         self.losses.append(Loss(self.current_rule, message, region, keyword, hint))
+
+    def warn(self, code: str, message: str, where: ast.Node | tuple[int, int],
+             hint: str) -> None:
+        """A located warning about the rewrite (the deck still runs)."""
+        region = where if isinstance(where, tuple) else self.region(where)
+        self.losses.append(Loss(self.current_rule, message, region, "", hint, code,
+                                "warning"))
 
     @property
     def edits(self) -> list[TextEdit]:
