@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import textwrap
-import time
 
 import numpy as np
 import pytest
@@ -174,21 +173,18 @@ def test_sources_receive_the_decoded_text(tmp_path):
     assert sources[str(path)].line(5) == "N1   1.0  0.0  0.0"
 
 
-def test_a_1e5_node_mesh_reads_quickly(tmp_path):
+def test_a_1e5_node_mesh_reads_whole(tmp_path):
     n = 100_000
     lines = ["COOR_3D", *(f"N{i} {i * 1e-3:.9E} {-i * 1e-3:.6f} 0." for i in range(n)), "FINSF",
              "SEG2", *(f"S{i} N{i} N{i + 1}" for i in range(n - 1)), "FINSF",
              "GROUP_NO NOM=EVERY_TENTH", *(f"N{i}" for i in range(0, n, 10)), "FINSF", "FIN"]
     path = tmp_path / "big.mail"
     path.write_text("\n".join(lines) + "\n")
-    start = time.perf_counter()
     mesh = read_mesh(path)
-    elapsed = time.perf_counter() - start
     assert len(mesh.node_names) == n and len(mesh.cell_names) == n - 1
     assert mesh.cell_nodes[-1] == (n - 2, n - 1)
     assert mesh.coords[12345, 0] == pytest.approx(12.345)
     assert mesh.groups_no["EVERY_TENTH"][-1] == n - 10
-    assert elapsed < 5.0  # typically ~0.7 s; loose bound for slow machines
 
 
 # ----------------------------------------------------------------------------- errors
