@@ -1,7 +1,9 @@
 """What a dialect rule is, and the pass it works in.
 
-A ``Rule`` is data — a name, the versions it comes from, a one-line summary, an example
-before/after pair (used by its test and by ``docs/dialects.md``) — plus a function that
+A ``Rule`` is data — a name, the versions it comes from, the dates its old form was
+valid (``valid``: they date a deck where it fires, see era.py; ``changed``: for a rule
+writing out an old default, the date the default changed), a one-line summary, an
+example before/after pair (used by its test and by ``docs/dialects.md``) — plus a function that
 looks at one parsed pass of the deck and proposes edits. Each proposal is a group of
 edits that belong together (renaming a keyword and making an old default explicit, for
 example): the pass accepts the whole group or, when it would touch text that an earlier
@@ -13,8 +15,9 @@ from __future__ import annotations
 from collections.abc import Callable
 from dataclasses import dataclass, field
 
-from engine.dialects.calls import ArgList, Source, command_calls, occurrences
+from engine.dialects.calls import ArgList, Source, command_calls_any, occurrences
 from engine.dialects.edits import TextEdit
+from engine.dialects.era import Era
 from engine.syntax import ast
 
 
@@ -28,6 +31,9 @@ class Rule:
     apply: Callable[[Pass], None]
     before: str
     after: str
+    valid: tuple[str, str] = ("2001-01-01", "2013-09-27")  # first and last date of the old form
+    marker: bool = True  # a deck where it fires is dated by ``valid`` (see era.py)
+    changed: str | None = None  # an old default made explicit: the date the default changed
 
 
 @dataclass
@@ -46,6 +52,16 @@ class Loss:
     where: tuple[int, int]
     keyword: str
     hint: str
+    code: str = "E-DIALECT-LOSS"
+    severity: str = "error"  # 'warning' for what a rule tells without stopping
+
+
+@dataclass(frozen=True)
+class DialectOptions:
+    """How to read a deck: its Python (2, as the reference ran it, or 3) and its era."""
+
+    python: int = 2
+    era: str | None = None  # an ISO date (``--era``, an .export's version): overrides the estimate
 
 
 @dataclass
@@ -59,7 +75,10 @@ class Pass:
     deferred: int = 0
     losses: list[Loss] = field(default_factory=list)
     current_rule: str = ""
+    options: DialectOptions = field(default_factory=DialectOptions)
+    era: Era = field(default_factory=Era)
     _variables: set[str] | None = None
+    _calls: dict[str, list[tuple[int, ast.Call]]] | None = None
 
     def __post_init__(self) -> None:
         self.source = Source(self.text)
@@ -67,7 +86,19 @@ class Pass:
     # ------------------------------------------------------------------- reading
 
     def calls(self, *names: str) -> list[ast.Call]:
-        return list(command_calls(self.module, set(names)))
+        """Every call of the commands ``names``, in the order of a walk of the deck.
+
+        The deck is walked once per pass (every rule asks), not once per rule.
+        """
+        if self._calls is None:
+            index: dict[str, list[tuple[int, ast.Call]]] = {}
+            for number, node in enumerate(command_calls_any(self.module)):
+                index.setdefault(node.func.id, []).append((number, node))
+            self._calls = index
+        if len(names) == 1:
+            return [call for _, call in self._calls.get(names[0], ())]
+        found = [item for name in set(names) for item in self._calls.get(name, ())]
+        return [call for _, call in sorted(found, key=lambda item: item[0])]
 
     def args(self, owner: ast.Call | ast.Dict) -> ArgList:
         return ArgList(owner, self.source)
@@ -118,6 +149,13 @@ class Pass:
              hint: str) -> None:
         region = where if isinstance(where, tuple) else self.region(where)
         self.losses.append(Loss(self.current_rule, message, region, keyword, hint))
+
+    def warn(self, code: str, message: str, where: ast.Node | tuple[int, int],
+             hint: str) -> None:
+        """A located warning about the rewrite (the deck still runs)."""
+        region = where if isinstance(where, tuple) else self.region(where)
+        self.losses.append(Loss(self.current_rule, message, region, "", hint, code,
+                                "warning"))
 
     @property
     def edits(self) -> list[TextEdit]:
