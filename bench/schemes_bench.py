@@ -1,7 +1,8 @@
 """Nanoseconds per step of every time scheme, beside EULER, in one run.
 
 Run: ``python bench/schemes_bench.py [--quick]``. Not a test: the figures depend on the
-machine. Compiled kernels only (numba); each figure is the best of three runs, warm.
+machine. Compiled kernels only (numba); each figure is the best of three warm runs
+of at least a quarter of a second, less the fixed cost of a run.
 Cases: the seed (SDND111 run 1: one mode, one fluid choc), the seed without its choc
 (for the schemes that refuse a fluid film or any choc), and chains of 10 and 100 modes
 with 1 or 10 chocs — dry chocs with friction (every scheme but NEWMARK takes them) and
@@ -17,12 +18,15 @@ import argparse
 import dataclasses
 import time
 
+import numpy as np
+
 from engine.numerics.cases import chain_problem, seed_problem
 from engine.numerics.driver import run_transient
 from engine.numerics.schemes.driver import run_scheme
 from engine.numerics.schemes.setup import SchemeSettings
 from engine.numerics.timestep import problem_limit_period
 
+MIN_SECONDS = 0.25
 SCHEMES = ("EULER", "NEWMARK", "DEVOGE", "RUNGE_KUTTA_54", "RUNGE_KUTTA_32",
            "ADAPT_ORDRE2", "ADAPT_ORDRE1")
 
@@ -52,19 +56,25 @@ def run_once(scheme: str, problem, chosen: SchemeSettings | None) -> tuple[float
 
 
 def measure(scheme: str, problem) -> tuple[float, float]:
-    """(ns per step, evaluations per step): the difference between a run over the span
-    and a run over twice the span, best of three each, so that the fixed cost of a run
-    (packing the problem, allocating the buffers) is not counted in the steps."""
-    longer = dataclasses.replace(problem, n_steps=2 * problem.n_steps)
-    timings = []
-    for case in (problem, longer):
+    """(ns per step, evaluations per step).
+
+    The span is doubled until a run lasts at least ``MIN_SECONDS``; the figure is the best
+    of three such runs minus the fixed cost of a run (packing the problem, allocating the
+    buffers), itself the best of three runs of one step.
+    """
+    def best(case) -> tuple[float, int, int]:
         chosen = None if scheme == "EULER" else settings(scheme, case)
         run_once(scheme, case, chosen)  # load the compiled code, warm the caches
-        timings.append(min((run_once(scheme, case, chosen) for _ in range(3)),
-                           key=lambda r: r[0]))
-    (t1, s1, e1), (t2, s2, e2) = timings
-    steps = max(s2 - s1, 1)
-    return max(t2 - t1, 0.0) / steps * 1e9, (e2 - e1) / steps
+        return min((run_once(scheme, case, chosen) for _ in range(3)), key=lambda r: r[0])
+
+    fixed = best(dataclasses.replace(problem, n_steps=1))[0]
+    case = problem
+    while True:
+        seconds, steps, evaluations = best(case)
+        if seconds >= MIN_SECONDS or case.n_steps >= 1024 * problem.n_steps:
+            break
+        case = dataclasses.replace(case, n_steps=2 * case.n_steps)
+    return max(seconds - fixed, 0.0) / max(steps, 1) * 1e9, evaluations / max(steps, 1)
 
 
 def dry(problem):
@@ -75,15 +85,16 @@ def dry(problem):
 
 def cases(quick: bool):
     scale = 0.2 if quick else 1.0
-    seed_steps = int(200_000 * scale)
-    seed = seed_problem(1, t_end=seed_steps * 1e-5)
+    seed_steps = int(20_000 * scale)
+    table = np.arange(0.0, 400.0, 0.0025)  # the seed's table, long enough for any span
+    seed = seed_problem(1, t_end=seed_steps * 1e-5, abscissae=table)
     yield "seed: 1 mode, 1 fluid choc", seed
     yield "seed without its choc", dataclasses.replace(seed, chocs=[])
     for modes in (10, 100):
-        steps = max(2_000, int(scale * 1_000_000 / modes))
+        steps = max(500, int(scale * 100_000 / modes))
         yield f"{modes} modes, no choc", chain_problem(modes, 0, n_steps=steps)
         for chocs in (1, 10):
-            steps = max(1_000, int(scale * 2_000_000 / (modes * (1 + chocs))))
+            steps = max(500, int(scale * 200_000 / (modes * (1 + chocs))))
             fluid = chain_problem(modes, chocs, n_steps=steps)
             yield f"{modes} modes, {chocs} dry chocs", dry(fluid)
             yield f"{modes} modes, {chocs} fluid chocs", fluid
