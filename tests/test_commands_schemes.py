@@ -14,7 +14,7 @@ import medcoupling as mc
 import numpy as np
 import pytest
 
-from engine import catalog
+from engine import catalog, cli
 from engine.interpreter.pipeline import run_deck
 from engine.syntax.parser import parse
 
@@ -50,13 +50,16 @@ def transient(scheme: str, increment: str, extra: str = "", name: str = "TRAN") 
 
 
 def test_a_modern_deck_without_schema_temps_runs_newmark(tmp_path: Path) -> None:
+    vibra = transient("", "PAS=1.E-3", name="VIBRA").replace(
+        "DYNA_TRAN_MODAL(", "DYNA_VIBRA(TYPE_CALCUL='TRAN', BASE_CALCUL='GENE',")
     path = deck(tmp_path, transient("", "PAS=1.E-3") +
-                transient("NEWMARK", "PAS=1.E-3", name="EXPL"))
+                transient("NEWMARK", "PAS=1.E-3", name="EXPL") + vibra)
     result = run(path)
     assert result.status == "ok", errors_of(result)
     with h5py.File(path.with_suffix(".h5"), "r") as f:
         default, explicit = f["concepts/TRAN"], f["concepts/EXPL"]
-        assert default.attrs["scheme"] == "NEWMARK"
+        assert default.attrs["scheme"] == "NEWMARK" == f["concepts/VIBRA"].attrs["scheme"]
+        assert np.array_equal(f["concepts/VIBRA"]["DEPL"][:], explicit["DEPL"][:])
         assert np.array_equal(default["DEPL"][:], explicit["DEPL"][:])
         assert len(default["INST"]) == 751
         assert default.attrs["steps"] == 750 and default.attrs["rejected_steps"] == 0
@@ -161,13 +164,7 @@ TRAN = DYNA_TRAN_MODAL(SCHEMA_TEMPS=_F(SCHEMA='{scheme}'{extra}),
     assert not path.with_suffix(".h5").exists()  # refused before anything ran
 
 
-def exit_status(path: Path) -> tuple[int, str]:
-    process = subprocess.run([sys.executable, "-m", "engine", "run", str(path)],
-                             capture_output=True, text=True, timeout=300)
-    return process.returncode, process.stdout + process.stderr
-
-
-def test_step_below_pas_mini_keeps_every_step_before_it(tmp_path: Path) -> None:
+def test_step_below_pas_mini_keeps_every_step_before_it(tmp_path: Path, capsys) -> None:
     """ADAPT_ORDRE2 on a mass hitting a very stiff plane: the step needed at the impact
     is below PAS_MINI; the free flight before it is in the results file."""
     text = (DECKS / "choc_bounce.comm").read_text()
@@ -178,10 +175,11 @@ def test_step_below_pas_mini_keeps_every_step_before_it(tmp_path: Path) -> None:
     path = tmp_path / "stiff.comm"
     path.write_text(text)
     shutil.copy(DECKS / "choc_bounce.mail", tmp_path / "stiff.mail")
-    status, output = exit_status(path)
-    assert status == 2, output
-    assert "E-DYNA-PAS-MINI" in output and "Traceback" not in output
-    assert "stiff.comm:40:" in output  # located at the DYNA_TRAN_MODAL call
+    assert cli.main(["run", str(path)]) == 2
+    output = capsys.readouterr()
+    shown = output.out + output.err
+    assert "stiff.comm:40:" in shown and "E-DYNA-PAS-MINI" in shown  # DYNA_TRAN_MODAL
+    assert "Traceback" not in shown
     with h5py.File(tmp_path / "stiff.h5", "r") as f:
         t = f["concepts/TRAN/INST"][:]
         x = f["concepts/TRAN/DEPL"][:]

@@ -258,6 +258,22 @@ def test_adapt_archives_every_slot_and_fills_the_last_with_the_final_state():
     assert run.t[-1] == pytest.approx(0.5)
 
 
+def test_apparent_frequency_is_the_running_maximum_from_eps():
+    """adaptive.md C2: sqrt(max(eps, max_j |Δa_j| / b_j)) / 2π, b_j = max(vmin_j dt, |Δq_j|),
+    b_j → eps only at or below the smallest normal number."""
+    twin = scheme_module("ADAPT_ORDRE2", True)
+    q, q2 = np.array([0.0, 1.0, 2.0]), np.array([0.0, 1.5, 2.0])
+    a, a2 = np.array([0.0, 0.0, 1.0]), np.array([0.0, 2.0, 4.0])
+    vmin = np.array([1.0e-320, 0.1, 1.0])
+    ratio = max(2.0 / 0.5, 3.0 / (1.0 * 0.01))  # mode 0: 0/eps, mode 2: b = vmin·dt
+    expected = math.sqrt(ratio) / (2.0 * math.pi)
+    assert twin.apparent_frequency(q, q2, a, a2, vmin, 0.01) == pytest.approx(expected,
+                                                                           rel=1e-15)
+    still = np.zeros(3)
+    assert twin.apparent_frequency(still, still, still, still, still, 0.01) == \
+        math.sqrt(2.220446049250313e-16) / (2.0 * math.pi)
+
+
 # ----------------------------------------------------------------------------- bad input
 
 
