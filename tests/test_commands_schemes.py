@@ -5,8 +5,6 @@ and the bad input that stops a run with every step computed so far kept."""
 from __future__ import annotations
 
 import shutil
-import subprocess
-import sys
 from pathlib import Path
 
 import h5py
@@ -203,13 +201,12 @@ def test_unattainable_runge_kutta_tolerance(tmp_path: Path) -> None:
         assert f.attrs["status"] == "error"
 
 
-def test_verbose_run_reports_steps_rejections_and_evaluations(tmp_path: Path) -> None:
+def test_verbose_run_reports_steps_rejections_and_evaluations(tmp_path: Path,
+                                                               capsys) -> None:
     path = deck(tmp_path, transient("ADAPT_ORDRE2", "PAS=1.E-3"))
-    process = subprocess.run([sys.executable, "-m", "engine", "run", str(path), "--verbose"],
-                             capture_output=True, text=True, timeout=300)
-    assert process.returncode == 0, process.stdout + process.stderr
-    line = next(x for x in process.stdout.splitlines() + process.stderr.splitlines()
-                if "I-DYNA-STEPS" in x)
+    assert cli.main(["run", str(path), "--verbose"]) == 0
+    output = capsys.readouterr()
+    line = next(x for x in (output.out + output.err).splitlines() if "I-DYNA-STEPS" in x)
     assert "ADAPT_ORDRE2:" in line and "rejected" in line and "acceleration evaluations" in line
     with h5py.File(path.with_suffix(".h5"), "r") as f:
         attrs = f["concepts/TRAN"].attrs
