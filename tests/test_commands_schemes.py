@@ -244,3 +244,21 @@ def test_newmark_notice_of_conditional_stability(tmp_path: Path) -> None:
     assert result.status == "ok", errors_of(result)
     notices = [d for d in result.messages if d.code == "I-DYNA-NEWMARK"]
     assert len(notices) == 1 and "GAMMA = 0.4" in notices[0].message
+
+
+def test_list_inst_with_nume_fin_sets_the_last_instant(tmp_path: Path) -> None:
+    """INCREMENT / LIST_INST: only its step, first and last values matter; NUME_FIN
+    (counted from 0) picks the last instant (schemes.md §1.4)."""
+    body = """
+TIMES = DEFI_LIST_REEL(DEBUT=0., INTERVALLE=_F(JUSQU_A=0.75, PAS=1.E-3))
+TRAN = DYNA_TRAN_MODAL(MATR_MASS=MGEN, MATR_RIGI=KGEN,
+                    EXCIT=_F(VECT_ASSE_GENE=FGEN, COEF_MULT=1.),
+                    INCREMENT=_F(LIST_INST=TIMES, NUME_FIN=500))
+"""
+    path = deck(tmp_path, body)
+    result = run(path)
+    assert result.status == "ok", errors_of(result)
+    with h5py.File(path.with_suffix(".h5"), "r") as f:
+        t = f["concepts/TRAN/INST"][:]
+        assert f["concepts/TRAN"].attrs["scheme"] == "NEWMARK"
+    assert len(t) == 501 and t[-1] == pytest.approx(0.5)

@@ -70,7 +70,15 @@ def time_grid(increment: dict[str, Any], args: dict[str, Any],
                       "instants (the fixed-step schemes use one constant step)",
                       hint="use PAS with INST_FIN, or a list of equal steps", path=path)
         t0 = float(increment.get("INST_INIT", instants[0]))
-        return t0, float(steps[0]), float(increment.get("INST_FIN", instants[-1]))
+        t_end = float(instants[-1])
+        # mdptem (schemes.md §1.4): NUME_FIN, when smaller than the number of values,
+        # names the last instant (counted from 0); otherwise INST_FIN does
+        nume_fin = increment.get("NUME_FIN")
+        if nume_fin is not None and 0 <= int(nume_fin) < len(instants):
+            t_end = float(instants[int(nume_fin)])
+        elif "INST_FIN" in increment:
+            t_end = float(increment["INST_FIN"])
+        return t0, float(steps[0]), t_end
     if "PAS" not in increment:
         ctx.error("E-CATALOG-MISSING", "the time step PAS is required", path=path)
     t0 = float(increment.get("INST_INIT", 0.0))
