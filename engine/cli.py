@@ -8,7 +8,13 @@
 
 Exit statuses (also in README and --help): 0 ran and every test OK (check: all files
 fine); 1 ran and some test NOOK; 2 error in the user's input (syntax, catalog, runtime
-error of the case); 3 internal error (a bug in Ressort); 130 interrupted (SIGINT).
+error of the case); 3 internal error (a bug in Ressort); 124 time limit reached;
+129/130/143 stopped by SIGHUP/SIGINT/SIGTERM.
+
+What a run writes is made safe in small modules of its own: ``engine.output_paths``
+(no result overwrites an input; unwritable results refused up front),
+``engine.run_lock`` (one writer per results file), ``engine.stop`` (signals and the
+time limit), ``engine.pipe`` (a closed standard output never stops a run).
 """
 
 from __future__ import annotations
@@ -18,17 +24,25 @@ import json
 import os
 import sys
 import traceback
+from dataclasses import dataclass, field
 from pathlib import Path
 
-from engine import __version__
-from engine.diagnostics import DeckError, Diagnostic, ExitStatus, SourceText, render
+from engine import __version__, output_paths, pipe, stop
+from engine.diagnostics import DeckError, Diagnostic, ExitStatus, SourceText, Span, render
+from engine.run_lock import exclusive_writer
+
+#: default of --max-output: the largest transient archive a run writes without being told
+DEFAULT_MAX_OUTPUT = "10G"
 
 EPILOG = """exit status:
   0  ran and every test OK (check: every file fine)
   1  ran and at least one test NOOK
   2  error in the user's input (syntax, catalog, runtime error of the case)
   3  internal error (a bug in Ressort: please report it)
-  130 interrupted by the user (results computed so far are on disk)
+  124 the time limit was reached (P time_limit, --time-limit; results so far on disk)
+  129 stopped by SIGHUP (results computed so far are on disk)
+  130 interrupted by the user, SIGINT (results computed so far are on disk)
+  143 stopped by SIGTERM (results computed so far are on disk)
 """
 
 
@@ -65,6 +79,13 @@ def build_parser() -> argparse.ArgumentParser:
                      "(default: next to the deck)")
     run.add_argument("--json", action="store_true", help="print the run report as one JSON object")
     run.add_argument("--junit", type=Path, metavar="FILE", help="also write a JUnit XML report")
+    run.add_argument("--time-limit", type=_seconds, metavar="SECONDS",
+                     help="stop each deck cleanly after SECONDS (exit 124, results kept); "
+                          "overrides the .export's 'P time_limit'")
+    run.add_argument("--max-output", type=_size, default=_size(DEFAULT_MAX_OUTPUT),
+                     metavar="SIZE", help="refuse a transient whose archive would exceed "
+                     f"SIZE bytes (suffixes K, M, G, T; 0: no cap; default {DEFAULT_MAX_OUTPUT})"
+                     "; free disk space is always checked")
     run.add_argument("--interpreted", action="store_true",
                      help="run the time loop in plain Python (slow; for debugging)")
     run.add_argument("--quiet", action="store_true", help="print only the test table and errors")
@@ -91,7 +112,39 @@ def _dialect_option(parser: argparse.ArgumentParser) -> None:
                              "(default); modern: refuse it (E-DIALECT-OLD)")
 
 
+def _seconds(text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        value = -1.0
+    if not value > 0 or value == float("inf"):
+        raise argparse.ArgumentTypeError(f"expected a positive number of seconds, got '{text}'")
+    return value
+
+
+_UNITS = {"": 1, "K": 10**3, "M": 10**6, "G": 10**9, "T": 10**12}
+
+
+def _size(text: str) -> int:
+    """``500M``, ``10G``, ``1234`` (bytes); 0 means no cap."""
+    number, suffix = text.strip().upper().rstrip("B"), ""
+    if number[-1:] in _UNITS:
+        number, suffix = number[:-1], number[-1]
+    try:
+        value = float(number) * _UNITS[suffix]
+    except (ValueError, KeyError):
+        value = -1.0
+    if not 0 <= value < float("inf"):
+        raise argparse.ArgumentTypeError(f"expected a size such as 500M or 10G, got '{text}'")
+    return int(value)
+
+
 def main(argv: list[str] | None = None) -> int:
+    with pipe.tolerate_closed_output(), stop.stop_at_once_on_signals():
+        return _main(argv)
+
+
+def _main(argv: list[str] | None) -> int:
     args = build_parser().parse_args(argv)
     colour = sys.stdout.isatty() and not args.no_color and not os.environ.get("NO_COLOR")
     try:
@@ -109,9 +162,10 @@ def main(argv: list[str] | None = None) -> int:
         return _fail(args, [Diagnostic("E-IO", f"cannot use{where}: {error.strerror or error}",
                                        hint="check the path and its permissions")],
                      ExitStatus.USER_ERROR, colour)
-    except KeyboardInterrupt:
-        print("interrupted", file=sys.stderr)
-        return ExitStatus.INTERRUPTED
+    except KeyboardInterrupt as interrupt:
+        reason = getattr(interrupt, "reason", None)
+        print(stop.describe(reason), file=sys.stderr)
+        return stop.exit_status(reason)
     except Exception as exc:  # noqa: BLE001 — the one place that turns bugs into status 3
         print(f"ressort: internal error: {type(exc).__name__}: {exc}\n"
               "This is a bug in Ressort, not in your deck; please report it with the deck. "
@@ -167,31 +221,70 @@ def _print_diagnostics(diagnostics: list[Diagnostic], source: SourceText | None,
 # ----------------------------------------------------------------------------- run
 
 
-def _units(args: argparse.Namespace,
-           deck: Path) -> tuple[Path, dict[int, Path], dict[int, Path]]:
-    """The deck to run, its input units and its output units (.export ``R`` files)."""
-    units: dict[int, Path] = {}
-    outputs: dict[int, Path] = {}
+@dataclass
+class _Case:
+    """One deck to run, and every file it reads or writes (checked before any is opened)."""
+
+    deck: Path  # the .comm
+    units: dict[int, Path] = field(default_factory=dict)  # logical unit → file
+    outputs: dict[int, Path] = field(default_factory=dict)  # result units (R, DR)
+    fresh: dict[int, Path] = field(default_factory=dict)  # result-only units, emptied first
+    inputs: list[Path] = field(default_factory=list)  # files the run reads: never written
+    results: dict[str, tuple[Path, Span | None]] = field(default_factory=dict)
+    time_limit: float | None = None
+
+
+def _case(args: argparse.Namespace, deck: Path) -> _Case:
+    """The deck to run, its units, what it reads and writes (.export ``F … R`` files)."""
+    case = _Case(deck)
     if deck.suffix == ".export":
         from engine.formats.export import read_export
 
-        case = read_export(deck)
-        deck = case.comm
-        units.update(case.units)
-        outputs.update({unit: path for unit, path in case.result_units.items()
-                        if not path.is_dir()})
-    elif args.mesh is None:
-        sibling = deck.with_suffix(".mail")
-        if sibling.exists():
-            units[20] = sibling
+        export = read_export(deck)
+        case.deck = export.comm
+        case.units.update(export.units)
+        case.inputs += [deck, *export.comm_files, *(e.path for e in export.entries if e.data)]
+        for entry in export.entries:
+            if entry.result and not entry.directory and entry.unit > 0:
+                where = Span(str(deck), entry.line, 1, entry.line, 2)
+                case.results[f"result file '{entry.kind}' of unit {entry.unit}"] = \
+                    (entry.path, where)
+                case.units.setdefault(entry.unit, entry.path)
+                case.outputs[entry.unit] = entry.path
+                if not entry.data:  # a DR file is read first: it is not emptied
+                    case.fresh[entry.unit] = entry.path
+        case.time_limit = _export_time_limit(export.parameters.get("time_limit"), deck)
+    else:
+        case.inputs.append(deck)
+        if args.mesh is None:
+            sibling = deck.with_suffix(".mail")
+            if sibling.exists():
+                case.units[20] = sibling
     if args.mesh is not None:
-        units[20] = args.mesh
+        case.units[20] = args.mesh
     for item in args.unit:
         number, _, file = item.partition("=")
         if not number.strip().isdigit() or not file:
             raise DeckError(Diagnostic("E-CLI", f"--unit expects N=FILE, got '{item}'"))
-        units[int(number)] = Path(file)
-    return deck, units, outputs
+        case.units[int(number)] = Path(file)
+    if 20 in case.units:
+        case.inputs.append(case.units[20])
+    if args.time_limit is not None:
+        case.time_limit = args.time_limit
+    return case
+
+
+def _export_time_limit(text: str | None, export: Path) -> float | None:
+    """``P time_limit`` in seconds (the reference's unit); absent or 0: no limit."""
+    if not text:
+        return None
+    try:
+        value = float(text.split()[0])
+    except ValueError:
+        raise DeckError(Diagnostic("E-EXPORT-BAD-LINE", f"time_limit '{text}' is not a "
+                                   "number of seconds", Span(str(export), 1, 1, 1, 2),
+                                   hint="P time_limit 600")) from None
+    return value if value > 0 else None
 
 
 def _write_output_units(outputs: dict[int, Path], result, deck: Path) -> None:
@@ -212,7 +305,8 @@ def _write_output_units(outputs: dict[int, Path], result, deck: Path) -> None:
 
 
 # Exit statuses from the least to the most serious: a suite reports its worst run.
-_SEVERITY = (ExitStatus.OK, ExitStatus.NOOK, ExitStatus.USER_ERROR, ExitStatus.INTERRUPTED)
+_SEVERITY = (ExitStatus.OK, ExitStatus.NOOK, ExitStatus.USER_ERROR, ExitStatus.TIME_LIMIT,
+             ExitStatus.HANGUP, ExitStatus.TERMINATED, ExitStatus.INTERRUPTED)
 
 
 def _run(args: argparse.Namespace, colour: bool) -> int:
@@ -222,11 +316,14 @@ def _run(args: argparse.Namespace, colour: bool) -> int:
     if len(args.decks) > 1 and (args.mesh is not None or args.unit):
         raise DeckError(Diagnostic("E-CLI", "--mesh and --unit apply to a single deck",
                                    hint="run the decks of a suite from their .export files"))
+    if args.junit is not None:
+        output_paths.refuse_unwritable({"JUnit report": (args.junit, None)})
     runs = []
+    taken: set[Path] = set()  # results files of the suite so far: each run gets its own
     for deck_argument in args.decks:
-        status, deck, result = _run_one(deck_argument, args, colour)
+        status, deck, result = _run_one(deck_argument, args, colour, taken)
         runs.append((status, deck, result))
-        if status == ExitStatus.INTERRUPTED:
+        if result.stopped_by in stop.STOP_SIGNALS:  # a signal stops the suite
             break
     if args.json:
         records = [_run_record(deck, result) for _, deck, result in runs]
@@ -258,18 +355,34 @@ def _run_record(deck: Path, result) -> dict:
     return record
 
 
-def _run_one(deck_argument: Path, args: argparse.Namespace, colour: bool):
-    """Run one deck (or .export) and print its report; returns (status, deck, result)."""
+def _run_one(deck_argument: Path, args: argparse.Namespace, colour: bool,
+             taken: set[Path] | None = None):
+    """Run one deck (or .export) and print its report; returns (status, deck, result).
+
+    Before any file is opened: no result may be an input, every result must be writable,
+    and the results file gets a name no earlier run of the suite uses (``taken``).
+    """
+    case = _case(args, deck_argument)
+    out_dir = args.out if args.out is not None else case.deck.parent
+    results_path = output_paths.unique_results_path(out_dir / (case.deck.stem + ".h5"),
+                                                    set() if taken is None else taken)
+    results = {**case.results, "results file": (results_path, None)}
+    if args.junit is not None:
+        results["JUnit report"] = (args.junit, None)
+    output_paths.refuse_results_that_are_inputs(case.inputs, results)
+    output_paths.refuse_unwritable(results, create_folders=[out_dir] if args.out else [])
+    out_dir.mkdir(parents=True, exist_ok=True)
+    with exclusive_writer(results_path):
+        for path in case.fresh.values():  # a fresh run starts fresh result files
+            path.write_text("", encoding="utf-8")
+        return _execute(case, results_path, args, colour)
+
+
+def _execute(case: _Case, results_path: Path, args: argparse.Namespace, colour: bool):
     from engine import report
     from engine.interpreter.pipeline import run_deck
 
-    deck, units, outputs = _units(args, deck_argument)
-    for unit, path in outputs.items():  # a fresh run starts fresh result files
-        path.parent.mkdir(parents=True, exist_ok=True)
-        path.write_text("", encoding="utf-8")
-        units.setdefault(unit, path)
-    out_dir = args.out if args.out is not None else deck.parent
-    results_path = out_dir / (deck.stem + ".h5")
+    deck = case.deck
     live = not args.json and not args.quiet
     progress = Progress() if sys.stderr.isatty() and not args.json else None
 
@@ -292,13 +405,15 @@ def _run_one(deck_argument: Path, args: argparse.Namespace, colour: bool):
             print(render(diagnostic, colour=colour), file=sys.stderr, flush=True)
 
     options = {"interpreted": args.interpreted, "strict_dialect": args.dialect == "modern",
-               "progress_callback": progress.update if progress is not None else None}
-    result = run_deck(deck, units, results_path, on_command=on_command, on_message=on_message,
-                      options=options)
+               "progress_callback": progress.update if progress is not None else None,
+               "time_limit": case.time_limit, "max_output": args.max_output or None,
+               "protected_inputs": tuple(case.inputs)}
+    result = run_deck(deck, case.units, results_path, on_command=on_command,
+                      on_message=on_message, options=options)
     if progress is not None:
         progress.clear()
     status = {"ok": ExitStatus.OK, "nook": ExitStatus.NOOK, "error": ExitStatus.USER_ERROR,
-              "interrupted": ExitStatus.INTERRUPTED}[result.status]
+              }.get(result.status, stop.exit_status(result.stopped_by))
     if not args.json:
         errors = [d for d in result.check.diagnostics + result.messages if d.is_error]
         sources = result.sources or ({result.check.source.path: result.check.source}
@@ -310,7 +425,7 @@ def _run_one(deck_argument: Path, args: argparse.Namespace, colour: bool):
         where = f"; results in {result.results_path}" if result.results_path else ""
         print(f"{deck}: {result.status.upper()} in {report.format_duration(result.seconds)}"
               f"{where}")
-    _write_output_units(outputs, result, deck)
+    _write_output_units(case.outputs, result, deck)
     return status, deck, result
 
 

@@ -15,7 +15,10 @@ class ExitStatus(IntEnum):
     NOOK = 1  # ran, at least one test NOOK
     USER_ERROR = 2  # error in the user's input: syntax, catalog, runtime error of the case
     INTERNAL_ERROR = 3  # a bug in Ressort; must never happen
+    TIME_LIMIT = 124  # the time limit (P time_limit, --time-limit) was reached; as timeout(1)
+    HANGUP = 129  # stopped by SIGHUP (128 + 1); results so far are on disk
     INTERRUPTED = 130  # stopped by the user (SIGINT); results so far are on disk
+    TERMINATED = 143  # stopped by SIGTERM (128 + 15); results so far are on disk
 
 
 @dataclass(frozen=True, slots=True)

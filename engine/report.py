@@ -20,6 +20,7 @@ from engine.diagnostics import Diagnostic, Span
 from engine.runtime import TestOutcome
 
 JSON_FORMAT_VERSION = 1
+NO_TEST = "W-NO-TEST"  # the warning of a deck that ran without testing anything
 
 _GREEN, _RED, _YELLOW, _BOLD, _DIM, _RESET = (
     "\033[32m", "\033[31m", "\033[33m", "\033[1m", "\033[2m", "\033[0m")
@@ -327,13 +328,18 @@ def junit_testsuite(deck: str | Path, tests: Sequence[TestOutcome],
 
     Errors of the run (severity "error") become one <testcase name="run"> with an
     <error>, so a CI job sees a deck that stopped as well as one that failed a test.
+    A deck that ran but tests nothing (``W-NO-TEST``) gets one <testcase name="run">
+    marked <skipped>: a CI suite shows it instead of counting it as passed.
     """
     stem = Path(str(deck)).stem or str(deck)
+    diagnostics = list(diagnostics)
     errors = [d for d in diagnostics if d.is_error]
+    untested = [d for d in diagnostics if d.code == NO_TEST] if not errors else []
     failures = sum(1 for t in tests if not t.ok)
     suite = ET.Element("testsuite", {
-        "name": stem, "tests": str(len(tests) + (1 if errors else 0)),
-        "failures": str(failures), "errors": str(1 if errors else 0), "skipped": "0",
+        "name": stem, "tests": str(len(tests) + (1 if errors or untested else 0)),
+        "failures": str(failures), "errors": str(1 if errors else 0),
+        "skipped": str(1 if untested else 0),
         "time": f"{seconds:.3f}", "file": str(deck),
     })
     for number, outcome in enumerate(tests, start=1):
@@ -359,6 +365,10 @@ def junit_testsuite(deck: str | Path, tests: Sequence[TestOutcome],
         first = errors[0]
         element = ET.SubElement(case, "error", {"type": first.code, "message": first.message})
         element.text = "\n".join(_diagnostic_text(d) for d in errors)
+    if untested:
+        case = ET.SubElement(suite, "testcase", {"classname": f"{stem}.run", "name": "run",
+                                                 "file": str(deck), "time": f"{seconds:.3f}"})
+        ET.SubElement(case, "skipped", {"type": NO_TEST, "message": untested[0].message})
     return suite
 
 

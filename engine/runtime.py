@@ -7,12 +7,14 @@ through ``error``, which raises a ``DeckError`` located at the running command.
 
 from __future__ import annotations
 
+import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, NoReturn
 
 from engine.diagnostics import DeckError, Diagnostic, Span
+from engine.stop import TIME_LIMIT, RunStopped
 
 
 @dataclass
@@ -55,13 +57,33 @@ class RunContext:
     # "DYNA_VIBRA / CHOC[1] / NOEUD_1" (first occurrences also without "[1]")
     keyword_spans: dict[str, Span] = field(default_factory=dict)
     options: dict[str, Any] = field(default_factory=dict)  # e.g. {'interpreted': True}
-    # set by the first Ctrl-C: long commands stop at their next safe point (a transient
-    # after its current chunk, its rows written), then the run ends as interrupted
+    # set by the first Ctrl-C (SIGTERM, SIGHUP) or when the time limit is reached: long
+    # commands stop at their next safe point (a transient after its current chunk, its
+    # rows written), then the run ends as interrupted; ``stop_reason`` says why
     interrupted: bool = False
+    stop_reason: str = ""  # 'SIGINT' | 'SIGTERM' | 'SIGHUP' | 'time-limit'
+    deadline: float | None = None  # time.monotonic() at which the time limit is reached
+    # True while a command runs (it may be writing the store: a stop waits for its safe
+    # point); between commands a stop signal raises at once, wherever the deck is
+    in_command: bool = False
+    statement_span: Span | None = None  # the deck statement being executed
+
+    def request_stop(self, reason: str) -> None:
+        """Ask the run to stop at its next safe point (a signal handler calls this)."""
+        if not self.interrupted:
+            self.interrupted, self.stop_reason = True, reason
+
+    def should_stop(self) -> bool:
+        """True once a stop was asked for or the deadline has passed (cheap: safe points
+        call it at every deck loop iteration and every chunk of a transient)."""
+        if not self.interrupted and self.deadline is not None \
+                and time.monotonic() >= self.deadline:
+            self.request_stop(TIME_LIMIT)
+        return self.interrupted
 
     def stop_if_interrupted(self) -> None:
-        if self.interrupted:
-            raise KeyboardInterrupt
+        if self.should_stop():
+            raise RunStopped(self.stop_reason or "SIGINT")
 
     def unit_path(self, unit: int, what: str = "file") -> Path:
         path = self.units.get(unit)

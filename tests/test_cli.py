@@ -233,6 +233,7 @@ def test_export_result_files_get_the_messages_and_the_test_report(tmp_path: Path
     writes them (commands and messages; the TEST_RESU report), fresh on every run."""
     deck = one_dof_case(tmp_path, {"VALE_CALC=2.,": "VALE_CALC=2.1,"})
     (tmp_path / "case.resu").write_text("left over from an earlier run\n")
+    (tmp_path / "out").mkdir()  # a result's folder must exist (E-IO otherwise)
     export = tmp_path / "case.export"
     export.write_text("P time_limit 60\nF comm case.comm D 1\nF mail case.mail D 20\n"
                       "F mess out/case.mess R 6\nF resu case.resu R 8\n")

@@ -8,7 +8,9 @@ reference catalogs of 2011–2013: see engine/catalog/dynamics.py.
 
 from __future__ import annotations
 
+import contextlib
 import math
+import shutil
 import time
 from typing import Any
 
@@ -25,7 +27,7 @@ from engine.concepts import (
     Obstacle,
 )
 from engine.numerics import layout
-from engine.numerics.driver import ArchiveChunk, run_transient
+from engine.numerics.driver import ArchiveChunk, initial_distances, run_transient
 from engine.numerics.errors import ProblemError, TransientError
 from engine.numerics.frames import local_frame
 from engine.numerics.problem import Choc, Excitation, TransientProblem
@@ -35,6 +37,9 @@ from engine.runtime import RunContext
 SUPPORTED_SCHEMES = ("EULER",)
 CHUNK_ROWS = 8192
 STEPS_PER_CALL = 50_000  # bounds the latency of progress reports and of Ctrl-C
+# ... and so does this, inside a step too (a fixed point with NMAX_ITER in the billions):
+# about 0.01 s of kernel work for one mode, 1 s for 100 modes and 50 fluid chocs
+EVALUATIONS_PER_CALL = 100_000
 MAX_STEPS = 1e12  # far beyond any real run; keeps step counts exact integers
 # What each failure of the time integration is called in diagnostics.
 FAILURE_CODES = {
@@ -69,6 +74,7 @@ def dyna_tran_modal(args: dict[str, Any], ctx: RunContext) -> GeneralizedTransie
     basis = mass.basis
     problem, chosen = build_problem(args, basis, ctx)
     _check_time_step(problem, args, ctx)
+    _check_initial_gaps(problem, ctx)
     chocs = [_description(choc, basis) for choc in problem.chocs]
     labels = [c.label for c in chocs]
     for label in sorted({x for x in labels if labels.count(x) > 1}):
@@ -77,6 +83,7 @@ def dyna_tran_modal(args: dict[str, Any], ctx: RunContext) -> GeneralizedTransie
                  hint="give each CHOC its own INTITULE")
     result = GeneralizedTransient(basis=basis, chocs=chocs, scheme=scheme, step=problem.dt,
                                   n_steps=problem.n_steps)
+    _check_output_size(problem, chosen, ctx)
     _integrate(problem, result, ctx, chosen)
     return result
 
@@ -366,6 +373,33 @@ def _choc(occurrence: dict[str, Any], index: int, basis: ModalBasis, ctx: RunCon
     )
 
 
+def _check_initial_gaps(problem: TransientProblem, ctx: RunContext) -> None:
+    """The distance of every choc at INST_INIT. A fluid film with a closed gap (d <= 0)
+    cannot be evaluated (its force divides by d): an error. For dry contact the reference
+    allows a start in contact or interpenetrating (a stiff choc then pushes back at once):
+    a located warning, so that a mistyped JEU or ORIG_OBST does not go unnoticed."""
+    if not problem.chocs:
+        return
+    try:
+        distances = initial_distances(problem)
+    except ProblemError:
+        return  # reported with its own code when the integration starts
+    for index, (choc, d) in enumerate(zip(problem.chocs, distances, strict=True), start=1):
+        path = f"{ctx.current_command} / CHOC[{index}]"
+        quantity = ("DIST_1 + DIST_2" if choc.obstacle.startswith("BI_") else "JEU")
+        state = "closed (zero gap)" if d == 0 else f"already closed (interpenetration {-d:.6g})"
+        message = (f"CHOC[{index}] ({choc.name}): the gap is {state} at t = {problem.t0:g}: "
+                   f"distance d = {d:.6g} with {quantity} and the initial position")
+        if choc.fluid and d <= 0:
+            ctx.error("E-DYNA-GAP-CLOSED", message + "; the fluid-film force cannot be "
+                      "evaluated at d <= 0", hint=f"check {quantity}, ORIG_OBST and ETAT_INIT: "
+                      "the film needs a positive gap at the start", path=path)
+        if d <= 0:
+            ctx.warn("W-DYNA-GAP-CLOSED", message + "; the dry contact acts from the first "
+                     "step", hint=f"intended? check {quantity}, ORIG_OBST and ETAT_INIT",
+                     path=path)
+
+
 def _check_time_step(problem: TransientProblem, args: dict[str, Any], ctx: RunContext) -> None:
     """VERI_PAS (fluid_film.md §6b): PAS above T_s/20 is an error, or a warning with 'NON'."""
     limit_period, admissible = admissible_step(problem, scheme="EULER")
@@ -379,6 +413,47 @@ def _check_time_step(problem: TransientProblem, args: dict[str, Any], ctx: RunCo
         ctx.error("E-DYNA-PAS", message, hint=f"use PAS <= {admissible:.6g}, or "
                   "VERI_PAS='NON' to keep your step (at your own risk)", path=path)
     ctx.warn("W-DYNA-PAS", message + "; kept because VERI_PAS='NON'", path=path)
+
+
+def archive_bytes(problem: TransientProblem, chosen: np.ndarray | None) -> int:
+    """Projected size of the archive's data: rows × bytes per row of every column."""
+    rows = len(chosen) if chosen is not None else problem.n_archives
+    per_row = sum(int(np.prod(shape, dtype=np.int64)) * np.dtype(dtype).itemsize
+                  for shape, dtype in _columns(problem.n_modes, len(problem.chocs)).values())
+    return int(rows) * per_row
+
+
+def _check_output_size(problem: TransientProblem, chosen: np.ndarray | None,
+                       ctx: RunContext) -> None:
+    """Refuse, before it starts, a transient whose archive would not fit: over the
+    ``--max-output`` cap, or over the free space of the results file's disk."""
+    projected = archive_bytes(problem, chosen)
+    cap = ctx.options.get("max_output")
+    free = None
+    if ctx.store is not None:
+        with contextlib.suppress(OSError):
+            free = shutil.disk_usage(ctx.store.path.parent).free
+    rows = len(chosen) if chosen is not None else problem.n_archives
+    what = (f"the archive of this transient would take {_bytes(projected)} ({rows} "
+            f"instants of {_bytes(projected // max(rows, 1))})")
+    path = f"{ctx.current_command} / ARCHIVAGE"
+    hint = ("archive fewer instants (ARCHIVAGE=_F(PAS_ARCH=...)), shorten the run, or raise "
+            "the cap with --max-output SIZE")
+    if cap is not None and projected > cap:
+        ctx.error("E-DYNA-OUTPUT-SIZE", f"{what}: more than the output cap of {_bytes(cap)}",
+                  hint=hint, path=path)
+    if free is not None and projected > free:
+        ctx.error("E-DYNA-OUTPUT-SIZE", f"{what}: more than the {_bytes(free)} free on the "
+                  "disk of the results file", hint=hint.replace(", or raise the cap with "
+                                                               "--max-output SIZE", ""),
+                  path=path)
+
+
+def _bytes(count: int) -> str:
+    for unit, size in (("TB", 10**12), ("GB", 10**9), ("MB", 10**6), ("kB", 10**3)):
+        if count >= size:
+            return f"{count / size:.3g} {unit}"
+    return f"{count} bytes"
 
 
 # ----------------------------------------------------------------------------- integration
@@ -435,12 +510,13 @@ def _integrate(problem: TransientProblem, result: GeneralizedTransient, ctx: Run
         if progress is not None:
             progress(chunk.steps_done, chunk.n_steps, problem.t0 + chunk.steps_done * problem.dt,
                      time.perf_counter() - started)
-        return not ctx.interrupted  # Ctrl-C: stop here, every row so far written
+        return not ctx.should_stop()  # a signal or the time limit: every row so far written
 
     complete = False
     try:
         summary = run_transient(problem, on_chunk, chunk_rows=CHUNK_ROWS,
                                 steps_per_call=STEPS_PER_CALL,
+                                evaluations_per_call=EVALUATIONS_PER_CALL,
                                 interpreted=bool(ctx.options.get("interpreted")) or None)
         complete = summary.completed
         ctx.stop_if_interrupted()

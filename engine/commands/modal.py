@@ -38,6 +38,7 @@ import scipy.linalg
 from engine.commands import implements
 from engine.commands.selection import as_floats, require_choice
 from engine.concepts import AssembledMatrix, ModalBasis
+from engine.numerics import stoppable
 from engine.runtime import RunContext
 
 CMD = "MODE_ITER_SIMULT"
@@ -107,7 +108,7 @@ def _matrices(args: dict[str, Any], ctx: RunContext) -> tuple[AssembledMatrix, A
 def _eigenpairs(k: np.ndarray, m: np.ndarray, ctx: RunContext) -> tuple[np.ndarray, np.ndarray]:
     """All finite eigenpairs, ω² ascending, M-orthonormal vectors, rigid ω² set to 0."""
     try:
-        omega2, vectors = scipy.linalg.eigh(k, m)
+        omega2, vectors = _solve(k, m, ctx)
     except np.linalg.LinAlgError:
         omega2, vectors = _singular_mass(k, m, ctx)
     norm_m = np.linalg.norm(m, 1)
@@ -120,6 +121,17 @@ def _eigenpairs(k: np.ndarray, m: np.ndarray, ctx: RunContext) -> tuple[np.ndarr
     return omega2, vectors
 
 
+def _solve(a: np.ndarray, b: np.ndarray, ctx: RunContext) -> tuple[np.ndarray, np.ndarray]:
+    """``eigh(a, b)``, cut short by a stop signal or the time limit (large problems run
+    in a child process, see engine/numerics/stoppable.py)."""
+    try:
+        return stoppable.call(scipy.linalg.eigh, a, b, size=a.shape[0],
+                              should_stop=ctx.should_stop)
+    except stoppable.Stopped:
+        ctx.stop_if_interrupted()
+        raise
+
+
 def _singular_mass(k: np.ndarray, m: np.ndarray,
                    ctx: RunContext) -> tuple[np.ndarray, np.ndarray]:
     """Massless dofs: solve M φ = μ (K + sM) φ, drop μ = 0 (infinite ω²), ω² = 1/μ − s."""
@@ -130,7 +142,7 @@ def _singular_mass(k: np.ndarray, m: np.ndarray,
     scale = np.linalg.norm(k, 1) / norm_m
     for shift in (0.0, 1e-2 * scale, scale):
         try:
-            mu, vectors = scipy.linalg.eigh(m, k + shift * m)
+            mu, vectors = _solve(m, k + shift * m, ctx)
         except np.linalg.LinAlgError:
             continue
         keep = mu > RIGID * mu.max(initial=0.0)

@@ -209,6 +209,7 @@ def affe_cara_elem(args: dict[str, Any], ctx: RunContext) -> CaraElem:
                           f"{len(values) - start}", path=f"{where} / VALE",
                           hint=_count_hint(cara, symmetric))
             start += count
+            _check_signs(cara, own, symmetric, ctx, f"{where} / VALE")
             if name in dis.IGNORED_BY_REFERENCE:
                 ctx.warn("W-CARA-IGNORED", f"{name}: the reference code (v10-11) assigns no "
                          "mass for this kind; the element gets zero mass", path=where,
@@ -223,6 +224,35 @@ def affe_cara_elem(args: dict[str, Any], ctx: RunContext) -> CaraElem:
     order = {"K": 0, "M": 1, "A": 2}
     discrets = [assigned[k] for k in sorted(assigned, key=lambda k: (k[0], order[k[1]]))]
     return CaraElem(model=model, discrets=discrets)
+
+
+def _check_signs(cara: dis.CaraKind, values: Any, symmetric: bool, ctx: RunContext,
+                 path: str) -> None:
+    """A negative mass is an error: no mode of such a system means anything and the
+    eigensolvers need a positive mass. A negative stiffness is what the reference code
+    tolerates (it then prints a negative frequency, FREQ = sign(ω²)·√|ω²|/2π): a warning.
+    Checked on the values that must be positive: the mass (first value of M_TR_*), the
+    stiffnesses of a diagonal kind, the diagonal terms of a matrix kind."""
+    values = np.asarray(values, dtype=np.float64)
+    if cara.family == "M" and cara.diagonal:
+        checked = values[:1]
+    elif cara.diagonal:
+        checked = values
+    else:
+        n = cara.size
+        where = [k * (k + 3) // 2 for k in range(n)] if symmetric else \
+            [k * n + k for k in range(n)]
+        checked = values[where]
+    negative = checked[checked < 0]
+    if not negative.size:
+        return
+    if cara.family == "M":
+        ctx.error("E-CARA-NEGATIVE-MASS", f"{cara.name}: negative mass {negative[0]!r}",
+                  hint="masses and diagonal mass terms must be >= 0", path=path)
+    if cara.family == "K":
+        ctx.warn("W-CARA-NEGATIVE-STIFFNESS", f"{cara.name}: negative stiffness "
+                 f"{negative[0]!r}; the modes it drives have ω² < 0 (printed as a negative "
+                 "frequency, as the reference code does)", path=path)
 
 
 def _count_hint(cara: dis.CaraKind, symmetric: bool) -> str:

@@ -7,19 +7,18 @@ status. Every user error arrives as a ``DeckError``; nothing else should escape.
 
 from __future__ import annotations
 
-import signal
-import threading
 import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
 
 from engine import catalog
-from engine.diagnostics import DeckError, Diagnostic, SourceText
+from engine.diagnostics import DeckError, Diagnostic, SourceText, Span
 from engine.dialects import rewrite
 from engine.interpreter.session import CommandEvent, Session
 from engine.interpreter.support import unsupported_constructs
 from engine.runtime import RunContext, TestOutcome
+from engine.stop import TIME_LIMIT, describe, soft_stop
 from engine.syntax import ast
 from engine.syntax.parser import parse
 from engine.syntax.source import read_source
@@ -57,37 +56,83 @@ def check_deck(path: Path, syntax_only: bool = False, strict_dialect: bool = Fal
     diagnostics = list(notes)
     diagnostics += unsupported_constructs(module)
     diagnostics += catalog.validate(module)
+    diagnostics += _deck_start(module, str(path))
     diagnostics.sort(key=lambda d: (d.span.line, d.span.col) if d.span else (0, 0))
     return CheckResult(path, source, module, diagnostics)
+
+
+STARTING_COMMANDS = ("DEBUT", "POURSUITE")
+
+
+def _deck_start(module: ast.Module, path: str) -> list[Diagnostic]:
+    """The reference code stops on a deck that holds nothing, or whose first command is
+    not DEBUT (or POURSUITE): so do we. Python statements may come before DEBUT."""
+    first = None
+    for statement in module.body:
+        value = getattr(statement, "value", None)
+        if isinstance(value, ast.Call) and isinstance(value.func, ast.Name) \
+                and value.func.id in catalog.CATALOG:
+            first = value
+            break
+    if not module.body:
+        return [Diagnostic("E-DECK-EMPTY", "the deck holds no statement at all",
+                           Span.point(path, 1, 1), hint="a deck starts with DEBUT() and "
+                           "ends with FIN()")]
+    if first is None or first.func.id not in STARTING_COMMANDS:  # type: ignore[union-attr]
+        span = first.span if first is not None else module.body[0].span
+        found = f"starts with {first.func.id}" if first is not None else \
+            "calls no command"  # type: ignore[union-attr]
+        return [Diagnostic("E-DECK-NO-DEBUT", f"the deck {found}: the first command must be "
+                           "DEBUT()", span, hint="add DEBUT() before the first command, as "
+                           "the reference code requires")]
+    return []
+
+
+def _warn_no_test(ctx: RunContext, path: str) -> None:
+    """A deck that tests nothing is not a passed test: say so (report, JSON, JUnit)."""
+    warning = Diagnostic("W-NO-TEST", "the deck ran without any test (TEST_RESU, "
+                         "TEST_FONCTION, TEST_TABLE): its OK checks no result",
+                         Span.point(path, 1, 1), severity="warning",
+                         hint="add TEST_RESU with VALE_CALC or VALE_REFE on a result")
+    ctx.messages.append(warning)
+    if ctx.on_message is not None:
+        ctx.on_message(warning)
 
 
 @dataclass
 class RunResult:
     check: CheckResult
-    status: str  # 'ok' | 'nook' | 'error' | 'interrupted'
+    status: str  # 'ok' | 'nook' | 'error' | 'interrupted' | 'time-limit'
     tests: list[TestOutcome]
     messages: list[Diagnostic]
     events: list[CommandEvent]
     results_path: Path | None
     seconds: float
     sources: dict[str, SourceText] = field(default_factory=dict)  # deck + files read (mesh)
+    stopped_by: str | None = None  # status 'interrupted' or 'time-limit': the signal, or why
 
 
 def run_deck(path: Path, units: dict[int, Path], results_path: Path,
              on_command: Callable[[CommandEvent], None] | None = None,
              on_message: Callable[[Diagnostic], None] | None = None,
              options: dict | None = None) -> RunResult:
-    """Check then execute a deck; results go to ``results_path`` (HDF5)."""
+    """Check then execute a deck; results go to ``results_path`` (HDF5).
+
+    ``options['time_limit']`` (seconds, from the start of this call) stops the run at its
+    next safe point, as a stop signal does (``engine.stop``).
+    """
     from engine.store.hdf5 import ResultsStore
 
     started = time.perf_counter()
+    time_limit = (options or {}).get("time_limit")
+    deadline = time.monotonic() + float(time_limit) if time_limit is not None else None
     checked = check_deck(path, strict_dialect=bool((options or {}).get("strict_dialect")))
     if not checked.ok:
         return RunResult(checked, "error", [], [], [], None, time.perf_counter() - started)
     assert checked.module is not None and checked.source is not None
     sources: dict[str, SourceText] = {checked.source.path: checked.source}
     ctx = RunContext(deck_path=path, units=units, on_message=on_message,
-                     options={**(options or {}), "sources": sources})
+                     options={**(options or {}), "sources": sources}, deadline=deadline)
     results_path.parent.mkdir(parents=True, exist_ok=True)
     session = Session(ctx, on_command=on_command)
     status = "error"
@@ -102,40 +147,30 @@ def run_deck(path: Path, units: dict[int, Path], results_path: Path,
 
         ctx.on_message = record
         error_text = None
-        restore = _stop_softly_on_sigint(ctx)
+        stopped_by = None
         try:
-            session.run(checked.module)
+            with soft_stop(ctx.request_stop, lambda: ctx.interrupted or not ctx.in_command):
+                session.run(checked.module)
             status = "nook" if any(not t.ok for t in ctx.tests) else "ok"
+            if not ctx.tests:
+                _warn_no_test(ctx, str(path))
         except DeckError as error:
             for diagnostic in error.diagnostics:
                 ctx.messages.append(diagnostic)
                 store.add_message(diagnostic)
             error_text = "; ".join(d.message for d in error.diagnostics)
             status = "error"
-        except KeyboardInterrupt:
-            status = "interrupted"
-            error_text = "interrupted by the user"
+        except KeyboardInterrupt as stop:
+            stopped_by = getattr(stop, "reason", None) or ctx.stop_reason or "SIGINT"
+            status = "time-limit" if stopped_by == TIME_LIMIT else "interrupted"
+            error_text = describe(stopped_by, time_limit)
+            ctx.messages.append(Diagnostic(
+                "E-TIME-LIMIT" if status == "time-limit" else "E-INTERRUPTED", error_text,
+                ctx.current_span if ctx.in_command else ctx.statement_span,
+                path=(ctx.current_command or None) if ctx.in_command else None,
+                hint="the results computed so far are in the results file"))
+            store.add_message(ctx.messages[-1])
         finally:
-            restore()
             store.close(status, error=error_text)
     return RunResult(checked, status, ctx.tests, ctx.messages, session.events, results_path,
-                     time.perf_counter() - started, sources)
-
-
-def _stop_softly_on_sigint(ctx: RunContext) -> Callable[[], None]:
-    """First Ctrl-C: ask the running command to stop at a safe point (``ctx.interrupted``)
-    so that the results file is closed cleanly; a second one interrupts at once.
-
-    Returns the function that puts the previous handler back.
-    """
-    if threading.current_thread() is not threading.main_thread():
-        return lambda: None
-    previous = signal.getsignal(signal.SIGINT)
-
-    def on_sigint(signum, frame) -> None:
-        if ctx.interrupted:
-            raise KeyboardInterrupt
-        ctx.interrupted = True
-
-    signal.signal(signal.SIGINT, on_sigint)
-    return lambda: signal.signal(signal.SIGINT, previous)
+                     time.perf_counter() - started, sources, stopped_by)

@@ -140,6 +140,7 @@ class Session:
             self.execute(statement)
 
     def execute(self, node: ast.Stmt) -> None:
+        self.ctx.statement_span = node.span
         if isinstance(node, ast.Assign):
             self._assign(node)
         elif isinstance(node, ast.ExprStmt):
@@ -191,6 +192,9 @@ class Session:
     def _for(self, node: ast.For) -> None:
         iterable = self.evaluator()(node.iter)
         for item in iterable:
+            if self.ctx.should_stop():  # a stop signal or the time limit, at each iteration
+                self.ctx.statement_span = node.span
+                self.ctx.stop_if_interrupted()
             bind_target(node.target, item, self.namespace)
             self.execute_block(node.body)
         else:
@@ -285,9 +289,11 @@ class Session:
         if self.on_command is not None:
             self.on_command(CommandEvent(name, node.span, 0.0, target, finished=False))
         started = time.perf_counter()
+        self.ctx.in_command = True  # left True if the command fails: the run ends there
         result = implementation(arguments, self.ctx)
         seconds = time.perf_counter() - started
         produced = self._publish(name, node, target, result)
+        self.ctx.in_command = False
         event = CommandEvent(name, node.span, seconds, produced)
         self.events.append(event)
         if self.on_command is not None:

@@ -94,8 +94,14 @@ def run_transient(
     chunk_rows: int = 4096,
     steps_per_call: int | None = None,
     interpreted: bool | None = None,
+    evaluations_per_call: int | None = None,
 ) -> RunSummary:
-    """Integrate ``problem`` with the EULER scheme, streaming archived instants."""
+    """Integrate ``problem`` with the EULER scheme, streaming archived instants.
+
+    ``evaluations_per_call`` bounds the work of one kernel call even inside one step
+    (a fixed point with a huge NMAX_ITER): ``on_chunk`` is then called, possibly with
+    no rows, at least that often, and can stop the run.
+    """
     if chunk_rows < 1:
         raise ValueError("chunk_rows must be at least 1")
     module = kernels(interpreted)
@@ -104,7 +110,7 @@ def run_transient(
     q, v = initial_state(problem)
     a = np.zeros(n)
     state = np.zeros((nc, L.N_STATE))
-    progress = np.zeros(2, dtype=np.int64)
+    progress = np.zeros(3, dtype=np.int64)
     scratch = np.zeros((5, n))
     kin = np.zeros((5, 3))
     trial = np.zeros((nc, L.N_STATE))
@@ -117,17 +123,19 @@ def run_transient(
     out_a = np.zeros((rows_capacity, n))
     out_choc = np.zeros((rows_capacity, nc, L.N_OUT))
     max_steps = problem.n_steps + 1 if steps_per_call is None else max(1, int(steps_per_call))
+    max_evaluations = (np.iinfo(np.int64).max if evaluations_per_call is None
+                       else max(1, int(evaluations_per_call)))
     delivered = 0
     started = time.perf_counter()
     while True:
         rows, status, t_err, count, value = module.advance(
             *data, progress, q, v, a, state, scratch, kin, trial, choc_work, max_steps,
-            out_t, out_order, out_q, out_v, out_a, out_choc)
+            max_evaluations, out_t, out_order, out_q, out_v, out_a, out_choc)
         chunk = ArchiveChunk(delivered, out_t[:rows], out_order[:rows], out_q[:rows],
                              out_v[:rows], out_a[:rows], out_choc[:rows],
                              int(progress[0]), problem.n_steps)
         keep_going = True
-        if rows or status == L.STATUS_OK:
+        if rows or status in (L.STATUS_OK, L.STATUS_PAUSED):
             keep_going = on_chunk(chunk) is not False
         delivered += rows
         if status == L.STATUS_DIVERGED:
@@ -141,6 +149,26 @@ def run_transient(
             return RunSummary(int(progress[0]), problem.n_steps, delivered, bool(done),
                               time.perf_counter() - started,
                               hasattr(module.advance, "py_func"))
+
+
+def initial_distances(problem: TransientProblem) -> np.ndarray:
+    """The normal distance of every choc at INST_INIT (< 0: already interpenetrating),
+    computed by the kernels' own kinematics and distance functions, for the checks made
+    before a run starts."""
+    from .forces import local_kinematics, obstacle_distance
+
+    data = pack(problem)
+    q, v = initial_state(problem)
+    kin = np.zeros((5, 3))
+    distances = np.zeros(len(problem.chocs))
+    flags, params = data.choc_flags, data.choc_params
+    for i in range(len(problem.chocs)):
+        local_kinematics(i, q, v, v, False, flags, data.choc_modes, data.choc_geometry, kin)
+        distances[i] = obstacle_distance(
+            flags[i, L.F_TYPE], kin[0, 1], kin[0, 2], kin[1, 1], kin[1, 2],
+            params[i, L.P_JEU], params[i, L.P_DIST1], params[i, L.P_DIST2],
+            params[i, L.P_SIGN_Y], params[i, L.P_SIGN_Z])[0]
+    return distances
 
 
 @dataclass

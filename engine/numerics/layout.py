@@ -101,6 +101,7 @@ STATUS_OK = 0
 STATUS_DIVERGED = 1
 STATUS_OUT_OF_RANGE = 2
 STATUS_NON_FINITE = 3
+STATUS_PAUSED = 4  # the evaluation budget of one call is spent, inside a step
 
 # ---------------------------------------------------------------- friction
 SLIDE_VELOCITY_MIN = 1.0e-6  # below this tangential speed a sliding contact may stick

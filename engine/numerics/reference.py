@@ -29,9 +29,9 @@ PAS_ARCH-th step and always the last one): order 0 at t0, then every PAS_ARCH st
 and the last step N even when N is not a multiple of PAS_ARCH.
 
 Streaming: ``advance`` runs until it has filled its output buffers, reached N, done
-``max_steps`` steps or failed, and leaves its whole state in the arrays it was given
-(q, v, a, choc state, progress) so the next call continues exactly where it stopped —
-the results do not depend on where the calls are cut.
+``max_steps`` steps or ``max_evaluations`` evaluations, or failed, and leaves its whole
+state in the arrays it was given (q, v, a, choc state, progress) so the next call
+continues exactly where it stopped — the results do not depend on where the calls are cut.
 """
 
 from __future__ import annotations
@@ -183,15 +183,20 @@ def advance(full, modal_diag, modal_full,
             choc_flags, choc_params, choc_modes, choc_geometry, added_mass_shape,
             t0, dt, n_steps, archive_every, nmax_iter, resi_rela,
             progress, q, v, a, state, scratch, kin, trial, choc_out, max_steps,
-            out_t, out_order, out_q, out_v, out_a, out_choc):
+            max_evaluations, out_t, out_order, out_q, out_v, out_a, out_choc):
     """Advance the EULER scheme; see the module docstring.
 
     Problem arrays and scalars are those of ``problem.KernelData`` (same order).
-    ``progress`` (int64, 2): steps done, started flag (0 before the initial
-    acceleration). ``q``, ``v``, ``a``, ``state`` (nc, N_STATE) are updated in place.
+    ``progress`` (int64, 3): steps done, started flag (0 before the initial
+    acceleration), fixed-point iterations already done for the next step.
+    ``q``, ``v``, ``a``, ``state`` (nc, N_STATE) are updated in place.
     ``scratch`` (5, n), ``kin`` (5, 3), ``trial`` (nc, N_STATE), ``choc_out`` (nc, N_OUT)
     are work arrays (kernels allocate nothing: they run without numba's reference
     counting, see ``_jit.py``).
+    At most ``max_evaluations`` evaluations are made per call: a fixed point with a huge
+    NMAX_ITER then returns ``STATUS_PAUSED`` inside its step (state kept in ``progress``,
+    ``q``, ``v``, ``a``), so the driver can check for a stop request or the time limit
+    between calls; the next call resumes the iteration exactly where it paused.
     Outputs are filled from row 0. Returns (rows written, status, t, count, value):
     status ``STATUS_DIVERGED`` gives t, NMAX_ITER and the last residual ratio;
     ``STATUS_OUT_OF_RANGE`` gives t and the excitation index; ``STATUS_NON_FINITE`` t.
@@ -234,11 +239,14 @@ def advance(full, modal_diag, modal_full,
             return rows, L.STATUS_OK, t, 0, 0.0
 
     steps = 0
+    evaluations = 0
     while progress[0] < n_steps and steps < max_steps:
         step = progress[0] + 1
-        for j in range(n):
-            v[j] = v[j] + dt * a[j]
-            q[j] = q[j] + dt * v[j]
+        resumed = progress[2]  # fixed-point iterations already done for this step
+        if resumed == 0:
+            for j in range(n):
+                v[j] = v[j] + dt * a[j]
+                q[j] = q[j] + dt * v[j]
         t = t0 + step * dt
         bad = excitation_force(t, exc_table, exc_coef, exc_vectors, exc_x, exc_y, fext)
         if bad >= 0:
@@ -247,10 +255,16 @@ def advance(full, modal_diag, modal_full,
         converged = not fluid
         change = 0.0
         size = 0.0
-        for _ in range(iterations):
+        k = resumed
+        while k < iterations:
+            if evaluations >= max_evaluations:  # pause inside the step; resumed next call
+                progress[2] = k
+                return rows, L.STATUS_PAUSED, t, 0, 0.0
             evaluate(full, modal_diag, modal_full, choc_flags, choc_params, choc_modes,
                      choc_geometry, added_mass_shape, q, v, a, fext, state, trial, r, mass,
                      kin, choc_out, work, a_new)
+            evaluations += 1
+            k += 1
             change, size = sums_of_squares(a_new, a)
             if not math.isfinite(size):
                 return rows, L.STATUS_NON_FINITE, t, 0, 0.0
@@ -259,6 +273,7 @@ def advance(full, modal_diag, modal_full,
             if fluid and change <= resi_rela * size:
                 converged = True
                 break
+        progress[2] = 0
         if not converged:
             residual = change / size if size > 0.0 else math.inf
             return rows, L.STATUS_DIVERGED, t, nmax_iter, residual

@@ -30,7 +30,7 @@ from engine.diagnostics import Diagnostic, Span
 from engine.runtime import TestOutcome
 
 LAYOUT_VERSION = 1
-FINAL_STATUSES = ("ok", "nook", "error", "interrupted")
+FINAL_STATUSES = ("ok", "nook", "error", "interrupted", "time-limit")
 CONCEPTS, TESTS, MESSAGES = "concepts", "tests", "messages"
 #: attributes the store writes on every concept group; ``to_store`` attrs may not use them
 RESERVED_ATTRS = ("type", "command", "location", "complete", "streamed", "rows")
