@@ -98,6 +98,20 @@ class RunContext:
             self.error("E-UNIT", f"unit {unit}: file '{path}' does not exist")
         return path
 
+    def output_path(self, unit: int | None) -> Path | None:
+        """The file a command writes on ``unit`` (None: nothing attached), refused when
+        it is one of the run's inputs (``options['protected_inputs']``: deck, mesh...)."""
+        from engine.output_paths import same_file
+
+        path = self.units.get(unit) if unit is not None else None
+        if path is not None:
+            for source in self.options.get("protected_inputs", ()):
+                if same_file(Path(path), Path(source)):
+                    self.error("E-OUTPUT-IS-INPUT", f"unit {unit} is attached to '{path}', an "
+                               "input of the run: writing there would destroy it",
+                               hint=f"attach another file to unit {unit}")
+        return path
+
     def span_of(self, path: str | None) -> Span | None:
         """The deck location of a keyword path, or of its nearest enclosing keyword."""
         while path and " / " in path:

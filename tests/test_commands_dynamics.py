@@ -167,9 +167,13 @@ def test_other_schemes_are_refused_before_running(tmp_path: Path) -> None:
     assert not (tmp_path / "newmark.h5").exists()
 
 
-def test_sigint_leaves_a_valid_file_marked_interrupted(tmp_path: Path) -> None:
-    """A long linear transient (it cannot fail by itself) stopped by Ctrl-C: exit 130,
-    the file valid and marked interrupted, every archived step so far kept."""
+@pytest.mark.parametrize("signum, status", [(signal.SIGINT, 130), (signal.SIGTERM, 143),
+                                            (signal.SIGHUP, 129)])
+def test_sigint_leaves_a_valid_file_marked_interrupted(tmp_path: Path, signum: int,
+                                                       status: int) -> None:
+    """A long linear transient (it cannot fail by itself) stopped by Ctrl-C — or SIGTERM,
+    SIGHUP, treated alike: exit 128 + signal, the file valid and marked interrupted
+    (with the signal's name), every archived step so far kept."""
     text = (DECKS / "free_vibration_film.comm").read_text()
     indent = "\n" + " " * 23
     text = text.replace(f"INST_FIN=0.2, PAS=1.E-5),{indent}ARCHIVAGE=_F(PAS_ARCH=10)",
@@ -190,11 +194,13 @@ def test_sigint_leaves_a_valid_file_marked_interrupted(tmp_path: Path) -> None:
                     break
         except (OSError, KeyError):
             continue
-    process.send_signal(signal.SIGINT)
+    process.send_signal(signum)
     _, err = process.communicate(timeout=60)
-    assert process.returncode == 130, err.decode()
+    assert process.returncode == status, err.decode()
     with h5py.File(results, "r") as f:
         assert f.attrs["status"] == "interrupted"
+        if signum != signal.SIGINT:
+            assert signal.Signals(signum).name in f.attrs["error"]
         transient = f["concepts/FREE"]
         rows = int(transient.attrs["rows"])
         assert 0 < rows < 500_001 and len(transient["INST"]) >= rows

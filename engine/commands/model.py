@@ -247,11 +247,11 @@ def _check_signs(cara: dis.CaraKind, values: Any, symmetric: bool, ctx: RunConte
     if not negative.size:
         return
     if cara.family == "M":
-        ctx.error("E-CARA-NEGATIVE-MASS", f"{cara.name}: negative mass {negative[0]!r}",
+        ctx.error("E-CARA-NEGATIVE-MASS", f"{cara.name}: negative mass {float(negative[0])!r}",
                   hint="masses and diagonal mass terms must be >= 0", path=path)
     if cara.family == "K":
         ctx.warn("W-CARA-NEGATIVE-STIFFNESS", f"{cara.name}: negative stiffness "
-                 f"{negative[0]!r}; the modes it drives have ω² < 0 (printed as a negative "
+                 f"{float(negative[0])!r}; the modes it drives have ω² < 0 (printed as a negative "
                  "frequency, as the reference code does)", path=path)
 
 

@@ -87,7 +87,7 @@ def listing(concept: Concept) -> list[str]:
 
 
 def _write(unit: int | None, lines: list[str], ctx: RunContext) -> None:
-    path = ctx.units.get(unit) if unit is not None else None
+    path = ctx.output_path(unit)
     if path is None:
         ctx.info("printed results go to the HDF5 results file (no file attached to unit "
                  f"{unit})" if unit is not None else "results are in the HDF5 results file")
@@ -110,7 +110,7 @@ def _impr_med(args: dict[str, Any], ctx: RunContext) -> None:
     stale file from an earlier run behind.
     """
     unit = args.get("UNITE", 80)
-    target = ctx.units.get(unit)
+    target = ctx.output_path(unit)
     if target is None:
         ctx.warn("W-IMPR-MED-UNIT", f"no file is attached to unit {unit}: nothing is written "
                  "in MED", hint=f"attach one: --unit {unit}=FILE, or an .export line "

@@ -195,8 +195,8 @@ class TransientArrays:
 
 
 def run_in_memory(problem: TransientProblem, *, chunk_rows: int = 4096,
-                  steps_per_call: int | None = None,
-                  interpreted: bool | None = None) -> TransientArrays:
+                  steps_per_call: int | None = None, interpreted: bool | None = None,
+                  evaluations_per_call: int | None = None) -> TransientArrays:
     """``run_transient`` collecting every archived row into arrays."""
     pieces: list[tuple[np.ndarray, ...]] = []
 
@@ -205,7 +205,8 @@ def run_in_memory(problem: TransientProblem, *, chunk_rows: int = 4096,
                                                chunk.a, chunk.choc)))
 
     summary = run_transient(problem, keep, chunk_rows=chunk_rows,
-                            steps_per_call=steps_per_call, interpreted=interpreted)
+                            steps_per_call=steps_per_call, interpreted=interpreted,
+                            evaluations_per_call=evaluations_per_call)
     n, nc = problem.n_modes, len(problem.chocs)
     empty = (np.zeros(0), np.zeros(0, dtype=np.int64), np.zeros((0, n)), np.zeros((0, n)),
              np.zeros((0, n)), np.zeros((0, nc, L.N_OUT)))

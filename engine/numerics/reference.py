@@ -188,7 +188,7 @@ def advance(full, modal_diag, modal_full,
 
     Problem arrays and scalars are those of ``problem.KernelData`` (same order).
     ``progress`` (int64, 3): steps done, started flag (0 before the initial
-    acceleration), fixed-point iterations already done for the next step.
+    acceleration), 0 or 1 + the fixed-point iterations already done in a paused step.
     ``q``, ``v``, ``a``, ``state`` (nc, N_STATE) are updated in place.
     ``scratch`` (5, n), ``kin`` (5, 3), ``trial`` (nc, N_STATE), ``choc_out`` (nc, N_OUT)
     are work arrays (kernels allocate nothing: they run without numba's reference
@@ -242,8 +242,9 @@ def advance(full, modal_diag, modal_full,
     evaluations = 0
     while progress[0] < n_steps and steps < max_steps:
         step = progress[0] + 1
-        resumed = progress[2]  # fixed-point iterations already done for this step
-        if resumed == 0:
+        # progress[2]: 0 for a fresh step, 1 + k when a call paused after k iterations
+        resumed = progress[2] - 1 if progress[2] > 0 else 0
+        if progress[2] == 0:
             for j in range(n):
                 v[j] = v[j] + dt * a[j]
                 q[j] = q[j] + dt * v[j]
@@ -258,7 +259,7 @@ def advance(full, modal_diag, modal_full,
         k = resumed
         while k < iterations:
             if evaluations >= max_evaluations:  # pause inside the step; resumed next call
-                progress[2] = k
+                progress[2] = 1 + k
                 return rows, L.STATUS_PAUSED, t, 0, 0.0
             evaluate(full, modal_diag, modal_full, choc_flags, choc_params, choc_modes,
                      choc_geometry, added_mass_shape, q, v, a, fext, state, trial, r, mass,
