@@ -118,3 +118,16 @@ def test_the_exit_statuses_are_explained():
                          (130, "interrupt")):
         assert re.search(rf"^\|\s*`?{status}`?\s*\|.*{word}", text,
                          re.MULTILINE | re.IGNORECASE), f"exit status {status}"
+
+
+def test_every_exit_status_is_in_the_readme_the_docs_and_the_help():
+    from engine.cli import EPILOG
+    from engine.diagnostics import ExitStatus
+
+    readme = (DOC.parent.parent / "README.md").read_text(encoding="utf-8")
+    for status in ExitStatus:
+        for name, text in (("README.md", readme), (DOC.name, doc_text())):
+            assert re.search(rf"^\|\s*`?{int(status)}`?\s*\|", text, re.MULTILINE), \
+                f"exit status {int(status)} ({status.name}) missing from {name}"
+        assert re.search(rf"^\s+{int(status)}\s", EPILOG, re.MULTILINE), \
+            f"exit status {int(status)} missing from --help"
