@@ -153,10 +153,13 @@ def run_transient(
 
 def initial_distances(problem: TransientProblem) -> np.ndarray:
     """The normal distance of every choc at INST_INIT (< 0: already interpenetrating),
-    computed by the kernels' own kinematics and distance functions, for the checks made
+    computed by the kernels' own kinematics and distance functions (their plain-Python
+    twin: one evaluation is not worth compiling entry points for), for the checks made
     before a run starts."""
-    from .forces import local_kinematics, obstacle_distance
+    from ._jit import interpreted_module
 
+    forces = interpreted_module("forces")
+    local_kinematics, obstacle_distance = forces.local_kinematics, forces.obstacle_distance
     data = pack(problem)
     q, v = initial_state(problem)
     kin = np.zeros((5, 3))
