@@ -126,15 +126,15 @@ def test_an_archive_over_the_output_cap_is_refused_before_it_starts(tmp_path: Pa
                                                                    capsys) -> None:
     run_one_dof(tmp_path, "ETAT_INIT=_F(VITE=VGEN)", t_end=1e-3)  # writes the deck files
     deck = tmp_path / "one_dof.comm"
-    deck.write_text(deck.read_text().replace("INST_FIN=0.001", "INST_FIN=2.0"))
-    assert cli.main(["run", str(deck), "--max-output", "5M", "--quiet"]) == 2
+    deck.write_text(deck.read_text().replace("INST_FIN=0.001", "INST_FIN=0.2"))
+    assert cli.main(["run", str(deck), "--max-output", "500K", "--quiet"]) == 2
     err = capsys.readouterr().err
-    # 200 001 instants of INST, ORDRE, DEPL, VITE, ACCE (one mode): 5 × 8 bytes each
-    assert "E-DYNA-OUTPUT-SIZE" in err and "8 MB (200001 instants of 40 bytes)" in err
-    assert "output cap of 5 MB" in err and f"{deck}:" in err
+    # 20 001 instants of INST, ORDRE, DEPL, VITE, ACCE (one mode): 5 × 8 bytes each
+    assert "E-DYNA-OUTPUT-SIZE" in err and "800 kB (20001 instants of 40 bytes)" in err
+    assert "output cap of 500 kB" in err and f"{deck}:" in err
     with h5py.File(tmp_path / "one_dof.h5", "r") as f:
         assert "TRAN" not in f["concepts"]
-    assert cli.main(["run", str(deck), "--max-output", "20M", "--quiet"]) == 0
+    assert cli.main(["run", str(deck), "--max-output", "1M", "--quiet"]) == 0
     capsys.readouterr()
     with pytest.raises(SystemExit) as refused:  # argparse's own error
         cli.main(["run", str(deck), "--max-output", "lots"])

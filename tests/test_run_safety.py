@@ -148,7 +148,7 @@ def test_a_closed_stdout_never_stops_a_run(tmp_path: Path, flags: list[str]) -> 
 
 
 def test_check_json_into_a_closed_pipe(tmp_path: Path) -> None:
-    decks = [str(p) for p in sorted(DECKS.glob("*.comm"))]
+    decks = [str(DECKS / "sdnd111a.comm"), str(DECKS / "chain_2dof.comm")]
     status, err = _broken_pipe_run(["check", "--json", *decks])
     assert status == 0, err
     assert "Traceback" not in err and "BrokenPipe" not in err

@@ -148,29 +148,40 @@ def run_deck(path: Path, units: dict[int, Path], results_path: Path,
         ctx.on_message = record
         error_text = None
         stopped_by = None
-        try:
-            with soft_stop(ctx.request_stop, lambda: ctx.interrupted or not ctx.in_command):
+        finishing = False  # from the end of the deck on, a signal waits for the file's close
+
+        def at_once() -> bool:
+            return not finishing and (ctx.interrupted or not ctx.in_command)
+
+        with soft_stop(ctx.request_stop, at_once):
+            try:
                 session.run(checked.module)
-            status = "nook" if any(not t.ok for t in ctx.tests) else "ok"
-            if not ctx.tests:
-                _warn_no_test(ctx, str(path))
-        except DeckError as error:
-            for diagnostic in error.diagnostics:
-                ctx.messages.append(diagnostic)
-                store.add_message(diagnostic)
-            error_text = "; ".join(d.message for d in error.diagnostics)
-            status = "error"
-        except KeyboardInterrupt as stop:
-            stopped_by = getattr(stop, "reason", None) or ctx.stop_reason or "SIGINT"
-            status = "time-limit" if stopped_by == TIME_LIMIT else "interrupted"
-            error_text = describe(stopped_by, time_limit)
-            ctx.messages.append(Diagnostic(
-                "E-TIME-LIMIT" if status == "time-limit" else "E-INTERRUPTED", error_text,
-                ctx.current_span if ctx.in_command else ctx.statement_span,
-                path=(ctx.current_command or None) if ctx.in_command else None,
-                hint="the results computed so far are in the results file"))
-            store.add_message(ctx.messages[-1])
-        finally:
-            store.close(status, error=error_text)
+                finishing = True
+                status = "nook" if any(not t.ok for t in ctx.tests) else "ok"
+                if not ctx.tests:
+                    _warn_no_test(ctx, str(path))
+            except DeckError as error:
+                finishing = True
+                for diagnostic in error.diagnostics:
+                    ctx.messages.append(diagnostic)
+                    store.add_message(diagnostic)
+                error_text = "; ".join(d.message for d in error.diagnostics)
+                status = "error"
+            except KeyboardInterrupt as stop:
+                finishing = True
+                stopped_by = getattr(stop, "reason", None) or ctx.stop_reason or "SIGINT"
+                status = "time-limit" if stopped_by == TIME_LIMIT else "interrupted"
+                error_text = describe(stopped_by, time_limit)
+                ctx.messages.append(Diagnostic(
+                    "E-TIME-LIMIT" if status == "time-limit" else "E-INTERRUPTED", error_text,
+                    ctx.current_span if ctx.in_command else ctx.statement_span,
+                    path=(ctx.current_command or None) if ctx.in_command else None,
+                    hint="the results computed so far are in the results file"))
+                store.add_message(ctx.messages[-1])
+            finally:
+                finishing = True
+                store.close(status, error=error_text)
+        if stopped_by is None and ctx.interrupted and ctx.stop_reason != TIME_LIMIT:
+            stopped_by = ctx.stop_reason  # a signal while the file was closed: stop a suite
     return RunResult(checked, status, ctx.tests, ctx.messages, session.events, results_path,
                      time.perf_counter() - started, sources, stopped_by)
