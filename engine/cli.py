@@ -2,6 +2,7 @@
 
     ressort check DECK... [--syntax-only] [--json]
     ressort run DECK.comm [--mesh FILE] [--unit N=FILE]... [--out DIR] [--json] [--junit FILE]
+                [--time-limit SECONDS] [--max-output SIZE]
     ressort run CASE.export [...]
     ressort run A.export B.export ... [--junit FILE]     (a suite: the worst status wins)
     ressort upgrade DECK.comm [-o OUT] [--check]

@@ -154,3 +154,54 @@ def test_a_stop_request_cuts_a_long_solve_short() -> None:
     assert time.monotonic() - started < 5
     with pytest.raises(ChildProcessError):  # the child is gone, reaped
         os.waitpid(-1, os.WNOHANG)
+
+
+def _many_masses(folder: Path, count: int) -> Path:
+    """``count`` independent masses m = 2 on springs k = 800 (3 dofs each): every
+    frequency is √(k/m)/2π, and the eigenproblem is large enough to be solved apart."""
+    nodes = "\n".join(f"N{i}  {float(i)}  0.0  0.0" for i in range(1, count + 1))
+    cells = "\n".join(f"P{i}  N{i}" for i in range(1, count + 1))
+    names = "\n".join(f"P{i}" for i in range(1, count + 1))
+    (folder / "many.mail").write_text(f"COOR_3D\n{nodes}\nFINSF\nPOI1\n{cells}\nFINSF\n"
+                                      f"GROUP_MA NOM = MASS\n{names}\nFINSF\nFIN\n")
+    deck = folder / "many.comm"
+    deck.write_text("""DEBUT()
+MESH = LIRE_MAILLAGE()
+MODEL = AFFE_MODELE(MAILLAGE=MESH,
+                    AFFE=_F(TOUT='OUI', PHENOMENE='MECANIQUE', MODELISATION='DIS_T'))
+CARA = AFFE_CARA_ELEM(MODELE=MODEL,
+                      DISCRET=(_F(GROUP_MA='MASS', CARA='K_T_D_N', VALE=(800., 800., 800.)),
+                               _F(GROUP_MA='MASS', CARA='M_T_D_N', VALE=2.)))
+ASSEMBLAGE(MODELE=MODEL, CARA_ELEM=CARA, NUME_DDL=CO('NUM'),
+           MATR_ASSE=(_F(MATRICE=CO('K'), OPTION='RIGI_MECA'),
+                      _F(MATRICE=CO('M'), OPTION='MASS_MECA')))
+MODES = MODE_ITER_SIMULT(MATR_RIGI=K, MATR_MASS=M,
+                         CALC_FREQ=_F(OPTION='PLUS_PETITE', NMAX_FREQ=2))
+TEST_RESU(RESU=_F(RESULTAT=MODES, NUME_ORDRE=2, PARA='FREQ', VALE_CALC=3.183098861837907,
+                  REFERENCE='ANALYTIQUE', VALE_REFE=sqrt(400.) / (2. * pi), PRECISION=1.E-9))
+FIN()
+""")
+    return deck
+
+
+def test_a_large_eigenproblem_in_a_deck_is_solved_apart(tmp_path: Path) -> None:
+    deck = _many_masses(tmp_path, stoppable.FORK_ABOVE // 3 + 1)
+    assert cli.main(["run", str(deck), "--quiet"]) == 0
+
+
+def test_the_time_limit_stops_a_long_eigensolve(tmp_path: Path, capsys, monkeypatch) -> None:
+    deck = _many_masses(tmp_path, stoppable.FORK_ABOVE // 3 + 1)
+    solve = scipy.linalg.eigh
+
+    def slow_eigh(*args, **kwargs):  # a solve of minutes, as for thousands of dofs
+        time.sleep(120)
+        return solve(*args, **kwargs)
+
+    monkeypatch.setattr(scipy.linalg, "eigh", slow_eigh)
+    started = time.monotonic()
+    assert cli.main(["run", str(deck), "--time-limit", "2", "--quiet"]) == 124
+    assert time.monotonic() - started < 15
+    err = capsys.readouterr().err
+    assert "E-TIME-LIMIT" in err and "MODE_ITER_SIMULT" in err
+    with h5py.File(tmp_path / "many.h5", "r") as f:
+        assert f.attrs["status"] == "time-limit" and "MODES" not in f["concepts"]
