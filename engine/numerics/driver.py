@@ -10,7 +10,9 @@ change the results: the kernel leaves its full state in the arrays it is given.
 Callback contract: ``on_chunk(chunk)`` receives an ``ArchiveChunk`` whose arrays are
 *views of reused buffers* — copy or write them out before returning. Return ``False``
 to stop the run (interruption); anything else continues. Exceptions raised by the
-callback propagate unchanged.
+callback propagate unchanged. With ``evaluations_per_call``, a call that spent its
+evaluation budget inside a step hands over a chunk of zero rows, so that the callback
+gets its chance to stop the run even while one step's fixed point goes on.
 
 Archived instants (our decision, and the reference code's: its archiving routine marks
 every PAS_ARCH-th step and always the last one): order 0 at INST_INIT, after the
