@@ -7,8 +7,10 @@ from __future__ import annotations
 import json
 import os
 import shutil
+import signal
 import subprocess
 import sys
+import time
 from pathlib import Path
 
 import h5py
@@ -92,20 +94,26 @@ def test_a_second_writer_of_the_same_results_file_is_refused(tmp_path: Path, cap
     assert not (tmp_path / "case.h5.lock").exists()
 
 
+@pytest.mark.slow  # three process start-ups; the lock itself is tested in-process above
 def test_two_processes_running_one_deck_at_once(tmp_path: Path) -> None:
-    """Real concurrency: one of them writes the file, the other is refused; the file
-    is valid and complete."""
-    export = one_dof_export(tmp_path)
-    command = [sys.executable, "-m", "engine", "run", str(export), "--quiet"]
+    """Real concurrency: while a first run writes the file, a second run of the same deck
+    is refused and touches nothing; the first one's file stays valid to its end."""
+    deck = tmp_path / "endless.comm"
+    deck.write_text("DEBUT()\nX = 1.\nfor i in range(10**12):\n    X = X + 1.\nFIN()\n")
+    command = [sys.executable, "-m", "engine", "run", str(deck), "--quiet"]
     first = subprocess.Popen(command, stdout=subprocess.PIPE, stderr=subprocess.PIPE)
-    second = subprocess.Popen(command, stdout=subprocess.PIPE, stderr=subprocess.PIPE)
-    outcomes = sorted([(p.wait(timeout=120), p.stderr.read().decode()) for p in (first, second)])
-    statuses = [status for status, _ in outcomes]
-    assert statuses in ([0, 2], [0, 0]), outcomes  # [0, 0]: one finished before the other
-    if statuses == [0, 2]:
-        assert "E-RESULTS-BUSY" in outcomes[1][1]
-    with h5py.File(tmp_path / "case.h5", "r") as results:
-        assert results.attrs["status"] == "ok" and len(results["tests/verdict"]) == 8
+    deadline = time.monotonic() + 60
+    while not (tmp_path / "endless.h5").exists() and time.monotonic() < deadline:
+        time.sleep(0.1)  # the first run is in its loop once its results file exists
+    second = subprocess.run(command, capture_output=True, text=True, timeout=120)
+    assert second.returncode == 2 and "E-RESULTS-BUSY" in second.stderr, second.stderr
+    assert f"process {first.pid}" in second.stderr
+    first.send_signal(signal.SIGTERM)
+    _, err = first.communicate(timeout=30)
+    assert first.returncode == 143, err.decode()
+    with h5py.File(tmp_path / "endless.h5", "r") as results:
+        assert results.attrs["status"] == "interrupted"
+    assert not (tmp_path / "endless.h5.lock").exists()
 
 
 def test_same_named_cases_of_a_suite_get_their_own_results_file(tmp_path: Path,
