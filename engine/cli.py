@@ -244,7 +244,9 @@ def _case(args: argparse.Namespace, deck: Path) -> _Case:
         export = read_export(deck)
         case.deck = export.comm
         case.units.update(export.units)
-        case.inputs += [deck, *export.comm_files, *(e.path for e in export.entries if e.data)]
+        # a DR file is read then rewritten on purpose: an input the run may write
+        case.inputs += [deck, *export.comm_files,
+                        *(e.path for e in export.entries if e.data and not e.result)]
         for entry in export.entries:
             if entry.result and not entry.directory and entry.unit > 0:
                 where = Span(str(deck), entry.line, 1, entry.line, 2)

@@ -53,6 +53,14 @@ def test_a_result_that_is_an_input_is_refused_before_any_file_is_opened(
     assert not (tmp_path / "case.h5").exists()
 
 
+def test_a_dr_file_is_read_then_written_not_emptied(tmp_path: Path) -> None:
+    export = one_dof_export(tmp_path, "F resu case.resu DR 8")
+    (tmp_path / "case.resu").write_text("kept from the previous run\n")
+    assert cli.main(["run", str(export), "--quiet"]) == 0
+    text = (tmp_path / "case.resu").read_text()
+    assert text.startswith("kept from the previous run\n") and "8 comparisons: 8 OK" in text
+
+
 def test_two_results_in_one_file_are_refused(tmp_path: Path, capsys) -> None:
     export = one_dof_export(tmp_path, "F resu out.txt R 8", "F mess out.txt R 6")
     assert cli.main(["run", str(export), "--quiet"]) == 2
