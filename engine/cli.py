@@ -382,6 +382,7 @@ def _run_one(deck_argument: Path, args: argparse.Namespace, colour: bool,
 
 
 def _execute(case: _Case, results_path: Path, args: argparse.Namespace, colour: bool):
+    """Run the checked case with the live report, then print and write its results."""
     from engine import report
     from engine.interpreter.pipeline import run_deck
 
