@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 # ---------------------------------------------------------------- kernel status (after layout's)
-STATUS_STEP_TOO_SMALL = 4  # the adaptive step fell to PAS_MINI before INST_FIN
+STATUS_STEP_TOO_SMALL = 10  # the adaptive step fell to PAS_MINI before INST_FIN (layout: 0..4)
 
 # ---------------------------------------------------------------- progress (int64)
 P_STEPS = 0  # accepted steps
