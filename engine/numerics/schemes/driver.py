@@ -102,6 +102,7 @@ def run_scheme(problem: TransientProblem, settings: SchemeSettings, on_chunk: Ch
     out_choc = np.zeros((capacity, nc, L.N_OUT))
     max_steps = 2**62 if steps_per_call is None else max(1, int(steps_per_call))
     delivered = 0
+    steps_before = -1
     started = time.perf_counter()
     while True:
         rows, status, t_err, count, value = module.advance(
@@ -124,7 +125,15 @@ def run_scheme(problem: TransientProblem, settings: SchemeSettings, on_chunk: Ch
         if status == S.STATUS_STEP_TOO_SMALL:
             raise StepTooSmall(float(t_err), float(value), float(rparams[S.R_DTMIN]),
                                settings.scheme)
+        if status != L.STATUS_OK:
+            # a code this driver does not know: a kernel out of step with codes.py (e.g. a
+            # stale numba cache after an edit of codes.py or layout.py) — never loop on it
+            raise RuntimeError(f"{settings.scheme} kernel returned the unknown status "
+                               f"{status}; delete engine/numerics/schemes/__pycache__/*.nb*")
         done = progress[S.P_DONE] == 1
+        if not done and rows == 0 and int(progress[S.P_STEPS]) == steps_before:
+            raise RuntimeError(f"{settings.scheme} kernel made no progress")
+        steps_before = int(progress[S.P_STEPS])
         if done or not keep_going:
             return SchemeSummary(settings.scheme, int(progress[S.P_STEPS]),
                                  int(progress[S.P_REJECTED]), int(progress[S.P_EVALUATIONS]),
