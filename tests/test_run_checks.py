@@ -129,12 +129,12 @@ def test_an_archive_over_the_output_cap_is_refused_before_it_starts(tmp_path: Pa
     deck.write_text(deck.read_text().replace("INST_FIN=0.001", "INST_FIN=0.2"))
     assert cli.main(["run", str(deck), "--max-output", "500K", "--quiet"]) == 2
     err = capsys.readouterr().err
-    # 20 001 instants of INST, ORDRE, DEPL, VITE, ACCE (one mode): 5 × 8 bytes each
-    assert "E-DYNA-OUTPUT-SIZE" in err and "800 kB (20001 instants of 40 bytes)" in err
+    # 20 001 instants of INST, ORDRE, PAS, DEPL, VITE, ACCE (one mode): 6 × 8 bytes each
+    assert "E-DYNA-OUTPUT-SIZE" in err and "960 kB (20001 instants of 48 bytes)" in err
     assert "output cap of 500 kB" in err and f"{deck}:" in err
     with h5py.File(tmp_path / "one_dof.h5", "r") as f:
         assert "TRAN" not in f["concepts"]
-    assert cli.main(["run", str(deck), "--max-output", "1M", "--quiet"]) == 0
+    assert cli.main(["run", str(deck), "--max-output", "1.2M", "--quiet"]) == 0
     capsys.readouterr()
     with pytest.raises(SystemExit) as refused:  # argparse's own error
         cli.main(["run", str(deck), "--max-output", "lots"])
@@ -147,4 +147,4 @@ def test_an_archive_over_the_free_disk_space_is_refused(tmp_path: Path, monkeypa
     result = run_one_dof(tmp_path, "ETAT_INIT=_F(VITE=VGEN)", t_end=0.1)  # 10 001 rows
     (error,) = [d for d in result.messages if d.is_error]
     assert error.code == "E-DYNA-OUTPUT-SIZE" and "100 kB free on the disk" in error.message
-    assert "400 kB" in error.message
+    assert "480 kB" in error.message

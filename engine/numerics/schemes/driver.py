@@ -102,7 +102,7 @@ def run_scheme(problem: TransientProblem, settings: SchemeSettings, on_chunk: Ch
     out_choc = np.zeros((capacity, nc, L.N_OUT))
     max_steps = 2**62 if steps_per_call is None else max(1, int(steps_per_call))
     delivered = 0
-    steps_before = -1
+    attempts_before = -1
     started = time.perf_counter()
     while True:
         rows, status, t_err, count, value = module.advance(
@@ -131,9 +131,10 @@ def run_scheme(problem: TransientProblem, settings: SchemeSettings, on_chunk: Ch
             raise RuntimeError(f"{settings.scheme} kernel returned the unknown status "
                                f"{status}; delete engine/numerics/schemes/__pycache__/*.nb*")
         done = progress[S.P_DONE] == 1
-        if not done and rows == 0 and int(progress[S.P_STEPS]) == steps_before:
+        attempts = int(progress[S.P_STEPS] + progress[S.P_REJECTED])
+        if not done and rows == 0 and attempts == attempts_before:
             raise RuntimeError(f"{settings.scheme} kernel made no progress")
-        steps_before = int(progress[S.P_STEPS])
+        attempts_before = attempts
         if done or not keep_going:
             return SchemeSummary(settings.scheme, int(progress[S.P_STEPS]),
                                  int(progress[S.P_REJECTED]), int(progress[S.P_EVALUATIONS]),
