@@ -132,14 +132,53 @@ class DiscreteCharacteristic:
 
 
 @dataclass
+class Material(Concept):
+    """DEFI_MATERIAU: the ELAS values given (E, NU, RHO, AMOR_ALPHA, AMOR_BETA...)."""
+
+    type_name: ClassVar[str] = "mater"
+    elas: dict[str, float]
+
+    def to_store(self) -> Stored:
+        return Stored(attrs={f"ELAS_{k}": v for k, v in self.elas.items()})
+
+
+@dataclass
+class MaterialField(Concept):
+    """AFFE_MATERIAU: the material of each cell that has one (cell index → material)."""
+
+    type_name: ClassVar[str] = "cham_mater"
+    mesh: Mesh
+    per_cell: dict[int, Material]
+
+    def to_store(self) -> Stored:
+        cells = sorted(self.per_cell)
+        return Stored(arrays={"cells": np.asarray(cells, dtype=np.int64),
+                              "material": [self.per_cell[c].name for c in cells]})
+
+
+@dataclass
+class SectionCharacteristic:
+    """One POUTRE or BARRE assignment resolved to one element: its section values."""
+
+    element: int  # index into Model.elements
+    family: str  # 'POUTRE' | 'BARRE'
+    section: str  # 'CERCLE' | 'RECTANGLE' | 'GENERALE'
+    values: dict[str, float]
+
+
+@dataclass
 class CaraElem(Concept):
     type_name: ClassVar[str] = "cara_elem"
     model: Model
     discrets: list[DiscreteCharacteristic]
+    sections: dict[int, SectionCharacteristic] = field(default_factory=dict)
+    angles: dict[int, tuple[float, float, float]] = field(default_factory=dict)  # ORIENTATION
 
     def to_store(self) -> Stored:
         return Stored(
             arrays={
+                "section_element": np.asarray(sorted(self.sections), dtype=np.int64),
+                "section_kind": [self.sections[e].section for e in sorted(self.sections)],
                 "element": np.asarray([d.element for d in self.discrets], dtype=np.int64),
                 "cara": [d.cara for d in self.discrets],
                 "repere": [d.repere for d in self.discrets],
@@ -231,15 +270,32 @@ class DofNumbering(Concept):
         )
 
 
-@dataclass
 class AssembledMatrix(Concept):
+    """An assembled matrix over the full numbering, held sparse (CSR).
+
+    ``sparse`` is the matrix; ``values`` a dense copy for small models (and the
+    tests): never ask a large model for it.
+    """
+
     type_name: ClassVar[str] = "matr_asse_depl_r"
-    numbering: DofNumbering
-    values: np.ndarray  # dense (ndof, ndof) over the full numbering
-    option: str = ""
+
+    def __init__(self, numbering: DofNumbering, values: Any = None, option: str = "",
+                 sparse: Any = None):
+        import scipy.sparse
+
+        self.numbering = numbering
+        self.option = option
+        self.sparse = scipy.sparse.csr_matrix(sparse if sparse is not None else values)
+
+    @property
+    def values(self) -> np.ndarray:
+        return self.sparse.toarray()
 
     def to_store(self) -> Stored:
-        return Stored(attrs={"option": self.option}, arrays={"values": self.values})
+        csr = self.sparse
+        return Stored(attrs={"option": self.option},
+                      arrays={"values": {"data": csr.data, "indices": csr.indices.astype(
+                          np.int64), "indptr": csr.indptr.astype(np.int64)}})
 
 
 @dataclass
@@ -281,18 +337,24 @@ class ModalBasis(Concept):
     normalisation: str = ""
     stiffness: AssembledMatrix | None = None
     mass: AssembledMatrix | None = None
+    extra: dict[str, np.ndarray] = field(default_factory=dict)  # FACT_PARTICI_DX, ...
 
     @property
     def n_modes(self) -> int:
         return int(self.shapes.shape[1])
 
+    def parameter_names(self) -> tuple[str, ...]:
+        return ("FREQ", "OMEGA2", "MASS_GENE", "RIGI_GENE", *self.extra)
+
     def parameter(self, name: str, mode: int) -> float:
-        """Parameter of mode number ``mode`` (1-based): FREQ, OMEGA2, MASS_GENE, RIGI_GENE."""
+        """Parameter of mode number ``mode`` (1-based): FREQ, OMEGA2, MASS_GENE, RIGI_GENE,
+        and the participation factors and effective masses when computed."""
         table = {
             "FREQ": self.frequencies,
             "OMEGA2": self.omega2,
             "MASS_GENE": self.mass_gene,
             "RIGI_GENE": self.stiffness_gene,
+            **self.extra,
         }
         return float(table[name][mode - 1])
 
@@ -306,6 +368,7 @@ class ModalBasis(Concept):
                 "RIGI_GENE": self.stiffness_gene,
                 "NUME_MODE": np.arange(1, self.n_modes + 1, dtype=np.int64),
                 "DEPL": self.shapes.T.copy(),  # (nmodes, ndof)
+                **{k: v for k, v in self.extra.items() if k != "NUME_MODE"},
             },
         )
 

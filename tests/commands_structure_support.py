@@ -14,6 +14,7 @@ import numpy as np
 
 import engine.commands.assembly
 import engine.commands.fields
+import engine.commands.material
 import engine.commands.modal
 import engine.commands.model
 import engine.commands.projection  # noqa: F401  (the imports register the commands)

@@ -19,6 +19,7 @@ ROOT = Path(__file__).resolve().parents[1]
 REQUIRED = {
     "session": ("DEBUT", "POURSUITE", "FIN", "DETRUIRE"),
     "mesh": ("LIRE_MAILLAGE", "DEFI_GROUP"),
+    "material": ("DEFI_MATERIAU", "AFFE_MATERIAU"),
     "model": ("AFFE_MODELE", "AFFE_CARA_ELEM", "AFFE_CHAR_MECA"),
     "assembly": ("CALC_MATR_ELEM", "CALC_VECT_ELEM", "NUME_DDL", "ASSE_MATRICE", "ASSE_VECTEUR",
                  "ASSEMBLAGE"),

@@ -47,8 +47,11 @@ def test_affe_modele_errors_name_the_keyword_and_suggest():
     ctx = context()
     grid = mesh([(0, 0, 0)], groups_ma={"RESSORT": [0]})
     bad = _error(lambda: run("AFFE_MODELE", ctx, MAILLAGE=grid, AFFE=[
-        {"TOUT": "OUI", "PHENOMENE": "MECANIQUE", "MODELISATION": "POU_D_T"}]))
+        {"TOUT": "OUI", "PHENOMENE": "MECANIQUE", "MODELISATION": "DKT"}]))
     assert bad.code == "E-NOT-SUPPORTED" and bad.path == "AFFE_MODELE / AFFE[1] / MODELISATION"
+    no_segment = _error(lambda: run("AFFE_MODELE", ctx, MAILLAGE=grid, AFFE=[
+        {"TOUT": "OUI", "PHENOMENE": "MECANIQUE", "MODELISATION": "POU_D_T"}]))
+    assert no_segment.code == "E-MODEL-EMPTY"  # a beam lies on SEG2 cells only
     unknown = _error(lambda: run("AFFE_MODELE", ctx, MAILLAGE=grid, AFFE=[
         {"GROUP_MA": ("RESORT",), "PHENOMENE": "MECANIQUE", "MODELISATION": "DIS_T"}]))
     assert unknown.code == "E-UNKNOWN-GROUP" and "RESSORT" in unknown.hint

@@ -21,6 +21,7 @@ from engine.catalog import (
     dynamics,
     fields,
     functions,
+    material,
     mesh,
     modal,
     model,
@@ -36,8 +37,8 @@ from engine.catalog.schema import Command
 from engine.catalog.values import Output
 from engine.diagnostics import Diagnostic, Span
 
-FAMILIES = (session, mesh, model, assembly, modal, fields, projection, functions, dynamics,
-            restitution, testing, output)
+FAMILIES = (session, mesh, material, model, assembly, modal, fields, projection, functions,
+            dynamics, restitution, testing, output)
 
 
 def _build() -> tuple[dict[str, Command], dict[str, str]]:

@@ -47,7 +47,7 @@ MECHANICAL_MODELISATIONS = (
     "POU_D_T", "POU_D_T_GD", "POU_D_TG", "POU_D_TGM", "Q4G", "Q4GG", "TUYAU_3M", "TUYAU_6M",
     "SHB",
 )
-SUPPORTED_MODELISATIONS = ("DIS_T", "DIS_TR")
+SUPPORTED_MODELISATIONS = ("DIS_T", "DIS_TR", "POU_D_E", "POU_D_T", "BARRE", "2D_BARRE")
 
 AFFE_MODELE = Command(
     "AFFE_MODELE",
@@ -72,10 +72,13 @@ AFFE_MODELE = Command(
         Block(Eq("PHENOMENE", "MECANIQUE"),
               Simple("MODELISATION", TEXT, mandatory=True, max=MANY,
                      into=MECHANICAL_MODELISATIONS,
-                     unsupported={m: "Ressort computes discrete elements (DIS_T, DIS_TR) only"
+                     unsupported={m: "Ressort computes discrete elements (DIS_T, DIS_TR), straight "
+                                     "beams (POU_D_E, POU_D_T) and bars (BARRE, 2D_BARRE) only"
                                   for m in MECHANICAL_MODELISATIONS
                                   if m not in SUPPORTED_MODELISATIONS},
-                     doc="DIS_T: translations DX DY DZ per node; DIS_TR: plus rotations")),
+                     doc="DIS_T: translations DX DY DZ per node; DIS_TR: plus rotations; "
+                         "POU_D_E / POU_D_T: Euler / Timoshenko beams on SEG2 (6 dofs per "
+                         "node); BARRE: bars (DX DY DZ); 2D_BARRE: bars in the plane (DX DY)")),
         Block(Eq("PHENOMENE", "THERMIQUE"),
               Simple("MODELISATION", TEXT, mandatory=True, max=MANY,
                      into=("3D", "3D_DIAG", "AXIS", "AXIS_DIAG", "AXIS_FOURIER", "COQUE",
@@ -93,11 +96,45 @@ AFFE_MODELE = Command(
     Simple("VERI_JACOBIEN", TEXT, default="OUI", into=("OUI", "NON")),
     result="modele",
     rules=(AU_MOINS_UN("AFFE", "AFFE_SOUS_STRUC"), UN_PARMI("MAILLAGE", "GRILLE")),
-    doc="Assign finite elements (here discrete DIS_T / DIS_TR elements) to a mesh.")
+    doc="Assign finite elements (discrete elements, beams, bars) to a mesh.")
 
 # ----------------------------------------------------------------------------- AFFE_CARA_ELEM
 
-_ONLY_DISCRET = "only DISCRET characteristics are supported by Ressort"
+_ONLY_DISCRET = ("only DISCRET, POUTRE, BARRE and ORIENTATION characteristics are supported "
+                 "by Ressort")
+
+BEAM_CARAS = {
+    "CERCLE": ("R", "EP"),
+    "RECTANGLE": ("H", "HY", "HZ", "EP", "EPY", "EPZ"),
+    "GENERALE": ("A", "IY", "IZ", "AY", "AZ", "EY", "EZ", "JX", "RY", "RZ", "RT", "JG",
+                 "IYR2", "IZR2", "AI"),
+}
+
+
+def _section_blocks() -> tuple[Block, ...]:
+    return tuple(
+        Block(Eq("SECTION", section),
+              Simple("CARA", TEXT, mandatory=True, max=len(names), into=names,
+                     doc="names of the section values: " + " ".join(names)),
+              Simple("VALE", REAL, mandatory=True, max=len(names),
+                     doc="one value per CARA name"))
+        for section, names in BEAM_CARAS.items())
+
+
+def _section_factor(name: str, doc: str) -> Factor:
+    return Factor(
+        name, *cells(),
+        Simple("SECTION", TEXT, mandatory=True, into=tuple(BEAM_CARAS),
+               doc="CERCLE (R, EP), RECTANGLE (H or HY HZ, EP...), GENERALE (A, IY, IZ, JX...)"),
+        *(() if name == "BARRE" else (
+            Simple("VARI_SECT", TEXT, default="CONSTANT",
+                   into=("CONSTANT", "HOMOTHETIQUE", "AFFINE"),
+                   unsupported={"HOMOTHETIQUE": "variable sections are not supported",
+                                "AFFINE": "variable sections are not supported"}),
+            Simple("PREC_AIRE", REAL, default=0.01, doc="no effect in Ressort"),
+            Simple("PREC_INERTIE", REAL, default=0.1, doc="no effect in Ressort"))),
+        *_section_blocks(),
+        max=MANY, rules=(UN_PARMI("MAILLE", "GROUP_MA"),), doc=doc)
 
 # (CARA values, number of values, may be given on nodes)
 DISCRET_CARAS = (
@@ -130,8 +167,8 @@ def _discret_block(caras: tuple[str, ...], count: int, on_nodes: bool) -> Block:
                  doc=("on nodes or cells" if on_nodes else "on 2-node cells"))
 
 
-_OTHER_ELEMENTS = ("POUTRE", "BARRE", "COQUE", "CABLE", "DISCRET_2D", "MASSIF", "GRILLE",
-                   "MEMBRANE", "MULTIFIBRE", "RIGI_PARASOL", "ORIENTATION", "POUTRE_FLUI",
+_OTHER_ELEMENTS = ("COQUE", "CABLE", "DISCRET_2D", "MASSIF", "GRILLE",
+                   "MEMBRANE", "MULTIFIBRE", "RIGI_PARASOL", "POUTRE_FLUI",
                    "DEFI_ARC", "ASSE_GRIL", "MASS_AJOU", "MASS_REP")
 
 AFFE_CARA_ELEM = Command(
@@ -154,13 +191,25 @@ AFFE_CARA_ELEM = Command(
                 for caras, count, on_nodes in DISCRET_CARAS)),
         Block(Eq("SYME", "NON"), open=True),
         max=MANY, doc="discrete element matrices (one CARA per occurrence)"),
+    _section_factor("POUTRE", "beam sections (POU_D_E, POU_D_T), constant along each cell"),
+    _section_factor("BARRE", "bar sections (BARRE, 2D_BARRE): only the area is used"),
+    Factor("ORIENTATION", *cells(), *nodes(),
+           Simple("CARA", TEXT, mandatory=True,
+                  into=("VECT_Y", "ANGL_VRIL", "ANGL_NAUT", "VECT_X_Y", "GENE_TUYAU"),
+                  unsupported={"GENE_TUYAU": "pipe elements are not supported"},
+                  doc="ANGL_VRIL (roll, degrees) and VECT_Y on segments; ANGL_NAUT (3 angles, "
+                      "degrees) and VECT_X_Y on points or zero-length segments"),
+           Simple("VALE", REAL, mandatory=True, max=6),
+           Simple("PRECISION", REAL), Simple("CRITERE", TEXT, into=("RELATIF", "ABSOLU")),
+           max=MANY, rules=(UN_PARMI("MAILLE", "GROUP_MA", "NOEUD", "GROUP_NO"),),
+           doc="local frames of elements (nautical angles)"),
     *(Factor(name, max=MANY, open=True, unsupported=_ONLY_DISCRET) for name in _OTHER_ELEMENTS),
     Simple("GEOM_FIBRE", "gfibre", unsupported=_ONLY_DISCRET),
     result="cara_elem",
     rules=(AU_MOINS_UN("POUTRE", "BARRE", "COQUE", "CABLE", "DISCRET", "DISCRET_2D", "MASSIF",
                        "GRILLE", "MEMBRANE", "MULTIFIBRE", "RIGI_PARASOL"),
            EXCLUS("DISCRET", "DISCRET_2D")),
-    doc="Element characteristics; here the DISCRET matrices of DIS_T / DIS_TR elements.")
+    doc="Element characteristics: DISCRET matrices, POUTRE and BARRE sections, ORIENTATION.")
 
 # ----------------------------------------------------------------------------- AFFE_CHAR_MECA
 

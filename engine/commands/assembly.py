@@ -1,6 +1,6 @@
 """CALC_MATR_ELEM, CALC_VECT_ELEM, NUME_DDL, ASSE_MATRICE, ASSE_VECTEUR, ASSEMBLAGE.
 
-Matrices are dense over the full dof numbering (see ``engine.concepts``); blocked dofs
+Matrices are sparse (CSR) over the full dof numbering (see ``engine.concepts``); blocked dofs
 stay in the numbering with their imposed value and are eliminated by the solvers. The
 reference code dualises them with Lagrange multipliers instead: the modes and every
 physical result are the same.
@@ -22,8 +22,9 @@ from __future__ import annotations
 from typing import Any
 
 import numpy as np
+import scipy.sparse
 
-from engine.commands import implements
+from engine.commands import implements, structure
 from engine.commands.model import MODELISATIONS, element_matrix, element_nodes
 from engine.commands.selection import (
     as_list,
@@ -40,12 +41,13 @@ from engine.concepts import (
     DofNumbering,
     ElementaryMatrices,
     ElementaryVectors,
+    MaterialField,
     Model,
     NodalField,
 )
 from engine.runtime import RunContext
 
-MATRIX_OPTIONS = {"RIGI_MECA": "K", "MASS_MECA": "M", "AMOR_MECA": "A"}
+MATRIX_OPTIONS = {"RIGI_MECA": "K", "MASS_MECA": "M", "AMOR_MECA": "A", "MASS_MECA_DIAG": "MD"}
 
 
 def _same_model(ctx: RunContext, model: Model, other: Model, what: str, path: str) -> None:
@@ -58,9 +60,15 @@ def _same_model(ctx: RunContext, model: Model, other: Model, what: str, path: st
 
 
 def elementary_matrices(option: str, model: Model, cara: CaraElem | None,
-                        loads: list[CharMeca], ctx: RunContext,
-                        command: str) -> ElementaryMatrices:
-    """Per element: its dofs and its global-frame matrix of the option's family."""
+                        loads: list[CharMeca], ctx: RunContext, command: str,
+                        materials: MaterialField | None = None,
+                        rayleigh_stiffness: bool = True) -> ElementaryMatrices:
+    """Per element: its dofs and its global-frame matrix of the option's family.
+
+    Discrete elements take their DISCRET matrix (MASS_MECA_DIAG: the same mass matrix,
+    as the reference does); beams and bars are computed from their section and material
+    (``rayleigh_stiffness``: AMOR_MECA includes AMOR_ALPHA·K).
+    """
     family = MATRIX_OPTIONS[require_choice(ctx, option, tuple(MATRIX_OPTIONS),
                                            keyword_path(command, keyword="OPTION"), "OPTION")]
     if cara is not None:
@@ -68,16 +76,23 @@ def elementary_matrices(option: str, model: Model, cara: CaraElem | None,
     for load in loads:
         _same_model(ctx, model, load.model, f"load {load.name or ''}".strip(),
                     keyword_path(command, "CHARGE"))
+    if materials is not None and materials.mesh is not model.mesh:
+        ctx.error("E-MODEL-MISMATCH", "CHAM_MATER is defined on another mesh",
+                  path=keyword_path(command, "CHAM_MATER"))
     per_element: dict[int, np.ndarray] = {}
+    discrete_family = "M" if family == "MD" else family
     for item in (cara.discrets if cara is not None else []):
-        if item.cara[0] == family:
-            per_element[item.element] = element_matrix(model, item)
+        if item.cara[0] == discrete_family:
+            per_element[item.element] = element_matrix(model, item, cara.angles)
     dofs, matrices = [], []
     for index, (_, modelisation) in enumerate(model.elements):
         components = MODELISATIONS[modelisation]
         element_dofs = [(n, c) for n in element_nodes(model, index) for c in components]
         size = len(element_dofs)
         dofs.append(element_dofs)
+        if modelisation not in structure.DISCRETES:
+            per_element[index] = structure.structural_matrix(
+                model, index, family, cara, materials, ctx, command, rayleigh_stiffness)
         matrices.append(per_element.get(index, np.zeros((size, size))))
     if not per_element:
         ctx.warn("W-MATR-ELEM-ZERO", f"no element has a {option} characteristic: the "
@@ -91,7 +106,9 @@ def elementary_matrices(option: str, model: Model, cara: CaraElem | None,
 @implements("CALC_MATR_ELEM")
 def calc_matr_elem(args: dict[str, Any], ctx: RunContext) -> ElementaryMatrices:
     return elementary_matrices(args["OPTION"], args["MODELE"], args.get("CARA_ELEM"),
-                               as_list(args.get("CHARGE")), ctx, "CALC_MATR_ELEM")
+                               as_list(args.get("CHARGE")), ctx, "CALC_MATR_ELEM",
+                               args.get("CHAM_MATER"),
+                               rayleigh_stiffness=args.get("RIGI_MECA") is not None)
 
 
 def elementary_vectors(loads: list[CharMeca], model: Model | None, ctx: RunContext,
@@ -158,14 +175,21 @@ def nume_ddl(args: dict[str, Any], ctx: RunContext) -> DofNumbering:
 
 def assemble_matrix(elementary: list[ElementaryMatrices], dofs: DofNumbering,
                     ctx: RunContext, command: str) -> AssembledMatrix:
-    values = np.zeros((len(dofs.dofs), len(dofs.dofs)))
+    rows, columns, entries = [], [], []
     for item in elementary:
         _same_model(ctx, dofs.model, item.model, "MATR_ELEM",
                     keyword_path(command, keyword="MATR_ELEM"))
         for element_dofs, matrix in zip(item.element_dofs, item.element_matrices, strict=True):
             index = np.array([dofs.index(*d) for d in element_dofs], dtype=np.int64)
-            values[np.ix_(index, index)] += matrix
-    return AssembledMatrix(numbering=dofs, values=values, option=elementary[0].option)
+            rows.append(np.repeat(index, len(index)))
+            columns.append(np.tile(index, len(index)))
+            entries.append(np.asarray(matrix, dtype=np.float64).ravel())
+    size = len(dofs.dofs)
+    flat = [np.concatenate(a) if a else np.zeros(0) for a in (rows, columns, entries)]
+    matrix = scipy.sparse.coo_matrix((flat[2], (flat[0].astype(np.int64),
+                                                flat[1].astype(np.int64))),
+                                     shape=(size, size)).tocsr()  # duplicates are summed
+    return AssembledMatrix(numbering=dofs, sparse=matrix, option=elementary[0].option)
 
 
 @implements("ASSE_MATRICE")
@@ -216,7 +240,8 @@ def assemblage(args: dict[str, Any], ctx: RunContext) -> dict[str, Any]:
         produced[output_name(given, ctx, "ASSEMBLAGE / NUME_DDL")] = dofs
     for i, occ in enumerate(args.get("MATR_ASSE", [])):
         where = keyword_path("ASSEMBLAGE", "MATR_ASSE", i)
-        elementary = elementary_matrices(occ["OPTION"], model, cara, loads, ctx, where)
+        elementary = elementary_matrices(occ["OPTION"], model, cara, loads, ctx, where,
+                                         args.get("CHAM_MATER"))
         store_output(produced, output_name(occ["MATRICE"], ctx, f"{where} / MATRICE"),
                      assemble_matrix([elementary], dofs, ctx, where), ctx, where)
     for i, occ in enumerate(args.get("VECT_ASSE", [])):

@@ -126,29 +126,3 @@ def local_matrix(cara: CaraKind, values: np.ndarray, symmetric: bool = True) -> 
     if cara.nodes == 1:
         return block
     return np.block([[block, -block], [-block, block]])
-
-
-def segment_frame(start: np.ndarray, end: np.ndarray) -> np.ndarray | None:
-    """Rows = local axes of a 2-node element in global coordinates (None if zero length).
-
-    Local x runs from node 1 to node 2; with the roll angle 0 (no ORIENTATION keyword),
-    local y is horizontal: the nautical angles α = atan2(dy, dx), β = −atan2(dz, √(dx²+dy²))
-    of the reference code's orientation maps (a vertical element takes α = 0).
-    """
-    d = np.asarray(end, dtype=np.float64) - np.asarray(start, dtype=np.float64)
-    length = float(np.linalg.norm(d))
-    if length == 0.0:
-        return None
-    alpha = np.arctan2(d[1], d[0]) if np.hypot(d[0], d[1]) > 1e-14 * length else 0.0
-    beta = -np.arctan2(d[2], np.hypot(d[0], d[1]))
-    ca, sa, cb, sb = np.cos(alpha), np.sin(alpha), np.cos(beta), np.sin(beta)
-    return np.array([[cb * ca, cb * sa, -sb],
-                     [-sa, ca, 0.0],
-                     [sb * ca, sb * sa, cb]])
-
-
-def to_global(matrix: np.ndarray, frame: np.ndarray) -> np.ndarray:
-    """``Tᵀ A T`` with T the frame repeated on every 3-component block (u_local = T u)."""
-    blocks = matrix.shape[0] // 3
-    transform = np.kron(np.eye(blocks), frame)
-    return transform.T @ matrix @ transform

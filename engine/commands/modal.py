@@ -1,7 +1,15 @@
-"""MODE_ITER_SIMULT: real modes of K φ = ω² M φ on the free dofs (dense, scipy).
+"""MODE_ITER_SIMULT, MODE_ITER_INV, NORM_MODE, EXTR_MODE: real modes of K φ = ω² M φ.
 
-Every METHODE (SORENSEN, JACOBI, TRI_DIAG, QZ) runs the same accurate dense generalized
-symmetric eigensolver: the method only chooses an algorithm in the reference code.
+The blocked dofs are eliminated (the reference dualises them with Lagrange multipliers:
+same finite eigenpairs, same physical components, elements.md §6.2). Every METHODE
+(SORENSEN, JACOBI, TRI_DIAG, QZ) runs the same solver (``eigen``): dense LAPACK on small
+models, sparse shift-invert Lanczos on large ones.
+
+Modal parameters (§8.4): MASS_GENE = φᵀMφ, RIGI_GENE = φᵀKφ (blocked components are
+0), FACT_PARTICI_D = φᵀ M e_D / MASS_GENE and MASS_EFFE_D = (φᵀ M e_D)² / MASS_GENE with
+e_D = 1 on every D equation (free and blocked) and the full mass matrix; NUME_MODE = the
+rank of the eigenvalue in the constrained spectrum (1..n for the sparse solver, which
+counts no Sturm sequence, when the search is not from the lowest).
 
 Reference facts reproduced (read in its sources, v10–11):
 
@@ -30,12 +38,12 @@ Decisions where the reference leaves it to its iterative solver:
 
 from __future__ import annotations
 
+import sys
 from typing import Any
 
 import numpy as np
-import scipy.linalg
 
-from engine.commands import implements
+from engine.commands import eigen, implements
 from engine.commands.selection import as_floats, require_choice
 from engine.concepts import AssembledMatrix, ModalBasis
 from engine.runtime import RunContext
@@ -49,108 +57,127 @@ BAND = 1e-10
 
 @implements("MODE_ITER_SIMULT")
 def mode_iter_simult(args: dict[str, Any], ctx: RunContext) -> ModalBasis:
-    stiffness, mass = _matrices(args, ctx)
+    stiffness, mass = _matrices(args, ctx, CMD)
     require_choice(ctx, args.get("METHODE", "SORENSEN"), ("SORENSEN", "JACOBI", "TRI_DIAG",
                    "QZ"), f"{CMD} / METHODE", "METHODE")
     require_choice(ctx, args.get("TYPE_RESU", "DYNAMIQUE"), ("DYNAMIQUE",),
                    f"{CMD} / TYPE_RESU", "TYPE_RESU")
+    settings = (args.get("CALC_FREQ") or [{}])[0]
+    k_free, m_free, free = free_matrices(stiffness, mass, ctx, CMD)
+    where = f"{CMD} / CALC_FREQ"
+    option = require_choice(ctx, settings.get("OPTION", "PLUS_PETITE"), OPTIONS,
+                            f"{where} / OPTION", "OPTION")
+    spectrum = _spectrum(k_free, m_free, option, settings, ctx, CMD)
+    chosen = _select(spectrum.omega2, settings, args, ctx, spectrum.available)
+    ranks = chosen + 1 if spectrum.complete or option == "PLUS_PETITE" else \
+        np.arange(1, len(chosen) + 1)
+    return build_basis(stiffness, mass, free, spectrum.omega2[chosen],
+                       spectrum.vectors[:, chosen], ranks, ctx, CMD)
+
+
+def free_matrices(stiffness: AssembledMatrix, mass: AssembledMatrix, ctx: RunContext,
+                  command: str) -> tuple[Any, Any, np.ndarray]:
     free = np.flatnonzero(stiffness.numbering.free)
     if free.size == 0:
         ctx.error("E-MODES-NO-FREE-DOF", "every dof is blocked: there is no mode to compute",
-                  path=CMD)
-    k_free = stiffness.values[np.ix_(free, free)]
-    m_free = mass.values[np.ix_(free, free)]
-    omega2, vectors = _eigenpairs(k_free, m_free, ctx)
-    settings = (args.get("CALC_FREQ") or [{}])[0]
-    chosen = _select(omega2, settings, args, ctx)
-    omega2, vectors = omega2[chosen], vectors[:, chosen]
-    shapes = np.zeros((stiffness.values.shape[0], len(chosen)))
+                  path=command)
+    return (stiffness.sparse[free][:, free], mass.sparse[free][:, free], free)
+
+
+def _spectrum(k: Any, m: Any, option: str, settings: dict[str, Any], ctx: RunContext,
+              command: str) -> eigen.Spectrum:
+    """All eigenpairs (small problems) or the candidates the option needs (large ones)."""
+    if k.shape[0] <= eigen.DENSE_LIMIT:
+        return eigen.dense_spectrum(k.toarray(), m.toarray(), ctx, command)
+    where = f"{command} / CALC_FREQ / OPTION"
+    if option in ("TOUT", "PLUS_GRANDE"):
+        ctx.error("E-NOT-SUPPORTED", f"OPTION='{option}' on a model of {k.shape[0]} free dofs "
+                  f"(above {eigen.DENSE_LIMIT}) is not supported", path=where,
+                  hint="ask for the lowest modes (PLUS_PETITE), a CENTRE or a BANDE")
+    wanted = int(settings.get("NMAX_FREQ", 10))
+    if option == "PLUS_PETITE":
+        return eigen.shifted_spectrum(k, m, 0.0, wanted + 2, ctx, command)
+    frequencies = as_floats(settings.get("FREQ"))
+    if option == "CENTRE":
+        shift = np.sign(frequencies[0]) * (2.0 * np.pi * frequencies[0]) ** 2
+        return eigen.shifted_spectrum(k, m, shift, wanted + 2, ctx, command)
+    low, high = ((2.0 * np.pi * f) ** 2 * np.sign(f) for f in frequencies[:2])
+    count = 12
+    while True:
+        spectrum = eigen.shifted_spectrum(k, m, 0.5 * (low + high), count, ctx, command)
+        if count >= k.shape[0] - 1 or (spectrum.omega2.min() < low
+                                       and spectrum.omega2.max() > high):
+            return spectrum
+        count *= 2
+
+
+def build_basis(stiffness: AssembledMatrix, mass: AssembledMatrix, free: np.ndarray,
+                omega2: np.ndarray, vectors: np.ndarray, ranks: np.ndarray, ctx: RunContext,
+                command: str) -> ModalBasis:
+    """Normalised modes on the full numbering with their modal parameters (§8.3, §8.4)."""
+    shapes = np.zeros((stiffness.sparse.shape[0], len(omega2)))
     shapes[free] = vectors
     shapes = _normalise(shapes)
     frequencies = np.sign(omega2) * np.sqrt(np.abs(omega2)) / (2.0 * np.pi)
-    if len(chosen):
-        ctx.info(f"{CMD}: {len(chosen)} mode(s), from {frequencies.min():.6g} to "
+    if len(omega2):
+        ctx.info(f"{command}: {len(omega2)} mode(s), from {frequencies.min():.6g} to "
                  f"{frequencies.max():.6g} Hz", code="I-MODES")
     return ModalBasis(
-        numbering=stiffness.numbering,
-        frequencies=frequencies,
-        omega2=omega2,
-        shapes=shapes,
-        mass_gene=np.einsum("ij,ik,kj->j", shapes, mass.values, shapes),
-        stiffness_gene=np.einsum("ij,ik,kj->j", shapes, stiffness.values, shapes),
-        normalisation="SANS_CMP: LAGR",
-        stiffness=stiffness,
-        mass=mass,
-    )
+        numbering=stiffness.numbering, frequencies=frequencies, omega2=omega2, shapes=shapes,
+        mass_gene=np.einsum("ij,ij->j", shapes, mass.sparse @ shapes),
+        stiffness_gene=np.einsum("ij,ij->j", shapes, stiffness.sparse @ shapes),
+        normalisation="SANS_CMP: LAGR", stiffness=stiffness, mass=mass,
+        extra=participation(shapes, mass, np.asarray(ranks, dtype=np.int64)))
 
 
-def _matrices(args: dict[str, Any], ctx: RunContext) -> tuple[AssembledMatrix, AssembledMatrix]:
+def participation(shapes: np.ndarray, mass: AssembledMatrix,
+                  ranks: np.ndarray | None = None) -> dict[str, np.ndarray]:
+    """FACT_PARTICI_D* and MASS_EFFE_D* with the full mass (blocked dofs included)."""
+    weighted = mass.sparse @ shapes
+    mass_gene = np.einsum("ij,ij->j", shapes, weighted)
+    components = np.array([c for _, c in mass.numbering.dofs])
+    out: dict[str, np.ndarray] = {}
+    if ranks is not None:
+        out["NUME_MODE"] = ranks.astype(np.float64)
+    tiny = 100.0 * sys.float_info.min
+    for component in ("DX", "DY", "DZ"):
+        projected = (components == component).astype(np.float64) @ weighted
+        ok = np.abs(mass_gene) >= tiny
+        safe = np.where(ok, mass_gene, 1.0)
+        out[f"FACT_PARTICI_{component}"] = np.where(ok, projected / safe,
+                                                    0.01 * sys.float_info.max)
+        out[f"MASS_EFFE_{component}"] = np.where(ok, projected ** 2 / safe,
+                                                 0.01 * sys.float_info.max)
+    return out
+
+
+def _matrices(args: dict[str, Any], ctx: RunContext,
+              command: str) -> tuple[AssembledMatrix, AssembledMatrix]:
     if args.get("MATR_AMOR") is not None:
         ctx.error("E-NOT-SUPPORTED", "quadratic (damped) modes are not supported",
-                  path=f"{CMD} / MATR_AMOR")
+                  path=f"{command} / MATR_AMOR")
     stiffness, mass = args.get("MATR_RIGI"), args.get("MATR_MASS")
     for what, matrix in (("MATR_RIGI", stiffness), ("MATR_MASS", mass)):
         if not isinstance(matrix, AssembledMatrix):
             ctx.error("E-NOT-SUPPORTED", f"{what} must be an assembled matrix on physical "
-                      "dofs (ASSE_MATRICE / ASSEMBLAGE)", path=f"{CMD} / {what}")
-        scale = np.abs(matrix.values).max(initial=0.0)
-        if np.abs(matrix.values - matrix.values.T).max(initial=0.0) > 1e-12 * scale:
+                      "dofs (ASSE_MATRICE / ASSEMBLAGE)", path=f"{command} / {what}")
+        scale = abs(matrix.sparse).max() if matrix.sparse.nnz else 0.0
+        asymmetry = matrix.sparse - matrix.sparse.T
+        if asymmetry.nnz and abs(asymmetry).max() > 1e-12 * scale:
             ctx.error("E-NOT-SUPPORTED", f"{what} is not symmetric: only symmetric "
-                      "problems are supported", path=f"{CMD} / {what}")
+                      "problems are supported", path=f"{command} / {what}")
     same = stiffness.numbering is mass.numbering
     if not same and stiffness.numbering.dofs != mass.numbering.dofs:
         ctx.error("E-MODES-NUMBERING", "MATR_RIGI and MATR_MASS have different numberings",
-                  path=CMD, hint="assemble both with the same NUME_DDL")
+                  path=command, hint="assemble both with the same NUME_DDL")
     return stiffness, mass
 
 
-def _eigenpairs(k: np.ndarray, m: np.ndarray, ctx: RunContext) -> tuple[np.ndarray, np.ndarray]:
-    """All finite eigenpairs, ω² ascending, M-orthonormal vectors, rigid ω² set to 0."""
-    try:
-        omega2, vectors = scipy.linalg.eigh(k, m)
-    except np.linalg.LinAlgError:
-        omega2, vectors = _singular_mass(k, m, ctx)
-    norm_m = np.linalg.norm(m, 1)
-    scale = max(np.abs(omega2).max(initial=0.0),
-                np.linalg.norm(k, 1) / norm_m if norm_m > 0 else 0.0)
-    rigid = np.abs(omega2) <= RIGID * scale
-    if rigid.any():
-        omega2 = np.where(rigid, 0.0, omega2)
-        ctx.info(f"{CMD}: {int(rigid.sum())} rigid-body mode(s) (frequency 0)", code="I-MODES")
-    return omega2, vectors
-
-
-def _singular_mass(k: np.ndarray, m: np.ndarray,
-                   ctx: RunContext) -> tuple[np.ndarray, np.ndarray]:
-    """Massless dofs: solve M φ = μ (K + sM) φ, drop μ = 0 (infinite ω²), ω² = 1/μ − s."""
-    norm_m = np.linalg.norm(m, 1)
-    if norm_m == 0.0:
-        ctx.error("E-MODES-NO-MASS", "the mass matrix is zero on the free dofs", path=CMD,
-                  hint="give masses with AFFE_CARA_ELEM / DISCRET (M_T_D_N ...)")
-    scale = np.linalg.norm(k, 1) / norm_m
-    for shift in (0.0, 1e-2 * scale, scale):
-        try:
-            mu, vectors = scipy.linalg.eigh(m, k + shift * m)
-        except np.linalg.LinAlgError:
-            continue
-        keep = mu > RIGID * mu.max(initial=0.0)
-        omega2 = 1.0 / mu[keep] - shift
-        vectors = vectors[:, keep] / np.sqrt(mu[keep])  # (K + sM)-normed → M-normed
-        order = np.argsort(omega2, kind="stable")
-        ctx.info(f"{CMD}: the mass is singular on the free dofs; "
-                 f"{int((~keep).sum())} infinite eigenvalue(s) dropped", code="I-MODES")
-        return omega2[order], vectors[:, order]
-    ctx.error("E-MODES-SINGULAR", "some free dofs have neither stiffness nor mass: the "
-              "eigenproblem is undetermined", path=CMD,
-              hint="block those dofs (DDL_IMPO) or give them a mass or a stiffness")
-
-
 def _select(omega2: np.ndarray, settings: dict[str, Any], args: dict[str, Any],
-            ctx: RunContext) -> np.ndarray:
+            ctx: RunContext, available: int) -> np.ndarray:
     """Indices of the requested modes, ω² ascending."""
     where = f"{CMD} / CALC_FREQ"
-    option = require_choice(ctx, settings.get("OPTION", "PLUS_PETITE"), OPTIONS,
-                            f"{where} / OPTION", "OPTION")
+    option = settings.get("OPTION", "PLUS_PETITE")
     count = len(omega2)
     if option == "TOUT":
         return np.arange(count)
@@ -159,10 +186,11 @@ def _select(omega2: np.ndarray, settings: dict[str, Any], args: dict[str, Any],
     wanted = int(settings.get("NMAX_FREQ", 1 if option == "PLUS_GRANDE" else 10))
     if wanted < 1:
         ctx.error("E-MODES-NMAX", "NMAX_FREQ must be at least 1", path=f"{where} / NMAX_FREQ")
-    if wanted > count:
-        ctx.warn("W-MODES-NMAX", f"NMAX_FREQ={wanted} but the free dofs have only {count} "
+    if wanted > available:
+        ctx.warn("W-MODES-NMAX", f"NMAX_FREQ={wanted} but the free dofs have only {available} "
                  "mode(s): all are kept", path=f"{where} / NMAX_FREQ")
         return np.arange(count)
+    wanted = min(wanted, count)
     if option == "PLUS_PETITE":
         key = np.abs(omega2)
     elif option == "PLUS_GRANDE":

@@ -30,7 +30,7 @@ from typing import Any
 import numpy as np
 
 from engine.commands import discrete as dis
-from engine.commands import implements
+from engine.commands import implements, structure
 from engine.commands.selection import (
     NODE_KEYWORDS,
     as_floats,
@@ -43,17 +43,20 @@ from engine.commands.selection import (
     select_nodes,
 )
 from engine.concepts import COMPONENTS, CaraElem, CharMeca, DiscreteCharacteristic, Mesh, Model
+from engine.elements import frames
 from engine.runtime import RunContext
 
-MODELISATIONS = {"DIS_T": COMPONENTS[:3], "DIS_TR": COMPONENTS}
+MODELISATIONS = {"DIS_T": COMPONENTS[:3], "DIS_TR": COMPONENTS, "POU_D_E": COMPONENTS,
+                 "POU_D_T": COMPONENTS, "BARRE": COMPONENTS[:3], "2D_BARRE": COMPONENTS[:2]}
 DISCRETE_CELLS = {"POI1": 1, "SEG2": 2}
+DISCRETES, BEAMS, BARS = structure.DISCRETES, structure.BEAMS, structure.BARS
+element_nodes = structure.element_nodes
+
+
+def cell_types_of(modelisation: str) -> tuple[str, ...]:
+    """Cell types a modelisation attaches to (others of a selection get no element)."""
+    return tuple(DISCRETE_CELLS) if modelisation in DISCRETES else ("SEG2",)
 FORCE_COMPONENTS = {"FX": "DX", "FY": "DY", "FZ": "DZ", "MX": "DRX", "MY": "DRY", "MZ": "DRZ"}
-
-
-def element_nodes(model: Model, element: int) -> tuple[int, ...]:
-    """Mesh nodes of model element ``element`` (a point element sits on one node)."""
-    cell, _ = model.elements[element]
-    return (-cell - 1,) if cell < 0 else tuple(model.mesh.cell_nodes[cell])
 
 
 # ----------------------------------------------------------------------------- AFFE_MODELE
@@ -75,18 +78,22 @@ def affe_modele(args: dict[str, Any], ctx: RunContext) -> Model:
         modelisation = require_choice(ctx, modelisations[0], tuple(MODELISATIONS),
                                       f"{where} / MODELISATION", "modelisation")
         assigned = 0
+        accepted = cell_types_of(modelisation)
         if has_any(occ, ("TOUT", "MAILLE", "GROUP_MA")):
             cells = select_cells(mesh, occ, ctx, where)
-            skipped = [mesh.cell_names[c] for c in cells
-                       if mesh.cell_types[c] not in DISCRETE_CELLS]
+            skipped = [mesh.cell_names[c] for c in cells if mesh.cell_types[c] not in accepted]
             for cell in cells:
-                if mesh.cell_types[cell] in DISCRETE_CELLS:
+                if mesh.cell_types[cell] in accepted:
                     on_cells[cell] = modelisation
                     assigned += 1
             if skipped:
                 ctx.warn("W-MODEL-CELL-TYPE", f"{len(skipped)} cell(s) of a type other than "
-                         f"POI1/SEG2 get no {modelisation} element (first: {skipped[0]})",
-                         path=where)
+                         f"{'/'.join(accepted)} get no {modelisation} element (first: "
+                         f"{skipped[0]})", path=where)
+        if has_any(occ, ("NOEUD", "GROUP_NO")) and modelisation not in DISCRETES:
+            ctx.error("E-MODEL-NODES", f"{modelisation} elements lie on SEG2 cells; nodes "
+                      "(NOEUD / GROUP_NO) only carry discrete elements", path=where,
+                      hint="name the cells with GROUP_MA / MAILLE")
         if has_any(occ, ("NOEUD", "GROUP_NO")):
             selection = select_nodes(mesh, {k: occ.get(k) for k in ("NOEUD", "GROUP_NO")},
                                      ctx, where)
@@ -95,7 +102,8 @@ def affe_modele(args: dict[str, Any], ctx: RunContext) -> Model:
                 assigned += 1
         if assigned == 0:
             ctx.error("E-MODEL-EMPTY", "this occurrence assigns no element", path=where,
-                      hint="DIS_T / DIS_TR apply to POI1 and SEG2 cells, or to nodes")
+                      hint="DIS_T / DIS_TR apply to POI1 and SEG2 cells, or to nodes; beams "
+                           "and bars to SEG2 cells")
     elements = [(c, m) for c, m in sorted(on_cells.items())]
     elements += [(-(n + 1), m) for n, m in sorted(on_nodes.items())]
     carried: dict[int, set[str]] = {}
@@ -155,6 +163,10 @@ def _check_element(model: Model, element: int, cara: dis.CaraKind, repere: str,
     modelisation = model.elements[element][1]
     nodes = len(element_nodes(model, element))
     label = _element_label(model, element)
+    if modelisation not in DISCRETES:
+        ctx.error("E-CARA-ELEMENT", f"DISCRET {cara.name} on the {modelisation} element "
+                  f"{label}: DISCRET is for DIS_T / DIS_TR elements", path=f"{where} / CARA",
+                  hint="POUTRE gives beam sections, BARRE bar sections")
     if nodes != cara.nodes:
         ctx.error("E-CARA-ELEMENT", f"{cara.name} is for {cara.nodes}-node elements; "
                   f"{label} has {nodes} node(s)", path=f"{where} / CARA",
@@ -163,12 +175,6 @@ def _check_element(model: Model, element: int, cara: dis.CaraKind, repere: str,
         ctx.error("E-CARA-ELEMENT", f"{cara.name} does not fit the {modelisation} element "
                   f"{label}", path=f"{where} / CARA",
                   hint="_TR_ kinds need DIS_TR, _T_ kinds need DIS_T")
-    if repere == "LOCAL" and nodes == 2:
-        first, second = element_nodes(model, element)
-        if dis.segment_frame(model.mesh.coords[first], model.mesh.coords[second]) is None:
-            ctx.error("E-CARA-FRAME", f"REPERE='LOCAL' on the zero-length {label}: its axis "
-                      "is undefined", path=f"{where} / REPERE",
-                      hint="give the values in REPERE='GLOBAL' (ORIENTATION is not supported)")
 
 
 def _element_label(model: Model, element: int) -> str:
@@ -181,7 +187,8 @@ def _element_label(model: Model, element: int) -> str:
 @implements("AFFE_CARA_ELEM")
 def affe_cara_elem(args: dict[str, Any], ctx: RunContext) -> CaraElem:
     model: Model = args["MODELE"]
-    reject_unsupported_factors(args, ("DISCRET",), ctx, "AFFE_CARA_ELEM")
+    reject_unsupported_factors(args, ("DISCRET", "POUTRE", "BARRE", "ORIENTATION"), ctx,
+                               "AFFE_CARA_ELEM")
     assigned: dict[tuple[int, str], DiscreteCharacteristic] = {}
     repere = "GLOBAL"
     for i, occ in enumerate(args.get("DISCRET", [])):
@@ -222,7 +229,11 @@ def affe_cara_elem(args: dict[str, Any], ctx: RunContext) -> CaraElem:
                       path=f"{where} / VALE")
     order = {"K": 0, "M": 1, "A": 2}
     discrets = [assigned[k] for k in sorted(assigned, key=lambda k: (k[0], order[k[1]]))]
-    return CaraElem(model=model, discrets=discrets)
+    sections = {}
+    for family, allowed in (("POUTRE", BEAMS), ("BARRE", BARS)):
+        sections.update(structure.sections_of(model, family, allowed, args.get(family, []), ctx))
+    angles = structure.orientations(model, args.get("ORIENTATION", []), ctx)
+    return CaraElem(model=model, discrets=discrets, sections=sections, angles=angles)
 
 
 def _count_hint(cara: dis.CaraKind, symmetric: bool) -> str:
@@ -234,15 +245,21 @@ def _count_hint(cara: dis.CaraKind, symmetric: bool) -> str:
     return f"the whole {cara.size}x{cara.size} matrix, column by column"
 
 
-def element_matrix(model: Model, item: DiscreteCharacteristic) -> np.ndarray:
-    """Global-frame matrix of one characteristic (element dof order)."""
+def element_matrix(model: Model, item: DiscreteCharacteristic,
+                   angles: dict[int, tuple[float, float, float]] | None = None) -> np.ndarray:
+    """Global-frame matrix of one characteristic (element dof order).
+
+    REPERE='LOCAL': the element frame of its nautical angles (the axis of a segment, or
+    ORIENTATION); with three zero angles (a point element without ORIENTATION) no
+    rotation is made, as in the reference.
+    """
     cara = dis.kind(item.cara)
     symmetric = len(item.values) == cara.value_count(True)
     matrix = dis.local_matrix(cara, np.asarray(item.values), symmetric)
-    if item.repere == "LOCAL" and cara.nodes == 2:
-        first, second = element_nodes(model, item.element)
-        frame = dis.segment_frame(model.mesh.coords[first], model.mesh.coords[second])
-        matrix = dis.to_global(matrix, frame)  # AFFE_CARA_ELEM checked the length
+    if item.repere == "LOCAL":
+        element_angles = structure.element_angles(model, item.element, angles or {})
+        if any(a != 0.0 for a in element_angles):
+            matrix = frames.to_global(matrix, frames.rotation(*element_angles))
     return matrix
 
 

@@ -69,7 +69,7 @@ def project_matrix(matrix: Any, numbering: GeneralizedNumbering, ctx: RunContext
         ctx.error("E-PROJ-NUMBERING", "the matrix and the basis have different dof "
                   "numberings", path=path, hint="assemble with the NUME_DDL of the modes")
     phi = basis.shapes
-    full = phi.T @ matrix.values @ phi
+    full = phi.T @ (matrix.sparse @ phi)
     values = full
     if numbering.storage == "DIAG":
         values = np.diag(np.diag(full))

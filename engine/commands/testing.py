@@ -313,8 +313,8 @@ def extract_modes(basis: ModalBasis, occurrence: dict[str, Any], ctx: RunContext
     if "PARA" in occurrence:
         parameter = str(occurrence["PARA"])
         where["PARA"] = parameter
-        available = ("FREQ", "OMEGA2", "MASS_GENE", "RIGI_GENE", "NUME_MODE")
-        if parameter == "NUME_MODE":
+        available = (*basis.parameter_names(), "NUME_MODE")
+        if parameter == "NUME_MODE" and "NUME_MODE" not in basis.extra:
             return Extracted(mode, where)
         if parameter not in available:
             ctx.error("E-TEST-PARA", f"a mode_meca has no parameter '{parameter}' in Ressort",
