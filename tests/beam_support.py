@@ -42,8 +42,14 @@ def beam_model(mesh: Mesh, modelisation: str, section: dict[str, Any],
 def assemble(ctx: RunContext, model: Any, field: Any, cara: Any, loads: tuple[Any, ...],
              options: tuple[str, ...] = ("RIGI_MECA", "MASS_MECA")) -> tuple[Any, ...]:
     """(numbering, matrices...) through CALC_MATR_ELEM / NUME_DDL / ASSE_MATRICE."""
-    elementary = [run("CALC_MATR_ELEM", ctx, OPTION=o, MODELE=model, CHAM_MATER=field,
-                      CARA_ELEM=cara, CHARGE=loads) for o in options]
+    elementary: list[Any] = []
+    for option in options:
+        extra = {}
+        if option == "AMOR_MECA":  # Rayleigh: the RIGI_MECA and MASS_MECA computed before
+            extra = {o: e for o, e in zip(options, elementary, strict=False)
+                     if o in ("RIGI_MECA", "MASS_MECA")}
+        elementary.append(run("CALC_MATR_ELEM", ctx, OPTION=option, MODELE=model,
+                              CHAM_MATER=field, CARA_ELEM=cara, CHARGE=loads, **extra))
     numbering = run("NUME_DDL", ctx, MATR_RIGI=(elementary[0],))
     return (numbering, *(run("ASSE_MATRICE", ctx, MATR_ELEM=e, NUME_DDL=numbering)
                          for e in elementary))

@@ -23,6 +23,8 @@ EXPECTED_COMPARISONS = {
     "choc_bounce": 8,
     "two_masses_choc": 10,
     "free_vibration_film": 8,
+    "beam_euler_cantilever": 18,
+    "beam_timoshenko_pinned": 16,
 }
 
 
