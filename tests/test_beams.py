@@ -79,12 +79,10 @@ def test_timoshenko_converges_in_h2_and_lies_below_euler():
 
 
 def test_frequencies_do_not_depend_on_the_beam_direction():
-    along_x = _cantilever(6, "POU_D_T", count=6,
-                          section={"SECTION": "CERCLE", "CARA": ("R", "EP"), "VALE": (0.02, 0.005)})
-    oblique = _cantilever(6, "POU_D_T", direction=(1.0, -2.0, 0.5), count=6,
-                          section={"SECTION": "CERCLE", "CARA": ("R", "EP"), "VALE": (0.02, 0.005)})
-    vertical = _cantilever(6, "POU_D_T", direction=(0.0, 0.0, 1.0), count=6,
-                           section={"SECTION": "CERCLE", "CARA": ("R", "EP"), "VALE": (0.02, 0.005)})
+    tube = {"SECTION": "CERCLE", "CARA": ("R", "EP"), "VALE": (0.02, 0.005)}
+    along_x = _cantilever(6, "POU_D_T", count=6, section=tube)
+    oblique = _cantilever(6, "POU_D_T", direction=(1.0, -2.0, 0.5), count=6, section=tube)
+    vertical = _cantilever(6, "POU_D_T", direction=(0.0, 0.0, 1.0), count=6, section=tube)
     np.testing.assert_allclose(oblique.frequencies, along_x.frequencies, rtol=1e-10)
     np.testing.assert_allclose(vertical.frequencies, along_x.frequencies, rtol=1e-10)
     # a vertical beam: total effective mass of the modes is in X and Y, none in Z bending
