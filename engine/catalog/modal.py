@@ -1,4 +1,4 @@
-"""Modal analysis: MODE_ITER_SIMULT.
+"""Modal analysis: MODE_ITER_SIMULT, MODE_ITER_INV, NORM_MODE, EXTR_MODE.
 
 Facts from the reference code's version 11 stable catalog (2013, ``cataSTA11``): the
 matrices are MATR_RIGI / MATR_MASS (the ≤ 2012 names MATR_A / MATR_B are a dialect rule);
@@ -13,8 +13,12 @@ from engine.catalog.common import info, solver, title, yes_no
 from engine.catalog.schema import (
     EXCLUS,
     INT,
+    MANY,
+    NODE,
+    NODE_GROUP,
     REAL,
     TEXT,
+    UN_PARMI,
     All,
     Block,
     ByCondition,
@@ -114,4 +118,109 @@ MODE_ITER_SIMULT = Command(
     doc="Eigenmodes of K φ = ω² M φ on the free dofs, sorted by frequency; per mode FREQ, "
         "OMEGA2, MASS_GENE, RIGI_GENE.")
 
-COMMANDS = (MODE_ITER_SIMULT,)
+MODE_ITER_INV = Command(
+    "MODE_ITER_INV",
+    Simple("MATR_RIGI", ("matr_asse_depl_r", "matr_asse_gene_r", "matr_asse_pres_r"),
+           mandatory=True, doc="stiffness matrix K (MATR_A before 2013)"),
+    Simple("MATR_MASS", ("matr_asse_depl_r", "matr_asse_gene_r", "matr_asse_pres_r"),
+           mandatory=True, doc="mass matrix M (MATR_B before 2013)"),
+    Simple("MATR_AMOR", ("matr_asse_depl_r", "matr_asse_gene_r"),
+           unsupported="quadratic (damped) eigenproblems are not supported"),
+    Simple("TYPE_RESU", TEXT, default="DYNAMIQUE", into=("DYNAMIQUE", "MODE_FLAMB", "GENERAL"),
+           unsupported={"MODE_FLAMB": "buckling modes are not supported",
+                        "GENERAL": "general eigenproblems are not supported"}),
+    Factor(
+        "CALC_FREQ",
+        Simple("OPTION", TEXT, default="AJUSTE", into=("SEPARE", "AJUSTE", "PROCHE"),
+               doc="AJUSTE / SEPARE: every mode between the first and the last FREQ; "
+                   "PROCHE: the mode nearest each FREQ"),
+        Simple("FREQ", REAL, mandatory=True, max=MANY,
+               doc="frequencies (Hz): the band's bounds (AJUSTE, SEPARE) or the shifts "
+                   "(PROCHE)"),
+        Simple("AMOR_REDUIT", REAL, max=MANY),
+        Simple("NMAX_FREQ", INT, default=0, val_min=0,
+               doc="AJUSTE / SEPARE: keep the lowest NMAX_FREQ (0: all)"),
+        Simple("NMAX_ITER_SEPARE", INT, default=30, val_min=1, doc=_NO_EFFECT),
+        Simple("PREC_SEPARE", REAL, default=1.0e-4, val_min=1.0e-70, doc=_NO_EFFECT),
+        Simple("NMAX_ITER_AJUSTE", INT, default=15, val_min=1, doc=_NO_EFFECT),
+        Simple("PREC_AJUSTE", REAL, default=1.0e-4, val_min=1.0e-70, doc=_NO_EFFECT),
+        Simple("NMAX_ITER_SHIFT", INT, default=3, val_min=0, doc=_NO_EFFECT),
+        Simple("PREC_SHIFT", REAL, default=5.0e-2, val_min=0.0, doc=_NO_EFFECT),
+        Simple("SEUIL_FREQ", REAL, default=1.0e-2, val_min=0.0, doc=_NO_EFFECT),
+        status="o", doc="where the modes are searched"),
+    Factor("CALC_MODE",
+           Simple("OPTION", TEXT, default="AUTO", into=("DIRECT", "RAYLEIGH", "AUTO"),
+                  doc=_NO_EFFECT),
+           Simple("PREC", REAL, default=1.0e-5, val_min=1.0e-70, doc=_NO_EFFECT),
+           Simple("NMAX_ITER", INT, default=30, val_min=1, doc=_NO_EFFECT),
+           status="d", doc="the inverse iterations (Ressort's modes are converged to "
+                           "machine precision)"),
+    solver(methods=("MULT_FRONT", "LDLT", "MUMPS")),
+    Factor("VERI_MODE",
+           yes_no("STOP_ERREUR", "OUI"), Simple("SEUIL", REAL, default=1.0e-2, val_min=0.0),
+           status="d", doc="checks of the computed modes"),
+    info(),
+    title(),
+    result="mode_meca",
+    doc="Eigenmodes by inverse iteration: all modes in a band (AJUSTE, SEPARE) or the mode "
+        "nearest each given frequency (PROCHE).")
+
+_NORMS = ("MASS_GENE", "RIGI_GENE", "EUCL", "EUCL_TRAN", "TRAN", "TRAN_ROTA", "ROTA")
+
+NORM_MODE = Command(
+    "NORM_MODE",
+    Simple("MODE", "mode_meca", mandatory=True, doc="the modes to normalise"),
+    Simple("NORME", TEXT, into=_NORMS,
+           doc="MASS_GENE: φᵀMφ = 1; RIGI_GENE: φᵀKφ = 1; TRAN / TRAN_ROTA / ROTA: largest "
+               "translation / component / rotation = 1; EUCL / EUCL_TRAN: Euclidean norm 1"),
+    Simple("NOEUD", NODE, doc="the node whose component NOM_CMP becomes 1"),
+    Simple("GROUP_NO", NODE_GROUP, doc="a one-node group, like NOEUD"),
+    Block(Present("NOEUD"), Simple("NOM_CMP", TEXT, mandatory=True)),
+    Block(Present("GROUP_NO"), Simple("NOM_CMP", TEXT, mandatory=True)),
+    Simple("AVEC_CMP", TEXT, max=MANY, doc="largest of these components = 1"),
+    Simple("SANS_CMP", TEXT, max=MANY, doc="largest of the other components = 1"),
+    Simple("MASSE", "matr_asse_depl_r", doc="mass matrix (default: the modes' own)"),
+    Simple("RAIDEUR", "matr_asse_depl_r", doc="stiffness matrix (default: the modes' own)"),
+    Simple("AMOR", "matr_asse_depl_r", unsupported="damped modes are not supported"),
+    Factor("MODE_SIGNE", Simple("NOEUD", NODE), Simple("GROUP_NO", NODE_GROUP),
+           Simple("NOM_CMP", TEXT, mandatory=True),
+           Simple("SIGNE", TEXT, default="POSITIF", into=("NEGATIF", "POSITIF")),
+           rules=(UN_PARMI("NOEUD", "GROUP_NO"),),
+           doc="then flip each mode so that this component has this sign"),
+    Simple("MASS_INER", "table", unsupported="MASS_INER tables are not supported"),
+    info(),
+    title(),
+    result="mode_meca",
+    reuse="optional",
+    rules=(UN_PARMI("NORME", "NOEUD", "GROUP_NO", "AVEC_CMP", "SANS_CMP"),),
+    doc="Re-normalise modes; also computes MASS_EFFE_UN_D* (effective mass / total mass).")
+
+EXTR_MODE = Command(
+    "EXTR_MODE",
+    Factor("FILTRE_MODE",
+           Simple("MODE", "mode_meca", mandatory=True),
+           Simple("TOUT_ORDRE", TEXT, into=("OUI", "NON")),
+           Simple("NUME_ORDRE", INT, max=MANY), Simple("NUME_MODE", INT, max=MANY),
+           Simple("NUME_MODE_EXCLU", INT, max=MANY),
+           Simple("FREQ_MIN", REAL), Simple("CRIT_EXTR", TEXT, into=("MASS_EFFE_UN",
+                                                                      "MASS_GENE")),
+           Block(Present("FREQ_MIN"), Simple("FREQ_MAX", REAL, mandatory=True),
+                 Simple("PRECISION", REAL, default=1.0e-3, val_min=0.0,
+                        doc="absolute tolerance on the band (Hz)")),
+           Block(Present("CRIT_EXTR"),
+                 Simple("SEUIL", REAL), Simple("SEUIL_X", REAL), Simple("SEUIL_Y", REAL),
+                 Simple("SEUIL_Z", REAL),
+                 rules=(UN_PARMI("SEUIL", "SEUIL_X", "SEUIL_Y", "SEUIL_Z"),)),
+           max=MANY, status="o",
+           rules=(UN_PARMI("TOUT_ORDRE", "NUME_ORDRE", "NUME_MODE", "NUME_MODE_EXCLU",
+                           "FREQ_MIN", "CRIT_EXTR"),),
+           doc="modes to keep from one modal result"),
+    Factor("IMPRESSION", Simple("CUMUL", TEXT, default="NON", into=("OUI", "NON")),
+           Simple("CRIT_EXTR", TEXT, default="MASS_EFFE_UN", into=("MASS_EFFE_UN",
+                                                                    "MASS_GENE")),
+           doc="printing of cumulated effective masses; no effect in Ressort"),
+    title(),
+    result="mode_meca",
+    doc="A modal result made of the modes selected from others, in the order given.")
+
+COMMANDS = (MODE_ITER_SIMULT, MODE_ITER_INV, NORM_MODE, EXTR_MODE)

@@ -44,7 +44,13 @@ from typing import Any
 import numpy as np
 
 from engine.commands import eigen, implements
-from engine.commands.selection import as_floats, require_choice
+from engine.commands.selection import (
+    as_floats,
+    as_names,
+    node_groups,
+    nodes_named,
+    require_choice,
+)
 from engine.concepts import AssembledMatrix, ModalBasis
 from engine.runtime import RunContext
 
@@ -233,13 +239,255 @@ def _band(omega2: np.ndarray, bounds: tuple[float, ...], args: dict[str, Any],
     return chosen
 
 
-def _normalise(shapes: np.ndarray) -> np.ndarray:
-    """Divide each mode by its (first) component of largest magnitude."""
-    out = shapes.copy()
-    for j in range(out.shape[1]):
-        magnitude = np.abs(out[:, j])
+def largest_components(shapes: np.ndarray, mask: np.ndarray | None = None) -> np.ndarray:
+    """Per mode, the signed value of its (first) component of largest magnitude among
+    ``mask`` (0 for a zero mode); components equal to 1e-10 relative count as ties."""
+    pivots = np.zeros(shapes.shape[1])
+    rows = np.flatnonzero(mask) if mask is not None else np.arange(shapes.shape[0])
+    for j in range(shapes.shape[1]):
+        magnitude = np.abs(shapes[rows, j])
         largest = magnitude.max(initial=0.0)
         if largest > 0.0:
-            pivot = int(np.flatnonzero(magnitude >= largest * (1.0 - 1e-10))[0])
-            out[:, j] /= out[pivot, j]
-    return out
+            pivots[j] = shapes[rows[int(np.flatnonzero(magnitude >= largest * (1.0 - 1e-10))[0])],
+                               j]
+    return pivots
+
+
+def _normalise(shapes: np.ndarray) -> np.ndarray:
+    """Divide each mode by its (first) component of largest magnitude."""
+    pivots = largest_components(shapes)
+    return shapes / np.where(pivots == 0.0, 1.0, pivots)
+
+
+# ----------------------------------------------------------------------------- MODE_ITER_INV
+
+INV = "MODE_ITER_INV"
+
+
+@implements("MODE_ITER_INV")
+def mode_iter_inv(args: dict[str, Any], ctx: RunContext) -> ModalBasis:
+    """Every mode of a band (AJUSTE, SEPARE) or the one nearest each FREQ (PROCHE).
+
+    The modes are the exact eigenpairs of the solver (the reference's inverse iterations
+    converge to them: its frequencies are Rayleigh quotients accurate far below 1e-6).
+    """
+    stiffness, mass = _matrices(args, ctx, INV)
+    require_choice(ctx, args.get("TYPE_RESU", "DYNAMIQUE"), ("DYNAMIQUE",),
+                   f"{INV} / TYPE_RESU", "TYPE_RESU")
+    settings = args["CALC_FREQ"][0]
+    where = f"{INV} / CALC_FREQ"
+    option = require_choice(ctx, settings.get("OPTION", "AJUSTE"), ("AJUSTE", "SEPARE",
+                            "PROCHE"), f"{where} / OPTION", "OPTION")
+    frequencies = as_floats(settings.get("FREQ"))
+    k_free, m_free, free = free_matrices(stiffness, mass, ctx, INV)
+    shifts = [np.sign(f) * (2.0 * np.pi * f) ** 2 for f in frequencies]
+    if option == "PROCHE":
+        omega2, vectors, ranks = [], [], []
+        dense = k_free.shape[0] <= eigen.DENSE_LIMIT
+        spectrum = eigen.dense_spectrum(k_free.toarray(), m_free.toarray(), ctx, INV) \
+            if dense else None
+        for shift in shifts:
+            if not dense:
+                spectrum = eigen.shifted_spectrum(k_free, m_free, shift, 1, ctx, INV)
+            j = int(np.argmin(np.abs(spectrum.omega2 - shift)))
+            omega2.append(spectrum.omega2[j])
+            vectors.append(spectrum.vectors[:, j])
+            ranks.append(j + 1 if dense else len(ranks) + 1)
+        return build_basis(stiffness, mass, free, np.asarray(omega2),
+                           np.column_stack(vectors), np.asarray(ranks), ctx, INV)
+    if len(frequencies) < 2 or any(b < a for a, b in zip(frequencies, frequencies[1:],
+                                                          strict=False)):
+        ctx.error("E-MODES-FREQ", f"OPTION='{option}' needs at least two increasing FREQ "
+                  "values: the band to search", path=f"{where} / FREQ")
+    band = {"OPTION": "BANDE", "FREQ": (frequencies[0], frequencies[-1])}
+    spectrum = _spectrum(k_free, m_free, "BANDE", band, ctx, INV)
+    chosen = _band(spectrum.omega2, band["FREQ"], {"STOP_BANDE_VIDE": "OUI"}, ctx, where)
+    count = int(settings.get("NMAX_FREQ", 0))
+    if count > 0:
+        chosen = chosen[:count]
+    ranks = chosen + 1 if spectrum.complete else np.arange(1, len(chosen) + 1)
+    return build_basis(stiffness, mass, free, spectrum.omega2[chosen],
+                       spectrum.vectors[:, chosen], ranks, ctx, INV)
+
+
+# ----------------------------------------------------------------------------- NORM_MODE
+
+TRANSLATIONS = ("DX", "DY", "DZ")
+ROTATIONS = ("DRX", "DRY", "DRZ")
+
+
+@implements("NORM_MODE")
+def norm_mode(args: dict[str, Any], ctx: RunContext) -> ModalBasis:
+    """Scale every mode by s (elements.md §8.5): MASS_GENE, RIGI_GENE × s², FACT_PARTICI
+    × s, MASS_EFFE unchanged; MASS_EFFE_UN_D = MASS_EFFE_D / total mass, the total mass
+    being the translational sum of the mass matrix (blocked dofs included) divided by 3."""
+    basis: ModalBasis = args["MODE"]
+    mass = args.get("MASSE") or basis.mass
+    components = np.array([c for _, c in basis.numbering.dofs])
+    shapes = basis.shapes
+    norm = args.get("NORME")
+    label = norm or ""
+    if norm == "MASS_GENE":
+        scale = 1.0 / np.sqrt(basis.mass_gene)
+    elif norm == "RIGI_GENE":
+        if np.any(basis.stiffness_gene <= 0.0):
+            ctx.error("E-NORM-MODE", "a mode has zero generalized stiffness (rigid-body "
+                      "mode): it cannot be normalised by RIGI_GENE", path="NORM_MODE / NORME")
+        scale = 1.0 / np.sqrt(basis.stiffness_gene)
+    elif norm in ("EUCL", "EUCL_TRAN"):
+        mask = np.isin(components, TRANSLATIONS) if norm == "EUCL_TRAN" else None
+        rows = shapes[mask] if mask is not None else shapes
+        scale = 1.0 / np.linalg.norm(rows, axis=0)
+    elif args.get("NOEUD") is not None or args.get("GROUP_NO") is not None:
+        scale, label = _on_component(basis, args, ctx)
+    else:
+        listed = {"TRAN": TRANSLATIONS, "TRAN_ROTA": TRANSLATIONS + ROTATIONS,
+                  "ROTA": ROTATIONS}.get(norm) or tuple(as_names(args.get("AVEC_CMP")))
+        mask = np.isin(components, listed)
+        if args.get("SANS_CMP") is not None:
+            listed = tuple(as_names(args["SANS_CMP"]))
+            mask = ~np.isin(components, listed)
+            label = "SANS_CMP: " + " ".join(listed)
+        elif norm in (None, "TRAN"):
+            label = "AVEC_CMP: " + " ".join(listed)
+        pivots = largest_components(shapes, mask)
+        if np.any(pivots == 0.0):
+            ctx.error("E-NORM-MODE", "a mode is zero on every component used by the "
+                      "normalisation", path="NORM_MODE")
+        scale = 1.0 / pivots
+    scale = np.asarray(scale, dtype=np.float64)
+    for occ in args.get("MODE_SIGNE", []):
+        sign = -1.0 if occ.get("SIGNE", "POSITIF") == "NEGATIF" else 1.0
+        row = _component_row(basis, occ, ctx, "NORM_MODE / MODE_SIGNE")
+        scale = np.where(np.sign(shapes[row] * scale) == -sign, -scale, scale)
+    return _scaled(basis, scale, label, mass)
+
+
+def _component_row(basis: ModalBasis, occ: dict[str, Any], ctx: RunContext,
+                   path: str) -> int:
+    mesh = basis.numbering.model.mesh
+    if occ.get("GROUP_NO") is not None:
+        nodes = node_groups(mesh, as_names(occ["GROUP_NO"]), ctx, path)
+    else:
+        nodes = nodes_named(mesh, as_names(occ["NOEUD"]), ctx, path)
+    component = str(occ["NOM_CMP"])
+    row = basis.numbering.index(nodes[0], component)
+    if row is None:
+        ctx.error("E-DOF-ABSENT", f"node {mesh.node_names[nodes[0]]} has no component "
+                  f"{component} in the numbering", path=f"{path} / NOM_CMP")
+    return row
+
+
+def _on_component(basis: ModalBasis, args: dict[str, Any],
+                  ctx: RunContext) -> tuple[np.ndarray, str]:
+    row = _component_row(basis, args, ctx, "NORM_MODE")
+    values = basis.shapes[row]
+    if np.any(values == 0.0):
+        ctx.error("E-NORM-MODE", f"a mode is zero on {args['NOM_CMP']} at that node: it "
+                  "cannot be normalised there", path="NORM_MODE / NOM_CMP")
+    node, component = basis.numbering.dofs[row]
+    return 1.0 / values, f"{basis.numbering.model.mesh.node_names[node]} {component}"
+
+
+def total_mass(mass: AssembledMatrix) -> float:
+    translations = np.array([c in TRANSLATIONS for _, c in mass.numbering.dofs], dtype=float)
+    return float(translations @ (mass.sparse @ translations)) / 3.0
+
+
+def _scaled(basis: ModalBasis, scale: np.ndarray, label: str,
+            mass: AssembledMatrix | None) -> ModalBasis:
+    extra = dict(basis.extra)
+    for component in TRANSLATIONS:
+        if f"FACT_PARTICI_{component}" in extra:
+            extra[f"FACT_PARTICI_{component}"] = extra[f"FACT_PARTICI_{component}"] * scale
+    if mass is not None:
+        whole = total_mass(mass)
+        if whole > sys.float_info.epsilon:
+            for component in TRANSLATIONS:
+                if f"MASS_EFFE_{component}" in extra:
+                    extra[f"MASS_EFFE_UN_{component}"] = extra[f"MASS_EFFE_{component}"] / whole
+    return ModalBasis(
+        numbering=basis.numbering, frequencies=basis.frequencies, omega2=basis.omega2,
+        shapes=basis.shapes * scale, mass_gene=basis.mass_gene * scale ** 2,
+        stiffness_gene=basis.stiffness_gene * scale ** 2, normalisation=label,
+        stiffness=basis.stiffness, mass=basis.mass, extra=extra)
+
+
+# ----------------------------------------------------------------------------- EXTR_MODE
+
+
+@implements("EXTR_MODE")
+def extr_mode(args: dict[str, Any], ctx: RunContext) -> ModalBasis:
+    """Concatenate the modes each FILTRE_MODE keeps (elements.md §8.7), parameters
+    copied unchanged."""
+    picked: list[tuple[ModalBasis, int]] = []
+    for i, occ in enumerate(args.get("FILTRE_MODE", [])):
+        where = f"EXTR_MODE / FILTRE_MODE[{i + 1}]"
+        basis: ModalBasis = occ["MODE"]
+        if picked and basis.numbering.dofs != picked[0][0].numbering.dofs:
+            ctx.error("E-MODES-NUMBERING", "the modes come from different numberings",
+                      path=f"{where} / MODE")
+        picked += [(basis, j) for j in _filtered(basis, occ, ctx, where)]
+    if not picked:
+        ctx.error("E-MODES-EMPTY-BAND", "no mode is kept", path="EXTR_MODE / FILTRE_MODE")
+    ranks = [_rank(b, j) for b, j in picked]
+    if len(set(ranks)) != len(ranks):
+        ctx.warn("W-EXTR-MODE-REPEATED", "some NUME_MODE values repeat in the result",
+                 path="EXTR_MODE")
+    first = picked[0][0]
+    keys = [k for k in first.extra if all(k in b.extra for b, _ in picked)]
+    return ModalBasis(
+        numbering=first.numbering,
+        frequencies=np.array([b.frequencies[j] for b, j in picked]),
+        omega2=np.array([b.omega2[j] for b, j in picked]),
+        shapes=np.column_stack([b.shapes[:, j] for b, j in picked]),
+        mass_gene=np.array([b.mass_gene[j] for b, j in picked]),
+        stiffness_gene=np.array([b.stiffness_gene[j] for b, j in picked]),
+        normalisation=first.normalisation, stiffness=first.stiffness, mass=first.mass,
+        extra={k: np.array([b.extra[k][j] for b, j in picked]) for k in keys})
+
+
+def _rank(basis: ModalBasis, j: int) -> int:
+    return int(basis.extra["NUME_MODE"][j]) if "NUME_MODE" in basis.extra else j + 1
+
+
+def _filtered(basis: ModalBasis, occ: dict[str, Any], ctx: RunContext,
+              where: str) -> list[int]:
+    everything = list(range(basis.n_modes))
+    ranks = [_rank(basis, j) for j in everything]
+    if occ.get("TOUT_ORDRE") == "OUI":
+        return everything
+    if occ.get("NUME_ORDRE") is not None:
+        wanted = [int(n) for n in _as_ints(occ["NUME_ORDRE"])]
+        bad = [n for n in wanted if not 1 <= n <= basis.n_modes]
+        if bad:
+            ctx.error("E-MODES-ORDER", f"NUME_ORDRE {bad[0]} does not exist (1 to "
+                      f"{basis.n_modes})", path=f"{where} / NUME_ORDRE")
+        return [n - 1 for n in wanted]
+    if occ.get("NUME_MODE") is not None:
+        wanted = _as_ints(occ["NUME_MODE"])
+        return [j for n in wanted for j in everything if ranks[j] == n]
+    if occ.get("NUME_MODE_EXCLU") is not None:
+        excluded = set(_as_ints(occ["NUME_MODE_EXCLU"]))
+        return [j for j in everything if ranks[j] not in excluded]
+    if occ.get("FREQ_MIN") is not None:
+        tolerance = float(occ.get("PRECISION", 1.0e-3))
+        low, high = float(occ["FREQ_MIN"]) - tolerance, float(occ["FREQ_MAX"]) + tolerance
+        return [j for j in everything if low <= basis.frequencies[j] <= high]
+    criterion = occ.get("CRIT_EXTR")
+    if criterion == "MASS_GENE":
+        share = basis.mass_gene / basis.mass_gene.sum()
+        return [j for j in everything if share[j] >= float(occ["SEUIL"])]
+    if "MASS_EFFE_UN_DX" not in basis.extra:
+        ctx.error("E-EXTR-MODE", "CRIT_EXTR='MASS_EFFE_UN' needs the unit effective masses: "
+                  "run NORM_MODE on the modes first", path=f"{where} / CRIT_EXTR")
+    thresholds = {"DX": occ.get("SEUIL_X"), "DY": occ.get("SEUIL_Y"), "DZ": occ.get("SEUIL_Z")}
+    if occ.get("SEUIL") is not None:
+        thresholds = dict.fromkeys(thresholds, occ["SEUIL"])
+    return [j for j in everything if any(
+        limit is not None and basis.extra[f"MASS_EFFE_UN_{c}"][j] >= float(limit)
+        for c, limit in thresholds.items())]
+
+
+def _as_ints(value: Any) -> list[int]:
+    return [int(v) for v in (value if isinstance(value, tuple | list) else (value,))]

@@ -1,0 +1,130 @@
+"""MODE_ITER_INV, the MODE_ITER_SIMULT options, NORM_MODE and EXTR_MODE on a beam, and
+the sparse shift-invert path against the dense one."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from beam_support import assemble, beam_model, line
+from commands_structure_support import run
+
+from engine.commands import eigen
+from engine.runtime import DeckError
+
+STEEL = {"E": 2.1e11, "NU": 0.3, "RHO": 7800.0}
+RECT = {"SECTION": "RECTANGLE", "CARA": ("HY", "HZ"), "VALE": (0.02, 0.01)}
+
+
+@pytest.fixture(scope="module")
+def cantilever():
+    ctx, model, field, cara = beam_model(line(10), "POU_D_E", RECT, STEEL)
+    clamp = run("AFFE_CHAR_MECA", ctx, MODELE=model, DDL_IMPO=[
+        {"GROUP_NO": ("A",), **{c: 0.0 for c in ("DX", "DY", "DZ", "DRX", "DRY", "DRZ")}}])
+    _, stiffness, mass = assemble(ctx, model, field, cara, (clamp,))
+    lowest = run("MODE_ITER_SIMULT", ctx, MATR_RIGI=stiffness, MATR_MASS=mass,
+                 CALC_FREQ=[{"OPTION": "PLUS_PETITE", "NMAX_FREQ": 8}])
+    return ctx, stiffness, mass, lowest
+
+
+def test_inverse_iteration_band_and_nearest(cantilever):
+    ctx, stiffness, mass, lowest = cantilever
+    f = lowest.frequencies
+    band = run("MODE_ITER_INV", ctx, MATR_RIGI=stiffness, MATR_MASS=mass, CALC_FREQ=[
+        {"OPTION": "AJUSTE", "FREQ": (f[1] * 0.99, f[3] * 1.01), "NMAX_FREQ": 0}])
+    np.testing.assert_allclose(band.frequencies, f[1:4], rtol=1e-12)
+    assert band.extra["NUME_MODE"].tolist() == [2.0, 3.0, 4.0]
+    np.testing.assert_allclose(np.abs(band.shapes), np.abs(lowest.shapes[:, 1:4]), atol=1e-9)
+    capped = run("MODE_ITER_INV", ctx, MATR_RIGI=stiffness, MATR_MASS=mass, CALC_FREQ=[
+        {"OPTION": "SEPARE", "FREQ": (0.0, f[2], f[5] * 1.01), "NMAX_FREQ": 2}])
+    np.testing.assert_allclose(capped.frequencies, f[:2], rtol=1e-12)
+    near = run("MODE_ITER_INV", ctx, MATR_RIGI=stiffness, MATR_MASS=mass, CALC_FREQ=[
+        {"OPTION": "PROCHE", "FREQ": (f[4] * 1.02, f[0] * 0.9)}])
+    np.testing.assert_allclose(near.frequencies, [f[4], f[0]], rtol=1e-12)
+    with pytest.raises(DeckError) as caught:
+        run("MODE_ITER_INV", ctx, MATR_RIGI=stiffness, MATR_MASS=mass, CALC_FREQ=[
+            {"OPTION": "AJUSTE", "FREQ": (f[0] * 1.01, f[1] * 0.99)}])
+    assert caught.value.diagnostics[0].code == "E-MODES-EMPTY-BAND"
+
+
+def test_centre_and_band_options(cantilever):
+    ctx, stiffness, mass, lowest = cantilever
+    f = lowest.frequencies
+    centre = run("MODE_ITER_SIMULT", ctx, MATR_RIGI=stiffness, MATR_MASS=mass,
+                 CALC_FREQ=[{"OPTION": "CENTRE", "FREQ": f[3], "NMAX_FREQ": 3}])
+    np.testing.assert_allclose(centre.frequencies, f[2:5], rtol=1e-12)
+    band = run("MODE_ITER_SIMULT", ctx, MATR_RIGI=stiffness, MATR_MASS=mass,
+               CALC_FREQ=[{"OPTION": "BANDE", "FREQ": (f[0] * 1.01, f[2] * 1.01)}])
+    np.testing.assert_allclose(band.frequencies, f[1:3], rtol=1e-12)
+
+
+def test_normalisations(cantilever):
+    ctx, _, mass, lowest = cantilever
+    unit = run("NORM_MODE", ctx, MODE=lowest, NORME="MASS_GENE")
+    np.testing.assert_allclose(unit.mass_gene, 1.0, rtol=1e-12)
+    np.testing.assert_allclose(unit.stiffness_gene, lowest.omega2, rtol=1e-10)
+    np.testing.assert_allclose(unit.extra["MASS_EFFE_DZ"], lowest.extra["MASS_EFFE_DZ"],
+                               rtol=1e-12, atol=1e-25)
+    total = 7800.0 * 2e-4 * 1.0
+    np.testing.assert_allclose(unit.extra["MASS_EFFE_UN_DZ"],
+                               lowest.extra["MASS_EFFE_DZ"] / total, rtol=1e-10, atol=1e-25)
+    assert unit.extra["MASS_EFFE_UN_DZ"][0] == pytest.approx(0.6130760900, rel=1e-4)
+    tran = run("NORM_MODE", ctx, MODE=lowest, NORME="TRAN")
+    components = np.array([c for _, c in lowest.numbering.dofs])
+    translations = np.isin(components, ("DX", "DY", "DZ"))
+    np.testing.assert_allclose(np.abs(tran.shapes[translations]).max(axis=0), 1.0)
+    assert tran.normalisation == "AVEC_CMP: DX DY DZ"
+    tip = run("NORM_MODE", ctx, MODE=lowest, GROUP_NO=("B",), NOM_CMP="DZ",
+              MODE_SIGNE=[{"GROUP_NO": ("B",), "NOM_CMP": "DZ", "SIGNE": "NEGATIF"}])
+    row = lowest.numbering.index(10, "DZ")
+    assert tip.shapes[row, 0] == pytest.approx(-1.0)
+    eucl = run("NORM_MODE", ctx, MODE=lowest, NORME="EUCL")
+    np.testing.assert_allclose(np.linalg.norm(eucl.shapes, axis=0), 1.0)
+
+
+def test_extract_modes(cantilever):
+    ctx, _, _, lowest = cantilever
+    picked = run("EXTR_MODE", ctx, FILTRE_MODE=[
+        {"MODE": lowest, "NUME_MODE": (3, 1)},
+        {"MODE": lowest, "FREQ_MIN": lowest.frequencies[4], "FREQ_MAX":
+         lowest.frequencies[5], "PRECISION": 1e-3}])
+    np.testing.assert_allclose(picked.frequencies, lowest.frequencies[[2, 0, 4, 5]])
+    assert picked.extra["NUME_MODE"].tolist() == [3.0, 1.0, 5.0, 6.0]
+    with pytest.raises(DeckError) as caught:
+        run("EXTR_MODE", ctx, FILTRE_MODE=[{"MODE": lowest, "CRIT_EXTR": "MASS_EFFE_UN",
+                                            "SEUIL": 0.1}])
+    assert caught.value.diagnostics[0].code == "E-EXTR-MODE"
+    unit = run("NORM_MODE", ctx, MODE=lowest, NORME="MASS_GENE")
+    heavy = run("EXTR_MODE", ctx, FILTRE_MODE=[{"MODE": unit, "CRIT_EXTR": "MASS_EFFE_UN",
+                                                "SEUIL": 0.1}])
+    assert heavy.extra["NUME_MODE"].tolist() == [1.0, 2.0, 3.0, 4.0]  # first two per plane
+
+
+def test_sparse_shift_invert_matches_the_dense_solver(cantilever):
+    ctx, stiffness, mass, lowest = cantilever
+    free = np.flatnonzero(stiffness.numbering.free)
+    k = stiffness.sparse[free][:, free]
+    m = mass.sparse[free][:, free]
+    sparse = eigen.shifted_spectrum(k, m, 0.0, 6, ctx, "test")
+    np.testing.assert_allclose(sparse.omega2, lowest.omega2[:6], rtol=1e-10)
+    overlap = np.abs(sparse.vectors.T @ (m @ sparse.vectors))
+    np.testing.assert_allclose(overlap, np.eye(6), atol=1e-8)
+
+
+def test_every_option_gives_the_same_modes_on_the_sparse_path(cantilever, monkeypatch):
+    ctx, stiffness, mass, lowest = cantilever
+    monkeypatch.setattr(eigen, "DENSE_LIMIT", 10)
+    f = lowest.frequencies
+    for calc_freq, expected in (
+            ({"OPTION": "PLUS_PETITE", "NMAX_FREQ": 5}, f[:5]),
+            ({"OPTION": "CENTRE", "FREQ": f[3], "NMAX_FREQ": 3}, f[2:5]),
+            ({"OPTION": "BANDE", "FREQ": (f[0] * 1.01, f[6] * 1.01)}, f[1:7])):
+        found = run("MODE_ITER_SIMULT", ctx, MATR_RIGI=stiffness, MATR_MASS=mass,
+                    CALC_FREQ=[calc_freq])
+        np.testing.assert_allclose(found.frequencies, expected, rtol=1e-10)
+    found = run("MODE_ITER_SIMULT", ctx, MATR_RIGI=stiffness, MATR_MASS=mass,
+                CALC_FREQ=[{"OPTION": "PLUS_PETITE", "NMAX_FREQ": 4}])
+    np.testing.assert_allclose(found.shapes, lowest.shapes[:, :4], atol=1e-8)
+    np.testing.assert_allclose(found.mass_gene, lowest.mass_gene[:4], rtol=1e-8)
+    near = run("MODE_ITER_INV", ctx, MATR_RIGI=stiffness, MATR_MASS=mass, CALC_FREQ=[
+        {"OPTION": "PROCHE", "FREQ": (f[4] * 1.02,)}])
+    np.testing.assert_allclose(near.frequencies, [f[4]], rtol=1e-10)
