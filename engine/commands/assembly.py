@@ -84,15 +84,16 @@ def elementary_matrices(option: str, model: Model, cara: CaraElem | None,
     for item in (cara.discrets if cara is not None else []):
         if item.cara[0] == discrete_family:
             per_element[item.element] = element_matrix(model, item, cara.angles)
+    structural = [i for i, (_, m) in enumerate(model.elements) if m not in structure.DISCRETES]
+    per_element.update(structure.structural_matrices(model, structural, family, cara,
+                                                     materials, ctx, command,
+                                                     rayleigh_stiffness))
     dofs, matrices = [], []
     for index, (_, modelisation) in enumerate(model.elements):
         components = MODELISATIONS[modelisation]
         element_dofs = [(n, c) for n in element_nodes(model, index) for c in components]
         size = len(element_dofs)
         dofs.append(element_dofs)
-        if modelisation not in structure.DISCRETES:
-            per_element[index] = structure.structural_matrix(
-                model, index, family, cara, materials, ctx, command, rayleigh_stiffness)
         matrices.append(per_element.get(index, np.zeros((size, size))))
     if not per_element:
         ctx.warn("W-MATR-ELEM-ZERO", f"no element has a {option} characteristic: the "

@@ -10,6 +10,8 @@ Two paths, one answer:
 - large problems: ``scipy.sparse.linalg.eigsh`` in shift-invert mode about σ (what the
   reference's Sorensen solver does): memory stays linear in the model size. The
   number of modes available is the number of free dofs (no Sturm count is made).
+  The Lanczos vectors are thin (n × ~2k): BLAS threads only slow their products
+  down (by 10× on a loaded 2-core machine), so the solve runs on one BLAS thread.
 
 Vectors come out M-orthonormal; rigid-body ω² (|ω²| ≤ 1e-12 × spectrum scale) are set
 to exactly 0.
@@ -23,6 +25,7 @@ import numpy as np
 import scipy.linalg
 import scipy.sparse
 import scipy.sparse.linalg
+import threadpoolctl
 
 from engine.runtime import RunContext
 
@@ -119,8 +122,9 @@ def shifted_spectrum(k: scipy.sparse.spmatrix, m: scipy.sparse.spmatrix, shift: 
             continue
         inverse = scipy.sparse.linalg.LinearOperator(
             (size, size), matvec=operator.solve, dtype=np.float64)
-        omega2, vectors = scipy.sparse.linalg.eigsh(
-            k, k=count, M=m, sigma=sigma, which="LM", OPinv=inverse, tol=0.0)
+        with threadpoolctl.threadpool_limits(limits=1, user_api="blas"):
+            omega2, vectors = scipy.sparse.linalg.eigsh(
+                k, k=count, M=m, sigma=sigma, which="LM", OPinv=inverse, tol=0.0)
         order = np.argsort(omega2, kind="stable")
         omega2, vectors = omega2[order], vectors[:, order]
         vectors = vectors / np.sqrt(np.einsum("ij,ij->j", vectors, m @ vectors))

@@ -203,10 +203,56 @@ def _elas(model: Model, element: int, materials: MaterialField | None, needed: t
     return material.elas
 
 
-def structural_matrix(model: Model, element: int, family: str, cara: CaraElem | None,
-                      materials: MaterialField | None, ctx: RunContext, where: str,
-                      with_stiffness: bool = True) -> np.ndarray:
-    """Global-frame matrix of a beam or bar. ``family``: K, M, MD (lumped) or A."""
+def structural_matrices(model: Model, elements: list[int], family: str,
+                        cara: CaraElem | None, materials: MaterialField | None,
+                        ctx: RunContext, where: str,
+                        with_stiffness: bool = True) -> dict[int, np.ndarray]:
+    """Global-frame matrices of beams and bars. ``family``: K, M, MD (lumped) or A.
+
+    Every element is checked first (section, length, material); then the matrices are
+    computed in stacks, one per (modelisation, section, material), so that a model of
+    10⁵ dofs builds in seconds.
+    """
+    groups: dict[tuple[Any, ...], list[int]] = {}
+    items: dict[tuple[Any, ...], tuple[SectionCharacteristic, dict[str, float]]] = {}
+    sizes = _lengths(model, elements)
+    for element, size in zip(elements, sizes, strict=True):
+        item, elas = _checked(model, element, float(size), family, cara, materials, ctx, where)
+        key = (model.elements[element][1], item.section, tuple(sorted(item.values.items())),
+               id(elas))
+        groups.setdefault(key, []).append(element)
+        items[key] = (item, elas)
+    out: dict[int, np.ndarray] = {}
+    position = {e: i for i, e in enumerate(elements)}
+    for key, members in groups.items():
+        modelisation = key[0]
+        item, elas = items[key]
+        lengths = sizes[[position[e] for e in members]]
+        try:
+            local = _family_matrix(modelisation, item, family, elas, lengths, with_stiffness)
+        except ElementError as problem:
+            ctx.error("E-ELEMENT-MATRIX", f"{element_label(model, members[0])}: {problem}",
+                      path=where)
+        angles = np.array([element_angles(model, e, cara.angles) for e in members])
+        matrices = frames.stack_to_global(local, frames.rotations(angles))
+        if modelisation == "2D_BARRE":
+            keep = [0, 1, 3, 4]
+            matrices = matrices[:, keep][:, :, keep]
+        out.update(zip(members, matrices, strict=True))
+    return out
+
+
+def _lengths(model: Model, elements: list[int]) -> np.ndarray:
+    nodes = np.array([element_nodes(model, e) for e in elements], dtype=np.int64)
+    if nodes.size == 0:
+        return np.zeros(0)
+    coords = model.mesh.coords
+    return np.linalg.norm(coords[nodes[:, 1]] - coords[nodes[:, 0]], axis=1)
+
+
+def _checked(model: Model, element: int, size: float, family: str, cara: CaraElem | None,
+             materials: MaterialField | None, ctx: RunContext,
+             where: str) -> tuple[SectionCharacteristic, dict[str, float]]:
     modelisation = model.elements[element][1]
     label = element_label(model, element)
     item = cara.sections.get(element) if cara is not None else None
@@ -214,39 +260,39 @@ def structural_matrix(model: Model, element: int, family: str, cara: CaraElem | 
         kind = "POUTRE" if modelisation in BEAMS else "BARRE"
         ctx.error("E-CARA-MISSING", f"{label} ({modelisation}) has no section", path=where,
                   hint=f"give it one with AFFE_CARA_ELEM(CARA_ELEM) / {kind}")
-    size = length(model, element)
     if size == 0.0:
         first, second = (model.mesh.node_names[n] for n in element_nodes(model, element))
         ctx.error("E-ELEMENT-LENGTH", f"{label} ({modelisation}) has zero length (nodes "
                   f"{first} and {second} coincide)", path=where,
                   hint="a beam or bar needs two distinct nodes")
-    if family == "A":
-        elas = _elas(model, element, materials, (), ctx, where)
-        alpha, beta = elas.get("AMOR_ALPHA", 0.0), elas.get("AMOR_BETA", 0.0)
-        dofs = {"2D_BARRE": 4, "BARRE": 6}.get(modelisation, 12)
-        damping = np.zeros((dofs, dofs))
-        if beta != 0.0:
-            damping = beta * structural_matrix(model, element, "M", cara, materials, ctx, where)
-        if with_stiffness and alpha != 0.0:
-            damping = damping + alpha * structural_matrix(model, element, "K", cara,
-                                                          materials, ctx, where)
-        return damping
-    needed = ("E", "NU") if family == "K" else ("RHO", "E", "NU")
+    needed = {"K": ("E", "NU"), "A": ()}.get(family, ("RHO", "E", "NU"))
     elas = _elas(model, element, materials, needed, ctx, where)
-    try:
-        local = _local(modelisation, item, family, elas, size)
-    except ElementError as problem:
-        ctx.error("E-ELEMENT-MATRIX", f"{label}: {problem}", path=where)
-    angles = element_angles(model, element, cara.angles)
-    matrix = frames.to_global(local, frames.rotation(*angles))
-    if modelisation == "2D_BARRE":
-        keep = [0, 1, 3, 4]
-        matrix = matrix[np.ix_(keep, keep)]
-    return matrix
+    if family == "A":  # Rayleigh: the mass needs RHO, the stiffness E and NU
+        if elas.get("AMOR_BETA", 0.0) != 0.0:
+            _elas(model, element, materials, ("RHO", "E", "NU"), ctx, where)
+        if elas.get("AMOR_ALPHA", 0.0) != 0.0:
+            _elas(model, element, materials, ("E", "NU"), ctx, where)
+    return item, elas
+
+
+def _family_matrix(modelisation: str, item: SectionCharacteristic, family: str,
+                   elas: dict[str, float], lengths: np.ndarray,
+                   with_stiffness: bool) -> np.ndarray:
+    """Local matrices (n, d, d) of one stack; Rayleigh C = AMOR_ALPHA·K + AMOR_BETA·M."""
+    if family != "A":
+        return _local(modelisation, item, family, elas, lengths)
+    dofs = {"2D_BARRE": 6, "BARRE": 6}.get(modelisation, 12)
+    damping = np.zeros((len(lengths), dofs, dofs))
+    alpha, beta = elas.get("AMOR_ALPHA", 0.0), elas.get("AMOR_BETA", 0.0)
+    if beta != 0.0:
+        damping = damping + beta * _local(modelisation, item, "M", elas, lengths)
+    if with_stiffness and alpha != 0.0:
+        damping = damping + alpha * _local(modelisation, item, "K", elas, lengths)
+    return damping
 
 
 def _local(modelisation: str, item: SectionCharacteristic, family: str,
-           elas: dict[str, float], size: float) -> np.ndarray:
+           elas: dict[str, float], size: np.ndarray) -> np.ndarray:
     young, poisson = elas["E"], elas["NU"]
     if modelisation in BEAMS:
         section = section_of(modelisation, item)

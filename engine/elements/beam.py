@@ -25,19 +25,24 @@ def shear_modulus(young: float, poisson: float) -> float:
     return young / (2.0 * (1.0 + poisson))
 
 
-def _symmetric(entries: dict[tuple[int, int], float], size: int = 12) -> np.ndarray:
-    matrix = np.zeros((size, size))
+def _symmetric(entries: dict[tuple[int, int], float | np.ndarray],
+               size: int = 12) -> np.ndarray:
+    """The symmetric matrix of the listed (i ≤ j, 1-based) entries; with array entries
+    (one value per element) a stack of matrices, shape (n, size, size)."""
+    batch = np.broadcast_shapes(*(np.shape(v) for v in entries.values()))
+    matrix = np.zeros(batch + (size, size))
     for (i, j), value in entries.items():
-        matrix[i - 1, j - 1] = value
-        matrix[j - 1, i - 1] = value
+        matrix[..., i - 1, j - 1] = value
+        matrix[..., j - 1, i - 1] = value
     return matrix
 
 
-def stiffness(section: Section, young: float, poisson: float, length: float) -> np.ndarray:
-    """Local 12×12 stiffness (RIGI_MECA)."""
+def stiffness(section: Section, young: float, poisson: float,
+              length: float | np.ndarray) -> np.ndarray:
+    """Local 12×12 stiffness (RIGI_MECA); an array of lengths gives a stack (n, 12, 12)."""
     e, g, s, L = young, shear_modulus(young, poisson), section, length
     if e == 0.0 and g == 0.0:
-        return np.zeros((12, 12))
+        return np.zeros(np.shape(length) + (12, 12))
     if g == 0.0:
         raise ElementError("the shear modulus is zero while E is not")
     phi_y = 12.0 * e * s.IZ * s.AY / (g * s.A * L * L)
@@ -103,8 +108,8 @@ def _bending_mass(c: float, L: float, phi: float, r: float) -> tuple[float, ...]
 
 
 def consistent_mass(section: Section, young: float, poisson: float, density: float,
-                    length: float) -> np.ndarray:
-    """Local 12×12 consistent mass (MASS_MECA)."""
+                    length: float | np.ndarray) -> np.ndarray:
+    """Local 12×12 consistent mass (MASS_MECA); array lengths give a stack."""
     s, L, rho = section, length, density
     m = rho * s.A * L
     if s.AY != 0.0 and s.AZ != 0.0:
@@ -141,32 +146,32 @@ def consistent_mass(section: Section, young: float, poisson: float, density: flo
     return _symmetric(entries)
 
 
-def lumped_mass(section: Section, density: float, length: float) -> np.ndarray:
-    """Local 12×12 diagonal mass (MASS_MECA_DIAG)."""
-    s, L, rho = section, length, density
+def lumped_mass(section: Section, density: float, length: float | np.ndarray) -> np.ndarray:
+    """Local 12×12 diagonal mass (MASS_MECA_DIAG); array lengths give a stack."""
+    s, L, rho = section, np.asarray(length, dtype=np.float64), density
     half = rho * s.A * L / 2.0
-    c = min(rho * s.A * L ** 3 / 105.0, rho * s.A * L ** 2 / 48.0)
-    diagonal = np.array([half, half, half, rho * L * (s.IY + s.IZ) / 2.0,
-                         c + 2.0 * rho * s.IY * L / 15.0, c + 2.0 * rho * s.IZ * L / 15.0])
-    return np.diag(np.concatenate([diagonal, diagonal]))
+    c = np.minimum(rho * s.A * L ** 3 / 105.0, rho * s.A * L ** 2 / 48.0)
+    diagonal = (half, half, half, rho * L * (s.IY + s.IZ) / 2.0,
+                c + 2.0 * rho * s.IY * L / 15.0, c + 2.0 * rho * s.IZ * L / 15.0)
+    return _symmetric({(i + 1 + 6 * node, i + 1 + 6 * node): value
+                       for node in (0, 1) for i, value in enumerate(diagonal)})
 
 
-def bar_stiffness(area: float, young: float, length: float) -> np.ndarray:
+def bar_stiffness(area: float, young: float, length: float | np.ndarray) -> np.ndarray:
     """Local 6×6 bar stiffness on (u1 v1 w1 u2 v2 w2): axial only (elements.md §3)."""
-    k = np.zeros((6, 6))
-    k[0, 0] = k[3, 3] = young * area / length
-    k[0, 3] = k[3, 0] = -young * area / length
-    return k
+    axial = young * area / np.asarray(length, dtype=np.float64)
+    return _symmetric({(1, 1): axial, (4, 4): axial, (1, 4): -axial}, size=6)
 
 
-def bar_consistent_mass(area: float, density: float, length: float) -> np.ndarray:
+def bar_consistent_mass(area: float, density: float, length: float | np.ndarray) -> np.ndarray:
     eye = np.eye(3)
-    return rho_a_l(area, density, length) / 6.0 * np.block([[2 * eye, eye], [eye, 2 * eye]])
+    pattern = np.block([[2 * eye, eye], [eye, 2 * eye]]) / 6.0
+    return rho_a_l(area, density, length)[..., None, None] * pattern
 
 
-def bar_lumped_mass(area: float, density: float, length: float) -> np.ndarray:
-    return rho_a_l(area, density, length) / 2.0 * np.eye(6)
+def bar_lumped_mass(area: float, density: float, length: float | np.ndarray) -> np.ndarray:
+    return rho_a_l(area, density, length)[..., None, None] / 2.0 * np.eye(6)
 
 
-def rho_a_l(area: float, density: float, length: float) -> float:
-    return density * area * length
+def rho_a_l(area: float, density: float, length: float | np.ndarray) -> np.ndarray:
+    return density * area * np.asarray(length, dtype=np.float64)

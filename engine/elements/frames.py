@@ -50,6 +50,26 @@ def roll_from_vector(alpha: float, beta: float, vector: tuple[float, ...]) -> fl
     return math.atan2(float(g[2]), float(g[1]))
 
 
+def rotations(angles: np.ndarray) -> np.ndarray:
+    """P for each row (α, β, γ) of ``angles``: shape (n, 3, 3)."""
+    alpha, beta, gamma = (np.asarray(angles, dtype=np.float64)[:, k] for k in range(3))
+    ca, sa, cb, sb = np.cos(alpha), np.sin(alpha), np.cos(beta), np.sin(beta)
+    cg, sg = np.cos(gamma), np.sin(gamma)
+    return np.stack([
+        np.stack([cb * ca, cb * sa, -sb], axis=-1),
+        np.stack([sg * sb * ca - cg * sa, cg * ca + sg * sb * sa, sg * cb], axis=-1),
+        np.stack([sg * sa + cg * sb * ca, cg * sb * sa - ca * sg, cg * cb], axis=-1),
+    ], axis=1)
+
+
+def stack_to_global(matrices: np.ndarray, frames: np.ndarray) -> np.ndarray:
+    """Tᵀ A T for a stack of element matrices (n, 3b, 3b) and their frames (n, 3, 3)."""
+    n, size = matrices.shape[0], matrices.shape[1]
+    blocks = matrices.reshape(n, size // 3, 3, size // 3, 3)
+    turned = np.einsum("nki,nakbl,nlj->naibj", frames, blocks, frames, optimize=True)
+    return turned.reshape(n, size, size)
+
+
 def to_global(matrix: np.ndarray, frame: np.ndarray) -> np.ndarray:
     """Tᵀ A T with T = ``frame`` on every block of three dofs."""
     blocks = matrix.shape[0] // 3
