@@ -25,6 +25,7 @@ EXPECTED_COMPARISONS = {
     "free_vibration_film": 8,
     "beam_euler_cantilever": 18,
     "beam_timoshenko_pinned": 16,
+    "beam_choc_stop": 13,
 }
 
 
