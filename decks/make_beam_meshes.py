@@ -4,7 +4,8 @@
 
 Each mesh is a straight line of SEG2 cells from A (x = 0) to B (x = L) with nodes
 N1..N(n+1), cells S1..Sn, node groups A, B, MID (the middle node, n even) and the cell
-group BEAM. The files are committed; this script documents how they were made.
+group BEAM; and one MED file (beam_med_tube.med, an oblique tube, see med_tube). The
+files are committed; this script documents how they were made.
 """
 
 from __future__ import annotations
@@ -31,7 +32,39 @@ MESHES = {
     "beam_choc_stop": ("simply supported beam hitting a stop, 10 cells, L = 1", 10, 1.0),
 }
 
+def med_tube(path: Path, cells: int = 20, length: float = 1.0) -> None:
+    """A MED file as Salome writes them (no node or cell names): a tube of ``cells`` SEG2
+    along (1, 1, 1) from the origin; cell group TUBE, node groups CLAMP and TIP."""
+    import medcoupling as mc
+
+    step = length / cells / 3 ** 0.5
+    coords = mc.DataArrayDouble([step * i for i in range(cells + 1) for _ in range(3)],
+                                cells + 1, 3)
+    segments = mc.MEDCouplingUMesh("TUBE", 1)
+    segments.setCoords(coords)
+    segments.allocateCells(cells)
+    for i in range(cells):
+        segments.insertNextCell(mc.NORM_SEG2, [i, i + 1])
+    segments.finishInsertingCells()
+    med = mc.MEDFileUMesh()
+    med.setMeshAtLevel(0, segments)
+    groups = []
+    for name, members in (("TUBE", list(range(cells))),):
+        array = mc.DataArrayInt(members)
+        array.setName(name)
+        groups.append(array)
+    med.setGroupsAtLevel(0, groups)
+    nodes = []
+    for name, members in (("CLAMP", [0]), ("TIP", [cells])):
+        array = mc.DataArrayInt(members)
+        array.setName(name)
+        nodes.append(array)
+    med.setGroupsAtLevel(1, nodes)
+    med.write(str(path), 2)
+
+
 if __name__ == "__main__":
     here = Path(sys.argv[1]) if len(sys.argv) > 1 else Path(__file__).parent
     for name, (title, cells, length) in MESHES.items():
         (here / f"{name}.mail").write_text(line_mesh(title, cells, length), encoding="utf-8")
+    med_tube(here / "beam_med_tube.med")

@@ -7,6 +7,7 @@ from __future__ import annotations
 from pathlib import Path
 
 import numpy as np
+import pytest
 from beam_choc_reference import solve
 
 from engine.formats.export import read_export
@@ -15,6 +16,7 @@ from engine.interpreter.pipeline import run_deck
 DECK = Path(__file__).resolve().parent.parent / "decks" / "beam_choc_stop.export"
 
 
+@pytest.mark.slow
 def test_the_deck_reference_values_are_the_fine_step_solution(tmp_path):
     case = read_export(DECK)
     result = run_deck(case.comm, case.units, tmp_path / "choc.h5")

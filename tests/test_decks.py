@@ -26,6 +26,7 @@ EXPECTED_COMPARISONS = {
     "beam_euler_cantilever": 18,
     "beam_timoshenko_pinned": 16,
     "beam_choc_stop": 13,
+    "beam_med_tube": 9,
 }
 
 

@@ -39,9 +39,7 @@ LIRE_MAILLAGE = Command(
     "LIRE_MAILLAGE",
     Simple("UNITE", INT, default=20, doc="logical unit of the mesh file"),
     Simple("FORMAT", TEXT, default="ASTER", into=("ASTER", "MED"),
-           unsupported={"MED": "reading MED meshes is not supported yet; use the native "
-                               "(ASTER) mesh format"},
-           doc="file format"),
+           doc="file format: ASTER (native .mail) or MED"),
     Factor("VERI_MAIL", yes_no("VERIF", "OUI"), Simple("APLAT", REAL, default=1.0e-3),
            status="d", doc="mesh checks"),
     Block(Eq("FORMAT", "MED"),

@@ -16,6 +16,7 @@ from engine.commands.selection import as_names, unique_in_order
 from engine.concepts import Mesh
 from engine.diagnostics import DeckError
 from engine.formats.mail import CELL_SHAPES, read_mesh
+from engine.formats.med_mesh import MedReadError, read_med_mesh
 from engine.formats.text import suggest
 from engine.runtime import RunContext
 
@@ -109,13 +110,9 @@ def nodes_of_cells(mesh: Mesh, cells: Iterable[int], criterion: str = "TOUS") ->
 
 @implements("LIRE_MAILLAGE")
 def lire_maillage(args: dict[str, Any], ctx: RunContext) -> Mesh:
-    """Read the mesh attached to logical unit UNITE (native format only)."""
-    file_format = args.get("FORMAT", "ASTER")
-    if file_format != "ASTER":
-        ctx.error("E-NOT-SUPPORTED", f"LIRE_MAILLAGE: FORMAT='{file_format}' is not supported",
-                  hint="convert the mesh to the native format and use FORMAT='ASTER' (the "
-                       "medcoupling package can read MED meshes)",
-                  path="LIRE_MAILLAGE / FORMAT")
+    """Read the mesh attached to logical unit UNITE (native format, or MED)."""
+    if args.get("FORMAT", "ASTER") == "MED":
+        return _read_med(args, ctx)
     unit = int(args.get("UNITE", 20))
     path = ctx.unit_path(unit, "mesh file")
     warnings: list = []
@@ -132,6 +129,19 @@ def lire_maillage(args: dict[str, Any], ctx: RunContext) -> Mesh:
         ctx.warn(warning.code, where + warning.message, hint=warning.hint)
     ctx.info(f"mesh {path.name}: {len(mesh.node_names)} nodes, {len(mesh.cell_names)} cells, "
              f"{len(mesh.groups_no)} node groups, {len(mesh.groups_ma)} cell groups")
+    return mesh
+
+
+def _read_med(args: dict[str, Any], ctx: RunContext) -> Mesh:
+    path = ctx.unit_path(int(args.get("UNITE", 20)), "mesh file")
+    try:
+        mesh = read_med_mesh(path, args.get("NOM_MED"))
+    except MedReadError as problem:
+        ctx.error("E-MED-READ", str(problem), path="LIRE_MAILLAGE / UNITE",
+                  hint="give a MED mesh file (written by Salome, medcoupling or the "
+                       "reference code); NOM_MED chooses among several meshes")
+    ctx.info(f"MED mesh {path.name}: {len(mesh.node_names)} nodes, {len(mesh.cell_names)} "
+             f"cells, {len(mesh.groups_no)} node groups, {len(mesh.groups_ma)} cell groups")
     return mesh
 
 
