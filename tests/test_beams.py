@@ -234,3 +234,44 @@ def test_beams_on_nodes_are_refused():
     bad = _error(lambda: run("AFFE_MODELE", context(), MAILLAGE=line(2), AFFE=[
         {"GROUP_NO": ("A",), "PHENOMENE": "MECANIQUE", "MODELISATION": "POU_D_T"}]))
     assert bad.code == "E-MODEL-NODES"
+
+
+def test_angl_naut_turns_a_local_discrete_on_a_point():
+    """elements.md §1.3: ANGL_NAUT = (0, -90, 0) makes x_loc = global Z, so the first
+    inertia of a local M_TR_D_N acts about global Z (DRZ)."""
+    from commands_structure_support import mesh
+
+    grid = mesh([(0.0, 0.0, 0.0)])
+    ctx = context()
+    model = run("AFFE_MODELE", ctx, MAILLAGE=grid, AFFE=[
+        {"TOUT": "OUI", "PHENOMENE": "MECANIQUE", "MODELISATION": "DIS_TR"}])
+    values = (2.0, 5.0, 7.0, 11.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+    cara = run("AFFE_CARA_ELEM", ctx, MODELE=model,
+               DISCRET=[{"MAILLE": ("P1",), "CARA": "M_TR_D_N", "REPERE": "LOCAL",
+                         "VALE": values, "SYME": "OUI"}],
+               ORIENTATION=[{"MAILLE": ("P1",), "CARA": "ANGL_NAUT", "VALE": (0., -90., 0.)}])
+    m = run("CALC_MATR_ELEM", ctx, OPTION="MASS_MECA", MODELE=model,
+            CARA_ELEM=cara).element_matrices[0]
+    np.testing.assert_allclose(np.diag(m), [2, 2, 2, 11, 7, 5], atol=1e-12)
+    plain = run("AFFE_CARA_ELEM", ctx, MODELE=model,
+                DISCRET=[{"MAILLE": ("P1",), "CARA": "M_TR_D_N", "REPERE": "LOCAL",
+                          "VALE": values, "SYME": "OUI"}])
+    m = run("CALC_MATR_ELEM", ctx, OPTION="MASS_MECA", MODELE=model,
+            CARA_ELEM=plain).element_matrices[0]
+    np.testing.assert_allclose(np.diag(m), [2, 2, 2, 5, 7, 11])  # zero angles: as given
+
+
+def test_local_discrete_on_an_inclined_segment_follows_its_axis():
+    from commands_structure_support import mesh
+
+    grid = mesh([(0.0, 0.0, 0.0), (0.0, 3.0, 0.0)], segments=((0, 1),), points=False)
+    ctx = context()
+    model = run("AFFE_MODELE", ctx, MAILLAGE=grid, AFFE=[
+        {"TOUT": "OUI", "PHENOMENE": "MECANIQUE", "MODELISATION": "DIS_T"}])
+    cara = run("AFFE_CARA_ELEM", ctx, MODELE=model, DISCRET=[
+        {"MAILLE": ("S1",), "CARA": "K_T_D_L", "REPERE": "LOCAL", "VALE": (10.0, 1.0, 2.0),
+         "SYME": "OUI"}])
+    k = run("CALC_MATR_ELEM", ctx, OPTION="RIGI_MECA", MODELE=model,
+            CARA_ELEM=cara).element_matrices[0]
+    # along +Y: x_loc = Y, y_loc = -X, z_loc = Z
+    np.testing.assert_allclose(np.diag(k)[:3], [1.0, 10.0, 2.0], atol=1e-12)

@@ -128,3 +128,50 @@ def test_every_option_gives_the_same_modes_on_the_sparse_path(cantilever, monkey
     near = run("MODE_ITER_INV", ctx, MATR_RIGI=stiffness, MATR_MASS=mass, CALC_FREQ=[
         {"OPTION": "PROCHE", "FREQ": (f[4] * 1.02,)}])
     np.testing.assert_allclose(near.frequencies, [f[4]], rtol=1e-10)
+
+
+def test_static_modes_of_a_cantilever():
+    """MODE_STAT on the clamp's DZ: a rigid translation of the whole beam; FORCE_NODALE at
+    the tip: the cantilever deflection F L³ / (3 E I); PSEUDO_MODE Z: u = K⁻¹ M e_Z, the
+    deflection under the beam's own weight per unit g: q L⁴ / (8 E I) at the tip."""
+    ctx, model, field, cara = beam_model(line(10), "POU_D_E", RECT, STEEL)
+    clamp = run("AFFE_CHAR_MECA", ctx, MODELE=model, DDL_IMPO=[
+        {"GROUP_NO": ("A",), **{c: 0.0 for c in ("DX", "DY", "DZ", "DRX", "DRY", "DRZ")}}])
+    numbering, stiffness, mass = assemble(ctx, model, field, cara, (clamp,))
+    modes = run("MODE_STATIQUE", ctx, MATR_RIGI=stiffness, MATR_MASS=mass,
+                MODE_STAT=[{"GROUP_NO": ("A",), "AVEC_CMP": ("DZ",)}],
+                FORCE_NODALE=[{"GROUP_NO": ("B",), "AVEC_CMP": ("DZ",)}],
+                PSEUDO_MODE=[{"AXE": ("Z",)}])
+    dz = np.array([c == "DZ" for _, c in numbering.dofs])
+    np.testing.assert_allclose(modes.shapes[dz, 0], 1.0, rtol=1e-10)
+    iy = 0.02 * 0.01 ** 3 / 12
+    tip = numbering.index(10, "DZ")
+    assert modes.shapes[tip, 1] == pytest.approx(1.0 / (3 * STEEL["E"] * iy), rel=1e-10)
+    weight = STEEL["RHO"] * 2e-4
+    assert modes.shapes[tip, 2] == pytest.approx(weight / (8 * STEEL["E"] * iy), rel=1e-10)
+    assert modes.extra["NUME_DDL"].tolist()[:2] == [numbering.index(0, "DZ") + 1, tip + 1]
+    with pytest.raises(DeckError) as caught:
+        run("MODE_STATIQUE", ctx, MATR_RIGI=stiffness,
+            MODE_STAT=[{"GROUP_NO": ("B",), "TOUT_CMP": "OUI"}])
+    assert caught.value.diagnostics[0].code == "E-STAT-DOF"
+    assert "N11" in caught.value.diagnostics[0].message
+
+
+def test_constraints_leaving_a_rigid_motion_name_a_node():
+    ctx, model, field, cara = beam_model(line(4), "POU_D_E", RECT, STEEL)
+    pinned = run("AFFE_CHAR_MECA", ctx, MODELE=model, DDL_IMPO=[
+        {"GROUP_NO": ("A",), "DX": 0.0, "DY": 0.0, "DZ": 0.0, "DRY": 0.0, "DRZ": 0.0}])
+    _, stiffness = assemble(ctx, model, field, cara, (pinned,), ("RIGI_MECA",))
+    with pytest.raises(DeckError) as caught:  # the torsion DRX is left free everywhere
+        run("MODE_STATIQUE", ctx, MATR_RIGI=stiffness,
+            MODE_STAT=[{"GROUP_NO": ("A",), "AVEC_CMP": ("DX",)}])
+    problem = caught.value.diagnostics[0]
+    assert problem.code == "E-STAT-SINGULAR" and "DRX" in problem.message
+
+
+def test_comb_matr_asse_is_the_entrywise_combination(cantilever):
+    ctx, stiffness, mass, lowest = cantilever
+    shifted = run("COMB_MATR_ASSE", ctx, COMB_R=[{"MATR_ASSE": stiffness, "COEF_R": 1.0},
+                                                 {"MATR_ASSE": mass, "COEF_R": -4.0}])
+    np.testing.assert_allclose(shifted.values, stiffness.values - 4.0 * mass.values)
+    assert shifted.numbering is stiffness.numbering

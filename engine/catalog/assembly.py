@@ -191,3 +191,25 @@ ASSEMBLAGE = Command(
         "macro; its outputs are named by CO().")
 
 COMMANDS = (CALC_MATR_ELEM, CALC_VECT_ELEM, NUME_DDL, ASSE_MATRICE, ASSE_VECTEUR, ASSEMBLAGE)
+
+COMB_MATR_ASSE = Command(
+    "COMB_MATR_ASSE",
+    Factor("COMB_R",
+           Simple("MATR_ASSE", ("matr_asse_depl_r", "matr_asse_depl_c", "matr_asse_temp_r",
+                                "matr_asse_pres_r"), mandatory=True),
+           Simple("COEF_R", REAL, mandatory=True, doc="real coefficient of this matrix"),
+           Simple("PARTIE", TEXT, into=("REEL", "IMAG"),
+                  unsupported="parts of complex matrices are not supported"),
+           max=MANY, doc="Σ COEF_R · MATR_ASSE"),
+    Factor("COMB_C", max=MANY, open=True,
+           unsupported="complex combinations (COMB_C) are not supported"),
+    Factor("CALC_AMOR_GENE", open=True,
+           unsupported="CALC_AMOR_GENE is not supported"),
+    Simple("SANS_CMP", TEXT, into=("LAGR",),
+           doc="drop the Lagrange terms; Ressort eliminates blocked dofs instead of "
+               "dualising them, so there are none (no effect)"),
+    result="matr_asse_depl_r",
+    rules=(UN_PARMI("COMB_R", "COMB_C", "CALC_AMOR_GENE"),),
+    doc="A linear combination of assembled matrices on the same numbering.")
+
+COMMANDS = (*COMMANDS, COMB_MATR_ASSE)

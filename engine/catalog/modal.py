@@ -223,4 +223,44 @@ EXTR_MODE = Command(
     result="mode_meca",
     doc="A modal result made of the modes selected from others, in the order given.")
 
-COMMANDS = (MODE_ITER_SIMULT, MODE_ITER_INV, NORM_MODE, EXTR_MODE)
+def _dof_selection(name: str, doc: str, **extra) -> Factor:
+    return Factor(
+        name,
+        Simple("TOUT", TEXT, into=("OUI",), doc="every dof (of the kind this factor needs)"),
+        Simple("NOEUD", NODE, max=MANY), Simple("GROUP_NO", NODE_GROUP, max=MANY),
+        Simple("TOUT_CMP", TEXT, into=("OUI",)),
+        Simple("AVEC_CMP", TEXT, max=MANY), Simple("SANS_CMP", TEXT, max=MANY),
+        max=MANY,
+        rules=(UN_PARMI("TOUT", "NOEUD", "GROUP_NO"),
+               UN_PARMI("TOUT_CMP", "AVEC_CMP", "SANS_CMP")),
+        doc=doc, **extra)
+
+
+MODE_STATIQUE = Command(
+    "MODE_STATIQUE",
+    Simple("MATR_RIGI", "matr_asse_depl_r", mandatory=True, doc="stiffness with its blocked dofs"),
+    Simple("MATR_MASS", "matr_asse_depl_r", doc="mass (needed by PSEUDO_MODE)"),
+    _dof_selection("MODE_STAT", "one mode per selected blocked dof: that dof 1, the other "
+                                "blocked dofs 0, no force"),
+    _dof_selection("FORCE_NODALE", "one mode per selected free dof: the response to a unit "
+                                   "force on it"),
+    Factor("PSEUDO_MODE", Simple("AXE", TEXT, max=3, into=("X", "Y", "Z"),
+                                 doc="a unit acceleration along these axes"),
+           Simple("DIRECTION", REAL, min=3, max=3,
+                  unsupported="PSEUDO_MODE / DIRECTION is not supported; use AXE"),
+           Simple("TOUT", TEXT, into=("OUI",), unsupported="use AXE"),
+           Simple("NOEUD", NODE, max=MANY, unsupported="use AXE"),
+           Simple("GROUP_NO", NODE_GROUP, max=MANY, unsupported="use AXE"),
+           Simple("TOUT_CMP", TEXT, into=("OUI",)), Simple("AVEC_CMP", TEXT, max=MANY),
+           Simple("SANS_CMP", TEXT, max=MANY), max=MANY,
+           doc="static response to a unit acceleration: u = K⁻¹ M e"),
+    Factor("MODE_INTERF", max=MANY, open=True,
+           unsupported="interface modes (MODE_INTERF) are not supported"),
+    solver(methods=("MULT_FRONT", "LDLT", "MUMPS", "GCPC", "PETSC")),
+    info(),
+    title(),
+    result="mode_meca",
+    doc="Static modes: imposed unit displacements of blocked dofs (MODE_STAT), unit forces "
+        "(FORCE_NODALE), unit accelerations (PSEUDO_MODE).")
+
+COMMANDS = (MODE_ITER_SIMULT, MODE_ITER_INV, NORM_MODE, EXTR_MODE, MODE_STATIQUE)

@@ -254,3 +254,29 @@ def assemblage(args: dict[str, Any], ctx: RunContext) -> dict[str, Any]:
         store_output(produced, output_name(occ["VECTEUR"], ctx, f"{where} / VECTEUR"),
                      assemble_vector(own, dofs, ctx, where), ctx, where)
     return produced
+
+
+@implements("COMB_MATR_ASSE")
+def comb_matr_asse(args: dict[str, Any], ctx: RunContext) -> AssembledMatrix:
+    """Σ c_i A_i entry by entry (elements.md §6.3). The blocked dofs stay those of the
+    numbering: the constraint rows the reference keeps in K − ω²M are the elimination's."""
+    terms = args.get("COMB_R", [])
+    if not terms:
+        ctx.error("E-NOT-SUPPORTED", "only real combinations (COMB_R) are supported",
+                  path="COMB_MATR_ASSE")
+    first: AssembledMatrix = terms[0]["MATR_ASSE"]
+    total = None
+    for i, occ in enumerate(terms):
+        matrix = occ["MATR_ASSE"]
+        where = keyword_path("COMB_MATR_ASSE", "COMB_R", i)
+        if not isinstance(matrix, AssembledMatrix):
+            ctx.error("E-NOT-SUPPORTED", "only real assembled matrices are combined",
+                      path=f"{where} / MATR_ASSE")
+        if matrix.numbering is not first.numbering and (
+                matrix.numbering.dofs != first.numbering.dofs
+                or not np.array_equal(matrix.numbering.blocked, first.numbering.blocked)):
+            ctx.error("E-COMB-NUMBERING", "the matrices have different dof numberings",
+                      path=f"{where} / MATR_ASSE", hint="assemble them with the same NUME_DDL")
+        term = float(occ["COEF_R"]) * matrix.sparse
+        total = term if total is None else total + term
+    return AssembledMatrix(numbering=first.numbering, sparse=total, option="COMB_R")

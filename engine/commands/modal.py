@@ -43,7 +43,7 @@ from typing import Any
 
 import numpy as np
 
-from engine.commands import eigen, implements
+from engine.commands import eigen, implements, static_modes
 from engine.commands.selection import (
     as_floats,
     as_names,
@@ -491,3 +491,95 @@ def _filtered(basis: ModalBasis, occ: dict[str, Any], ctx: RunContext,
 
 def _as_ints(value: Any) -> list[int]:
     return [int(v) for v in (value if isinstance(value, tuple | list) else (value,))]
+
+
+# ----------------------------------------------------------------------------- MODE_STATIQUE
+
+STAT = "MODE_STATIQUE"
+
+
+@implements("MODE_STATIQUE")
+def mode_statique(args: dict[str, Any], ctx: RunContext) -> ModalBasis:
+    """Static modes in equation order (elements.md §9): MODE_STAT, then FORCE_NODALE,
+    then PSEUDO_MODE; no normalisation; FREQ = 0; NUME_DDL = the equation number."""
+    stiffness: AssembledMatrix = args["MATR_RIGI"]
+    mass: AssembledMatrix | None = args.get("MATR_MASS")
+    numbering = stiffness.numbering
+    blocked = numbering.blocked
+    free = np.flatnonzero(~blocked)
+    lu = static_modes.factorise(stiffness, free, ctx, STAT)
+    k = stiffness.sparse
+    columns: list[np.ndarray] = []
+    equations: list[int] = []
+    for factor, want_blocked in (("MODE_STAT", True), ("FORCE_NODALE", False)):
+        for i, occ in enumerate(args.get(factor, [])):
+            where = f"{STAT} / {factor}[{i + 1}]"
+            for dof in _selected_dofs(numbering, occ, want_blocked, ctx, where):
+                mode = np.zeros(len(numbering.dofs))
+                if want_blocked:
+                    mode[dof] = 1.0
+                    mode[free] = -lu.solve(np.asarray(k[free][:, [dof]].todense()).ravel())
+                else:
+                    unit = np.zeros(len(free))
+                    unit[np.searchsorted(free, dof)] = 1.0
+                    mode[free] = lu.solve(unit)
+                columns.append(mode)
+                equations.append(dof + 1)
+    components = np.array([c for _, c in numbering.dofs])
+    for occ in args.get("PSEUDO_MODE", []):
+        if mass is None:
+            ctx.error("E-STAT-MASS", "PSEUDO_MODE needs MATR_MASS", path=f"{STAT} / MATR_MASS")
+        for axis in as_names(occ.get("AXE")):
+            direction = (components == f"D{axis}").astype(np.float64)
+            mode = np.zeros(len(numbering.dofs))
+            mode[free] = lu.solve((mass.sparse @ direction)[free])
+            columns.append(mode)
+            equations.append(0)
+    if not columns:
+        ctx.error("E-STAT-EMPTY", "no static mode is asked for", path=STAT,
+                  hint="give MODE_STAT, FORCE_NODALE or PSEUDO_MODE")
+    shapes = np.column_stack(columns)
+    zeros = np.zeros(shapes.shape[1])
+    mass_gene = (np.einsum("ij,ij->j", shapes, mass.sparse @ shapes) if mass is not None
+                 else zeros)
+    return ModalBasis(
+        numbering=numbering, frequencies=zeros, omega2=zeros.copy(), shapes=shapes,
+        mass_gene=mass_gene, stiffness_gene=np.einsum("ij,ij->j", shapes, k @ shapes),
+        normalisation="", stiffness=stiffness, mass=mass,
+        extra={"NUME_MODE": np.arange(1.0, shapes.shape[1] + 1),
+               "NUME_DDL": np.asarray(equations, dtype=np.float64)})
+
+
+def _selected_dofs(numbering: Any, occ: dict[str, Any], want_blocked: bool, ctx: RunContext,
+                   where: str) -> list[int]:
+    """Equations selected by TOUT / NOEUD / GROUP_NO × TOUT_CMP / AVEC_CMP / SANS_CMP,
+    each checked blocked (MODE_STAT) or free (FORCE_NODALE), in equation order."""
+    mesh = numbering.model.mesh
+    if occ.get("TOUT") == "OUI":
+        nodes = None
+    elif occ.get("GROUP_NO") is not None:
+        nodes = set(node_groups(mesh, as_names(occ["GROUP_NO"]), ctx, where))
+    else:
+        nodes = set(nodes_named(mesh, as_names(occ.get("NOEUD")), ctx, where))
+    avec = set(as_names(occ.get("AVEC_CMP"))) if occ.get("AVEC_CMP") is not None else None
+    sans = set(as_names(occ.get("SANS_CMP"))) if occ.get("SANS_CMP") is not None else set()
+    chosen = []
+    for index, (node, component) in enumerate(numbering.dofs):
+        if nodes is not None and node not in nodes:
+            continue
+        if (avec is not None and component not in avec) or component in sans:
+            continue
+        is_blocked = bool(numbering.blocked[index])
+        if nodes is None and is_blocked != want_blocked:
+            continue  # TOUT: the dofs of the right kind
+        if is_blocked != want_blocked:
+            ctx.error("E-STAT-DOF", f"dof {mesh.node_names[node]} {component} is "
+                      f"{'free' if want_blocked else 'blocked'}: "
+                      f"{'MODE_STAT needs blocked' if want_blocked else 'FORCE_NODALE needs free'}"
+                      " dofs", path=where,
+                      hint="MODE_STAT acts on dofs blocked by DDL_IMPO, FORCE_NODALE on free "
+                           "ones")
+        chosen.append(index)
+    if not chosen:
+        ctx.error("E-STAT-EMPTY", "this occurrence selects no dof", path=where)
+    return chosen
