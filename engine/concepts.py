@@ -195,6 +195,9 @@ class CharMeca(Concept):
     model: Model
     imposed: dict[tuple[int, str], float] = field(default_factory=dict)
     nodal_forces: dict[tuple[int, str], float] = field(default_factory=dict)
+    # LIAISON_DDL: ((node, component, coefficient), ...) and the imposed value
+    relations: list[tuple[tuple[tuple[int, str, float], ...], float]] = field(
+        default_factory=list)
 
     def to_store(self) -> Stored:
         return Stored(
@@ -247,6 +250,8 @@ class DofNumbering(Concept):
     dofs: list[tuple[int, str]]  # (node index, component)
     blocked: np.ndarray  # bool, per dof
     imposed_values: np.ndarray  # float, per dof (0 where free)
+    # LIAISON_DDL: Σ coefs · u[equations] = value, one (equations, coefs, value) each
+    relations: list[tuple[np.ndarray, np.ndarray, float]] = field(default_factory=list)
 
     @property
     def free(self) -> np.ndarray:

@@ -175,3 +175,61 @@ def test_comb_matr_asse_is_the_entrywise_combination(cantilever):
                                                  {"MATR_ASSE": mass, "COEF_R": -4.0}])
     np.testing.assert_allclose(shifted.values, stiffness.values - 4.0 * mass.values)
     assert shifted.numbering is stiffness.numbering
+
+
+def _tube(ctx_loads):
+    ctx, model, field, cara = beam_model(line(8), "POU_D_E", {
+        "SECTION": "CERCLE", "CARA": ("R",), "VALE": (0.01,)}, STEEL)
+    clamp = run("AFFE_CHAR_MECA", ctx, MODELE=model, DDL_IMPO=[
+        {"GROUP_NO": ("A",), **{c: 0.0 for c in ("DX", "DY", "DZ", "DRX", "DRY", "DRZ")}}])
+    loads = (clamp, *ctx_loads(ctx, model))
+    _, stiffness, mass = assemble(ctx, model, field, cara, loads)
+    return ctx, stiffness, mass
+
+
+def test_liaison_ddl_ties_the_two_bending_planes():
+    """A circular cantilever with DY(tip) = DZ(tip): bending along (0, 1, 1) is free
+    (cantilever), along (0, 1, -1) the tip is held (propped cantilever)."""
+    tie = [{"NOEUD": ("N9", "N9"), "DDL": ("DY", "DZ"), "COEF_MULT": (1.0, -1.0),
+            "COEF_IMPO": 0.0}]
+    ctx, k, m = _tube(lambda ctx, model: (run("AFFE_CHAR_MECA", ctx, MODELE=model,
+                                                 LIAISON_DDL=tie),))
+    tied = run("MODE_ITER_SIMULT", ctx, MATR_RIGI=k, MATR_MASS=m,
+               CALC_FREQ=[{"OPTION": "PLUS_PETITE", "NMAX_FREQ": 3}])
+    ctx, k, m = _tube(lambda ctx, model: ())
+    free = run("MODE_ITER_SIMULT", ctx, MATR_RIGI=k, MATR_MASS=m,
+               CALC_FREQ=[{"OPTION": "PLUS_PETITE", "NMAX_FREQ": 1}])
+    ctx, k, m = _tube(lambda ctx, model: (run("AFFE_CHAR_MECA", ctx, MODELE=model,
+                                                 DDL_IMPO=[{"GROUP_NO": ("B",), "DZ": 0.0}]),))
+    propped = run("MODE_ITER_SIMULT", ctx, MATR_RIGI=k, MATR_MASS=m,
+                  CALC_FREQ=[{"OPTION": "PLUS_PETITE", "NMAX_FREQ": 2}])
+    # lowest: the free cantilever along (0,1,1); next the propped one along (0,1,-1)
+    # (propped.frequencies[0] is its free XY-plane cantilever mode, [1] the propped one)
+    assert tied.frequencies[0] == pytest.approx(free.frequencies[0], rel=1e-10)
+    assert tied.frequencies[1] == pytest.approx(propped.frequencies[1], rel=1e-10)
+    numbering = tied.numbering
+    dy, dz = numbering.index(8, "DY"), numbering.index(8, "DZ")
+    np.testing.assert_allclose(tied.shapes[dy], tied.shapes[dz], atol=1e-12)
+
+
+def test_dependent_relations_are_a_singular_matrix():
+    tie = {"NOEUD": ("N9", "N9"), "DDL": ("DY", "DZ"), "COEF_MULT": (1.0, -1.0),
+           "COEF_IMPO": 0.0}
+
+    def twice(ctx, model):
+        return (run("AFFE_CHAR_MECA", ctx, MODELE=model, LIAISON_DDL=[tie]),
+                run("AFFE_CHAR_MECA", ctx, MODELE=model, LIAISON_DDL=[tie]))
+    ctx, k, m = _tube(twice)
+    with pytest.raises(DeckError) as caught:
+        run("MODE_ITER_SIMULT", ctx, MATR_RIGI=k, MATR_MASS=m,
+            CALC_FREQ=[{"OPTION": "PLUS_PETITE", "NMAX_FREQ": 3}])
+    assert caught.value.diagnostics[0].code == "E-LIAISON-SINGULAR"
+    assert "N9" in caught.value.diagnostics[0].message
+    on_clamp = {"NOEUD": ("N1",), "DDL": ("DZ",), "COEF_MULT": (1.0,), "COEF_IMPO": 0.0}
+    ctx, k, m = _tube(lambda ctx, model: (run("AFFE_CHAR_MECA", ctx, MODELE=model,
+                                                 LIAISON_DDL=[on_clamp]),))
+    with pytest.raises(DeckError) as caught:
+        run("MODE_ITER_SIMULT", ctx, MATR_RIGI=k, MATR_MASS=m,
+            CALC_FREQ=[{"OPTION": "PLUS_PETITE", "NMAX_FREQ": 3}])
+    assert caught.value.diagnostics[0].code == "E-LIAISON-SINGULAR"
+    assert "N1 DZ" in caught.value.diagnostics[0].message

@@ -213,12 +213,12 @@ AFFE_CARA_ELEM = Command(
 
 # ----------------------------------------------------------------------------- AFFE_CHAR_MECA
 
-_ONLY_DDL_FORCE = "only DDL_IMPO and FORCE_NODALE loads are supported by Ressort"
+_ONLY_DDL_FORCE = "only DDL_IMPO, LIAISON_DDL and FORCE_NODALE loads are supported by Ressort"
 _OTHER_DOFS = ("GRX", "PRES", "PHI", "TEMP", "PRE1", "PRE2", "GONF", "H1X", "H1Y", "H1Z",
                "E1X", "E1Y", "E1Z", "LAGS_C", "GLIS")
 _MECHANICAL_DOFS = ("DX", "DY", "DZ", "DRX", "DRY", "DRZ")
 _OTHER_LOADS = ("PESANTEUR", "ROTATION", "DDL_POUTRE", "FACE_IMPO", "CHAMNO_IMPO",
-                "ARETE_IMPO", "LIAISON_DDL", "LIAISON_OBLIQUE", "LIAISON_GROUP",
+                "ARETE_IMPO", "LIAISON_OBLIQUE", "LIAISON_GROUP",
                 "LIAISON_MAIL", "LIAISON_CYCL", "LIAISON_SOLIDE", "LIAISON_ELEM",
                 "LIAISON_UNIF", "LIAISON_CHAMNO", "LIAISON_RBE3", "LIAISON_INTERF",
                 "FORCE_FACE", "FORCE_ARETE", "FORCE_CONTOUR", "FORCE_INTERNE", "PRE_SIGM",
@@ -258,10 +258,20 @@ AFFE_CHAR_MECA = Command(
         rules=(AU_MOINS_UN("GROUP_NO", "NOEUD"),
                AU_MOINS_UN("FX", "FY", "FZ", "MX", "MY", "MZ")),
         doc="nodal forces and moments"),
+    Factor(
+        "LIAISON_DDL",
+        Simple("GROUP_NO", "grno", max=MANY, doc="node groups, one node per DDL entry"),
+        Simple("NOEUD", "no", max=MANY, doc="nodes, one per DDL entry"),
+        Simple("DDL", TEXT, mandatory=True, max=MANY, doc="the component of each node"),
+        Simple("COEF_MULT", REAL, mandatory=True, max=MANY, doc="the coefficient of each"),
+        Simple("COEF_IMPO", REAL, mandatory=True, doc="the right-hand side"),
+        max=MANY, rules=(UN_PARMI("GROUP_NO", "NOEUD"),),
+        doc="linear relations Σ COEF_MULT · u(NOEUD, DDL) = COEF_IMPO"),
     *(Factor(name, max=MANY, open=True, unsupported=_ONLY_DDL_FORCE) for name in _OTHER_LOADS),
     info(),
     result="char_meca",
-    rules=(AU_MOINS_UN("EVOL_CHAR", "DDL_IMPO", "FORCE_NODALE", "VECT_ASSE", *_OTHER_LOADS),),
+    rules=(AU_MOINS_UN("EVOL_CHAR", "DDL_IMPO", "FORCE_NODALE", "VECT_ASSE", "LIAISON_DDL",
+                       *_OTHER_LOADS),),
     doc="Mechanical loads and boundary conditions: imposed dofs and nodal forces.")
 
 COMMANDS = (AFFE_MODELE, AFFE_CARA_ELEM, AFFE_CHAR_MECA)

@@ -152,7 +152,12 @@ def numbering(model: Model, loads: list[CharMeca], ctx: RunContext,
                          f"and to {value!r} by two loads; the last one holds", path=command)
             blocked[i] = True
             values[i] = value
-    return DofNumbering(model=model, dofs=dofs, blocked=blocked, imposed_values=values)
+    relations = [(np.array([position[(n, c)] for n, c, _ in terms], dtype=np.int64),
+                  np.array([a for _, _, a in terms]), value)
+                 for load in {id(load): load for load in loads}.values()
+                 for terms, value in load.relations]
+    return DofNumbering(model=model, dofs=dofs, blocked=blocked, imposed_values=values,
+                        relations=relations)
 
 
 @implements("NUME_DDL")

@@ -42,6 +42,8 @@ import sys
 from typing import Any
 
 import numpy as np
+import scipy.linalg
+import scipy.sparse
 
 from engine.commands import eigen, implements, static_modes
 from engine.commands.selection import (
@@ -69,7 +71,7 @@ def mode_iter_simult(args: dict[str, Any], ctx: RunContext) -> ModalBasis:
     require_choice(ctx, args.get("TYPE_RESU", "DYNAMIQUE"), ("DYNAMIQUE",),
                    f"{CMD} / TYPE_RESU", "TYPE_RESU")
     settings = (args.get("CALC_FREQ") or [{}])[0]
-    k_free, m_free, free = free_matrices(stiffness, mass, ctx, CMD)
+    k_free, m_free, free, transform = free_matrices(stiffness, mass, ctx, CMD)
     where = f"{CMD} / CALC_FREQ"
     option = require_choice(ctx, settings.get("OPTION", "PLUS_PETITE"), OPTIONS,
                             f"{where} / OPTION", "OPTION")
@@ -78,16 +80,52 @@ def mode_iter_simult(args: dict[str, Any], ctx: RunContext) -> ModalBasis:
     ranks = chosen + 1 if spectrum.complete or option == "PLUS_PETITE" else \
         np.arange(1, len(chosen) + 1)
     return build_basis(stiffness, mass, free, spectrum.omega2[chosen],
-                       spectrum.vectors[:, chosen], ranks, ctx, CMD)
+                       _expand(transform, spectrum.vectors[:, chosen]), ranks, ctx, CMD)
+
+
+def _expand(transform: np.ndarray | None, vectors: np.ndarray) -> np.ndarray:
+    return vectors if transform is None else transform @ vectors
 
 
 def free_matrices(stiffness: AssembledMatrix, mass: AssembledMatrix, ctx: RunContext,
-                  command: str) -> tuple[Any, Any, np.ndarray]:
-    free = np.flatnonzero(stiffness.numbering.free)
+                  command: str) -> tuple[Any, Any, np.ndarray, np.ndarray | None]:
+    """K and M on the free dofs, and with LIAISON_DDL relations on their null space.
+
+    Returns (K_r, M_r, free, T): a mode is ``T y`` on the free dofs (T None without
+    relations). The finite eigenpairs of the dualised problem are those of the
+    constrained one (elements.md §6.2); dependent or contradictory relations make the
+    reference's matrix singular, and are an error here.
+    """
+    numbering = stiffness.numbering
+    free = np.flatnonzero(numbering.free)
     if free.size == 0:
         ctx.error("E-MODES-NO-FREE-DOF", "every dof is blocked: there is no mode to compute",
                   path=command)
-    return (stiffness.sparse[free][:, free], mass.sparse[free][:, free], free)
+    k, m = stiffness.sparse[free][:, free], mass.sparse[free][:, free]
+    if not numbering.relations:
+        return k, m, free, None
+    if free.size > eigen.DENSE_LIMIT:
+        ctx.error("E-NOT-SUPPORTED", f"LIAISON_DDL on a model of {free.size} free dofs (above "
+                  f"{eigen.DENSE_LIMIT}) is not supported", path=command)
+    column = {int(dof): j for j, dof in enumerate(free)}
+    rows = np.zeros((len(numbering.relations), free.size))
+    for r, (equations, coefs, _) in enumerate(numbering.relations):
+        for equation, coef in zip(equations, coefs, strict=True):
+            if int(equation) in column:  # a blocked dof adds to the right-hand side only
+                rows[r, column[int(equation)]] += coef
+    transform = scipy.linalg.null_space(rows)
+    if rows.shape[0] - (free.size - transform.shape[1]) != 0:
+        names = numbering.model.mesh.node_names
+        first = numbering.relations[int(np.argmin(np.abs(rows).sum(axis=1)))]
+        node, component = numbering.dofs[int(first[0][0])]
+        ctx.error("E-LIAISON-SINGULAR", "the LIAISON_DDL relations are dependent or "
+                  "contradictory (with each other or with DDL_IMPO): the constrained matrix "
+                  f"is singular (a relation on node {names[node]} {component})", path=command,
+                  hint="remove the relations that repeat others, or that only involve "
+                       "blocked dofs")
+    dense_k, dense_m = k.toarray(), m.toarray()
+    return (scipy.sparse.csr_matrix(transform.T @ dense_k @ transform),
+            scipy.sparse.csr_matrix(transform.T @ dense_m @ transform), free, transform)
 
 
 def _spectrum(k: Any, m: Any, option: str, settings: dict[str, Any], ctx: RunContext,
@@ -279,7 +317,7 @@ def mode_iter_inv(args: dict[str, Any], ctx: RunContext) -> ModalBasis:
     option = require_choice(ctx, settings.get("OPTION", "AJUSTE"), ("AJUSTE", "SEPARE",
                             "PROCHE"), f"{where} / OPTION", "OPTION")
     frequencies = as_floats(settings.get("FREQ"))
-    k_free, m_free, free = free_matrices(stiffness, mass, ctx, INV)
+    k_free, m_free, free, transform = free_matrices(stiffness, mass, ctx, INV)
     shifts = [np.sign(f) * (2.0 * np.pi * f) ** 2 for f in frequencies]
     if option == "PROCHE":
         omega2, vectors, ranks = [], [], []
@@ -294,7 +332,8 @@ def mode_iter_inv(args: dict[str, Any], ctx: RunContext) -> ModalBasis:
             vectors.append(spectrum.vectors[:, j])
             ranks.append(j + 1 if dense else len(ranks) + 1)
         return build_basis(stiffness, mass, free, np.asarray(omega2),
-                           np.column_stack(vectors), np.asarray(ranks), ctx, INV)
+                           _expand(transform, np.column_stack(vectors)), np.asarray(ranks),
+                           ctx, INV)
     if len(frequencies) < 2 or any(b < a for a, b in zip(frequencies, frequencies[1:],
                                                           strict=False)):
         ctx.error("E-MODES-FREQ", f"OPTION='{option}' needs at least two increasing FREQ "
@@ -307,7 +346,7 @@ def mode_iter_inv(args: dict[str, Any], ctx: RunContext) -> ModalBasis:
         chosen = chosen[:count]
     ranks = chosen + 1 if spectrum.complete else np.arange(1, len(chosen) + 1)
     return build_basis(stiffness, mass, free, spectrum.omega2[chosen],
-                       spectrum.vectors[:, chosen], ranks, ctx, INV)
+                       _expand(transform, spectrum.vectors[:, chosen]), ranks, ctx, INV)
 
 
 # ----------------------------------------------------------------------------- NORM_MODE
@@ -507,6 +546,9 @@ def mode_statique(args: dict[str, Any], ctx: RunContext) -> ModalBasis:
     numbering = stiffness.numbering
     blocked = numbering.blocked
     free = np.flatnonzero(~blocked)
+    if numbering.relations:
+        ctx.error("E-NOT-SUPPORTED", "MODE_STATIQUE with LIAISON_DDL relations is not "
+                  "supported", path=f"{STAT} / MATR_RIGI")
     lu = static_modes.factorise(stiffness, free, ctx, STAT)
     k = stiffness.sparse
     columns: list[np.ndarray] = []

@@ -291,7 +291,8 @@ def _affect(model: Model, occ: dict[str, Any], components: dict[str, float],
 @implements("AFFE_CHAR_MECA")
 def affe_char_meca(args: dict[str, Any], ctx: RunContext) -> CharMeca:
     model: Model = args["MODELE"]
-    reject_unsupported_factors(args, ("DDL_IMPO", "FORCE_NODALE"), ctx, "AFFE_CHAR_MECA")
+    reject_unsupported_factors(args, ("DDL_IMPO", "FORCE_NODALE", "LIAISON_DDL"), ctx,
+                               "AFFE_CHAR_MECA")
     load = CharMeca(model=model)
     for i, occ in enumerate(args.get("DDL_IMPO", [])):
         where = keyword_path("AFFE_CHAR_MECA", "DDL_IMPO", i)
@@ -314,7 +315,34 @@ def affe_char_meca(args: dict[str, Any], ctx: RunContext) -> CharMeca:
         values = {FORCE_COMPONENTS[k]: float(occ[k]) for k in FORCE_COMPONENTS
                   if occ.get(k) is not None}
         _affect(model, occ, values, load.nodal_forces, ctx, where)
+    relations: dict[tuple[tuple[int, str, float], ...], float] = {}
+    for i, occ in enumerate(args.get("LIAISON_DDL", [])):
+        where = keyword_path("AFFE_CHAR_MECA", "LIAISON_DDL", i)
+        terms = _relation(model, occ, ctx, where)
+        relations.pop(terms, None)  # an identical relation is kept once: the last one
+        relations[terms] = float(occ["COEF_IMPO"])
+    load.relations = list(relations.items())
     return load
+
+
+def _relation(model: Model, occ: dict[str, Any], ctx: RunContext,
+              where: str) -> tuple[tuple[int, str, float], ...]:
+    mesh = model.mesh
+    if occ.get("GROUP_NO") is not None:
+        nodes = [n for g in as_names(occ["GROUP_NO"])
+                 for n in select_nodes(mesh, {"GROUP_NO": (g,)}, ctx, where).nodes]
+    else:
+        nodes = [select_nodes(mesh, {"NOEUD": (n,)}, ctx, where).nodes[0]
+                 for n in as_names(occ.get("NOEUD"))]
+    components, coefs = as_names(occ.get("DDL")), as_floats(occ.get("COEF_MULT"))
+    if not len(nodes) == len(components) == len(coefs):
+        ctx.error("E-LIAISON-DDL", f"{len(nodes)} node(s), {len(components)} DDL and "
+                  f"{len(coefs)} COEF_MULT: one of each per term", path=where)
+    for node, component in zip(nodes, components, strict=True):
+        if component not in model.node_components.get(node, ()):
+            ctx.error("E-DOF-ABSENT", f"node {mesh.node_names[node]} has no component "
+                      f"{component} in the model", path=f"{where} / DDL")
+    return tuple(zip(nodes, components, coefs, strict=True))
 
 
 def _only_components(occ: dict[str, Any], known: tuple[str, ...], ctx: RunContext,
