@@ -140,7 +140,7 @@ def test_the_reference_deck_validates_cleanly():
 CASES = [
     ("unknown-command", "MODES = MODE_ITER_SIMULT(", "MODES = MODE_ITER_SIMULTT(",
      "E-CATALOG-UNKNOWN-COMMAND", "MODE_ITER_SIMULTT", None, "MODE_ITER_SIMULTT",
-     "MODE_ITER_SIMULT?"),
+     "did you mean MODE_ITER_SIMULT"),
     ("unknown-keyword", "STOCKAGE='DIAG'", "STOKAGE='DIAG'",
      "E-CATALOG-UNKNOWN-KEYWORD", "STOKAGE", None, "PROJ_BASE / STOKAGE", "STOCKAGE"),
     ("unknown-keyword-in-occurrence", "DIST_2=0.4975, RIGI_NOR=2.E10,\n                      "
