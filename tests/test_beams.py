@@ -275,3 +275,19 @@ def test_local_discrete_on_an_inclined_segment_follows_its_axis():
             CARA_ELEM=cara).element_matrices[0]
     # along +Y: x_loc = Y, y_loc = -X, z_loc = Z
     np.testing.assert_allclose(np.diag(k)[:3], [1.0, 10.0, 2.0], atol=1e-12)
+
+
+def test_2d_bar_is_the_plane_part_of_the_3d_bar():
+    mesh_2d = line(1, 2.0, (3.0, 4.0, 0.0))
+    matrices = {}
+    for modelisation in ("BARRE", "2D_BARRE"):
+        ctx, model, field, cara = beam_model(mesh_2d, modelisation, {
+            "SECTION": "GENERALE", "CARA": ("A",), "VALE": (1e-4,)}, STEEL)
+        matrices[modelisation] = run("CALC_MATR_ELEM", ctx, OPTION="RIGI_MECA", MODELE=model,
+                                     CHAM_MATER=field, CARA_ELEM=cara).element_matrices[0]
+    keep = [0, 1, 3, 4]
+    np.testing.assert_allclose(matrices["2D_BARRE"], matrices["BARRE"][np.ix_(keep, keep)])
+    c, s = 0.6, 0.8
+    axial = STEEL["E"] * 1e-4 / 2.0
+    np.testing.assert_allclose(matrices["2D_BARRE"][:2, :2],
+                               axial * np.array([[c * c, c * s], [c * s, s * s]]), rtol=1e-12)

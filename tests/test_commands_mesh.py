@@ -86,9 +86,11 @@ def test_lire_maillage_other_unit_and_defaults(ctx, tmp_path):
     assert lire_maillage({}, ctx).node_names[0] == "A"  # UNITE defaults to 20
 
 
-def test_lire_maillage_med_is_not_supported(ctx):
-    code, path, hint, _ = fails(lambda: lire_maillage({"UNITE": 20, "FORMAT": "MED"}, ctx))
-    assert code == "E-NOT-SUPPORTED" and path == "LIRE_MAILLAGE / FORMAT" and "ASTER" in hint
+def test_lire_maillage_med_refuses_a_native_mesh_file(ctx):
+    code, path, hint, message = fails(lambda: lire_maillage({"UNITE": 20, "FORMAT": "MED"},
+                                                            ctx))
+    assert code == "E-MED-READ" and path == "LIRE_MAILLAGE / UNITE" and "MED" in hint
+    assert "not a MED file" in message
 
 
 def test_lire_maillage_without_a_file_on_the_unit(ctx):
