@@ -27,6 +27,7 @@ import scipy.sparse
 import scipy.sparse.linalg
 import threadpoolctl
 
+from engine.numerics import stoppable
 from engine.runtime import RunContext
 
 DENSE_LIMIT = 2500
@@ -68,7 +69,7 @@ def dense_spectrum(k: np.ndarray, m: np.ndarray, ctx: RunContext, command: str) 
     except np.linalg.LinAlgError:
         definite = False
     if definite:
-        mu, vectors = scipy.linalg.eigh(m, k)
+        mu, vectors = _eigh(m, k, ctx)
         keep = mu > RIGID * mu.max(initial=0.0)
         if (~keep).any():
             ctx.info(f"{command}: the mass is singular on the free dofs; "
@@ -84,13 +85,13 @@ def dense_spectrum(k: np.ndarray, m: np.ndarray, ctx: RunContext, command: str) 
 def _indefinite(k: np.ndarray, m: np.ndarray, ctx: RunContext,
                 command: str) -> tuple[np.ndarray, np.ndarray]:
     try:
-        return scipy.linalg.eigh(k, m)
+        return _eigh(k, m, ctx)
     except np.linalg.LinAlgError:
         pass
     scale = np.linalg.norm(k, 1) / np.linalg.norm(m, 1)
     for shift in (1e-2 * scale, scale):
         try:
-            mu, vectors = scipy.linalg.eigh(m, k + shift * m)
+            mu, vectors = _eigh(m, k + shift * m, ctx)
         except np.linalg.LinAlgError:
             continue
         keep = mu > RIGID * mu.max(initial=0.0)
@@ -103,6 +104,26 @@ def _indefinite(k: np.ndarray, m: np.ndarray, ctx: RunContext,
     ctx.error("E-MODES-SINGULAR", "some free dofs have neither stiffness nor mass: the "
               "eigenproblem is undetermined", path=command,
               hint="block those dofs (DDL_IMPO) or give them a mass or a stiffness")
+
+
+def _stoppable(function, ctx: RunContext, *args, size: int):
+    """``function(*args)``, cut short by a stop signal or the time limit (large solves
+    run in a child process, see engine/numerics/stoppable.py)."""
+    try:
+        return stoppable.call(function, *args, size=size, should_stop=ctx.should_stop)
+    except stoppable.Stopped:
+        ctx.stop_if_interrupted()
+        raise
+
+
+def _eigh(a: np.ndarray, b: np.ndarray, ctx: RunContext) -> tuple[np.ndarray, np.ndarray]:
+    return _stoppable(scipy.linalg.eigh, ctx, a, b, size=a.shape[0])
+
+
+def _lanczos(k, count, m, sigma, inverse):
+    with threadpoolctl.threadpool_limits(limits=1, user_api="blas"):
+        return scipy.sparse.linalg.eigsh(k, k=count, M=m, sigma=sigma, which="LM",
+                                         OPinv=inverse, tol=0.0)
 
 
 def shifted_spectrum(k: scipy.sparse.spmatrix, m: scipy.sparse.spmatrix, shift: float,
@@ -122,9 +143,7 @@ def shifted_spectrum(k: scipy.sparse.spmatrix, m: scipy.sparse.spmatrix, shift: 
             continue
         inverse = scipy.sparse.linalg.LinearOperator(
             (size, size), matvec=operator.solve, dtype=np.float64)
-        with threadpoolctl.threadpool_limits(limits=1, user_api="blas"):
-            omega2, vectors = scipy.sparse.linalg.eigsh(
-                k, k=count, M=m, sigma=sigma, which="LM", OPinv=inverse, tol=0.0)
+        omega2, vectors = _stoppable(_lanczos, ctx, k, count, m, sigma, inverse, size=size)
         order = np.argsort(omega2, kind="stable")
         omega2, vectors = omega2[order], vectors[:, order]
         vectors = vectors / np.sqrt(np.einsum("ij,ij->j", vectors, m @ vectors))
