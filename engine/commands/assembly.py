@@ -181,19 +181,25 @@ def nume_ddl(args: dict[str, Any], ctx: RunContext) -> DofNumbering:
 
 def assemble_matrix(elementary: list[ElementaryMatrices], dofs: DofNumbering,
                     ctx: RunContext, command: str) -> AssembledMatrix:
-    rows, columns, entries = [], [], []
+    lookup = {d: i for i, d in enumerate(dofs.dofs)}
+    by_size: dict[int, tuple[list, list]] = {}
     for item in elementary:
         _same_model(ctx, dofs.model, item.model, "MATR_ELEM",
                     keyword_path(command, keyword="MATR_ELEM"))
         for element_dofs, matrix in zip(item.element_dofs, item.element_matrices, strict=True):
-            index = np.array([dofs.index(*d) for d in element_dofs], dtype=np.int64)
-            rows.append(np.repeat(index, len(index)))
-            columns.append(np.tile(index, len(index)))
-            entries.append(np.asarray(matrix, dtype=np.float64).ravel())
+            indices, matrices = by_size.setdefault(len(element_dofs), ([], []))
+            indices.append([lookup[d] for d in element_dofs])
+            matrices.append(matrix)
+    rows, columns, entries = [np.zeros(0, dtype=np.int64)], [np.zeros(0, dtype=np.int64)], \
+        [np.zeros(0)]
+    for size, (indices, matrices) in by_size.items():  # one vectorised block per size
+        index = np.asarray(indices, dtype=np.int64).reshape(len(indices), size)
+        rows.append(np.repeat(index, size, axis=1).ravel())
+        columns.append(np.tile(index, (1, size)).ravel())
+        entries.append(np.asarray(matrices, dtype=np.float64).ravel())
     size = len(dofs.dofs)
-    flat = [np.concatenate(a) if a else np.zeros(0) for a in (rows, columns, entries)]
-    matrix = scipy.sparse.coo_matrix((flat[2], (flat[0].astype(np.int64),
-                                                flat[1].astype(np.int64))),
+    matrix = scipy.sparse.coo_matrix((np.concatenate(entries), (np.concatenate(rows),
+                                                                np.concatenate(columns))),
                                      shape=(size, size)).tocsr()  # duplicates are summed
     return AssembledMatrix(numbering=dofs, sparse=matrix, option=elementary[0].option)
 

@@ -233,13 +233,25 @@ def structural_matrices(model: Model, elements: list[int], family: str,
         except ElementError as problem:
             ctx.error("E-ELEMENT-MATRIX", f"{element_label(model, members[0])}: {problem}",
                       path=where)
-        angles = np.array([element_angles(model, e, cara.angles) for e in members])
+        angles = _stack_angles(model, members, cara.angles)
         matrices = frames.stack_to_global(local, frames.rotations(angles))
         if modelisation == "2D_BARRE":
             keep = [0, 1, 3, 4]
             matrices = matrices[:, keep][:, :, keep]
         out.update(zip(members, matrices, strict=True))
     return out
+
+
+def _stack_angles(model: Model, members: list[int],
+                  given: dict[int, tuple[float, float, float]]) -> np.ndarray:
+    """(α, β, γ) of each member: ORIENTATION where given, else the segment's axis."""
+    nodes = np.array([element_nodes(model, e) for e in members], dtype=np.int64)
+    coords = model.mesh.coords
+    angles = frames.axis_angles_many(coords[nodes[:, 1]] - coords[nodes[:, 0]])
+    for row, element in enumerate(members):
+        if element in given:
+            angles[row] = given[element]
+    return angles
 
 
 def _lengths(model: Model, elements: list[int]) -> np.ndarray:

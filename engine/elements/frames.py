@@ -42,6 +42,18 @@ def axis_angles(start: np.ndarray, end: np.ndarray) -> tuple[float, float, float
     return alpha, beta, 0.0
 
 
+def axis_angles_many(d: np.ndarray) -> np.ndarray:
+    """Default (α, β, 0) of many segments from their axes d (n, 3), as ``axis_angles``
+    (a zero-length segment gets zeros: the caller refuses it where it matters)."""
+    d = np.asarray(d, dtype=np.float64)
+    dx, dy, dz = d[:, 0], d[:, 1], d[:, 2]
+    horizontal = np.sqrt(dx * dx + dy * dy)
+    alpha = np.where((np.abs(dx) > TINY) | (np.abs(dy) > TINY), np.arctan2(dy, dx), 0.0)
+    beta = np.where((np.abs(dz) > TINY) | (horizontal > TINY),
+                    -np.arctan2(dz, horizontal), 0.0)
+    return np.stack([alpha, beta, np.zeros(len(d))], axis=1)
+
+
 def roll_from_vector(alpha: float, beta: float, vector: tuple[float, ...]) -> float:
     """γ that puts local y along the projection of ``vector`` (ORIENTATION / VECT_Y)."""
     g = rotation(alpha, beta, 0.0) @ np.asarray(vector, dtype=np.float64)
