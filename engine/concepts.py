@@ -371,7 +371,9 @@ class ModalBasis(Concept):
                 "OMEGA2": self.omega2,
                 "MASS_GENE": self.mass_gene,
                 "RIGI_GENE": self.stiffness_gene,
-                "NUME_MODE": np.arange(1, self.n_modes + 1, dtype=np.int64),
+                "NUME_MODE": (np.asarray(self.extra["NUME_MODE"], dtype=np.int64)
+                              if "NUME_MODE" in self.extra
+                              else np.arange(1, self.n_modes + 1, dtype=np.int64)),
                 "DEPL": self.shapes.T.copy(),  # (nmodes, ndof)
                 **{k: v for k, v in self.extra.items() if k != "NUME_MODE"},
             },

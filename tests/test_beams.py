@@ -291,3 +291,25 @@ def test_2d_bar_is_the_plane_part_of_the_3d_bar():
     axial = STEEL["E"] * 1e-4 / 2.0
     np.testing.assert_allclose(matrices["2D_BARRE"][:2, :2],
                                axial * np.array([[c * c, c * s], [c * s, s * s]]), rtol=1e-12)
+
+
+@pytest.mark.parametrize(("edit", "code", "named"), [
+    (("VALE=(HY, HZ)", "VALE=(HY, 0.)"), "E-CARA-SECTION", "cell S1"),
+    (("RHO=RHO", "ALPHA=0."), "E-MATER-VALUE", "cell S1"),
+    (("POUTRE=_F(GROUP_MA='BEAM',", "POUTRE=_F(MAILLE='S1',"), "E-CARA-MISSING", "cell S2"),
+])
+def test_bad_beam_decks_stop_with_status_2_at_the_keyword(tmp_path, capsys, edit, code, named):
+    from pathlib import Path
+
+    from engine import cli
+
+    decks = Path(__file__).resolve().parent.parent / "decks"
+    text = (decks / "beam_euler_cantilever.comm").read_text()
+    assert edit[0] in text
+    deck = tmp_path / "bad.comm"
+    deck.write_text(text.replace(edit[0], edit[1]))
+    mail = tmp_path / "bad.mail"
+    mail.write_text((decks / "beam_euler_cantilever.mail").read_text())
+    assert cli.main(["run", str(deck), "--quiet"]) == 2
+    err = capsys.readouterr().err
+    assert code in err and named in err and "bad.comm:" in err
