@@ -313,3 +313,18 @@ def test_bad_beam_decks_stop_with_status_2_at_the_keyword(tmp_path, capsys, edit
     assert cli.main(["run", str(deck), "--quiet"]) == 2
     err = capsys.readouterr().err
     assert code in err and named in err and "bad.comm:" in err
+
+
+def test_syme_non_takes_the_whole_matrix_by_columns():
+    from commands_structure_support import mesh
+
+    grid = mesh([(0.0, 0.0, 0.0)])
+    ctx = context()
+    model = run("AFFE_MODELE", ctx, MAILLAGE=grid, AFFE=[
+        {"TOUT": "OUI", "PHENOMENE": "MECANIQUE", "MODELISATION": "DIS_T"}])
+    values = (1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0, 9.0)
+    cara = run("AFFE_CARA_ELEM", ctx, MODELE=model, DISCRET=[
+        {"MAILLE": ("P1",), "CARA": "K_T_N", "SYME": "NON", "VALE": values}])
+    k = run("CALC_MATR_ELEM", ctx, OPTION="RIGI_MECA", MODELE=model,
+            CARA_ELEM=cara).element_matrices[0]
+    np.testing.assert_array_equal(k, [[1, 4, 7], [2, 5, 8], [3, 6, 9]])

@@ -152,6 +152,14 @@ DISCRET_CARAS = (
     (("M_TR_D_L",), 4, True),
 )
 ALL_CARAS = tuple(c for caras, _, _ in DISCRET_CARAS for c in caras)
+# SYME='NON': the full matrices, n × n values
+FULL_DISCRET_CARAS = (
+    (("K_T_N", "A_T_N", "M_T_N"), 9, True),
+    (("K_T_L", "A_T_L", "M_T_L"), 36, False),
+    (("K_TR_N", "A_TR_N", "M_TR_N"), 36, True),
+    (("K_TR_L", "A_TR_L", "M_TR_L"), 144, False),
+)
+FULL_CARAS = tuple(c for caras, _, _ in FULL_DISCRET_CARAS for c in caras)
 
 
 def _discret_block(caras: tuple[str, ...], count: int, on_nodes: bool) -> Block:
@@ -159,7 +167,8 @@ def _discret_block(caras: tuple[str, ...], count: int, on_nodes: bool) -> Block:
     names = [entry.name for entry in where]
     shape = {1: "1 value", 3: "3 values (diagonal)", 4: "4 values", 6: "6 values",
              10: "10 values", 21: "21 values (upper triangle by columns)",
-             78: "78 values (upper triangle by columns)"}[count]
+             78: "78 values (upper triangle by columns)"}.get(
+                 count, f"{count} values (the whole matrix by columns)")
     return Block(In("CARA", caras), *where,
                  Simple("VALE", REAL, mandatory=True, min=count, max=count,
                         doc=f"{shape}"),
@@ -182,14 +191,19 @@ AFFE_CARA_ELEM = Command(
                doc="frame of the values; LOCAL on a 2-node cell is the element axis frame"),
         Simple("AMOR_HYST", REAL, unsupported="hysteretic damping is not supported"),
         Simple("SYME", TEXT, default="OUI", into=("OUI", "NON"),
-               unsupported={"NON": "non-symmetric discrete matrices are not supported"}),
+               doc="NON: the whole matrix is given, column by column (it must still be "
+                   "symmetric for the modes)"),
         Block(Eq("SYME", "OUI"),
               Simple("CARA", TEXT, mandatory=True, into=ALL_CARAS,
                      doc="K_ stiffness, M_ mass, A_ damping; _T_ translations, _TR_ with "
                          "rotations; _D_ diagonal; _N on a node, _L on a 2-node cell"),
               *(_discret_block(caras, count, on_nodes)
                 for caras, count, on_nodes in DISCRET_CARAS)),
-        Block(Eq("SYME", "NON"), open=True),
+        Block(Eq("SYME", "NON"),
+              Simple("CARA", TEXT, mandatory=True, into=FULL_CARAS,
+                     doc="the non-diagonal kinds (a diagonal one is symmetric)"),
+              *(_discret_block(caras, count, on_nodes)
+                for caras, count, on_nodes in FULL_DISCRET_CARAS)),
         max=MANY, doc="discrete element matrices (one CARA per occurrence)"),
     _section_factor("POUTRE", "beam sections (POU_D_E, POU_D_T), constant along each cell"),
     _section_factor("BARRE", "bar sections (BARRE, 2D_BARRE): only the area is used"),
