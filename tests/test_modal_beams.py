@@ -233,3 +233,23 @@ def test_dependent_relations_are_a_singular_matrix():
             CALC_FREQ=[{"OPTION": "PLUS_PETITE", "NMAX_FREQ": 3}])
     assert caught.value.diagnostics[0].code == "E-LIAISON-SINGULAR"
     assert "N1 DZ" in caught.value.diagnostics[0].message
+
+
+def test_veri_mode_checks_the_residual(cantilever, monkeypatch):
+    ctx, stiffness, mass, lowest = cantilever
+    original = eigen.dense_spectrum
+
+    def spoiled(*args):
+        spectrum = original(*args)
+        spectrum.omega2 = spectrum.omega2 * (1.0 + 1e-4)  # a wrong eigenvalue
+        return spectrum
+    monkeypatch.setattr(eigen, "dense_spectrum", spoiled)
+    with pytest.raises(DeckError) as caught:
+        run("MODE_ITER_SIMULT", ctx, MATR_RIGI=stiffness, MATR_MASS=mass,
+            CALC_FREQ=[{"OPTION": "PLUS_PETITE", "NMAX_FREQ": 2}],
+            VERI_MODE=[{"STOP_ERREUR": "OUI", "SEUIL": 1e-6}])
+    assert caught.value.diagnostics[0].code == "E-MODES-VERIF"
+    run("MODE_ITER_SIMULT", ctx, MATR_RIGI=stiffness, MATR_MASS=mass,
+        CALC_FREQ=[{"OPTION": "PLUS_PETITE", "NMAX_FREQ": 2}],
+        VERI_MODE=[{"STOP_ERREUR": "NON", "SEUIL": 1e-6}])
+    assert "W-MODES-VERIF" in [d.code for d in ctx.messages]

@@ -77,10 +77,35 @@ def mode_iter_simult(args: dict[str, Any], ctx: RunContext) -> ModalBasis:
                             f"{where} / OPTION", "OPTION")
     spectrum = _spectrum(k_free, m_free, option, settings, ctx, CMD)
     chosen = _select(spectrum.omega2, settings, args, ctx, spectrum.available)
+    _verify(k_free, m_free, spectrum.omega2[chosen], spectrum.vectors[:, chosen],
+            (args.get("VERI_MODE") or [{}])[0], ctx)
     ranks = chosen + 1 if spectrum.complete or option == "PLUS_PETITE" else \
         np.arange(1, len(chosen) + 1)
     return build_basis(stiffness, mass, free, spectrum.omega2[chosen],
                        _expand(transform, spectrum.vectors[:, chosen]), ranks, ctx, CMD)
+
+
+def _verify(k: Any, m: Any, omega2: np.ndarray, vectors: np.ndarray,
+            settings: dict[str, Any], ctx: RunContext) -> None:
+    """VERI_MODE: ‖Kφ − ω²Mφ‖ / ‖Kφ‖ below SEUIL for every mode (rigid modes skipped);
+    a failure stops the run when STOP_ERREUR='OUI', else it is a warning."""
+    if vectors.shape[1] == 0:
+        return
+    stiff, heavy = k @ vectors, m @ vectors
+    scale = np.maximum(np.linalg.norm(stiff, axis=0),
+                       np.abs(omega2) * np.linalg.norm(heavy, axis=0))
+    residual = np.linalg.norm(stiff - heavy * omega2, axis=0)
+    checked = (omega2 != 0.0) & (scale > 0.0)
+    errors = np.where(checked, residual / np.where(scale > 0.0, scale, 1.0), 0.0)
+    worst = int(np.argmax(errors))
+    limit = float(settings.get("SEUIL", 1.0e-6))
+    if errors[worst] > limit:
+        message = (f"mode {worst + 1} has an a-posteriori error {errors[worst]:.3g} above "
+                   f"SEUIL = {limit:g}")
+        if settings.get("STOP_ERREUR", "OUI") == "OUI":
+            ctx.error("E-MODES-VERIF", message, path=f"{CMD} / VERI_MODE",
+                      hint="the matrices are badly conditioned; STOP_ERREUR='NON' goes on")
+        ctx.warn("W-MODES-VERIF", message, path=f"{CMD} / VERI_MODE")
 
 
 def _expand(transform: np.ndarray | None, vectors: np.ndarray) -> np.ndarray:
