@@ -381,6 +381,128 @@ class Function(Concept):
 
 
 @dataclass
+class ComplexFunction(Function):
+    """A tabulated function with complex ordinates (fonction_c: FFT, EXTRACTION input)."""
+
+    type_name: ClassVar[str] = "fonction_c"
+
+    def to_store(self) -> Stored:
+        stored = super().to_store()
+        ordinates = np.asarray(self.ordinates, dtype=np.complex128)
+        stored.arrays["ordinates"] = ordinates.real.copy()
+        stored.arrays["ordinates_imag"] = ordinates.imag.copy()
+        return stored
+
+
+@dataclass
+class Nappe(Concept):
+    """A family of functions indexed by a parameter (DEFI_NAPPE, SPEC_OSCI).
+
+    ``values`` are the parameter values (strictly increasing), ``members[k]`` the
+    function at ``values[k]``; ``interpolation``/``left``/``right`` act on the parameter
+    axis, each member keeps its own.
+    """
+
+    type_name: ClassVar[str] = "nappe"
+    parameter: str  # NOM_PARA (the family's parameter: AMOR...)
+    function_parameter: str  # NOM_PARA_FONC (the members' abscissa: FREQ...)
+    result: str
+    values: np.ndarray
+    members: list[Function]
+    interpolation: tuple[str, str] = ("LIN", "LIN")
+    left: str = "EXCLU"
+    right: str = "EXCLU"
+
+    def to_store(self) -> Stored:
+        arrays: dict[str, Any] = {"PARA": np.asarray(self.values, dtype=np.float64)}
+        for k, member in enumerate(self.members):
+            arrays[f"members/{k}"] = {
+                "abscissae": member.abscissae, "ordinates": member.ordinates}
+        return Stored(
+            attrs={"NOM_PARA": self.parameter, "NOM_PARA_FONC": self.function_parameter,
+                   "NOM_RESU": self.result, "INTERPOL": ",".join(self.interpolation),
+                   "PROL_GAUCHE": self.left, "PROL_DROITE": self.right,
+                   "INTERPOL_FONC": ";".join(",".join(m.interpolation) for m in self.members),
+                   "PROL_GAUCHE_FONC": ",".join(m.left for m in self.members),
+                   "PROL_DROITE_FONC": ",".join(m.right for m in self.members)},
+            arrays=arrays)
+
+
+@dataclass
+class IntegerList(Concept):
+    """DEFI_LIST_ENTI: a strictly increasing list of integers."""
+
+    type_name: ClassVar[str] = "listis"
+    values: np.ndarray
+
+    def to_store(self) -> Stored:
+        return Stored(arrays={"values": np.asarray(self.values, dtype=np.int64)})
+
+
+# Column types of a table: I integer, R real, C complex, K<n> text of at most n characters.
+TABLE_TYPES = ("I", "R", "C", "K8", "K16", "K24", "K32", "K80")
+
+
+# Columns of the tables POST_DYNA_MODA_T produces (name → type), for static checks.
+USURE_COLUMNS = {
+    "INTITULE": "K8", "NOEUD": "K8", "CALCUL": "K16", "MOYEN": "R", "ECART_TYPE": "R",
+    "RMS": "R", "MAXI": "R", "MINI": "R", "MOYEN_T_TOTAL": "R", "MOYEN_T_CHOC": "R",
+    "RMS_T_TOTAL": "R", "RMS_T_CHOC": "R", "NB_CHOC_S": "I", "NB_REBON_CHOC": "I",
+    "T_CHOC_MOYEN": "R", "T_CHOC_MAXI": "R", "T_CHOC_MINI": "R", "T_REBON_MOYEN": "R",
+    "%_T_CHOC": "I", "PUIS_USURE": "R"}
+IMPACT_COLUMNS = {
+    "INTITULE": "K8", "NOEUD": "K8", "CALCUL": "K16", "CHOC": "I", "INSTANT": "R",
+    "F_MAX": "R", "IMPULSION": "R", "T_CHOC": "R", "V_IMPACT": "R", "NB_IMPACT": "I",
+    "F_MAX_ABS": "R", "F_MAX_MOY": "R", "F_MAX_ETYPE": "R", "CLASSE": "I", "DEBUT": "R",
+    "FIN": "R", "PROBA": "R", "FLAMBAGE": "K8", "ECRAS_RESI": "R", "INST_FLAMB": "R"}
+
+
+@dataclass
+class Table(Concept):
+    """A table: ordered, typed columns and rows; a cell may be empty (absent from its row).
+
+    ``rows`` are dicts column → value; ``types`` maps each column to I, R, C or K<n>.
+    """
+
+    type_name: ClassVar[str] = "table"
+    columns: list[str]
+    types: dict[str, str]
+    rows: list[dict[str, Any]]
+    title: str = ""
+
+    def column(self, name: str) -> list[Any]:
+        """The cells of a column, None where empty."""
+        return [row.get(name) for row in self.rows]
+
+    def add_column(self, name: str, kind: str) -> None:
+        if name not in self.types:
+            self.columns.append(name)
+            self.types[name] = kind
+
+    def to_store(self) -> Stored:
+        arrays: dict[str, Any] = {"columns": list(self.columns),
+                                  "types": [self.types[c] for c in self.columns]}
+        for name in self.columns:
+            kind = self.types[name]
+            cells = self.column(name)
+            empty = np.array([c is None for c in cells], dtype=bool)
+            if kind.startswith("K"):
+                data: Any = ["" if c is None else str(c) for c in cells]
+            elif kind == "I":
+                data = np.array([0 if c is None else int(c) for c in cells], dtype=np.int64)
+            elif kind == "C":
+                data = np.array([0j if c is None else complex(c) for c in cells])
+            else:
+                data = np.array([np.nan if c is None else float(c) for c in cells])
+            if len(cells) == 0:
+                data = np.zeros(0, dtype=np.float64) if not kind.startswith("K") else []
+            arrays[f"cells/{name}"] = data
+            if empty.any():
+                arrays[f"empty/{name}"] = empty.astype(np.int8)
+        return Stored(attrs={"title": self.title, "n_rows": len(self.rows)}, arrays=arrays)
+
+
+@dataclass
 class Formula(Concept):
     """FORMULE: an expression of named parameters; ``evaluate`` closes over deck values."""
 
@@ -432,11 +554,17 @@ class ChocDescription:
     node_2: str  # '' for single-node obstacles
     obstacle: str  # PLAN_Y, BI_PLAN_Z, ...
     fluid: bool
+    friction: bool = False  # FROTTEMENT='COULOMB' with a non-zero COULOMB
 
 
 # Per-instant columns of a modal transient, then per-choc columns (shape (nchoc,) or (nchoc, 3)).
 TRANSIENT_COLUMNS = ("INST", "ORDRE", "DEPL", "VITE", "ACCE")
-CHOC_COLUMNS = ("FORCE_NORMALE", "DISTANCE", "VITESSE_NORMALE", "FORCE_LOCALE")
+CHOC_COLUMNS = ("FORCE_NORMALE", "DISTANCE", "VITESSE_NORMALE", "FORCE_LOCALE",
+                "FORCE_TANGENTIELLE", "VITESSE_TANGENTIELLE", "POSITION_1", "POSITION_2",
+                "ADHERENCE", "CONTACT")
+# Row shape of each per-choc column beyond (nchoc,): vectors of the local frame.
+CHOC_COLUMN_WIDTH = {"FORCE_LOCALE": 3, "FORCE_TANGENTIELLE": 2, "VITESSE_TANGENTIELLE": 2,
+                     "POSITION_1": 3, "POSITION_2": 3}
 
 
 @dataclass
@@ -482,7 +610,9 @@ class GeneralizedTransient(Concept):
 
     def to_store(self) -> Stored:
         attrs = {"scheme": self.scheme, "step": self.step, "n_steps": self.n_steps,
-                 "choc_labels": ",".join(c.label for c in self.chocs)}
+                 "choc_labels": ",".join(c.label for c in self.chocs),
+                 "choc_nodes_1": ",".join(c.node_1 for c in self.chocs),
+                 "choc_nodes_2": ",".join(c.node_2 for c in self.chocs)}
         return Stored(attrs=attrs, arrays=dict(self.columns or {}))
 
 

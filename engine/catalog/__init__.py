@@ -18,6 +18,7 @@ from typing import Any
 
 from engine.catalog import (
     assembly,
+    calculus,
     dynamics,
     fields,
     functions,
@@ -25,9 +26,11 @@ from engine.catalog import (
     modal,
     model,
     output,
+    postpro,
     projection,
     restitution,
     session,
+    tables,
     testing,
 )
 from engine.catalog import bind as _bind
@@ -37,7 +40,7 @@ from engine.catalog.values import Output
 from engine.diagnostics import Diagnostic, Span
 
 FAMILIES = (session, mesh, model, assembly, modal, fields, projection, functions, dynamics,
-            restitution, testing, output)
+            restitution, testing, output, calculus, postpro, tables)
 
 
 def _build() -> tuple[dict[str, Command], dict[str, str]]:

@@ -9,7 +9,7 @@ as not supported.
 
 from __future__ import annotations
 
-from engine.catalog.common import cells, criterion, everything, info, ne, nodes, title, yes_no
+from engine.catalog.common import cells, criterion, everything, info, ne, nodes, yes_no
 from engine.catalog.schema import (
     AU_MOINS_UN,
     EXCLUS,
@@ -18,7 +18,6 @@ from engine.catalog.schema import (
     MANY,
     REAL,
     RESULT_TYPES,
-    TABLE_TYPES,
     TEXT,
     UN_PARMI,
     All,
@@ -110,12 +109,12 @@ IMPR_RESU = Command(
 
 IMPR_FONCTION = Command(
     "IMPR_FONCTION",
-    Simple("FORMAT", TEXT, mandatory=True, into=("TABLEAU", "AGRAF", "XMGRACE"),
-           unsupported={"AGRAF": _FORMAT, "XMGRACE": _FORMAT}),
+    Simple("FORMAT", TEXT, default="TABLEAU", into=("TABLEAU", "AGRAF", "XMGRACE"),
+           unsupported={"AGRAF": _FORMAT}),
     Block(Eq("FORMAT", "XMGRACE"),
           Simple("PILOTE", TEXT, default="", into=_PILOTS),
-          Simple("UNITE", INT, val_min=10, val_max=90)),
-    Block(ne("FORMAT", "XMGRACE"), Simple("UNITE", INT, mandatory=True, val_min=10, val_max=90)),
+          Simple("UNITE", INT, default=29, val_min=10, val_max=90)),
+    Block(ne("FORMAT", "XMGRACE"), Simple("UNITE", INT, default=8, val_min=6, val_max=90)),
     Factor("COURBE",
            Simple("FONCTION", ("fonction", "formule", "fonction_c", "nappe")),
            Simple("LIST_RESU", "listr8"),
@@ -142,44 +141,4 @@ IMPR_FONCTION = Command(
     kind="procedure",
     doc="Print functions as tables of values.")
 
-IMPR_TABLE = Command(
-    "IMPR_TABLE",
-    Simple("TABLE", TABLE_TYPES, mandatory=True),
-    Simple("FORMAT", TEXT, default="TABLEAU",
-           into=("TABLEAU", "ASTER", "TABLEAU_CROISE", "AGRAF", "XMGRACE"),
-           unsupported={f: _FORMAT for f in ("ASTER", "TABLEAU_CROISE", "AGRAF", "XMGRACE")}),
-    Block(Eq("FORMAT", "XMGRACE"),
-          Simple("PILOTE", TEXT, default="", into=_PILOTS),
-          Simple("UNITE", INT, default=29, val_min=10, val_max=90)),
-    Block(ne("FORMAT", "XMGRACE"), Simple("UNITE", INT, default=8)),
-    Factor("FILTRE",
-           Simple("NOM_PARA", TEXT, mandatory=True),
-           Simple("CRIT_COMP", TEXT, default="EQ",
-                  into=("EQ", "LT", "GT", "NE", "LE", "GE", "VIDE", "NON_VIDE", "MAXI",
-                        "MAXI_ABS", "MINI", "MINI_ABS")),
-           Block(In("CRIT_COMP", ("EQ", "NE", "GT", "LT", "GE", "LE")),
-                 Simple("VALE", REAL, max=MANY), Simple("VALE_I", INT, max=MANY),
-                 Simple("VALE_C", "C", max=MANY), Simple("VALE_K", TEXT, max=MANY),
-                 rules=(UN_PARMI("VALE", "VALE_I", "VALE_K", "VALE_C"),)),
-           Block(In("CRIT_COMP", ("EQ", "NE")),
-                 Simple("CRITERE", TEXT, default="RELATIF", into=("RELATIF", "ABSOLU")),
-                 Simple("PRECISION", REAL, default=1.0e-3)),
-           max=MANY, doc="keep the rows that pass"),
-    Factor("TRI",
-           Simple("NOM_PARA", TEXT, mandatory=True, max=MANY),
-           Simple("ORDRE", TEXT, default="CROISSANT", into=("CROISSANT", "DECROISSANT")),
-           doc="sort the rows"),
-    Simple("PAGINATION", TEXT, max=MANY),
-    Simple("FORMAT_R", TEXT, default="E12.5"),
-    Simple("NOM_PARA", TEXT, max=MANY, doc="columns to print"),
-    yes_no("IMPR_FONCTION", "NON"),
-    Block(Eq("FORMAT", "TABLEAU"),
-          Simple("SEPARATEUR", TEXT, default=" "), Simple("COMMENTAIRE", TEXT, default="#"),
-          Simple("DEBUT_LIGNE", TEXT, default=""), Simple("FIN_LIGNE", TEXT, default="\n")),
-    Block(Eq("FORMAT", "XMGRACE"), open=True),
-    title(),
-    info(),
-    kind="procedure",
-    doc="Print a table (an obstacle's table, for instance).")
-
-COMMANDS = (IMPR_RESU, IMPR_FONCTION, IMPR_TABLE)
+COMMANDS = (IMPR_RESU, IMPR_FONCTION)

@@ -16,6 +16,7 @@ import numpy as np
 
 from engine.commands import implements
 from engine.concepts import (
+    CHOC_COLUMN_WIDTH,
     CHOC_COLUMNS,
     COMPONENTS,
     ChocDescription,
@@ -312,7 +313,7 @@ def _description(choc: Choc, basis: ModalBasis) -> ChocDescription:
     node_1, node_2 = choc.nodes
     return ChocDescription(label=choc.name, node_1=names[node_1],
                            node_2="" if node_2 is None else names[node_2],
-                           obstacle=choc.obstacle, fluid=choc.fluid)
+                           obstacle=choc.obstacle, fluid=choc.fluid, friction=choc.friction)
 
 
 def _choc(occurrence: dict[str, Any], index: int, basis: ModalBasis, ctx: RunContext) -> Choc:
@@ -390,18 +391,29 @@ def _columns(n: int, nc: int) -> dict[str, tuple[tuple[int, ...], Any]]:
         "DEPL": ((n,), np.float64), "VITE": ((n,), np.float64), "ACCE": ((n,), np.float64),
     }
     for name in CHOC_COLUMNS if nc else ():  # HDF5 refuses zero-size chunk dimensions
-        columns[f"choc/{name}"] = ((nc, 3) if name == "FORCE_LOCALE" else (nc,), np.float64)
+        width = CHOC_COLUMN_WIDTH.get(name)
+        columns[f"choc/{name}"] = ((nc, width) if width else (nc,), np.float64)
     return columns
+
+
+# Stored per-choc column → (first archive slot, number of slots), layout.O_*.
+_CHOC_OUTPUTS = {
+    "FORCE_NORMALE": (layout.O_FORCE_NORMAL, 1), "DISTANCE": (layout.O_DISTANCE, 1),
+    "VITESSE_NORMALE": (layout.O_VELOCITY_NORMAL, 1), "FORCE_LOCALE": (layout.O_FORCE_LOCAL, 3),
+    "FORCE_TANGENTIELLE": (layout.O_FORCE_TANG, 2),
+    "VITESSE_TANGENTIELLE": (layout.O_VELOCITY_TANG, 2),
+    "POSITION_1": (layout.O_POSITION_1, 3), "POSITION_2": (layout.O_POSITION_2, 3),
+    "ADHERENCE": (layout.O_STICK, 1), "CONTACT": (layout.O_CONTACT, 1),
+}
 
 
 def _chunk_columns(chunk: ArchiveChunk) -> dict[str, np.ndarray]:
     columns = {"INST": chunk.t, "ORDRE": chunk.order, "DEPL": chunk.q, "VITE": chunk.v,
                "ACCE": chunk.a}
     if chunk.choc.shape[1]:
-        columns.update({"choc/FORCE_NORMALE": chunk.force_normal,
-                        "choc/DISTANCE": chunk.distance,
-                        "choc/VITESSE_NORMALE": chunk.velocity_normal,
-                        "choc/FORCE_LOCALE": chunk.force_local})
+        for name, (first, width) in _CHOC_OUTPUTS.items():
+            block = chunk.choc[:, :, first:first + width]
+            columns[f"choc/{name}"] = block if name in CHOC_COLUMN_WIDTH else block[:, :, 0]
     return columns
 
 

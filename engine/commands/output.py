@@ -1,4 +1,4 @@
-"""IMPR_RESU, IMPR_FONCTION, IMPR_TABLE: print results for the user.
+"""IMPR_RESU, IMPR_FONCTION: print results for the user (IMPR_TABLE: engine/commands/tables.py).
 
 Every concept is already in the run's HDF5 file (docs/results.md), so printing never
 decides what is kept. These commands write a readable text listing to the file attached
@@ -14,7 +14,9 @@ from typing import Any
 
 import numpy as np
 
+from engine import function_ops
 from engine.commands import implements
+from engine.commands.functions import tabulate
 from engine.commands.selection import (
     NODE_KEYWORDS,
     as_floats,
@@ -24,13 +26,18 @@ from engine.commands.selection import (
 )
 from engine.concepts import (
     COMPONENTS,
+    ComplexFunction,
     Concept,
+    Formula,
     Function,
     GeneralizedTransient,
     ModalBasis,
+    Nappe,
     NodalField,
     PhysicalTransient,
 )
+from engine.formats import grace
+from engine.functions_eval import FunctionDomainError
 from engine.runtime import RunContext
 from engine.store import med
 
@@ -45,22 +52,161 @@ def impr_resu(args: dict[str, Any], ctx: RunContext) -> None:
         for key in ("RESULTAT", "CHAM_GD", "MAILLAGE"):
             if key in occurrence:
                 lines += listing(occurrence[key])
-    _write(args.get("UNITE"), lines, ctx)
+    write_unit(args.get("UNITE"), lines, ctx)
 
 
 @implements("IMPR_FONCTION")
 def impr_fonction(args: dict[str, Any], ctx: RunContext) -> None:
-    lines: list[str] = []
-    for curve in args.get("COURBE", []):
-        function = curve.get("FONCTION")
-        if function is not None:
-            lines += listing(function)
-    _write(args.get("UNITE"), lines, ctx)
+    """Curves to a Grace project (XMGRACE) or a text table (TABLEAU), on their unit."""
+    curves = [curve for number, occurrence in enumerate(args.get("COURBE") or [], start=1)
+              for curve in _curves(occurrence, ctx, f"IMPR_FONCTION / COURBE[{number}]")]
+    unit = args.get("UNITE")
+    if args.get("FORMAT") == "XMGRACE":
+        path = ctx.units.get(unit) if unit is not None else None
+        if path is None:
+            ctx.info(f"no file is attached to unit {unit}: the Grace file is not written "
+                     f"(attach one with --unit {unit}=FILE.agr)")
+            return
+        _write_grace(path, [c for c, _ in curves], args, ctx)
+        return
+    write_unit(unit, _tableau(curves, args, ctx), ctx)
 
 
-@implements("IMPR_TABLE")
-def impr_table(args: dict[str, Any], ctx: RunContext) -> None:
-    _write(args.get("UNITE"), listing(args["TABLE"]), ctx)
+def _curves(occurrence: dict[str, Any], ctx: RunContext, path: str
+            ) -> list[tuple[grace.Curve, Any]]:
+    """The curves of one COURBE occurrence, each with the function it came from."""
+    style = {"style": occurrence.get("STYLE"), "colour": occurrence.get("COULEUR"),
+             "marker": occurrence.get("MARQUEUR"),
+             "marker_frequency": int(occurrence.get("FREQ_MARQUEUR", 0))}
+    function = occurrence.get("FONCTION")
+    points = occurrence.get("LIST_PARA")
+    legend = occurrence.get("LEGENDE")
+    try:
+        if function is None and "LIST_RESU" in occurrence:
+            x = np.asarray(points.values, dtype=np.float64)
+            y = np.asarray(occurrence["LIST_RESU"].values, dtype=np.float64)
+            if x.size != y.size:
+                ctx.error("E-FUNCTION-TABLE", f"LIST_PARA has {x.size} values, LIST_RESU "
+                          f"{y.size}", path=path)
+            return [(grace.Curve(x, y, str(legend or ""), **style), None)]
+        if function is None:
+            fx, fy = occurrence["FONC_X"], occurrence["FONC_Y"]
+            x = _tabulate(fx, points, ctx)
+            y = _tabulate(fy, points if points is not None else None, ctx, fx)
+            return [(grace.Curve(x, y, str(legend or fy.name), **style), fy)]
+        if isinstance(function, Nappe):
+            return [(grace.Curve(np.asarray(m.abscissae), np.asarray(m.ordinates).real,
+                                 f"{legend or function.name} {function.parameter}={p:g}",
+                                 **style), m)
+                    for p, m in zip(np.asarray(function.values).tolist(), function.members,
+                                    strict=True)]
+        if isinstance(function, Formula):
+            if points is None:
+                ctx.error("E-FUNCTION-TABLE", f"formula {function.name} needs LIST_PARA to be "
+                          "printed", path=path)
+            x = np.asarray(points.values, dtype=np.float64)
+            return [(grace.Curve(x, tabulate(function, x, ctx), str(legend or function.name),
+                                 **style), function)]
+        x = np.asarray(function.abscissae, dtype=np.float64)
+        y = np.asarray(function.ordinates)
+        if points is not None:
+            x = np.asarray(points.values, dtype=np.float64)
+            y = function_ops.values_at(function, x)
+        name = str(legend or function.name)
+        if np.iscomplexobj(y) or isinstance(function, ComplexFunction):
+            part = occurrence.get("PARTIE")
+            y = np.asarray(y, dtype=np.complex128)
+            if part == "REEL":
+                return [(grace.Curve(x, y.real, name, **style), function)]
+            if part == "IMAG":
+                return [(grace.Curve(x, y.imag, name, **style), function)]
+            return [(grace.Curve(x, y.real, name + " (REEL)", **style), function),
+                    (grace.Curve(x, y.imag, name + " (IMAG)", **style), function)]
+        return [(grace.Curve(x, np.asarray(y, dtype=np.float64), name, **style), function)]
+    except FunctionDomainError as error:
+        ctx.error("E-FUNCTION-DOMAIN", error.message, hint=error.hint, path=path)
+
+
+def _tabulate(function: Any, points: Any, ctx: RunContext, like: Any = None) -> np.ndarray:
+    if points is not None:
+        return tabulate(function, np.asarray(points.values, dtype=np.float64), ctx)
+    if isinstance(function, Function):
+        if like is not None and isinstance(like, Function):
+            return function_ops.values_at(function, like.abscissae).real
+        return np.asarray(function.ordinates, dtype=np.float64)
+    ctx.error("E-FUNCTION-TABLE", "give LIST_PARA to print a formula")
+
+
+def _joined(value: Any) -> str:
+    if value is None:
+        return ""
+    return " ".join(str(v) for v in (value if isinstance(value, (list, tuple)) else (value,)))
+
+
+def _write_grace(path: Path, curves: list[grace.Curve], args: dict[str, Any],
+                 ctx: RunContext) -> None:
+    first = 1
+    existing = ""
+    if path.exists() and path.stat().st_size > 0:
+        try:
+            last, existing = grace.existing_sets(path.read_text(encoding="utf-8",
+                                                                errors="replace"))
+        except OSError as error:
+            ctx.error("E-IO", f"cannot read {path}: {error}")
+        first = last + 1
+    text = grace.grace_project(
+        curves, first_set=first, title=_joined(args.get("TITRE")),
+        subtitle=_joined(args.get("SOUS_TITRE")), x_label=_joined(args.get("LEGENDE_X")),
+        y_label=_joined(args.get("LEGENDE_Y")), log_x=args.get("ECHELLE_X") == "LOG",
+        log_y=args.get("ECHELLE_Y") == "LOG")
+    try:
+        path.write_text(existing + text, encoding="utf-8")
+    except OSError as error:
+        ctx.error("E-IO", f"cannot write the Grace file {path}: {error}")
+
+
+def _tableau(curves: list[tuple[grace.Curve, Any]], args: dict[str, Any],
+             ctx: RunContext) -> list[str]:
+    """All curves on the abscissae of the first one, one column each (§9.3)."""
+    if not curves:
+        return []
+    separator = str(args.get("SEPARATEUR", " "))
+    comment = str(args.get("COMMENTAIRE", "#"))
+    lines = [comment]
+    if args.get("TITRE"):
+        lines.append(f"{comment} {_joined(args.get('TITRE'))}")
+    if args.get("SOUS_TITRE"):
+        lines.append(f"{comment} {_joined(args.get('SOUS_TITRE'))}")
+    x = curves[0][0].x
+    columns = [x]
+    labels = [_label_x(curves[0][1])]
+    for number, (curve, source) in enumerate(curves):
+        lines += [f"{comment} Courbe {number}", f"{comment} {curve.legend}"]
+        if number > 0 and (curve.x.size != x.size or
+                           np.abs(curve.x - x).max(initial=0.0) > 1e-4 * np.abs(x).max()):
+            if isinstance(source, Function):
+                try:
+                    values = function_ops.values_at(source, x).real
+                except FunctionDomainError as error:
+                    ctx.error("E-FUNCTION-DOMAIN", error.message, hint=error.hint,
+                              path="IMPR_FONCTION / COURBE")
+            else:
+                ctx.warn("W-IMPR-FONCTION", f"curve {number} has other abscissae than the "
+                         "first one; it is printed on them as it is",
+                         path="IMPR_FONCTION / COURBE")
+                values = np.interp(x, curve.x, curve.y)
+        else:
+            values = curve.y
+        columns.append(np.asarray(values, dtype=np.float64))
+        labels.append(f"{getattr(source, 'result', 'Y') or 'Y'}_{number}")
+    lines.append(separator.join(f"{label:<12}" for label in labels))
+    for row in np.column_stack(columns).tolist():
+        lines.append(separator.join(f"{value:12.5E}" for value in row))
+    return lines
+
+
+def _label_x(source: Any) -> str:
+    return getattr(source, "parameter", "X") or "X"
 
 
 def listing(concept: Concept) -> list[str]:
@@ -86,7 +232,8 @@ def listing(concept: Concept) -> list[str]:
     return [head]
 
 
-def _write(unit: int | None, lines: list[str], ctx: RunContext) -> None:
+def write_unit(unit: int | None, lines: list[str], ctx: RunContext) -> None:
+    """Append ``lines`` to the file of logical unit ``unit`` (none attached: say so)."""
     path = ctx.units.get(unit) if unit is not None else None
     if path is None:
         ctx.info("printed results go to the HDF5 results file (no file attached to unit "

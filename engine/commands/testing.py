@@ -32,16 +32,19 @@ from typing import Any
 import numpy as np
 
 from engine.commands import implements
-from engine.commands.functions import did_you_mean, evaluate_at
+from engine.commands.functions import did_you_mean
 from engine.concepts import (
     DofNumbering,
     Formula,
     Function,
     GeneralizedVector,
     ModalBasis,
+    Nappe,
     NodalField,
 )
 from engine.diagnostics import DeckError
+from engine.function_ops import nappe_value, value_at
+from engine.functions_eval import FunctionDomainError
 from engine.runtime import RunContext, TestOutcome
 from engine.store.views import read_back
 
@@ -546,6 +549,8 @@ def extract_function_value(occurrence: dict[str, Any], ctx: RunContext,
     name = _name(source)
     if isinstance(source, Function):
         parameters: tuple[str, ...] = (source.parameter,)
+    elif isinstance(source, Nappe):
+        parameters = (source.parameter, source.function_parameter)
     elif isinstance(source, Formula):
         parameters = source.parameters
     else:
@@ -561,11 +566,26 @@ def extract_function_value(occurrence: dict[str, Any], ctx: RunContext,
     by_name = dict(zip(names, points, strict=True))
     where: dict[str, Any] = {"FONCTION": name}
     where.update(by_name)
-    if isinstance(source, Function):
-        value = evaluate_at(source, by_name[source.parameter], ctx)
+    if isinstance(source, (Function, Nappe)):
+        value = _function_value(source, by_name, ctx, path)
     else:
         value = _evaluate_formula(source, by_name, ctx, path)
     return Extracted(value, where)
+
+
+def _function_value(source: Function | Nappe, by_name: dict[str, float], ctx: RunContext,
+                    path: str) -> float | complex:
+    """A tabulated function or nappe read as the reference's Python layer reads it
+    (engine.function_ops: 1e-6 relative tolerance at the tabulated points)."""
+    try:
+        if isinstance(source, Nappe):
+            value = nappe_value(source, by_name[source.parameter],
+                                by_name[source.function_parameter])
+        else:
+            value = value_at(source, by_name[source.parameter])
+    except FunctionDomainError as error:
+        ctx.error("E-FUNCTION-DOMAIN", error.message, hint=error.hint, path=path)
+    return _plain(value.item() if isinstance(value, np.generic) else value)
 
 
 def _evaluate_formula(formula: Formula, values: dict[str, float], ctx: RunContext,

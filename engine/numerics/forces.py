@@ -286,6 +286,8 @@ def choc_contribution(i, q, v, a, flags, params, modes, geometry, added_mass_sha
     fy = f_contact * cos_t
     fz = f_contact * sin_t
     fx = 0.0
+    ft1 = 0.0
+    ft2 = 0.0
     if in_contact and d <= 0.0 and flags[i, L.F_FRICTION] == 1:
         ft1, ft2 = friction_force(f_contact, params[i, L.P_MU], params[i, L.P_KT],
                                   params[i, L.P_CT], kin[2], kin[3], cos_t, sin_t,
@@ -303,6 +305,15 @@ def choc_contribution(i, q, v, a, flags, params, modes, geometry, added_mass_sha
     out[i, L.O_FORCE_LOCAL] = fx
     out[i, L.O_FORCE_LOCAL + 1] = f_fluid * cos_t + fy
     out[i, L.O_FORCE_LOCAL + 2] = f_fluid * sin_t + fz
+    out[i, L.O_FORCE_TANG] = ft1
+    out[i, L.O_FORCE_TANG + 1] = ft2
+    out[i, L.O_VELOCITY_TANG] = -sin_t * kin[3, 1] + cos_t * kin[3, 2]
+    out[i, L.O_VELOCITY_TANG + 1] = kin[3, 0]
+    for k in range(3):
+        out[i, L.O_POSITION_1 + k] = kin[0, k]
+        out[i, L.O_POSITION_2 + k] = kin[1, k]
+    out[i, L.O_STICK] = trial[i, L.S_STICK]
+    out[i, L.O_CONTACT] = 1.0 if in_contact else 0.0
 
 
 @kernel

@@ -94,7 +94,13 @@ O_FORCE_NORMAL = 0  # fluid force + contact force (normal, signed like the norma
 O_DISTANCE = 1
 O_VELOCITY_NORMAL = 2
 O_FORCE_LOCAL = 3  # 3 columns: local x, y, z components of the total force on node 1
-N_OUT = 6
+O_FORCE_TANG = 6  # 2 columns: friction force along t1, t2 (0 without friction/contact)
+O_VELOCITY_TANG = 8  # 2 columns: relative tangential velocity along t1, t2
+O_POSITION_1 = 10  # 3 columns: node 1 in the obstacle frame, from the obstacle origin
+O_POSITION_2 = 13  # 3 columns: node 2 likewise (0 for a single-node obstacle)
+O_STICK = 16  # 1.0 while the tangential contact sticks (adherence)
+O_CONTACT = 17  # 1.0 while in contact (dry contact, or inside the fluid boundary layer)
+N_OUT = 18
 
 # ---------------------------------------------------------------- kernel status
 STATUS_OK = 0

@@ -1,0 +1,160 @@
+"""Tables: CREA_TABLE, CALC_TABLE, IMPR_TABLE, TEST_TABLE.
+
+Facts from the reference code's 2013 catalogs (crea_table, calc_table, impr_table,
+test_table and its C_TEST_REFERENCE group) as restated in shared/spec/postpro.md §4, §5,
+§12–§14: FILTRE with CRIT_COMP (default EQ), CRITERE RELATIF / PRECISION 1e-3 on reals;
+TEST_TABLE with VALE_CALC / VALE_CALC_I / VALE_CALC_K, TOLE_MACHINE 1e-6, REFERENCE +
+VALE_REFE and PRECISION 1e-3. VALE_CALC_K (a text cell) is tested for equality.
+"""
+
+from __future__ import annotations
+
+from engine.catalog.common import info, title
+from engine.catalog.schema import (
+    INT,
+    MANY,
+    REAL,
+    TABLE_TYPES,
+    TEXT,
+    UN_PARMI,
+    Block,
+    Command,
+    Eq,
+    Factor,
+    In,
+    Present,
+    Simple,
+)
+from engine.catalog.testing import REFERENCES
+
+COMPARISONS = ("EQ", "LT", "GT", "NE", "LE", "GE", "VIDE", "NON_VIDE", "MAXI", "MAXI_ABS",
+               "MINI", "MINI_ABS")
+
+
+def table_filter() -> Factor:
+    """FILTRE: keep the rows whose cell of NOM_PARA passes CRIT_COMP (in order)."""
+    return Factor(
+        "FILTRE",
+        Simple("NOM_PARA", TEXT, mandatory=True, doc="the column"),
+        Simple("CRIT_COMP", TEXT, default="EQ", into=COMPARISONS, doc="the comparison"),
+        Block(In("CRIT_COMP", ("EQ", "NE", "GT", "LT", "GE", "LE")),
+              Simple("VALE", REAL, max=MANY), Simple("VALE_I", INT, max=MANY),
+              Simple("VALE_C", "C", max=MANY), Simple("VALE_K", TEXT, max=MANY),
+              rules=(UN_PARMI("VALE", "VALE_I", "VALE_K", "VALE_C"),)),
+        Block(In("CRIT_COMP", ("EQ", "NE")),
+              Simple("CRITERE", TEXT, default="RELATIF", into=("RELATIF", "ABSOLU")),
+              Simple("PRECISION", REAL, default=1.0e-3)),
+        max=MANY, doc="keep the rows that pass")
+
+
+CREA_TABLE = Command(
+    "CREA_TABLE",
+    Simple("TYPE_TABLE", TEXT, default="TABLE", into=("TABLE",)),
+    Factor("LISTE",
+           Simple("PARA", TEXT, mandatory=True, doc="column name"),
+           Simple("TYPE_K", TEXT, default="K8", into=("K8", "K16", "K24", "K32", "K80")),
+           Simple("NUME_LIGN", INT, max=MANY, doc="rows where the values go (from 1)"),
+           Simple("LISTE_I", INT, max=MANY), Simple("LISTE_R", REAL, max=MANY),
+           Simple("LISTE_K", TEXT, max=MANY),
+           max=MANY, rules=(UN_PARMI("LISTE_I", "LISTE_R", "LISTE_K"),),
+           doc="one column per occurrence"),
+    Factor("FONCTION",
+           Simple("FONCTION", ("fonction", "fonction_c"), mandatory=True),
+           Simple("PARA", TEXT, min=2, max=2, doc="names of the two columns"),
+           doc="one row per point of a function"),
+    title(),
+    result="table",
+    rules=(UN_PARMI("LISTE", "FONCTION"),),
+    doc="A table from lists of values or from a function.")
+
+CALC_TABLE = Command(
+    "CALC_TABLE",
+    Simple("TABLE", TABLE_TYPES, mandatory=True),
+    Factor("ACTION",
+           Simple("OPERATION", TEXT, mandatory=True,
+                  into=("FILTRE", "COMB", "OPER", "EXTR", "RENOMME", "TRI", "AJOUT",
+                        "SUPPRIME", "AJOUT_LIGNE", "AJOUT_COLONNE", "UNIQUE")),
+           Block(Eq("OPERATION", "FILTRE"),
+                 Simple("NOM_PARA", TEXT, mandatory=True),
+                 Simple("CRIT_COMP", TEXT, default="EQ", into=COMPARISONS),
+                 Simple("VALE", REAL, max=MANY), Simple("VALE_I", INT, max=MANY),
+                 Simple("VALE_K", TEXT, max=MANY), Simple("VALE_C", "C", max=MANY),
+                 Simple("CRITERE", TEXT, default="RELATIF", into=("RELATIF", "ABSOLU")),
+                 Simple("PRECISION", REAL, default=1.0e-3)),
+           Block(Eq("OPERATION", "COMB"),
+                 Simple("TABLE", TABLE_TYPES, mandatory=True, doc="the table to merge in"),
+                 Simple("NOM_PARA", TEXT, max=MANY, doc="key columns"),
+                 Simple("RESTREINT", TEXT, default="NON", into=("OUI", "NON"))),
+           Block(Eq("OPERATION", "OPER"),
+                 Simple("FORMULE", ("formule",), mandatory=True),
+                 Simple("NOM_PARA", TEXT, mandatory=True, doc="the new column")),
+           Block(Eq("OPERATION", "EXTR"), Simple("NOM_PARA", TEXT, mandatory=True, max=MANY)),
+           Block(Eq("OPERATION", "RENOMME"),
+                 Simple("NOM_PARA", TEXT, mandatory=True, min=2, max=2)),
+           Block(Eq("OPERATION", "TRI"),
+                 Simple("NOM_PARA", TEXT, mandatory=True, max=MANY),
+                 Simple("ORDRE", TEXT, default="CROISSANT", into=("CROISSANT", "DECROISSANT"))),
+           Block(In("OPERATION", ("AJOUT", "SUPPRIME", "AJOUT_LIGNE", "AJOUT_COLONNE",
+                                  "UNIQUE")), open=True),
+           status="o", max=MANY, doc="operations applied in order"),
+    title(),
+    info(),
+    result="table",
+    reuse="optional",
+    doc="Filter, merge or extend a table (a FORMULE of its columns).")
+
+IMPR_TABLE = Command(
+    "IMPR_TABLE",
+    Simple("TABLE", TABLE_TYPES, mandatory=True),
+    Simple("FORMAT", TEXT, default="TABLEAU",
+           into=("TABLEAU", "ASTER", "TABLEAU_CROISE", "AGRAF", "XMGRACE"),
+           unsupported={f: "only FORMAT='TABLEAU' is written"
+                        for f in ("ASTER", "TABLEAU_CROISE", "AGRAF", "XMGRACE")}),
+    Block(Eq("FORMAT", "XMGRACE"), Simple("PILOTE", TEXT, default=""),
+          Simple("UNITE", INT, default=29, val_min=10, val_max=90)),
+    Block(In("FORMAT", ("TABLEAU", "ASTER", "TABLEAU_CROISE", "AGRAF")),
+          Simple("UNITE", INT, default=8)),
+    table_filter(),
+    Factor("TRI",
+           Simple("NOM_PARA", TEXT, mandatory=True, max=MANY),
+           Simple("ORDRE", TEXT, default="CROISSANT", into=("CROISSANT", "DECROISSANT")),
+           doc="sort the rows"),
+    Simple("PAGINATION", TEXT, max=MANY),
+    Simple("FORMAT_R", TEXT, default="E12.5", doc="Fortran format of the reals"),
+    Simple("NOM_PARA", TEXT, max=MANY, doc="columns to print"),
+    Simple("IMPR_FONCTION", TEXT, default="NON", into=("OUI", "NON")),
+    Block(Eq("FORMAT", "TABLEAU"),
+          Simple("SEPARATEUR", TEXT, default=" "), Simple("COMMENTAIRE", TEXT, default="#"),
+          Simple("DEBUT_LIGNE", TEXT, default=""), Simple("FIN_LIGNE", TEXT, default="\n")),
+    Block(Eq("FORMAT", "XMGRACE"), open=True),
+    title(),
+    info(),
+    kind="procedure",
+    doc="Print a table (filtered, sorted, some columns) as text.")
+
+TEST_TABLE = Command(
+    "TEST_TABLE",
+    Simple("TABLE", TABLE_TYPES, mandatory=True),
+    Simple("NOM_PARA", TEXT, mandatory=True, doc="the tested column"),
+    table_filter(),
+    Simple("TYPE_TEST", TEXT, into=("SOMM_ABS", "SOMM", "MAX", "MIN"),
+           doc="test a sum or extremum of the column"),
+    Simple("VALE_CALC", REAL, max=MANY, doc="value computed by the reference code"),
+    Simple("VALE_CALC_I", INT, max=MANY, doc="integer value computed by the reference code"),
+    Simple("VALE_CALC_K", TEXT, doc="text value of the cell"),
+    Simple("VALE_CALC_C", "C", max=MANY, unsupported="complex table cells are not tested"),
+    Simple("TOLE_MACHINE", REAL, default=1.0e-6, doc="tolerance of VALE_CALC"),
+    Simple("CRITERE", TEXT, default="RELATIF", into=("RELATIF", "ABSOLU")),
+    Simple("VALE_ABS", TEXT, default="NON", into=("OUI", "NON")),
+    Simple("LEGENDE", TEXT, doc="free label of the test"),
+    Simple("REFERENCE", TEXT, into=REFERENCES, doc="where VALE_REFE comes from"),
+    Block(Present("REFERENCE"), Simple("VALE_REFE", REAL, max=MANY),
+          Simple("VALE_REFE_I", INT, max=MANY), Simple("VALE_REFE_K", TEXT),
+          Simple("PRECISION", REAL, default=1.0e-3, doc="tolerance of VALE_REFE"),
+          rules=(UN_PARMI("VALE_REFE", "VALE_REFE_I", "VALE_REFE_K"),)),
+    info(),
+    kind="procedure",
+    rules=(UN_PARMI("VALE_CALC", "VALE_CALC_I", "VALE_CALC_K", "VALE_CALC_C"),),
+    doc="Compare one cell (or a sum/extremum of a column) of a table with expected values.")
+
+COMMANDS = (CREA_TABLE, CALC_TABLE, IMPR_TABLE, TEST_TABLE)
