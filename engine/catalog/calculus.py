@@ -39,11 +39,11 @@ class CalcFonctionResult(ResultRule):
     real function; fonction otherwise (the type of the operand inside the factor)."""
 
     def evaluate(self, lookup):
-        if lookup("SPEC_OSCI") is not ABSENT:
+        if _given(lookup("SPEC_OSCI")):
             return "nappe"
         for factor in ("COMB", "PUISSANCE", "ENVELOPPE", "FFT"):
             value = lookup(factor)
-            if value is ABSENT:
+            if not _given(value):
                 continue
             operand = _first_operand(value)
             if operand is UNKNOWN:
@@ -62,6 +62,10 @@ class CalcFonctionResult(ResultRule):
 
     def possible(self):
         return ("fonction", "fonction_c", "nappe")
+
+
+def _given(value) -> bool:
+    return value is not ABSENT and value != () and value != [] and value is not None
 
 
 def _first_operand(value):
