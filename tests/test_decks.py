@@ -23,6 +23,9 @@ EXPECTED_COMPARISONS = {
     "choc_bounce": 8,
     "two_masses_choc": 10,
     "free_vibration_film": 8,
+    "periodic_bounce": 20,
+    "history_functions": 53,
+    "steady_sliding": 14,
 }
 
 
