@@ -29,7 +29,11 @@ REQUIRED = {
     "dynamics": ("DEFI_OBSTACLE", "DYNA_TRAN_MODAL", "DYNA_VIBRA"),
     "restitution": ("REST_GENE_PHYS",),
     "testing": ("TEST_RESU", "TEST_FONCTION"),
-    "output": ("IMPR_RESU", "IMPR_FONCTION", "IMPR_TABLE"),
+    "output": ("IMPR_RESU", "IMPR_FONCTION"),
+    "tables": ("CREA_TABLE", "CALC_TABLE", "IMPR_TABLE", "TEST_TABLE"),
+    "postpro": ("RECU_FONCTION", "RECU_GENE", "POST_DYNA_MODA_T"),
+    "calculus": ("CALC_FONCTION", "INFO_FONCTION", "DEFI_NAPPE", "LIRE_FONCTION",
+                 "DEFI_LIST_ENTI"),
 }
 
 

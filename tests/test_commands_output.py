@@ -25,5 +25,6 @@ FIN()""")
     assert result.status == "ok"
     listing = (tmp_path / "case.resu").read_text()
     assert "MODES (mode_meca)" in listing and "3.18309886183791E+00" in listing
-    assert "2.00000000000000E+00" in (tmp_path / "f.txt").read_text()
+    printed = (tmp_path / "f.txt").read_text()
+    assert "INST" in printed and " 2.00000E+00  3.00000E+00" in printed
     assert any(d.code == "W-IMPR-MED-UNIT" for d in result.messages)
