@@ -456,6 +456,10 @@ IMPACT_COLUMNS = {
     "F_MAX_ABS": "R", "F_MAX_MOY": "R", "F_MAX_ETYPE": "R", "CLASSE": "I", "DEBUT": "R",
     "FIN": "R", "PROBA": "R", "FLAMBAGE": "K8", "ECRAS_RESI": "R", "INST_FLAMB": "R"}
 
+INFO_FONCTION_COLUMNS = {
+    "FONCTION": "K8", "METHODE": "K8", "INST_INIT": "R", "INST_FIN": "R", "RMS": "R",
+    "MOYENNE": "R", "ECART_TYPE": "R", "NORME": "R", "TYPE": "K8", "INTERVALLE": "I"}
+
 
 @dataclass
 class Table(Concept):

@@ -26,6 +26,7 @@ from engine.catalog.bind import result_type as result_type_of
 from engine.catalog.bind import unknown_command
 from engine.catalog.check import Checker
 from engine.catalog.schema import Command
+from engine.catalog.tables import column_problems
 from engine.catalog.values import (
     UNKNOWN,
     Arg,
@@ -316,6 +317,11 @@ class Validator:
         bound = checker.run(args, partial=partial)
         self.diagnostics += checker.diagnostics
         self._check_reuse(schema, reuse, target, call)
+        for code, message, keyword, hint in column_problems(name, bound):
+            where = args.get(keyword)
+            self._report(code, message, (where.value_span or where.name_span) if where
+                         else call.func.span,
+                         f"{name} / {keyword}", hint=hint)
         produced = result_type_of(self.catalog, name, bound) if schema.result else None
         if schema.result is not None and target is None and statement:
             self._report("E-RESULT-UNNAMED", f"{name} produces a concept; assign it to a name",

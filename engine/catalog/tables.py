@@ -158,3 +158,79 @@ TEST_TABLE = Command(
     doc="Compare one cell (or a sum/extremum of a column) of a table with expected values.")
 
 COMMANDS = (CREA_TABLE, CALC_TABLE, IMPR_TABLE, TEST_TABLE)
+
+
+# ----------------------------------------------------------------------------- static checks
+
+def _known_columns(origin: str | None) -> tuple[dict[str, str], bool] | None:
+    """Column types of a table whose producer fixes them, and whether that list is
+    complete (None: not known statically)."""
+    from engine.concepts import IMPACT_COLUMNS, INFO_FONCTION_COLUMNS, USURE_COLUMNS
+
+    producer = (origin or "").split(" at line ")[0]
+    if producer == "POST_DYNA_MODA_T":
+        return {**USURE_COLUMNS, "INTITU": "K8", **IMPACT_COLUMNS}, True
+    if producer == "INFO_FONCTION":  # MAX adds columns named after the function
+        return dict(INFO_FONCTION_COLUMNS), False
+    return None
+
+
+_FILTER_KINDS = {"VALE": ("I", "R"), "VALE_I": ("I", "R"), "VALE_K": ("K",), "VALE_C": ("C",)}
+_TESTED_KINDS = {"VALE_CALC": ("R",), "VALE_CALC_I": ("I",), "VALE_CALC_K": ("K",)}
+
+
+def column_problems(command: str, bound: dict) -> list[tuple[str, str, str, str]]:
+    """(code, message, keyword, hint) for column names and value types the catalog can
+    check before the run: tables made by POST_DYNA_MODA_T and INFO_FONCTION have fixed,
+    typed columns."""
+    if command not in ("TEST_TABLE", "IMPR_TABLE", "RECU_FONCTION"):
+        return []
+    table = bound.get("TABLE")
+    known = _known_columns(getattr(table, "origin", None))
+    if known is None:
+        return []
+    columns, complete = known
+    name = getattr(table, "name", "?")
+    problems = []
+
+    def words(kind: str) -> str:
+        return {"I": "integers", "R": "reals", "C": "complex numbers"}.get(kind, "texts")
+
+    def check_column(column, keyword) -> str | None:
+        if not isinstance(column, str):
+            return None
+        kind = columns.get(column)
+        if kind is None and complete:
+            problems.append(("E-TABLE-COLUMN", f"table {name} has no column '{column}'",
+                             keyword, f"its columns: {', '.join(columns)}"))
+        return kind
+
+    filters = bound.get("FILTRE") or []
+    for occurrence in filters if isinstance(filters, list) else []:
+        if not isinstance(occurrence, dict):
+            continue
+        kind = check_column(occurrence.get("NOM_PARA"), "FILTRE")
+        if kind is None:
+            continue
+        for keyword, accepts in _FILTER_KINDS.items():
+            if keyword in occurrence and not any(kind.startswith(a) for a in accepts):
+                problems.append(("E-TABLE-TYPE", f"FILTRE on '{occurrence['NOM_PARA']}' gives "
+                                 f"{keyword}, but the column holds {words(kind)}", "FILTRE",
+                                 "use VALE_K for texts, VALE or VALE_I for numbers"))
+    if command == "TEST_TABLE":
+        kind = check_column(bound.get("NOM_PARA"), "NOM_PARA")
+        if kind is not None and bound.get("TYPE_TEST") is None:
+            for keyword, accepts in _TESTED_KINDS.items():
+                if keyword in bound and not any(kind.startswith(a) for a in accepts):
+                    right = {"R": "VALE_CALC", "I": "VALE_CALC_I"}.get(kind, "VALE_CALC_K")
+                    problems.append(("E-TABLE-TYPE", f"column '{bound['NOM_PARA']}' of {name} "
+                                     f"holds {words(kind)}: {keyword} cannot test it",
+                                     keyword, f"use {right}"))
+    if command == "RECU_FONCTION":
+        for keyword in ("PARA_X", "PARA_Y"):
+            kind = check_column(bound.get(keyword), keyword)
+            if kind is not None and kind not in ("I", "R"):
+                problems.append(("E-TABLE-TYPE", f"column '{bound[keyword]}' holds texts: it "
+                                 "cannot be an abscissa or an ordinate", keyword,
+                                 "choose a numeric column"))
+    return problems
