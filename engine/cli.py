@@ -82,6 +82,9 @@ def build_parser() -> argparse.ArgumentParser:
                          help="only tell: exit 0 if the deck is modern, 1 if it is not")
     upgrade.add_argument("--verbose", action="store_true",
                          help="print a note for every rewrite rule applied")
+    from engine.plot import add_parser as add_plot
+
+    add_plot(sub)
     return parser
 
 
@@ -97,6 +100,10 @@ def main(argv: list[str] | None = None) -> int:
     try:
         if args.action == "check":
             return _check(args, colour)
+        if args.action == "plot":
+            from engine.plot import plot_command
+
+            return plot_command(args)
         if args.action == "upgrade":
             from engine.dialects.command import upgrade_command
 
