@@ -224,5 +224,9 @@ def test_friction_force_enters_the_local_force_of_a_dry_choc():
                         trial, r, mass, np.zeros((5, 3)), out)
     fn = 1e5 * 1e-4
     assert out[0, L.O_FORCE_NORMAL] == pytest.approx(fn, rel=1e-9)
-    assert out[0, L.O_FORCE_LOCAL:L.O_FORCE_LOCAL + 3] == pytest.approx([-0.4 * fn, -fn, 0.0], rel=1e-9)
+    local = out[0, L.O_FORCE_LOCAL:L.O_FORCE_LOCAL + 3]
+    assert local == pytest.approx([-0.4 * fn, -fn, 0.0], rel=1e-9)
+    # the friction force along (t1, t2) is archived too: t2 is local x
+    assert out[0, L.O_FORCE_TANG + 1] == pytest.approx(-0.4 * fn, rel=1e-9)
+    assert out[0, L.O_CONTACT] == 1.0
     assert r == pytest.approx([-fn, -0.4 * fn], rel=1e-9)  # mode 1 = DY, mode 2 = DX
