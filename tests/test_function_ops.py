@@ -128,3 +128,40 @@ def test_nappe_interpolates_between_members_and_homogenises() -> None:
     assert first.values.tolist() == [0.0, 0.5, 1.0]
     assert ops.value_at(first.members[1], 0.5) == pytest.approx(2.0)
     assert second.values.tolist() == [0.0, 0.5, 1.0]
+
+
+def test_inverse_fft_gives_the_signal_back() -> None:
+    x = np.arange(16) * 0.125
+    y = np.sin(2 * np.pi * x) + 0.5
+    freqs, values = ops.fft_real(x, y, "COMPLET")
+    instants, signal = ops.fft_complex(freqs, values, "COMPLET", symmetric=True)
+    assert signal == pytest.approx(y, abs=1e-12)
+    assert instants == pytest.approx(x)
+
+
+def test_commands_on_nappes_tables_and_intervals(tmp_path) -> None:
+    from engine.commands.calculus import calc_fonction, info_fonction
+    from engine.commands.postpro import recu_fonction
+    from engine.commands.tables import crea_table
+    from engine.runtime import RunContext
+
+    ctx = RunContext(deck_path=tmp_path / "x.comm")
+    low = line([0.0, 1.0], [1.0, 3.0])
+    high = line([0.0, 1.0], [2.0, 2.0])
+    nappe = Nappe(parameter="AMOR", function_parameter="INST", result="R",
+                  values=np.array([0.0, 1.0]), members=[low, high])
+    envelope = calc_fonction({"ENVELOPPE": [{"FONCTION": (nappe, nappe), "CRITERE": "SUP"}]},
+                             ctx)
+    assert isinstance(envelope, Nappe) and envelope.values.tolist() == [0.0, 1.0]
+    low.name = "LOW"
+    table = info_fonction({"MAX": [{"FONCTION": (low,), "INTERVALLE": (0.0, 0.5)}]}, ctx)
+    maxi = [r for r in table.rows if r["TYPE"] == "MAXI"]
+    assert maxi == [{"FONCTION": "LOW", "TYPE": "MAXI", "INTERVALLE": 1, "INST_MIN": 0.0,
+                     "INST_MAX": 0.5, "INST": 0.5, "DEPL": 2.0}]
+    names = crea_table({"LISTE": [{"PARA": "FONCTION", "LISTE_K": ("LOW",), "TYPE_K": "K8"},
+                                  {"PARA": "NUME_ORDRE", "LISTE_I": (1,)}]}, ctx)
+    ctx.options["namespace"] = {"LOW": low}
+    copy = recu_fonction({"TABLE": names, "NOM_PARA_TABL": "FONCTION",
+                          "FILTRE": [{"NOM_PARA": "NUME_ORDRE", "CRIT_COMP": "EQ",
+                                      "VALE_I": (1,)}], "PROL_DROITE": "CONSTANT"}, ctx)
+    assert copy.ordinates.tolist() == [1.0, 3.0] and copy.right == "CONSTANT"
