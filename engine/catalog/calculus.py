@@ -41,6 +41,8 @@ class CalcFonctionResult(ResultRule):
     def evaluate(self, lookup):
         if _given(lookup("SPEC_OSCI")):
             return "nappe"
+        if _given(lookup("COMB_C")):
+            return "fonction_c"
         for factor in ("COMB", "PUISSANCE", "ENVELOPPE", "FFT"):
             value = lookup(factor)
             if not _given(value):
@@ -91,7 +93,11 @@ CALC_FONCTION = Command(
            Simple("FONCTION", _REAL + ("formule",), mandatory=True),
            Simple("COEF", REAL, mandatory=True),
            max=MANY, doc="Σ COEF·FONCTION"),
-    Factor("COMB_C", max=MANY, open=True, unsupported=_NOT_DONE),
+    Factor("COMB_C",
+           Simple("FONCTION", ("fonction", "fonction_c"), mandatory=True),
+           Simple("COEF_R", REAL), Simple("COEF_C", "C"),
+           max=MANY, rules=(UN_PARMI("COEF_R", "COEF_C"),),
+           doc="Σ COEF·FONCTION with complex coefficients (a complex function)"),
     Factor("PUISSANCE",
            Simple("FONCTION", _REAL, mandatory=True),
            Simple("EXPOSANT", INT, default=1, doc="integer power"),

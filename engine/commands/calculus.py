@@ -48,7 +48,7 @@ def _located(ctx: RunContext, path: str):
 
 # ----------------------------------------------------------------------------- CALC_FONCTION
 
-_OPERATIONS = ("COMB", "PUISSANCE", "ENVELOPPE", "EXTRACTION", "INTEGRE", "DERIVE", "ABS",
+_OPERATIONS = ("COMB", "COMB_C", "PUISSANCE", "ENVELOPPE", "EXTRACTION", "INTEGRE", "DERIVE", "ABS",
                "SPEC_OSCI", "FFT")
 
 
@@ -126,6 +126,30 @@ def _comb(occurrences, args, ctx, path):
     for source in sources:
         functions.append(_as_function(source, functions[0] if functions else None, ctx, path))
     return ops.linear_combination(functions, coefficients)
+
+
+def _comb_c(occurrences, args, ctx, path):
+    """Σ c_k f_k with complex coefficients: real functions are taken as complex ones."""
+    functions = []
+    for occurrence in occurrences:
+        source = occurrence["FONCTION"]
+        fields = {f.name: getattr(source, f.name) for f in dataclasses.fields(Function)}
+        fields["ordinates"] = np.asarray(source.ordinates, dtype=np.complex128)
+        functions.append(ComplexFunction(**fields))
+    coefficients = [complex(_complex_value(o["COEF_C"])) if "COEF_C" in o
+                    else complex(float(o["COEF_R"])) for o in occurrences]
+    return ops.linear_combination(functions, coefficients)
+
+
+def _complex_value(value: Any) -> complex:
+    """A complex keyword value: a number, or ('RI', re, im) / ('MP', modulus, degrees)."""
+    if isinstance(value, (tuple, list)):
+        form, a, b = value
+        if form == "MP":
+            return complex(float(a) * math.cos(math.radians(float(b))),
+                           float(a) * math.sin(math.radians(float(b))))
+        return complex(float(a), float(b))
+    return complex(value)
 
 
 def _puissance(occurrences, args, ctx, path):
@@ -260,7 +284,7 @@ def _fft(occurrences, args, ctx, path):
         interpolation=source.interpolation, left=source.left, right=source.right)
 
 
-_OPERATION = {"COMB": _comb, "PUISSANCE": _puissance, "ENVELOPPE": _enveloppe,
+_OPERATION = {"COMB": _comb, "COMB_C": _comb_c, "PUISSANCE": _puissance, "ENVELOPPE": _enveloppe,
               "EXTRACTION": _extraction, "INTEGRE": _integre, "DERIVE": _derive, "ABS": _abs,
               "SPEC_OSCI": _spec_osci, "FFT": _fft}
 

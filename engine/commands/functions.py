@@ -27,7 +27,7 @@ from typing import Any
 import numpy as np
 
 from engine.commands import implements
-from engine.concepts import Concept, Formula, Function, RealList
+from engine.concepts import ComplexFunction, Concept, Formula, Function, RealList
 from engine.diagnostics import DeckError, Diagnostic
 from engine.expressions import BUILTIN_FUNCTIONS, CONSTANT_NAMES, MATH_NAMES, evaluate
 from engine.functions_eval import (
@@ -154,7 +154,7 @@ def _check_increasing(values: np.ndarray, ctx: RunContext, command: str) -> None
 @implements("DEFI_FONCTION")
 def defi_fonction(args: dict[str, Any], ctx: RunContext) -> Function:
     """A real function of one variable given by a table of points."""
-    for unsupported in ("VALE_C", "NOEUD_PARA"):
+    for unsupported in ("NOEUD_PARA",):
         if unsupported in args:
             ctx.error("E-NOT-SUPPORTED", f"DEFI_FONCTION with {unsupported} is not supported "
                       "by Ressort", hint="give VALE, ABSCISSE + ORDONNEE or VALE_PARA + "
@@ -166,6 +166,8 @@ def defi_fonction(args: dict[str, Any], ctx: RunContext) -> Function:
                       f"VALE holds {pairs.size} numbers: it must list pairs (x1, y1, x2, y2, …)",
                       hint="an abscissa or an ordinate is missing", path="DEFI_FONCTION / VALE")
         abscissae, ordinates = pairs[0::2].copy(), pairs[1::2].copy()
+    elif "VALE_C" in args:
+        return _complex_function(args, ctx)
     elif "ABSCISSE" in args:
         abscissae = np.asarray(_as_tuple(args["ABSCISSE"]), dtype=np.float64)
         ordinates = np.asarray(_as_tuple(args.get("ORDONNEE", ())), dtype=np.float64)
@@ -191,6 +193,25 @@ def defi_fonction(args: dict[str, Any], ctx: RunContext) -> Function:
         left=_extrapolation(args, "PROL_GAUCHE", ctx),
         right=_extrapolation(args, "PROL_DROITE", ctx),
     )
+
+
+def _complex_function(args: dict[str, Any], ctx: RunContext) -> ComplexFunction:
+    """VALE_C = (x1, Re y1, Im y1, x2, ...): a complex function (fonction_c)."""
+    triples = np.asarray(_as_tuple(args["VALE_C"]), dtype=np.float64)
+    if triples.size % 3:
+        ctx.error("E-FUNCTION-TABLE", f"VALE_C holds {triples.size} numbers: it must list "
+                  "triples (x, real part, imaginary part)", path="DEFI_FONCTION / VALE_C")
+    abscissae = triples[0::3].copy()
+    ordinates = triples[1::3] + 1j * triples[2::3]
+    interpolation = _interpolation(args, ctx, "DEFI_FONCTION")
+    problem = check_function_table(abscissae, ordinates.real, ("LIN", "LIN"))
+    if problem:
+        ctx.error("E-FUNCTION-TABLE", f"DEFI_FONCTION: {problem}")
+    return ComplexFunction(parameter=str(args["NOM_PARA"]),
+                           result=str(args.get("NOM_RESU", "TOUTRESU")), abscissae=abscissae,
+                           ordinates=ordinates, interpolation=interpolation,
+                           left=_extrapolation(args, "PROL_GAUCHE", ctx),
+                           right=_extrapolation(args, "PROL_DROITE", ctx))
 
 
 def _real_list(value: Any, keyword: str, ctx: RunContext) -> np.ndarray:

@@ -388,8 +388,8 @@ def table_lines(table: Table, rows: list[dict[str, Any]], columns: list[str],
                 text = real_format % float(value)
             elif kind == "C":
                 text = f"{real_format % complex(value).real} {real_format % complex(value).imag}"
-            else:
-                text = str(value)
+            else:  # %-<n>s of K<n>, then right-aligned in the column's width
+                text = f"{str(value):<{int(kind[1:])}}"
             cells.append(f"{separator}{text:>{width}}")
         out.append(start + "".join(cells))
     return out
