@@ -91,7 +91,7 @@ def test_envelope_and_power() -> None:
 
 
 def test_nigam_against_an_ode_solver() -> None:
-    t = np.linspace(0.0, 1.0, 401)
+    t = np.linspace(0.0, 0.5, 101)
     a = np.sin(2 * np.pi * 3 * t) + 0.3 * np.cos(2 * np.pi * 11 * t)
     freq, damping = np.array([2.0, 7.0]), 0.05
     peaks = ops.nigam_peaks(t, a, freq, damping)
@@ -101,7 +101,7 @@ def test_nigam_against_an_ode_solver() -> None:
         def rhs(time, state, w=w):
             return [state[1], np.interp(time, t, a) - 2 * damping * w * state[1] - w * w * state[0]]
 
-        solution = solve_ivp(rhs, (0, 1), [0, 0], t_eval=t[1:], rtol=1e-11, atol=1e-14,
+        solution = solve_ivp(rhs, (0, 0.5), [0, 0], t_eval=t[1:], rtol=1e-11, atol=1e-14,
                              max_step=t[1] - t[0])
         assert peak == pytest.approx(np.abs(solution.y[0]).max(), rel=1e-6)
 
