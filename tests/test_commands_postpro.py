@@ -224,3 +224,18 @@ def test_plot_draws_a_png_and_says_how_to_install_matplotlib(tmp_path: Path,
 
     monkeypatch.setattr(builtins, "__import__", no_matplotlib)
     assert main(["plot", str(tmp_path / "case.h5"), "DX"]) == 2
+
+
+def test_complex_literals_of_the_reference_bind_as_numbers() -> None:
+    import numpy as np
+
+    from engine.catalog import bind
+    from engine.concepts import Function
+
+    f = Function(parameter="FREQ", result="R", abscissae=np.zeros(1), ordinates=np.zeros(1))
+    args = bind("TEST_FONCTION", {"VALEUR": [{"FONCTION": f, "VALE_PARA": 1.0,
+                                              "VALE_CALC_C": ("RI", 1.0, 2.0)}]})
+    assert args["VALEUR"][0]["VALE_CALC_C"] == (1 + 2j,)
+    args = bind("TEST_FONCTION", {"VALEUR": [{"FONCTION": f, "VALE_PARA": 1.0,
+                                              "VALE_CALC_C": ("MP", 2.0, 90.0)}]})
+    assert args["VALEUR"][0]["VALE_CALC_C"][0] == pytest.approx(2j)

@@ -242,6 +242,8 @@ class Checker:
         value = arg.value
         if value is UNKNOWN:
             return UNKNOWN
+        if COMPLEX in entry.types:
+            arg = _complex_literals(arg)
         items = _items(arg)
         if items is None:
             return UNKNOWN
@@ -415,6 +417,36 @@ def _as_occurrence(item: Arg) -> StaticFactor | None | Any:
         return StaticFactor({str(k): Arg(v, item.name_span, item.value_span)
                              for k, v in value.items()}, item.value_span)
     return None
+
+
+def _complex_literal(value: Any) -> complex | None:
+    """('RI', re, im) or ('MP', modulus, degrees), the reference's complex literals."""
+    parts = [item.value for item in value.items] if isinstance(value, StaticSeq) else value
+    if not isinstance(parts, list | tuple) or len(parts) != 3 or parts[0] not in ("RI", "MP"):
+        return None
+    if not all(isinstance(p, numbers.Real) and not isinstance(p, bool) for p in parts[1:]):
+        return None
+    a, b = float(parts[1]), float(parts[2])
+    return complex(a, b) if parts[0] == "RI" else cmath.rect(a, b * cmath.pi / 180.0)
+
+
+def _complex_literals(arg: Arg) -> Arg:
+    """A complex keyword's value with its ('RI' | 'MP', a, b) literals made numbers."""
+    single = _complex_literal(arg.value)
+    if single is not None:
+        return Arg(single, arg.name_span, arg.value_span)
+    if isinstance(arg.value, StaticSeq):
+        items = []
+        for item in arg.value.items:
+            literal = _complex_literal(item.value)
+            items.append(item if literal is None else Arg(literal, item.name_span,
+                                                          item.value_span))
+        return Arg(StaticSeq(items), arg.name_span, arg.value_span)
+    if isinstance(arg.value, list | tuple):
+        values = [_complex_literal(v) for v in arg.value]
+        if all(v is not None for v in values) and values:
+            return Arg(tuple(values), arg.name_span, arg.value_span)
+    return arg
 
 
 def _items(arg: Arg) -> list[Arg] | None:
