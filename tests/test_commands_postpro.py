@@ -239,3 +239,14 @@ def test_complex_literals_of_the_reference_bind_as_numbers() -> None:
     args = bind("TEST_FONCTION", {"VALEUR": [{"FONCTION": f, "VALE_PARA": 1.0,
                                               "VALE_CALC_C": ("MP", 2.0, 90.0)}]})
     assert args["VALEUR"][0]["VALE_CALC_C"][0] == pytest.approx(2j)
+
+
+def test_columns_of_crea_table_are_checked_at_validation(tmp_path: Path) -> None:
+    body = """TAB = CREA_TABLE(LISTE=(_F(PARA='NAME', LISTE_K=('a', 'b')),
+                           _F(PARA='N', LISTE_I=(1, 2))))
+TEST_TABLE(TABLE=TAB, NOM_PARA='N', VALE_CALC=1., FILTRE=_F(NOM_PARA='NAME', VALE_K='a'))
+TEST_TABLE(TABLE=TAB, NOM_PARA='NAMES', VALE_CALC_K='a')"""
+    checked = check_deck(write_deck(tmp_path, body))
+    errors = [(d.code, d.span.line) for d in checked.diagnostics if d.is_error]
+    assert errors == [("E-TABLE-TYPE", line_of(body, "TEST_TABLE(TABLE=TAB, NOM_PARA='N'")),
+                      ("E-TABLE-COLUMN", line_of(body, "TEST_TABLE(TABLE=TAB, NOM_PARA='NAMES'"))]

@@ -26,7 +26,7 @@ from engine.catalog.bind import result_type as result_type_of
 from engine.catalog.bind import unknown_command
 from engine.catalog.check import Checker
 from engine.catalog.schema import Command
-from engine.catalog.tables import column_problems
+from engine.catalog.tables import column_problems, columns_made
 from engine.catalog.values import (
     UNKNOWN,
     Arg,
@@ -119,6 +119,7 @@ class Validator:
         self.module = module
         self.catalog = catalog
         self.diagnostics: list[Diagnostic] = []
+        self.table_columns: dict[str, dict[str, str]] = {}  # CREA_TABLE origin → columns
         self.scope = Scope()
         self.module_names = _bound_names(module.body, deep=True)
         self.star_import = False
@@ -317,7 +318,10 @@ class Validator:
         bound = checker.run(args, partial=partial)
         self.diagnostics += checker.diagnostics
         self._check_reuse(schema, reuse, target, call)
-        for code, message, keyword, hint in column_problems(name, bound):
+        made = columns_made(name, bound)
+        if made is not None:
+            self.table_columns[f"{name} at line {call.span.line}"] = made
+        for code, message, keyword, hint in column_problems(name, bound, self.table_columns):
             where = args.get(keyword)
             self._report(code, message, (where.value_span or where.name_span) if where
                          else call.func.span,

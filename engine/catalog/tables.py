@@ -162,11 +162,35 @@ COMMANDS = (CREA_TABLE, CALC_TABLE, IMPR_TABLE, TEST_TABLE)
 
 # ----------------------------------------------------------------------------- static checks
 
-def _known_columns(origin: str | None) -> tuple[dict[str, str], bool] | None:
+def columns_made(command: str, bound: dict) -> dict[str, str] | None:
+    """The columns a CREA_TABLE call makes, when its arguments tell them."""
+    if command != "CREA_TABLE":
+        return None
+    columns: dict[str, str] = {}
+    for occurrence in bound.get("LISTE") or []:
+        if not isinstance(occurrence, dict) or not isinstance(occurrence.get("PARA"), str):
+            return None
+        kind = ("I" if "LISTE_I" in occurrence else "R" if "LISTE_R" in occurrence
+                else str(occurrence.get("TYPE_K", "K8")))
+        columns[occurrence["PARA"]] = kind
+    for occurrence in bound.get("FONCTION") or []:
+        names = occurrence.get("PARA") if isinstance(occurrence, dict) else None
+        function = occurrence.get("FONCTION") if isinstance(occurrence, dict) else None
+        if (not isinstance(names, tuple) or len(names) != 2
+                or getattr(function, "type_name", None) != "fonction"):
+            return None
+        columns.update({str(names[0]): "R", str(names[1]): "R"})
+    return columns or None
+
+
+def _known_columns(origin: str | None, made: dict[str, dict[str, str]]
+                   ) -> tuple[dict[str, str], bool] | None:
     """Column types of a table whose producer fixes them, and whether that list is
     complete (None: not known statically)."""
     from engine.concepts import IMPACT_COLUMNS, INFO_FONCTION_COLUMNS, USURE_COLUMNS
 
+    if origin in made:
+        return made[origin], True
     producer = (origin or "").split(" at line ")[0]
     if producer == "POST_DYNA_MODA_T":
         return {**USURE_COLUMNS, "INTITU": "K8", **IMPACT_COLUMNS}, True
@@ -179,14 +203,16 @@ _FILTER_KINDS = {"VALE": ("I", "R"), "VALE_I": ("I", "R"), "VALE_K": ("K",), "VA
 _TESTED_KINDS = {"VALE_CALC": ("R",), "VALE_CALC_I": ("I",), "VALE_CALC_K": ("K",)}
 
 
-def column_problems(command: str, bound: dict) -> list[tuple[str, str, str, str]]:
+def column_problems(command: str, bound: dict, made: dict[str, dict[str, str]] | None = None
+                    ) -> list[tuple[str, str, str, str]]:
     """(code, message, keyword, hint) for column names and value types the catalog can
     check before the run: tables made by POST_DYNA_MODA_T and INFO_FONCTION have fixed,
-    typed columns."""
+    typed columns, and so do those of a CREA_TABLE whose arguments name them (``made``:
+    origin of the CREA_TABLE call → its columns)."""
     if command not in ("TEST_TABLE", "IMPR_TABLE", "RECU_FONCTION"):
         return []
     table = bound.get("TABLE")
-    known = _known_columns(getattr(table, "origin", None))
+    known = _known_columns(getattr(table, "origin", None), made or {})
     if known is None:
         return []
     columns, complete = known
