@@ -526,14 +526,19 @@ def post_dyna_moda_t(args: dict[str, Any], ctx: RunContext) -> Table:
             * (1.0 if choc.friction else 0.0),
             position=columns["POSITION_1"][:, c], stick=columns["ADHERENCE"][:, c])
         head = {"INTITULE": choc.label, "NOEUD": choc.node_1}
-        if option == "IMPACT":
-            if settings.blocks > 1:
-                ctx.info("OPTION='IMPACT' analyses one block: NB_BLOC is taken as 1")
-            found = wear.impacts(instants, signals, settings)
-        elif result.scheme in VARIABLE_STEP_SCHEMES:
-            found = wear.usure_variable_step(instants, signals, settings)
-        else:
-            found = wear.usure_constant_step(instants, signals, settings)
+        try:
+            if option == "IMPACT":
+                if settings.blocks > 1 and c == 0:
+                    ctx.info("OPTION='IMPACT' analyses one block: NB_BLOC is taken as 1")
+                found = wear.impacts(instants, signals, settings)
+            elif result.scheme in VARIABLE_STEP_SCHEMES:
+                found = wear.usure_variable_step(instants, signals, settings)
+            else:
+                found = wear.usure_constant_step(instants, signals, settings)
+        except wear.WindowError as error:
+            ctx.error("E-PDMT-WINDOW", f"[{start:.10g}, {stop:.10g}]: {error}",
+                      hint="widen INST_INIT / INST_FIN, archive more often, or lower NB_BLOC",
+                      path=f"{path} / NB_BLOC")
         rows += [dict(head, **row) for row in found]
     if option == "IMPACT":
         types = dict(IMPACT_COLUMNS)

@@ -60,10 +60,17 @@ def _nint(x: float) -> int:
     return int(math.floor(abs(x) + 0.5)) * (1 if x >= 0 else -1)
 
 
+class WindowError(ValueError):
+    """The analysed window holds too few samples (for its NB_BLOC blocks)."""
+
+
 def _blocks(first: int, count: int, blocks: int) -> tuple[int, list[slice]]:
     """(samples per block, 0-based slices) of ``count`` samples from ``first``."""
     blocks = blocks if blocks > 0 else 1
     per_block = count // blocks
+    if per_block < 2:
+        raise WindowError(f"the window holds {count} archived sample(s): {blocks} block(s) "
+                          "need at least 2 samples each")
     return per_block, [slice(first + b * per_block, first + (b + 1) * per_block)
                        for b in range(blocks)]
 
@@ -310,6 +317,8 @@ def impacts(t: np.ndarray, s: ChocSignals, settings: Settings) -> list[dict[str,
     i0 = int((settings.start - t[0]) / dt) + 1
     i1 = min(int((settings.stop - t[0]) / dt) + 1, n)
     n_p = i1 - i0 + 1
+    if n_p < 2:
+        raise WindowError(f"the window holds {n_p} archived sample(s)")
     classes = settings.classes if settings.classes > 0 else 10
     offsets = np.arange(n_p) + (i0 - 1)  # 0-based global index of window sample i
     readable = offsets + 1 <= n_p  # the reference read the first n_p samples only
