@@ -90,3 +90,14 @@ def test_variable_step_uses_time_integrals() -> None:
     assert dy["MOYEN"] == pytest.approx(2.0) and dy["ECART_TYPE"] == pytest.approx(0.0)
     angle = next(r for r in rows if r["CALCUL"] == "DEPL_ANGULAIRE")
     assert angle["MOYEN"] == pytest.approx(0.0)
+
+
+def test_a_choc_ending_near_the_end_of_the_window_is_counted() -> None:
+    t = np.arange(20) * 0.01
+    fn = np.zeros(20)
+    fn[15:18] = 5.0  # ends two samples before the end, DUREE_REPOS of 5 samples
+    rows = wear.impacts(t, signals(fn), wear.Settings(start=0.0, stop=0.19, rest=0.05))
+    assert [r["CHOC"] for r in rows if r["CALCUL"] == "IMPACT"] == [1]
+    usure = wear.usure_constant_step(t, signals(fn), wear.Settings(0.0, 0.19, rest=0.05))
+    stat = next(r for r in usure if r["CALCUL"] == "STAT_CHOC")
+    assert stat["T_CHOC_MOYEN"] == pytest.approx(0.03)

@@ -106,21 +106,33 @@ def _constant_window(t: np.ndarray, settings: Settings) -> tuple[float, int, int
     return float(dt), i0, i1
 
 
+def _next_above(above: np.ndarray) -> np.ndarray:
+    """For each sample, the index of the next sample above the threshold (after it),
+    ``NEVER`` when there is none: the look-aheads in O(1)."""
+    n = above.size
+    positions = np.where(above, np.arange(n, dtype=np.int64), NEVER)
+    following = np.minimum.accumulate(positions[::-1])[::-1]  # first above at or after i
+    return np.append(following[1:], NEVER)
+
+
+NEVER = 2 ** 62  # "no later sample above the threshold"
+
+
 def _count_chocs(fn: np.ndarray, t: np.ndarray, first: int, n_v: int, threshold: float,
                  n_r: int) -> tuple[int, float, float, int, float]:
     """compt (§7.2) on one block: (chocs, choc time, longest, rebounds, rebound time)."""
     total = fn.size
-
-    def above(j: int) -> bool:  # j: block-local 1-based index
-        g = first + j - 1
-        return g < total and abs(fn[g]) > threshold
-
+    above = np.abs(fn) > threshold
+    after = _next_above(above).tolist()
+    flags = above.tolist()
+    times = t.tolist()
     chocs = rebounds = 0
     choc_time = longest = rebound_time = 0.0
     choc_open = rebound_open = False
     choc_start = rebound_start = 0
-    for i in range(1, n_v + 1):
-        if above(i):
+    for i in range(1, n_v + 1):  # block-local 1-based index; global sample first + i - 1
+        g = first + i - 1
+        if g < total and flags[g]:
             if not choc_open:
                 choc_start, choc_open = i, True
             if not rebound_open:
@@ -128,14 +140,15 @@ def _count_chocs(fn: np.ndarray, t: np.ndarray, first: int, n_v: int, threshold:
             continue
         if rebound_open:
             rebounds += 1
-            rebound_time += t[i - 1] - t[rebound_start - 1]
+            rebound_time += times[i - 1] - times[rebound_start - 1]
         last = min(i + n_r, total)
         finished = True
-        if last > i + 1:
-            finished = not any(above(j) for j in range(i + 1, last + 1))
+        if last > i + 1 and g < total:
+            # some block-local j in i+1 .. last above: global first + j - 1
+            finished = after[g] > first + last - 1
         if finished and choc_open:
             chocs += 1
-            duration = t[i - 1] - t[choc_start - 1]
+            duration = times[i - 1] - times[choc_start - 1]
             choc_time += duration
             longest = max(longest, duration)
             choc_open = False
@@ -278,17 +291,14 @@ def usure_variable_step(t: np.ndarray, s: ChocSignals, settings: Settings
 def _count_variable(fn: np.ndarray, t: np.ndarray, first: int, n_v: int,
                     threshold: float) -> tuple[int, float, float, int, float]:
     """comptv (§7.3): a one-sample look-ahead, the block's own instants."""
-    total = fn.size
-
-    def above(g: int) -> bool:
-        return g < total and abs(fn[g]) > threshold
-
+    flags = (np.abs(fn) > threshold).tolist() + [False]  # beyond the end: below
+    times = t.tolist()
     chocs = rebounds = 0
     choc_time = longest = rebound_time = 0.0
     choc_open = rebound_open = False
     choc_start = rebound_start = 0
     for g in range(first, first + n_v):
-        if above(g):
+        if flags[g]:
             if not choc_open:
                 choc_start, choc_open = g, True
             if not rebound_open:
@@ -296,10 +306,10 @@ def _count_variable(fn: np.ndarray, t: np.ndarray, first: int, n_v: int,
             continue
         if rebound_open:
             rebounds += 1
-            rebound_time += t[g] - t[rebound_start]
-        if choc_open and not above(g + 1):
+            rebound_time += times[g] - times[rebound_start]
+        if choc_open and not flags[g + 1]:
             chocs += 1
-            duration = t[g] - t[choc_start]
+            duration = times[g] - times[choc_start]
             choc_time += duration
             longest = max(longest, duration)
             choc_open = False
@@ -332,6 +342,11 @@ def impacts(t: np.ndarray, s: ChocSignals, settings: Settings) -> list[dict[str,
     if n_p > 2:
         weights[1:-1] = (times[2:] - times[:-2]) / 2.0
     threshold = settings.threshold
+    above = np.abs(force) > threshold
+    after = _next_above(above).tolist()
+    flags = above.tolist()
+    forces, speeds, instants, weight = (force.tolist(), velocity.tolist(), times.tolist(),
+                                        weights.tolist())
     rows: list[dict[str, Any]] = []
     maxima: list[float] = []
     open_choc = open_rebound = False
@@ -340,26 +355,25 @@ def impacts(t: np.ndarray, s: ChocSignals, settings: Settings) -> list[dict[str,
     f_max_abs = 0.0
     rebounds = 0
     for i in range(n_p):
-        if abs(force[i]) > threshold:
+        if flags[i]:
             if not open_choc:
-                open_choc, start, speed = True, i, float(velocity[i])
+                open_choc, start, speed = True, i, speeds[i]
                 f_max = impulse = 0.0
                 rebounds = 0
-            impulse += float(force[i] * weights[i])
-            if force[i] >= f_max:
-                f_max, t_max = float(force[i]), float(times[i])
+            impulse += forces[i] * weight[i]
+            if forces[i] >= f_max:
+                f_max, t_max = forces[i], instants[i]
             f_max_abs = max(f_max_abs, f_max)
             open_rebound = True
             continue
         if open_rebound:
             rebounds += 1
-        ahead = force[i + 1:i + 1 + n_r]
-        ends = not (np.abs(ahead) > threshold).any()
+        ends = after[i] > i + n_r  # no sample above in i+1 .. i+n_r
         if ends and open_choc:
             maxima.append(f_max)
             rows.append({"CALCUL": "IMPACT", "CHOC": len(maxima), "INSTANT": t_max,
                          "F_MAX": f_max, "IMPULSION": impulse,
-                         "T_CHOC": float(times[i] - times[start]), "V_IMPACT": speed,
+                         "T_CHOC": instants[i] - instants[start], "V_IMPACT": speed,
                          "NB_IMPACT": rebounds})
             open_choc = False
         open_rebound = False
