@@ -144,9 +144,13 @@ def test_defi_fonction_bad_tables_are_errors():
     code, message, _ = error_of(lambda: functions.defi_fonction(
         {"NOM_PARA": "INST", "ABSCISSE": (0.0, 1.0), "ORDONNEE": (1.0, 2.0, 3.0)}, ctx))
     assert "2 abscissae but 3 ordinates" in message
-    code, _, _ = error_of(lambda: functions.defi_fonction(
-        {"NOM_PARA": "INST", "VALE_C": (0.0, 1.0, 1.0)}, ctx))
-    assert code == "E-NOT-SUPPORTED"
+    code, message, _ = error_of(lambda: functions.defi_fonction(
+        {"NOM_PARA": "INST", "VALE_C": (0.0, 1.0, 1.0, 2.0)}, ctx))
+    assert code == "E-FUNCTION-TABLE" and "triples" in message
+    complex_function = functions.defi_fonction(
+        {"NOM_PARA": "FREQ", "VALE_C": (0.0, 1.0, 2.0, 1.0, 3.0, 4.0)}, ctx)
+    assert complex_function.type_name == "fonction_c"
+    assert complex_function.ordinates.tolist() == [1 + 2j, 3 + 4j]
 
 
 # ----------------------------------------------------------------------------- evaluation
