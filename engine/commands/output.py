@@ -67,6 +67,11 @@ def impr_fonction(args: dict[str, Any], ctx: RunContext) -> None:
             ctx.info(f"no file is attached to unit {unit}: the Grace file is not written "
                      f"(attach one with --unit {unit}=FILE.agr)")
             return
+        if args.get("PILOTE"):
+            ctx.warn("W-IMPR-FONCTION", f"PILOTE='{args['PILOTE']}' asks Grace for a "
+                     "hardcopy, which Ressort does not run: the Grace project (.agr) is "
+                     "written to the unit instead", hint="ressort plot draws PNG pictures",
+                     path="IMPR_FONCTION / PILOTE")
         _write_grace(path, [c for c, _ in curves], args, ctx)
         return
     write_unit(unit, _tableau(curves, args, ctx), ctx)
