@@ -26,6 +26,7 @@ from engine.dialects.dynamics import (
     SCHEMA_RULE,
 )
 from engine.dialects.rule import Rule
+from engine.dialects.tables import CRIT_COMP_RULE
 from engine.dialects.testresu import TEST_FONCTION_RULE, TEST_RESU_RULE
 from engine.dialects.values import (
     DEFI_VALEUR_RULE,
@@ -53,6 +54,7 @@ RULES: tuple[Rule, ...] = (
     ARCHIVAGE_RULE,
     CHOC_NODES_RULE,
     CHOC_FRICTION_RULE,
+    CRIT_COMP_RULE,
     TEST_RESU_RULE,
     TEST_FONCTION_RULE,
 )
