@@ -165,3 +165,17 @@ def test_commands_on_nappes_tables_and_intervals(tmp_path) -> None:
                           "FILTRE": [{"NOM_PARA": "NUME_ORDRE", "CRIT_COMP": "EQ",
                                       "VALE_I": (1,)}], "PROL_DROITE": "CONSTANT"}, ctx)
     assert copy.ordinates.tolist() == [1.0, 3.0] and copy.right == "CONSTANT"
+
+
+def test_test_fonction_intervalle_is_the_mean_of_the_trapeze_primitive(tmp_path) -> None:
+    from engine.commands.testing import run_test_fonction
+    from engine.runtime import RunContext
+
+    # C4 of the notes: x^2 sampled at 0, 1, 2 has the primitive P = 0, 0.5, 3 read back
+    # linearly: (P(1.5) - P(0.5)) / 1 = 1.75 - 0.25 = 1.5 (the exact mean would be 1.25)
+    squares = line([0.0, 1.0, 2.0], [0.0, 1.0, 4.0])
+    squares.name = "SQUARES"
+    ctx = RunContext(deck_path=tmp_path / "x.comm")
+    run_test_fonction({"VALEUR": [{"FONCTION": squares, "INTERVALLE": (0.5, 1.5),
+                                   "VALE_CALC": (1.5,)}]}, ctx)
+    assert ctx.tests[0].value == pytest.approx(1.5, rel=1e-15) and ctx.tests[0].ok

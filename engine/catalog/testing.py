@@ -176,7 +176,7 @@ TEST_FONCTION = Command(
            Simple("NOM_PARA", TEXT, max=2),
            Simple("VALE_PARA", REAL, max=2, doc="where to evaluate"),
            Simple("INTERVALLE", REAL, min=2, max=2,
-                  unsupported="tests over an interval are not supported"),
+                  doc="(a, b): test the mean value over [a, b] (a real function)"),
            *expected_values(integers=False, complexes=True, two_tolerances=False,
                             type_test=True),
            max=MANY, rules=(UN_PARMI("VALE_PARA", "INTERVALLE"),),

@@ -24,6 +24,7 @@ through a small protocol, so the same functions can later read a store-backed vi
 from __future__ import annotations
 
 import cmath
+import dataclasses
 import math
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
@@ -34,6 +35,7 @@ import numpy as np
 from engine.commands import implements
 from engine.commands.functions import did_you_mean
 from engine.concepts import (
+    ComplexFunction,
     DofNumbering,
     Formula,
     Function,
@@ -540,8 +542,7 @@ def extract_function_value(occurrence: dict[str, Any], ctx: RunContext,
     """VALEUR=_F(FONCTION=<fonction | formule>, VALE_PARA=, NOM_PARA=)."""
     source = occurrence.get("FONCTION")
     if "INTERVALLE" in occurrence:
-        ctx.error("E-NOT-SUPPORTED", "TEST_FONCTION / VALEUR / INTERVALLE (mean value over "
-                  "an interval) is not supported by Ressort", path=f"{path} / INTERVALLE")
+        return _mean_over_interval(source, occurrence, ctx, path)
     if "VALE_PARA" not in occurrence:
         ctx.error("E-TEST-FUNCTION", "VALE_PARA (where to evaluate) is needed", path=path)
     points = [float(v) for v in _as_tuple(occurrence["VALE_PARA"])]
@@ -571,6 +572,29 @@ def extract_function_value(occurrence: dict[str, Any], ctx: RunContext,
     else:
         value = _evaluate_formula(source, by_name, ctx, path)
     return Extracted(value, where)
+
+
+def _mean_over_interval(source: Any, occurrence: dict[str, Any], ctx: RunContext,
+                        path: str) -> Extracted:
+    """(P(b) − P(a)) / (b − a), P the TRAPEZE primitive on the function's own abscissae
+    read back with its INTERPOL and PROL (postpro.md C4): between two abscissae P is
+    interpolated as the function is, which is not the exact integral."""
+    from engine.function_ops import integrate
+
+    a, b = (float(v) for v in occurrence["INTERVALLE"])
+    if not isinstance(source, Function) or isinstance(source, ComplexFunction):
+        ctx.error("E-TEST-FUNCTION", "INTERVALLE tests a real function", path=path)
+    if b == a:
+        ctx.error("E-TEST-FUNCTION", f"INTERVALLE=({a:g}, {b:g}) is empty",
+                  path=f"{path} / INTERVALLE")
+    primitive = dataclasses.replace(source, ordinates=integrate(source, "TRAPEZE", 0.0))
+    primitive.name = source.name
+    try:
+        value = (value_at(primitive, b) - value_at(primitive, a)) / (b - a)
+    except FunctionDomainError as error:
+        ctx.error("E-FUNCTION-DOMAIN", error.message, hint=error.hint, path=path)
+    return Extracted(_plain(float(value)), {"FONCTION": _name(source), source.parameter: a,
+                                            "INTERVALLE": (a, b)})
 
 
 def _function_value(source: Function | Nappe, by_name: dict[str, float], ctx: RunContext,
