@@ -8,6 +8,6 @@ from pathlib import Path
 
 HERE = Path(__file__).resolve().parent
 
-for script in ("parse_bench.py", "transient_bench.py", "seed_deck_bench.py"):
+for script in ("parse_bench.py", "transient_bench.py", "seed_deck_bench.py", "postpro_bench.py"):
     print(f"\n=== {script}", flush=True)
     subprocess.run([sys.executable, str(HERE / script)], check=True)
