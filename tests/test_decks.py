@@ -27,7 +27,7 @@ EXPECTED_COMPARISONS = {
     "two_masses_choc": 10,
     "free_vibration_film": 8,
     "periodic_bounce": 20,
-    "history_functions": 57,
+    "history_functions": 59,
     "steady_sliding": 14,
 }
 

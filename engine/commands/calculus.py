@@ -18,7 +18,16 @@ import numpy as np
 from engine import function_ops as ops
 from engine.commands import implements
 from engine.commands.functions import tabulate
-from engine.concepts import ComplexFunction, Formula, Function, IntegerList, Nappe, Table
+from engine.concepts import (
+    ComplexFunction,
+    Formula,
+    Function,
+    IntegerList,
+    ModalBasis,
+    Nappe,
+    PhysicalTransient,
+    Table,
+)
 from engine.functions_eval import FunctionDomainError, normalise_interpolation
 from engine.runtime import RunContext
 
@@ -541,9 +550,34 @@ def lire_fonction(args: dict[str, Any], ctx: RunContext) -> Function:
 # ----------------------------------------------------------------------------- DEFI_LIST_ENTI
 
 
+def _orders_in_interval(args: dict[str, Any], ctx: RunContext) -> IntegerList:
+    result = args["RESULTAT"]
+    parameter = str(args["PARAMETRE"])
+    low, high = (float(v) for v in args["INTERV_R"])
+    if isinstance(result, ModalBasis) and parameter == "FREQ":
+        values = np.asarray(result.frequencies, dtype=np.float64)
+        orders = np.arange(1, values.size + 1)
+    elif isinstance(result, PhysicalTransient) and parameter == "INST":
+        values = np.asarray(result.instants, dtype=np.float64)
+        orders = result.order_numbers
+    else:
+        ctx.error("E-LIST-EMPTY", f"{result.name} has no access parameter '{parameter}'",
+                  hint="INST for a transient, FREQ for modes",
+                  path="DEFI_LIST_ENTI / PARAMETRE")
+    chosen = np.unique(orders[(values >= low) & (values <= high)])
+    if chosen.size == 0:
+        ctx.error("E-LIST-EMPTY", f"no order of {result.name} has {parameter} in "
+                  f"[{low:.10g}, {high:.10g}]", path="DEFI_LIST_ENTI / INTERV_R")
+    return IntegerList(values=chosen.astype(np.int64))
+
+
+
 @implements("DEFI_LIST_ENTI")
 def defi_list_enti(args: dict[str, Any], ctx: RunContext) -> IntegerList:
-    """A strictly increasing list of integers (VALE, or DEBUT + INTERVALLE)."""
+    """A strictly increasing list of integers (VALE, or DEBUT + INTERVALLE), or the order
+    numbers of a result whose INST / FREQ lies in INTERV_R (OPERATION='NUME_ORDRE')."""
+    if args.get("OPERATION") == "NUME_ORDRE":
+        return _orders_in_interval(args, ctx)
     if "VALE" in args:
         values = [int(v) for v in _as_tuple(args["VALE"])]
     elif "DEBUT" in args:
