@@ -30,6 +30,9 @@ EXPECTED_COMPARISONS = {
     "beam_timoshenko_pinned": 16,
     "beam_choc_stop": 13,
     "beam_med_tube": 9,
+    "periodic_bounce": 20,
+    "history_functions": 59,
+    "steady_sliding": 14,
 }
 
 

@@ -18,6 +18,7 @@ from typing import Any
 
 from engine.catalog import (
     assembly,
+    calculus,
     dynamics,
     fields,
     functions,
@@ -26,9 +27,11 @@ from engine.catalog import (
     modal,
     model,
     output,
+    postpro,
     projection,
     restitution,
     session,
+    tables,
     testing,
 )
 from engine.catalog import bind as _bind
@@ -38,7 +41,7 @@ from engine.catalog.values import Output
 from engine.diagnostics import Diagnostic, Span
 
 FAMILIES = (session, mesh, material, model, assembly, modal, fields, projection, functions,
-            dynamics, restitution, testing, output)
+            dynamics, restitution, testing, output, calculus, postpro, tables)
 
 
 def _build() -> tuple[dict[str, Command], dict[str, str]]:
