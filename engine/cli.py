@@ -104,6 +104,9 @@ def build_parser() -> argparse.ArgumentParser:
     upgrade.add_argument("--verbose", action="store_true",
                          help="print a note for every rewrite rule applied")
     _reading_options(upgrade)
+    from engine.plot import add_parser as add_plot
+
+    add_plot(sub)
     return parser
 
 
@@ -184,6 +187,10 @@ def _main(argv: list[str] | None) -> int:
     try:
         if args.action == "check":
             return _check(args, colour)
+        if args.action == "plot":
+            from engine.plot import plot_command
+
+            return plot_command(args)
         if args.action == "upgrade":
             from engine.dialects.command import upgrade_command
 

@@ -132,14 +132,53 @@ class DiscreteCharacteristic:
 
 
 @dataclass
+class Material(Concept):
+    """DEFI_MATERIAU: the ELAS values given (E, NU, RHO, AMOR_ALPHA, AMOR_BETA...)."""
+
+    type_name: ClassVar[str] = "mater"
+    elas: dict[str, float]
+
+    def to_store(self) -> Stored:
+        return Stored(attrs={f"ELAS_{k}": v for k, v in self.elas.items()})
+
+
+@dataclass
+class MaterialField(Concept):
+    """AFFE_MATERIAU: the material of each cell that has one (cell index → material)."""
+
+    type_name: ClassVar[str] = "cham_mater"
+    mesh: Mesh
+    per_cell: dict[int, Material]
+
+    def to_store(self) -> Stored:
+        cells = sorted(self.per_cell)
+        return Stored(arrays={"cells": np.asarray(cells, dtype=np.int64),
+                              "material": [self.per_cell[c].name for c in cells]})
+
+
+@dataclass
+class SectionCharacteristic:
+    """One POUTRE or BARRE assignment resolved to one element: its section values."""
+
+    element: int  # index into Model.elements
+    family: str  # 'POUTRE' | 'BARRE'
+    section: str  # 'CERCLE' | 'RECTANGLE' | 'GENERALE'
+    values: dict[str, float]
+
+
+@dataclass
 class CaraElem(Concept):
     type_name: ClassVar[str] = "cara_elem"
     model: Model
     discrets: list[DiscreteCharacteristic]
+    sections: dict[int, SectionCharacteristic] = field(default_factory=dict)
+    angles: dict[int, tuple[float, float, float]] = field(default_factory=dict)  # ORIENTATION
 
     def to_store(self) -> Stored:
         return Stored(
             arrays={
+                "section_element": np.asarray(sorted(self.sections), dtype=np.int64),
+                "section_kind": [self.sections[e].section for e in sorted(self.sections)],
                 "element": np.asarray([d.element for d in self.discrets], dtype=np.int64),
                 "cara": [d.cara for d in self.discrets],
                 "repere": [d.repere for d in self.discrets],
@@ -156,6 +195,9 @@ class CharMeca(Concept):
     model: Model
     imposed: dict[tuple[int, str], float] = field(default_factory=dict)
     nodal_forces: dict[tuple[int, str], float] = field(default_factory=dict)
+    # LIAISON_DDL: ((node, component, coefficient), ...) and the imposed value
+    relations: list[tuple[tuple[tuple[int, str, float], ...], float]] = field(
+        default_factory=list)
 
     def to_store(self) -> Stored:
         return Stored(
@@ -208,6 +250,8 @@ class DofNumbering(Concept):
     dofs: list[tuple[int, str]]  # (node index, component)
     blocked: np.ndarray  # bool, per dof
     imposed_values: np.ndarray  # float, per dof (0 where free)
+    # LIAISON_DDL: Σ coefs · u[equations] = value, one (equations, coefs, value) each
+    relations: list[tuple[np.ndarray, np.ndarray, float]] = field(default_factory=list)
 
     @property
     def free(self) -> np.ndarray:
@@ -231,15 +275,32 @@ class DofNumbering(Concept):
         )
 
 
-@dataclass
 class AssembledMatrix(Concept):
+    """An assembled matrix over the full numbering, held sparse (CSR).
+
+    ``sparse`` is the matrix; ``values`` a dense copy for small models (and the
+    tests): never ask a large model for it.
+    """
+
     type_name: ClassVar[str] = "matr_asse_depl_r"
-    numbering: DofNumbering
-    values: np.ndarray  # dense (ndof, ndof) over the full numbering
-    option: str = ""
+
+    def __init__(self, numbering: DofNumbering, values: Any = None, option: str = "",
+                 sparse: Any = None):
+        import scipy.sparse
+
+        self.numbering = numbering
+        self.option = option
+        self.sparse = scipy.sparse.csr_matrix(sparse if sparse is not None else values)
+
+    @property
+    def values(self) -> np.ndarray:
+        return self.sparse.toarray()
 
     def to_store(self) -> Stored:
-        return Stored(attrs={"option": self.option}, arrays={"values": self.values})
+        csr = self.sparse
+        return Stored(attrs={"option": self.option},
+                      arrays={"values": {"data": csr.data, "indices": csr.indices.astype(
+                          np.int64), "indptr": csr.indptr.astype(np.int64)}})
 
 
 @dataclass
@@ -281,18 +342,24 @@ class ModalBasis(Concept):
     normalisation: str = ""
     stiffness: AssembledMatrix | None = None
     mass: AssembledMatrix | None = None
+    extra: dict[str, np.ndarray] = field(default_factory=dict)  # FACT_PARTICI_DX, ...
 
     @property
     def n_modes(self) -> int:
         return int(self.shapes.shape[1])
 
+    def parameter_names(self) -> tuple[str, ...]:
+        return ("FREQ", "OMEGA2", "MASS_GENE", "RIGI_GENE", *self.extra)
+
     def parameter(self, name: str, mode: int) -> float:
-        """Parameter of mode number ``mode`` (1-based): FREQ, OMEGA2, MASS_GENE, RIGI_GENE."""
+        """Parameter of mode number ``mode`` (1-based): FREQ, OMEGA2, MASS_GENE, RIGI_GENE,
+        and the participation factors and effective masses when computed."""
         table = {
             "FREQ": self.frequencies,
             "OMEGA2": self.omega2,
             "MASS_GENE": self.mass_gene,
             "RIGI_GENE": self.stiffness_gene,
+            **self.extra,
         }
         return float(table[name][mode - 1])
 
@@ -304,8 +371,11 @@ class ModalBasis(Concept):
                 "OMEGA2": self.omega2,
                 "MASS_GENE": self.mass_gene,
                 "RIGI_GENE": self.stiffness_gene,
-                "NUME_MODE": np.arange(1, self.n_modes + 1, dtype=np.int64),
+                "NUME_MODE": (np.asarray(self.extra["NUME_MODE"], dtype=np.int64)
+                              if "NUME_MODE" in self.extra
+                              else np.arange(1, self.n_modes + 1, dtype=np.int64)),
                 "DEPL": self.shapes.T.copy(),  # (nmodes, ndof)
+                **{k: v for k, v in self.extra.items() if k != "NUME_MODE"},
             },
         )
 
@@ -381,6 +451,132 @@ class Function(Concept):
 
 
 @dataclass
+class ComplexFunction(Function):
+    """A tabulated function with complex ordinates (fonction_c: FFT, EXTRACTION input)."""
+
+    type_name: ClassVar[str] = "fonction_c"
+
+    def to_store(self) -> Stored:
+        stored = super().to_store()
+        ordinates = np.asarray(self.ordinates, dtype=np.complex128)
+        stored.arrays["ordinates"] = ordinates.real.copy()
+        stored.arrays["ordinates_imag"] = ordinates.imag.copy()
+        return stored
+
+
+@dataclass
+class Nappe(Concept):
+    """A family of functions indexed by a parameter (DEFI_NAPPE, SPEC_OSCI).
+
+    ``values`` are the parameter values (strictly increasing), ``members[k]`` the
+    function at ``values[k]``; ``interpolation``/``left``/``right`` act on the parameter
+    axis, each member keeps its own.
+    """
+
+    type_name: ClassVar[str] = "nappe"
+    parameter: str  # NOM_PARA (the family's parameter: AMOR...)
+    function_parameter: str  # NOM_PARA_FONC (the members' abscissa: FREQ...)
+    result: str
+    values: np.ndarray
+    members: list[Function]
+    interpolation: tuple[str, str] = ("LIN", "LIN")
+    left: str = "EXCLU"
+    right: str = "EXCLU"
+
+    def to_store(self) -> Stored:
+        arrays: dict[str, Any] = {"PARA": np.asarray(self.values, dtype=np.float64)}
+        for k, member in enumerate(self.members):
+            arrays[f"members/{k}"] = {
+                "abscissae": member.abscissae, "ordinates": member.ordinates}
+        return Stored(
+            attrs={"NOM_PARA": self.parameter, "NOM_PARA_FONC": self.function_parameter,
+                   "NOM_RESU": self.result, "INTERPOL": ",".join(self.interpolation),
+                   "PROL_GAUCHE": self.left, "PROL_DROITE": self.right,
+                   "INTERPOL_FONC": ";".join(",".join(m.interpolation) for m in self.members),
+                   "PROL_GAUCHE_FONC": ",".join(m.left for m in self.members),
+                   "PROL_DROITE_FONC": ",".join(m.right for m in self.members)},
+            arrays=arrays)
+
+
+@dataclass
+class IntegerList(Concept):
+    """DEFI_LIST_ENTI: a strictly increasing list of integers."""
+
+    type_name: ClassVar[str] = "listis"
+    values: np.ndarray
+
+    def to_store(self) -> Stored:
+        return Stored(arrays={"values": np.asarray(self.values, dtype=np.int64)})
+
+
+# Column types of a table: I integer, R real, C complex, K<n> text of at most n characters.
+TABLE_TYPES = ("I", "R", "C", "K8", "K16", "K24", "K32", "K80")
+
+
+# Columns of the tables POST_DYNA_MODA_T produces (name → type), for static checks.
+USURE_COLUMNS = {
+    "INTITULE": "K8", "NOEUD": "K8", "CALCUL": "K16", "MOYEN": "R", "ECART_TYPE": "R",
+    "RMS": "R", "MAXI": "R", "MINI": "R", "MOYEN_T_TOTAL": "R", "MOYEN_T_CHOC": "R",
+    "RMS_T_TOTAL": "R", "RMS_T_CHOC": "R", "NB_CHOC_S": "I", "NB_REBON_CHOC": "I",
+    "T_CHOC_MOYEN": "R", "T_CHOC_MAXI": "R", "T_CHOC_MINI": "R", "T_REBON_MOYEN": "R",
+    "%_T_CHOC": "I", "PUIS_USURE": "R"}
+IMPACT_COLUMNS = {
+    "INTITULE": "K8", "NOEUD": "K8", "CALCUL": "K16", "CHOC": "I", "INSTANT": "R",
+    "F_MAX": "R", "IMPULSION": "R", "T_CHOC": "R", "V_IMPACT": "R", "NB_IMPACT": "I",
+    "F_MAX_ABS": "R", "F_MAX_MOY": "R", "F_MAX_ETYPE": "R", "CLASSE": "I", "DEBUT": "R",
+    "FIN": "R", "PROBA": "R", "FLAMBAGE": "K8", "ECRAS_RESI": "R", "INST_FLAMB": "R"}
+
+INFO_FONCTION_COLUMNS = {
+    "FONCTION": "K8", "METHODE": "K8", "INST_INIT": "R", "INST_FIN": "R", "RMS": "R",
+    "MOYENNE": "R", "ECART_TYPE": "R", "NORME": "R", "TYPE": "K8", "INTERVALLE": "I"}
+
+
+@dataclass
+class Table(Concept):
+    """A table: ordered, typed columns and rows; a cell may be empty (absent from its row).
+
+    ``rows`` are dicts column → value; ``types`` maps each column to I, R, C or K<n>.
+    """
+
+    type_name: ClassVar[str] = "table"
+    columns: list[str]
+    types: dict[str, str]
+    rows: list[dict[str, Any]]
+    title: str = ""
+
+    def column(self, name: str) -> list[Any]:
+        """The cells of a column, None where empty."""
+        return [row.get(name) for row in self.rows]
+
+    def add_column(self, name: str, kind: str) -> None:
+        if name not in self.types:
+            self.columns.append(name)
+            self.types[name] = kind
+
+    def to_store(self) -> Stored:
+        arrays: dict[str, Any] = {"columns": list(self.columns),
+                                  "types": [self.types[c] for c in self.columns]}
+        for name in self.columns:
+            kind = self.types[name]
+            cells = self.column(name)
+            empty = np.array([c is None for c in cells], dtype=bool)
+            if kind.startswith("K"):
+                data: Any = ["" if c is None else str(c) for c in cells]
+            elif kind == "I":
+                data = np.array([0 if c is None else int(c) for c in cells], dtype=np.int64)
+            elif kind == "C":
+                data = np.array([0j if c is None else complex(c) for c in cells])
+            else:
+                data = np.array([np.nan if c is None else float(c) for c in cells])
+            if len(cells) == 0:
+                data = np.zeros(0, dtype=np.float64) if not kind.startswith("K") else []
+            arrays[f"cells/{name}"] = data
+            if empty.any():
+                arrays[f"empty/{name}"] = empty.astype(np.int8)
+        return Stored(attrs={"title": self.title, "n_rows": len(self.rows)}, arrays=arrays)
+
+
+@dataclass
 class Formula(Concept):
     """FORMULE: an expression of named parameters; ``evaluate`` closes over deck values."""
 
@@ -432,11 +628,17 @@ class ChocDescription:
     node_2: str  # '' for single-node obstacles
     obstacle: str  # PLAN_Y, BI_PLAN_Z, ...
     fluid: bool
+    friction: bool = False  # FROTTEMENT='COULOMB' with a non-zero COULOMB
 
 
 # Per-instant columns of a modal transient, then per-choc columns (shape (nchoc,) or (nchoc, 3)).
 TRANSIENT_COLUMNS = ("INST", "ORDRE", "DEPL", "VITE", "ACCE")
-CHOC_COLUMNS = ("FORCE_NORMALE", "DISTANCE", "VITESSE_NORMALE", "FORCE_LOCALE")
+CHOC_COLUMNS = ("FORCE_NORMALE", "DISTANCE", "VITESSE_NORMALE", "FORCE_LOCALE",
+                "FORCE_TANGENTIELLE", "VITESSE_TANGENTIELLE", "POSITION_1", "POSITION_2",
+                "ADHERENCE", "CONTACT")
+# Row shape of each per-choc column beyond (nchoc,): vectors of the local frame.
+CHOC_COLUMN_WIDTH = {"FORCE_LOCALE": 3, "FORCE_TANGENTIELLE": 2, "VITESSE_TANGENTIELLE": 2,
+                     "POSITION_1": 3, "POSITION_2": 3}
 
 
 @dataclass
@@ -482,7 +684,9 @@ class GeneralizedTransient(Concept):
 
     def to_store(self) -> Stored:
         attrs = {"scheme": self.scheme, "step": self.step, "n_steps": self.n_steps,
-                 "choc_labels": ",".join(c.label for c in self.chocs)}
+                 "choc_labels": ",".join(c.label for c in self.chocs),
+                 "choc_nodes_1": ",".join(c.node_1 for c in self.chocs),
+                 "choc_nodes_2": ",".join(c.node_2 for c in self.chocs)}
         return Stored(attrs=attrs, arrays=dict(self.columns or {}))
 
 

@@ -32,6 +32,13 @@ EXPECTED_COMPARISONS = {
     "impact_schemes": 16,
     "two_masses_film": 42,
     "friction_slide": 32,
+    "beam_euler_cantilever": 18,
+    "beam_timoshenko_pinned": 16,
+    "beam_choc_stop": 13,
+    "beam_med_tube": 9,
+    "periodic_bounce": 20,
+    "history_functions": 59,
+    "steady_sliding": 14,
 }
 
 

@@ -24,6 +24,7 @@ through a small protocol, so the same functions can later read a store-backed vi
 from __future__ import annotations
 
 import cmath
+import dataclasses
 import math
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
@@ -32,16 +33,20 @@ from typing import Any
 import numpy as np
 
 from engine.commands import implements
-from engine.commands.functions import did_you_mean, evaluate_at
+from engine.commands.functions import did_you_mean
 from engine.concepts import (
+    ComplexFunction,
     DofNumbering,
     Formula,
     Function,
     GeneralizedVector,
     ModalBasis,
+    Nappe,
     NodalField,
 )
 from engine.diagnostics import DeckError
+from engine.function_ops import nappe_value, value_at
+from engine.functions_eval import FunctionDomainError
 from engine.runtime import RunContext, TestOutcome
 from engine.store.views import read_back
 
@@ -313,8 +318,8 @@ def extract_modes(basis: ModalBasis, occurrence: dict[str, Any], ctx: RunContext
     if "PARA" in occurrence:
         parameter = str(occurrence["PARA"])
         where["PARA"] = parameter
-        available = ("FREQ", "OMEGA2", "MASS_GENE", "RIGI_GENE", "NUME_MODE")
-        if parameter == "NUME_MODE":
+        available = (*basis.parameter_names(), "NUME_MODE")
+        if parameter == "NUME_MODE" and "NUME_MODE" not in basis.extra:
             return Extracted(mode, where)
         if parameter not in available:
             ctx.error("E-TEST-PARA", f"a mode_meca has no parameter '{parameter}' in Ressort",
@@ -543,8 +548,7 @@ def extract_function_value(occurrence: dict[str, Any], ctx: RunContext,
     """VALEUR=_F(FONCTION=<fonction | formule>, VALE_PARA=, NOM_PARA=)."""
     source = occurrence.get("FONCTION")
     if "INTERVALLE" in occurrence:
-        ctx.error("E-NOT-SUPPORTED", "TEST_FONCTION / VALEUR / INTERVALLE (mean value over "
-                  "an interval) is not supported by Ressort", path=f"{path} / INTERVALLE")
+        return _mean_over_interval(source, occurrence, ctx, path)
     if "VALE_PARA" not in occurrence:
         ctx.error("E-TEST-FUNCTION", "VALE_PARA (where to evaluate) is needed", path=path)
     points = [float(v) for v in _as_tuple(occurrence["VALE_PARA"])]
@@ -552,6 +556,8 @@ def extract_function_value(occurrence: dict[str, Any], ctx: RunContext,
     name = _name(source)
     if isinstance(source, Function):
         parameters: tuple[str, ...] = (source.parameter,)
+    elif isinstance(source, Nappe):
+        parameters = (source.parameter, source.function_parameter)
     elif isinstance(source, Formula):
         parameters = source.parameters
     else:
@@ -567,11 +573,49 @@ def extract_function_value(occurrence: dict[str, Any], ctx: RunContext,
     by_name = dict(zip(names, points, strict=True))
     where: dict[str, Any] = {"FONCTION": name}
     where.update(by_name)
-    if isinstance(source, Function):
-        value = evaluate_at(source, by_name[source.parameter], ctx)
+    if isinstance(source, (Function, Nappe)):
+        value = _function_value(source, by_name, ctx, path)
     else:
         value = _evaluate_formula(source, by_name, ctx, path)
     return Extracted(value, where)
+
+
+def _mean_over_interval(source: Any, occurrence: dict[str, Any], ctx: RunContext,
+                        path: str) -> Extracted:
+    """(P(b) − P(a)) / (b − a), P the TRAPEZE primitive on the function's own abscissae
+    read back with its INTERPOL and PROL (postpro.md C4): between two abscissae P is
+    interpolated as the function is, which is not the exact integral."""
+    from engine.function_ops import integrate
+
+    a, b = (float(v) for v in occurrence["INTERVALLE"])
+    if not isinstance(source, Function) or isinstance(source, ComplexFunction):
+        ctx.error("E-TEST-FUNCTION", "INTERVALLE tests a real function", path=path)
+    if b == a:
+        ctx.error("E-TEST-FUNCTION", f"INTERVALLE=({a:g}, {b:g}) is empty",
+                  path=f"{path} / INTERVALLE")
+    primitive = dataclasses.replace(source, ordinates=integrate(source, "TRAPEZE", 0.0))
+    primitive.name = source.name
+    try:
+        value = (value_at(primitive, b) - value_at(primitive, a)) / (b - a)
+    except FunctionDomainError as error:
+        ctx.error("E-FUNCTION-DOMAIN", error.message, hint=error.hint, path=path)
+    return Extracted(_plain(float(value)), {"FONCTION": _name(source), source.parameter: a,
+                                            "INTERVALLE": (a, b)})
+
+
+def _function_value(source: Function | Nappe, by_name: dict[str, float], ctx: RunContext,
+                    path: str) -> float | complex:
+    """A tabulated function or nappe read as the reference's Python layer reads it
+    (engine.function_ops: 1e-6 relative tolerance at the tabulated points)."""
+    try:
+        if isinstance(source, Nappe):
+            value = nappe_value(source, by_name[source.parameter],
+                                by_name[source.function_parameter])
+        else:
+            value = value_at(source, by_name[source.parameter])
+    except FunctionDomainError as error:
+        ctx.error("E-FUNCTION-DOMAIN", error.message, hint=error.hint, path=path)
+    return _plain(value.item() if isinstance(value, np.generic) else value)
 
 
 def _evaluate_formula(formula: Formula, values: dict[str, float], ctx: RunContext,
