@@ -12,6 +12,7 @@ import contextlib
 import math
 import shutil
 import time
+from collections.abc import Callable
 from typing import Any
 
 import numpy as np
@@ -159,7 +160,8 @@ def build_problem(args: dict[str, Any], basis: ModalBasis, ctx: RunContext,
             n_steps=n_steps,
             archive_every=1 if chosen is not None else int(archive.get("PAS_ARCH", 1)),
             excitations=[_excitation(e, i, n, ctx) for i, e in enumerate(args.get("EXCIT", []))],
-            chocs=[_choc(occurrence, i, basis, ctx)
+            chocs=[_choc(occurrence, i, basis, ctx,
+                         lambda rigi_tan: default_amor_tan(rigi_tan, args, m, k, c, ctx))
                    for i, occurrence in enumerate(args.get("CHOC", []))],
             q0=q0, v0=v0,
             lam=float(fluid["LAMBDA"]),
@@ -303,7 +305,35 @@ def _description(choc: Choc, basis: ModalBasis) -> ChocDescription:
                            obstacle=choc.obstacle, fluid=choc.fluid, friction=choc.friction)
 
 
-def _choc(occurrence: dict[str, Any], index: int, basis: ModalBasis, ctx: RunContext) -> Choc:
+def default_amor_tan(rigi_tan: float, args: dict[str, Any], m: np.ndarray, k: np.ndarray,
+                     c: np.ndarray, ctx: RunContext) -> float:
+    """The tangential damping the reference computes when a CHOC has RIGI_TAN but no
+    AMOR_TAN (since 10.0.3, 2009-05-13; older decks get AMOR_TAN=0. written out by the
+    dialect rule ``default-amor-tan``).
+
+    Its rule: on the mode of largest generalized mass j (the first such), with
+    k_j = ω_j² m_j, ``AMOR_TAN = 2 √(m_j (k_j + RIGI_TAN)) − 2 a_j √(k_j m_j)``, where a_j
+    is that mode's reduced damping ξ_j with modal damping (AMOR_MODAL, or none: 0) but the
+    diagonal term C_jj of MATR_AMOR when a damping matrix is given — the reference reads
+    both through one array, so a matrix enters as a coefficient, not as a ratio (kept:
+    it decides the numbers of such decks).
+    """
+    m_j = m if m.ndim == 1 else np.diag(m)
+    k_j = k if k.ndim == 1 else np.diag(k)
+    j = int(np.argmax(m_j))  # the first of equal maxima, as the reference's strict '>'
+    omega = math.sqrt(max(float(k_j[j]), 0.0) / float(m_j[j]))
+    stiffness = omega**2 * float(m_j[j])
+    if args.get("MATR_AMOR") is not None:
+        a_j = float(c[j] if c.ndim == 1 else c[j, j])
+    else:
+        ratios = reduced_damping(args, len(m_j), None)
+        a_j = 0.0 if ratios is None else float(ratios[j])
+    return (2.0 * math.sqrt(float(m_j[j]) * (stiffness + rigi_tan))
+            - 2.0 * a_j * math.sqrt(stiffness * float(m_j[j])))
+
+
+def _choc(occurrence: dict[str, Any], index: int, basis: ModalBasis, ctx: RunContext,
+          computed_amor_tan: Callable[[float], float]) -> Choc:
     path = f"{ctx.current_command} / CHOC[{index + 1}]"
     mesh = basis.numbering.model.mesh
     obstacle: Obstacle = occurrence["OBSTACLE"]
@@ -342,7 +372,7 @@ def _choc(occurrence: dict[str, Any], index: int, basis: ModalBasis, ctx: RunCon
         rigi_nor=float(occurrence.get("RIGI_NOR", 0.0)),
         amor_nor=float(occurrence.get("AMOR_NOR", 0.0)),
         rigi_tan=float(occurrence.get("RIGI_TAN", 0.0)),
-        amor_tan=float(occurrence.get("AMOR_TAN", 0.0)),
+        amor_tan=_amor_tan(occurrence, path, computed_amor_tan, ctx),
         coulomb=float(occurrence.get("COULOMB", 0.0)) if friction else 0.0,
         fluid=fluid,
         alpha=float(occurrence.get("ALPHA", 0.0)),
@@ -352,6 +382,21 @@ def _choc(occurrence: dict[str, Any], index: int, basis: ModalBasis, ctx: RunCon
         name=str(occurrence.get("INTITULE", f"CHOC_{index + 1}")),
         nodes=(n1, n2),
     )
+
+
+def _amor_tan(occurrence: dict[str, Any], path: str,
+              computed_amor_tan: Callable[[float], float], ctx: RunContext) -> float:
+    """AMOR_TAN as given, or computed as the reference does when RIGI_TAN ≠ 0 (and said,
+    as the reference prints it)."""
+    if "AMOR_TAN" in occurrence:
+        return float(occurrence["AMOR_TAN"])
+    rigi_tan = float(occurrence.get("RIGI_TAN", 0.0))
+    if rigi_tan == 0.0:
+        return 0.0
+    value = computed_amor_tan(rigi_tan)
+    ctx.info(f"{path}: no AMOR_TAN with RIGI_TAN = {rigi_tan!r}: tangential damping "
+             f"computed from the heaviest mode, AMOR_TAN = {value!r}", code="I-DYNA-AMOR-TAN")
+    return value
 
 
 def _check_initial_gaps(problem: TransientProblem, ctx: RunContext) -> None:
