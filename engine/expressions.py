@@ -10,28 +10,149 @@ from __future__ import annotations
 
 import math
 import operator
+import re
+import sys
 from collections.abc import Callable, Mapping
+from types import MappingProxyType
 from typing import Any
 
 from engine.diagnostics import DeckError, Diagnostic, Span
 from engine.syntax import ast
 
-MATH_NAMES: dict[str, Any] = {
-    name: getattr(math, name)
-    for name in (
-        "pi", "e", "tau", "inf", "nan", "sin", "cos", "tan", "asin", "acos", "atan", "atan2",
-        "sinh", "cosh", "tanh", "asinh", "acosh", "atanh", "sqrt", "exp", "log", "log10",
-        "log2", "log1p", "expm1", "floor", "ceil", "fabs", "fmod", "pow", "hypot", "radians",
-        "degrees", "copysign", "trunc", "factorial", "isnan", "isinf", "erf", "erfc", "gamma",
-    )
+_MAX_INT_EXPONENT = 10_000
+_MAX_SEQUENCE = 10_000_000  # items of a list, characters of a string, iterations of a call
+_MAX_INT_BITS = 100_000  # about 30 000 decimal digits
+_MAX_STEPS = 1_000_000  # iterations of a comprehension (each one interpreted)
+
+
+class SizeCapExceeded(Exception):
+    """A value or a computation beyond the caps; located by the evaluator (``E-EVAL``)."""
+
+
+def _too_large(what: str) -> SizeCapExceeded:
+    return SizeCapExceeded(f"{what} too large for a deck")
+
+
+def _check_int_bits(bits: float) -> None:
+    if bits > _MAX_INT_BITS:
+        raise _too_large(f"an integer of about {int(bits):,} bits is")
+
+
+def _bounded(iterable: Any) -> Any:
+    """``iterable``, refused up front when it is known to be too long, else counted."""
+    if isinstance(iterable, range | list | tuple | str | dict | set | frozenset | bytes):
+        size = _length(iterable)
+        if size > _MAX_SEQUENCE:
+            raise _too_large(f"a sequence of {size:,} items is")
+        return iterable
+    return _counted(iter(iterable))
+
+
+def _length(sized: Any) -> int:
+    try:
+        return len(sized)
+    except OverflowError:  # a range longer than sys.maxsize
+        return sys.maxsize
+
+
+def _counted(iterator: Any):
+    for count, item in enumerate(iterator):
+        if count >= _MAX_SEQUENCE:
+            raise _too_large(f"a sequence of more than {_MAX_SEQUENCE:,} items is")
+        yield item
+
+
+def _consumer(function: Callable[..., Any]) -> Callable[..., Any]:
+    """``function`` with its first argument (an iterable) bounded; ``min(a, b)`` untouched."""
+    def bounded(*args: Any, **kwargs: Any) -> Any:
+        if len(args) == 1:
+            return function(_bounded(args[0]), **kwargs)
+        if args and function in (sum, math.fsum, math.prod):
+            return function(_bounded(args[0]), *args[1:], **kwargs)
+        return function(*args, **kwargs)
+
+    bounded.__name__ = bounded.__qualname__ = function.__name__
+    bounded.__doc__ = function.__doc__
+    return bounded
+
+
+def _log2_factorial(n: float) -> float:
+    return math.lgamma(n + 1) / math.log(2) if n > 0 else 0.0
+
+
+def _factorial(n: Any) -> int:
+    if isinstance(n, int) and n > 0:
+        _check_int_bits(_log2_factorial(n))
+    return math.factorial(n)
+
+
+def _comb(n: Any, k: Any) -> int:
+    if isinstance(n, int) and isinstance(k, int) and 0 <= k <= n:
+        _check_int_bits(_log2_factorial(n) - _log2_factorial(k) - _log2_factorial(n - k))
+    return math.comb(n, k)
+
+
+def _perm(n: Any, k: Any = None) -> int:
+    if isinstance(n, int) and (k is None or isinstance(k, int)) and n >= 0:
+        k = n if k is None else k
+        if 0 <= k <= n:
+            _check_int_bits(_log2_factorial(n) - _log2_factorial(n - k))
+    return math.perm(n, k)
+
+
+def _prod(iterable: Any, *, start: Any = 1) -> Any:
+    result = start
+    for item in _bounded(iterable):
+        result = result * item
+        if isinstance(result, int):
+            _check_int_bits(result.bit_length())
+    return result
+
+
+def _lcm(*integers: Any) -> int:
+    if len(integers) > _MAX_SEQUENCE:
+        raise _too_large(f"a call with {len(integers):,} arguments is")
+    result = 1
+    for value in integers:
+        result = math.lcm(result, value)
+        _check_int_bits(result.bit_length())
+    return result
+
+
+_BOUNDED_MATH: dict[str, Callable[..., Any]] = {
+    "factorial": _factorial, "comb": _comb, "perm": _perm, "prod": _prod, "lcm": _lcm,
+    "fsum": _consumer(math.fsum),
 }
 
+#: the public names of math, as if ``from math import *`` had run (read-only)
+MATH_NAMES: Mapping[str, Any] = MappingProxyType({
+    name: _BOUNDED_MATH.get(name, getattr(math, name))
+    for name in dir(math) if not name.startswith("_")
+})
+
+
+class MathModule:
+    """What ``import math`` gives a deck: the public names of math, read-only.
+
+    The real module is never handed to a deck: ``math.__setattr__`` would let it change
+    ``math`` for the whole process (and the engine, which uses it too).
+    """
+
+    __slots__ = ()
+
+    def __repr__(self) -> str:
+        return "<module 'math'>"
+
+
+MATH_MODULE = MathModule()
+
 BUILTIN_FUNCTIONS: dict[str, Callable[..., Any]] = {
-    "abs": abs, "min": min, "max": max, "int": int, "float": float, "len": len,
-    "range": range, "round": round, "sum": sum, "str": str, "bool": bool, "list": list,
-    "tuple": tuple, "dict": dict, "zip": zip, "enumerate": enumerate, "sorted": sorted,
-    "reversed": reversed, "complex": complex, "divmod": divmod, "any": any, "all": all,
-    "set": set, "repr": repr,
+    "abs": abs, "min": _consumer(min), "max": _consumer(max), "int": int, "float": float,
+    "len": len, "range": range, "round": round, "sum": _consumer(sum), "str": str,
+    "bool": bool, "list": _consumer(list), "tuple": _consumer(tuple), "dict": _consumer(dict),
+    "zip": zip, "enumerate": enumerate, "sorted": _consumer(sorted), "reversed": reversed,
+    "complex": complex, "divmod": divmod, "any": _consumer(any), "all": _consumer(all),
+    "set": _consumer(set), "repr": repr,
 }
 
 CONSTANT_NAMES: dict[str, Any] = {"True": True, "False": False, "None": None}
@@ -50,16 +171,60 @@ _COMPARE: dict[str, Callable[[Any, Any], bool]] = {
     "is": operator.is_, "is not": operator.is_not,
 }
 
-_MAX_INT_EXPONENT = 10_000
-_MAX_SEQUENCE = 10_000_000
-
-
 def _repeated_size(left: Any, right: Any) -> int:
     """Length of ``left * right`` when it repeats a str/list/tuple, else 0."""
     for sequence, count in ((left, right), (right, left)):
         if isinstance(sequence, str | list | tuple) and isinstance(count, int):
             return len(sequence) * count
     return 0
+
+
+_FORMAT_FIELD = re.compile(rb"%(?:\([^)]*\))?[#0 +-]*(\*|\d+)?(?:\.(\*|\d*))?[hlL]?(.)")
+
+
+def _check_binary(op: str, left: Any, right: Any) -> None:
+    """Refuse, before computing it, a result beyond the caps (integer bits, items)."""
+    if type(left) is bool or type(right) is bool:
+        return
+    if isinstance(left, int) and isinstance(right, int):
+        if op == "**" and right > 0 and abs(left) > 1:
+            if right > _MAX_INT_EXPONENT:
+                raise _too_large("an integer power is")
+            _check_int_bits(left.bit_length() * right)
+        elif op == "<<" and left != 0:
+            if right > _MAX_INT_BITS:
+                raise _too_large("an integer shift is")
+            _check_int_bits(left.bit_length() + right)
+        elif op == "*":
+            _check_int_bits(left.bit_length() + right.bit_length())
+        return
+    if op == "*":
+        if _repeated_size(left, right) > _MAX_SEQUENCE:
+            raise _too_large(f"a sequence of more than {_MAX_SEQUENCE:,} items is")
+    elif op == "+" and isinstance(left, str | list | tuple | bytes) \
+            and isinstance(right, str | list | tuple | bytes):
+        if len(left) + len(right) > _MAX_SEQUENCE:
+            raise _too_large(f"a sequence of more than {_MAX_SEQUENCE:,} items is")
+    elif op == "%" and isinstance(left, str | bytes):
+        _check_format(left, right)
+
+
+def _check_format(template: str | bytes, values: Any) -> None:
+    """``'%0999999999d' % 1``: widths and precisions (also ``*`` ones) within the caps."""
+    data = template.encode("utf-8", "surrogatepass") if isinstance(template, str) else template
+    given = list(values) if isinstance(values, tuple) else [values]
+    position = 0
+    for match in _FORMAT_FIELD.finditer(data):
+        for part in match.group(1), match.group(2):
+            if part == b"*":
+                size = given[position] if position < len(given) else 0
+                position += 1
+            else:
+                size = int(part) if part else 0
+            if isinstance(size, int) and abs(size) > _MAX_SEQUENCE:
+                raise _too_large(f"a formatted field of {abs(size):,} characters is")
+        if match.group(3) != b"%":
+            position += 1
 
 
 def fail(code: str, message: str, span: Span | None, hint: str | None = None) -> DeckError:
@@ -103,6 +268,10 @@ class Evaluator:
             return method(node)
         except DeckError:
             raise
+        except SizeCapExceeded as exc:
+            raise fail("E-EVAL", str(exc), node.span,
+                       hint="decks compute with numbers and lists of values, not with "
+                            "gigabytes; the caps are listed in docs/diagnostics.md") from None
         except ZeroDivisionError:
             raise fail("E-EVAL", "division by zero", node.span) from None
         except RecursionError:
@@ -140,13 +309,17 @@ class Evaluator:
         if function is None:
             raise fail("E-NOT-SUPPORTED", f"operator '{node.op}' is not supported", node.span)
         left, right = self(node.left), self(node.right)
-        if (node.op == "**" and isinstance(left, int) and isinstance(right, int)
-                and abs(right) > _MAX_INT_EXPONENT):
-            raise fail("E-EVAL", "integer power too large", node.span)
-        if node.op == "*" and _repeated_size(left, right) > _MAX_SEQUENCE:
-            raise fail("E-EVAL", f"a sequence of more than {_MAX_SEQUENCE:,} items",
-                       node.span, hint="decks build lists of values, not of gigabytes")
+        _check_binary(node.op, left, right)
         return function(left, right)
+
+    def eval_Attribute(self, node: ast.Attribute) -> Any:
+        base = self(node.value)
+        if base is MATH_MODULE and node.attr in MATH_NAMES:
+            return MATH_NAMES[node.attr]
+        if base is MATH_MODULE:
+            raise fail("E-IMPORT", f"math has no public name '{node.attr}'", node.span)
+        raise fail("E-NOT-SUPPORTED", "attribute access (methods of concepts or modules) is "
+                   "not supported", node.span)
 
     def eval_BoolOp(self, node: ast.BoolOp) -> Any:
         value: Any = None
@@ -160,6 +333,9 @@ class Evaluator:
         left = self(node.left)
         for op, comparator in zip(node.ops, node.comparators, strict=True):
             right = self(comparator)
+            if op in ("in", "not in") and isinstance(right, range) \
+                    and type(left) not in (int, bool):  # range scans every item then
+                _bounded(right)
             if not _COMPARE[op](left, right):
                 return False
             left = right
@@ -215,13 +391,23 @@ class Evaluator:
     def _comprehension(self, element: ast.Expr, generators: list[ast.Comprehension]):
         scope = dict(self.names)
         inner = Evaluator(scope, self.call_hook)
+        steps = [0]
 
         def produce(level: int):
             if level == len(generators):
                 yield inner(element)
                 return
             generator = generators[level]
-            for item in inner(generator.iter):
+            iterable = inner(generator.iter)
+            if isinstance(iterable, range | list | tuple | str | dict | set) \
+                    and steps[0] + _length(iterable) > _MAX_STEPS:
+                raise fail("E-EVAL", f"a comprehension of more than {_MAX_STEPS:,} steps is "
+                           "too large for a deck", generator.iter.span)
+            for item in iterable:
+                steps[0] += 1
+                if steps[0] > _MAX_STEPS:
+                    raise fail("E-EVAL", f"a comprehension of more than {_MAX_STEPS:,} "
+                               "steps is too large for a deck", generator.iter.span)
                 bind_target(generator.target, item, scope)
                 if all(inner(condition) for condition in generator.ifs):
                     yield from produce(level + 1)

@@ -95,9 +95,8 @@ def test_undefined_name_suggests_the_close_one(tmp_path: Path) -> None:
 def test_math_imports_are_accepted(tmp_path: Path) -> None:
     result = run_text(tmp_path, "from math import sqrt, pi\nimport math\nDEBUT()\n"
                                 "L = DEFI_LIST_REEL(VALE=(sqrt(4.), math.pi))\nFIN()\n")
-    # math.pi is attribute access: refused statically, at its location
-    (error,) = errors(result)
-    assert error.code == "E-NOT-SUPPORTED" and error.span.line == 4
+    # math.pi is what real decks write: a read-only view of math's public names
+    assert result.status == "ok", errors(result)
 
 
 def test_loop_creates_concepts_named_by_the_deck(tmp_path: Path) -> None:

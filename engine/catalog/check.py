@@ -52,6 +52,10 @@ from engine.catalog.values import (
 )
 from engine.diagnostics import Diagnostic, Span
 
+#: an integer keyword must be held exactly by the kernel's 64-bit integers and by a
+#: float (2**53), with room for the kernel's own arithmetic on it
+INT_LIMIT = 2 ** 53
+
 Lookup = Callable[[str], Any]
 
 
@@ -284,6 +288,13 @@ class Checker:
                          f"{converted!r}", span, path,
                          hint="NaN and infinite values have no meaning in a deck")
             return converted
+        if isinstance(converted, int) and not isinstance(converted, bool) \
+                and abs(converted) > INT_LIMIT:
+            shown = f"{converted:.3e}" if abs(converted) < 10 ** 300 else "a huge integer"
+            self._report("E-CATALOG-INT-RANGE", f"{entry.name}={shown} is beyond the integers "
+                         "Ressort can hold", span, path,
+                         hint=f"give a value between -2**53 and 2**53 ({INT_LIMIT:,})")
+            return UNKNOWN
         if isinstance(converted, numbers.Real) and not isinstance(converted, bool):
             if entry.val_min is not None and converted < entry.val_min:
                 self._report("E-CATALOG-VALUE", f"{entry.name} must be >= {entry.val_min}, "

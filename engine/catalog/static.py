@@ -51,8 +51,13 @@ PYTHON_BUILTINS = frozenset({
 })
 DECK_BUILTINS = frozenset({"_F", "CO", "INCLUDE"})
 BUILTINS = MATH_NAMES | PYTHON_BUILTINS | DECK_BUILTINS
+#: math functions whose cost grows with their integer arguments: never folded here (the
+#: interpreter runs them with size caps)
+_UNBOUNDED_MATH = frozenset({"factorial", "comb", "perm", "prod", "lcm", "gcd", "isqrt",
+                             "fsum", "ldexp"})
 FOLDABLE_CALLS: dict[str, Callable[..., Any]] = {
-    **{name: getattr(math, name) for name in MATH_NAMES if callable(getattr(math, name))},
+    **{name: getattr(math, name) for name in MATH_NAMES
+       if callable(getattr(math, name)) and name not in _UNBOUNDED_MATH},
     "abs": abs, "min": min, "max": max, "int": int, "float": float, "round": round,
 }
 _BINARY: dict[str, Callable[[Any, Any], Any]] = {
@@ -119,7 +124,7 @@ class Validator:
         self.catalog = catalog
         self.diagnostics: list[Diagnostic] = []
         self.scope = Scope()
-        self.module_names = _bound_names(module.body, deep=True)
+        self.module_names = bound_names(module.body, deep=True)
         self.star_import = False
         self._context: list[str] = []  # keyword path of the value being read, for messages
 
@@ -251,7 +256,7 @@ class Validator:
         try:
             for param in node.params.params:
                 self.scope.names[param.name] = Symbol("unknown")
-            for name in _bound_names(node.body, deep=False):
+            for name in bound_names(node.body, deep=False):
                 self.scope.names.setdefault(name, Symbol("unknown"))
             self._block(node.body)
         finally:
@@ -259,7 +264,7 @@ class Validator:
 
     def _prebind(self, body: list[ast.Stmt]) -> None:
         """Names a loop body binds may be used before, on a later iteration."""
-        for name in _bound_names(body, deep=False):
+        for name in bound_names(body, deep=False):
             if self.scope.find(name) is None:
                 self.scope.names[name] = Symbol("unknown")
 
@@ -593,7 +598,7 @@ def _fold_call(function: Callable[..., Any], values: list[Any]) -> Any:
     return result if _number(result) else UNKNOWN
 
 
-def _bound_names(statements: list[ast.Stmt], deep: bool) -> set[str]:
+def bound_names(statements: list[ast.Stmt], deep: bool) -> set[str]:
     """Names bound by these statements (and, ``deep``, inside nested functions)."""
     names: set[str] = set()
 
@@ -618,7 +623,7 @@ def _bound_names(statements: list[ast.Stmt], deep: bool) -> set[str]:
         elif isinstance(statement, ast.FunctionDef | ast.ClassDef):
             names.add(statement.name)
             if deep and isinstance(statement, ast.FunctionDef):
-                names.update(_bound_names(statement.body, deep=True))
+                names.update(bound_names(statement.body, deep=True))
                 names.update(p.name for p in statement.params.params)
             return
         elif isinstance(statement, ast.Import | ast.ImportFrom):

@@ -244,6 +244,7 @@ def formule(args: dict[str, Any], ctx: RunContext) -> Formula:
 
 
 def _parse_formula_text(text: str, ctx: RunContext) -> ast.Expr:
+    from engine.syntax.depth import nesting_problem
     from engine.syntax.parser import parse_expression
 
     span = ctx.span_of("FORMULE / VALE") or ctx.current_span
@@ -255,11 +256,16 @@ def _parse_formula_text(text: str, ctx: RunContext) -> ast.Expr:
         ctx.error("E-FORMULA", "the formula's expression (VALE) is empty",
                   path="FORMULE / VALE")
     try:
-        return parse_expression(text, filename, line, col)
+        expression = parse_expression(text, filename, line, col)
     except DeckError as error:
         first = error.diagnostics[0]
         ctx.error("E-FORMULA", f"cannot read the formula {text!r}: {first.message}",
                   hint=first.hint, path="FORMULE / VALE")
+    too_deep = nesting_problem(expression)
+    if too_deep is not None:
+        ctx.error(too_deep.code, f"the formula: {too_deep.message}", hint=too_deep.hint,
+                  path="FORMULE / VALE")
+    return expression
 
 
 class FormulaEvaluator:

@@ -20,6 +20,7 @@ from pathlib import Path
 
 from engine.diagnostics import DeckError, Diagnostic, SourceText, Span
 from engine.formats.text import read_source, token_column
+from engine.inputs import SMALL_FILE_LIMIT
 
 _MODES = {"D", "R", "DR", "RD", "DC", "RC", "DRC"}  # C: compressed, accepted and ignored
 
@@ -78,7 +79,7 @@ def read_export(path: Path | str, *, check_inputs: bool = True,
 
     Raises DeckError (codes ``E-EXPORT-*``) located at the export file's line.
     """
-    source = read_source(path, "E-EXPORT-IO", "export file")
+    source = read_source(path, "E-EXPORT-IO", "export file", SMALL_FILE_LIMIT)
     if sources is not None:
         sources[source.path] = source
     return parse_export(source, Path(path).absolute().parent, check_inputs=check_inputs)

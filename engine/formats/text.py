@@ -12,6 +12,7 @@ from collections.abc import Iterable
 from pathlib import Path
 
 from engine.diagnostics import DeckError, Diagnostic, SourceText
+from engine.inputs import MESH_LIMIT, read_bounded
 
 _TOKEN = re.compile(r"\S+")
 
@@ -19,10 +20,12 @@ _TOKEN = re.compile(r"\S+")
 _SUGGEST_PREFILTER = 2000
 
 
-def read_source(path: Path | str, io_code: str, what: str) -> SourceText:
-    """Read and decode ``path``; an unreadable file becomes a DeckError with ``io_code``."""
+def read_source(path: Path | str, io_code: str, what: str,
+                limit: int = MESH_LIMIT) -> SourceText:
+    """Read and decode ``path`` (at most ``limit`` bytes, a regular file: see
+    ``engine.inputs``); an unreadable file becomes a DeckError with ``io_code``."""
     try:
-        data = Path(path).read_bytes()
+        data = read_bounded(path, limit)
     except OSError as exc:
         message = f"cannot read {what} '{path}': {exc.strerror or exc}"
         raise DeckError(Diagnostic(io_code, message)) from None

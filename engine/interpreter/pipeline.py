@@ -8,9 +8,11 @@ status. Every user error arrives as a ``DeckError``; nothing else should escape.
 from __future__ import annotations
 
 import signal
+import sys
 import threading
 import time
 from collections.abc import Callable
+from contextlib import contextmanager
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -21,6 +23,7 @@ from engine.interpreter.session import CommandEvent, Session
 from engine.interpreter.support import unsupported_constructs
 from engine.runtime import RunContext, TestOutcome
 from engine.syntax import ast
+from engine.syntax.depth import MAX_DEPTH, nesting_problem
 from engine.syntax.parser import parse
 from engine.syntax.source import read_source
 
@@ -37,11 +40,33 @@ class CheckResult:
         return not any(d.is_error for d in self.diagnostics)
 
 
+#: Python frames per level of nesting in the deepest of our recursive passes (the
+#: interpreter: a few per expression level, more per deck function call)
+_FRAMES_PER_LEVEL = 4
+
+
+@contextmanager
+def deep_stack():
+    """Let the recursive passes walk expressions as deep as CPython compiles them
+    (``engine.syntax.depth.MAX_DEPTH``): Python's default limit of 1 000 frames is less."""
+    previous = sys.getrecursionlimit()
+    sys.setrecursionlimit(max(previous, MAX_DEPTH * _FRAMES_PER_LEVEL + 1000))
+    try:
+        yield
+    finally:
+        sys.setrecursionlimit(previous)
+
+
 def check_deck(path: Path, syntax_only: bool = False, strict_dialect: bool = False) -> CheckResult:
     """Parse (and unless ``syntax_only``, rewrite and validate) one deck.
 
     ``strict_dialect`` refuses older syntax instead of rewriting it (``--dialect modern``).
     """
+    with deep_stack():
+        return _check_deck(path, syntax_only, strict_dialect)
+
+
+def _check_deck(path: Path, syntax_only: bool, strict_dialect: bool) -> CheckResult:
     try:
         source = read_source(path)
     except DeckError as error:
@@ -51,6 +76,9 @@ def check_deck(path: Path, syntax_only: bool = False, strict_dialect: bool = Fal
     except DeckError as error:
         return CheckResult(path, source, None, error.diagnostics)
     module.encoding = source.encoding
+    too_deep = nesting_problem(module)
+    if too_deep is not None:  # the passes below would exhaust the stack
+        return CheckResult(path, source, None if not syntax_only else module, [too_deep])
     if syntax_only:
         return CheckResult(path, source, module)
     module, notes = rewrite(module, strict=strict_dialect)
@@ -104,7 +132,8 @@ def run_deck(path: Path, units: dict[int, Path], results_path: Path,
         error_text = None
         restore = _stop_softly_on_sigint(ctx)
         try:
-            session.run(checked.module)
+            with deep_stack():
+                session.run(checked.module)
             status = "nook" if any(not t.ok for t in ctx.tests) else "ok"
         except DeckError as error:
             for diagnostic in error.diagnostics:

@@ -19,13 +19,10 @@ from engine import catalog
 from engine.commands import load_all
 from engine.concepts import Concept
 from engine.diagnostics import DeckError, Diagnostic, Span
-from engine.expressions import Evaluator, bind_target, fail
+from engine.expressions import MATH_MODULE, MATH_NAMES, Evaluator, bind_target, fail
+from engine.interpreter.support import import_problem
 from engine.runtime import RunContext
 from engine.syntax import ast
-
-# Imports that real decks carry and that change nothing for us: the reference code's
-# own command modules (their names are our catalog) and the math module.
-HARMLESS_MODULES = ("Accas", "Cata", "Noyau", "Macro", "code_aster", "Utilitai.Utmess", "math")
 
 
 @dataclass
@@ -197,23 +194,19 @@ class Session:
             self.execute_block(node.orelse)
 
     def _import(self, node: ast.Import | ast.ImportFrom) -> None:
-        import math
-
-        modules = [alias.name for alias in node.names] if isinstance(node, ast.Import) \
-            else [node.module]
-        for module in modules:
-            if not any(module == m or module.startswith(m + ".") for m in HARMLESS_MODULES):
-                raise fail("E-NOT-SUPPORTED", f"importing '{module}' is not supported",
-                           node.span, hint="decks may import math and the command modules "
-                                           "of the reference code only")
+        """Bind what a harmless import names: math as a read-only view of its public
+        names (``MATH_MODULE``), the reference code's command modules as nothing."""
+        problem = import_problem(node)
+        if problem is not None:
+            raise DeckError(problem)
         if isinstance(node, ast.Import):
             for alias in node.names:
                 if alias.name == "math":
-                    self.namespace[alias.asname or "math"] = math
+                    self.namespace[alias.asname or "math"] = MATH_MODULE
         elif node.module == "math":
             for alias in node.names:
                 if alias.name != "*":
-                    self.namespace[alias.asname or alias.name] = getattr(math, alias.name)
+                    self.namespace[alias.asname or alias.name] = MATH_NAMES[alias.name]
 
     # ------------------------------------------------------------------ expressions
     def evaluator(self, names: dict[str, Any] | None = None) -> Evaluator:
@@ -221,7 +214,8 @@ class Session:
 
     def _call_hook(self, node: ast.Call, evaluator: Evaluator) -> Any:
         if not isinstance(node.func, ast.Name):
-            if isinstance(node.func, ast.Attribute):
+            if isinstance(node.func, ast.Attribute) and \
+                    evaluator(node.func.value) is not MATH_MODULE:
                 raise fail("E-NOT-SUPPORTED", "method calls are not supported", node.span)
             return NotImplemented
         name = node.func.id

@@ -14,6 +14,7 @@ import re
 from pathlib import Path
 
 from engine.diagnostics import DeckError, Diagnostic, SourceText, Span
+from engine.inputs import DECK_LIMIT, read_bounded
 
 # PEP 263: the declaration must be on line 1 or 2, in a comment.
 _CODING_LINE = re.compile(rb"^[ \t\f]*#.*?coding[:=][ \t]*([-\w.]+)")
@@ -38,7 +39,7 @@ def read_source(path: str | Path) -> SourceText:
     """Read a deck file and decode it; raise DeckError (E-IO, E-BINARY, E-ENCODING)."""
     name = str(path)
     try:
-        data = Path(path).read_bytes()
+        data = read_bounded(path, DECK_LIMIT)
     except IsADirectoryError:
         raise DeckError(Diagnostic("E-IO", f"cannot read '{name}': it is a directory")) from None
     except FileNotFoundError:
