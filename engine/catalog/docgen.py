@@ -37,6 +37,8 @@ DIAGNOSTIC_CODES = (
                                "matr_asse_gene_r is expected), with where it was made"),
     ("E-CATALOG-MISSING", "a mandatory keyword (or factor keyword) is absent"),
     ("E-CATALOG-VALUE", "a value outside the allowed values or bounds"),
+    ("E-CATALOG-INT-RANGE", "an integer beyond what Ressort can hold (more than 2**53 in "
+                            "absolute value)"),
     ("E-CATALOG-RULE", "a rule of the level is violated (UN_PARMI, EXCLUS, AU_MOINS_UN, "
                        "PRESENT_PRESENT, PRESENT_ABSENT, ENSEMBLE)"),
     ("E-CATALOG-COUNT", "wrong number of values of a keyword, or of occurrences of a factor "
