@@ -239,9 +239,16 @@ class Evaluator:
     """
 
     def __init__(self, names: Mapping[str, Any],
-                 call: Callable[[ast.Call, Evaluator], Any] | None = None):
+                 call: Callable[[ast.Call, Evaluator], Any] | None = None,
+                 python: int = 3,
+                 on_division: Callable[[ast.BinOp, Any, Any, Any, Any], None] | None = None):
         self.names = names
         self.call_hook = call
+        # Python 2 (the decks' language up to 2013) floor-divides int / int; see
+        # engine/dialects/division.py. ``on_division(node, left, right, used, other)``
+        # hears of each int / int whose value differs between the two languages.
+        self.python = python
+        self.on_division = on_division
 
     def lookup(self, name: str, span: Span) -> Any:
         if name in self.names:
@@ -310,7 +317,16 @@ class Evaluator:
             raise fail("E-NOT-SUPPORTED", f"operator '{node.op}' is not supported", node.span)
         left, right = self(node.left), self(node.right)
         _check_binary(node.op, left, right)
+        if node.op == "/" and isinstance(left, int) and isinstance(right, int):
+            return self._integer_division(node, left, right)
         return function(left, right)
+
+    def _integer_division(self, node: ast.BinOp, left: int, right: int) -> int | float:
+        floor, true = left // right, left / right
+        used, other = (floor, true) if self.python == 2 else (true, floor)
+        if floor != true and self.on_division is not None:
+            self.on_division(node, left, right, used, other)
+        return used
 
     def eval_Attribute(self, node: ast.Attribute) -> Any:
         base = self(node.value)
@@ -390,7 +406,7 @@ class Evaluator:
 
     def _comprehension(self, element: ast.Expr, generators: list[ast.Comprehension]):
         scope = dict(self.names)
-        inner = Evaluator(scope, self.call_hook)
+        inner = Evaluator(scope, self.call_hook, self.python, self.on_division)
         steps = [0]
 
         def produce(level: int):

@@ -19,6 +19,7 @@ ROOT = Path(__file__).resolve().parents[1]
 REQUIRED = {
     "session": ("DEBUT", "POURSUITE", "FIN", "DETRUIRE"),
     "mesh": ("LIRE_MAILLAGE", "DEFI_GROUP"),
+    "material": ("DEFI_MATERIAU", "AFFE_MATERIAU"),
     "model": ("AFFE_MODELE", "AFFE_CARA_ELEM", "AFFE_CHAR_MECA"),
     "assembly": ("CALC_MATR_ELEM", "CALC_VECT_ELEM", "NUME_DDL", "ASSE_MATRICE", "ASSE_VECTEUR",
                  "ASSEMBLAGE"),
@@ -29,7 +30,11 @@ REQUIRED = {
     "dynamics": ("DEFI_OBSTACLE", "DYNA_TRAN_MODAL", "DYNA_VIBRA"),
     "restitution": ("REST_GENE_PHYS",),
     "testing": ("TEST_RESU", "TEST_FONCTION"),
-    "output": ("IMPR_RESU", "IMPR_FONCTION", "IMPR_TABLE"),
+    "output": ("IMPR_RESU", "IMPR_FONCTION"),
+    "tables": ("CREA_TABLE", "CALC_TABLE", "IMPR_TABLE", "TEST_TABLE"),
+    "postpro": ("RECU_FONCTION", "RECU_GENE", "POST_DYNA_MODA_T"),
+    "calculus": ("CALC_FONCTION", "INFO_FONCTION", "DEFI_NAPPE", "LIRE_FONCTION",
+                 "DEFI_LIST_ENTI"),
 }
 
 

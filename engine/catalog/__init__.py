@@ -18,16 +18,20 @@ from typing import Any
 
 from engine.catalog import (
     assembly,
+    calculus,
     dynamics,
     fields,
     functions,
+    material,
     mesh,
     modal,
     model,
     output,
+    postpro,
     projection,
     restitution,
     session,
+    tables,
     testing,
 )
 from engine.catalog import bind as _bind
@@ -36,8 +40,8 @@ from engine.catalog.schema import Command
 from engine.catalog.values import Output
 from engine.diagnostics import Diagnostic, Span
 
-FAMILIES = (session, mesh, model, assembly, modal, fields, projection, functions, dynamics,
-            restitution, testing, output)
+FAMILIES = (session, mesh, material, model, assembly, modal, fields, projection, functions,
+            dynamics, restitution, testing, output, calculus, postpro, tables)
 
 
 def _build() -> tuple[dict[str, Command], dict[str, str]]:

@@ -37,8 +37,8 @@ MATRIX_OPTIONS = ("RIGI_MECA", "MASS_MECA", "RIGI_GEOM", "AMOR_MECA", "RIGI_THER
                   "ONDE_FLUI", "AMOR_MECA_ABSO", "MASS_FLUI_STRU", "RIGI_FLUI_STRU",
                   "RIGI_ROTA", "MECA_GYRO", "RIGI_GYRO", "MASS_MECA_DIAG", "RIGI_ACOU",
                   "MASS_ACOU", "AMOR_ACOU", "RIGI_MECA_HYST")
-SUPPORTED_MATRIX_OPTIONS = ("RIGI_MECA", "MASS_MECA", "AMOR_MECA")
-_MATRIX_REASON = "Ressort computes RIGI_MECA, MASS_MECA and AMOR_MECA only"
+SUPPORTED_MATRIX_OPTIONS = ("RIGI_MECA", "MASS_MECA", "AMOR_MECA", "MASS_MECA_DIAG")
+_MATRIX_REASON = "Ressort computes RIGI_MECA, MASS_MECA, MASS_MECA_DIAG and AMOR_MECA only"
 
 ELEMENTARY_TYPE = ByValue("OPTION", {
     **{option: "matr_elem_depl_r" for option in MATRIX_OPTIONS},
@@ -191,3 +191,25 @@ ASSEMBLAGE = Command(
         "macro; its outputs are named by CO().")
 
 COMMANDS = (CALC_MATR_ELEM, CALC_VECT_ELEM, NUME_DDL, ASSE_MATRICE, ASSE_VECTEUR, ASSEMBLAGE)
+
+COMB_MATR_ASSE = Command(
+    "COMB_MATR_ASSE",
+    Factor("COMB_R",
+           Simple("MATR_ASSE", ("matr_asse_depl_r", "matr_asse_depl_c", "matr_asse_temp_r",
+                                "matr_asse_pres_r"), mandatory=True),
+           Simple("COEF_R", REAL, mandatory=True, doc="real coefficient of this matrix"),
+           Simple("PARTIE", TEXT, into=("REEL", "IMAG"),
+                  unsupported="parts of complex matrices are not supported"),
+           max=MANY, doc="Σ COEF_R · MATR_ASSE"),
+    Factor("COMB_C", max=MANY, open=True,
+           unsupported="complex combinations (COMB_C) are not supported"),
+    Factor("CALC_AMOR_GENE", open=True,
+           unsupported="CALC_AMOR_GENE is not supported"),
+    Simple("SANS_CMP", TEXT, into=("LAGR",),
+           doc="drop the Lagrange terms; Ressort eliminates blocked dofs instead of "
+               "dualising them, so there are none (no effect)"),
+    result="matr_asse_depl_r",
+    rules=(UN_PARMI("COMB_R", "COMB_C", "CALC_AMOR_GENE"),),
+    doc="A linear combination of assembled matrices on the same numbering.")
+
+COMMANDS = (*COMMANDS, COMB_MATR_ASSE)
