@@ -17,25 +17,28 @@ from pathlib import Path
 
 import pytest
 
+from engine.dialects import DialectOptions
 from engine.interpreter.pipeline import check_deck, run_deck
 
 ONE_DOF = Path(__file__).parent.parent / "decks" / "mass_spring_1dof"
 
 
-def run_text(tmp_path: Path, text: str, name: str = "deck"):
+def run_text(tmp_path: Path, text: str, name: str = "deck", python: int = 2):
     deck = tmp_path / f"{name}.comm"
     deck.write_text(text, encoding="utf-8")
-    return run_deck(deck, {20: ONE_DOF.with_suffix(".mail")}, tmp_path / f"{name}.h5")
+    return run_deck(deck, {20: ONE_DOF.with_suffix(".mail")}, tmp_path / f"{name}.h5",
+                    options={"python": python})
 
 
 def errors(result) -> list:
     return [d for d in result.check.diagnostics + result.messages if d.is_error]
 
 
-def check_errors(tmp_path: Path, text: str) -> list:
+def check_errors(tmp_path: Path, text: str, python: int = 2) -> list:
     deck = tmp_path / "deck.comm"
     deck.write_text(text, encoding="utf-8")
-    return [d for d in check_deck(deck).diagnostics if d.is_error]
+    checked = check_deck(deck, dialect=DialectOptions(python=python))
+    return [d for d in checked.diagnostics if d.is_error]
 
 
 # ----------------------------------------------------------------------------- math
@@ -207,18 +210,21 @@ def test_a_deck_function_calling_itself_without_end_is_a_user_error(tmp_path: Pa
 # ----------------------------------------------------------------------------- strings
 
 
-@pytest.mark.parametrize("literal", ["'\\udcff'", "'abc\\ud800'", "\"\\U0000dfff\""])
+@pytest.mark.parametrize("literal", ["'\\udcff'", "'abc\\ud800'", "\"\\U0000dfff\"",
+                                     "u'\\udcff'"])
 def test_a_lone_surrogate_is_found_by_check(tmp_path: Path, literal: str) -> None:
+    """Read as Python 3 (``--python 3``), or in a Python 2 unicode literal, these escapes
+    make a lone surrogate; a Python 2 byte string keeps them as plain text."""
     text = f"DEBUT()\nx = 1\nT = {literal}\nprint(T)\nFIN()\n"
-    (error,) = check_errors(tmp_path, text)
+    (error,) = check_errors(tmp_path, text, python=3)
     assert error.code == "E-STRING-SURROGATE" and error.span.line == 3
-    assert run_text(tmp_path, text).status == "error"
+    assert run_text(tmp_path, text, python=3).status == "error"
 
 
 def test_a_lone_surrogate_in_a_keyword_is_found_before_running(tmp_path: Path) -> None:
     text = ONE_DOF.with_suffix(".comm").read_text().replace(
         "GROUP_MA='MASS', CARA='K_T_D_N'", "GROUP_MA='\\udcff', CARA='K_T_D_N'")
-    result = run_text(tmp_path, text)
+    result = run_text(tmp_path, text, python=3)
     assert result.status == "error"
     assert [d.code for d in errors(result)] == ["E-STRING-SURROGATE"]
     assert result.events == []  # nothing ran
