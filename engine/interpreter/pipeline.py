@@ -7,8 +7,10 @@ status. Every user error arrives as a ``DeckError``; nothing else should escape.
 
 from __future__ import annotations
 
+import sys
 import time
 from collections.abc import Callable
+from contextlib import contextmanager
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -20,6 +22,7 @@ from engine.interpreter.support import unsupported_constructs
 from engine.runtime import RunContext, TestOutcome
 from engine.stop import TIME_LIMIT, describe, soft_stop
 from engine.syntax import ast
+from engine.syntax.depth import MAX_DEPTH, nesting_problem
 from engine.syntax.source import read_source
 
 
@@ -35,6 +38,23 @@ class CheckResult:
         return not any(d.is_error for d in self.diagnostics)
 
 
+#: Python frames per level of nesting in the deepest of our recursive passes (the
+#: interpreter: a few per expression level, more per deck function call)
+_FRAMES_PER_LEVEL = 4
+
+
+@contextmanager
+def deep_stack():
+    """Let the recursive passes walk expressions as deep as CPython compiles them
+    (``engine.syntax.depth.MAX_DEPTH``): Python's default limit of 1 000 frames is less."""
+    previous = sys.getrecursionlimit()
+    sys.setrecursionlimit(max(previous, MAX_DEPTH * _FRAMES_PER_LEVEL + 1000))
+    try:
+        yield
+    finally:
+        sys.setrecursionlimit(previous)
+
+
 def check_deck(path: Path, syntax_only: bool = False, strict_dialect: bool = False,
                dialect: DialectOptions | None = None) -> CheckResult:
     """Parse (and unless ``syntax_only``, rewrite and validate) one deck.
@@ -42,6 +62,12 @@ def check_deck(path: Path, syntax_only: bool = False, strict_dialect: bool = Fal
     ``strict_dialect`` refuses older syntax instead of rewriting it (``--dialect modern``);
     ``dialect`` says which Python the deck is read as and, optionally, its era.
     """
+    with deep_stack():
+        return _check_deck(path, syntax_only, strict_dialect, dialect)
+
+
+def _check_deck(path: Path, syntax_only: bool, strict_dialect: bool,
+                dialect: DialectOptions | None) -> CheckResult:
     try:
         source = read_source(path)
     except DeckError as error:
@@ -51,6 +77,9 @@ def check_deck(path: Path, syntax_only: bool = False, strict_dialect: bool = Fal
     except DeckError as error:
         return CheckResult(path, source, None, error.diagnostics)
     module.encoding = source.encoding
+    too_deep = nesting_problem(module)
+    if too_deep is not None:  # the passes below would exhaust the stack
+        return CheckResult(path, source, None, [too_deep])
     if syntax_only:
         return CheckResult(path, source, module)
     module, notes = rewrite(module, strict=strict_dialect, options=dialect, prelude=before)
@@ -157,7 +186,8 @@ def run_deck(path: Path, units: dict[int, Path], results_path: Path,
 
         with soft_stop(ctx.request_stop, at_once):
             try:
-                session.run(checked.module)
+                with deep_stack():
+                    session.run(checked.module)
                 finishing = True
                 status = "nook" if any(not t.ok for t in ctx.tests) else "ok"
                 if not ctx.tests:
