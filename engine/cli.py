@@ -5,6 +5,7 @@
     ressort run CASE.export [...]
     ressort run A.export B.export ... [--junit FILE]     (a suite: the worst status wins)
     ressort upgrade DECK.comm [-o OUT] [--check]
+    ressort bless CASE... [--force] [--dry-run]          (write computed VALE_CALC)
 
 Exit statuses (also in README and --help): 0 ran and every test OK (check: all files
 fine); 1 ran and some test NOOK; 2 error in the user's input (syntax, catalog, runtime
@@ -65,12 +66,19 @@ def build_parser() -> argparse.ArgumentParser:
                      "(default: next to the deck)")
     run.add_argument("--json", action="store_true", help="print the run report as one JSON object")
     run.add_argument("--junit", type=Path, metavar="FILE", help="also write a JUnit XML report")
+    run.add_argument("--digits", type=_digits, metavar="N",
+                     help="show values in the test table with N significant digits "
+                          "(default: as many as it takes to tell them apart; 17: all)")
     run.add_argument("--interpreted", action="store_true",
                      help="run the time loop in plain Python (slow; for debugging)")
     run.add_argument("--quiet", action="store_true", help="print only the test table and errors")
     run.add_argument("--verbose", action="store_true",
                      help="also print informational messages (step counts, defaults used)")
     _dialect_option(run)
+
+    from engine.bless import add_parser as add_bless_parser
+
+    add_bless_parser(sub, EPILOG, argparse.RawDescriptionHelpFormatter)
 
     upgrade = sub.add_parser("upgrade", help="rewrite a deck of an older syntax (1990s-2012) in "
                              "the modern one", epilog=EPILOG,
@@ -85,6 +93,14 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+def _digits(text: str) -> int:
+    """``--digits N``: 1 to 17 significant digits (17 spell any double exactly)."""
+    if not text.isdigit() or not 1 <= int(text) <= 17:
+        raise argparse.ArgumentTypeError(f"expected a number of digits from 1 to 17, "
+                                         f"got '{text}'")
+    return int(text)
+
+
 def _dialect_option(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--dialect", choices=("auto", "modern"), default="auto",
                         help="auto: rewrite older syntax (1990s-2012) per construct "
@@ -97,6 +113,10 @@ def main(argv: list[str] | None = None) -> int:
     try:
         if args.action == "check":
             return _check(args, colour)
+        if args.action == "bless":
+            from engine.bless import bless_command
+
+            return bless_command(args, colour)
         if args.action == "upgrade":
             from engine.dialects.command import upgrade_command
 
@@ -306,7 +326,8 @@ def _run_one(deck_argument: Path, args: argparse.Namespace, colour: bool):
         for diagnostic in errors:
             print(render(diagnostic, sources, colour=colour), file=sys.stderr)
         if result.tests:
-            print(report.format_test_report(result.tests, colour=colour))
+            print(report.format_test_report(result.tests, colour=colour,
+                                            digits=getattr(args, "digits", None)))
         where = f"; results in {result.results_path}" if result.results_path else ""
         print(f"{deck}: {result.status.upper()} in {report.format_duration(result.seconds)}"
               f"{where}")

@@ -76,10 +76,13 @@ def format_command_line(name: str, span: Span | None, seconds: float,
 # ----------------------------------------------------------------------------- numbers
 
 
-def format_pair(value: Any, expected: Any) -> tuple[str, str]:
-    """Both numbers with as many significant digits as it takes to tell them apart."""
+def format_pair(value: Any, expected: Any, digits: int | None = None) -> tuple[str, str]:
+    """Both numbers with as many significant digits as it takes to tell them apart, or
+    with ``digits`` significant digits when given (``--digits N``: 17 shows every bit)."""
     if _is_integer(value) and _is_integer(expected):
         return str(int(value)), str(int(expected))
+    if digits is not None:
+        return _number(value, digits), _number(expected, digits)
     digits = _digits_to_differ(value, expected)
     return _number(value, digits), _number(expected, digits)
 
@@ -137,8 +140,37 @@ def format_error(outcome: TestOutcome) -> str:
     if math.isnan(error):
         return "nan"
     if outcome.criterion == "RELATIF":
+        if against_zero(outcome):  # no relative error exists against 0
+            return "vs 0 (*)"
         return "inf %" if math.isinf(error) else f"{error * 100:.3g} %"
     return "inf" if math.isinf(error) else f"{error:.3g}"
+
+
+def against_zero(outcome: TestOutcome) -> bool:
+    """A relative test of a non-zero value against 0, which nothing but 0 passes."""
+    return (outcome.criterion == "RELATIF" and not outcome.ok and _is_zero(outcome.expected)
+            and not _is_zero(outcome.value))
+
+
+def _is_zero(value: Any) -> bool:
+    try:
+        return complex(value) == 0
+    except (TypeError, ValueError):
+        return False
+
+
+def zero_notes(tests: Sequence[TestOutcome]) -> list[str]:
+    """Why a NOOK against 0 with a relative tolerance can never pass, and what to do."""
+    spans = [o.expected_span or o.span for o in tests if against_zero(o)]
+    lines = sorted({span.line if span else 0 for span in spans})
+    if not lines:
+        return []
+    where = ", ".join(f"line {line}" for line in lines)
+    return [f"(*) {where}: the expected value is 0 and the tolerance is relative "
+            "(CRITERE='RELATIF', the default), so only exactly 0 passes.",
+            "    If 0 is the answer, test it with CRITERE='ABSOLU' and an absolute "
+            "tolerance (TOLE_MACHINE, PRECISION);",
+            "    if VALE_CALC=0. is a placeholder, `ressort bless` writes the computed value."]
 
 
 def format_tolerance(outcome: TestOutcome) -> str:
@@ -158,22 +190,23 @@ def _location(span: Span | None) -> str:
     return f"{Path(span.file).name}:{span.line}" if span else "-"
 
 
-def table_rows(tests: Sequence[TestOutcome]) -> list[list[str]]:
+def table_rows(tests: Sequence[TestOutcome], digits: int | None = None) -> list[list[str]]:
     """The table's cells, one row per comparison (no colour, no padding)."""
     rows = []
     for outcome in tests:
-        value, expected = format_pair(outcome.value, outcome.expected)
+        value, expected = format_pair(outcome.value, outcome.expected, digits)
         rows.append([outcome.status, _location(outcome.span), outcome.reference,
                      outcome.legend or "", outcome.what, value, expected,
                      format_error(outcome), format_tolerance(outcome)])
     return rows
 
 
-def format_test_table(tests: Sequence[TestOutcome], colour: bool = False) -> str:
+def format_test_table(tests: Sequence[TestOutcome], colour: bool = False,
+                      digits: int | None = None) -> str:
     """Aligned table of every comparison; status coloured only when asked."""
     if not tests:
         return "  no TEST_RESU / TEST_FONCTION comparison in this deck"
-    rows = table_rows(tests)
+    rows = table_rows(tests, digits)
     columns = [i for i, title in enumerate(_COLUMNS)
                if title != "LEGENDE" or any(row[i] for row in rows)]
     widths = {i: max(len(_COLUMNS[i]), *(len(row[i]) for row in rows)) for i in columns}
@@ -204,8 +237,11 @@ def format_test_summary(tests: Sequence[TestOutcome], colour: bool = False) -> s
     return _paint(text, (_GREEN if nook == 0 else _BOLD + _RED), colour and bool(tests))
 
 
-def format_test_report(tests: Sequence[TestOutcome], colour: bool = False) -> str:
-    return f"{format_test_table(tests, colour)}\n\n  {format_test_summary(tests, colour)}"
+def format_test_report(tests: Sequence[TestOutcome], colour: bool = False,
+                       digits: int | None = None) -> str:
+    notes = "".join(f"\n  {note}" for note in zero_notes(tests))
+    return (f"{format_test_table(tests, colour, digits)}{notes}\n\n"
+            f"  {format_test_summary(tests, colour)}")
 
 
 # ----------------------------------------------------------------------------- JSON
@@ -350,7 +386,9 @@ def junit_testsuite(deck: str | Path, tests: Sequence[TestOutcome],
                 "type": "NOOK",
                 "message": f"NOOK {outcome.reference}: {outcome.what} = {value}, expected "
                            f"{expected}, error {format_error(outcome)} > tolerance "
-                           f"{format_tolerance(outcome)}",
+                           f"{format_tolerance(outcome)}" + (
+                               "; against 0 a relative tolerance passes only 0: use "
+                               "CRITERE='ABSOLU'" if against_zero(outcome) else ""),
             })
             failure.text = _failure_details(outcome)
     if errors:

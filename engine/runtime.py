@@ -33,6 +33,10 @@ class TestOutcome:
     tolerance: float
     criterion: str  # 'RELATIF' | 'ABSOLU'
     ok: bool
+    # where the expected value is written (the value of VALE_CALC, VALE_REFE…) and that
+    # keyword's name: ``ressort bless`` writes computed values there
+    expected_span: Span | None = None
+    expected_keyword: str | None = None
 
     @property
     def status(self) -> str:

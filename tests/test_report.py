@@ -62,7 +62,7 @@ def test_table_columns_line_up_with_long_and_short_values():
     assert (rows[0][5], rows[0][6]) == ("-0.003543501", "-0.0035435")
     assert rows[1][7] == "0.438 %" and rows[1][8] == "0.5 %"
     assert rows[2][7] == "1.23e+07" and rows[2][8] == "0.5 abs"
-    assert rows[3][7] == "inf %"
+    assert rows[3][7] == "vs 0 (*)"  # no relative error against 0: explained below
     # every line is cut cleanly at the rule's boundaries; numbers are right-aligned
     lines = table.splitlines()
     bounds = [(m.start(), m.end()) for m in re.finditer(r"-+", lines[1])]
@@ -176,3 +176,26 @@ def test_junit_document_sums_several_decks():
     root = ET.fromstring(report.junit_document([one, two]).split("\n", 1)[1])
     assert (root.get("tests"), root.get("failures")) == ("2", "1")
     assert [s.get("name") for s in root] == ["a", "b"]
+
+
+def test_a_relative_test_against_zero_explains_itself_and_suggests_absolu():
+    tests = sample()
+    text = report.format_test_report(tests)
+    assert "inf %" not in text
+    notes = text.split("\n\n")[0].splitlines()[-3:]
+    assert notes[0].startswith("  (*) line 9: the expected value is 0")
+    assert "CRITERE='ABSOLU'" in notes[1] and "ressort bless" in notes[2]
+    # a passing test against 0 (the value is 0 too) needs no note
+    assert "(*)" not in report.format_test_report([outcome(0.0, 0.0)])
+    messages = [f.get("message") for f in
+                ET.fromstring(report.run_to_junit("d.comm", tests)).iter("failure")]
+    assert "CRITERE='ABSOLU'" in messages[-1] and "CRITERE" not in messages[0]
+
+
+def test_digits_fixes_the_number_of_significant_digits():
+    assert report.format_pair(1.0, 1.0000001, digits=3) == ("1", "1")
+    # 17 digits: every bit, written no longer than it takes to read back exactly
+    assert report.format_pair(0.1 + 0.2, 2.0, digits=17) == ("0.30000000000000004", "2")
+    assert report.format_pair(0.1, 2.0, digits=17) == ("0.1", "2")
+    table = report.format_test_table(sample(), digits=12)
+    assert "-0.00354350123457" in table

@@ -75,6 +75,7 @@ class Expectation:
     values: tuple[Any, ...]
     tolerance: float
     criterion: str
+    keyword_path: str = ""  # e.g. "TEST_RESU / RESU[1] / VALE_CALC": where it is written
 
 
 @dataclass
@@ -144,20 +145,21 @@ def read_expectations(occurrence: dict[str, Any], ctx: RunContext,
     reference = occurrence.get("REFERENCE")
     expectations: list[Expectation] = []
 
-    calc = _expected_values(occurrence, "VALE_CALC", ctx, path)
+    calc_keyword, calc = _expected_values(occurrence, "VALE_CALC", ctx, path)
     if calc is not None:
         tolerance = tole_machine[0] if tole_machine else DEFAULT_TOLE_MACHINE
         test_criterion = criterion
         scale = occurrence.get("ORDRE_GRANDEUR")
         if scale is not None and all(abs(v) < ZERO_CALC for v in calc):
             tolerance, test_criterion = tolerance * float(scale), "ABSOLU"
-        expectations.append(Expectation("NON_REGRESSION", calc, tolerance, test_criterion))
+        expectations.append(Expectation("NON_REGRESSION", calc, tolerance, test_criterion,
+                                        f"{path} / {calc_keyword}"))
 
-    refe = _expected_values(occurrence, "VALE_REFE", ctx, path)
+    refe_keyword, refe = _expected_values(occurrence, "VALE_REFE", ctx, path)
     if refe is not None:
         expectations.append(Expectation(str(reference or "NON_DEFINI"), refe,
                                         precision[0] if precision else DEFAULT_PRECISION,
-                                        criterion))
+                                        criterion, f"{path} / {refe_keyword}"))
     elif reference is not None and calc is not None:
         ctx.error("E-TEST-EXPECTED", f"REFERENCE='{reference}' needs VALE_REFE (the "
                   "independent reference value)", path=path)
@@ -183,8 +185,9 @@ def read_expectations(occurrence: dict[str, Any], ctx: RunContext,
 
 
 def _expected_values(occurrence: dict[str, Any], stem: str, ctx: RunContext,
-                     path: str) -> tuple[Any, ...] | None:
-    """Values of ``stem``, ``stem_I`` or ``stem_C`` (first present), as numbers."""
+                     path: str) -> tuple[str, tuple[Any, ...] | None]:
+    """The keyword ``stem``, ``stem_I`` or ``stem_C`` (first present) and its values, as
+    numbers (``(stem, None)`` when none is given)."""
     for suffix, convert in (("", float), ("_I", int), ("_C", _complex)):
         keyword = stem + suffix
         if keyword in occurrence and occurrence[keyword] is not None:
@@ -197,8 +200,8 @@ def _expected_values(occurrence: dict[str, Any], stem: str, ctx: RunContext,
                           path=f"{path} / {keyword}")
             if not values:
                 ctx.error("E-TEST-EXPECTED", f"{keyword} is empty", path=f"{path} / {keyword}")
-            return values
-    return None
+            return keyword, values
+    return stem, None
 
 
 def _is_complex_literal(value: Any) -> bool:
@@ -266,6 +269,8 @@ def record_comparisons(ctx: RunContext, command: str, extracted: Extracted,
             extracted=dict(extracted.where), reference=expectation.reference, legend=legend,
             value=_plain(value), expected=_plain(expected), error=error,
             tolerance=expectation.tolerance, criterion=expectation.criterion, ok=ok,
+            expected_span=ctx.keyword_spans.get(expectation.keyword_path),
+            expected_keyword=expectation.keyword_path.rsplit(" / ", 1)[-1] or None,
         )
         ctx.tests.append(outcome)
         if ctx.store is not None:
