@@ -180,8 +180,8 @@ def test_run_explains_placeholders_and_shows_digits(tmp_path, capsys):
     assert main(["run", str(deck), "--digits", "17"]) == 1
     out = capsys.readouterr().out
     assert "inf %" not in out and "vs 0 (*)" in out
-    assert "(*) line 8, line 9: the expected value is 0" in out
+    assert "(*) line 8, line 10: the expected value is 0" in out
     assert "CRITERE='ABSOLU'" in out
-    assert "4.333333333333333" in out  # 1 + 10/3, every digit (the default shows 6)
+    assert "1.6666666666666665" in out  # 1 + 2/3, every digit (the default shows 6)
     with pytest.raises(SystemExit):
         main(["run", str(deck), "--digits", "0"])
