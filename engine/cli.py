@@ -4,6 +4,7 @@
     ressort run DECK.comm [--mesh FILE] [--unit N=FILE]... [--out DIR] [--json] [--junit FILE]
     ressort run CASE.export [...]
     ressort run A.export B.export ... [--junit FILE]     (a suite: the worst status wins)
+    ressort run A.export B.export ... --jobs N [--scheduler ADDRESS|local] [--case-timeout S]
     ressort upgrade DECK.comm [-o OUT] [--check]
     ressort bless CASE... [--force] [--dry-run]          (write computed VALE_CALC)
 
@@ -75,6 +76,9 @@ def build_parser() -> argparse.ArgumentParser:
     run.add_argument("--verbose", action="store_true",
                      help="also print informational messages (step counts, defaults used)")
     _dialect_option(run)
+    from engine.suite import add_options as add_suite_options
+
+    add_suite_options(run)
 
     from engine.bless import add_parser as add_bless_parser
 
@@ -242,6 +246,10 @@ def _run(args: argparse.Namespace, colour: bool) -> int:
     if len(args.decks) > 1 and (args.mesh is not None or args.unit):
         raise DeckError(Diagnostic("E-CLI", "--mesh and --unit apply to a single deck",
                                    hint="run the decks of a suite from their .export files"))
+    from engine import suite
+
+    if suite.wanted(args):  # parallel processes, here or on a Dask cluster
+        return suite.run_suite(args, colour)
     runs = []
     for deck_argument in args.decks:
         status, deck, result = _run_one(deck_argument, args, colour)
