@@ -34,8 +34,6 @@ from typing import Any
 from engine.diagnostics import Diagnostic, Span
 from engine.runtime import TestOutcome
 from engine.syntax import ast
-from engine.syntax.parser import parse
-from engine.syntax.source import decode_deck_bytes
 
 CALC_KEYWORDS = ("VALE_CALC", "VALE_CALC_I", "VALE_CALC_C", "VALE_CALC_K")
 # the pre-2012 single expected value; a non-regression one becomes VALE_CALC (dialects)
@@ -84,6 +82,9 @@ class _Written:
 
 def plan(path: Path, tests: Sequence[TestOutcome]) -> BlessPlan:
     """The edits that put each computed non-regression value into the deck at ``path``."""
+    from engine.syntax.parser import parse
+    from engine.syntax.source import decode_deck_bytes
+
     data = path.read_bytes()
     bom = data.startswith(codecs.BOM_UTF8)
     _, encoding = decode_deck_bytes(data, str(path))
@@ -341,6 +342,8 @@ def _offsets(span: Span, lines: list[int]) -> tuple[int, int]:
 def write_atomically(path: Path, text: str) -> None:
     """Replace ``path`` by ``text`` in its own encoding, all at once (a crash leaves the
     old file or the new one, never half of each), keeping its permissions."""
+    from engine.syntax.source import decode_deck_bytes
+
     data = path.read_bytes()
     bom = data.startswith(codecs.BOM_UTF8)
     _, encoding = decode_deck_bytes(data, str(path))
