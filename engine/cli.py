@@ -1,6 +1,6 @@
 """``ressort`` — the command line.
 
-    ressort check DECK... [--syntax-only] [--json]
+    ressort check DECK.comm|CASE.export... [--syntax-only] [--json] [--mesh FILE]
     ressort run DECK.comm [--mesh FILE] [--unit N=FILE]... [--out DIR] [--json] [--junit FILE]
     ressort run CASE.export [...]
     ressort run A.export B.export ... [--junit FILE]     (a suite: the worst status wins)
@@ -51,6 +51,10 @@ def build_parser() -> argparse.ArgumentParser:
                        help="one JSON record per file on standard output")
     check.add_argument("--verbose", action="store_true",
                        help="also print notes (e.g. each dialect rewrite applied)")
+    check.add_argument("--mesh", type=Path, help="the mesh (unit 20) to check group and node "
+                       "names against (default: the .export's, or DECK.mail beside the deck)")
+    check.add_argument("--unit", action="append", default=[], metavar="N=FILE",
+                       help="attach FILE to logical unit N (repeatable)")
 
     for sub_parser in (check,):
         _dialect_option(sub_parser)
@@ -166,9 +170,10 @@ def _check(args: argparse.Namespace, colour: bool) -> int:
     from engine.interpreter.pipeline import check_deck
 
     all_ok = True
-    for path in args.decks:
+    for argument in args.decks:
+        path, units, _ = _units(args, argument)  # an .export: its deck, checked with its mesh
         result = check_deck(path, syntax_only=args.syntax_only,
-                            strict_dialect=args.dialect == "modern")
+                            strict_dialect=args.dialect == "modern", units=units)
         all_ok &= result.ok
         if args.json:
             print(json.dumps({"path": str(path), "ok": result.ok,

@@ -37,10 +37,13 @@ class CheckResult:
         return not any(d.is_error for d in self.diagnostics)
 
 
-def check_deck(path: Path, syntax_only: bool = False, strict_dialect: bool = False) -> CheckResult:
+def check_deck(path: Path, syntax_only: bool = False, strict_dialect: bool = False,
+               units: dict[int, Path] | None = None) -> CheckResult:
     """Parse (and unless ``syntax_only``, rewrite and validate) one deck.
 
     ``strict_dialect`` refuses older syntax instead of rewriting it (``--dialect modern``).
+    With ``units`` (the files attached to logical units), the names of groups, cells and
+    nodes are also checked against the mesh the deck reads (engine.interpreter.meshcheck).
     """
     try:
         source = read_source(path)
@@ -57,6 +60,10 @@ def check_deck(path: Path, syntax_only: bool = False, strict_dialect: bool = Fal
     diagnostics = list(notes)
     diagnostics += unsupported_constructs(module)
     diagnostics += catalog.validate(module)
+    if units and not any(d.is_error for d in diagnostics):
+        from engine.interpreter.meshcheck import check_with_mesh
+
+        diagnostics += check_with_mesh(module, units)
     diagnostics.sort(key=lambda d: (d.span.line, d.span.col) if d.span else (0, 0))
     return CheckResult(path, source, module, diagnostics)
 
@@ -81,7 +88,8 @@ def run_deck(path: Path, units: dict[int, Path], results_path: Path,
     from engine.store.hdf5 import ResultsStore
 
     started = time.perf_counter()
-    checked = check_deck(path, strict_dialect=bool((options or {}).get("strict_dialect")))
+    checked = check_deck(path, strict_dialect=bool((options or {}).get("strict_dialect")),
+                         units=units)
     if not checked.ok:
         return RunResult(checked, "error", [], [], [], None, time.perf_counter() - started)
     assert checked.module is not None and checked.source is not None
