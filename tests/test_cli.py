@@ -65,7 +65,8 @@ def test_catalog_errors_exit_2_all_in_one_pass(tmp_path: Path, capsys) -> None:
 
 
 def test_runtime_error_exits_2_and_keeps_results(tmp_path: Path, capsys) -> None:
-    deck = one_dof_case(tmp_path, {"NOEUD='N1', DY=0.": "NOEUD='N9', DY=0."})
+    # a node name the text does not spell (a literal one is found before the run starts)
+    deck = one_dof_case(tmp_path, {"NOEUD='N1', DY=0.": "NOEUD='N' + '9', DY=0."})
     assert cli.main(["run", str(deck)]) == 2
     err = capsys.readouterr().err
     assert "N9" in err and "case.comm:" in err
