@@ -3,7 +3,7 @@
     .venv/bin/python docs/figures/obstacle_geometry.py
 
 Plain SVG text, no plotting package. The distances drawn are those of the engine's
-own obstacle formulas (engine.numerics.reference.distance, fluid_film.md §3) and the
+own obstacle formulas (engine.numerics.forces.obstacle_distance, fluid_film.md §3) and the
 axes of the last panel come from engine.numerics.frames.local_frame, so the drawing
 shows what the code computes, not what a comment says.
 """
@@ -15,6 +15,8 @@ from pathlib import Path
 
 import numpy as np
 
+from engine.numerics import layout
+from engine.numerics.forces import obstacle_distance
 from engine.numerics.frames import local_frame
 
 HERE = Path(__file__).resolve().parent
@@ -102,7 +104,8 @@ def plan(svg: Svg, column: int, axis: str, jeu: float, node: tuple[float, float]
         else:
             svg.line(panel.at(-1.5, side * jeu), panel.at(1.5, side * jeu), WALL, 3)
     coordinate = y1 if axis == "y" else z1
-    distance = jeu - abs(coordinate)  # the engine's d for PLAN_Y / PLAN_Z
+    kind = layout.PLAN_Y if axis == "y" else layout.PLAN_Z
+    distance = obstacle_distance(kind, y1, z1, 0.0, 0.0, jeu, 0.0, 0.0, 1.0, 1.0)[0]
     wall = math.copysign(jeu, coordinate)
     end = panel.at(wall, z1) if axis == "y" else panel.at(y1, wall)
     svg.both_ways(panel.at(y1, z1), end)
@@ -130,7 +133,8 @@ def cercle(svg: Svg, jeu: float, node: tuple[float, float]) -> None:
     svg.both_ways(panel.at(y1, z1), panel.at(y1 * jeu / r, z1 * jeu / r))
     svg.dot(panel.at(y1, z1))
     svg.text(panel.at(y1 + 0.08, z1 - 0.15), "N1", colour=NODE)
-    svg.text(panel.at(-1.4, -1.35), f"d = JEU − r = {jeu - r:.2f},  r = √(y1² + z1²)", size=11,
+    distance = obstacle_distance(layout.CERCLE, y1, z1, 0.0, 0.0, jeu, 0.0, 0.0, 1.0, 1.0)[0]
+    svg.text(panel.at(-1.4, -1.35), f"d = JEU − r = {distance:.2f},  r = √(y1² + z1²)", size=11,
              colour=NOTE)
     svg.text(panel.at(-jeu * 0.7, jeu * 0.78), "JEU", size=11, anchor="end")
 
@@ -139,7 +143,9 @@ def bi_plan(svg: Svg, column: int, axis: str, first: float, second: float, dist_
             dist_2: float) -> None:
     """BI_PLAN_Y / BI_PLAN_Z: two bodies of half-thickness DIST_1, DIST_2 around N1, N2."""
     panel = Panel(svg, column, 1, f"BI_PLAN_{axis.upper()}")
-    gap = abs(second - first) - dist_1 - dist_2  # the engine's d for BI_PLAN_*
+    kind = layout.BI_PLAN_Y if axis == "y" else layout.BI_PLAN_Z
+    y1, z1, y2, z2 = (first, 0.0, second, 0.0) if axis == "y" else (0.0, first, 0.0, second)
+    gap = obstacle_distance(kind, y1, z1, y2, z2, 0.0, dist_1, dist_2, 1.0, 1.0)[0]
 
     def point(s: float, t: float = 0.0):
         return panel.at(s, t) if axis == "y" else panel.at(t, s)
