@@ -17,7 +17,7 @@ run: $(STAMP)
 	$(BIN)/ressort run decks/sdnd111a.export
 
 test: $(STAMP)
-	$(BIN)/ruff check engine tests bench
+	$(BIN)/ruff check engine tests bench docs
 	$(BIN)/python -m pytest -q
 
 bench: $(STAMP)

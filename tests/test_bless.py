@@ -185,3 +185,49 @@ def test_run_explains_placeholders_and_shows_digits(tmp_path, capsys):
     assert "1.6666666666666665" in out  # 1 + 2/3, every digit (the default shows 6)
     with pytest.raises(SystemExit):
         main(["run", str(deck), "--digits", "0"])
+
+
+def test_bless_an_integer_value(tmp_path, capsys):
+    deck = _copy_case(tmp_path, "mass_spring_1dof")
+    _replace(deck, "    _F(RESULTAT=MODES, NUME_ORDRE=1, PARA='MASS_GENE',",
+             "    _F(RESULTAT=MODES, NUME_ORDRE=1, PARA='NUME_MODE', VALE_CALC_I=0),\n"
+             "    _F(RESULTAT=MODES, NUME_ORDRE=1, PARA='MASS_GENE',")
+    assert main(["bless", str(deck)]) == 0
+    assert "PARA='NUME_MODE', VALE_CALC_I=1)," in deck.read_text()
+
+
+def _outcome(value, expected, span):
+    from engine.runtime import TestOutcome
+
+    return TestOutcome(span=span, command="TEST_TABLE", what="T", extracted={},
+                       reference="NON_REGRESSION", legend="", value=value, expected=expected,
+                       error=1.0, tolerance=1e-6, criterion="RELATIF", ok=False,
+                       expected_span=span, expected_keyword="VALE_CALC_C")
+
+
+def test_plan_writes_complex_values_in_their_own_form(tmp_path):
+    """VALE_CALC_C as ('RI', re, im), ('MP', modulus, degrees) or a literal 1+2j; and
+    VALE_CALC_K (a text) — by keyword name, whichever command made the outcome."""
+    from engine import bless
+    from engine.diagnostics import Span
+
+    deck = tmp_path / "complex.comm"
+    deck.write_text("TEST_TABLE(VALE_CALC_C=('RI', 0., 0.))\n"
+                    "TEST_TABLE(VALE_CALC_C=('MP', 1., 0.))\n"
+                    "TEST_TABLE(VALE_CALC_C=1.5+2j)\n"
+                    "TEST_TABLE(VALE_CALC_K='AB')\n")
+    from engine.syntax import ast
+    from engine.syntax.parser import parse
+
+    spans = [node.value.span for node in ast.walk(parse(deck.read_text(), str(deck)))
+             if isinstance(node, ast.Keyword)]  # where the run would locate them
+    assert all(isinstance(span, Span) for span in spans) and len(spans) == 4
+    tests = [_outcome(complex(3, -4), 0j, spans[0]), _outcome(2j, complex(1, 0), spans[1]),
+             _outcome(complex(0.5, -1), complex(1.5, 2), spans[2]),
+             _outcome("ABC", "AB", spans[3])]
+    result = bless.plan(deck, tests)
+    assert result.new_text == ("TEST_TABLE(VALE_CALC_C=('RI', 3.0, -4.0))\n"
+                               "TEST_TABLE(VALE_CALC_C=('MP', 2.0, 90.0))\n"
+                               "TEST_TABLE(VALE_CALC_C=0.5-1.0j)\n"
+                               "TEST_TABLE(VALE_CALC_K='ABC')\n")
+    assert result.notes == []
