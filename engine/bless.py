@@ -368,10 +368,19 @@ def write_atomically(path: Path, text: str) -> None:
 # ----------------------------------------------------------------------------- command
 
 
-def add_parser(sub, epilog: str, formatter) -> None:
-    """The ``ressort bless`` sub-command and its options."""
+EPILOG = """exit status:
+  0  blessed, or nothing to bless
+  1  refused: a comparison with VALE_REFE fails (--force blesses anyway)
+  2  the case does not run to its end (error in the user's input): nothing written
+  3  internal error (a bug in Ressort: please report it)
+  130 interrupted by the user: nothing written
+"""
+
+
+def add_parser(sub, formatter) -> None:
+    """The ``ressort bless`` sub-command and its options, with its own exit statuses."""
     bless = sub.add_parser("bless", help="run cases and write the computed values into their "
-                           "VALE_CALC", epilog=epilog, formatter_class=formatter)
+                           "VALE_CALC", epilog=EPILOG, formatter_class=formatter)
     bless.add_argument("decks", type=Path, nargs="+", metavar="DECK.comm|CASE.export")
     bless.add_argument("--force", action="store_true",
                        help="bless even when a comparison with VALE_REFE fails")

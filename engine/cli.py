@@ -86,7 +86,7 @@ def build_parser() -> argparse.ArgumentParser:
 
     from engine.bless import add_parser as add_bless_parser
 
-    add_bless_parser(sub, EPILOG, argparse.RawDescriptionHelpFormatter)
+    add_bless_parser(sub, argparse.RawDescriptionHelpFormatter)
 
     upgrade = sub.add_parser("upgrade", help="rewrite a deck of an older syntax (1990s-2012) in "
                              "the modern one", epilog=EPILOG,
