@@ -96,8 +96,12 @@ def run_case(spec: CaseSpec) -> CaseOutcome:
         record["diagnostics"].append(Diagnostic(
             "E-SUITE-TIMEOUT", f"the case ran longer than its time limit of {spec.timeout:g} s "
             "and was stopped", hint="raise --case-timeout, or make the case shorter").to_json())
-    elif status < 0 or status not in _STATUS_OF_EXIT:  # killed by a signal, or crashed
+    elif status < 0 or status not in _STATUS_OF_EXIT or (
+            status in (0, 1) and record.get("commands") is None):
+        # killed by a signal, crashed, or never ran Ressort (no run record printed: a
+        # worker whose Python lacks Ressort, say)
         record["status"] = "internal-error"
+        record["commands"] = record.get("commands") or []
         record["diagnostics"].append(Diagnostic(
             "E-SUITE-WORKER", f"the process running the case ended with status {status}",
             hint=(stderr.strip().splitlines() or ["no message"])[-1]).to_json())
@@ -125,6 +129,8 @@ def _record_of(spec: CaseSpec, stdout: str, status: int, seconds: float) -> dict
                                 or _STATUS_OF_EXIT.get(status, "internal-error"),
                                 [], [], diagnostics, seconds=seconds)
     record["results_file"] = None
+    if not printed:
+        record["commands"] = None  # nothing came back from Ressort itself
     return record
 
 

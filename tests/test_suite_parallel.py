@@ -103,3 +103,19 @@ def test_a_suite_on_a_dask_local_cluster(tmp_path, capsys):
     assert [line.split()[0] for line in out.split("suite:")[1].splitlines()[1:]] == [
         "OK", "OK", "NOOK"]
     assert ET.parse(junit).getroot().get("failures") == "1"
+
+
+def test_a_worker_that_cannot_run_ressort_is_an_internal_error(tmp_path, monkeypatch):
+    """A Python without Ressort (a badly set up cluster worker) prints no run record:
+    the case is not a NOOK but a failure of the worker, status 3."""
+    deck = _deck(tmp_path, "a", LINE.format(x=1., calc=3.))
+    python = tmp_path / "python"
+    python.write_text("#!/bin/sh\necho 'No module named engine' >&2\nexit 1\n")
+    python.chmod(0o755)
+    monkeypatch.setattr(suite.sys, "executable", str(python))
+    [spec] = suite.case_specs([deck], [], None, None)
+    outcome = suite.run_case(spec)
+    assert outcome.exit_status == 3 and outcome.record["status"] == "internal-error"
+    [diagnostic] = outcome.record["diagnostics"]
+    assert diagnostic["code"] == "E-SUITE-WORKER" and "No module named engine" in (
+        diagnostic["hint"])
