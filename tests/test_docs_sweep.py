@@ -30,13 +30,12 @@ def test_a_variant_changes_only_the_assignment(tmp_path):
         sweep.with_value(original, "no_such_variable", 1.0)
 
 
-@pytest.mark.skipif(importlib.util.find_spec("distributed") is None,
-                    reason="the optional extra ressort[cluster] (dask.distributed) is not "
-                           "installed")
-def test_the_sweep_runs_on_a_local_cluster_and_follows_the_closed_form(tmp_path):
+def test_the_sweep_runs_as_one_suite_and_follows_the_closed_form(tmp_path):
+    """Run here with --jobs (the page runs it on a LocalCluster: the scheduler path is
+    tested by tests/test_suite_parallel.py, on the same records)."""
     sweep = _sweep()
     decks = sweep.write_variants(tmp_path, gaps_mm=(2.0, 10.0))
-    rows = sweep.amplitudes(sweep.run_suite(decks, "local", 2))
+    rows = sweep.amplitudes(sweep.run_suite(decks, None, 2))
     assert [gap for gap, _, _ in rows] == [2.0, 10.0]
     for gap, value, _ in rows:
         omega = 2 * math.pi * sweep.closed_form_frequency(gap * 1e-3)
