@@ -99,9 +99,11 @@ def plan(path: Path, tests: Sequence[TestOutcome]) -> BlessPlan:
             continue
         span = outcome.expected_span
         if span is None or not _same_file(span.file, path):
+            where = (f"is not written in {path.name}" if span is not None else
+                     "has no known place in the deck (its command does not report it)")
             result.notes.append(_note("W-BLESS-NOT-WRITTEN", outcome.span, (
-                f"{outcome.command}: the expected value of {outcome.what} is not written in "
-                f"{path.name}; left"), None))
+                f"{outcome.command}: the expected value of {outcome.what} {where}; left"),
+                None))
             continue
         by_place.setdefault(span, []).append(outcome)
 

@@ -231,3 +231,18 @@ def test_plan_writes_complex_values_in_their_own_form(tmp_path):
                                "TEST_TABLE(VALE_CALC_C=0.5-1.0j)\n"
                                "TEST_TABLE(VALE_CALC_K='ABC')\n")
     assert result.notes == []
+
+
+def test_plan_says_when_a_comparison_has_no_place_in_the_deck(tmp_path):
+    from engine import bless
+    from engine.diagnostics import Span
+
+    deck = tmp_path / "t.comm"
+    deck.write_text("TEST_TABLE(VALE_CALC=1.)\n")
+    orphan = _outcome(2.0, 1.0, None)
+    elsewhere = _outcome(2.0, 1.0, Span(str(tmp_path / "other.comm"), 1, 22, 1, 24))
+    result = bless.plan(deck, [orphan, elsewhere])
+    assert result.edits == [] and result.new_text == deck.read_text()
+    assert [n.code for n in result.notes] == ["W-BLESS-NOT-WRITTEN"] * 2
+    assert "no known place" in result.notes[0].message
+    assert "not written in t.comm" in result.notes[1].message
