@@ -246,3 +246,19 @@ def test_plan_says_when_a_comparison_has_no_place_in_the_deck(tmp_path):
     assert [n.code for n in result.notes] == ["W-BLESS-NOT-WRITTEN"] * 2
     assert "no known place" in result.notes[0].message
     assert "not written in t.comm" in result.notes[1].message
+
+
+def test_bless_leaves_a_value_tested_in_a_loop(tmp_path, capsys):
+    deck = tmp_path / "loop.comm"
+    deck.write_text("DEBUT()\n"
+                    "LINE = DEFI_FONCTION(NOM_PARA='X', VALE=(0., 1., 10., 21.))\n"
+                    "for x in (1., 2.):\n"
+                    "    TEST_FONCTION(VALEUR=_F(FONCTION=LINE, VALE_PARA=x, VALE_CALC=0.))\n"
+                    "for x in (3., 3.):  # the same value twice: one place, one value\n"
+                    "    TEST_FONCTION(VALEUR=_F(FONCTION=LINE, VALE_PARA=x, VALE_CALC=0.))\n"
+                    "FIN()\n")
+    assert main(["bless", str(deck)]) == 0
+    err = capsys.readouterr().err
+    assert "W-BLESS-SEVERAL" in err and "loop.comm:4:" in err and "2 times" in err
+    lines = deck.read_text().splitlines()
+    assert lines[3].endswith("VALE_CALC=0.))") and lines[5].endswith("VALE_CALC=7.0))")
