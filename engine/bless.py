@@ -403,13 +403,13 @@ def bless_command(args, colour: bool) -> int:
     0: blessed (or already right); 1: refused, a VALE_REFE comparison fails (``--force``
     blesses anyway); 2: the case does not run to its end (nothing is written).
     """
-    from engine.cli import _units
+    from engine.cli import input_units
     from engine.diagnostics import ExitStatus, render
     from engine.interpreter.pipeline import run_deck
 
     worst = ExitStatus.OK
     for case in args.decks:
-        deck, units, _ = _units(args, case)  # result files of an .export: not written
+        deck, units = input_units(args, case)  # result files of an .export: not written
         with tempfile.TemporaryDirectory(prefix="ressort-bless-") as scratch:
             results = (args.out or Path(scratch)) / (deck.stem + ".h5")
             result = run_deck(deck, units, results, options={

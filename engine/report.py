@@ -20,6 +20,7 @@ from engine.diagnostics import Diagnostic, Span
 from engine.runtime import TestOutcome
 
 JSON_FORMAT_VERSION = 1
+NO_TEST = "W-NO-TEST"  # the warning of a deck that ran without testing anything
 
 _GREEN, _RED, _YELLOW, _BOLD, _DIM, _RESET = (
     "\033[32m", "\033[31m", "\033[33m", "\033[1m", "\033[2m", "\033[0m")
@@ -351,7 +352,59 @@ def run_to_json(deck: str | Path, status: str, commands: Iterable[Any],
         "commands": [_command_json(c) for c in commands],
         "tests": [outcome_to_json(t) for t in tests],
         "diagnostics": [d.to_json() for d in diagnostics],
+        "reading": reading_summary(diagnostics),
     }
+
+
+# Warnings that stand for a leniency of the reference code: what it tolerated, Ressort
+# tolerates with a located warning (docs/dialects.md, "Leniencies").
+LENIENCIES = frozenset({"W-REST-INST-OUTSIDE", "W-PY2-DIVISION"})
+
+
+def reading_summary(diagnostics: Iterable[Diagnostic], dialect: Any = None) -> dict[str, Any]:
+    """How the deck was read: every rewrite rule applied (with all its places), how the
+    deck was dated, and every leniency used, located. Built from the notes themselves."""
+    rules: list[dict[str, Any]] = []
+    leniencies: list[dict[str, Any]] = []
+    era = None
+    for diagnostic in diagnostics:
+        where = str(diagnostic.span) if diagnostic.span else None
+        if diagnostic.code == "I-DIALECT" and "rule '" in diagnostic.message:
+            name = diagnostic.message.split("rule '", 1)[1].split("'", 1)[0]
+            places = [where] + [n[len("also at "):] for n in diagnostic.notes
+                                if n.startswith("also at ")]
+            rules.append({"rule": name, "message": diagnostic.message, "places": places})
+        elif diagnostic.code == "I-DIALECT-ERA":
+            era = {"message": diagnostic.message, "at": where}
+        elif diagnostic.code in LENIENCIES:
+            leniencies.append({"code": diagnostic.code, "message": diagnostic.message,
+                               "at": where})
+    summary: dict[str, Any] = {"rules": rules, "era": era, "leniencies": leniencies}
+    if dialect is not None:
+        summary["python"] = dialect.python
+        summary["era_given"] = dialect.era
+    return summary
+
+
+def format_reading(summary: dict[str, Any]) -> str:
+    """How the deck was read, for the terminal: the rules applied (each with its first
+    places) and the leniencies used; empty for a modern deck that needed none."""
+    lines: list[str] = []
+    if summary["rules"]:
+        lines.append(f"read as its own version ran it: {len(summary['rules'])} rewrite "
+                     "rule(s) applied (ressort upgrade shows the modern deck)")
+        for rule in summary["rules"]:
+            places = rule["places"]
+            shown = ", ".join(places[:3]) + (f" and {len(places) - 3} more"
+                                             if len(places) > 3 else "")
+            lines.append(f"  {rule['rule']:<24} {shown}")
+    if summary.get("era"):
+        lines.append(f"  dated: {summary['era']['message']}")
+    if summary["leniencies"]:
+        lines.append(f"{len(summary['leniencies'])} leniency(ies) of the reference used:")
+        for item in summary["leniencies"]:
+            lines.append(f"  {item['code']:<24} {item['at']}")
+    return "\n".join(lines)
 
 
 # ----------------------------------------------------------------------------- JUnit XML
@@ -363,13 +416,18 @@ def junit_testsuite(deck: str | Path, tests: Sequence[TestOutcome],
 
     Errors of the run (severity "error") become one <testcase name="run"> with an
     <error>, so a CI job sees a deck that stopped as well as one that failed a test.
+    A deck that ran but tests nothing (``W-NO-TEST``) gets one <testcase name="run">
+    marked <skipped>: a CI suite shows it instead of counting it as passed.
     """
     stem = Path(str(deck)).stem or str(deck)
+    diagnostics = list(diagnostics)
     errors = [d for d in diagnostics if d.is_error]
+    untested = [d for d in diagnostics if d.code == NO_TEST] if not errors else []
     failures = sum(1 for t in tests if not t.ok)
     suite = ET.Element("testsuite", {
-        "name": stem, "tests": str(len(tests) + (1 if errors else 0)),
-        "failures": str(failures), "errors": str(1 if errors else 0), "skipped": "0",
+        "name": stem, "tests": str(len(tests) + (1 if errors or untested else 0)),
+        "failures": str(failures), "errors": str(1 if errors else 0),
+        "skipped": str(1 if untested else 0),
         "time": f"{seconds:.3f}", "file": str(deck),
     })
     for number, outcome in enumerate(tests, start=1):
@@ -397,6 +455,10 @@ def junit_testsuite(deck: str | Path, tests: Sequence[TestOutcome],
         first = errors[0]
         element = ET.SubElement(case, "error", {"type": first.code, "message": first.message})
         element.text = "\n".join(_diagnostic_text(d) for d in errors)
+    if untested:
+        case = ET.SubElement(suite, "testcase", {"classname": f"{stem}.run", "name": "run",
+                                                 "file": str(deck), "time": f"{seconds:.3f}"})
+        ET.SubElement(case, "skipped", {"type": NO_TEST, "message": untested[0].message})
     return suite
 
 

@@ -15,8 +15,10 @@ system), as a batch system would.
 A per-case time limit (``--case-timeout SECONDS``) stops a case that runs too long:
 first softly, as Ctrl-C does, so that its results file is closed with everything
 computed so far, then for good after a grace period; the case is reported as timed out
-(E-SUITE-TIMEOUT, exit status 2). Two cases whose results files would be the same
-(same deck name in one ``--out`` folder, or the same deck twice) get distinct folders.
+(E-SUITE-TIMEOUT, exit status 124 as for the time limit of a run). Each case's own time
+limit (the .export's ``P time_limit``, ``--time-limit``) applies inside its process too.
+Two cases whose results files would be the same (same deck name in one ``--out``
+folder, or the same deck twice) get distinct folders.
 """
 
 from __future__ import annotations
@@ -37,9 +39,11 @@ from engine.diagnostics import DeckError, Diagnostic, ExitStatus, Span, render
 
 GRACE_SECONDS = 5.0  # after the soft stop of a timed-out case, before it is killed
 # exit statuses from the least to the most serious: a suite reports its worst case
-SEVERITY = (ExitStatus.OK, ExitStatus.NOOK, ExitStatus.USER_ERROR, ExitStatus.INTERNAL_ERROR,
+SEVERITY = (ExitStatus.OK, ExitStatus.NOOK, ExitStatus.USER_ERROR, ExitStatus.TIME_LIMIT,
+            ExitStatus.INTERNAL_ERROR, ExitStatus.HANGUP, ExitStatus.TERMINATED,
             ExitStatus.INTERRUPTED)
-_STATUS_OF_EXIT = {0: "ok", 1: "nook", 2: "error", 3: "internal-error", 130: "interrupted"}
+_STATUS_OF_EXIT = {0: "ok", 1: "nook", 2: "error", 3: "internal-error", 124: "time-limit",
+                   129: "interrupted", 130: "interrupted", 143: "interrupted"}
 
 
 @dataclass(frozen=True)
@@ -91,8 +95,8 @@ def run_case(spec: CaseSpec) -> CaseOutcome:
     status = process.returncode
     record = _record_of(spec, stdout, status, seconds)
     if timed_out:
-        status = ExitStatus.USER_ERROR
-        record["status"] = "timeout"
+        status = ExitStatus.TIME_LIMIT
+        record["status"] = "time-limit"
         record["diagnostics"].append(Diagnostic(
             "E-SUITE-TIMEOUT", f"the case ran longer than its time limit of {spec.timeout:g} s "
             "and was stopped", hint="raise --case-timeout, or make the case shorter").to_json())
@@ -261,6 +265,14 @@ def child_options(args) -> list[str]:
         options.append("--interpreted")
     if args.dialect != "auto":
         options += ["--dialect", args.dialect]
+    if getattr(args, "python", None) is not None:
+        options += ["--python", str(args.python)]
+    if getattr(args, "era", None):
+        options += ["--era", args.era]
+    if getattr(args, "time_limit", None) is not None:
+        options += ["--time-limit", repr(args.time_limit)]
+    if getattr(args, "max_output", None) is not None:
+        options += ["--max-output", str(args.max_output)]
     if args.mesh is not None:
         options += ["--mesh", str(args.mesh)]
     for unit in args.unit:

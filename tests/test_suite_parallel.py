@@ -73,8 +73,8 @@ def test_a_case_over_its_time_limit_is_stopped_and_reported(tmp_path, capsys, mo
     status = main(["run", str(slow), "--jobs", "1", "--case-timeout", "3",
                    "--junit", str(junit)])
     out, err = capsys.readouterr()
-    assert status == 2
-    assert "TIMEOUT" in out and "E-SUITE-TIMEOUT" in err and "3 s" in err
+    assert status == 124  # as for the time limit of a run
+    assert "TIME-LIMIT" in out and "E-SUITE-TIMEOUT" in err and "3 s" in err
     errors = ET.parse(junit).getroot().findall(".//error")
     assert [e.get("type") for e in errors] == ["E-SUITE-TIMEOUT"]
 
