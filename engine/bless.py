@@ -393,8 +393,9 @@ def add_parser(sub, formatter) -> None:
                        help="attach FILE to logical unit N (repeatable)")
     bless.add_argument("--out", type=Path, help="keep the results files in this folder "
                        "(default: a temporary one)")
-    bless.add_argument("--dialect", choices=("auto", "modern"), default="auto",
-                       help="auto: rewrite older syntax (default); modern: refuse it")
+    from engine.cli import _dialect_option
+
+    _dialect_option(bless)  # --dialect, --python, --era: the deck is read as `run` reads it
 
 
 def bless_command(args, colour: bool) -> int:
@@ -403,17 +404,19 @@ def bless_command(args, colour: bool) -> int:
     0: blessed (or already right); 1: refused, a VALE_REFE comparison fails (``--force``
     blesses anyway); 2: the case does not run to its end (nothing is written).
     """
-    from engine.cli import input_units
+    from engine.cli import dialect_of, input_units, read_case
     from engine.diagnostics import ExitStatus, render
     from engine.interpreter.pipeline import run_deck
 
     worst = ExitStatus.OK
     for case in args.decks:
         deck, units = input_units(args, case)  # result files of an .export: not written
+        dialect = dialect_of(args, read_case(args, case))  # read as `run` reads it
         with tempfile.TemporaryDirectory(prefix="ressort-bless-") as scratch:
             results = (args.out or Path(scratch)) / (deck.stem + ".h5")
             result = run_deck(deck, units, results, options={
-                "interpreted": False, "strict_dialect": args.dialect == "modern"})
+                "interpreted": False, "strict_dialect": args.dialect == "modern",
+                "python": dialect.python, "era": dialect.era})
         diagnostics = result.check.diagnostics + result.messages
         errors = [d for d in diagnostics if d.is_error]
         if result.status not in ("ok", "nook"):

@@ -350,10 +350,20 @@ def input_units(args: argparse.Namespace, argument: Path) -> tuple[Path, dict[in
     """The deck a ``.comm`` or ``.export`` argument names and the files its units read
     (the mesh…), for the commands that read a case without running it as ``run`` does
     (``check``, ``bless``): no result file is emptied or checked here."""
-    case = _case(argparse.Namespace(**{"time_limit": None, "mesh": None, "unit": [],
-                                       **vars(args)}), argument)
+    case = read_case(args, argument)
     return case.deck, {unit: path for unit, path in case.units.items()
                        if unit not in case.fresh}
+
+
+def read_case(args: argparse.Namespace, argument: Path) -> _Case:
+    """``_case`` for the actions whose options are fewer than ``run``'s."""
+    return _case(argparse.Namespace(**{"time_limit": None, "mesh": None, "unit": [],
+                                       **vars(args)}), argument)
+
+
+def dialect_of(args: argparse.Namespace, case: _Case):
+    """The DialectOptions a run of ``case`` uses (--python, --era, the .export's version)."""
+    return _dialect(args, case.version)
 
 
 def _export_time_limit(text: str | None, export: Path) -> float | None:
