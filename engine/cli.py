@@ -120,6 +120,9 @@ def build_parser() -> argparse.ArgumentParser:
     upgrade.add_argument("--verbose", action="store_true",
                          help="print a note for every rewrite rule applied")
     _reading_options(upgrade)
+    from engine.plot import add_parser as add_plot
+
+    add_plot(sub)
     return parser
 
 
@@ -208,6 +211,10 @@ def _main(argv: list[str] | None) -> int:
     try:
         if args.action == "check":
             return _check(args, colour)
+        if args.action == "plot":
+            from engine.plot import plot_command
+
+            return plot_command(args)
         if args.action == "bless":
             from engine.bless import bless_command
 

@@ -37,6 +37,7 @@ from engine.dialects.dynamics import (
     SCHEMA_RULE,
 )
 from engine.dialects.rule import Rule
+from engine.dialects.tables import CRIT_COMP_RULE
 from engine.dialects.testresu import TEST_FONCTION_RULE, TEST_RESU_RULE
 from engine.dialects.values import (
     DEFI_VALEUR_RULE,
@@ -66,6 +67,7 @@ _VALID: dict[str, tuple[str, str]] = {
     "dtm-archivage": ("2002-11-27", "2011-05-23"),
     "choc-noeu": ("1990-01-01", "2002-11-26"),
     "choc-frottement": ("2002-11-27", "2010-01-13"),
+    "table-crit-comp": ("2002-11-27", "2012-09-12"),
     "test-resu-vale": ("2002-11-27", "2012-10-11"),
     "test-fonction-vale-refe": ("2002-11-27", "2012-10-11"),
 }
@@ -102,6 +104,7 @@ RULES: tuple[Rule, ...] = tuple(_dated(rule) for rule in (
     STOCKAGE_RULE,
     PRECISION_RULE,
     FIELD_NAMES_RULE,
+    CRIT_COMP_RULE,
     TEST_RESU_RULE,
     TEST_FONCTION_RULE,
 ))
