@@ -197,6 +197,8 @@ def _edit_for(place: _Written, outcome: TestOutcome, text: str,
     """The edit writing ``outcome.value`` at ``place`` (None: nothing to do or left)."""
     node = place.node
     value = outcome.value
+    if place.keyword.endswith("_K") and isinstance(outcome.extracted.get("value"), str):
+        value = outcome.extracted["value"]  # a text test reports equal (1) or not (0)
     if isinstance(value, float) and not math.isfinite(value):
         return None, _note("W-BLESS-NOT-FINITE", node.span, (
             f"the computed value is {value}: not written"), None)

@@ -262,3 +262,27 @@ def test_bless_leaves_a_value_tested_in_a_loop(tmp_path, capsys):
     assert "W-BLESS-SEVERAL" in err and "loop.comm:4:" in err and "2 times" in err
     lines = deck.read_text().splitlines()
     assert lines[3].endswith("VALE_CALC=0.))") and lines[5].endswith("VALE_CALC=7.0))")
+
+
+def test_bless_test_table_values_numbers_and_texts(tmp_path, capsys):
+    """TEST_TABLE is blessed by its keyword names like the other test commands: numbers
+    (VALE_CALC, VALE_CALC_I) and texts (VALE_CALC_K)."""
+    deck = tmp_path / "table.comm"
+    deck.write_text(
+        "DEBUT()\n"
+        "TAB = CREA_TABLE(LISTE=(_F(PARA='N', LISTE_I=(1, 2, 3)),\n"
+        "                        _F(PARA='X', LISTE_R=(0.5, 1.5, 2.5)),\n"
+        "                        _F(PARA='NAMES', LISTE_K=('a', 'b', 'c'))))\n"
+        "TEST_TABLE(TABLE=TAB, NOM_PARA='X', TYPE_TEST='SOMM', VALE_CALC=0.)\n"
+        "TEST_TABLE(TABLE=TAB, NOM_PARA='N', TYPE_TEST='MAX', VALE_CALC_I=0)\n"
+        "TEST_TABLE(TABLE=TAB, NOM_PARA='NAMES', FILTRE=_F(NOM_PARA='N', VALE_I=2),\n"
+        "           VALE_CALC_K='z')\n"
+        "FIN()\n")
+    assert main(["run", str(deck)]) == 1
+    assert main(["bless", str(deck)]) == 0
+    text = deck.read_text()
+    assert "TYPE_TEST='SOMM', VALE_CALC=4.5)" in text
+    assert "TYPE_TEST='MAX', VALE_CALC_I=3)" in text
+    assert "VALE_CALC_K='b')" in text
+    capsys.readouterr()
+    assert main(["run", str(deck)]) == 0

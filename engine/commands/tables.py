@@ -520,7 +520,8 @@ def _test_text(args: dict[str, Any], ctx: RunContext, cells: list[Any], kind: st
         equal = _same_text(cells[0], expected)
         shown = dict(where, value=str(cells[0]).rstrip(), expected=expected)
         record_comparisons(ctx, "TEST_TABLE", Extracted(int(equal), shown),
-                           [Expectation(reference, (1,), 0.0, "ABSOLU")], {})
+                           [Expectation(reference, (1,), 0.0, "ABSOLU",
+                                        f"TEST_TABLE / {keyword}")], {})
 
 
 # ----------------------------------------------------------------------------- helpers
