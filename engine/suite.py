@@ -97,7 +97,7 @@ def run_case(spec: CaseSpec) -> CaseOutcome:
     if timed_out:
         status = ExitStatus.TIME_LIMIT
         record["status"] = "time-limit"
-        record["diagnostics"].append(Diagnostic(
+        record["diagnostics"].insert(0, Diagnostic(  # first: why the case stopped
             "E-SUITE-TIMEOUT", f"the case ran longer than its time limit of {spec.timeout:g} s "
             "and was stopped", hint="raise --case-timeout, or make the case shorter").to_json())
     elif status < 0 or status not in _STATUS_OF_EXIT or (

@@ -76,7 +76,7 @@ def test_a_case_over_its_time_limit_is_stopped_and_reported(tmp_path, capsys, mo
     assert status == 124  # as for the time limit of a run
     assert "TIME-LIMIT" in out and "E-SUITE-TIMEOUT" in err and "3 s" in err
     errors = ET.parse(junit).getroot().findall(".//error")
-    assert [e.get("type") for e in errors] == ["E-SUITE-TIMEOUT"]
+    assert [e.get("type") for e in errors] == ["E-SUITE-TIMEOUT"]  # the first reason given
 
 
 def test_bad_suite_options_are_refused(tmp_path, capsys):
