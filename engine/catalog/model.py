@@ -47,7 +47,7 @@ MECHANICAL_MODELISATIONS = (
     "POU_D_T", "POU_D_T_GD", "POU_D_TG", "POU_D_TGM", "Q4G", "Q4GG", "TUYAU_3M", "TUYAU_6M",
     "SHB",
 )
-SUPPORTED_MODELISATIONS = ("DIS_T", "DIS_TR")
+SUPPORTED_MODELISATIONS = ("DIS_T", "DIS_TR", "POU_D_E", "POU_D_T", "BARRE", "2D_BARRE")
 
 AFFE_MODELE = Command(
     "AFFE_MODELE",
@@ -72,10 +72,13 @@ AFFE_MODELE = Command(
         Block(Eq("PHENOMENE", "MECANIQUE"),
               Simple("MODELISATION", TEXT, mandatory=True, max=MANY,
                      into=MECHANICAL_MODELISATIONS,
-                     unsupported={m: "Ressort computes discrete elements (DIS_T, DIS_TR) only"
+                     unsupported={m: "Ressort computes discrete elements (DIS_T, DIS_TR), straight "
+                                     "beams (POU_D_E, POU_D_T) and bars (BARRE, 2D_BARRE) only"
                                   for m in MECHANICAL_MODELISATIONS
                                   if m not in SUPPORTED_MODELISATIONS},
-                     doc="DIS_T: translations DX DY DZ per node; DIS_TR: plus rotations")),
+                     doc="DIS_T: translations DX DY DZ per node; DIS_TR: plus rotations; "
+                         "POU_D_E / POU_D_T: Euler / Timoshenko beams on SEG2 (6 dofs per "
+                         "node); BARRE: bars (DX DY DZ); 2D_BARRE: bars in the plane (DX DY)")),
         Block(Eq("PHENOMENE", "THERMIQUE"),
               Simple("MODELISATION", TEXT, mandatory=True, max=MANY,
                      into=("3D", "3D_DIAG", "AXIS", "AXIS_DIAG", "AXIS_FOURIER", "COQUE",
@@ -93,11 +96,45 @@ AFFE_MODELE = Command(
     Simple("VERI_JACOBIEN", TEXT, default="OUI", into=("OUI", "NON")),
     result="modele",
     rules=(AU_MOINS_UN("AFFE", "AFFE_SOUS_STRUC"), UN_PARMI("MAILLAGE", "GRILLE")),
-    doc="Assign finite elements (here discrete DIS_T / DIS_TR elements) to a mesh.")
+    doc="Assign finite elements (discrete elements, beams, bars) to a mesh.")
 
 # ----------------------------------------------------------------------------- AFFE_CARA_ELEM
 
-_ONLY_DISCRET = "only DISCRET characteristics are supported by Ressort"
+_ONLY_DISCRET = ("only DISCRET, POUTRE, BARRE and ORIENTATION characteristics are supported "
+                 "by Ressort")
+
+BEAM_CARAS = {
+    "CERCLE": ("R", "EP"),
+    "RECTANGLE": ("H", "HY", "HZ", "EP", "EPY", "EPZ"),
+    "GENERALE": ("A", "IY", "IZ", "AY", "AZ", "EY", "EZ", "JX", "RY", "RZ", "RT", "JG",
+                 "IYR2", "IZR2", "AI"),
+}
+
+
+def _section_blocks() -> tuple[Block, ...]:
+    return tuple(
+        Block(Eq("SECTION", section),
+              Simple("CARA", TEXT, mandatory=True, max=len(names), into=names,
+                     doc="names of the section values: " + " ".join(names)),
+              Simple("VALE", REAL, mandatory=True, max=len(names),
+                     doc="one value per CARA name"))
+        for section, names in BEAM_CARAS.items())
+
+
+def _section_factor(name: str, doc: str) -> Factor:
+    return Factor(
+        name, *cells(),
+        Simple("SECTION", TEXT, mandatory=True, into=tuple(BEAM_CARAS),
+               doc="CERCLE (R, EP), RECTANGLE (H or HY HZ, EP...), GENERALE (A, IY, IZ, JX...)"),
+        *(() if name == "BARRE" else (
+            Simple("VARI_SECT", TEXT, default="CONSTANT",
+                   into=("CONSTANT", "HOMOTHETIQUE", "AFFINE"),
+                   unsupported={"HOMOTHETIQUE": "variable sections are not supported",
+                                "AFFINE": "variable sections are not supported"}),
+            Simple("PREC_AIRE", REAL, default=0.01, doc="no effect in Ressort"),
+            Simple("PREC_INERTIE", REAL, default=0.1, doc="no effect in Ressort"))),
+        *_section_blocks(),
+        max=MANY, rules=(UN_PARMI("MAILLE", "GROUP_MA"),), doc=doc)
 
 # (CARA values, number of values, may be given on nodes)
 DISCRET_CARAS = (
@@ -115,6 +152,14 @@ DISCRET_CARAS = (
     (("M_TR_D_L",), 4, True),
 )
 ALL_CARAS = tuple(c for caras, _, _ in DISCRET_CARAS for c in caras)
+# SYME='NON': the full matrices, n × n values
+FULL_DISCRET_CARAS = (
+    (("K_T_N", "A_T_N", "M_T_N"), 9, True),
+    (("K_T_L", "A_T_L", "M_T_L"), 36, False),
+    (("K_TR_N", "A_TR_N", "M_TR_N"), 36, True),
+    (("K_TR_L", "A_TR_L", "M_TR_L"), 144, False),
+)
+FULL_CARAS = tuple(c for caras, _, _ in FULL_DISCRET_CARAS for c in caras)
 
 
 def _discret_block(caras: tuple[str, ...], count: int, on_nodes: bool) -> Block:
@@ -122,7 +167,8 @@ def _discret_block(caras: tuple[str, ...], count: int, on_nodes: bool) -> Block:
     names = [entry.name for entry in where]
     shape = {1: "1 value", 3: "3 values (diagonal)", 4: "4 values", 6: "6 values",
              10: "10 values", 21: "21 values (upper triangle by columns)",
-             78: "78 values (upper triangle by columns)"}[count]
+             78: "78 values (upper triangle by columns)"}.get(
+                 count, f"{count} values (the whole matrix by columns)")
     return Block(In("CARA", caras), *where,
                  Simple("VALE", REAL, mandatory=True, min=count, max=count,
                         doc=f"{shape}"),
@@ -130,8 +176,8 @@ def _discret_block(caras: tuple[str, ...], count: int, on_nodes: bool) -> Block:
                  doc=("on nodes or cells" if on_nodes else "on 2-node cells"))
 
 
-_OTHER_ELEMENTS = ("POUTRE", "BARRE", "COQUE", "CABLE", "DISCRET_2D", "MASSIF", "GRILLE",
-                   "MEMBRANE", "MULTIFIBRE", "RIGI_PARASOL", "ORIENTATION", "POUTRE_FLUI",
+_OTHER_ELEMENTS = ("COQUE", "CABLE", "DISCRET_2D", "MASSIF", "GRILLE",
+                   "MEMBRANE", "MULTIFIBRE", "RIGI_PARASOL", "POUTRE_FLUI",
                    "DEFI_ARC", "ASSE_GRIL", "MASS_AJOU", "MASS_REP")
 
 AFFE_CARA_ELEM = Command(
@@ -145,31 +191,48 @@ AFFE_CARA_ELEM = Command(
                doc="frame of the values; LOCAL on a 2-node cell is the element axis frame"),
         Simple("AMOR_HYST", REAL, unsupported="hysteretic damping is not supported"),
         Simple("SYME", TEXT, default="OUI", into=("OUI", "NON"),
-               unsupported={"NON": "non-symmetric discrete matrices are not supported"}),
+               doc="NON: the whole matrix is given, column by column (it must still be "
+                   "symmetric for the modes)"),
         Block(Eq("SYME", "OUI"),
               Simple("CARA", TEXT, mandatory=True, into=ALL_CARAS,
                      doc="K_ stiffness, M_ mass, A_ damping; _T_ translations, _TR_ with "
                          "rotations; _D_ diagonal; _N on a node, _L on a 2-node cell"),
               *(_discret_block(caras, count, on_nodes)
                 for caras, count, on_nodes in DISCRET_CARAS)),
-        Block(Eq("SYME", "NON"), open=True),
+        Block(Eq("SYME", "NON"),
+              Simple("CARA", TEXT, mandatory=True, into=FULL_CARAS,
+                     doc="the non-diagonal kinds (a diagonal one is symmetric)"),
+              *(_discret_block(caras, count, on_nodes)
+                for caras, count, on_nodes in FULL_DISCRET_CARAS)),
         max=MANY, doc="discrete element matrices (one CARA per occurrence)"),
+    _section_factor("POUTRE", "beam sections (POU_D_E, POU_D_T), constant along each cell"),
+    _section_factor("BARRE", "bar sections (BARRE, 2D_BARRE): only the area is used"),
+    Factor("ORIENTATION", *cells(), *nodes(),
+           Simple("CARA", TEXT, mandatory=True,
+                  into=("VECT_Y", "ANGL_VRIL", "ANGL_NAUT", "VECT_X_Y", "GENE_TUYAU"),
+                  unsupported={"GENE_TUYAU": "pipe elements are not supported"},
+                  doc="ANGL_VRIL (roll, degrees) and VECT_Y on segments; ANGL_NAUT (3 angles, "
+                      "degrees) and VECT_X_Y on points or zero-length segments"),
+           Simple("VALE", REAL, mandatory=True, max=6),
+           Simple("PRECISION", REAL), Simple("CRITERE", TEXT, into=("RELATIF", "ABSOLU")),
+           max=MANY, rules=(UN_PARMI("MAILLE", "GROUP_MA", "NOEUD", "GROUP_NO"),),
+           doc="local frames of elements (nautical angles)"),
     *(Factor(name, max=MANY, open=True, unsupported=_ONLY_DISCRET) for name in _OTHER_ELEMENTS),
     Simple("GEOM_FIBRE", "gfibre", unsupported=_ONLY_DISCRET),
     result="cara_elem",
     rules=(AU_MOINS_UN("POUTRE", "BARRE", "COQUE", "CABLE", "DISCRET", "DISCRET_2D", "MASSIF",
                        "GRILLE", "MEMBRANE", "MULTIFIBRE", "RIGI_PARASOL"),
            EXCLUS("DISCRET", "DISCRET_2D")),
-    doc="Element characteristics; here the DISCRET matrices of DIS_T / DIS_TR elements.")
+    doc="Element characteristics: DISCRET matrices, POUTRE and BARRE sections, ORIENTATION.")
 
 # ----------------------------------------------------------------------------- AFFE_CHAR_MECA
 
-_ONLY_DDL_FORCE = "only DDL_IMPO and FORCE_NODALE loads are supported by Ressort"
+_ONLY_DDL_FORCE = "only DDL_IMPO, LIAISON_DDL and FORCE_NODALE loads are supported by Ressort"
 _OTHER_DOFS = ("GRX", "PRES", "PHI", "TEMP", "PRE1", "PRE2", "GONF", "H1X", "H1Y", "H1Z",
                "E1X", "E1Y", "E1Z", "LAGS_C", "GLIS")
 _MECHANICAL_DOFS = ("DX", "DY", "DZ", "DRX", "DRY", "DRZ")
 _OTHER_LOADS = ("PESANTEUR", "ROTATION", "DDL_POUTRE", "FACE_IMPO", "CHAMNO_IMPO",
-                "ARETE_IMPO", "LIAISON_DDL", "LIAISON_OBLIQUE", "LIAISON_GROUP",
+                "ARETE_IMPO", "LIAISON_OBLIQUE", "LIAISON_GROUP",
                 "LIAISON_MAIL", "LIAISON_CYCL", "LIAISON_SOLIDE", "LIAISON_ELEM",
                 "LIAISON_UNIF", "LIAISON_CHAMNO", "LIAISON_RBE3", "LIAISON_INTERF",
                 "FORCE_FACE", "FORCE_ARETE", "FORCE_CONTOUR", "FORCE_INTERNE", "PRE_SIGM",
@@ -209,10 +272,20 @@ AFFE_CHAR_MECA = Command(
         rules=(AU_MOINS_UN("GROUP_NO", "NOEUD"),
                AU_MOINS_UN("FX", "FY", "FZ", "MX", "MY", "MZ")),
         doc="nodal forces and moments"),
+    Factor(
+        "LIAISON_DDL",
+        Simple("GROUP_NO", "grno", max=MANY, doc="node groups, one node per DDL entry"),
+        Simple("NOEUD", "no", max=MANY, doc="nodes, one per DDL entry"),
+        Simple("DDL", TEXT, mandatory=True, max=MANY, doc="the component of each node"),
+        Simple("COEF_MULT", REAL, mandatory=True, max=MANY, doc="the coefficient of each"),
+        Simple("COEF_IMPO", REAL, mandatory=True, doc="the right-hand side"),
+        max=MANY, rules=(UN_PARMI("GROUP_NO", "NOEUD"),),
+        doc="linear relations Σ COEF_MULT · u(NOEUD, DDL) = COEF_IMPO"),
     *(Factor(name, max=MANY, open=True, unsupported=_ONLY_DDL_FORCE) for name in _OTHER_LOADS),
     info(),
     result="char_meca",
-    rules=(AU_MOINS_UN("EVOL_CHAR", "DDL_IMPO", "FORCE_NODALE", "VECT_ASSE", *_OTHER_LOADS),),
+    rules=(AU_MOINS_UN("EVOL_CHAR", "DDL_IMPO", "FORCE_NODALE", "VECT_ASSE", "LIAISON_DDL",
+                       *_OTHER_LOADS),),
     doc="Mechanical loads and boundary conditions: imposed dofs and nodal forces.")
 
 COMMANDS = (AFFE_MODELE, AFFE_CARA_ELEM, AFFE_CHAR_MECA)

@@ -1,6 +1,6 @@
 """CALC_MATR_ELEM, CALC_VECT_ELEM, NUME_DDL, ASSE_MATRICE, ASSE_VECTEUR, ASSEMBLAGE.
 
-Matrices are dense over the full dof numbering (see ``engine.concepts``); blocked dofs
+Matrices are sparse (CSR) over the full dof numbering (see ``engine.concepts``); blocked dofs
 stay in the numbering with their imposed value and are eliminated by the solvers. The
 reference code dualises them with Lagrange multipliers instead: the modes and every
 physical result are the same.
@@ -22,8 +22,9 @@ from __future__ import annotations
 from typing import Any
 
 import numpy as np
+import scipy.sparse
 
-from engine.commands import implements
+from engine.commands import implements, structure
 from engine.commands.model import MODELISATIONS, element_matrix, element_nodes
 from engine.commands.selection import (
     as_list,
@@ -40,12 +41,13 @@ from engine.concepts import (
     DofNumbering,
     ElementaryMatrices,
     ElementaryVectors,
+    MaterialField,
     Model,
     NodalField,
 )
 from engine.runtime import RunContext
 
-MATRIX_OPTIONS = {"RIGI_MECA": "K", "MASS_MECA": "M", "AMOR_MECA": "A"}
+MATRIX_OPTIONS = {"RIGI_MECA": "K", "MASS_MECA": "M", "AMOR_MECA": "A", "MASS_MECA_DIAG": "MD"}
 
 
 def _same_model(ctx: RunContext, model: Model, other: Model, what: str, path: str) -> None:
@@ -58,9 +60,15 @@ def _same_model(ctx: RunContext, model: Model, other: Model, what: str, path: st
 
 
 def elementary_matrices(option: str, model: Model, cara: CaraElem | None,
-                        loads: list[CharMeca], ctx: RunContext,
-                        command: str) -> ElementaryMatrices:
-    """Per element: its dofs and its global-frame matrix of the option's family."""
+                        loads: list[CharMeca], ctx: RunContext, command: str,
+                        materials: MaterialField | None = None,
+                        rayleigh_stiffness: bool = True) -> ElementaryMatrices:
+    """Per element: its dofs and its global-frame matrix of the option's family.
+
+    Discrete elements take their DISCRET matrix (MASS_MECA_DIAG: the same mass matrix,
+    as the reference does); beams and bars are computed from their section and material
+    (``rayleigh_stiffness``: AMOR_MECA includes AMOR_ALPHA·K).
+    """
     family = MATRIX_OPTIONS[require_choice(ctx, option, tuple(MATRIX_OPTIONS),
                                            keyword_path(command, keyword="OPTION"), "OPTION")]
     if cara is not None:
@@ -68,10 +76,18 @@ def elementary_matrices(option: str, model: Model, cara: CaraElem | None,
     for load in loads:
         _same_model(ctx, model, load.model, f"load {load.name or ''}".strip(),
                     keyword_path(command, "CHARGE"))
+    if materials is not None and materials.mesh is not model.mesh:
+        ctx.error("E-MODEL-MISMATCH", "CHAM_MATER is defined on another mesh",
+                  path=keyword_path(command, "CHAM_MATER"))
     per_element: dict[int, np.ndarray] = {}
+    discrete_family = "M" if family == "MD" else family
     for item in (cara.discrets if cara is not None else []):
-        if item.cara[0] == family:
-            per_element[item.element] = element_matrix(model, item)
+        if item.cara[0] == discrete_family:
+            per_element[item.element] = element_matrix(model, item, cara.angles)
+    structural = [i for i, (_, m) in enumerate(model.elements) if m not in structure.DISCRETES]
+    per_element.update(structure.structural_matrices(model, structural, family, cara,
+                                                     materials, ctx, command,
+                                                     rayleigh_stiffness))
     dofs, matrices = [], []
     for index, (_, modelisation) in enumerate(model.elements):
         components = MODELISATIONS[modelisation]
@@ -91,7 +107,9 @@ def elementary_matrices(option: str, model: Model, cara: CaraElem | None,
 @implements("CALC_MATR_ELEM")
 def calc_matr_elem(args: dict[str, Any], ctx: RunContext) -> ElementaryMatrices:
     return elementary_matrices(args["OPTION"], args["MODELE"], args.get("CARA_ELEM"),
-                               as_list(args.get("CHARGE")), ctx, "CALC_MATR_ELEM")
+                               as_list(args.get("CHARGE")), ctx, "CALC_MATR_ELEM",
+                               args.get("CHAM_MATER"),
+                               rayleigh_stiffness=args.get("RIGI_MECA") is not None)
 
 
 def elementary_vectors(loads: list[CharMeca], model: Model | None, ctx: RunContext,
@@ -134,7 +152,12 @@ def numbering(model: Model, loads: list[CharMeca], ctx: RunContext,
                          f"and to {value!r} by two loads; the last one holds", path=command)
             blocked[i] = True
             values[i] = value
-    return DofNumbering(model=model, dofs=dofs, blocked=blocked, imposed_values=values)
+    relations = [(np.array([position[(n, c)] for n, c, _ in terms], dtype=np.int64),
+                  np.array([a for _, _, a in terms]), value)
+                 for load in {id(load): load for load in loads}.values()
+                 for terms, value in load.relations]
+    return DofNumbering(model=model, dofs=dofs, blocked=blocked, imposed_values=values,
+                        relations=relations)
 
 
 @implements("NUME_DDL")
@@ -158,14 +181,27 @@ def nume_ddl(args: dict[str, Any], ctx: RunContext) -> DofNumbering:
 
 def assemble_matrix(elementary: list[ElementaryMatrices], dofs: DofNumbering,
                     ctx: RunContext, command: str) -> AssembledMatrix:
-    values = np.zeros((len(dofs.dofs), len(dofs.dofs)))
+    lookup = {d: i for i, d in enumerate(dofs.dofs)}
+    by_size: dict[int, tuple[list, list]] = {}
     for item in elementary:
         _same_model(ctx, dofs.model, item.model, "MATR_ELEM",
                     keyword_path(command, keyword="MATR_ELEM"))
         for element_dofs, matrix in zip(item.element_dofs, item.element_matrices, strict=True):
-            index = np.array([dofs.index(*d) for d in element_dofs], dtype=np.int64)
-            values[np.ix_(index, index)] += matrix
-    return AssembledMatrix(numbering=dofs, values=values, option=elementary[0].option)
+            indices, matrices = by_size.setdefault(len(element_dofs), ([], []))
+            indices.append([lookup[d] for d in element_dofs])
+            matrices.append(matrix)
+    rows, columns, entries = [np.zeros(0, dtype=np.int64)], [np.zeros(0, dtype=np.int64)], \
+        [np.zeros(0)]
+    for size, (indices, matrices) in by_size.items():  # one vectorised block per size
+        index = np.asarray(indices, dtype=np.int64).reshape(len(indices), size)
+        rows.append(np.repeat(index, size, axis=1).ravel())
+        columns.append(np.tile(index, (1, size)).ravel())
+        entries.append(np.asarray(matrices, dtype=np.float64).ravel())
+    size = len(dofs.dofs)
+    matrix = scipy.sparse.coo_matrix((np.concatenate(entries), (np.concatenate(rows),
+                                                                np.concatenate(columns))),
+                                     shape=(size, size)).tocsr()  # duplicates are summed
+    return AssembledMatrix(numbering=dofs, sparse=matrix, option=elementary[0].option)
 
 
 @implements("ASSE_MATRICE")
@@ -216,7 +252,8 @@ def assemblage(args: dict[str, Any], ctx: RunContext) -> dict[str, Any]:
         produced[output_name(given, ctx, "ASSEMBLAGE / NUME_DDL")] = dofs
     for i, occ in enumerate(args.get("MATR_ASSE", [])):
         where = keyword_path("ASSEMBLAGE", "MATR_ASSE", i)
-        elementary = elementary_matrices(occ["OPTION"], model, cara, loads, ctx, where)
+        elementary = elementary_matrices(occ["OPTION"], model, cara, loads, ctx, where,
+                                         args.get("CHAM_MATER"))
         store_output(produced, output_name(occ["MATRICE"], ctx, f"{where} / MATRICE"),
                      assemble_matrix([elementary], dofs, ctx, where), ctx, where)
     for i, occ in enumerate(args.get("VECT_ASSE", [])):
@@ -228,3 +265,29 @@ def assemblage(args: dict[str, Any], ctx: RunContext) -> dict[str, Any]:
         store_output(produced, output_name(occ["VECTEUR"], ctx, f"{where} / VECTEUR"),
                      assemble_vector(own, dofs, ctx, where), ctx, where)
     return produced
+
+
+@implements("COMB_MATR_ASSE")
+def comb_matr_asse(args: dict[str, Any], ctx: RunContext) -> AssembledMatrix:
+    """Σ c_i A_i entry by entry (elements.md §6.3). The blocked dofs stay those of the
+    numbering: the constraint rows the reference keeps in K − ω²M are the elimination's."""
+    terms = args.get("COMB_R", [])
+    if not terms:
+        ctx.error("E-NOT-SUPPORTED", "only real combinations (COMB_R) are supported",
+                  path="COMB_MATR_ASSE")
+    first: AssembledMatrix = terms[0]["MATR_ASSE"]
+    total = None
+    for i, occ in enumerate(terms):
+        matrix = occ["MATR_ASSE"]
+        where = keyword_path("COMB_MATR_ASSE", "COMB_R", i)
+        if not isinstance(matrix, AssembledMatrix):
+            ctx.error("E-NOT-SUPPORTED", "only real assembled matrices are combined",
+                      path=f"{where} / MATR_ASSE")
+        if matrix.numbering is not first.numbering and (
+                matrix.numbering.dofs != first.numbering.dofs
+                or not np.array_equal(matrix.numbering.blocked, first.numbering.blocked)):
+            ctx.error("E-COMB-NUMBERING", "the matrices have different dof numberings",
+                      path=f"{where} / MATR_ASSE", hint="assemble them with the same NUME_DDL")
+        term = float(occ["COEF_R"]) * matrix.sparse
+        total = term if total is None else total + term
+    return AssembledMatrix(numbering=first.numbering, sparse=total, option="COMB_R")
