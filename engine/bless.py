@@ -199,6 +199,8 @@ def _edit_for(place: _Written, outcome: TestOutcome, text: str,
     value = outcome.value
     if place.keyword.endswith("_K") and isinstance(outcome.extracted.get("value"), str):
         value = outcome.extracted["value"]  # a text test reports equal (1) or not (0)
+    if place.keyword.endswith("_I") and isinstance(value, float) and value.is_integer():
+        value = int(value)  # an integer test: written as an integer, whatever was read
     if isinstance(value, float) and not math.isfinite(value):
         return None, _note("W-BLESS-NOT-FINITE", node.span, (
             f"the computed value is {value}: not written"), None)
