@@ -9,7 +9,7 @@ STAMP  := $(VENV)/.installed
 $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
 	$(BIN)/python -m pip install --quiet --upgrade pip
-	$(BIN)/python -m pip install --quiet -e '.[test]'
+	$(BIN)/python -m pip install --quiet -e '.[test,cluster]'
 	$(BIN)/python -m engine.numerics.kernel
 	$(BIN)/python -m engine.numerics.schemes.driver
 	touch $(STAMP)
@@ -18,7 +18,7 @@ run: $(STAMP)
 	$(BIN)/ressort run decks/sdnd111a.export
 
 test: $(STAMP)
-	$(BIN)/ruff check engine tests bench
+	$(BIN)/ruff check engine tests bench docs
 	$(BIN)/python -m pytest -q
 
 bench: $(STAMP)

@@ -1,11 +1,13 @@
 """``ressort`` — the command line.
 
-    ressort check DECK... [--syntax-only] [--json]
+    ressort check DECK.comm|CASE.export... [--syntax-only] [--json] [--mesh FILE]
     ressort run DECK.comm [--mesh FILE] [--unit N=FILE]... [--out DIR] [--json] [--junit FILE]
                 [--time-limit SECONDS] [--max-output SIZE]
     ressort run CASE.export [...]
     ressort run A.export B.export ... [--junit FILE]     (a suite: the worst status wins)
+    ressort run A.export B.export ... --jobs N [--scheduler ADDRESS|local] [--case-timeout S]
     ressort upgrade DECK.comm [-o OUT] [--check]
+    ressort bless CASE... [--force] [--dry-run]          (write computed VALE_CALC)
 
 Exit statuses (also in README and --help): 0 ran and every test OK (check: all files
 fine); 1 ran and some test NOOK; 2 error in the user's input (syntax, catalog, runtime
@@ -64,6 +66,10 @@ def build_parser() -> argparse.ArgumentParser:
                        help="one JSON record per file on standard output")
     check.add_argument("--verbose", action="store_true",
                        help="also print notes (e.g. each dialect rewrite applied)")
+    check.add_argument("--mesh", type=Path, help="the mesh (unit 20) to check group and node "
+                       "names against (default: the .export's, or DECK.mail beside the deck)")
+    check.add_argument("--unit", action="append", default=[], metavar="N=FILE",
+                       help="attach FILE to logical unit N (repeatable)")
 
     _dialect_option(check)
 
@@ -79,6 +85,9 @@ def build_parser() -> argparse.ArgumentParser:
                      "(default: next to the deck)")
     run.add_argument("--json", action="store_true", help="print the run report as one JSON object")
     run.add_argument("--junit", type=Path, metavar="FILE", help="also write a JUnit XML report")
+    run.add_argument("--digits", type=_digits, metavar="N",
+                     help="show values in the test table with N significant digits "
+                          "(default: as many as it takes to tell them apart; 17: all)")
     run.add_argument("--time-limit", type=_seconds, metavar="SECONDS",
                      help="stop each deck cleanly after SECONDS (exit 124, results kept); "
                           "overrides the .export's 'P time_limit'")
@@ -92,6 +101,13 @@ def build_parser() -> argparse.ArgumentParser:
     run.add_argument("--verbose", action="store_true",
                      help="also print informational messages (step counts, defaults used)")
     _dialect_option(run)
+    from engine.suite import add_options as add_suite_options
+
+    add_suite_options(run)
+
+    from engine.bless import add_parser as add_bless_parser
+
+    add_bless_parser(sub, argparse.RawDescriptionHelpFormatter)
 
     upgrade = sub.add_parser("upgrade", help="rewrite a deck of an older syntax (1990s-2012) in "
                              "the modern one", epilog=EPILOG,
@@ -108,6 +124,14 @@ def build_parser() -> argparse.ArgumentParser:
 
     add_plot(sub)
     return parser
+
+
+def _digits(text: str) -> int:
+    """``--digits N``: 1 to 17 significant digits (17 spell any double exactly)."""
+    if not text.isdigit() or not 1 <= int(text) <= 17:
+        raise argparse.ArgumentTypeError(f"expected a number of digits from 1 to 17, "
+                                         f"got '{text}'")
+    return int(text)
 
 
 def _dialect_option(parser: argparse.ArgumentParser) -> None:
@@ -191,6 +215,10 @@ def _main(argv: list[str] | None) -> int:
             from engine.plot import plot_command
 
             return plot_command(args)
+        if args.action == "bless":
+            from engine.bless import bless_command
+
+            return bless_command(args, colour)
         if args.action == "upgrade":
             from engine.dialects.command import upgrade_command
 
@@ -240,9 +268,11 @@ def _check(args: argparse.Namespace, colour: bool) -> int:
 
     all_ok = True
     dialect = _dialect(args)
-    for path in args.decks:
+    for argument in args.decks:
+        path, units = input_units(args, argument)  # an .export: its deck, with its mesh
         result = check_deck(path, syntax_only=args.syntax_only,
-                            strict_dialect=args.dialect == "modern", dialect=dialect)
+                            strict_dialect=args.dialect == "modern", dialect=dialect,
+                            units=units)
         all_ok &= result.ok
         if args.json:
             print(json.dumps({"path": str(path), "ok": result.ok,
@@ -323,6 +353,26 @@ def _case(args: argparse.Namespace, deck: Path) -> _Case:
     return case
 
 
+def input_units(args: argparse.Namespace, argument: Path) -> tuple[Path, dict[int, Path]]:
+    """The deck a ``.comm`` or ``.export`` argument names and the files its units read
+    (the mesh…), for the commands that read a case without running it as ``run`` does
+    (``check``, ``bless``): no result file is emptied or checked here."""
+    case = read_case(args, argument)
+    return case.deck, {unit: path for unit, path in case.units.items()
+                       if unit not in case.fresh}
+
+
+def read_case(args: argparse.Namespace, argument: Path) -> _Case:
+    """``_case`` for the actions whose options are fewer than ``run``'s."""
+    return _case(argparse.Namespace(**{"time_limit": None, "mesh": None, "unit": [],
+                                       **vars(args)}), argument)
+
+
+def dialect_of(args: argparse.Namespace, case: _Case):
+    """The DialectOptions a run of ``case`` uses (--python, --era, the .export's version)."""
+    return _dialect(args, case.version)
+
+
 def _export_time_limit(text: str | None, export: Path) -> float | None:
     """``P time_limit`` in seconds (the reference's unit); absent or 0: no limit."""
     if not text:
@@ -367,6 +417,10 @@ def _run(args: argparse.Namespace, colour: bool) -> int:
                                    hint="run the decks of a suite from their .export files"))
     if args.junit is not None:
         output_paths.refuse_unwritable({"JUnit report": (args.junit, None)})
+    from engine import suite
+
+    if suite.wanted(args):  # parallel processes, here or on a Dask cluster
+        return suite.run_suite(args, colour)
     runs = []
     taken: set[Path] = set()  # results files of the suite so far: each run gets its own
     for deck_argument in args.decks:
@@ -473,7 +527,8 @@ def _execute(case: _Case, results_path: Path, args: argparse.Namespace, colour: 
         for diagnostic in errors:
             print(render(diagnostic, sources, colour=colour), file=sys.stderr)
         if result.tests:
-            print(report.format_test_report(result.tests, colour=colour))
+            print(report.format_test_report(result.tests, colour=colour,
+                                            digits=getattr(args, "digits", None)))
         reading = report.format_reading(report.reading_summary(
             result.check.diagnostics + result.messages))
         if reading and not args.quiet:

@@ -56,11 +56,14 @@ def deep_stack():
 
 
 def check_deck(path: Path, syntax_only: bool = False, strict_dialect: bool = False,
-               dialect: DialectOptions | None = None) -> CheckResult:
+               dialect: DialectOptions | None = None,
+               units: dict[int, Path] | None = None) -> CheckResult:
     """Parse (and unless ``syntax_only``, rewrite and validate) one deck.
 
     ``strict_dialect`` refuses older syntax instead of rewriting it (``--dialect modern``);
     ``dialect`` says which Python the deck is read as and, optionally, its era.
+    With ``units`` (the files attached to logical units), the names of groups, cells and
+    nodes are also checked against the mesh the deck reads (engine.interpreter.meshcheck).
     """
     with deep_stack():
         return _check_deck(path, syntax_only, strict_dialect, dialect)
@@ -87,6 +90,10 @@ def _check_deck(path: Path, syntax_only: bool, strict_dialect: bool,
     diagnostics += unsupported_constructs(module)
     diagnostics += catalog.validate(module)
     diagnostics += _deck_start(module, str(path))
+    if units and not any(d.is_error for d in diagnostics):
+        from engine.interpreter.meshcheck import check_with_mesh
+
+        diagnostics += check_with_mesh(module, units)
     diagnostics.sort(key=lambda d: (d.span.line, d.span.col) if d.span else (0, 0))
     return CheckResult(path, source, module, diagnostics)
 
@@ -157,7 +164,7 @@ def run_deck(path: Path, units: dict[int, Path], results_path: Path,
     time_limit = (options or {}).get("time_limit")
     deadline = time.monotonic() + float(time_limit) if time_limit is not None else None
     checked = check_deck(path, strict_dialect=bool((options or {}).get("strict_dialect")),
-                         dialect=dialect_options(options))
+                         dialect=dialect_options(options), units=units)
     if not checked.ok:
         return RunResult(checked, "error", [], [], [], None, time.perf_counter() - started)
     assert checked.module is not None and checked.source is not None
