@@ -24,6 +24,7 @@ every helper call cost more than the arithmetic of a small time step.
 
 from __future__ import annotations
 
+import hashlib
 import importlib
 import os
 import sys
@@ -49,9 +50,50 @@ def interpreted_by_environment() -> bool:
 # ``error_model='numpy'``: a division by zero gives inf/NaN (which the time loop
 # reports as ``STATUS_NON_FINITE``) instead of raising, exactly as the twin's numpy
 # scalars do.
-# numba's on-disk cache key ignores these options: after changing them, delete the
-# cached ``*.nbi``/``*.nbc`` files in ``engine/numerics/__pycache__``.
+# These options, like every numerics source file, are part of the on-disk cache's
+# folder name (``_cache_folder``): changing any of them compiles afresh.
 KERNEL_OPTIONS = {"_nrt": False, "error_model": "numpy"}
+
+
+_cache_configured = False
+
+
+def _cache_folder(numba_version: str) -> str:
+    """A cache folder named after a digest of every numerics source file, the numba
+    version and the kernel options.
+
+    numba keys a cached function on its own file's time stamp and size only: a change in
+    a module the kernel reads at compile time (the column numbers of ``layout.py``, a
+    helper of ``forces.py``) would otherwise leave a stale compiled kernel that disagrees
+    with its plain-Python twin. Under a folder of its own per version of the sources, an
+    edited, merged or upgraded tree always compiles afresh.
+    """
+    digest = hashlib.sha256(f"{numba_version}|{sorted(KERNEL_OPTIONS.items())}".encode())
+    here = Path(__file__).resolve().parent
+    for source in sorted(here.rglob("*.py")):
+        digest.update(str(source.relative_to(here)).encode())
+        digest.update(source.read_bytes())
+    name = f"numba-{digest.hexdigest()[:20]}"
+    user_cache = Path(os.environ.get("XDG_CACHE_HOME") or Path.home() / ".cache")
+    for folder in (here / "__pycache__" / name, user_cache / "ressort" / name):
+        try:
+            folder.mkdir(parents=True, exist_ok=True)
+        except OSError:
+            continue
+        if os.access(folder, os.W_OK):
+            return str(folder)
+    return ""  # nowhere writable: numba's own choice (or no cache, see _compile)
+
+
+def _configure_cache(numba: Any) -> None:
+    global _cache_configured
+    if _cache_configured:
+        return
+    _cache_configured = True
+    if not numba.config.CACHE_DIR:  # a user's NUMBA_CACHE_DIR is theirs to manage
+        folder = _cache_folder(numba.__version__)
+        if folder:
+            numba.config.CACHE_DIR = folder
 
 
 def _compile(function: F, options: dict[str, Any]) -> F:
@@ -59,6 +101,7 @@ def _compile(function: F, options: dict[str, Any]) -> F:
         import numba
     except ImportError:  # pragma: no cover - numba is a declared dependency
         return function
+    _configure_cache(numba)
     for attempt in (options, {k: v for k, v in options.items() if k != "_nrt"}):
         try:
             return numba.njit(cache=True, **attempt)(function)
