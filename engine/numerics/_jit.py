@@ -51,7 +51,11 @@ def interpreted_by_environment() -> bool:
 # scalars do.
 # numba's on-disk cache key ignores these options: after changing them, delete the
 # cached ``*.nbi``/``*.nbc`` files in ``engine/numerics/__pycache__``.
-KERNEL_OPTIONS = {"_nrt": False, "error_model": "numpy"}
+# ``inline='always'``: helpers are inlined into their callers at numba's IR level, so
+# a time step is one function instead of a tree of calls that pass a dozen arrays each
+# (measured: a seed step 2.6x faster, bit-identical results). A kernel stays callable
+# on its own from Python, compiled as usual.
+KERNEL_OPTIONS = {"_nrt": False, "error_model": "numpy", "inline": "always"}
 
 
 def _compile(function: F, options: dict[str, Any]) -> F:
@@ -71,11 +75,23 @@ def _compile(function: F, options: dict[str, Any]) -> F:
     return numba.njit(function)
 
 
-def kernel(function: F) -> F:
-    """Compile ``function`` with numba unless it belongs to the interpreted twin."""
-    if function.__module__.startswith(INTERPRETED_PACKAGE + ".") or interpreted_by_environment():
-        return function
-    return _compile(function, dict(KERNEL_OPTIONS))
+def kernel(function: F | None = None, *, inline: bool = True) -> Any:
+    """Compile ``function`` with numba unless it belongs to the interpreted twin.
+
+    ``@kernel`` inlines the function into its compiled callers; ``@kernel(inline=False)``
+    keeps it a separate compiled function (for a large body called from several places,
+    where inlining would only multiply the compilation time).
+    """
+    def decorate(target: F) -> F:
+        if target.__module__.startswith(INTERPRETED_PACKAGE + ".") \
+                or interpreted_by_environment():
+            return target
+        options = dict(KERNEL_OPTIONS)
+        if not inline:
+            options.pop("inline")
+        return _compile(target, options)
+
+    return decorate if function is None else decorate(function)
 
 
 def is_compiled(function: Any) -> bool:

@@ -128,7 +128,7 @@ def accelerations(full, modal_diag, modal_full, q, v, r, mass, work, a_out):
         a_out[j] = total
 
 
-@kernel
+@kernel(inline=False)
 def evaluate(full, modal_diag, modal_full, choc_flags, choc_params, choc_modes,
              choc_geometry, added_mass_shape, q, v, a, fext, state, trial, r, mass, kin,
              choc_out, work, a_out):
