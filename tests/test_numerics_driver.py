@@ -209,3 +209,36 @@ def test_compiled_division_by_zero_does_not_raise_like_the_twin():
     with np.errstate(divide="ignore", invalid="ignore"):
         assert np.isnan(twin.fluid_force(np.float64(0.0), 1.0, 1.0, 1.0, 1.0, 0.0, 0.0))
     assert np.isnan(fluid_force(0.0, 1.0, 1.0, 1.0, 1.0, 0.0, 0.0))
+
+
+def _full_but_diagonal_problem(n: int = 6, steps: int = 300) -> TransientProblem:
+    omega2 = (2.0 * np.pi * np.linspace(3.0, 40.0, n)) ** 2
+    masses = np.linspace(1.0, 3.0, n)
+    wall = Choc("PLAN_Y", phi1=np.vstack([np.zeros(n), np.linspace(1.0, -0.5, n), np.zeros(n)]),
+                frame=np.eye(3), x1=np.zeros(3), jeu=0.002, rigi_nor=1e5, amor_nor=3.0)
+    return TransientProblem(np.diag(masses), np.diag(omega2 * masses),
+                            np.diag(0.04 * np.sqrt(omega2) * masses), 0.0, 2e-4, steps,
+                            archive_every=1, chocs=[wall],
+                            excitations=[Excitation(np.linspace(-1.0, 2.0, n), coef=40.0)],
+                            v0=np.linspace(0.3, -0.1, n))
+
+
+def test_full_matrices_that_are_diagonal_take_the_diagonal_path():
+    from engine.numerics.problem import pack
+
+    assert pack(_full_but_diagonal_problem()).full == L.MATRICES_FULL_DIAGONAL
+    coupled = TransientProblem(M_FULL, K_FULL, C_FULL, 0.0, 1e-3, 5)
+    assert pack(coupled).full == L.MATRICES_FULL
+
+
+@pytest.mark.parametrize("interpreted", [False, True])
+def test_the_diagonal_path_gives_the_full_path_numbers_bit_for_bit(monkeypatch, interpreted):
+    from engine.numerics import driver
+    from engine.numerics.problem import pack
+
+    fast = run_in_memory(_full_but_diagonal_problem(), interpreted=interpreted)
+    monkeypatch.setattr(driver, "pack", lambda p: pack(p)._replace(full=L.MATRICES_FULL))
+    slow = run_in_memory(_full_but_diagonal_problem(), interpreted=interpreted)
+    assert fast.choc[:, 0, L.O_FORCE_NORMAL].max() > 0.0  # the wall is hit
+    for name in ("q", "v", "a", "choc"):
+        assert np.array_equal(getattr(fast, name), getattr(slow, name)), name

@@ -45,6 +45,9 @@ E_RIGHT = 4  # PROL_DROITE code
 N_EXC = 5
 
 # ---------------------------------------------------------------- modal arrays
+MATRICES_DIAGONAL = 0  # ``full``: diagonal storage (modal_diag only)
+MATRICES_FULL = 1  # full (PLEIN) matrices with off-diagonal terms: modal_full, n² per solve
+MATRICES_FULL_DIAGONAL = 2  # full storage whose M⁻¹, K, C are in fact diagonal: O(n) per solve
 M_MASS = 0  # modal_diag rows: mass, stiffness, damping; modal_full: inverse mass, K, C
 M_STIFFNESS = 1
 M_DAMPING = 2

@@ -144,7 +144,7 @@ class TransientProblem:
 class KernelData(NamedTuple):
     """Everything the kernels read, in the order of ``reference.advance``'s arguments."""
 
-    full: int  # 1 for full (PLEIN) matrices
+    full: int  # layout.MATRICES_*: diagonal storage, full (PLEIN), full but diagonal
     modal_diag: np.ndarray  # (3, n): mass, stiffness, damping (diagonals)
     modal_full: np.ndarray  # (3, n, n): inverse mass, stiffness, damping; (3, 0, 0) if diag
     exc_table: np.ndarray  # (ne, N_EXC) int64: kind, start, stop, left, right
@@ -163,6 +163,13 @@ class KernelData(NamedTuple):
     archive_every: int
     nmax_iter: int
     resi_rela: float
+
+
+def _all_diagonal(matrices: np.ndarray) -> bool:
+    """True when every (n, n) matrix of the stack has only zeros off its diagonal."""
+    n = matrices.shape[1]
+    off = ~np.eye(n, dtype=bool)
+    return not np.any(matrices[:, off])
 
 
 def _vector(value, n: int, what: str) -> np.ndarray:
@@ -301,6 +308,8 @@ def pack(problem: TransientProblem) -> KernelData:
         damping = _matrix(problem.damping, n, "damping")
         modal_full = np.ascontiguousarray(np.stack([m_inv, stiffness, damping]))
         modal_diag = np.stack([np.diag(mass), np.diag(stiffness), np.diag(damping)])
+        if _all_diagonal(modal_full):
+            full = L.MATRICES_FULL_DIAGONAL  # same numbers, O(n) instead of n² per solve
     else:
         modal_diag = np.stack([_vector(problem.mass, n, "mass"),
                                _vector(problem.stiffness, n, "stiffness"),

@@ -110,10 +110,20 @@ def accelerations(full, modal_diag, modal_full, q, v, r, mass, work, a_out):
     """Solve the equation of motion for the accelerations, given the right-hand side
     ``r`` (external + choc forces) and the (possibly added-mass modified) masses."""
     n = q.shape[0]
-    if full == 0:
+    if full == L.MATRICES_DIAGONAL:
         for j in range(n):
             a_out[j] = ((r[j] - modal_diag[L.M_DAMPING, j] * v[j]
                          - modal_diag[L.M_STIFFNESS, j] * q[j]) / mass[j])
+        return
+    if full == L.MATRICES_FULL_DIAGONAL:
+        # the full formula below with its zero terms left out: subtracting or adding an
+        # exact zero leaves a finite sum unchanged, and the leading ``0.0 +`` is what the
+        # product sum starts from, so the result is the full path's, bit for bit
+        for j in range(n):
+            total = r[j] - (modal_full[L.M_DAMPING, j, j] * v[j]
+                            + modal_full[L.M_STIFFNESS, j, j] * q[j])
+            work[j] = total
+            a_out[j] = 0.0 + modal_full[L.M_MASS, j, j] * total
         return
     for j in range(n):
         total = r[j]
