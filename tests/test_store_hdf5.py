@@ -243,6 +243,7 @@ def test_tests_and_messages_tables(tmp_path):
     store.add_test(outcome(True, 14, value=7, expected=7, error=0.0))
     store.add_message(Diagnostic("W-SOMETHING", "be careful", Span.point("case.comm", 3, 5),
                                  hint="a hint", severity="warning", path="DYNA_VIBRA / CHOC[1]"))
+    store.commit(force=True)  # what the interpreter does after a command (every 0.5 s)
     with h5py.File(path, "r", locking=False) as f:  # readable before close
         tests = f["tests"]
         assert tests.attrs["rows"] == 3
@@ -311,3 +312,49 @@ def test_object_arrays_are_refused_with_a_clear_message(tmp_path):
 
     with ResultsStore(tmp_path / "r.h5") as store, pytest.raises(TypeError, match="ragged"):
         store.put("R", Ragged())
+
+
+def test_test_rows_are_written_together_at_commit(tmp_path):
+    path = tmp_path / "r.h5"
+    store = ResultsStore(path, commit_seconds=0.0)
+    for line in range(40):
+        store.add_test(outcome(line % 3 != 0, line))
+    with h5py.File(path, "r", locking=False) as f:
+        assert f["tests"].attrs["rows"] == 0  # queued: the command has not ended yet
+    store.commit()
+    with h5py.File(path, "r", locking=False) as f:  # on disk while the run goes on
+        assert f["tests"].attrs["rows"] == 40
+        assert f["tests/line"][:].tolist() == list(range(40))
+        assert list(f["tests/verdict"].asstr()[:3]) == ["NOOK", "OK", "OK"]
+    store.add_test(outcome(True, 99))
+    assert [r["line"] for r in store.tests()][-2:] == [39, 99]  # the live reader sees it
+    store.close("nook")
+    with open_results(path) as reader:
+        assert len(reader.tests()) == 41
+
+
+def test_a_test_comparison_costs_well_under_a_millisecond(tmp_path):
+    import time
+
+    store = ResultsStore(tmp_path / "r.h5", commit_seconds=0.0)
+    started = time.process_time()
+    for line in range(500):
+        store.add_test(outcome(True, line))
+        if line % 50 == 49:
+            store.commit()  # a batch every 50 comparisons, written at once
+    per_comparison = (time.process_time() - started) / 500
+    store.close("ok")
+    assert per_comparison < 1e-3  # typically ~0.02 ms; was ~9 ms with a flush per row
+
+
+def test_test_rows_wait_for_the_commit_interval_but_never_for_the_end(tmp_path):
+    path = tmp_path / "r.h5"
+    store = ResultsStore(path, commit_seconds=3600.0)
+    store.add_test(outcome(True, 1))
+    store.commit()
+    with h5py.File(path, "r", locking=False) as f:
+        assert f["tests"].attrs["rows"] == 0  # within the interval: still queued
+    store.add_test(outcome(False, 2))
+    store.close("nook")  # the end of the run writes everything
+    with open_results(path) as reader:
+        assert [r["line"] for r in reader.tests()] == [1, 2]

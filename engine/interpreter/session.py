@@ -286,6 +286,8 @@ class Session:
             self.on_command(CommandEvent(name, node.span, 0.0, target, finished=False))
         started = time.perf_counter()
         result = implementation(arguments, self.ctx)
+        if self.ctx.store is not None:
+            self.ctx.store.commit()  # the command's test comparisons, written together
         seconds = time.perf_counter() - started
         produced = self._publish(name, node, target, result)
         event = CommandEvent(name, node.span, seconds, produced)

@@ -16,7 +16,8 @@ from __future__ import annotations
 import dataclasses
 import hashlib
 import json
-from collections.abc import Iterator, Mapping
+import time
+from collections.abc import Callable, Iterator, Mapping
 from datetime import UTC, datetime
 from pathlib import Path
 from typing import Any
@@ -258,6 +259,7 @@ class StreamWriter:
             dataset[start:stop] = block
         self.rows = stop
         self._group.attrs["rows"] = stop  # rows are committed once every column holds them
+        self._store._forget(self.name)
         self._store._flush()
 
     def attrs(self, values: Mapping[str, Any]) -> None:
@@ -266,6 +268,7 @@ class StreamWriter:
             if key in RESERVED_ATTRS:
                 raise ValueError(f"attribute '{key}' is reserved by the store")
         _write_attrs(self._group, values)
+        self._store._forget(self.name)
         self._store._flush()
 
     def close(self, complete: bool = True) -> None:
@@ -275,6 +278,7 @@ class StreamWriter:
         self.closed = True
         if self._group.id.valid:
             self._group.attrs["complete"] = bool(complete)
+            self._store._forget(self.name)
             self._store._flush()
         self._store._streams.pop(self.name, None)
 
@@ -293,11 +297,15 @@ class ResultsStore(_Reading):
     """
 
     def __init__(self, path: Path | str, *, deck_path: Path | str | None = None,
-                 deck_sha256: str | None = None, engine_version: str | None = None):
+                 deck_sha256: str | None = None, engine_version: str | None = None,
+                 commit_seconds: float = 0.5):
         self.path = Path(path)
+        self.commit_seconds = commit_seconds
+        self._tests_written = time.monotonic()
         # no file lock: readers (``open_results``, plain h5py) may look while the run goes on
         self._file = h5py.File(self.path, "w", track_order=True, locking=False)
         self._streams: dict[str, StreamWriter] = {}
+        self._reads: dict[str, dict[Any, Any]] = {}  # what was read back, per concept
         self._tests = _Table(self._file.create_group(TESTS, track_order=True), TEST_COLUMNS)
         self._messages = _Table(self._file.create_group(MESSAGES, track_order=True),
                                 MESSAGE_COLUMNS)
@@ -323,9 +331,51 @@ class ResultsStore(_Reading):
         return not self._file.id.valid
 
     def _flush(self) -> None:
+        self._messages.write_pending()
         self._file.flush()
 
+    def commit(self, *, force: bool = False) -> None:
+        """Write and flush the queued test comparisons once ``commit_seconds`` have
+        passed since they were last written (or with ``force``).
+
+        The interpreter calls this after every command: comparisons reach the file in
+        batches, at most ``commit_seconds`` after they were made, and all of them when
+        the run ends, however it ends (a SIGKILL loses at most that last interval).
+        Writing the 17 columns of /tests costs about 1 ms per batch: per comparison,
+        as TEST_RESU used to do, that was most of the time a comparison took.
+        """
+        if not self._tests.pending:
+            return
+        if force or time.monotonic() - self._tests_written >= self.commit_seconds:
+            self._tests.write_pending()
+            self._tests_written = time.monotonic()
+            self._flush()
+
+    def tests(self) -> list[dict[str, Any]]:
+        self.commit(force=True)
+        return super().tests()
+
     # ------------------------------------------------------------------ concepts
+
+    def _forget(self, name: str) -> None:
+        """Drop what was read of ``name``: it is being rewritten or extended."""
+        self._reads.pop(name, None)
+
+    def get(self, name: str) -> StoredConcept:
+        """As the reader's ``get``; kept until the concept is written again (reading a
+        group's attributes costs about a millisecond, TEST_RESU asks once per occurrence)."""
+        reads = self._reads.setdefault(name, {})
+        if "concept" not in reads:
+            reads["concept"] = super().get(name)
+        return reads["concept"]
+
+    def memo(self, name: str, key: Any, build: Callable[[], Any]) -> Any:
+        """``build()`` once per ``key`` for as long as ``name`` is not written again
+        (``views.read_back`` keeps the arrays it read back from the file here)."""
+        reads = self._reads.setdefault(name, {})
+        if key not in reads:
+            reads[key] = build()
+        return reads[key]
 
     def _fresh_group(self, name: str, type_name: str, command: str,
                      span: Span | str | None, streamed: bool) -> h5py.Group:
@@ -337,6 +387,7 @@ class ResultsStore(_Reading):
         concepts = self._file[CONCEPTS]
         if name in concepts:
             del concepts[name]
+        self._forget(name)
         group = concepts.create_group(name, track_order=True)
         group.attrs["type"] = type_name
         group.attrs["command"] = command
@@ -359,6 +410,7 @@ class ResultsStore(_Reading):
         for key, value in stored.arrays.items():
             _write_value(group, key, value)
         group.attrs["complete"] = True
+        self._forget(name)
         self._flush()
 
     def open_stream(self, name: str, type_name: str, attrs: Mapping[str, Any],
@@ -391,7 +443,7 @@ class ResultsStore(_Reading):
     # ------------------------------------------------------------------ tests and messages
 
     def add_test(self, outcome: TestOutcome) -> None:
-        """Append one comparison to /tests (flushed at once)."""
+        """Queue one comparison for /tests (written by ``commit``, at the command's end)."""
         span = outcome.span
         value_type = _value_type(outcome.value, outcome.expected)
         self._tests.append({
@@ -415,7 +467,6 @@ class ResultsStore(_Reading):
         })
         if not outcome.ok:
             self.nook_count += 1
-        self._flush()
 
     def add_message(self, diagnostic: Diagnostic) -> None:
         """Append one warning or error to /messages (flushed at once)."""
@@ -442,6 +493,7 @@ class ResultsStore(_Reading):
             raise ValueError(f"status must be one of {FINAL_STATUSES}, not {status!r}")
         for stream in list(self._streams.values()):
             stream.close(complete=False)
+        self._tests.write_pending()
         self._file.attrs["finished"] = _now()
         # attributes are limited to 64 KiB; the full text stays in /messages
         self._file.attrs["error"] = _text(error or "")[:_MAX_ERROR_CHARS]
@@ -469,7 +521,12 @@ class ResultsStore(_Reading):
 
 
 class _Table:
-    """A growing table stored as one 1-D dataset per column plus a ``rows`` attribute."""
+    """A growing table stored as one 1-D dataset per column plus a ``rows`` attribute.
+
+    Rows are collected in memory and written together by ``write_pending``: one resize
+    and one write per column for a whole batch, instead of per row (measured: ~9 ms per
+    TEST_RESU comparison when every row resized 17 datasets and flushed the file).
+    """
 
     def __init__(self, group: h5py.Group, columns: tuple[tuple[str, Any], ...]):
         self._group = group
@@ -479,17 +536,35 @@ class _Table:
         for column, dtype in columns:
             group.create_dataset(column, shape=(0,), maxshape=(None,), chunks=(256,),
                                  dtype=dtype)
+        self._datasets = [(group[column], dtype) for column, dtype in columns]
         self.rows = 0
+        self._pending: list[dict[str, Any]] = []
 
     def append(self, row: dict[str, Any]) -> None:
-        stop = self.rows + 1
-        for column, _ in self._columns:
-            dataset = self._group[column]
+        """Queue one row; it reaches the file at the next ``write_pending``."""
+        self._pending.append(row)
+
+    @property
+    def pending(self) -> bool:
+        return bool(self._pending)
+
+    def write_pending(self) -> None:
+        """Write the queued rows, then the ``rows`` attribute (rows are committed once
+        every column holds them)."""
+        if not self._pending:
+            return
+        start, stop = self.rows, self.rows + len(self._pending)
+        for (column, _), (dataset, dtype) in zip(self._columns, self._datasets, strict=True):
+            values = [row[column] for row in self._pending]
+            if dtype is _STR:
+                block = np.array([_text(v) for v in values], dtype=object)
+            else:
+                block = np.array(values, dtype=dtype)
             dataset.resize(stop, axis=0)
-            value = row[column]
-            dataset[self.rows] = _text(value) if isinstance(value, str) else value
+            dataset[start:stop] = block
         self.rows = stop
         self._group.attrs["rows"] = stop
+        self._pending.clear()
 
 
 def _table_rows(group: h5py.Group) -> list[dict[str, Any]]:

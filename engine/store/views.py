@@ -24,7 +24,21 @@ from engine.concepts import (
 
 
 def read_back(concept: Any, store: Any) -> Any:
-    """``concept`` with its tested arrays replaced by the stored ones."""
+    """``concept`` with its tested arrays replaced by the stored ones.
+
+    Read once per concept and kept by the store until that concept is written again
+    (``ResultsStore.memo``): a TEST_RESU of many occurrences reads the file once.
+    """
+    memo = getattr(store, "memo", None)
+    name = getattr(concept, "name", None)
+    if memo is None or not isinstance(concept, Concept) or not name:
+        return _read_back(concept, store)
+    kept, view = memo(name, ("view", id(concept)),
+                      lambda: (concept, _read_back(concept, store)))
+    return view if kept is concept else _read_back(concept, store)
+
+
+def _read_back(concept: Any, store: Any) -> Any:
     view = _stored_view(concept, store)
     if view is not concept:
         view.name = concept.name
