@@ -1,11 +1,15 @@
-"""Parse speed on a realistic 10 000-line deck (generated here, our own text).
+"""Parse speed on a realistic 100 000-line deck (generated here, our own text), side by
+side with Python's own ``ast.parse`` of the same text.
 
-Run: ``python bench/parse_bench.py [lines]``. Prints the best of a few runs and the rate
-in lines per second. Not a test: the figure depends on the machine.
+Run: ``python bench/parse_bench.py [lines]``. Our parser and ``ast.parse`` are timed in
+turns (CPU time, best of 3 each); prints both, the rate in lines per second and the
+ratio (target: at most 2x ``ast.parse``). Not a test: the figure depends on the machine.
 """
 
 from __future__ import annotations
 
+import ast as python_ast
+import gc
 import sys
 import time
 
@@ -68,23 +72,36 @@ def make_deck(lines: int) -> str:
     return "".join(parts)
 
 
+TARGET = 2.0
+
+
 def main() -> None:
-    lines = int(sys.argv[1]) if len(sys.argv) > 1 else 10_000
+    lines = int(sys.argv[1]) if len(sys.argv) > 1 else 100_000
     deck = make_deck(lines)
     actual = deck.count("\n")
     start = time.perf_counter()
     parse("x = 1\n")  # grammar load, not part of the figure
     load = time.perf_counter() - start
-    best = best_cpu = float("inf")
-    for _ in range(5):
-        start, start_cpu = time.perf_counter(), time.process_time()
+    ours = theirs = float("inf")
+    statements = 0
+    for _ in range(3):  # interleaved: both see the same machine load
+        start = time.process_time()
         module = parse(deck, "bench.comm")
-        best = min(best, time.perf_counter() - start)
-        best_cpu = min(best_cpu, time.process_time() - start_cpu)
+        ours = min(ours, time.process_time() - start)
+        statements = len(module.body)
+        del module
+        gc.collect()
+        start = time.process_time()
+        python_ast.parse(deck, "bench.comm")
+        theirs = min(theirs, time.process_time() - start)
+        gc.collect()
+    ratio = ours / theirs
+    verdict = "meets" if ratio <= TARGET else "does NOT meet"
     print(f"grammar load: {load * 1000:.0f} ms")
-    print(f"{actual} lines, {len(deck)} characters, {len(module.body)} statements")
-    print(f"best of 5: {best * 1000:.0f} ms wall, {best_cpu * 1000:.0f} ms CPU "
-          f"({actual / best:,.0f} lines/s)")
+    print(f"{actual} lines, {len(deck)} characters, {statements} statements")
+    print(f"ours: {ours * 1000:.0f} ms CPU ({actual / ours:,.0f} lines/s); "
+          f"ast.parse: {theirs * 1000:.0f} ms CPU; ratio {ratio:.2f}x — {verdict} the "
+          f"target (at most {TARGET:.0f}x)")
 
 
 if __name__ == "__main__":

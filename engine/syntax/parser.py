@@ -14,6 +14,14 @@ builder (``build.py``) as its transformer, so the concrete tree is never built. 
 grammar analysis is cached on disk (in the user's cache folder): it costs more than
 parsing a long deck. Set RESSORT_NO_GRAMMAR_CACHE=1 to turn the cache off.
 Nothing from Lark leaves this package: every failure becomes a Diagnostic.
+
+Lark's own LALR loop is generic (one method call per token, a hashed ``Rule`` object
+per reduction, a callback even for the dozens of single-child reductions an
+expression climbs through); ``_Driver`` runs the same parse table and the same
+callbacks in a tighter loop, and leaves out the single-child reductions whose callback
+would return its child unchanged: same AST, about twice as fast. On a syntax error it
+gives up and the deck is parsed again by Lark's loop, whose exception the diagnostics
+(``errors.py``) know how to read.
 """
 
 from __future__ import annotations
@@ -30,6 +38,8 @@ import lark
 from lark import Lark
 from lark.exceptions import UnexpectedInput
 from lark.lexer import PatternStr
+from lark.parse_tree_builder import ChildFilter, ExpandSingleChild
+from lark.parsers.lalr_analysis import Shift
 
 from engine.diagnostics import DeckError, Diagnostic, Span
 from engine.syntax import ast
@@ -46,6 +56,119 @@ __all__ = ["parse", "parse_file", "parse_expression"]
 _NO_CACHE_VARIABLE = "RESSORT_NO_GRAMMAR_CACHE"
 
 
+class _NoAction(Exception):
+    """The driver met a token the table has no action for (a syntax error)."""
+
+
+def _passes_its_child_through(size: int, callback) -> bool:
+    """True for a one-symbol rule whose callback returns that symbol's value unchanged
+    (an inlined ``?rule`` alternative, possibly behind a filter that keeps its child)."""
+    if size != 1:
+        return False
+    while isinstance(callback, ChildFilter):
+        if list(callback.to_include) != [(0, False)] or getattr(callback, "append_none", 0):
+            return False
+        callback = callback.node_builder
+    return isinstance(callback, ExpandSingleChild)
+
+
+class _Driver:
+    """LALR over Lark's parse table with Lark's callbacks; see the module docstring.
+
+    Table entries become integers: ``n >= 0`` shifts to (or, after a reduction, goes
+    to) state ``n``; ``~r`` reduces by rule ``r`` of ``rules`` = (size, goto symbol,
+    callback or None when the reduction leaves the value as it is).
+    """
+
+    def __init__(self, lark_parser: Lark):
+        inner = lark_parser.parser.parser.parser  # frontend → LALR_Parser → _Parser
+        table = inner.parse_table
+        callbacks = inner.callbacks
+        rule_numbers: dict[object, int] = {}
+        self.rules: list[tuple[int, str, object]] = []
+        self.states: dict[object, dict[str, int]] = {}
+        for state, actions in table.states.items():
+            row: dict[str, int] = {}
+            for symbol, (action, argument) in actions.items():
+                if action is Shift:
+                    row[symbol] = argument
+                    continue
+                number = rule_numbers.get(argument)
+                if number is None:
+                    number = rule_numbers[argument] = len(self.rules)
+                    size = len(argument.expansion)
+                    callback = callbacks[argument]
+                    kept = None if _passes_its_child_through(size, callback) else callback
+                    self.rules.append((size, argument.origin.name, kept))
+                row[symbol] = ~number
+            self.states[state] = row
+        self.token_callbacks = {name: cb for name, cb in callbacks.items()
+                                if isinstance(name, str)}
+        self.start_states = table.start_states
+        self.end_states = table.end_states
+
+    def parse(self, tokens, start: str):
+        states, rules, token_callbacks = self.states, self.rules, self.token_callbacks
+        end_state = self.end_states[start]
+        state_stack = [self.start_states[start]]
+        value_stack: list = []
+        push_state, push_value = state_stack.append, value_stack.append
+        last = None
+        for token in tokens:
+            last = token
+            kind = token.type
+            while True:
+                action = states[state_stack[-1]].get(kind)
+                if action is None:
+                    raise _NoAction
+                if action >= 0:
+                    push_state(action)
+                    callback = token_callbacks.get(kind)
+                    push_value(token if callback is None else callback(token))
+                    break
+                size, goto, callback = rules[~action]
+                if callback is None:  # one child, passed through: only the state changes
+                    state_stack.pop()
+                else:
+                    if size:
+                        children = value_stack[-size:]
+                        del state_stack[-size:]
+                        del value_stack[-size:]
+                    else:
+                        children = []
+                    push_value(callback(children))
+                push_state(states[state_stack[-1]][goto])
+        # end of input: reduce until the start symbol is complete
+        while True:
+            action = states[state_stack[-1]].get("$END")
+            if action is None or action >= 0:
+                raise _NoAction
+            size, goto, callback = rules[~action]
+            if callback is None:
+                state_stack.pop()
+            else:
+                if size:
+                    children = value_stack[-size:]
+                    del state_stack[-size:]
+                    del value_stack[-size:]
+                else:
+                    children = []
+                push_value(callback(children))
+            push_state(states[state_stack[-1]][goto])
+            if state_stack[-1] == end_state:
+                del last
+                return value_stack[-1]
+
+
+class _Text:
+    """What ``DeckLexer.lex`` reads of Lark's lexer state: the text."""
+
+    __slots__ = ("text",)
+
+    def __init__(self, text: str):
+        self.text = text
+
+
 @dataclass
 class _Machinery:
     lark: Lark
@@ -53,6 +176,7 @@ class _Machinery:
     postlexer: DeckPostLexer
     keyword_types: frozenset[str]
     literals: dict[str, str]
+    driver: _Driver
 
 
 _lock = threading.Lock()
@@ -89,7 +213,8 @@ def _build() -> _Machinery:
                 if isinstance(t.pattern, PatternStr)}
     keywords = {value: name for name, value in literals.items() if value.isidentifier()}
     DeckLexer.configure(literals)
-    return _Machinery(parser, builder, postlexer, frozenset(keywords.values()), literals)
+    return _Machinery(parser, builder, postlexer, frozenset(keywords.values()), literals,
+                      _Driver(parser))
 
 
 def _get_machinery() -> _Machinery:
@@ -166,8 +291,15 @@ def _run(text: str, filename: str, expression: bool):
         # The parse allocates many small objects and no reference cycles; pausing the
         # cyclic garbage collector meanwhile saves about 15 % of the time.
         gc.disable()
+        start = "expression" if expression else "module"
         try:
-            result = machinery.lark.parse(source, start="expression" if expression else "module")
+            tokens = postlexer.process(DeckLexer(None).lex(_Text(source), None))
+            try:
+                result = machinery.driver.parse(tokens, start)
+            except (_NoAction, UnexpectedInput):
+                # a syntax error: Lark's own loop reports it the way errors.py reads it
+                builder.reset(filename, source)
+                result = machinery.lark.parse(source, start=start)
             if expression:
                 check_module([], builder.functions, builder.suspensions)
             else:
