@@ -473,9 +473,15 @@ class GeneralizedTransient(Concept):
             return self.columns[name][indices]
         if len(indices) == 0:
             return np.zeros((0,), dtype=np.float64)
-        first, last = int(indices[0]), int(indices[-1]) + 1
-        block = self.reader.rows(name, first, last)
-        return block[np.asarray(indices) - first]
+        indices = np.asarray(indices, dtype=np.int64)
+        # one read per run of nearby rows: a few rows far apart in a 10⁷-row column
+        # must not read everything between them
+        breaks = np.flatnonzero(np.diff(indices) > 4096) + 1
+        parts = []
+        for run in np.split(indices, breaks):
+            first, last = int(run[0]), int(run[-1]) + 1
+            parts.append(np.asarray(self.reader.rows(name, first, last))[run - first])
+        return parts[0] if len(parts) == 1 else np.concatenate(parts)
 
     def generalized(self, nom_cham: str) -> np.ndarray:
         return self.column(nom_cham)

@@ -104,3 +104,36 @@ def test_instant_outside_the_computed_interval() -> None:
     with pytest.raises(DeckError) as error:
         restore(INST=(1.5,), INTERPOL="LIN")
     assert "outside the computed interval" in error.value.diagnostics[0].message
+
+
+def test_a_stored_column_is_searched_block_by_block_as_numpy_would(tmp_path, monkeypatch):
+    from engine.commands import restitution
+    from engine.store.hdf5 import ResultsStore
+
+    rows = 10_000
+    instants = np.cumsum(np.random.default_rng(3).uniform(1e-4, 2e-4, rows))
+    store = ResultsStore(tmp_path / "r.h5")
+    writer = store.open_stream("T", "tran_gene", {}, {"INST": ((), "f8"), "ORDRE": ((), "i8")},
+                               expected_rows=rows + 50)  # more expected than written
+    for start in range(0, rows, 3000):
+        writer.append(INST=instants[start:start + 3000],
+                      ORDRE=3 * np.arange(start, min(start + 3000, rows)))
+    writer.close()
+    monkeypatch.setattr(restitution.SortedColumn, "STRIDE", 700)  # many blocks
+    stored = GeneralizedTransient(basis=None, chocs=[], reader=store.get("T"), streamed=True)
+    memory = GeneralizedTransient(basis=None, chocs=[], columns={"INST": instants})
+    wanted = np.concatenate([instants[[0, 699, 700, 701, 4321, rows - 1]],
+                             np.random.default_rng(4).uniform(instants[0], instants[-1], 40),
+                             [instants[0] - 1.0, instants[-1] + 1.0]])
+    for side in ("left", "right"):
+        expected = np.searchsorted(instants, wanted, side=side)
+        assert restitution.SortedColumn(stored, "INST").searchsorted(wanted, side).tolist() \
+            == expected.tolist()
+        assert restitution.SortedColumn(memory, "INST").searchsorted(wanted, side).tolist() \
+            == expected.tolist()
+    column = restitution.SortedColumn(stored, "INST")
+    assert len(column) == rows and column.first == instants[0] and column.last == instants[-1]
+    picked = np.array([9000, 3, 3, 5000, 0])
+    assert column.at(picked).tolist() == instants[picked].tolist()
+    assert store.get("T").shape("INST") == (rows,)  # the extra expected rows were trimmed
+    store.close("ok")

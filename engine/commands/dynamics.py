@@ -33,7 +33,17 @@ from engine.numerics.timestep import admissible_step
 from engine.runtime import RunContext
 
 SUPPORTED_SCHEMES = ("EULER",)
-CHUNK_ROWS = 8192
+CHUNK_BYTES = 4 << 20  # archived rows handed to the store at once (and kept in memory)
+
+
+def chunk_rows(n: int, nc: int) -> int:
+    """Rows per streamed block: about ``CHUNK_BYTES`` of archive. The store's cost is
+    per block (a few ms of h5py calls and a flush), so blocks of 8192 seed rows
+    (0.7 MB) streamed at ~60 MB per CPU-second; 4 MB blocks amortize it."""
+    row_bytes = 8 * (2 + 3 * n + 6 * nc)
+    return max(256, min(1 << 16, CHUNK_BYTES // row_bytes))
+
+
 STEPS_PER_CALL = 50_000  # bounds the latency of progress reports and of Ctrl-C
 MAX_STEPS = 1e12  # far beyond any real run; keeps step counts exact integers
 # What each failure of the time integration is called in diagnostics.
@@ -420,7 +430,9 @@ def _integrate(problem: TransientProblem, result: GeneralizedTransient, ctx: Run
     if ctx.store is not None:
         writer = ctx.store.open_stream(name, result.type_name, result.to_store().attrs,
                                        _columns(n, nc), command=ctx.current_command,
-                                       span=ctx.current_span)
+                                       span=ctx.current_span,
+                                       expected_rows=problem.n_archives if chosen is None
+                                       else len(chosen))
     started = time.perf_counter()
 
     def on_chunk(chunk: ArchiveChunk) -> bool:
@@ -439,7 +451,7 @@ def _integrate(problem: TransientProblem, result: GeneralizedTransient, ctx: Run
 
     complete = False
     try:
-        summary = run_transient(problem, on_chunk, chunk_rows=CHUNK_ROWS,
+        summary = run_transient(problem, on_chunk, chunk_rows=chunk_rows(n, nc),
                                 steps_per_call=STEPS_PER_CALL,
                                 interpreted=bool(ctx.options.get("interpreted")) or None)
         complete = summary.completed

@@ -30,7 +30,7 @@ def rest_gene_phys(args: dict[str, Any], ctx: RunContext) -> PhysicalTransient:
                   f"{result.basis.n_modes}", path=f"{ctx.current_command} / MODE_MECA")
     fields = args.get("NOM_CHAM", ("DEPL", "VITE", "ACCE"))  # absent with TOUT_CHAM='OUI'
     fields = (fields,) if isinstance(fields, str) else tuple(fields)
-    archived = np.asarray(result.instants, dtype=np.float64)
+    archived = SortedColumn(result, "INST")
     if len(archived) == 0:
         ctx.error("E-REST-EMPTY", f"the transient {result.name} holds no archived instant")
     instants, lower, weight = _requested(args, result, archived, ctx)
@@ -52,67 +52,139 @@ def _requested(args: dict[str, Any], result: GeneralizedTransient, archived: np.
     command = ctx.current_command
     count = len(archived)
     if "NUME_ORDRE" in args:
-        stored = np.asarray(result.column("ORDRE"), dtype=np.int64)
-        row_of = {int(order): row for row, order in enumerate(stored)}
-        rows = []
-        for order in np.atleast_1d(np.asarray(args["NUME_ORDRE"], dtype=np.int64)):
-            if int(order) not in row_of:
-                ctx.error("E-REST-ORDRE", f"order number {int(order)} was not archived",
+        stored = SortedColumn(result, "ORDRE")
+        wanted_orders = np.atleast_1d(np.asarray(args["NUME_ORDRE"], dtype=np.int64))
+        rows = np.minimum(stored.searchsorted(wanted_orders, "left"), len(stored) - 1)
+        found = stored.at(rows)
+        for order, there in zip(wanted_orders.tolist(), found.tolist(), strict=True):
+            if int(there) != order:
+                ctx.error("E-REST-ORDRE", f"order number {order} was not archived",
                           hint=f"the archived order numbers are {_sample(stored)}",
                           path=f"{command} / NUME_ORDRE")
-            rows.append(row_of[int(order)])
         lower = np.asarray(rows, dtype=np.int64)
-        return archived[lower], lower, np.zeros(len(lower))
+        return archived.at(lower), lower, np.zeros(len(lower))
     if "LIST_INST" in args:
         keyword = "LIST_INST"
         wanted = np.asarray(args["LIST_INST"].values, dtype=np.float64)
     elif "INST" in args:
         keyword = "INST"
         wanted = np.atleast_1d(np.asarray(args["INST"], dtype=np.float64))
-    else:  # TOUT_INST / TOUT_ORDRE
-        return archived.copy(), np.arange(count), np.zeros(count)
+    else:  # TOUT_INST / TOUT_ORDRE: every instant (the result holds them all anyway)
+        return archived.all(), np.arange(count), np.zeros(count)
     path = f"{command} / {keyword}"
     if args.get("INTERPOL", "NON") == "LIN":
         return _interpolation_points(wanted, archived, ctx, path)
     return _matching_points(wanted, archived, args, ctx, path)
 
 
-def _sample(values: np.ndarray) -> str:
-    shown = ", ".join(str(int(v)) for v in values[:4])
-    return f"{shown}, …, {int(values[-1])}" if len(values) > 5 else \
-        ", ".join(str(int(v)) for v in values)
+def _sample(column: SortedColumn) -> str:
+    count = len(column)
+    if count > 5:
+        shown = ", ".join(str(int(v)) for v in column.at(np.arange(4)))
+        return f"{shown}, …, {int(column.last)}"
+    return ", ".join(str(int(v)) for v in column.all())
 
 
-def _interpolation_points(wanted: np.ndarray, archived: np.ndarray, ctx: RunContext,
+def _interpolation_points(wanted: np.ndarray, archived: SortedColumn, ctx: RunContext,
                           path: str) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    first, last = float(archived[0]), float(archived[-1])
+    first, last = archived.first, archived.last
     outside = wanted[(wanted < first - 1e-12 * abs(first)) | (wanted > last + 1e-12 * abs(last))]
     if len(outside):
         ctx.error("E-REST-INST", f"instant {float(outside[0])!r} is outside the computed "
                   f"interval [{first!r}, {last!r}]", path=path)
-    lower = np.clip(np.searchsorted(archived, wanted, side="right") - 1, 0, len(archived) - 1)
+    lower = np.clip(archived.searchsorted(wanted, "right") - 1, 0, len(archived) - 1)
     upper = np.minimum(lower + 1, len(archived) - 1)
-    span = archived[upper] - archived[lower]
+    at_lower, at_upper = archived.at(lower), archived.at(upper)
+    span = at_upper - at_lower
     with np.errstate(invalid="ignore", divide="ignore"):
-        weight = np.where(span > 0, (wanted - archived[lower]) / span, 0.0)
+        weight = np.where(span > 0, (wanted - at_lower) / span, 0.0)
     return wanted, lower, np.clip(weight, 0.0, 1.0)
 
 
-def _matching_points(wanted: np.ndarray, archived: np.ndarray, args: dict[str, Any],
+def _matching_points(wanted: np.ndarray, archived: SortedColumn, args: dict[str, Any],
                      ctx: RunContext, path: str) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     precision = float(args.get("PRECISION", 1.0e-6))
     relative = args.get("CRITERE", "RELATIF") == "RELATIF"
     lower = np.empty(len(wanted), dtype=np.int64)
+    count = len(archived)
+    above = np.minimum(archived.searchsorted(wanted, "left"), count - 1)
+    below = np.maximum(above - 1, 0)
+    values_above, values_below = archived.at(above), archived.at(below)
+    first, last = archived.first, archived.last
     for k, t in enumerate(wanted):
         tolerance = precision * abs(t) if relative and t != 0.0 else precision
-        nearest = int(np.argmin(np.abs(archived - t)))
-        if abs(archived[nearest] - t) > tolerance:
-            inside = archived[0] <= t <= archived[-1]
+        # the nearest archived instant (the earlier one on a tie)
+        if abs(values_below[k] - t) <= abs(values_above[k] - t):
+            nearest, value = int(below[k]), float(values_below[k])
+        else:
+            nearest, value = int(above[k]), float(values_above[k])
+        if abs(value - t) > tolerance:
+            inside = first <= t <= last
             ctx.error("E-REST-INST", f"instant {float(t)!r} was not archived (nearest "
-                      f"{float(archived[nearest])!r})",
+                      f"{value!r})",
                       hint="use INTERPOL='LIN' to interpolate between archived instants, "
                            "or widen PRECISION" if inside else
-                           f"the transient covers [{float(archived[0])!r}, "
-                           f"{float(archived[-1])!r}]", path=path)
+                           f"the transient covers [{first!r}, {last!r}]", path=path)
         lower[k] = nearest
-    return archived[lower], lower, np.zeros(len(wanted))
+    return archived.at(lower), lower, np.zeros(len(wanted))
+
+
+class SortedColumn:
+    """An increasing column of a transient (INST, ORDRE), searched without loading it.
+
+    A stored transient of 10⁷ archived instants has an 80 MB time column; this keeps one
+    value every ``STRIDE`` rows in memory and reads one block of ``STRIDE`` rows per
+    searched value, so memory does not grow with the run's length.
+    """
+
+    STRIDE = 1 << 16
+
+    def __init__(self, result: GeneralizedTransient, name: str):
+        self._result, self._name = result, name
+        if result.columns is not None:
+            self._values: np.ndarray | None = np.asarray(result.columns[name])
+            self._count = len(self._values)
+        else:
+            self._values = None
+            self._count = int(result.reader.shape(name)[0])
+        starts = np.arange(0, self._count, self.STRIDE)
+        self._sparse = self.at(starts) if self._values is None else self._values[starts]
+
+    def __len__(self) -> int:
+        return self._count
+
+    @property
+    def first(self) -> float:
+        return self.at(np.zeros(1, dtype=np.int64))[0].item()
+
+    @property
+    def last(self) -> float:
+        return self.at(np.array([self._count - 1]))[0].item()
+
+    def all(self) -> np.ndarray:
+        if self._values is not None:
+            return self._values.copy()
+        return np.asarray(self._result.reader.rows(self._name, 0, self._count))
+
+    def at(self, indices: np.ndarray) -> np.ndarray:
+        """Values at ``indices`` (any order, repeats allowed)."""
+        indices = np.asarray(indices, dtype=np.int64)
+        if self._values is not None:
+            return self._values[indices]
+        unique, back = np.unique(indices, return_inverse=True)
+        return self._result.rows(self._name, unique)[back]
+
+    def searchsorted(self, wanted: np.ndarray, side: str) -> np.ndarray:
+        """``np.searchsorted(column, wanted, side)``, one block read per value."""
+        wanted = np.atleast_1d(np.asarray(wanted))
+        if self._values is not None:
+            return np.searchsorted(self._values, wanted, side=side)
+        blocks = np.maximum(np.searchsorted(self._sparse, wanted, side=side) - 1, 0)
+        positions = np.empty(len(wanted), dtype=np.int64)
+        for block in np.unique(blocks).tolist():
+            start = block * self.STRIDE
+            values = self._result.reader.rows(self._name, start,
+                                              min(start + self.STRIDE, self._count))
+            chosen = blocks == block
+            positions[chosen] = start + np.searchsorted(values, wanted[chosen], side=side)
+        return positions

@@ -37,7 +37,7 @@ CONCEPTS, TESTS, MESSAGES = "concepts", "tests", "messages"
 RESERVED_ATTRS = ("type", "command", "location", "complete", "streamed", "rows")
 
 _STR = h5py.string_dtype("utf-8")
-_CHUNK_BYTES = 1 << 18  # target size of one chunk of a streamed column
+_CHUNK_BYTES = 1 << 20  # target size of one chunk of a streamed column (1 MiB: measured best)
 _MAX_CHUNK_ROWS = 1 << 15
 _MAX_ERROR_CHARS = 8000
 
@@ -255,8 +255,11 @@ class StreamWriter:
         start, stop = self.rows, self.rows + count
         for key, block in blocks.items():
             dataset = self._datasets[key]
-            dataset.resize(stop, axis=0)
-            dataset[start:stop] = block
+            if dataset.shape[0] < stop:  # beyond the expected rows (or none expected)
+                dataset.resize(max(stop, 2 * dataset.shape[0]), axis=0)
+            dataset.write_direct(np.ascontiguousarray(block),
+                                 dest_sel=np.s_[start:stop] if block.ndim == 1 else
+                                 np.s_[start:stop, ...])
         self.rows = stop
         self._group.attrs["rows"] = stop  # rows are committed once every column holds them
         self._store._forget(self.name)
@@ -277,6 +280,9 @@ class StreamWriter:
             return
         self.closed = True
         if self._group.id.valid:
+            for dataset in self._datasets.values():
+                if dataset.shape[0] != self.rows:  # rows expected but not computed
+                    dataset.resize(self.rows, axis=0)
             self._group.attrs["complete"] = bool(complete)
             self._store._forget(self.name)
             self._store._flush()
@@ -415,11 +421,16 @@ class ResultsStore(_Reading):
 
     def open_stream(self, name: str, type_name: str, attrs: Mapping[str, Any],
                     columns: Mapping[str, tuple[tuple[int, ...], Any]], *, command: str = "",
-                    span: Span | str | None = None) -> StreamWriter:
+                    span: Span | str | None = None,
+                    expected_rows: int | None = None) -> StreamWriter:
         """Create ``/concepts/<name>`` with one resizable dataset per column.
 
         ``columns`` maps a column path (``'DEPL'``, ``'choc/FORCE_NORMALE'``) to
         (row shape, dtype); the first dimension of each dataset grows with ``append``.
+        ``expected_rows`` (the archived instants a transient will have) sizes the
+        datasets at once, so appending never resizes them: a resize per block was a
+        third of the streaming time. Only the ``rows`` attribute tells how many rows
+        are written; ``close`` trims the datasets to it.
         """
         group = self._fresh_group(name, type_name, command, span, streamed=True)
         group.attrs["rows"] = 0
@@ -433,8 +444,9 @@ class ResultsStore(_Reading):
             row_bytes = max(1, dtype.itemsize * int(np.prod(shape, dtype=np.int64)))
             chunk_rows = max(1, min(_MAX_CHUNK_ROWS, _CHUNK_BYTES // row_bytes))
             parent, leaf = _parent(group, key)
-            parent.create_dataset(leaf, shape=(0, *shape), maxshape=(None, *shape),
-                                  chunks=(chunk_rows, *shape), dtype=dtype)
+            parent.create_dataset(leaf, shape=(max(0, int(expected_rows or 0)), *shape),
+                                  maxshape=(None, *shape), chunks=(chunk_rows, *shape),
+                                  dtype=dtype)
         writer = StreamWriter(self, group, {k: tuple(v) for k, v in columns.items()})
         self._streams[name] = writer
         self._flush()
