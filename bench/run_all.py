@@ -1,13 +1,55 @@
-"""All benchmarks in one go (``make bench``): parsing, the time loop, the whole seed case."""
+"""Every benchmark in one go (``make bench``), each figure against its target.
+
+Prints the machine first (CPU model, cores, load average), then: the time loop against
+plain C and plain Python (``kernel_bench.py``), the whole seed case warm and cold
+(``seed_deck_bench.py``), the cost of a test comparison (``test_commands_bench.py``),
+per-step cost of full-but-diagonal matrices (``coupling_bench.py``), HDF5 streaming and
+restitution memory (``store_bench.py``), parsing against ``ast.parse``
+(``parse_bench.py``). ``--quick`` runs shorter versions (rough figures).
+"""
 
 from __future__ import annotations
 
+import os
+import platform
 import subprocess
 import sys
+import time
 from pathlib import Path
 
 HERE = Path(__file__).resolve().parent
 
-for script in ("parse_bench.py", "transient_bench.py", "seed_deck_bench.py"):
-    print(f"\n=== {script}", flush=True)
-    subprocess.run([sys.executable, str(HERE / script)], check=True)
+
+def machine() -> str:
+    model = platform.processor() or platform.machine()
+    try:
+        for line in Path("/proc/cpuinfo").read_text().splitlines():
+            if line.startswith("model name"):
+                model = line.split(":", 1)[1].strip()
+                break
+    except OSError:
+        pass
+    load = ", ".join(f"{x:.1f}" for x in os.getloadavg()) if hasattr(os, "getloadavg") else "?"
+    return (f"{model}, {os.cpu_count()} cores, {platform.system()} {platform.release()}, "
+            f"Python {platform.python_version()}; load average {load}")
+
+
+def main(argv: list[str]) -> int:
+    quick = "--quick" in argv
+    runs = [("kernel_bench.py", ["--quick"] if quick else []),
+            ("seed_deck_bench.py", ["3"] if quick else ["5"]),
+            ("test_commands_bench.py", ["120"] if quick else []),
+            ("coupling_bench.py", ["300"] if quick else []),
+            ("store_bench.py", ["1000000"] if quick else []),
+            ("parse_bench.py", ["20000"] if quick else [])]
+    print(f"machine: {machine()}")
+    print(f"started {time.strftime('%Y-%m-%d %H:%M UTC', time.gmtime())}", flush=True)
+    for script, arguments in runs:
+        print(f"\n=== {script} {' '.join(arguments)}".rstrip(), flush=True)
+        subprocess.run([sys.executable, str(HERE / script), *arguments], check=True)
+    print(f"\nmachine at the end: {machine()}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv[1:]))

@@ -237,7 +237,12 @@ def test_the_diagonal_path_gives_the_full_path_numbers_bit_for_bit(monkeypatch, 
     from engine.numerics.problem import pack
 
     fast = run_in_memory(_full_but_diagonal_problem(), interpreted=interpreted)
-    monkeypatch.setattr(driver, "pack", lambda p: pack(p)._replace(full=L.MATRICES_FULL))
+    def full_path(problem):  # the same matrices through the n² path
+        data = pack(problem)
+        matrices = np.stack([np.diag(d) for d in data.modal_full[:, 0, :]])
+        return data._replace(full=L.MATRICES_FULL, modal_full=matrices)
+
+    monkeypatch.setattr(driver, "pack", full_path)
     slow = run_in_memory(_full_but_diagonal_problem(), interpreted=interpreted)
     assert fast.choc[:, 0, L.O_FORCE_NORMAL].max() > 0.0  # the wall is hit
     for name in ("q", "v", "a", "choc"):

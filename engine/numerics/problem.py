@@ -146,7 +146,8 @@ class KernelData(NamedTuple):
 
     full: int  # layout.MATRICES_*: diagonal storage, full (PLEIN), full but diagonal
     modal_diag: np.ndarray  # (3, n): mass, stiffness, damping (diagonals)
-    modal_full: np.ndarray  # (3, n, n): inverse mass, stiffness, damping; (3, 0, 0) if diag
+    modal_full: np.ndarray  # (3, n, n): inverse mass, stiffness, damping; (3, 0, 0) if diag;
+    # (3, 1, n): their diagonals when they are diagonal (MATRICES_FULL_DIAGONAL)
     exc_table: np.ndarray  # (ne, N_EXC) int64: kind, start, stop, left, right
     exc_coef: np.ndarray  # (ne,)
     exc_vectors: np.ndarray  # (ne, n)
@@ -309,7 +310,11 @@ def pack(problem: TransientProblem) -> KernelData:
         modal_full = np.ascontiguousarray(np.stack([m_inv, stiffness, damping]))
         modal_diag = np.stack([np.diag(mass), np.diag(stiffness), np.diag(damping)])
         if _all_diagonal(modal_full):
-            full = L.MATRICES_FULL_DIAGONAL  # same numbers, O(n) instead of n² per solve
+            # same numbers, O(n) instead of n² per solve; the diagonals alone, contiguous
+            # (read from the (n, n) matrices they cost a cache miss each)
+            full = L.MATRICES_FULL_DIAGONAL
+            modal_full = np.ascontiguousarray(
+                np.stack([np.diag(m) for m in modal_full])[:, np.newaxis, :])
     else:
         modal_diag = np.stack([_vector(problem.mass, n, "mass"),
                                _vector(problem.stiffness, n, "stiffness"),

@@ -119,11 +119,12 @@ def accelerations(full, modal_diag, modal_full, q, v, r, mass, work, a_out):
         # the full formula below with its zero terms left out: subtracting or adding an
         # exact zero leaves a finite sum unchanged, and the leading ``0.0 +`` is what the
         # product sum starts from, so the result is the full path's, bit for bit
+        # (``modal_full`` then holds the three diagonals only: shape (3, 1, n))
         for j in range(n):
-            total = r[j] - (modal_full[L.M_DAMPING, j, j] * v[j]
-                            + modal_full[L.M_STIFFNESS, j, j] * q[j])
+            total = r[j] - (modal_full[L.M_DAMPING, 0, j] * v[j]
+                            + modal_full[L.M_STIFFNESS, 0, j] * q[j])
             work[j] = total
-            a_out[j] = 0.0 + modal_full[L.M_MASS, j, j] * total
+            a_out[j] = 0.0 + modal_full[L.M_MASS, 0, j] * total
         return
     for j in range(n):
         total = r[j]

@@ -1,0 +1,83 @@
+"""Per-step cost follows the coupling: full (PLEIN) matrices that are in fact diagonal
+cost what diagonal storage costs, not n² per evaluation.
+
+Run: ``python bench/coupling_bench.py [modes]``. The same chain of ``modes`` modes (no
+choc, a harmonic force) three ways, timed in turns: diagonal storage; full storage of
+the same diagonal matrices (the kernel detects it: ``layout.MATRICES_FULL_DIAGONAL``);
+and the same full matrices forced through the n² path, as before that detection (per
+step: best of 3 differences between runs of 2N and N steps). The
+diagonal-in-full path must give the n² path's numbers bit for bit (checked here).
+Not a test: the figures depend on the machine.
+"""
+
+from __future__ import annotations
+
+import sys
+import time
+
+import numpy as np
+
+from engine.numerics import driver
+from engine.numerics import layout as L
+from engine.numerics.cases import chain_problem
+from engine.numerics.problem import TransientProblem, pack
+
+
+def _problem(modes: int, steps: int, full: bool) -> TransientProblem:
+    base = chain_problem(modes, 0, n_steps=steps, archive_every=steps)
+    if full:
+        base.mass, base.stiffness, base.damping = (np.diag(m) for m in (
+            base.mass, base.stiffness, base.damping))
+    return base
+
+
+def _run(problem: TransientProblem, force_full: bool):
+    original = driver.pack
+    if force_full:
+        def full_path(p):  # the same matrices through the n² path
+            data = pack(p)
+            matrices = np.stack([np.diag(d) for d in data.modal_full[:, 0, :]])
+            return data._replace(full=L.MATRICES_FULL, modal_full=matrices)
+
+        driver.pack = full_path
+    try:
+        started = time.perf_counter()
+        result = driver.run_in_memory(problem, interpreted=False)
+        return time.perf_counter() - started, result
+    finally:
+        driver.pack = original
+
+
+def main(argv: list[str]) -> int:
+    modes = int(argv[0]) if argv else 1000
+    steps = 20_000
+    _run(_problem(modes, 10, True), True)  # compile / load
+    _run(_problem(modes, 10, True), False)
+    _, fast = _run(_problem(modes, steps, True), False)
+    _, slow = _run(_problem(modes, 200, True), True)
+    _, fast_short = _run(_problem(modes, 200, True), False)
+    if not all(np.array_equal(getattr(fast_short, k), getattr(slow, k)) for k in "qva"):
+        raise SystemExit("the diagonal path does not reproduce the n² path")
+    # per step = (time of 2N steps − time of N steps) / N: the set-up (packing, the
+    # inverse of the full mass matrix) cancels out
+    def per_step(full: bool, force: bool, count: int) -> float:
+        return (_run(_problem(modes, 2 * count, full), force)[0]
+                - _run(_problem(modes, count, full), force)[0]) / count
+
+    times: dict[str, list[float]] = {"diag": [], "full-diag": [], "n2": []}
+    for _ in range(3):
+        times["diag"].append(per_step(False, False, steps))
+        times["full-diag"].append(per_step(True, False, steps))
+        times["n2"].append(per_step(True, True, 100))
+    diag, full_diag, n2 = (min(times[k]) * 1e6 for k in ("diag", "full-diag",
+                                                                       "n2"))
+    print(f"{modes} modes, no choc: diagonal storage {diag:.1f} µs/step, full storage of "
+          f"diagonal matrices {full_diag:.1f} µs/step ({full_diag / diag:.2f}× diagonal; "
+          f"bit-identical to the n² path), n² path {n2:.0f} µs/step "
+          f"({n2 / full_diag:.0f}× slower)")
+    del fast
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv[1:]))
