@@ -1,9 +1,9 @@
-"""Speed of the nonlinear modal transient: compiled kernel vs its plain-Python twin,
-and peak memory of a streamed 10^6-step run.
+"""Peak memory of a streamed 10^6-step run, and the seed's refinement study.
 
-Run: ``python bench/transient_bench.py [--quick]``. Not a test: the figures depend on
-the machine. Both executions run the same source (engine/numerics/reference.py and
-forces.py) in this one process; the twin runs fewer steps and is scaled by steps/s.
+Run: ``python bench/transient_bench.py [--refinement]``. Not a test: the figures depend
+on the machine. Speed is measured by ``kernel_bench.py`` (against plain C and plain
+Python loops of the same algorithm, not against the kernel's interpreted twin, which
+is a debugging aid).
 """
 
 from __future__ import annotations
@@ -19,38 +19,9 @@ from pathlib import Path
 import h5py
 import numpy as np
 
-from engine.numerics.cases import chain_problem, seed_problem
+from engine.numerics.cases import seed_problem
 from engine.numerics.driver import ArchiveChunk, run_transient
 from engine.numerics.kernel import compiled_available
-
-
-def steps_per_second(problem, steps: int, interpreted: bool) -> float:
-    problem.n_steps = steps
-    run_transient(problem, lambda chunk: None, interpreted=interpreted)  # warm (load, caches)
-    best = 0.0
-    for _ in range(2 if interpreted else 5):
-        started = time.perf_counter()
-        run_transient(problem, lambda chunk: None, interpreted=interpreted)
-        best = max(best, steps / (time.perf_counter() - started))
-    return best
-
-
-def speed_table(quick: bool) -> None:
-    scale = 0.2 if quick else 1.0
-    cases = [("seed: 1 mode, 1 fluid choc", lambda: seed_problem(1, t_end=8.0),
-              200_000, 2_000)]
-    for modes in (10, 100):
-        for chocs in (1, 10, 50):
-            compiled_steps = max(2_000, int(2_000_000 / (modes * (1 + chocs))))
-            twin_steps = max(20, int(40_000 / (modes * (1 + chocs))))
-            cases.append((f"chain: {modes} modes, {chocs} fluid chocs",
-                          lambda m=modes, c=chocs: chain_problem(m, c, n_steps=1),
-                          compiled_steps, twin_steps))
-    print(f"{'case':34s} {'compiled steps/s':>17s} {'twin steps/s':>13s} {'ratio':>8s}")
-    for label, build, compiled_steps, twin_steps in cases:
-        compiled = steps_per_second(build(), max(1, int(compiled_steps * scale)), False)
-        twin = steps_per_second(build(), max(1, int(twin_steps * scale)), True)
-        print(f"{label:34s} {compiled:17.3e} {twin:13.3e} {compiled / twin:8.0f}")
 
 
 def memory_of_streamed_run(steps: int, archive_every: int) -> None:
@@ -124,13 +95,10 @@ def refinement_study() -> None:
 
 def main(argv: list[str]) -> int:
     parser = argparse.ArgumentParser(description=__doc__)
-    parser.add_argument("--quick", action="store_true", help="fewer steps (a rough figure)")
     parser.add_argument("--refinement", action="store_true",
                         help="also print the seed's results versus PAS")
     options = parser.parse_args(argv)
     print(f"compiled kernel available: {compiled_available()}")
-    speed_table(options.quick)
-    print()
     print("peak memory of a streamed run (seed, run 1, written to a temporary HDF5 file):")
     memory_of_streamed_run(100_000, 1)
     memory_of_streamed_run(1_000_000, 1)
