@@ -33,17 +33,6 @@ from engine.numerics.timestep import admissible_step
 from engine.runtime import RunContext
 
 SUPPORTED_SCHEMES = ("EULER",)
-CHUNK_BYTES = 4 << 20  # archived rows handed to the store at once (and kept in memory)
-
-
-def chunk_rows(n: int, nc: int) -> int:
-    """Rows per streamed block: about ``CHUNK_BYTES`` of archive. The store's cost is
-    per block (a few ms of h5py calls and a flush), so blocks of 8192 seed rows
-    (0.7 MB) streamed at ~60 MB per CPU-second; 4 MB blocks amortize it."""
-    row_bytes = 8 * (2 + 3 * n + 6 * nc)
-    return max(256, min(1 << 16, CHUNK_BYTES // row_bytes))
-
-
 STEPS_PER_CALL = 50_000  # bounds the latency of progress reports and of Ctrl-C
 MAX_STEPS = 1e12  # far beyond any real run; keeps step counts exact integers
 # What each failure of the time integration is called in diagnostics.
@@ -52,6 +41,15 @@ FAILURE_CODES = {
     "ExcitationOutOfRange": "E-DYNA-EXCIT-RANGE",
     "NonFiniteState": "E-DYNA-NON-FINITE",
 }
+
+
+def chunk_rows(n: int, nc: int) -> int:
+    """Rows per streamed block: the store's block for this row size (about 4 MB), so the
+    kernel's buffers fill whole HDF5 chunks. The store's cost is per block (h5py calls,
+    a flush): blocks of 8192 seed rows (0.7 MB) streamed at ~60 MB per CPU-second."""
+    from engine.store.hdf5 import block_rows
+
+    return block_rows(8 * (2 + 3 * n + 6 * nc))
 
 
 @implements("DEFI_OBSTACLE")

@@ -37,8 +37,18 @@ CONCEPTS, TESTS, MESSAGES = "concepts", "tests", "messages"
 RESERVED_ATTRS = ("type", "command", "location", "complete", "streamed", "rows")
 
 _STR = h5py.string_dtype("utf-8")
-_CHUNK_BYTES = 1 << 20  # target size of one chunk of a streamed column (1 MiB: measured best)
-_MAX_CHUNK_ROWS = 1 << 15
+BLOCK_BYTES = 4 << 20  # a streamed block: the rows appended at once, all columns together
+_MAX_BLOCK_ROWS = 1 << 16
+
+
+def block_rows(row_bytes: int) -> int:
+    """Rows of one streamed block, for rows of ``row_bytes`` bytes (all columns).
+
+    Every column of a stream is chunked by this many rows, and a writer that appends
+    blocks of this many rows (DYNA_VIBRA does) writes whole chunks only: nothing is
+    written twice, and a flush after each block has little left to write.
+    """
+    return max(1, min(_MAX_BLOCK_ROWS, BLOCK_BYTES // max(1, row_bytes)))
 _MAX_ERROR_CHARS = 8000
 
 # (column, dtype) of the /tests and /messages tables; str columns are UTF-8 strings
@@ -438,11 +448,12 @@ class ResultsStore(_Reading):
             if key in RESERVED_ATTRS:
                 raise ValueError(f"attribute '{key}' is reserved by the store")
         _write_attrs(group, attrs)
+        chunk_rows = block_rows(sum(
+            np.dtype(dtype).itemsize * int(np.prod(tuple(shape), dtype=np.int64))
+            for shape, dtype in columns.values()))
         for key, (shape, dtype) in columns.items():
             shape = tuple(int(n) for n in shape)
             dtype = np.dtype(dtype)
-            row_bytes = max(1, dtype.itemsize * int(np.prod(shape, dtype=np.int64)))
-            chunk_rows = max(1, min(_MAX_CHUNK_ROWS, _CHUNK_BYTES // row_bytes))
             parent, leaf = _parent(group, key)
             parent.create_dataset(leaf, shape=(max(0, int(expected_rows or 0)), *shape),
                                   maxshape=(None, *shape), chunks=(chunk_rows, *shape),
