@@ -41,7 +41,8 @@ def main(argv: list[str]) -> int:
             ("test_commands_bench.py", ["120"] if quick else []),
             ("coupling_bench.py", ["300"] if quick else []),
             ("store_bench.py", ["1000000"] if quick else []),
-            ("parse_bench.py", ["20000"] if quick else [])]
+            ("parse_bench.py", ["20000"] if quick else []),
+            ("postpro_bench.py", [])]
     print(f"machine: {machine()}")
     print(f"started {time.strftime('%Y-%m-%d %H:%M UTC', time.gmtime())}", flush=True)
     for script, arguments in runs:

@@ -39,6 +39,9 @@ class _Context:
     def error(self, code, message, **_):
         raise SystemExit(f"{code}: {message}")
 
+    def warn(self, code, message, **_):
+        raise SystemExit(f"unexpected warning {code}: {message}")
+
 
 class _Basis:
     def __init__(self):

@@ -18,11 +18,17 @@ EXPECTED_COMPARISONS = {
     "sdnd111a": 18,
     "sdnd111_2002": None,
     "sdnd111_1995": None,
+    "sdnd111_2008": 27,
+    "sdnd111_2011": 27,
+    "sdnd111_2012": 27,
     "mass_spring_1dof": 8,
     "chain_2dof": 18,
     "choc_bounce": 8,
     "two_masses_choc": 10,
     "free_vibration_film": 8,
+    "periodic_bounce": 20,
+    "history_functions": 59,
+    "steady_sliding": 14,
 }
 
 

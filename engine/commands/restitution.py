@@ -33,7 +33,8 @@ def rest_gene_phys(args: dict[str, Any], ctx: RunContext) -> PhysicalTransient:
     archived = SortedColumn(result, "INST")
     if len(archived) == 0:
         ctx.error("E-REST-EMPTY", f"the transient {result.name} holds no archived instant")
-    instants, lower, weight = _requested(args, result, archived, ctx)
+    outside: list[float] = []
+    instants, lower, weight = _requested(args, result, archived, ctx, outside)
     needed = np.unique(np.concatenate([lower, np.minimum(lower + 1, len(archived) - 1)]))
     restored: dict[str, np.ndarray] = {}
     for name in fields:
@@ -43,11 +44,13 @@ def rest_gene_phys(args: dict[str, Any], ctx: RunContext) -> PhysicalTransient:
         above = rows[[position[int(min(i + 1, len(archived) - 1))] for i in lower]]
         generalized = below + weight[:, None] * (above - below)
         restored[name] = generalized @ basis.shapes.T
-    return PhysicalTransient(numbering=basis.numbering, instants=instants, fields=restored)
+    return PhysicalTransient(numbering=basis.numbering, instants=instants, fields=restored,
+                             outside=tuple(outside))
 
 
-def _requested(args: dict[str, Any], result: GeneralizedTransient, archived: np.ndarray,
-               ctx: RunContext) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+def _requested(args: dict[str, Any], result: GeneralizedTransient, archived: SortedColumn,
+               ctx: RunContext, outside: list[float]
+               ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Requested instants, index of the archived instant at or below each, and weights."""
     command = ctx.current_command
     count = len(archived)
@@ -73,8 +76,31 @@ def _requested(args: dict[str, Any], result: GeneralizedTransient, archived: np.
         return archived.all(), np.arange(count), np.zeros(count)
     path = f"{command} / {keyword}"
     if args.get("INTERPOL", "NON") == "LIN":
-        return _interpolation_points(wanted, archived, ctx, path)
-    return _matching_points(wanted, archived, args, ctx, path)
+        return _interpolation_points(wanted, archived, ctx, path, outside)
+    return _matching_points(wanted, archived, args, ctx, path, outside)
+
+
+def _outside_interval(wanted: np.ndarray, archived: SortedColumn, ctx: RunContext,
+                      path: str, outside: list[float], tolerance: np.ndarray) -> np.ndarray:
+    """Mask of the instants outside the computed interval, with W-REST-INST-OUTSIDE.
+
+    The reference code's interpolation returned an error flag there that its caller
+    ignored, and restored the nearest end of the interval; real decks ask for instants
+    a little past the end of their transient. Ressort does the same, with a warning;
+    TEST_RESU refuses to test such an instant (the reference never tested one).
+    """
+    first, last = archived.first, archived.last
+    mask = (wanted < first - tolerance) | (wanted > last + tolerance)
+    if mask.any():
+        shown = ", ".join(repr(float(t)) for t in wanted[mask][:5])
+        more = f" and {int(mask.sum()) - 5} more" if mask.sum() > 5 else ""
+        ctx.warn("W-REST-INST-OUTSIDE", f"instant(s) {shown}{more} outside the computed "
+                 f"interval [{first!r}, {last!r}]: the fields of the nearest end are restored "
+                 "there, as the reference code did", path=path,
+                 hint="TEST_RESU cannot test these instants; compute the transient up to "
+                      "the last instant wanted")
+        outside.extend(float(t) for t in wanted[mask])
+    return mask
 
 
 def _sample(column: SortedColumn) -> str:
@@ -86,12 +112,10 @@ def _sample(column: SortedColumn) -> str:
 
 
 def _interpolation_points(wanted: np.ndarray, archived: SortedColumn, ctx: RunContext,
-                          path: str) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    first, last = archived.first, archived.last
-    outside = wanted[(wanted < first - 1e-12 * abs(first)) | (wanted > last + 1e-12 * abs(last))]
-    if len(outside):
-        ctx.error("E-REST-INST", f"instant {float(outside[0])!r} is outside the computed "
-                  f"interval [{first!r}, {last!r}]", path=path)
+                          path: str, outside: list[float]
+                          ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    tolerance = 1e-12 * max(abs(archived.first), abs(archived.last))
+    _outside_interval(wanted, archived, ctx, path, outside, np.full(len(wanted), tolerance))
     lower = np.clip(archived.searchsorted(wanted, "right") - 1, 0, len(archived) - 1)
     upper = np.minimum(lower + 1, len(archived) - 1)
     at_lower, at_upper = archived.at(lower), archived.at(upper)
@@ -102,9 +126,12 @@ def _interpolation_points(wanted: np.ndarray, archived: SortedColumn, ctx: RunCo
 
 
 def _matching_points(wanted: np.ndarray, archived: SortedColumn, args: dict[str, Any],
-                     ctx: RunContext, path: str) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+                     ctx: RunContext, path: str, outside: list[float]
+                     ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     precision = float(args.get("PRECISION", 1.0e-6))
     relative = args.get("CRITERE", "RELATIF") == "RELATIF"
+    tolerances = np.where(relative & (wanted != 0.0), precision * np.abs(wanted), precision)
+    beyond = _outside_interval(wanted, archived, ctx, path, outside, tolerances)
     lower = np.empty(len(wanted), dtype=np.int64)
     count = len(archived)
     above = np.minimum(archived.searchsorted(wanted, "left"), count - 1)
@@ -112,13 +139,15 @@ def _matching_points(wanted: np.ndarray, archived: SortedColumn, args: dict[str,
     values_above, values_below = archived.at(above), archived.at(below)
     first, last = archived.first, archived.last
     for k, t in enumerate(wanted):
-        tolerance = precision * abs(t) if relative and t != 0.0 else precision
-        # the nearest archived instant (the earlier one on a tie)
+        # the nearest archived instant (the earlier one on a tie, as argmin gives)
         if abs(values_below[k] - t) <= abs(values_above[k] - t):
             nearest, value = int(below[k]), float(values_below[k])
         else:
             nearest, value = int(above[k]), float(values_above[k])
-        if abs(value - t) > tolerance:
+        if beyond[k]:
+            lower[k] = nearest  # the nearest end of the interval
+            continue
+        if abs(value - t) > tolerances[k]:
             inside = first <= t <= last
             ctx.error("E-REST-INST", f"instant {float(t)!r} was not archived (nearest "
                       f"{value!r})",
@@ -126,7 +155,9 @@ def _matching_points(wanted: np.ndarray, archived: SortedColumn, args: dict[str,
                            "or widen PRECISION" if inside else
                            f"the transient covers [{first!r}, {last!r}]", path=path)
         lower[k] = nearest
-    return archived.at(lower), lower, np.zeros(len(wanted))
+    instants = archived.at(lower)
+    instants[beyond] = wanted[beyond]  # labelled with the instant asked for
+    return instants, lower, np.zeros(len(wanted))
 
 
 class SortedColumn:

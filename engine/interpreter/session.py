@@ -140,6 +140,7 @@ class Session:
             self.execute(statement)
 
     def execute(self, node: ast.Stmt) -> None:
+        self.ctx.statement_span = node.span
         if isinstance(node, ast.Assign):
             self._assign(node)
         elif isinstance(node, ast.ExprStmt):
@@ -191,6 +192,9 @@ class Session:
     def _for(self, node: ast.For) -> None:
         iterable = self.evaluator()(node.iter)
         for item in iterable:
+            if self.ctx.should_stop():  # a stop signal or the time limit, at each iteration
+                self.ctx.statement_span = node.span
+                self.ctx.stop_if_interrupted()
             bind_target(node.target, item, self.namespace)
             self.execute_block(node.body)
         else:
@@ -217,7 +221,25 @@ class Session:
 
     # ------------------------------------------------------------------ expressions
     def evaluator(self, names: dict[str, Any] | None = None) -> Evaluator:
-        return Evaluator(self.namespace if names is None else names, self._call_hook)
+        return Evaluator(self.namespace if names is None else names, self._call_hook,
+                         python=int(self.ctx.options.get("python") or 2),
+                         on_division=self._division_differs)
+
+    def _division_differs(self, node: ast.BinOp, left: int, right: int, used: object,
+                          other: object) -> None:
+        """W-PY2-DIVISION once per place: int / int gives different values in Python 2 and
+        3 (a division the upgrade could not prove to be between integers)."""
+        seen = self.ctx.options.setdefault("_divisions_reported", set())
+        if node.span in seen:
+            return
+        seen.add(node.span)
+        language = int(self.ctx.options.get("python") or 2)
+        self.ctx._emit(Diagnostic(
+            "W-PY2-DIVISION", f"{left} / {right} is {used!r} in Python {language}, the "
+            f"deck's language (Python {5 - language} gives {other!r}); {used!r} is used",
+            node.span, severity="warning",
+            hint="write // for floor division or a float (1./2) for true division; "
+                 "--python 3 reads the deck as Python 3"))
 
     def _call_hook(self, node: ast.Call, evaluator: Evaluator) -> Any:
         if not isinstance(node.func, ast.Name):
@@ -285,11 +307,13 @@ class Session:
         if self.on_command is not None:
             self.on_command(CommandEvent(name, node.span, 0.0, target, finished=False))
         started = time.perf_counter()
+        self.ctx.in_command = True  # left True if the command fails: the run ends there
         result = implementation(arguments, self.ctx)
         if self.ctx.store is not None:
             self.ctx.store.commit()  # the command's test comparisons, written together
         seconds = time.perf_counter() - started
         produced = self._publish(name, node, target, result)
+        self.ctx.in_command = False
         event = CommandEvent(name, node.span, seconds, produced)
         self.events.append(event)
         if self.on_command is not None:
