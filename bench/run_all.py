@@ -43,13 +43,17 @@ def main(argv: list[str]) -> int:
             ("store_bench.py", ["1000000"] if quick else []),
             ("parse_bench.py", ["20000"] if quick else []),
             ("postpro_bench.py", [])]
+    failures = 0
     print(f"machine: {machine()}")
     print(f"started {time.strftime('%Y-%m-%d %H:%M UTC', time.gmtime())}", flush=True)
     for script, arguments in runs:
         print(f"\n=== {script} {' '.join(arguments)}".rstrip(), flush=True)
-        subprocess.run([sys.executable, str(HERE / script), *arguments], check=True)
+        done = subprocess.run([sys.executable, str(HERE / script), *arguments])
+        if done.returncode:
+            print(f"{script} failed (exit status {done.returncode})")
+            failures += 1
     print(f"\nmachine at the end: {machine()}")
-    return 0
+    return 1 if failures else 0
 
 
 if __name__ == "__main__":

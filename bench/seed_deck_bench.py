@@ -30,13 +30,13 @@ ROOT = Path(__file__).resolve().parent.parent
 TARGET_SECONDS = 1.0
 
 
-def one_run(out: Path, env: dict[str, str]) -> tuple[float, float]:
+def one_run(out: Path, env: dict[str, str], *extra: str) -> tuple[float, float]:
     """(wall seconds, CPU seconds) of one ``ressort run`` of the seed case."""
     before = resource.getrusage(resource.RUSAGE_CHILDREN)
     started = time.perf_counter()
     completed = subprocess.run(
         [sys.executable, "-m", "engine", "run", str(ROOT / "decks" / "sdnd111a.export"),
-         "--quiet", "--out", str(out)], capture_output=True, text=True, env=env)
+         "--quiet", "--out", str(out), *extra], capture_output=True, text=True, env=env)
     wall = time.perf_counter() - started
     after = resource.getrusage(resource.RUSAGE_CHILDREN)
     if completed.returncode != 0:
@@ -54,7 +54,9 @@ def main(argv: list[str]) -> int:
         warm = [one_run(out, env) for _ in range(runs)]
         cold_env = {**env, "NUMBA_CACHE_DIR": str(out / "numba-cache"),
                     "XDG_CACHE_HOME": str(out / "user-cache")}
-        cold = one_run(out, cold_env)
+        # the case's 60 s limit is for its computation; a first compilation on a loaded
+        # machine can take longer
+        cold = one_run(out, cold_env, "--time-limit", "3600")
     walls = sorted(w for w, _ in warm)
     cpus = sorted(c for _, c in warm)
     median_wall, median_cpu = statistics.median(walls), statistics.median(cpus)
