@@ -5,7 +5,7 @@ Run: ``python bench/coupling_bench.py [modes]``. The same chain of ``modes`` mod
 choc, a harmonic force) three ways, timed in turns: diagonal storage; full storage of
 the same diagonal matrices (the kernel detects it: ``layout.MATRICES_FULL_DIAGONAL``);
 and the same full matrices forced through the n² path, as before that detection (per
-step: best of 3 differences between runs of 2N and N steps). The
+step: the time loop's own clock, best of 3). The
 diagonal-in-full path must give the n² path's numbers bit for bit (checked here).
 Not a test: the figures depend on the machine.
 """
@@ -58,17 +58,16 @@ def main(argv: list[str]) -> int:
     _, fast_short = _run(_problem(modes, 200, True), False)
     if not all(np.array_equal(getattr(fast_short, k), getattr(slow, k)) for k in "qva"):
         raise SystemExit("the diagonal path does not reproduce the n² path")
-    # per step = (time of 2N steps − time of N steps) / N: the set-up (packing, the
-    # inverse of the full mass matrix) cancels out
+    # per step: the driver's own clock (``RunSummary.seconds``: the time loop, without
+    # the packing and the inverse of the full mass matrix), best of 3
     def per_step(full: bool, force: bool, count: int) -> float:
-        return (_run(_problem(modes, 2 * count, full), force)[0]
-                - _run(_problem(modes, count, full), force)[0]) / count
+        return _run(_problem(modes, count, full), force)[1].summary.seconds / count
 
     times: dict[str, list[float]] = {"diag": [], "full-diag": [], "n2": []}
     for _ in range(3):
         times["diag"].append(per_step(False, False, steps))
         times["full-diag"].append(per_step(True, False, steps))
-        times["n2"].append(per_step(True, True, 100))
+        times["n2"].append(per_step(True, True, 200))
     diag, full_diag, n2 = (min(times[k]) * 1e6 for k in ("diag", "full-diag",
                                                                        "n2"))
     print(f"{modes} modes, no choc: diagonal storage {diag:.1f} µs/step, full storage of "
