@@ -5,7 +5,8 @@ plain C and plain Python (``kernel_bench.py``), the whole seed case warm and col
 (``seed_deck_bench.py``), the cost of a test comparison (``test_commands_bench.py``),
 per-step cost of full-but-diagonal matrices (``coupling_bench.py``), HDF5 streaming and
 restitution memory (``store_bench.py``), parsing against ``ast.parse``
-(``parse_bench.py``). ``--quick`` runs shorter versions (rough figures).
+(``parse_bench.py``), then the choc statistics (``postpro_bench.py``) and the modes of
+a large beam model (``beam_modes_bench.py``). ``--quick`` runs shorter versions.
 """
 
 from __future__ import annotations
@@ -42,7 +43,8 @@ def main(argv: list[str]) -> int:
             ("coupling_bench.py", ["300"] if quick else []),
             ("store_bench.py", ["1000000"] if quick else []),
             ("parse_bench.py", ["20000"] if quick else []),
-            ("postpro_bench.py", [])]
+            ("postpro_bench.py", []),
+            ("beam_modes_bench.py", [])]
     failures = 0
     print(f"machine: {machine()}")
     print(f"started {time.strftime('%Y-%m-%d %H:%M UTC', time.gmtime())}", flush=True)
