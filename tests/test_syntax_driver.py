@@ -33,10 +33,19 @@ def _through_lark(monkeypatch, text: str):
         return parser.parse(text, "t.comm")
 
 
+def _outcome(parse, text: str) -> str:
+    """The AST, or the diagnostics of a deck this parser refuses (a Python 2 deck goes
+    through the dialect pre-pass before the parser; alone, both loops refuse it alike)."""
+    try:
+        return repr(parse(text))
+    except DeckError as error:
+        return repr([(d.code, d.message, d.span) for d in error.diagnostics])
+
+
 @pytest.mark.parametrize("text", SNIPPETS + [d.read_text("latin-1") for d in DECKS])
 def test_the_driver_builds_the_ast_lark_builds(monkeypatch, text):
-    ours = parser.parse(text, "t.comm")
-    assert repr(ours) == repr(_through_lark(monkeypatch, text))
+    ours = _outcome(lambda t: parser.parse(t, "t.comm"), text)
+    assert ours == _outcome(lambda t: _through_lark(monkeypatch, t), text)
 
 
 def test_expressions_go_through_the_driver_too(monkeypatch):
