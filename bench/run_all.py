@@ -43,6 +43,7 @@ def main(argv: list[str]) -> int:
             ("coupling_bench.py", ["300"] if quick else []),
             ("store_bench.py", ["1000000"] if quick else []),
             ("parse_bench.py", ["20000"] if quick else []),
+            ("schemes_bench.py", []),
             ("postpro_bench.py", []),
             ("beam_modes_bench.py", [])]
     failures = 0

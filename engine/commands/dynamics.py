@@ -12,11 +12,22 @@ import contextlib
 import math
 import shutil
 import time
+from collections.abc import Callable
 from typing import Any
 
 import numpy as np
 
 from engine.commands import implements
+from engine.commands.transient_time import (
+    as_storage,
+    check_time_step,
+    first,
+    reduced_damping,
+    restart,
+    scheme_settings,
+    time_grid,
+    warn_archive_ignored,
+)
 from engine.concepts import (
     CHOC_COLUMN_WIDTH,
     CHOC_COLUMNS,
@@ -32,20 +43,22 @@ from engine.numerics.driver import ArchiveChunk, initial_distances, run_transien
 from engine.numerics.errors import ProblemError, TransientError
 from engine.numerics.frames import local_frame
 from engine.numerics.problem import Choc, Excitation, TransientProblem
-from engine.numerics.timestep import admissible_step
+from engine.numerics.schemes.driver import run_scheme
+from engine.numerics.schemes.setup import SchemeSettings
 from engine.runtime import RunContext
 
-SUPPORTED_SCHEMES = ("EULER",)
+SUPPORTED_SCHEMES = ("EULER", "NEWMARK", "ADAPT_ORDRE2", "ADAPT_ORDRE1", "RUNGE_KUTTA_54",
+                     "RUNGE_KUTTA_32", "DEVOGE")
 STEPS_PER_CALL = 50_000  # bounds the latency of progress reports and of Ctrl-C
 # ... and so does this, inside a step too (a fixed point with NMAX_ITER in the billions):
 # about 0.01 s of kernel work for one mode, 1 s for 100 modes and 50 fluid chocs
 EVALUATIONS_PER_CALL = 100_000
-MAX_STEPS = 1e12  # far beyond any real run; keeps step counts exact integers
 # What each failure of the time integration is called in diagnostics.
 FAILURE_CODES = {
     "FixedPointDivergence": "E-DYNA-FIXED-POINT",
     "ExcitationOutOfRange": "E-DYNA-EXCIT-RANGE",
     "NonFiniteState": "E-DYNA-NON-FINITE",
+    "StepTooSmall": "E-DYNA-PAS-MINI",
 }
 
 
@@ -74,15 +87,23 @@ def dyna_vibra(args: dict[str, Any], ctx: RunContext) -> GeneralizedTransient:
 
 @implements("DYNA_TRAN_MODAL")
 def dyna_tran_modal(args: dict[str, Any], ctx: RunContext) -> GeneralizedTransient:
-    scheme = _first(args, "SCHEMA_TEMPS")["SCHEMA"]  # the catalog's default: NEWMARK
+    scheme = first(args, "SCHEMA_TEMPS")["SCHEMA"]  # the catalog's default: NEWMARK
     if scheme not in SUPPORTED_SCHEMES:
         ctx.error("E-NOT-SUPPORTED", f"time scheme {scheme} is not supported yet",
                   hint="use SCHEMA_TEMPS=_F(SCHEMA='EULER')",
                   path=f"{ctx.current_command} / SCHEMA_TEMPS / SCHEMA")
     mass: GeneralizedMatrix = args["MATR_MASS"]
     basis = mass.basis
-    problem, chosen = build_problem(args, basis, ctx)
-    _check_time_step(problem, args, ctx)
+    problem, chosen = build_problem(args, basis, ctx, scheme)
+    settings = None
+    if scheme == "EULER":
+        check_time_step(problem, args, ctx)
+    else:
+        settings = scheme_settings(scheme, problem, args, ctx)
+        if scheme.startswith("RUNGE_KUTTA") or (scheme.startswith("ADAPT") and
+                                                chosen is not None):
+            warn_archive_ignored(scheme, args, ctx)
+            chosen = None
     _check_initial_gaps(problem, ctx)
     chocs = [_description(choc, basis) for choc in problem.chocs]
     labels = [c.label for c in chocs]
@@ -93,15 +114,15 @@ def dyna_tran_modal(args: dict[str, Any], ctx: RunContext) -> GeneralizedTransie
     result = GeneralizedTransient(basis=basis, chocs=chocs, scheme=scheme, step=problem.dt,
                                   n_steps=problem.n_steps)
     _check_output_size(problem, chosen, ctx)
-    _integrate(problem, result, ctx, chosen)
+    _integrate(problem, result, ctx, chosen, settings)
     return result
 
 
 # ----------------------------------------------------------------------------- the problem
 
 
-def build_problem(args: dict[str, Any], basis: ModalBasis,
-                  ctx: RunContext) -> tuple[TransientProblem, np.ndarray | None]:
+def build_problem(args: dict[str, Any], basis: ModalBasis, ctx: RunContext,
+                  scheme: str = "EULER") -> tuple[TransientProblem, np.ndarray | None]:
     """Validated keywords → arrays of the transient (generalized matrices, loads, chocs),
     and the steps to archive when ARCHIVAGE names instants (None: every PAS_ARCH steps)."""
     command = ctx.current_command
@@ -114,25 +135,41 @@ def build_problem(args: dict[str, Any], basis: ModalBasis,
                       f"{mass.values.shape}: the matrices must be on the same modal basis",
                       path=f"{command} / {keyword}")
     diagonal = all(m.storage == "DIAG" for m in (mass, stiffness))
-    m = _as_storage(mass.values, diagonal)
-    k = _as_storage(stiffness.values, diagonal)
+    if scheme != "EULER":
+        # the reference picks the path from the storage of the MASS alone (schemes.md
+        # §1.2); DEVOGE keeps the diagonals whatever the storage; a MATR_AMOR is dense
+        diagonal = mass.storage == "DIAG" or scheme == "DEVOGE"
+        if (args.get("MATR_AMOR") is not None and scheme != "NEWMARK"
+                and args["MATR_AMOR"].storage != "DIAG"):
+            diagonal = False
+    m = as_storage(mass.values, diagonal)
+    k = as_storage(stiffness.values, diagonal)
     c = _damping(args, m, k, n, diagonal, ctx)
-    increment = _first(args, "INCREMENT")
-    t0, dt, t_end = _time_grid(increment, args, ctx)
-    archive = _first(args, "ARCHIVAGE")
-    n_steps = TransientProblem.steps_between(t0, t_end, dt)
+    increment = first(args, "INCREMENT")
+    t0, dt, t_end = time_grid(increment, args, ctx)
+    state = first(args, "ETAT_INIT")
+    previous = restart(state, n, ctx)
+    if previous is not None:
+        t0 = previous[0]
+        if not t_end > t0:
+            ctx.error("E-DYNA-TIME", f"INST_FIN = {t_end!r} is not after the initial state's "
+                      f"instant {t0!r} (ETAT_INIT / RESULTAT)",
+                      path=f"{command} / INCREMENT / INST_FIN")
+    archive = first(args, "ARCHIVAGE")
+    n_steps = (TransientProblem.steps_between(t0, t_end, dt) if scheme == "EULER"
+               else int(math.floor((t_end - t0) / dt + 0.5)))  # NINT, halves away from 0
     chosen = _archived_steps(archive, t0, dt, n_steps, ctx)
-    fluid = _first(args, "PARA_LAME_FLUI")
-    state = _first(args, "ETAT_INIT")
-    q0 = _initial(state, "DEPL", n, ctx)
-    v0 = _initial(state, "VITE", n, ctx)
+    fluid = first(args, "PARA_LAME_FLUI")
+    q0 = _initial(state, "DEPL", n, ctx) if previous is None else previous[1]
+    v0 = _initial(state, "VITE", n, ctx) if previous is None else previous[2]
     try:
         problem = TransientProblem(
             mass=m, stiffness=k, damping=c, t0=t0, dt=dt,
             n_steps=n_steps,
             archive_every=1 if chosen is not None else int(archive.get("PAS_ARCH", 1)),
             excitations=[_excitation(e, i, n, ctx) for i, e in enumerate(args.get("EXCIT", []))],
-            chocs=[_choc(occurrence, i, basis, ctx)
+            chocs=[_choc(occurrence, i, basis, ctx,
+                         lambda rigi_tan: default_amor_tan(rigi_tan, args, m, k, c, ctx))
                    for i, occurrence in enumerate(args.get("CHOC", []))],
             q0=q0, v0=v0,
             lam=float(fluid["LAMBDA"]),
@@ -174,73 +211,18 @@ def _archived_steps(archive: dict[str, Any], t0: float, dt: float, n_steps: int,
     return np.unique(np.concatenate([[0, n_steps], steps]))
 
 
-def _first(args: dict[str, Any], factor: str) -> dict[str, Any]:
-    occurrences = args.get(factor) or [{}]
-    return occurrences[0]
-
-
-def _as_storage(values: np.ndarray, diagonal: bool) -> np.ndarray:
-    values = np.asarray(values, dtype=np.float64)
-    if diagonal:
-        return np.ascontiguousarray(np.diag(values) if values.ndim == 2 else values)
-    return np.ascontiguousarray(values if values.ndim == 2 else np.diag(values))
-
-
 def _damping(args: dict[str, Any], m: np.ndarray, k: np.ndarray, n: int, diagonal: bool,
              ctx: RunContext) -> np.ndarray:
     """Generalized damping: MATR_AMOR, or c_j = 2 ξ_j ω_j m_j from AMOR_MODAL, or none."""
     if args.get("MATR_AMOR") is not None:
-        return _as_storage(args["MATR_AMOR"].values, diagonal)
-    modal = args.get("AMOR_MODAL") or []
-    if not modal:
+        return as_storage(args["MATR_AMOR"].values, diagonal)
+    ratios = reduced_damping(args, n, ctx)
+    if ratios is None:
         return np.zeros_like(m)
-    occurrence = modal[0]
-    if "LIST_AMOR" in occurrence:
-        ratios = np.asarray(occurrence["LIST_AMOR"].values, dtype=np.float64)
-    else:
-        ratios = np.atleast_1d(np.asarray(occurrence.get("AMOR_REDUIT", ()), dtype=np.float64))
-    path = f"{ctx.current_command} / AMOR_MODAL"
-    if len(ratios) == 0:
-        return np.zeros_like(m)
-    if len(ratios) < n:
-        ctx.info(f"{len(ratios)} damping ratios for {n} modes: the last one, "
-                 f"{ratios[-1]!r}, is used for the remaining modes")
-        ratios = np.concatenate([ratios, np.full(n - len(ratios), ratios[-1])])
-    elif len(ratios) > n:
-        ctx.warn("W-DYNA-AMOR", f"{len(ratios)} damping ratios for {n} modes: the extra "
-                 "values are ignored", path=path)
-        ratios = ratios[:n]
     m_j = m if diagonal else np.diag(m)
     k_j = k if diagonal else np.diag(k)
     c_j = 2.0 * ratios * np.sqrt(np.maximum(k_j, 0.0) / m_j) * m_j
     return c_j if diagonal else np.diag(c_j)
-
-
-def _time_grid(increment: dict[str, Any], args: dict[str, Any],
-               ctx: RunContext) -> tuple[float, float, float]:
-    path = f"{ctx.current_command} / INCREMENT"
-    if "LIST_INST" in increment:
-        instants = np.asarray(increment["LIST_INST"].values, dtype=np.float64)
-        steps = np.diff(instants)
-        if len(steps) == 0 or np.ptp(steps) > 1e-9 * abs(steps[0]):
-            ctx.error("E-NOT-SUPPORTED", "INCREMENT / LIST_INST must be a uniform list of "
-                      "instants (EULER uses a constant step)", path=path)
-        t0 = float(increment.get("INST_INIT", instants[0]))
-        return t0, float(steps[0]), float(increment.get("INST_FIN", instants[-1]))
-    if "PAS" not in increment:
-        ctx.error("E-CATALOG-MISSING", "the time step PAS is required", path=path)
-    t0 = float(increment.get("INST_INIT", 0.0))
-    dt = float(increment["PAS"])
-    if "INST_FIN" not in increment:
-        ctx.error("E-CATALOG-MISSING", "INST_FIN is required", path=path)
-    t_end = float(increment["INST_FIN"])
-    if not all(math.isfinite(x) for x in (t0, dt, t_end)) or dt <= 0.0 or t_end <= t0:
-        ctx.error("E-DYNA-TIME", f"need finite values with PAS > 0 and INST_FIN > INST_INIT "
-                  f"(PAS={dt!r}, INST_INIT={t0!r}, INST_FIN={t_end!r})", path=path)
-    if (t_end - t0) / dt > MAX_STEPS:
-        ctx.error("E-DYNA-TIME", f"{(t_end - t0) / dt:.3g} time steps requested; at most "
-                  f"{MAX_STEPS:.0e} are allowed", hint="check PAS and INST_FIN", path=path)
-    return t0, dt, t_end
 
 
 def _initial(state: dict[str, Any], keyword: str, n: int, ctx: RunContext) -> np.ndarray:
@@ -331,7 +313,35 @@ def _description(choc: Choc, basis: ModalBasis) -> ChocDescription:
                            obstacle=choc.obstacle, fluid=choc.fluid, friction=choc.friction)
 
 
-def _choc(occurrence: dict[str, Any], index: int, basis: ModalBasis, ctx: RunContext) -> Choc:
+def default_amor_tan(rigi_tan: float, args: dict[str, Any], m: np.ndarray, k: np.ndarray,
+                     c: np.ndarray, ctx: RunContext) -> float:
+    """The tangential damping the reference computes when a CHOC has RIGI_TAN but no
+    AMOR_TAN (since 10.0.3, 2009-05-13; older decks get AMOR_TAN=0. written out by the
+    dialect rule ``default-amor-tan``).
+
+    Its rule: on the mode of largest generalized mass j (the first such), with
+    k_j = ω_j² m_j, ``AMOR_TAN = 2 √(m_j (k_j + RIGI_TAN)) − 2 a_j √(k_j m_j)``, where a_j
+    is that mode's reduced damping ξ_j with modal damping (AMOR_MODAL, or none: 0) but the
+    diagonal term C_jj of MATR_AMOR when a damping matrix is given — the reference reads
+    both through one array, so a matrix enters as a coefficient, not as a ratio (kept:
+    it decides the numbers of such decks).
+    """
+    m_j = m if m.ndim == 1 else np.diag(m)
+    k_j = k if k.ndim == 1 else np.diag(k)
+    j = int(np.argmax(m_j))  # the first of equal maxima, as the reference's strict '>'
+    omega = math.sqrt(max(float(k_j[j]), 0.0) / float(m_j[j]))
+    stiffness = omega**2 * float(m_j[j])
+    if args.get("MATR_AMOR") is not None:
+        a_j = float(c[j] if c.ndim == 1 else c[j, j])
+    else:
+        ratios = reduced_damping(args, len(m_j), None)
+        a_j = 0.0 if ratios is None else float(ratios[j])
+    return (2.0 * math.sqrt(float(m_j[j]) * (stiffness + rigi_tan))
+            - 2.0 * a_j * math.sqrt(stiffness * float(m_j[j])))
+
+
+def _choc(occurrence: dict[str, Any], index: int, basis: ModalBasis, ctx: RunContext,
+          computed_amor_tan: Callable[[float], float]) -> Choc:
     path = f"{ctx.current_command} / CHOC[{index + 1}]"
     mesh = basis.numbering.model.mesh
     obstacle: Obstacle = occurrence["OBSTACLE"]
@@ -370,7 +380,7 @@ def _choc(occurrence: dict[str, Any], index: int, basis: ModalBasis, ctx: RunCon
         rigi_nor=float(occurrence.get("RIGI_NOR", 0.0)),
         amor_nor=float(occurrence.get("AMOR_NOR", 0.0)),
         rigi_tan=float(occurrence.get("RIGI_TAN", 0.0)),
-        amor_tan=float(occurrence.get("AMOR_TAN", 0.0)),
+        amor_tan=_amor_tan(occurrence, path, computed_amor_tan, ctx),
         coulomb=float(occurrence.get("COULOMB", 0.0)) if friction else 0.0,
         fluid=fluid,
         alpha=float(occurrence.get("ALPHA", 0.0)),
@@ -380,6 +390,21 @@ def _choc(occurrence: dict[str, Any], index: int, basis: ModalBasis, ctx: RunCon
         name=str(occurrence.get("INTITULE", f"CHOC_{index + 1}")),
         nodes=(n1, n2),
     )
+
+
+def _amor_tan(occurrence: dict[str, Any], path: str,
+              computed_amor_tan: Callable[[float], float], ctx: RunContext) -> float:
+    """AMOR_TAN as given, or computed as the reference does when RIGI_TAN ≠ 0 (and said,
+    as the reference prints it)."""
+    if "AMOR_TAN" in occurrence:
+        return float(occurrence["AMOR_TAN"])
+    rigi_tan = float(occurrence.get("RIGI_TAN", 0.0))
+    if rigi_tan == 0.0:
+        return 0.0
+    value = computed_amor_tan(rigi_tan)
+    ctx.info(f"{path}: no AMOR_TAN with RIGI_TAN = {rigi_tan!r}: tangential damping "
+             f"computed from the heaviest mode, AMOR_TAN = {value!r}", code="I-DYNA-AMOR-TAN")
+    return value
 
 
 def _check_initial_gaps(problem: TransientProblem, ctx: RunContext) -> None:
@@ -407,21 +432,6 @@ def _check_initial_gaps(problem: TransientProblem, ctx: RunContext) -> None:
             ctx.warn("W-DYNA-GAP-CLOSED", message + "; the dry contact acts from the first "
                      "step", hint=f"intended? check {quantity}, ORIG_OBST and ETAT_INIT",
                      path=path)
-
-
-def _check_time_step(problem: TransientProblem, args: dict[str, Any], ctx: RunContext) -> None:
-    """VERI_PAS (fluid_film.md §6b): PAS above T_s/20 is an error, or a warning with 'NON'."""
-    limit_period, admissible = admissible_step(problem, scheme="EULER")
-    if not math.isfinite(admissible) or problem.dt <= admissible:
-        return
-    increment = _first(args, "INCREMENT")
-    message = (f"the time step PAS = {problem.dt:.6g} s is larger than the admissible step "
-               f"{admissible:.6g} s (T_s/20, T_s = {limit_period:.6g} s)")
-    path = f"{ctx.current_command} / INCREMENT / PAS"
-    if increment.get("VERI_PAS", "OUI") == "OUI":
-        ctx.error("E-DYNA-PAS", message, hint=f"use PAS <= {admissible:.6g}, or "
-                  "VERI_PAS='NON' to keep your step (at your own risk)", path=path)
-    ctx.warn("W-DYNA-PAS", message + "; kept because VERI_PAS='NON'", path=path)
 
 
 def archive_bytes(problem: TransientProblem, chosen: np.ndarray | None) -> int:
@@ -471,6 +481,7 @@ def _bytes(count: int) -> str:
 def _columns(n: int, nc: int) -> dict[str, tuple[tuple[int, ...], Any]]:
     columns: dict[str, tuple[tuple[int, ...], Any]] = {
         "INST": ((), np.float64), "ORDRE": ((), np.int64),
+        "PAS": ((), np.float64),
         "DEPL": ((n,), np.float64), "VITE": ((n,), np.float64), "ACCE": ((n,), np.float64),
     }
     for name in CHOC_COLUMNS if nc else ():  # HDF5 refuses zero-size chunk dimensions
@@ -490,18 +501,21 @@ _CHOC_OUTPUTS = {
 }
 
 
-def _chunk_columns(chunk: ArchiveChunk) -> dict[str, np.ndarray]:
-    columns = {"INST": chunk.t, "ORDRE": chunk.order, "DEPL": chunk.q, "VITE": chunk.v,
-               "ACCE": chunk.a}
+def _chunk_columns(chunk: ArchiveChunk, dt: float) -> dict[str, np.ndarray]:
+    steps = getattr(chunk, "dt", None)
+    columns = {"INST": chunk.t, "ORDRE": chunk.order,
+               "PAS": steps if steps is not None else np.full(chunk.rows, dt),
+               "DEPL": chunk.q, "VITE": chunk.v, "ACCE": chunk.a}
     if chunk.choc.shape[1]:
-        for name, (first, width) in _CHOC_OUTPUTS.items():
-            block = chunk.choc[:, :, first:first + width]
+        for name, (start, width) in _CHOC_OUTPUTS.items():
+            block = chunk.choc[:, :, start:start + width]
             columns[f"choc/{name}"] = block if name in CHOC_COLUMN_WIDTH else block[:, :, 0]
     return columns
 
 
 def _integrate(problem: TransientProblem, result: GeneralizedTransient, ctx: RunContext,
-               chosen: np.ndarray | None = None) -> None:
+               chosen: np.ndarray | None = None,
+               settings: SchemeSettings | None = None) -> None:
     """Run the kernel, streaming each chunk to the store (or to memory without a store).
 
     ``chosen``: the only steps to keep (ARCHIVAGE by instants; the kernel then archives
@@ -521,7 +535,7 @@ def _integrate(problem: TransientProblem, result: GeneralizedTransient, ctx: Run
     started = time.perf_counter()
 
     def on_chunk(chunk: ArchiveChunk) -> bool:
-        columns = _chunk_columns(chunk)
+        columns = _chunk_columns(chunk, problem.dt)
         if chosen is not None:
             keep = np.isin(chunk.order, chosen)
             columns = {key: value[keep] for key, value in columns.items()}
@@ -530,21 +544,44 @@ def _integrate(problem: TransientProblem, result: GeneralizedTransient, ctx: Run
         else:
             pieces.append({key: np.array(value) for key, value in columns.items()})
         if progress is not None:
-            progress(chunk.steps_done, chunk.n_steps, problem.t0 + chunk.steps_done * problem.dt,
-                     time.perf_counter() - started)
+            reached = float(chunk.t[-1]) if chunk.rows else problem.t0
+            progress(chunk.steps_done, chunk.n_steps, reached, time.perf_counter() - started)
         return not ctx.should_stop()  # a signal or the time limit: every row so far written
 
     complete = False
     try:
-        summary = run_transient(problem, on_chunk, chunk_rows=chunk_rows(n, nc),
-                                steps_per_call=STEPS_PER_CALL,
-                                evaluations_per_call=EVALUATIONS_PER_CALL,
-                                interpreted=bool(ctx.options.get("interpreted")) or None)
+        interpreted = bool(ctx.options.get("interpreted")) or None
+        if settings is None:
+            summary = run_transient(problem, on_chunk, chunk_rows=chunk_rows(n, nc),
+                                    steps_per_call=STEPS_PER_CALL,
+                                    evaluations_per_call=EVALUATIONS_PER_CALL,
+                                    interpreted=interpreted)
+            counts = {"steps": summary.steps_done, "rejected_steps": 0}
+            if not problem.has_fluid:  # one evaluation per step (fixed point: not counted)
+                counts["acceleration_evaluations"] = summary.steps_done + 1
+        else:
+            summary = run_scheme(problem, settings, on_chunk, chunk_rows=chunk_rows(n, nc),
+                                 steps_per_call=STEPS_PER_CALL, interpreted=interpreted)
+            counts = {"steps": summary.steps_done, "rejected_steps": summary.rejected,
+                      "acceleration_evaluations": summary.evaluations}
+            if summary.forced:
+                ctx.warn("W-DYNA-NMAX-ITER-PAS", f"{summary.forced} steps were accepted after "
+                         f"NMAX_ITER_PAS = {settings.max_reductions} step reductions without "
+                         "meeting the apparent-frequency criterion",
+                         hint="raise NMAX_ITER_PAS or lower PAS",
+                         path=f"{ctx.current_command} / INCREMENT")
+            result.n_steps = summary.steps_done
         complete = summary.completed
+        if writer is not None:
+            writer.attrs({**counts, "n_steps": counts["steps"]})
         ctx.stop_if_interrupted()
-        ctx.info(f"{summary.steps_done} steps, {summary.rows} archived instants in "
-                 f"{summary.seconds:.3f} s ({'compiled' if summary.compiled else 'interpreted'}"
-                 " time loop)", code="I-DYNA-STEPS")
+        evaluations = counts.get("acceleration_evaluations")
+        ctx.info(f"{result.scheme}: {counts['steps']} steps ({counts['rejected_steps']} "
+                 "rejected), " + (f"{evaluations} acceleration evaluations, "
+                                  if evaluations is not None else "")
+                 + f"{summary.rows} archived instants in {summary.seconds:.3f} s "
+                 f"({'compiled' if summary.compiled else 'interpreted'} time loop)",
+                 code="I-DYNA-STEPS")
     except TransientError as failure:
         ctx.error(FAILURE_CODES.get(type(failure).__name__, "E-DYNA-FAILURE"), str(failure),
                   hint="the instants archived before this one are saved in the results file")
