@@ -49,7 +49,6 @@ from engine.runtime import RunContext
 
 SUPPORTED_SCHEMES = ("EULER", "NEWMARK", "ADAPT_ORDRE2", "ADAPT_ORDRE1", "RUNGE_KUTTA_54",
                      "RUNGE_KUTTA_32", "DEVOGE")
-CHUNK_ROWS = 8192
 STEPS_PER_CALL = 50_000  # bounds the latency of progress reports and of Ctrl-C
 # ... and so does this, inside a step too (a fixed point with NMAX_ITER in the billions):
 # about 0.01 s of kernel work for one mode, 1 s for 100 modes and 50 fluid chocs
@@ -61,6 +60,15 @@ FAILURE_CODES = {
     "NonFiniteState": "E-DYNA-NON-FINITE",
     "StepTooSmall": "E-DYNA-PAS-MINI",
 }
+
+
+def chunk_rows(n: int, nc: int) -> int:
+    """Rows per streamed block: the store's block for this row size (about 4 MB), so the
+    kernel's buffers fill whole HDF5 chunks. The store's cost is per block (h5py calls,
+    a flush): blocks of 8192 seed rows (0.7 MB) streamed at ~60 MB per CPU-second."""
+    from engine.store.hdf5 import block_rows
+
+    return block_rows(8 * (2 + 3 * n + 6 * nc))
 
 
 @implements("DEFI_OBSTACLE")
@@ -521,7 +529,9 @@ def _integrate(problem: TransientProblem, result: GeneralizedTransient, ctx: Run
     if ctx.store is not None:
         writer = ctx.store.open_stream(name, result.type_name, result.to_store().attrs,
                                        _columns(n, nc), command=ctx.current_command,
-                                       span=ctx.current_span)
+                                       span=ctx.current_span,
+                                       expected_rows=problem.n_archives if chosen is None
+                                       else len(chosen))
     started = time.perf_counter()
 
     def on_chunk(chunk: ArchiveChunk) -> bool:
@@ -542,7 +552,7 @@ def _integrate(problem: TransientProblem, result: GeneralizedTransient, ctx: Run
     try:
         interpreted = bool(ctx.options.get("interpreted")) or None
         if settings is None:
-            summary = run_transient(problem, on_chunk, chunk_rows=CHUNK_ROWS,
+            summary = run_transient(problem, on_chunk, chunk_rows=chunk_rows(n, nc),
                                     steps_per_call=STEPS_PER_CALL,
                                     evaluations_per_call=EVALUATIONS_PER_CALL,
                                     interpreted=interpreted)
@@ -550,7 +560,7 @@ def _integrate(problem: TransientProblem, result: GeneralizedTransient, ctx: Run
             if not problem.has_fluid:  # one evaluation per step (fixed point: not counted)
                 counts["acceleration_evaluations"] = summary.steps_done + 1
         else:
-            summary = run_scheme(problem, settings, on_chunk, chunk_rows=CHUNK_ROWS,
+            summary = run_scheme(problem, settings, on_chunk, chunk_rows=chunk_rows(n, nc),
                                  steps_per_call=STEPS_PER_CALL, interpreted=interpreted)
             counts = {"steps": summary.steps_done, "rejected_steps": summary.rejected,
                       "acceleration_evaluations": summary.evaluations}

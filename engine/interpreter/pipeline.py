@@ -66,11 +66,12 @@ def check_deck(path: Path, syntax_only: bool = False, strict_dialect: bool = Fal
     nodes are also checked against the mesh the deck reads (engine.interpreter.meshcheck).
     """
     with deep_stack():
-        return _check_deck(path, syntax_only, strict_dialect, dialect)
+        return _check_deck(path, syntax_only, strict_dialect, dialect, units)
 
 
 def _check_deck(path: Path, syntax_only: bool, strict_dialect: bool,
-                dialect: DialectOptions | None) -> CheckResult:
+                dialect: DialectOptions | None,
+                units: dict[int, Path] | None) -> CheckResult:
     try:
         source = read_source(path)
     except DeckError as error:

@@ -303,6 +303,8 @@ class Session:
         started = time.perf_counter()
         self.ctx.in_command = True  # left True if the command fails: the run ends there
         result = implementation(arguments, self.ctx)
+        if self.ctx.store is not None:
+            self.ctx.store.commit()  # the command's test comparisons, written together
         seconds = time.perf_counter() - started
         produced = self._publish(name, node, target, result)
         self.ctx.in_command = False

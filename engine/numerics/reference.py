@@ -110,10 +110,21 @@ def accelerations(full, modal_diag, modal_full, q, v, r, mass, work, a_out):
     """Solve the equation of motion for the accelerations, given the right-hand side
     ``r`` (external + choc forces) and the (possibly added-mass modified) masses."""
     n = q.shape[0]
-    if full == 0:
+    if full == L.MATRICES_DIAGONAL:
         for j in range(n):
             a_out[j] = ((r[j] - modal_diag[L.M_DAMPING, j] * v[j]
                          - modal_diag[L.M_STIFFNESS, j] * q[j]) / mass[j])
+        return
+    if full == L.MATRICES_FULL_DIAGONAL:
+        # the full formula below with its zero terms left out: subtracting or adding an
+        # exact zero leaves a finite sum unchanged, and the leading ``0.0 +`` is what the
+        # product sum starts from, so the result is the full path's, bit for bit
+        # (``modal_full`` then holds the three diagonals only: shape (3, 1, n))
+        for j in range(n):
+            total = r[j] - (modal_full[L.M_DAMPING, 0, j] * v[j]
+                            + modal_full[L.M_STIFFNESS, 0, j] * q[j])
+            work[j] = total
+            a_out[j] = 0.0 + modal_full[L.M_MASS, 0, j] * total
         return
     for j in range(n):
         total = r[j]
@@ -128,7 +139,7 @@ def accelerations(full, modal_diag, modal_full, q, v, r, mass, work, a_out):
         a_out[j] = total
 
 
-@kernel
+@kernel(inline=False)
 def evaluate(full, modal_diag, modal_full, choc_flags, choc_params, choc_modes,
              choc_geometry, added_mass_shape, q, v, a, fext, state, trial, r, mass, kin,
              choc_out, work, a_out):
