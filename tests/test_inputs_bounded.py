@@ -52,7 +52,8 @@ def test_a_fifo_as_deck_or_mesh_does_not_hang(tmp_path: Path) -> None:
     os.mkfifo(mesh)
     result = _finishes(lambda: run_deck(deck, {20: mesh}, tmp_path / "case.h5"))
     assert result.status == "error"
-    (error,) = [d for d in result.messages if d.is_error]
+    # found before anything runs: the check reads the deck's mesh
+    (error,) = [d for d in [*result.check.diagnostics, *result.messages] if d.is_error]
     assert error.code == "E-MESH-IO" and "regular file" in error.message
     assert any("LIRE_MAILLAGE" in note for note in error.notes)
 
@@ -62,7 +63,8 @@ def test_a_device_as_mesh_is_a_located_error(tmp_path: Path) -> None:
     shutil.copy(DECKS / "mass_spring_1dof.comm", deck)
     result = _finishes(lambda: run_deck(deck, {20: Path("/dev/zero")}, tmp_path / "case.h5"))
     assert result.status == "error"
-    (error,) = [d for d in result.messages if d.is_error]
+    # found before anything runs: the check reads the deck's mesh
+    (error,) = [d for d in [*result.check.diagnostics, *result.messages] if d.is_error]
     assert error.code == "E-MESH-IO" and "regular file" in error.message
     assert any("LIRE_MAILLAGE" in note and ":9:" in note for note in error.notes)
 
