@@ -18,6 +18,7 @@ import numpy as np
 from engine import function_ops as ops
 from engine.commands import implements
 from engine.commands.functions import tabulate
+from engine.commands.selection import as_tuple
 from engine.concepts import (
     ComplexFunction,
     Formula,
@@ -30,14 +31,6 @@ from engine.concepts import (
 )
 from engine.functions_eval import FunctionDomainError, normalise_interpolation
 from engine.runtime import RunContext
-
-
-def _as_tuple(value: Any) -> tuple:
-    if value is None:
-        return ()
-    if isinstance(value, (tuple, list)):
-        return tuple(value)
-    return (value,)
 
 
 def _located(ctx: RunContext, path: str):
@@ -175,7 +168,7 @@ def _puissance(occurrences, args, ctx, path):
 
 def _enveloppe(occurrences, args, ctx, path):
     occurrence = occurrences[0]
-    sources = list(_as_tuple(occurrence["FONCTION"]))
+    sources = list(as_tuple(occurrence["FONCTION"]))
     criterion = str(occurrence.get("CRITERE", "SUP"))
     if isinstance(sources[0], Nappe):
         return _nappe_members(sources, lambda fs: ops.envelope(fs, criterion))
@@ -228,7 +221,7 @@ def _spec_osci(occurrences, args, ctx, path):
     if abs(norm) < 1e-10:
         ctx.error("E-CALC-FONCTION", f"NORME={norm:g} is zero", path=f"{path} / NORME")
     if "AMOR_REDUIT" in occurrence:
-        dampings = [float(v) for v in _as_tuple(occurrence["AMOR_REDUIT"])]
+        dampings = [float(v) for v in as_tuple(occurrence["AMOR_REDUIT"])]
     elif "LIST_AMOR" in occurrence:
         dampings = np.asarray(occurrence["LIST_AMOR"].values).tolist()
     else:
@@ -240,7 +233,7 @@ def _spec_osci(occurrences, args, ctx, path):
     if "LIST_FREQ" in occurrence:
         frequencies = np.asarray(occurrence["LIST_FREQ"].values, dtype=np.float64)
     elif "FREQ" in occurrence:
-        frequencies = np.asarray(_as_tuple(occurrence["FREQ"]), dtype=np.float64)
+        frequencies = np.asarray(as_tuple(occurrence["FREQ"]), dtype=np.float64)
     else:
         frequencies = ops.DEFAULT_FREQUENCIES.copy()
     if (frequencies < 1e-10).any():
@@ -382,7 +375,7 @@ def info_fonction(args: dict[str, Any], ctx: RunContext) -> Table:
 
 
 def _maxima(occurrence: dict[str, Any], ctx: RunContext) -> Table:
-    functions = list(_as_tuple(occurrence["FONCTION"]))
+    functions = list(as_tuple(occurrence["FONCTION"]))
     path = "INFO_FONCTION / MAX"
     first = functions[0]
     for other in functions[1:]:
@@ -390,7 +383,7 @@ def _maxima(occurrence: dict[str, Any], ctx: RunContext) -> Table:
                 or other.result != first.result):
             ctx.error("E-CALC-FONCTION", f"{other.name} and {first.name} differ in kind, "
                       "NOM_PARA or NOM_RESU: MAX compares alike functions", path=path)
-    bounds = [float(v) for v in _as_tuple(occurrence.get("INTERVALLE"))]
+    bounds = [float(v) for v in as_tuple(occurrence.get("INTERVALLE"))]
     if len(bounds) % 2:
         ctx.error("E-CALC-FONCTION", "INTERVALLE takes pairs of bounds",
                   path=f"{path} / INTERVALLE")
@@ -440,13 +433,13 @@ def _maxima(occurrence: dict[str, Any], ctx: RunContext) -> Table:
 @implements("DEFI_NAPPE")
 def defi_nappe(args: dict[str, Any], ctx: RunContext) -> Nappe:
     """A nappe: one function per parameter value."""
-    values = np.asarray(_as_tuple(args["PARA"]), dtype=np.float64)
+    values = np.asarray(as_tuple(args["PARA"]), dtype=np.float64)
     if "FONCTION" in args:
-        members = [dataclasses.replace(f) for f in _as_tuple(args["FONCTION"])]
+        members = [dataclasses.replace(f) for f in as_tuple(args["FONCTION"])]
     else:
         members = []
         for number, occurrence in enumerate(args["DEFI_FONCTION"], start=1):
-            pairs = np.asarray(_as_tuple(occurrence["VALE"]), dtype=np.float64)
+            pairs = np.asarray(as_tuple(occurrence["VALE"]), dtype=np.float64)
             if pairs.size % 2:
                 ctx.error("E-FUNCTION-TABLE", f"VALE holds {pairs.size} numbers: pairs are "
                           "needed", path=f"DEFI_NAPPE / DEFI_FONCTION[{number}] / VALE")
@@ -579,7 +572,7 @@ def defi_list_enti(args: dict[str, Any], ctx: RunContext) -> IntegerList:
     if args.get("OPERATION") == "NUME_ORDRE":
         return _orders_in_interval(args, ctx)
     if "VALE" in args:
-        values = [int(v) for v in _as_tuple(args["VALE"])]
+        values = [int(v) for v in as_tuple(args["VALE"])]
     elif "DEBUT" in args:
         values = [int(args["DEBUT"])]
         for number, interval in enumerate(args.get("INTERVALLE") or [], start=1):

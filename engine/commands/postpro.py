@@ -28,6 +28,7 @@ import numpy as np
 
 from engine.commands import implements
 from engine.commands.functions import did_you_mean
+from engine.commands.selection import as_tuple
 from engine.commands.tables import apply_filters
 from engine.concepts import (
     IMPACT_COLUMNS,
@@ -48,12 +49,6 @@ FORTRAN_EPSILON = 1.4901161193847656e-08  # sqrt(machine epsilon), §1.3
 # ----------------------------------------------------------------------------- helpers
 
 
-def _as_tuple(value: Any) -> tuple:
-    if value is None:
-        return ()
-    if isinstance(value, (tuple, list)):
-        return tuple(value)
-    return (value,)
 
 
 def _list_values(value: Any) -> np.ndarray:
@@ -111,7 +106,7 @@ def select_rows(instants: np.ndarray, orders: np.ndarray, args: dict[str, Any],
     criterion = str(args.get("CRITERE", "RELATIF"))
     precision = float(args.get("PRECISION", 1e-6))
     if "NUME_ORDRE" in args or "LIST_ORDRE" in args:
-        wanted = [int(n) for n in (_as_tuple(args.get("NUME_ORDRE"))
+        wanted = [int(n) for n in (as_tuple(args.get("NUME_ORDRE"))
                                    or np.asarray(args["LIST_ORDRE"].values).tolist())]
         rows = []
         for number in wanted:
@@ -123,7 +118,7 @@ def select_rows(instants: np.ndarray, orders: np.ndarray, args: dict[str, Any],
             rows.append(int(hits[0]))
         return np.asarray(rows, dtype=np.int64), None
     if "INST" in args or "LIST_INST" in args:
-        wanted_t = (np.asarray(_as_tuple(args["INST"]), dtype=np.float64) if "INST" in args
+        wanted_t = (np.asarray(as_tuple(args["INST"]), dtype=np.float64) if "INST" in args
                     else _list_values(args["LIST_INST"]))
         if args.get("INTERP_NUME") == "LIN":
             return np.zeros(0, dtype=np.int64), wanted_t

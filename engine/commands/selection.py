@@ -32,6 +32,15 @@ def as_names(value: Any) -> tuple[str, ...]:
     return tuple(value)
 
 
+def as_tuple(value: Any) -> tuple:
+    """A keyword that may hold one value or several, as a tuple (absent: empty)."""
+    if value is None:
+        return ()
+    if isinstance(value, (tuple, list)):
+        return tuple(value)
+    return (value,)
+
+
 def as_list(value: Any) -> list[Any]:
     """A concept keyword that may hold one concept or several, as a list."""
     if value is None:

@@ -22,6 +22,7 @@ import numpy as np
 
 from engine.commands import implements
 from engine.commands.functions import did_you_mean
+from engine.commands.selection import as_tuple
 from engine.commands.testing import (
     Expectation,
     Extracted,
@@ -201,8 +202,8 @@ def crea_table(args: dict[str, Any], ctx: RunContext) -> Table:
         keyword, kind = next((k, t) for k, t in (
             ("LISTE_I", "I"), ("LISTE_R", "R"),
             ("LISTE_K", str(occurrence.get("TYPE_K", "K8")))) if k in occurrence)
-        values = list(_as_tuple(occurrence[keyword]))
-        lines = [int(n) for n in _as_tuple(occurrence.get("NUME_LIGN", ()))] or \
+        values = list(as_tuple(occurrence[keyword]))
+        lines = [int(n) for n in as_tuple(occurrence.get("NUME_LIGN", ()))] or \
             list(range(1, len(values) + 1))
         if len(lines) != len(values):
             ctx.error("E-TABLE-COLUMN", f"NUME_LIGN gives {len(lines)} rows for "
@@ -224,7 +225,7 @@ def _title(args: dict[str, Any]) -> str:
     title = args.get("TITRE")
     if title is None:
         return ""
-    return " ".join(str(t) for t in _as_tuple(title))
+    return " ".join(str(t) for t in as_tuple(title))
 
 
 # ----------------------------------------------------------------------------- CALC_TABLE
@@ -249,7 +250,7 @@ def calc_table(args: dict[str, Any], ctx: RunContext) -> Table:
         elif operation == "OPER":
             _operate(table, action, ctx, path)
         elif operation == "EXTR":
-            names = [str(n) for n in _as_tuple(action["NOM_PARA"])]
+            names = [str(n) for n in as_tuple(action["NOM_PARA"])]
             for name in names:
                 _column_type(table, name, ctx, f"{path} / NOM_PARA")
             table.columns = names
@@ -267,7 +268,7 @@ def calc_table(args: dict[str, Any], ctx: RunContext) -> Table:
                 if old in row:
                     row[new] = row.pop(old)
         elif operation == "TRI":
-            names = [str(n) for n in _as_tuple(action["NOM_PARA"])]
+            names = [str(n) for n in as_tuple(action["NOM_PARA"])]
             table.rows = sort_rows(table, names, str(action.get("ORDRE", "CROISSANT")), ctx,
                                    path)
         else:
@@ -291,7 +292,7 @@ def sort_rows(table: Table, names: list[str], order: str, ctx: RunContext,
 
 def _combine(table: Table, action: dict[str, Any], ctx: RunContext, path: str) -> None:
     other: Table = action["TABLE"]
-    keys = [str(n) for n in _as_tuple(action.get("NOM_PARA", ()))]
+    keys = [str(n) for n in as_tuple(action.get("NOM_PARA", ()))]
     for name in keys:
         _column_type(table, name, ctx, f"{path} / NOM_PARA")
         _column_type(other, name, ctx, f"{path} / NOM_PARA")
@@ -413,11 +414,11 @@ def impr_table(args: dict[str, Any], ctx: RunContext) -> None:
                       f"{occurrence.get('CRIT_COMP', 'EQ'):<4} VALE: {value}")
     for occurrence in args.get("TRI") or []:
         view = Table(columns=table.columns, types=table.types, rows=rows)
-        rows = sort_rows(view, [str(n) for n in _as_tuple(occurrence["NOM_PARA"])],
+        rows = sort_rows(view, [str(n) for n in as_tuple(occurrence["NOM_PARA"])],
                          str(occurrence.get("ORDRE", "CROISSANT")), ctx, "IMPR_TABLE / TRI")
     columns = list(table.columns)
     if "NOM_PARA" in args:
-        wanted = [str(n) for n in _as_tuple(args["NOM_PARA"])]
+        wanted = [str(n) for n in as_tuple(args["NOM_PARA"])]
         for name in wanted:
             if name not in table.types:
                 ctx.warn("W-TABLE-COLUMN", f"table {table.name} has no column '{name}'",
@@ -527,9 +528,3 @@ def _test_text(args: dict[str, Any], ctx: RunContext, cells: list[Any], kind: st
 # ----------------------------------------------------------------------------- helpers
 
 
-def _as_tuple(value: Any) -> tuple:
-    if value is None:
-        return ()
-    if isinstance(value, (tuple, list)):
-        return tuple(value)
-    return (value,)

@@ -34,6 +34,7 @@ import numpy as np
 
 from engine.commands import implements
 from engine.commands.functions import did_you_mean
+from engine.commands.selection import as_tuple
 from engine.concepts import (
     ComplexFunction,
     DofNumbering,
@@ -145,7 +146,7 @@ def read_expectations(occurrence: dict[str, Any], ctx: RunContext,
     """The comparisons an occurrence asks for, and how to match instants."""
     tole_machine = _floats(occurrence.get("TOLE_MACHINE"))
     precision = _floats(occurrence.get("PRECISION"))
-    criteria = _as_tuple(occurrence.get("CRITERE"))
+    criteria = as_tuple(occurrence.get("CRITERE"))
     criterion = str(criteria[0]) if criteria else "RELATIF"
     reference = occurrence.get("REFERENCE")
     expectations: list[Expectation] = []
@@ -197,7 +198,7 @@ def _expected_values(occurrence: dict[str, Any], stem: str, ctx: RunContext,
         keyword = stem + suffix
         if keyword in occurrence and occurrence[keyword] is not None:
             raw = occurrence[keyword]
-            items = (raw,) if suffix == "_C" and _is_complex_literal(raw) else _as_tuple(raw)
+            items = (raw,) if suffix == "_C" and _is_complex_literal(raw) else as_tuple(raw)
             try:
                 values = tuple(convert(item) for item in items)
             except (TypeError, ValueError):
@@ -556,8 +557,8 @@ def extract_function_value(occurrence: dict[str, Any], ctx: RunContext,
         return _mean_over_interval(source, occurrence, ctx, path)
     if "VALE_PARA" not in occurrence:
         ctx.error("E-TEST-FUNCTION", "VALE_PARA (where to evaluate) is needed", path=path)
-    points = [float(v) for v in _as_tuple(occurrence["VALE_PARA"])]
-    given = [str(n) for n in _as_tuple(occurrence.get("NOM_PARA"))]
+    points = [float(v) for v in as_tuple(occurrence["VALE_PARA"])]
+    given = [str(n) for n in as_tuple(occurrence.get("NOM_PARA"))]
     name = _name(source)
     if isinstance(source, Function):
         parameters: tuple[str, ...] = (source.parameter,)
@@ -650,7 +651,7 @@ def _field_name(occurrence: dict[str, Any], ctx: RunContext, path: str) -> str:
 def _dof_value(values: np.ndarray, numbering: DofNumbering, occurrence: dict[str, Any],
                ctx: RunContext, path: str, where: dict[str, Any]) -> float:
     """One component at one node, or a TYPE_TEST summary over the field."""
-    components = [str(c) for c in _as_tuple(occurrence.get("NOM_CMP"))]
+    components = [str(c) for c in as_tuple(occurrence.get("NOM_CMP"))]
     if "TYPE_TEST" in occurrence:
         kind = str(occurrence["TYPE_TEST"])
         where["TYPE_TEST"] = kind
@@ -684,7 +685,7 @@ def _dof_value(values: np.ndarray, numbering: DofNumbering, occurrence: dict[str
 
 def _single_node(occurrence: dict[str, Any], mesh: Any, ctx: RunContext, path: str) -> int:
     if "NOEUD" in occurrence:
-        names = [str(n) for n in _as_tuple(occurrence["NOEUD"])]
+        names = [str(n) for n in as_tuple(occurrence["NOEUD"])]
         if len(names) != 1:
             ctx.error("E-TEST-NODE", f"NOEUD must name one node, not {len(names)}",
                       path=f"{path} / NOEUD")
@@ -695,7 +696,7 @@ def _single_node(occurrence: dict[str, Any], mesh: Any, ctx: RunContext, path: s
                       path=f"{path} / NOEUD")
         return lookup[names[0]]
     if "GROUP_NO" in occurrence:
-        groups = [str(g) for g in _as_tuple(occurrence["GROUP_NO"])]
+        groups = [str(g) for g in as_tuple(occurrence["GROUP_NO"])]
         if len(groups) != 1:
             ctx.error("E-TEST-NODE", "GROUP_NO must name one group", path=f"{path} / GROUP_NO")
         members = mesh.groups_no.get(groups[0])
@@ -734,16 +735,10 @@ def _name(concept: Any) -> str:
     return getattr(concept, "name", "") or getattr(concept, "type_name", "?")
 
 
-def _as_tuple(value: Any) -> tuple:
-    if value is None:
-        return ()
-    if isinstance(value, (tuple, list)):
-        return tuple(value)
-    return (value,)
 
 
 def _floats(value: Any) -> tuple[float, ...]:
-    return tuple(float(v) for v in _as_tuple(value))
+    return tuple(float(v) for v in as_tuple(value))
 
 
 def _short(value: Any) -> str:

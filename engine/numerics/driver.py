@@ -140,12 +140,7 @@ def run_transient(
         if rows or status in (L.STATUS_OK, L.STATUS_PAUSED):
             keep_going = on_chunk(chunk) is not False
         delivered += rows
-        if status == L.STATUS_DIVERGED:
-            raise FixedPointDivergence(float(t_err), int(count), float(value))
-        if status == L.STATUS_OUT_OF_RANGE:
-            raise ExcitationOutOfRange(float(t_err), int(count))
-        if status == L.STATUS_NON_FINITE:
-            raise NonFiniteState(float(t_err))
+        raise_for_status(status, t_err, count, value)
         done = progress[1] == 1 and progress[0] >= problem.n_steps
         if done or not keep_going:
             return RunSummary(int(progress[0]), problem.n_steps, delivered, bool(done),
@@ -217,3 +212,15 @@ def run_in_memory(problem: TransientProblem, *, chunk_rows: int = 4096,
              np.zeros((0, n)), np.zeros((0, nc, L.N_OUT)))
     joined = [np.concatenate([p[k] for p in pieces]) if pieces else empty[k] for k in range(6)]
     return TransientArrays(*joined, summary=summary)
+
+
+def raise_for_status(status: int, t_err: float, count: int, value: float) -> None:
+    """The failures every time loop reports the same way (a fixed point that does not
+    converge, an excitation read out of its range, a state that is no longer finite),
+    as the exception that carries the instant; any other status returns."""
+    if status == L.STATUS_DIVERGED:
+        raise FixedPointDivergence(float(t_err), int(count), float(value))
+    if status == L.STATUS_OUT_OF_RANGE:
+        raise ExcitationOutOfRange(float(t_err), int(count))
+    if status == L.STATUS_NON_FINITE:
+        raise NonFiniteState(float(t_err))

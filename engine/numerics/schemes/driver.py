@@ -20,8 +20,8 @@ import numpy as np
 
 from .. import layout as L
 from .._jit import interpreted_by_environment, interpreted_module, is_compiled
-from ..driver import ArchiveChunk, ChunkCallback
-from ..errors import ExcitationOutOfRange, FixedPointDivergence, NonFiniteState, StepTooSmall
+from ..driver import ArchiveChunk, ChunkCallback, raise_for_status
+from ..errors import StepTooSmall
 from ..problem import TransientProblem, initial_state, pack
 from . import codes as S
 from .setup import SchemeSettings, prepare
@@ -116,12 +116,7 @@ def run_scheme(problem: TransientProblem, settings: SchemeSettings, on_chunk: Ch
         if rows or status == L.STATUS_OK:
             keep_going = on_chunk(chunk) is not False
         delivered += rows
-        if status == L.STATUS_DIVERGED:
-            raise FixedPointDivergence(float(t_err), int(count), float(value))
-        if status == L.STATUS_OUT_OF_RANGE:
-            raise ExcitationOutOfRange(float(t_err), int(count))
-        if status == L.STATUS_NON_FINITE:
-            raise NonFiniteState(float(t_err))
+        raise_for_status(status, t_err, count, value)
         if status == S.STATUS_STEP_TOO_SMALL:
             raise StepTooSmall(float(t_err), float(value), float(rparams[S.R_DTMIN]),
                                settings.scheme)
