@@ -71,15 +71,9 @@ def stop_at_once_on_signals() -> Iterator[None]:
     def at_once(signum, frame) -> None:
         raise RunStopped(_reason_of(signum))
 
-    numbers = [number for name, number in STOP_SIGNALS.items() if name != "SIGINT"]
-    previous = {number: signal.getsignal(number) for number in numbers}
-    for number in numbers:
-        signal.signal(number, at_once)
-    try:
+    with _handling([number for name, number in STOP_SIGNALS.items() if name != "SIGINT"],
+                   at_once):
         yield
-    finally:
-        for number, handler in previous.items():
-            signal.signal(number, handler)
 
 
 @contextlib.contextmanager
@@ -97,11 +91,18 @@ def soft_stop(request: Callable[[str], None], already: Callable[[], bool]) -> It
             raise RunStopped(reason)
         request(reason)
 
-    previous = {number: signal.getsignal(number) for number in STOP_SIGNALS.values()}
-    for number in STOP_SIGNALS.values():
-        signal.signal(number, on_signal)
+    with _handling(list(STOP_SIGNALS.values()), on_signal):
+        yield
+
+
+@contextlib.contextmanager
+def _handling(numbers: list[int], handler: Callable) -> Iterator[None]:
+    """``handler`` for the signals ``numbers`` during the block; the previous ones after."""
+    previous = {number: signal.getsignal(number) for number in numbers}
+    for number in numbers:
+        signal.signal(number, handler)
     try:
         yield
     finally:
-        for number, handler in previous.items():
-            signal.signal(number, handler)
+        for number, old in previous.items():
+            signal.signal(number, old)
