@@ -191,6 +191,19 @@ def _transient(args: dict[str, Any], ctx: RunContext) -> Any:
     return source
 
 
+def _component_dof(numbering: Any, args: dict[str, Any], ctx: RunContext, path: str,
+                   where: str = "") -> int:
+    """The dof of NOEUD/GROUP_NO + NOM_CMP in ``numbering`` (E-RECU-CMP when absent)."""
+    mesh = numbering.model.mesh
+    node = _node_index(mesh, args, ctx, path)
+    component = str(args["NOM_CMP"])
+    dof = numbering.index(node, component)
+    if dof is None:
+        ctx.error("E-RECU-CMP", f"component '{component}' does not exist at node "
+                  f"{mesh.node_names[node]}{where}", path=f"{path} / NOM_CMP")
+    return dof
+
+
 def _node_index(mesh: Any, args: dict[str, Any], ctx: RunContext, path: str,
                 node_key: str = "NOEUD", group_key: str = "GROUP_NO") -> int:
     if node_key in args:
@@ -235,14 +248,7 @@ def _from_generalized(args: dict[str, Any], ctx: RunContext) -> Function:
             weights[number - 1] = 1.0
         elif "NOM_CMP" in args and ("NOEUD" in args or "GROUP_NO" in args):
             basis = result.basis
-            mesh = basis.numbering.model.mesh
-            node = _node_index(mesh, args, ctx, path)
-            component = str(args["NOM_CMP"])
-            dof = basis.numbering.index(node, component)
-            if dof is None:
-                ctx.error("E-RECU-CMP", f"component '{component}' does not exist at node "
-                          f"{mesh.node_names[node]} in the modal basis",
-                          path=f"{path} / NOM_CMP")
+            dof = _component_dof(basis.numbering, args, ctx, path, " in the modal basis")
             weights = np.asarray(basis.shapes[dof], dtype=np.float64)
         else:
             ctx.error("E-RECU-GENE", "say what to extract: NUME_CMP_GENE, or NOEUD (or "
@@ -379,13 +385,8 @@ def _from_physical(args: dict[str, Any], ctx: RunContext) -> Function:
         ctx.error("E-RECU-FIELD", f"{result.name} holds no field '{field}'",
                   hint=f"it holds {', '.join(result.fields)}; REST_GENE_PHYS(NOM_CHAM=...) "
                        "chooses them", path=f"{path} / NOM_CHAM")
-    mesh = result.numbering.model.mesh
-    node = _node_index(mesh, args, ctx, path)
     component = str(args["NOM_CMP"])
-    dof = result.numbering.index(node, component)
-    if dof is None:
-        ctx.error("E-RECU-CMP", f"component '{component}' does not exist at node "
-                  f"{mesh.node_names[node]}", path=f"{path} / NOM_CMP")
+    dof = _component_dof(result.numbering, args, ctx, path)
     instants = np.asarray(result.instants, dtype=np.float64)
     series = np.asarray(result.field(field))[:, dof]
     rows, wanted = select_rows(instants, result.order_numbers, args, ctx, path)
