@@ -3,6 +3,10 @@ PYTHON ?= python3
 VENV   := .venv
 BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.installed
+# the AOT kernel module is rebuilt whenever a numerics source changes (its name carries
+# a digest of them: a stale one is never loaded, the JIT is used meanwhile)
+AOT      := $(VENV)/.aot-kernels
+NUMERICS := $(shell find engine/numerics -name '*.py' -not -path '*/__pycache__/*')
 
 .PHONY: run test bench lint clean
 
@@ -14,14 +18,19 @@ $(STAMP): pyproject.toml
 	$(BIN)/python -m engine.numerics.schemes.driver
 	touch $(STAMP)
 
-run: $(STAMP)
+# ahead-of-time kernels after the warm-ups (says so and leaves the JIT when it cannot)
+$(AOT): $(STAMP) $(NUMERICS)
+	$(BIN)/python -m engine.numerics.aot_build
+	touch $(AOT)
+
+run: $(AOT)
 	$(BIN)/ressort run decks/sdnd111a.export
 
-test: $(STAMP)
+test: $(AOT)
 	$(BIN)/ruff check engine tests bench docs
 	$(BIN)/python -m pytest -q
 
-bench: $(STAMP)
+bench: $(AOT)
 	$(BIN)/python bench/run_all.py
 
 clean:

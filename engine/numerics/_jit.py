@@ -62,24 +62,38 @@ KERNEL_OPTIONS = {"_nrt": False, "error_model": "numpy", "inline": "always"}
 _cache_configured = False
 
 
+def sources_digest(numba_version: str, root: Path | None = None) -> str:
+    """A digest of every numerics source file (under ``root``, default this folder), the
+    numba version and the kernel options: what a compiled kernel depends on."""
+    digest = hashlib.sha256(f"{numba_version}|{sorted(KERNEL_OPTIONS.items())}".encode())
+    here = root or Path(__file__).resolve().parent
+    for source in sorted(here.rglob("*.py")):
+        digest.update(str(source.relative_to(here)).encode())
+        digest.update(source.read_bytes())
+    return digest.hexdigest()[:20]
+
+
+def candidate_folders(numba_version: str) -> list[Path]:
+    """Where the compiled forms of this version of the sources live, in order of
+    preference: next to the sources, else in the user's cache directory."""
+    name = f"numba-{sources_digest(numba_version)}"
+    here = Path(__file__).resolve().parent
+    user_cache = Path(os.environ.get("XDG_CACHE_HOME") or Path.home() / ".cache")
+    return [here / "__pycache__" / name, user_cache / "ressort" / name]
+
+
 def _cache_folder(numba_version: str) -> str:
-    """A cache folder named after a digest of every numerics source file, the numba
-    version and the kernel options.
+    """A cache folder named after ``sources_digest``: every numerics source file, the
+    numba version and the kernel options.
 
     numba keys a cached function on its own file's time stamp and size only: a change in
     a module the kernel reads at compile time (the column numbers of ``layout.py``, a
     helper of ``forces.py``) would otherwise leave a stale compiled kernel that disagrees
     with its plain-Python twin. Under a folder of its own per version of the sources, an
-    edited, merged or upgraded tree always compiles afresh.
+    edited, merged or upgraded tree always compiles afresh. The ahead-of-time module
+    (``_aot.py``) lives in the same folder, for the same reason.
     """
-    digest = hashlib.sha256(f"{numba_version}|{sorted(KERNEL_OPTIONS.items())}".encode())
-    here = Path(__file__).resolve().parent
-    for source in sorted(here.rglob("*.py")):
-        digest.update(str(source.relative_to(here)).encode())
-        digest.update(source.read_bytes())
-    name = f"numba-{digest.hexdigest()[:20]}"
-    user_cache = Path(os.environ.get("XDG_CACHE_HOME") or Path.home() / ".cache")
-    for folder in (here / "__pycache__" / name, user_cache / "ressort" / name):
+    for folder in candidate_folders(numba_version):
         try:
             folder.mkdir(parents=True, exist_ok=True)
         except OSError:
@@ -138,8 +152,11 @@ def kernel(function: F | None = None, *, inline: bool = True) -> Any:
 
 
 def is_compiled(function: Any) -> bool:
-    """True when ``function`` is a numba dispatcher (has a ``py_func``)."""
-    return hasattr(function, "py_func")
+    """True when ``function`` is a numba dispatcher (has a ``py_func``) or an entry of
+    the ahead-of-time module (``_aot.AotEntry``)."""
+    from ._aot import is_aot  # _aot imports this module
+
+    return hasattr(function, "py_func") or is_aot(function)
 
 
 def interpreted_module(name: str) -> types.ModuleType:

@@ -34,6 +34,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from . import layout as L
+from ._jit import is_compiled
 from .errors import ExcitationOutOfRange, FixedPointDivergence, NonFiniteState
 from .kernel import kernels
 from .problem import TransientProblem, initial_state, pack
@@ -145,7 +146,7 @@ def run_transient(
         if done or not keep_going:
             return RunSummary(int(progress[0]), problem.n_steps, delivered, bool(done),
                               time.perf_counter() - started,
-                              hasattr(module.advance, "py_func"))
+                              is_compiled(module.advance))
 
 
 def initial_distances(problem: TransientProblem) -> np.ndarray:

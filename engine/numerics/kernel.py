@@ -1,9 +1,11 @@
 """Which execution of the transient kernels to use: compiled (numba) or plain Python.
 
 ``kernels()`` returns a module exposing ``advance`` (and the helpers of
-``reference.py``): the numba-compiled one by default, the plain-Python twin when
-``interpreted=True`` or when the environment has ``RESSORT_INTERPRETED=1``. Both are
-the same source lines (``reference.py`` and ``forces.py``); see ``_jit.py``.
+``reference.py``): the compiled one by default — ahead of time when the install step
+built it for these sources (``_aot.py``: no numba import at run time), else numba's JIT —
+the plain-Python twin when ``interpreted=True`` or when the environment has
+``RESSORT_INTERPRETED=1``. All are the same source lines (``reference.py`` and
+``forces.py``); see ``_jit.py``.
 """
 
 from __future__ import annotations
@@ -19,13 +21,19 @@ def kernels(interpreted: bool | None = None) -> types.ModuleType:
         interpreted = interpreted_by_environment()
     if interpreted:
         return interpreted_module("reference")
+    from ._aot import entry_kernels
+
+    ahead_of_time = entry_kernels("reference")
+    if ahead_of_time is not None:
+        return ahead_of_time
     from . import reference
 
     return reference
 
 
 def compiled_available() -> bool:
-    """True when the default kernels are really compiled (numba present, env not set)."""
+    """True when the default kernels are really compiled (AOT module, or numba present;
+    env not set)."""
     return is_compiled(kernels(False).advance)
 
 

@@ -19,6 +19,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .. import layout as L
+from .._aot import entry_kernels
 from .._jit import interpreted_by_environment, interpreted_module, is_compiled
 from ..driver import ArchiveChunk, ChunkCallback, raise_for_status
 from ..errors import StepTooSmall
@@ -51,12 +52,16 @@ class SchemeSummary:
 
 
 def scheme_module(scheme: str, interpreted: bool | None = None) -> types.ModuleType:
-    """The kernel module of ``scheme``: compiled, or its plain-Python twin."""
+    """The kernel module of ``scheme``: compiled (ahead of time when built, see
+    ``_aot.py``, else by numba's JIT), or its plain-Python twin."""
     name = MODULES[scheme]
     if interpreted is None:
         interpreted = interpreted_by_environment()
     if interpreted:
         return interpreted_module(f"schemes.{name}")
+    ahead_of_time = entry_kernels(f"schemes.{name}")
+    if ahead_of_time is not None:
+        return ahead_of_time
     return importlib.import_module(f"engine.numerics.schemes.{name}")
 
 
