@@ -177,7 +177,7 @@ def test_a_module_built_from_other_sources_is_not_loaded(aot, monkeypatch):
 def test_a_half_written_module_is_not_loaded(aot, monkeypatch, tmp_path):
     library, manifest = _aot._find_module()
     shutil.copy(manifest, tmp_path / manifest.name)  # the manifest without its library
-    monkeypatch.setattr(_aot, "candidate_folders", lambda version: [tmp_path])
+    monkeypatch.setattr(_aot, "candidate_folders", lambda version, digest=None: [tmp_path])
     assert _aot._find_module() is None
     shutil.copy(library, tmp_path / library.name)
     assert _aot._find_module() == (tmp_path / library.name, tmp_path / manifest.name)

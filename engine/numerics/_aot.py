@@ -71,9 +71,11 @@ def installed_numba_version() -> str | None:
     return versions[0] if len(versions) == 1 else None
 
 
-def module_name(numba_version: str, root: Path | None = None) -> str:
-    """The extension module's name for these sources, numba, numpy and Python."""
-    key = "|".join((sources_digest(numba_version, root), np.__version__,
+def module_name(numba_version: str, root: Path | None = None,
+                digest: str | None = None) -> str:
+    """The extension module's name for these sources (``digest``: their
+    ``sources_digest``, when already known), numba, numpy and Python."""
+    key = "|".join((digest or sources_digest(numba_version, root), np.__version__,
                     sysconfig.get_config_var("EXT_SUFFIX") or "", sys.platform))
     return "ressort_aot_" + hashlib.sha256(key.encode()).hexdigest()[:16]
 
@@ -159,9 +161,10 @@ def _find_module() -> tuple[Path, Path] | None:
     version = installed_numba_version()
     if version is None:
         return None
-    name = module_name(version)
+    digest = sources_digest(version)  # read every source once per process
+    name = module_name(version, digest=digest)
     suffix = sysconfig.get_config_var("EXT_SUFFIX") or ".so"
-    for folder in candidate_folders(version):
+    for folder in candidate_folders(version, digest):
         library, manifest = folder / (name + suffix), folder / (name + ".json")
         if library.is_file() and manifest.is_file():
             return library, manifest

@@ -73,10 +73,11 @@ def sources_digest(numba_version: str, root: Path | None = None) -> str:
     return digest.hexdigest()[:20]
 
 
-def candidate_folders(numba_version: str) -> list[Path]:
-    """Where the compiled forms of this version of the sources live, in order of
-    preference: next to the sources, else in the user's cache directory."""
-    name = f"numba-{sources_digest(numba_version)}"
+def candidate_folders(numba_version: str, digest: str | None = None) -> list[Path]:
+    """Where the compiled forms of this version of the sources live (``digest``: their
+    ``sources_digest``, when already known), in order of preference: next to the
+    sources, else in the user's cache directory."""
+    name = f"numba-{digest or sources_digest(numba_version)}"
     here = Path(__file__).resolve().parent
     user_cache = Path(os.environ.get("XDG_CACHE_HOME") or Path.home() / ".cache")
     return [here / "__pycache__" / name, user_cache / "ressort" / name]

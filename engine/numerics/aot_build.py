@@ -129,10 +129,10 @@ def build(say: Any = print) -> Path | None:
             return None
         target = Path(folder) / cc.output_file
         manifest_path = Path(folder) / (name + ".json")
-        staged = manifest_path.with_suffix(".json.tmp")
+        staged = manifest_path.with_name(f"{manifest_path.name}.{os.getpid()}.tmp")
         staged.write_text(json.dumps({"numba": version, "kernels": manifest}))
         os.replace(staged, manifest_path)
-        staged = target.with_name(target.name + ".tmp")
+        staged = target.with_name(f"{target.name}.{os.getpid()}.tmp")
         shutil.copyfile(build_dir / cc.output_file, staged)  # /tmp may be another disk
         os.replace(staged, target)  # a loader never sees half a library
     finally:
