@@ -8,7 +8,9 @@ Python baseline is ``adaptive_plain.py`` (plain floats and lists, *not* the inte
 twin). Before timing, each baseline must reproduce the kernel bit for bit: final state
 (q, v, predicted v, a), accepted and rejected steps, evaluations, and every archived
 record. Then the three are timed in turns and the median is reported, in nanoseconds
-per accepted step (its rejected attempts and fixed-point iterations inside).
+per accepted step (its rejected attempts and fixed-point iterations inside). The Python
+loop runs a shorter span (it is slow); its ratio is taken against the kernel on that
+same span, as a run's first steps (rejections from rest, tiny steps) cost more.
 
 Cases: fluid chocs, as EULER's benchmark: the seed (1 mode, 1 fluid choc) and chains of
 10 and 100 modes with 1, 10 and 50 fluid chocs; PAS = 1e-5 s, the scheme's defaults
@@ -182,10 +184,15 @@ def with_span(problem, steps: int):
 
 
 def cases(quick: bool):
-    """(label, problem builder(span in PAS), kernel span, Python span)."""
+    """(label, problem builder(span in PAS), kernel span, Python span).
+
+    Every run starts from rest, so its first steps are rejections down to a tiny step
+    and a slow growth back (by COEF_MULT_PAS after five quiet steps): even a span of one
+    PAS takes dozens of steps. The Python spans are long enough for the kernel's run of
+    the same span to last milliseconds (its fixed cost, packing the problem, small).
+    """
     scale = 0.25 if quick else 1.0
-    table = np.arange(0.0, 400.0, 0.0025)  # the seed's table, long enough for any span
-    seed = seed_problem(1, t_end=1.0e-5, abscissae=table)
+    seed = seed_problem(1, t_end=1.0e-5)  # its table runs to 8.1 s: spans up to 810 000
     yield ("seed: 1 mode, 1 fluid choc", lambda steps: with_span(seed, steps),
            int(200_000 * scale), int(10_000 * scale))
     for modes in (10, 100):
@@ -193,7 +200,7 @@ def cases(quick: bool):
             work = modes * (1 + chocs)
             yield (f"{modes} modes, {chocs} fluid chocs",
                    lambda steps, m=modes, c=chocs: chain_problem(m, c, n_steps=steps),
-                   max(400, int(4_000_000 * scale / work)), max(20, int(60_000 * scale / work)))
+                   max(400, int(4_000_000 * scale / work)), max(1, int(60_000 * scale / work)))
 
 
 def timed(function, *arguments) -> float:
@@ -207,6 +214,7 @@ def main(argv: list[str]) -> int:
     parser.add_argument("--quick", action="store_true", help="fewer steps and rounds")
     options = parser.parse_args(argv)
     rounds = 3 if options.quick else 5
+    python_rounds = 1 if options.quick else 3  # the slow column: fewer rounds
     with tempfile.TemporaryDirectory() as folder:
         library, how = build_c(Path(folder))
         print(f"C baseline: {how}")
@@ -229,14 +237,19 @@ def main(argv: list[str]) -> int:
                     raise SystemExit(f"{scheme}, {label}: the Python baseline does not "
                                      "reproduce the kernel")
                 steps, py_steps = reference.counts[0], small_reference.counts[0]
-                kernel_t, c_t, py_t = [], [], []
-                for _ in range(rounds):  # interleaved
+                kernel_t, c_t, py_t, small_t = [], [], [], []
+                for turn in range(rounds):  # interleaved
                     kernel_t.append(timed(run_production, problem, chosen) / steps)
                     if library is not None:
                         c_t.append(timed(run_c, library, problem, chosen) / steps)
-                    py_t.append(timed(run_python, small, small_chosen) / py_steps)
+                    if turn < python_rounds:
+                        py_t.append(timed(run_python, small, small_chosen) / py_steps)
+                        small_t.append(timed(run_production, small, small_chosen) / py_steps)
                 kernel_ns = statistics.median(kernel_t) * 1e9
                 py_ns = statistics.median(py_t) * 1e9
+                # Python against the kernel on the same short span: the start of a run
+                # (rejections, tiny steps) costs more per step than the rest
+                py_ratio = py_ns / (statistics.median(small_t) * 1e9)
                 if c_t:
                     c_ns = statistics.median(c_t) * 1e9
                     ratio = kernel_ns / c_ns
@@ -245,7 +258,7 @@ def main(argv: list[str]) -> int:
                 else:
                     c_cells = f"{'—':>10s} {'—':>9s}"
                 print(f"{scheme:13s} {label:28s} {steps:7d} {kernel_ns:14.0f} {c_cells} "
-                      f"{py_ns:15.0f} {py_ns / kernel_ns:13.0f}×", flush=True)
+                      f"{py_ns:15.0f} {py_ratio:13.0f}×", flush=True)
         if library is not None:
             verdict = "meets" if worst <= C_TARGET else "does NOT meet"
             print(f"worst kernel/C ratio {worst:.2f}× — {verdict} the target (≤ {C_TARGET}×)")
