@@ -1,232 +1,40 @@
 """The EULER time loop written as a straightforward plain-Python loop — a baseline.
 
-Benchmark baseline only (``bench/kernel_bench.py``): the algorithm of
-``engine/numerics/reference.py`` and ``forces.py`` (diagonal matrices, every obstacle,
-fluid film, boundary layer, dry contact; no friction, as in ``euler_reference.c``)
-written the way one writes it in Python without numpy in the loop: lists of floats,
-local variables, no kernel decorators, no layout indirection. It reads the same packed
-arrays (``problem.KernelData``) and the benchmark checks it gives the compiled
-kernel's numbers bit for bit before timing it. It is *not* the interpreted twin (that
-one runs the kernel source itself on numpy arrays, which is much slower than this).
+Benchmark baseline only (``bench/kernel_bench.py``, ``bench/scheme_reference_bench.py``):
+the algorithm of ``engine/numerics/reference.py`` written the way one writes it in
+Python without numpy in the loop, on the shared force evaluation of ``plain_forces.py``
+(lists of floats, no friction, as in ``euler_reference.c``). The benchmarks check it
+gives the compiled kernel's numbers bit for bit before timing it. It is *not* the
+interpreted twin of the kernel.
 """
 
 from __future__ import annotations
 
 import math
 
-PLAN_Y, PLAN_Z, CERCLE, BI_PLAN_Y, BI_PLAN_Z = 0, 1, 2, 3, 4
+from plain_forces import Model
 
 
-def _interpolate(x, y, left, right, t):
-    last = len(x) - 1
-    slack = 1.0e-10 * max(abs(x[last] - x[0]), abs(x[last]), abs(x[0]))
-    if t < x[0]:
-        if left == 2:
-            return (y[0], True) if x[0] - t <= slack else (0.0, False)
-        if left == 0 or last == 0:
-            return y[0], True
-        return y[0] + (t - x[0]) * (y[1] - y[0]) / (x[1] - x[0]), True
-    if t > x[last]:
-        if right == 2:
-            return (y[last], True) if t - x[last] <= slack else (0.0, False)
-        if right == 0 or last == 0:
-            return y[last], True
-        return y[last] + (t - x[last]) * (y[last] - y[last - 1]) / (x[last] - x[last - 1]), True
-    if last == 0:
-        return y[0], True
-    lo, hi = 0, last
-    while hi - lo > 1:
-        mid = (lo + hi) // 2
-        if x[mid] <= t:
-            lo = mid
-        else:
-            hi = mid
-    return y[lo] + (t - x[lo]) * (y[lo + 1] - y[lo]) / (x[lo + 1] - x[lo]), True
+def run(data, q0, v0, extra=None):
+    """Integrates the packed problem ``data``; returns (q, v, a, archived rows).
 
-
-def _weight(d, layer):
-    if d >= layer:
-        return 1.0
-    if d <= 0.5 * layer:
-        return 0.0
-    return (d - 0.5 * layer) / (0.5 * layer)
-
-
-def _distance(kind, y1, z1, y2, z2, jeu, dist1, dist2, sign_y, sign_z):
-    if kind == PLAN_Y:
-        return jeu - abs(y1), (1.0 if y1 < 0.0 else -1.0), 0.0
-    if kind == PLAN_Z:
-        return jeu - abs(z1), 0.0, (1.0 if z1 < 0.0 else -1.0)
-    if kind == CERCLE:
-        r = math.sqrt(y1 * y1 + z1 * z1)
-        return (jeu, -1.0, 0.0) if r == 0.0 else (jeu - r, -y1 / r, -z1 / r)
-    if kind == BI_PLAN_Y:
-        return (y2 - y1) * sign_y - dist1 - dist2, -sign_y, 0.0
-    if kind == BI_PLAN_Z:
-        return (z2 - z1) * sign_z - dist1 - dist2, 0.0, -sign_z
-    dy, dz = y1 - y2, z1 - z2
-    r = math.sqrt(dy * dy + dz * dz)
-    return (-dist1 - dist2, 1.0, 0.0) if r == 0.0 else (r - dist1 - dist2, dy / r, dz / r)
-
-
-class _Choc:
-    """One choc's constants as plain floats and lists."""
-
-    def __init__(self, data, i):
-        flags = data.choc_flags[i].tolist()
-        self.kind, self.two, self.fluid, friction, self.moves2 = flags
-        if friction:
-            raise ValueError("the plain-Python baseline has no friction")
-        (self.jeu, self.dist1, self.dist2, self.sign_y, self.sign_z, self.kn, self.cn,
-         _, _, _, self.alpha, self.beta, self.chi, self.delta) = data.choc_params[i].tolist()
-        self.phi1 = data.choc_modes[i, 0].tolist()  # 3 lists of n
-        self.phi2 = data.choc_modes[i, 1].tolist()
-        geometry = data.choc_geometry[i].tolist()
-        self.frame, self.x1, self.x2, self.origin = geometry[:3], geometry[3], geometry[4], \
-            geometry[5]
-        self.shape = data.added_mass_shape[i].tolist()
-
-    def kinematics(self, q, v, a, with_acc):
-        n = len(q)
-        glob1, glob2, vel, acc = [0.0] * 3, [0.0] * 3, [0.0] * 3, [0.0] * 3
-        for c in range(3):
-            f1, f2 = self.phi1[c], self.phi2[c]
-            u1 = w1 = b1 = u2 = w2 = b2 = 0.0
-            for j in range(n):
-                u1 += f1[j] * q[j]
-                w1 += f1[j] * v[j]
-                if with_acc:
-                    b1 += f1[j] * a[j]
-            if self.moves2:
-                for j in range(n):
-                    u2 += f2[j] * q[j]
-                    w2 += f2[j] * v[j]
-                    if with_acc:
-                        b2 += f2[j] * a[j]
-            glob1[c] = (self.x1[c] + u1) - self.origin[c]
-            if self.two:
-                glob2[c] = (self.x2[c] + u2) - self.origin[c]
-            vel[c] = w1 - w2
-            acc[c] = b1 - b2
-        pos1, pos2, rel, lvel, lacc = [0.0] * 3, [0.0] * 3, [0.0] * 3, [0.0] * 3, [0.0] * 3
-        for k in range(3):
-            p0, p1, p2 = self.frame[k]
-            x1 = p0 * glob1[0] + p1 * glob1[1] + p2 * glob1[2]
-            x2 = p0 * glob2[0] + p1 * glob2[1] + p2 * glob2[2] if self.two else 0.0
-            pos1[k], pos2[k], rel[k] = x1, x2, (x1 - x2 if self.two else x1)
-            lvel[k] = p0 * vel[0] + p1 * vel[1] + p2 * vel[2]
-            lacc[k] = p0 * acc[0] + p1 * acc[1] + p2 * acc[2]
-        return pos1, pos2, rel, lvel, lacc
-
-    def add_force(self, fx, fy, fz, r):
-        (a0, a1, a2), (b0, b1, b2), (c0, c1, c2) = self.frame
-        gx = a0 * fx + b0 * fy + c0 * fz
-        gy = a1 * fx + b1 * fy + c1 * fz
-        gz = a2 * fx + b2 * fy + c2 * fz
-        m0, m1, m2 = self.phi1
-        for j in range(len(r)):
-            r[j] += m0[j] * gx + m1[j] * gy + m2[j] * gz
-        if self.moves2:
-            m0, m1, m2 = self.phi2
-            for j in range(len(r)):
-                r[j] += m0[j] * (-gx) + m1[j] * (-gy) + m2[j] * (-gz)
-
-    def evaluate(self, q, v, a, state, r, mass):
-        """Adds the choc's forces to r (and added mass to mass); returns the new state
-        (in_layer, layer) and the archive row."""
-        pos1, pos2, rel, vel, acc = self.kinematics(q, v, a, self.fluid)
-        d, cos_t, sin_t = _distance(self.kind, pos1[1], pos1[2], pos2[1], pos2[2], self.jeu,
-                                    self.dist1, self.dist2, self.sign_y, self.sign_z)
-        vn = vel[1] * cos_t + vel[2] * sin_t
-        kn = self.kn
-        in_layer, layer = state
-        f_fluid = f_contact = 0.0
-        in_contact = False
-        if self.fluid:
-            an = acc[1] * cos_t + acc[2] * sin_t
-            if d > 0.0:
-                alpha = self.alpha
-                ratio = vn / d
-                f_fluid = (alpha * an / d + self.beta * (ratio * ratio)
-                           + self.chi * vn / (d * d * d) + self.delta * vn * abs(vn) / d / d)
-                if in_layer:
-                    if d >= layer:
-                        in_layer, layer = False, 0.0
-                else:
-                    layer = f_fluid / kn if kn != 0.0 else 0.0
-                    if d <= layer:
-                        in_layer = True
-                w = _weight(d, layer)
-                f_fluid = f_fluid * w
-                self.add_force(0.0, f_fluid * cos_t, f_fluid * sin_t, r)
-                coef = alpha * w
-                shape = self.shape
-                for j in range(len(r)):
-                    mass[j] = mass[j] - shape[j] * coef / d
-                    r[j] = r[j] - shape[j] * coef * a[j] / d
-            if not in_layer:
-                layer = 0.0
-            if d <= layer:
-                in_contact = True
-                f_contact = max(0.0, -kn * (d - layer) - self.cn * vn) * (1.0 - _weight(d, layer))
-        elif d <= 0.0:
-            in_contact = True
-            f_contact = max(0.0, -kn * d - self.cn * vn)
-        fy, fz = f_contact * cos_t, f_contact * sin_t
-        if in_contact:
-            self.add_force(0.0, fy, fz, r)
-        out = (f_fluid + f_contact, d, vn, 0.0, f_fluid * cos_t + fy, f_fluid * sin_t + fz)
-        return (in_layer, layer), out
-
-
-def run(data, q0, v0):
-    """Integrates the packed problem ``data``; returns (q, v, a, archived rows)."""
-    n = data.modal_diag.shape[1]
-    mass0, stiffness, damping = data.modal_diag.tolist()
-    excitations = []
-    x_all, y_all = data.exc_x.tolist(), data.exc_y.tolist()
-    for e, (kind, start, stop, left, right) in enumerate(data.exc_table.tolist()):
-        table = (x_all[start:stop], y_all[start:stop], left, right) if kind == 1 else None
-        excitations.append((float(data.exc_coef[e]), data.exc_vectors[e].tolist(), table))
-    chocs = [_Choc(data, i) for i in range(data.choc_flags.shape[0])]
-    fluid = any(c.fluid for c in chocs)
+    ``extra`` (the other schemes' ``setup.prepare`` arrays) is not used by EULER.
+    """
+    model = Model(data)
+    n, fluid = model.n, model.fluid
     t0, dt, n_steps, every = data.t0, data.dt, data.n_steps, data.archive_every
-
-    def forces(t):
-        fext = [0.0] * n
-        for coef, vector, table in excitations:
-            g = coef
-            if table is not None:
-                value, defined = _interpolate(*table, t)
-                if not defined:
-                    raise ArithmeticError(f"excitation out of range at t = {t}")
-                g = g * value
-            for j in range(n):
-                fext[j] += g * vector[j]
-        return fext
-
-    def evaluate(q, v, a, fext, states):
-        r, mass = list(fext), list(mass0)
-        new_states, outs = [], []
-        for choc, state in zip(chocs, states, strict=True):
-            new_state, out = choc.evaluate(q, v, a, state, r, mass)
-            new_states.append(new_state)
-            outs.append(out)
-        a_new = [(r[j] - damping[j] * v[j] - stiffness[j] * q[j]) / mass[j] for j in range(n)]
-        return a_new, new_states, outs
-
     q, v = list(q0), list(v0)
-    states = [(False, 0.0)] * len(chocs)
-    a, states, outs = evaluate(q, v, [0.0] * n, forces(t0), states)
+    a, states, outs = model.evaluate(q, v, [0.0] * n, model.forces(t0),
+                                     model.initial_states())
     archive = [(t0, 0, list(q), list(v), list(a), outs)]
     for step in range(1, n_steps + 1):
         for j in range(n):
             v[j] = v[j] + dt * a[j]
             q[j] = q[j] + dt * v[j]
         t = t0 + step * dt
-        fext = forces(t)
+        fext = model.forces(t)
         for _ in range(data.nmax_iter if fluid else 1):
-            a_new, trial, outs = evaluate(q, v, a, fext, states)
+            a_new, trial, outs = model.evaluate(q, v, a, fext, states)
             change = size = 0.0
             for j in range(n):
                 diff = a_new[j] - a[j]

@@ -64,7 +64,7 @@ def run_c(library: ctypes.CDLL, problem) -> tuple[np.ndarray, np.ndarray, np.nda
     n, nc = problem.n_modes, len(problem.chocs)
     a = np.zeros(n)
     out = (np.zeros(CAPACITY), np.zeros(CAPACITY, dtype=np.int64), np.zeros((CAPACITY, n)),
-           np.zeros((CAPACITY, n)), np.zeros((CAPACITY, n)), np.zeros((CAPACITY, nc, 6)))
+           np.zeros((CAPACITY, n)), np.zeros((CAPACITY, n)), np.zeros((CAPACITY, nc, 18)))
     arrays = [np.ascontiguousarray(x) for x in (
         data.modal_diag, data.exc_table, data.exc_coef, data.exc_vectors, data.exc_x,
         data.exc_y, data.choc_flags, data.choc_params, data.choc_modes, data.choc_geometry,

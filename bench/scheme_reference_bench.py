@@ -1,0 +1,152 @@
+"""Every time scheme's compiled kernel against a plain C loop and a plain-Python loop
+of the same algorithm, side by side in one process (issue 12's kernel target: ≤ 2× C).
+
+Run: ``python bench/scheme_reference_bench.py [--quick] [--schemes EULER,DEVOGE,...]``.
+The schemes and their baselines are the registry of ``scheme_references.py``. The C
+loops are compiled here with the system compiler (``cc -O2``, no fast-math, no FMA
+contraction) when there is one; otherwise the C column says so. Cases: the seed (1
+mode, 1 choc) and chains of 10 and 100 modes × 1, 10 and 50 chocs, with fluid chocs
+where the scheme takes them, dry chocs where it refuses the film (DEVOGE,
+RUNGE_KUTTA_*), no choc where it refuses chocs (NEWMARK: the seed's mode and 10 and
+100 modes). Modal damping ξ = 1 % on the chains; RUNGE_KUTTA with TOLERANCE = 1e-6
+and PAS_MAXI = PAS. The chains start at rest: their dry chocs stay open over the
+timed spans (the seed's dry choc strikes its wall).
+
+Before timing, each baseline must reproduce the kernel's last archived row (instant,
+q, v, a, choc columns) and its accepted steps bit for bit — and every timed run is
+checked again. A short calibration run picks the step counts so that the faster of
+kernel and C runs at least a quarter of a second (kernel and C run the same problem;
+plain Python its own, shorter one); the three are then timed in turns (interleaved, on
+a shared machine) and the median is reported, in nanoseconds per accepted step.
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import statistics
+import sys
+import tempfile
+import time
+from dataclasses import dataclass
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+
+import scheme_references as R  # noqa: E402
+
+from engine.numerics.kernel import compiled_available  # noqa: E402
+
+C_TARGET = 2.0  # kernel at most 2× the C loop (issue 12)
+MAX_STEPS = 30_000_000  # the seed's table covers 400 s of 1e-5 s steps
+
+
+@dataclass
+class Row:
+    kernel_ns: float
+    c_ns: float | None
+    python_ns: float
+    steps: int  # accepted steps of the kernel and C runs
+    python_steps: int
+
+
+def timed(run, *arguments) -> tuple[float, R.Outcome]:
+    started = time.perf_counter()
+    outcome = run(*arguments)
+    return time.perf_counter() - started, outcome
+
+
+def check(entry: R.Reference, case: R.Case, side: str, outcome: R.Outcome,
+          kernel: R.Outcome) -> None:
+    if not outcome.agrees(kernel, entry.exact):
+        how = "bit for bit" if entry.exact else "to 1e-12 relative"
+        raise SystemExit(f"{entry.scheme}, {case.label}: the {side} baseline does not "
+                         f"reproduce the kernel {how}")
+
+
+def measure(entry: R.Reference, case: R.Case, c_function, target: float,
+            rounds: int) -> Row:
+    def job(steps: int) -> R.Job:
+        return R.Job.of(entry, case.build(steps))
+
+    # calibration (and first checks) on a short run
+    first = max(20, min(20_000, int(200_000 / max(case.work, 1))))
+    short_job = job(first)
+    R.run_kernel(short_job)  # loads the compiled code
+    fastest, kernel = timed(R.run_kernel, short_job)
+    if c_function is not None:
+        c_s, outcome = timed(R.run_c, c_function, short_job)
+        check(entry, case, "C", outcome, kernel)
+        fastest = min(fastest, c_s)
+    python_job = job(max(3, first // 100))
+    python_s, outcome = timed(R.run_plain, python_job)
+    check(entry, case, "plain-Python", outcome, R.run_kernel(python_job))
+    # n_steps of the timed runs (scaled on the spans: RUNGE_KUTTA's accepted steps vary)
+    steps = min(MAX_STEPS, max(first, math.ceil(first * target / fastest)))
+    python_steps = math.ceil(python_job.problem.n_steps * target / python_s)
+    timed_job, python_job = job(steps), job(python_steps)
+    python_kernel = R.run_kernel(python_job)
+    kernel_t, c_t, python_t = [], [], []
+    for _ in range(rounds):  # interleaved; every run checked
+        seconds, kernel = timed(R.run_kernel, timed_job)
+        kernel_t.append(seconds / kernel.steps)
+        if c_function is not None:
+            seconds, outcome = timed(R.run_c, c_function, timed_job)
+            check(entry, case, "C", outcome, kernel)
+            c_t.append(seconds / kernel.steps)
+        seconds, outcome = timed(R.run_plain, python_job)
+        check(entry, case, "plain-Python", outcome, python_kernel)
+        python_t.append(seconds / python_kernel.steps)
+    return Row(statistics.median(kernel_t) * 1e9,
+               statistics.median(c_t) * 1e9 if c_t else None,
+               statistics.median(python_t) * 1e9, kernel.steps, python_kernel.steps)
+
+
+def main(argv: list[str]) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--quick", action="store_true",
+                        help="shorter timings (0.05 s), a smoke run")
+    parser.add_argument("--schemes", default=",".join(e.scheme for e in R.REFERENCES),
+                        help="comma-separated schemes of the registry (default: all)")
+    parser.add_argument("--rounds", type=int, default=3, help="interleaved runs per figure")
+    options = parser.parse_args(argv)
+    target = 0.05 if options.quick else 0.25
+    chosen = [R.reference(name.strip()) for name in options.schemes.split(",") if name]
+    worst: dict[str, float] = {}
+    with tempfile.TemporaryDirectory() as folder:
+        compiled = R.CompiledReferences(Path(folder))
+        print(f"compiled kernels (numba): {compiled_available()}; C baselines: "
+              f"{compiled.description}")
+        print("ns per accepted step, median of "
+              f"{options.rounds} interleaved runs (shared machine: indicative figures)")
+        print(f"{'scheme':15s} {'case':34s} {'steps':>9s} {'kernel':>10s} {'C':>10s} "
+              f"{'kernel/C':>9s} {'Python':>12s} {'Python/kernel':>14s}")
+        for entry in chosen:
+            function = compiled.function(entry)
+            for case in R.cases(entry.variant):
+                row = measure(entry, case, function, target, options.rounds)
+                if row.c_ns is not None:
+                    ratio = row.kernel_ns / row.c_ns
+                    worst[entry.scheme] = max(worst.get(entry.scheme, 0.0), ratio)
+                    c_cells = f"{row.c_ns:10.0f} {ratio:8.2f}×"
+                else:
+                    c_cells = f"{'—':>10s} {'—':>9s}"
+                print(f"{entry.scheme:15s} {case.label:34s} {row.steps:9d} "
+                      f"{row.kernel_ns:10.0f} {c_cells} {row.python_ns:12.0f} "
+                      f"{row.python_ns / row.kernel_ns:13.0f}×", flush=True)
+            agreement = ("bit for bit" if entry.exact
+                         else "to 1e-12 relative only (NOT bit for bit)")
+            print(f"{'':15s} ({entry.scheme}: both baselines reproduce the kernel "
+                  f"{agreement})", flush=True)
+    if worst:
+        for scheme, ratio in worst.items():
+            verdict = "meets" if ratio <= C_TARGET else "does NOT meet"
+            print(f"{scheme}: worst kernel/C {ratio:.2f}× — {verdict} the target "
+                  f"(≤ {C_TARGET}×)")
+    else:
+        print("kernel/C not measured: no C compiler")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv[1:]))

@@ -1,0 +1,294 @@
+"""The baselines of every time scheme, in one registry, and how to run each side.
+
+One ``Reference`` entry per scheme says where its plain-C loop is (a source file under
+``bench/`` and its entry function, every one with the arguments of ``SCHEME_ARGS`` in
+``reference/forces.h``), which plain-Python loop reproduces it (``run(data, q0, v0,
+extra)``), which cases it takes (``variant``: fluid chocs, dry chocs or no choc, after
+what the scheme refuses) and its ``SCHEMA_TEMPS`` settings. Adding a scheme is adding
+one entry to ``REFERENCES``. Used by ``scheme_reference_bench.py`` (the timings) and
+``tests/test_scheme_references.py`` (the bit-for-bit checks that keep the baselines
+honest).
+
+Each side returns an ``Outcome``: the last archived row (instant, q, v, a, choc
+columns) and the accepted steps. Two outcomes ``agree`` when every number is the same
+bit for bit, or, for an entry marked ``exact=False``, within 1e-12 relative.
+"""
+
+from __future__ import annotations
+
+import ctypes
+import dataclasses
+import shutil
+import subprocess
+import sys
+from collections.abc import Callable, Iterator
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+HERE = Path(__file__).resolve().parent
+if str(HERE) not in sys.path:
+    sys.path.insert(0, str(HERE))
+
+import devoge_plain  # noqa: E402
+import euler_plain  # noqa: E402
+import newmark_plain  # noqa: E402
+import runge_kutta_plain  # noqa: E402
+
+from engine.numerics.cases import chain_problem, seed_problem  # noqa: E402
+from engine.numerics.driver import run_transient  # noqa: E402
+from engine.numerics.problem import TransientProblem, initial_state, pack  # noqa: E402
+from engine.numerics.schemes.driver import run_scheme  # noqa: E402
+from engine.numerics.schemes.setup import SchemeSettings, prepare  # noqa: E402
+from engine.numerics.timestep import problem_limit_period  # noqa: E402
+
+CAPACITY = 4096  # archive rows, as the drivers' default chunk
+N_COUNTS = 4  # forces.h: accepted steps, rejected attempts, evaluations, archived rows
+N_OUT = 18  # choc archive columns (layout.N_OUT)
+C_FLAGS = ["-O2", "-fno-fast-math", "-ffp-contract=off", "-shared", "-fPIC"]
+SEED_TABLE = np.arange(0.0, 400.0, 0.0025)  # the seed's 2.5 ms table, long enough for any run
+
+FLUID, DRY, NO_CHOC = "fluid chocs", "dry chocs", "no choc"
+
+
+@dataclass(frozen=True)
+class Reference:
+    scheme: str  # SCHEMA_TEMPS name
+    c_source: str  # under bench/
+    c_function: str  # with the SCHEME_ARGS arguments of reference/forces.h
+    plain: Callable  # run(data, q0, v0, extra) -> (q, v, a, archive rows)
+    variant: str  # FLUID, DRY or NO_CHOC: the chocs its cases get
+    settings: Callable[[TransientProblem], SchemeSettings] | None  # None: EULER's driver
+    exact: bool = True  # False: agreement to 1e-12 relative only (say why in the entry)
+
+
+def scheme_settings(scheme: str, problem: TransientProblem, **keywords) -> SchemeSettings:
+    """``SCHEMA_TEMPS`` settings over the problem's span; modal damping ξ taken from the
+    problem's damping (c = 2ξω), as a deck with AMOR_MODAL gives it."""
+    mass, stiffness = np.asarray(problem.mass, float), np.asarray(problem.stiffness, float)
+    damping = np.asarray(problem.damping, float)
+    scale = 2.0 * np.sqrt(np.abs(stiffness * mass))
+    xi = np.divide(damping, scale, out=np.zeros_like(damping), where=scale != 0.0)
+    return SchemeSettings(scheme=scheme, t_end=problem.t0 + problem.n_steps * problem.dt,
+                          reduced_damping=xi if np.any(xi) else None,
+                          limit_period=problem_limit_period(problem), **keywords)
+
+
+def runge_kutta_settings(scheme: str) -> Callable[[TransientProblem], SchemeSettings]:
+    """TOLERANCE = 1e-6, PAS_MAXI = PAS (as ``schemes_bench.py``)."""
+    return lambda problem: scheme_settings(scheme, problem, tolerance=1.0e-6,
+                                           dt_max=problem.dt)
+
+
+REFERENCES: list[Reference] = [
+    Reference("EULER", "euler_reference.c", "euler_scheme", euler_plain.run, FLUID, None),
+    Reference("NEWMARK", "reference/newmark.c", "newmark_reference", newmark_plain.run,
+              NO_CHOC, lambda problem: scheme_settings("NEWMARK", problem)),
+    Reference("DEVOGE", "reference/devoge.c", "devoge_reference", devoge_plain.run, DRY,
+              lambda problem: scheme_settings("DEVOGE", problem)),
+    Reference("RUNGE_KUTTA_54", "reference/runge_kutta.c", "runge_kutta_reference",
+              runge_kutta_plain.run, DRY, runge_kutta_settings("RUNGE_KUTTA_54")),
+    Reference("RUNGE_KUTTA_32", "reference/runge_kutta.c", "runge_kutta_reference",
+              runge_kutta_plain.run, DRY, runge_kutta_settings("RUNGE_KUTTA_32")),
+]
+
+
+def reference(scheme: str) -> Reference:
+    return next(entry for entry in REFERENCES if entry.scheme == scheme)
+
+
+# ---------------------------------------------------------------- cases
+
+@dataclass(frozen=True)
+class Case:
+    label: str
+    modes: int
+    chocs: int
+    build: Callable[[int], TransientProblem]  # n_steps -> the problem
+
+    @property
+    def work(self) -> int:
+        """A rough size of one step, to pick step counts."""
+        return self.modes * (1 + self.chocs)
+
+
+def _dry(problem: TransientProblem) -> TransientProblem:
+    return dataclasses.replace(problem, chocs=[dataclasses.replace(c, fluid=False)
+                                               for c in problem.chocs])
+
+
+def _seed(variant: str, steps: int) -> TransientProblem:
+    problem = seed_problem(1, t_end=steps * 1.0e-5, abscissae=SEED_TABLE)
+    problem.n_steps = steps
+    if variant == NO_CHOC:
+        return dataclasses.replace(problem, chocs=[])
+    return _dry(problem) if variant == DRY else problem
+
+
+def cases(variant: str) -> Iterator[Case]:
+    """The seed (1 mode, 1 choc), then 10 and 100 modes × 1, 10, 50 chocs, all in the
+    scheme's variant; without chocs (NEWMARK) the seed and 10 and 100 modes."""
+    if variant == NO_CHOC:
+        yield Case("seed without its choc: 1 mode", 1, 0, lambda s: _seed(variant, s))
+        for modes in (10, 100):
+            yield Case(f"{modes} modes, no choc", modes, 0,
+                       lambda s, m=modes: chain_problem(m, 0, n_steps=s))
+        return
+    kind = "fluid" if variant == FLUID else "dry"
+    yield Case(f"seed: 1 mode, 1 {kind} choc", 1, 1, lambda s: _seed(variant, s))
+    for modes in (10, 100):
+        for chocs in (1, 10, 50):
+            yield Case(f"{modes} modes, {chocs} {kind} chocs", modes, chocs,
+                       lambda s, m=modes, c=chocs: chain_problem(m, c, n_steps=s,
+                                                                 fluid=variant == FLUID))
+
+
+# ---------------------------------------------------------------- outcomes
+
+@dataclass
+class Outcome:
+    t: float
+    q: np.ndarray
+    v: np.ndarray
+    a: np.ndarray
+    choc: np.ndarray  # (nc, N_OUT)
+    steps: int  # accepted steps (-1: not counted by this side)
+
+    def agrees(self, other: Outcome, exact: bool = True) -> bool:
+        pairs = [(np.array([self.t]), np.array([other.t])), (self.q, other.q),
+                 (self.v, other.v), (self.a, other.a), (self.choc, other.choc)]
+        if self.steps >= 0 and other.steps >= 0 and self.steps != other.steps:
+            return False
+        if exact:
+            return all(np.array_equal(x, y) for x, y in pairs)
+        return all(x.shape == y.shape and np.allclose(x, y, rtol=1.0e-12, atol=0.0)
+                   for x, y in pairs)
+
+
+@dataclass(frozen=True)
+class Job:
+    """One run to make: a scheme's entry, the problem, its settings (computed once, out
+    of the timings: ``problem_limit_period`` alone is a Python loop over the chocs)."""
+
+    entry: Reference
+    problem: TransientProblem
+    settings: SchemeSettings | None
+
+    @classmethod
+    def of(cls, entry: Reference, problem: TransientProblem) -> Job:
+        return cls(entry, problem, None if entry.settings is None else entry.settings(problem))
+
+    def scheme_arrays(self, data):
+        """``setup.prepare``'s (coef, mats, rparams, iparams); empty ones for EULER."""
+        if self.settings is None:
+            n = self.problem.n_modes
+            return (np.zeros((0, n)), np.zeros((0, 0, 0)), np.zeros(16),
+                    np.zeros(8, dtype=np.int64))
+        return prepare(self.problem, data, self.settings)
+
+
+def run_kernel(job: Job) -> Outcome:
+    """The production driver with the compiled kernel, a sink keeping the last row."""
+    last: dict[str, tuple] = {}
+
+    def sink(chunk) -> None:
+        if chunk.rows:
+            last["row"] = (float(chunk.t[-1]), chunk.q[-1].copy(), chunk.v[-1].copy(),
+                           chunk.a[-1].copy(), chunk.choc[-1].copy())
+
+    if job.settings is None:
+        summary = run_transient(job.problem, sink, chunk_rows=CAPACITY, interpreted=False)
+    else:
+        summary = run_scheme(job.problem, job.settings, sink, chunk_rows=CAPACITY,
+                             interpreted=False)
+    return Outcome(*last["row"], steps=summary.steps_done)
+
+
+def run_plain(job: Job) -> Outcome:
+    """The entry's plain-Python loop (packing and preparing included, as the kernel's)."""
+    data = pack(job.problem)
+    extra = job.scheme_arrays(data)
+    q0, v0 = initial_state(job.problem)
+    *_, archive = job.entry.plain(data, q0.tolist(), v0.tolist(), extra)
+    t, _, q, v, a, outs = archive[-1][:6]
+    choc = np.array(outs, dtype=float).reshape(len(job.problem.chocs), N_OUT)
+    return Outcome(float(t), np.array(q), np.array(v), np.array(a), choc, steps=-1)
+
+
+# ---------------------------------------------------------------- the C side
+
+@dataclass
+class CompiledReferences:
+    """The C libraries, compiled once per source into ``folder``."""
+
+    folder: Path
+    compiler: str | None = None
+    why_not: str = ""
+    libraries: dict = dataclasses.field(default_factory=dict)
+
+    def __post_init__(self) -> None:
+        self.compiler = shutil.which("cc") or shutil.which("gcc") or shutil.which("clang")
+        if self.compiler is None:
+            self.why_not = "no C compiler on this machine: C column not measured"
+
+    @property
+    def description(self) -> str:
+        if self.compiler is None:
+            return self.why_not
+        version = subprocess.run([self.compiler, "--version"], capture_output=True, text=True)
+        return f"{version.stdout.splitlines()[0]} {' '.join(C_FLAGS[:3])}"
+
+    def function(self, entry: Reference):
+        """The entry's C function, or None (no compiler; a compile error raises)."""
+        if self.compiler is None:
+            return None
+        if entry.c_source not in self.libraries:
+            source = HERE / entry.c_source
+            library = self.folder / (source.stem + ".so")
+            command = [self.compiler, *C_FLAGS, str(source), "-o", str(library), "-lm"]
+            done = subprocess.run(command, capture_output=True, text=True)
+            if done.returncode != 0:
+                raise RuntimeError(f"{entry.c_source} did not compile: {done.stderr[:400]}")
+            self.libraries[entry.c_source] = ctypes.CDLL(str(library))
+        function = getattr(self.libraries[entry.c_source], entry.c_function)
+        function.restype = ctypes.c_int
+        return function
+
+
+def _pointer(array: np.ndarray) -> ctypes.c_void_p:
+    return ctypes.c_void_p(array.ctypes.data)
+
+
+def run_c(function, job: Job) -> Outcome:
+    """The whole transient in the entry's C function (SCHEME_ARGS, forces.h)."""
+    problem = job.problem
+    data = pack(problem)
+    if data.full:
+        raise ValueError("the C baselines have diagonal matrices only")
+    extra = [np.ascontiguousarray(x) for x in job.scheme_arrays(data)]
+    q, v = initial_state(problem)
+    n, nc = problem.n_modes, len(problem.chocs)
+    a = np.zeros(n)
+    out = (np.zeros(CAPACITY), np.zeros(CAPACITY, dtype=np.int64), np.zeros(CAPACITY),
+           np.zeros((CAPACITY, n)), np.zeros((CAPACITY, n)), np.zeros((CAPACITY, n)),
+           np.zeros((CAPACITY, nc, N_OUT)))
+    counts = np.zeros(N_COUNTS, dtype=np.int64)
+    arrays = [np.ascontiguousarray(x) for x in (
+        data.modal_diag, data.exc_table, data.exc_coef, data.exc_vectors, data.exc_x,
+        data.exc_y, data.choc_flags, data.choc_params, data.choc_modes, data.choc_geometry,
+        data.added_mass_shape)]
+    status = function(
+        ctypes.c_int(n), ctypes.c_int(nc), ctypes.c_int(data.exc_table.shape[0]),
+        *[_pointer(x) for x in arrays],
+        ctypes.c_double(data.t0), ctypes.c_double(data.dt), ctypes.c_int64(data.n_steps),
+        ctypes.c_int64(data.archive_every), ctypes.c_int64(data.nmax_iter),
+        ctypes.c_double(data.resi_rela), *[_pointer(x) for x in extra],
+        _pointer(q), _pointer(v), _pointer(a), ctypes.c_int64(CAPACITY),
+        *[_pointer(x) for x in out], _pointer(counts))
+    if status != 0:
+        raise RuntimeError(f"the {job.entry.scheme} C baseline stopped with status {status}")
+    row = (int(counts[3]) - 1) % CAPACITY
+    out_t, _, _, out_q, out_v, out_a, out_choc = out
+    return Outcome(float(out_t[row]), out_q[row].copy(), out_v[row].copy(),
+                   out_a[row].copy(), out_choc[row].copy(), steps=int(counts[0]))
