@@ -1,7 +1,8 @@
 """Every benchmark in one go (``make bench``), each figure against its target.
 
 Prints the machine first (CPU model, cores, load average), then: the time loop against
-plain C and plain Python (``kernel_bench.py``), the whole seed case warm and cold
+plain C and plain Python (``kernel_bench.py``; every scheme likewise in
+``scheme_reference_bench.py``), the whole seed case warm and cold
 (``seed_deck_bench.py``), the cost of a test comparison (``test_commands_bench.py``),
 per-step cost of full-but-diagonal matrices (``coupling_bench.py``), HDF5 streaming and
 restitution memory (``store_bench.py``), parsing against ``ast.parse``
@@ -44,6 +45,7 @@ def main(argv: list[str]) -> int:
             ("store_bench.py", ["1000000"] if quick else []),
             ("parse_bench.py", ["20000"] if quick else []),
             ("schemes_bench.py", []),
+            ("scheme_reference_bench.py", ["--quick"] if quick else []),
             ("postpro_bench.py", []),
             ("beam_modes_bench.py", [])]
     failures = 0
