@@ -31,6 +31,7 @@ HERE = Path(__file__).resolve().parent
 if str(HERE) not in sys.path:
     sys.path.insert(0, str(HERE))
 
+import adaptive_plain  # noqa: E402
 import devoge_plain  # noqa: E402
 import euler_plain  # noqa: E402
 import newmark_plain  # noqa: E402
@@ -91,6 +92,10 @@ REFERENCES: list[Reference] = [
               runge_kutta_plain.run, DRY, runge_kutta_settings("RUNGE_KUTTA_54")),
     Reference("RUNGE_KUTTA_32", "reference/runge_kutta.c", "runge_kutta_reference",
               runge_kutta_plain.run, DRY, runge_kutta_settings("RUNGE_KUTTA_32")),
+    Reference("ADAPT_ORDRE2", "reference/adaptive.c", "adaptive_reference",
+              adaptive_plain.run, FLUID, lambda problem: scheme_settings("ADAPT_ORDRE2", problem)),
+    Reference("ADAPT_ORDRE1", "reference/adaptive.c", "adaptive_reference",
+              adaptive_plain.run, FLUID, lambda problem: scheme_settings("ADAPT_ORDRE1", problem)),
 ]
 
 
