@@ -24,12 +24,20 @@ from __future__ import annotations
 
 import argparse
 import math
+import os
 import statistics
 import sys
 import tempfile
 import time
 from dataclasses import dataclass
 from pathlib import Path
+
+# one BLAS thread: numpy's OpenBLAS threads spin for a while after each call (the
+# chains' eigenmodes, an inverse in a scheme's setup; perf shows them during the timed
+# loops) and, on a small machine, compete with the loop being timed. Set before numpy
+# is imported.
+for _variable in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
+    os.environ.setdefault(_variable, "1")
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 

@@ -63,6 +63,18 @@ class Reference:
     exact: bool = True  # False: agreement to 1e-12 relative only (say why in the entry)
 
 
+_LIMIT_PERIODS: dict[int, tuple[list, float]] = {}
+
+
+def limit_period(problem: TransientProblem) -> float:
+    """T_s of the problem, computed once per list of chocs (a case's problems differ by
+    their n_steps only; ``problem_limit_period`` is a Python loop over the chocs)."""
+    key = id(problem.chocs)
+    if key not in _LIMIT_PERIODS:  # the list is kept with its value: its id stays its own
+        _LIMIT_PERIODS[key] = (problem.chocs, problem_limit_period(problem))
+    return _LIMIT_PERIODS[key][1]
+
+
 def scheme_settings(scheme: str, problem: TransientProblem, **keywords) -> SchemeSettings:
     """``SCHEMA_TEMPS`` settings over the problem's span; modal damping ξ taken from the
     problem's damping (c = 2ξω), as a deck with AMOR_MODAL gives it."""
@@ -72,7 +84,7 @@ def scheme_settings(scheme: str, problem: TransientProblem, **keywords) -> Schem
     xi = np.divide(damping, scale, out=np.zeros_like(damping), where=scale != 0.0)
     return SchemeSettings(scheme=scheme, t_end=problem.t0 + problem.n_steps * problem.dt,
                           reduced_damping=xi if np.any(xi) else None,
-                          limit_period=problem_limit_period(problem), **keywords)
+                          limit_period=limit_period(problem), **keywords)
 
 
 def runge_kutta_settings(scheme: str) -> Callable[[TransientProblem], SchemeSettings]:
@@ -100,12 +112,19 @@ def reference(scheme: str) -> Reference:
 
 # ---------------------------------------------------------------- cases
 
-@dataclass(frozen=True)
+@dataclass
 class Case:
     label: str
     modes: int
     chocs: int
-    build: Callable[[int], TransientProblem]  # n_steps -> the problem
+    make: Callable[[int], TransientProblem]  # n_steps -> the problem
+    _base: TransientProblem | None = None
+
+    def build(self, n_steps: int) -> TransientProblem:
+        """The case over ``n_steps`` steps (made once, then only n_steps changes)."""
+        if self._base is None:
+            self._base = self.make(n_steps)
+        return dataclasses.replace(self._base, n_steps=n_steps)
 
     @property
     def work(self) -> int:
