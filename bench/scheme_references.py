@@ -36,7 +36,7 @@ import euler_plain  # noqa: E402
 import newmark_plain  # noqa: E402
 import runge_kutta_plain  # noqa: E402
 
-from engine.numerics.cases import chain_problem, seed_problem  # noqa: E402
+from engine.numerics.cases import chain_modes, chain_problem, seed_problem  # noqa: E402
 from engine.numerics.driver import run_transient  # noqa: E402
 from engine.numerics.problem import TransientProblem, initial_state, pack  # noqa: E402
 from engine.numerics.schemes.driver import run_scheme  # noqa: E402
@@ -137,6 +137,25 @@ def _dry(problem: TransientProblem) -> TransientProblem:
                                                for c in problem.chocs])
 
 
+STRIKE_SPEED = 10.0  # m/s: the dry chains' initial speed toward their walls
+
+
+def _struck(problem: TransientProblem) -> TransientProblem:
+    """The chain with every node moving toward its wall at ``STRIKE_SPEED``: its dry
+    chocs strike within the first 70 steps and rattle afterwards (at rest, under the
+    chain's drive, they would stay open over any timed span)."""
+    shapes = chain_modes(problem.n_modes)[1]  # (nodes, modes), Φᵀ M Φ = I with M = I
+    return dataclasses.replace(problem, v0=-STRIKE_SPEED * shapes.sum(axis=0))
+
+
+def _chain(variant: str, modes: int, chocs: int, steps: int) -> TransientProblem:
+    if variant == NO_CHOC:
+        return chain_problem(modes, 0, n_steps=steps)
+    if variant == DRY:
+        return _struck(chain_problem(modes, chocs, n_steps=steps, fluid=False))
+    return chain_problem(modes, chocs, n_steps=steps)
+
+
 def _seed(variant: str, steps: int) -> TransientProblem:
     problem = seed_problem(1, t_end=steps * 1.0e-5, abscissae=SEED_TABLE)
     problem.n_steps = steps
@@ -147,20 +166,21 @@ def _seed(variant: str, steps: int) -> TransientProblem:
 
 def cases(variant: str) -> Iterator[Case]:
     """The seed (1 mode, 1 choc), then 10 and 100 modes × 1, 10, 50 chocs, all in the
-    scheme's variant; without chocs (NEWMARK) the seed and 10 and 100 modes."""
+    scheme's variant (dry chains struck, see ``_struck``); without chocs (NEWMARK) the
+    seed's mode and 10 and 100 modes."""
     if variant == NO_CHOC:
         yield Case("seed without its choc: 1 mode", 1, 0, lambda s: _seed(variant, s))
         for modes in (10, 100):
             yield Case(f"{modes} modes, no choc", modes, 0,
-                       lambda s, m=modes: chain_problem(m, 0, n_steps=s))
+                       lambda s, m=modes: _chain(variant, m, 0, s))
         return
     kind = "fluid" if variant == FLUID else "dry"
     yield Case(f"seed: 1 mode, 1 {kind} choc", 1, 1, lambda s: _seed(variant, s))
     for modes in (10, 100):
         for chocs in (1, 10, 50):
-            yield Case(f"{modes} modes, {chocs} {kind} chocs", modes, chocs,
-                       lambda s, m=modes, c=chocs: chain_problem(m, c, n_steps=s,
-                                                                 fluid=variant == FLUID))
+            plural = "s" if chocs > 1 else ""
+            yield Case(f"{modes} modes, {chocs} {kind} choc{plural}", modes, chocs,
+                       lambda s, m=modes, c=chocs: _chain(variant, m, c, s))
 
 
 # ---------------------------------------------------------------- outcomes
