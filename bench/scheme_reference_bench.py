@@ -16,9 +16,14 @@ rattles; the seed's dry choc strikes its wall under the seed's drive.
 Before timing, each baseline must reproduce the kernel's last archived row (instant,
 q, v, a, choc columns) and its accepted steps bit for bit — and every timed run is
 checked again. A short calibration run picks the step counts so that the faster of
-kernel and C runs at least a quarter of a second (kernel and C run the same problem;
-plain Python its own, shorter one); the three are then timed in turns (interleaved, on
-a shared machine) and the median is reported, in nanoseconds per accepted step.
+kernel and C runs at least a quarter of a second (kernel and C run the same problem);
+the three are then timed in turns (interleaved, on a shared machine) and the median is
+reported, in nanoseconds per accepted step. Plain Python runs a shorter span of the
+same case (its first "Py steps" steps), a quarter of a second too; as the work per
+step varies along a run (the fluid film's fixed-point iterations, the strikes), its
+ratio to the kernel is taken over that same span, both less a run without steps (the
+set-up and the initial evaluation): so "Python/kernel" is not the ratio of the
+"Python" and "kernel" columns, which cover different spans.
 """
 
 from __future__ import annotations
@@ -54,7 +59,8 @@ MAX_STEPS = 30_000_000  # the seed's table covers 400 s of 1e-5 s steps
 class Row:
     kernel_ns: float
     c_ns: float | None
-    python_ns: float
+    python_ns: float  # over the Python's own span, its set-up left out
+    python_ratio: float  # plain Python / kernel over that same span (nan: not measurable)
     steps: int  # accepted steps of the kernel and C runs
     python_steps: int
 
@@ -63,6 +69,14 @@ def timed(run, *arguments) -> tuple[float, R.Outcome]:
     started = time.perf_counter()
     outcome = run(*arguments)
     return time.perf_counter() - started, outcome
+
+
+def average(run, job: R.Job, repeats: int) -> float:
+    """Mean seconds of ``repeats`` runs of ``job``."""
+    started = time.perf_counter()
+    for _ in range(repeats):
+        run(job)
+    return (time.perf_counter() - started) / repeats
 
 
 def check(entry: R.Reference, case: R.Case, side: str, outcome: R.Outcome,
@@ -87,15 +101,28 @@ def measure(entry: R.Reference, case: R.Case, c_function, target: float,
         c_s, outcome = timed(R.run_c, c_function, short_job)
         check(entry, case, "C", outcome, kernel)
         fastest = min(fastest, c_s)
-    python_job = job(max(3, first // 100))
-    python_s, outcome = timed(R.run_plain, python_job)
+    zero_job = job(0)  # set-up and initial evaluation only
+    python_zero = timed(R.run_plain, zero_job)[0]
+    python_job = job(3)
+    while True:  # the plain-Python rate, over a span that lasts at least 0.02 s
+        python_s, outcome = timed(R.run_plain, python_job)
+        if python_s - python_zero >= 0.02 or python_job.problem.n_steps >= first:
+            break
+        python_job = job(4 * python_job.problem.n_steps)
     check(entry, case, "plain-Python", outcome, R.run_kernel(python_job))
     # n_steps of the timed runs (scaled on the spans: RUNGE_KUTTA's accepted steps vary)
     steps = min(MAX_STEPS, max(first, math.ceil(first * target / fastest)))
-    python_steps = math.ceil(python_job.problem.n_steps * target / python_s)
+    python_steps = math.ceil(python_job.problem.n_steps * target
+                             / max(python_s - python_zero, 1.0e-4))
     timed_job, python_job = job(steps), job(python_steps)
     python_kernel = R.run_kernel(python_job)
-    kernel_t, c_t, python_t = [], [], []
+    # the stepping alone, for plain Python and the kernel over the Python's span: a run
+    # without steps (set-up, initial evaluation) is subtracted from each, as the work
+    # per step varies along a run (fixed-point iterations) and the span is short; the
+    # kernel's short runs are repeated (averaged over ≥ 0.05 s) to rise above the noise
+    single = timed(R.run_kernel, python_job)[0]
+    repeats = max(3, min(500, math.ceil(0.05 / single)))
+    kernel_t, c_t, python_t, ratios = [], [], [], []
     for _ in range(rounds):  # interleaved; every run checked
         seconds, kernel = timed(R.run_kernel, timed_job)
         kernel_t.append(seconds / kernel.steps)
@@ -105,10 +132,15 @@ def measure(entry: R.Reference, case: R.Case, c_function, target: float,
             c_t.append(seconds / kernel.steps)
         seconds, outcome = timed(R.run_plain, python_job)
         check(entry, case, "plain-Python", outcome, python_kernel)
-        python_t.append(seconds / python_kernel.steps)
+        python_span = seconds - timed(R.run_plain, zero_job)[0]
+        python_t.append(python_span / python_kernel.steps)
+        kernel_span = (average(R.run_kernel, python_job, repeats)
+                       - average(R.run_kernel, zero_job, repeats))
+        ratios.append(python_span / kernel_span if kernel_span > 0.0 else math.nan)
     return Row(statistics.median(kernel_t) * 1e9,
                statistics.median(c_t) * 1e9 if c_t else None,
-               statistics.median(python_t) * 1e9, kernel.steps, python_kernel.steps)
+               statistics.median(python_t) * 1e9, statistics.median(ratios), kernel.steps,
+               python_kernel.steps)
 
 
 def main(argv: list[str]) -> int:
@@ -129,7 +161,7 @@ def main(argv: list[str]) -> int:
         print("ns per accepted step, median of "
               f"{options.rounds} interleaved runs (shared machine: indicative figures)")
         print(f"{'scheme':15s} {'case':34s} {'steps':>9s} {'kernel':>10s} {'C':>10s} "
-              f"{'kernel/C':>9s} {'Python':>12s} {'Python/kernel':>14s}")
+              f"{'kernel/C':>9s} {'Py steps':>8s} {'Python':>12s} {'Python/kernel':>14s}")
         for entry in chosen:
             function = compiled.function(entry)
             for case in R.cases(entry.variant):
@@ -140,9 +172,11 @@ def main(argv: list[str]) -> int:
                     c_cells = f"{row.c_ns:10.0f} {ratio:8.2f}×"
                 else:
                     c_cells = f"{'—':>10s} {'—':>9s}"
+                python_ratio = (f"{row.python_ratio:13.0f}×" if math.isfinite(row.python_ratio)
+                                else f"{'—':>14s}")
                 print(f"{entry.scheme:15s} {case.label:34s} {row.steps:9d} "
-                      f"{row.kernel_ns:10.0f} {c_cells} {row.python_ns:12.0f} "
-                      f"{row.python_ns / row.kernel_ns:13.0f}×", flush=True)
+                      f"{row.kernel_ns:10.0f} {c_cells} {row.python_steps:8d} "
+                      f"{row.python_ns:12.0f} {python_ratio}", flush=True)
             agreement = ("bit for bit" if entry.exact
                          else "to 1e-12 relative only (NOT bit for bit)")
             print(f"{'':15s} ({entry.scheme}: both baselines reproduce the kernel "
