@@ -18,7 +18,8 @@ q, v, a, choc columns) and its accepted steps bit for bit — and every timed ru
 checked again. A short calibration run picks the step counts so that the faster of
 kernel and C runs at least a quarter of a second (kernel and C run the same problem);
 the three are then timed in turns (interleaved, on a shared machine) and the median is
-reported, in nanoseconds per accepted step. Plain Python runs a shorter span of the
+reported, in nanoseconds of CPU time (the timing thread's, so that the machine's other
+loads stay out of it) per accepted step. Plain Python runs a shorter span of the
 same case (its first "Py steps" steps), a quarter of a second too; as the work per
 step varies along a run (the fluid film's fixed-point iterations, the strikes), its
 ratio to the kernel is taken over that same span, both less a run without steps (the
@@ -66,17 +67,21 @@ class Row:
 
 
 def timed(run, *arguments) -> tuple[float, R.Outcome]:
-    started = time.perf_counter()
+    """CPU seconds of this thread (a shared machine's other loads and the preemptions
+    they cause stay out of it), and the run's outcome."""
+    started = time.thread_time()
     outcome = run(*arguments)
-    return time.perf_counter() - started, outcome
+    return time.thread_time() - started, outcome
 
 
-def average(run, job: R.Job, repeats: int) -> float:
-    """Mean seconds of ``repeats`` runs of ``job``."""
-    started = time.perf_counter()
+def stepping(run, job: R.Job, zero_job: R.Job, repeats: int) -> float:
+    """Seconds of ``job``'s steps alone: the best of ``repeats`` runs less the best of
+    as many runs without steps, interleaved."""
+    full, zero = math.inf, math.inf
     for _ in range(repeats):
-        run(job)
-    return (time.perf_counter() - started) / repeats
+        full = min(full, timed(run, job)[0])
+        zero = min(zero, timed(run, zero_job)[0])
+    return full - zero
 
 
 def check(entry: R.Reference, case: R.Case, side: str, outcome: R.Outcome,
@@ -119,9 +124,9 @@ def measure(entry: R.Reference, case: R.Case, c_function, target: float,
     # the stepping alone, for plain Python and the kernel over the Python's span: a run
     # without steps (set-up, initial evaluation) is subtracted from each, as the work
     # per step varies along a run (fixed-point iterations) and the span is short; the
-    # kernel's short runs are repeated (averaged over ≥ 0.05 s) to rise above the noise
-    single = timed(R.run_kernel, python_job)[0]
-    repeats = max(3, min(500, math.ceil(0.05 / single)))
+    # kernel's short runs are repeated (best of runs over ≥ 0.05 s) to rise above the noise
+    single = timed(R.run_kernel, python_job)[0] + timed(R.run_kernel, zero_job)[0]
+    repeats = max(3, min(200, math.ceil(0.05 / max(single, 1.0e-6))))
     kernel_t, c_t, python_t, ratios = [], [], [], []
     for _ in range(rounds):  # interleaved; every run checked
         seconds, kernel = timed(R.run_kernel, timed_job)
@@ -134,8 +139,7 @@ def measure(entry: R.Reference, case: R.Case, c_function, target: float,
         check(entry, case, "plain-Python", outcome, python_kernel)
         python_span = seconds - timed(R.run_plain, zero_job)[0]
         python_t.append(python_span / python_kernel.steps)
-        kernel_span = (average(R.run_kernel, python_job, repeats)
-                       - average(R.run_kernel, zero_job, repeats))
+        kernel_span = stepping(R.run_kernel, python_job, zero_job, repeats)
         ratios.append(python_span / kernel_span if kernel_span > 0.0 else math.nan)
     return Row(statistics.median(kernel_t) * 1e9,
                statistics.median(c_t) * 1e9 if c_t else None,
@@ -158,7 +162,7 @@ def main(argv: list[str]) -> int:
         compiled = R.CompiledReferences(Path(folder))
         print(f"compiled kernels (numba): {compiled_available()}; C baselines: "
               f"{compiled.description}")
-        print("ns per accepted step, median of "
+        print("CPU ns per accepted step (this thread's CPU time), median of "
               f"{options.rounds} interleaved runs (shared machine: indicative figures)")
         print(f"{'scheme':15s} {'case':34s} {'steps':>9s} {'kernel':>10s} {'C':>10s} "
               f"{'kernel/C':>9s} {'Py steps':>8s} {'Python':>12s} {'Python/kernel':>14s}")
