@@ -16,15 +16,18 @@ rattles; the seed's dry choc strikes its wall under the seed's drive.
 Before timing, each baseline must reproduce the kernel's last archived row (instant,
 q, v, a, choc columns) and its accepted steps bit for bit — and every timed run is
 checked again. A short calibration run picks the step counts so that the faster of
-kernel and C runs at least a quarter of a second (kernel and C run the same problem);
+kernel and C runs at least a quarter of a second (kernel and C run the same problem,
+over at most 2 s of simulated time — the seed deck's span — repeated when that is not
+enough: the fluid seed's fixed point stops converging near t = 6 s);
 the three are then timed in turns (interleaved, on a shared machine) and the median is
 reported, in nanoseconds of CPU time (the timing thread's, so that the machine's other
-loads stay out of it) per accepted step. Plain Python runs a shorter span of the
-same case (its first "Py steps" steps), a quarter of a second too; as the work per
-step varies along a run (the fluid film's fixed-point iterations, the strikes), its
-ratio to the kernel is taken over that same span, both less a run without steps (the
-set-up and the initial evaluation): so "Python/kernel" is not the ratio of the
-"Python" and "kernel" columns, which cover different spans.
+loads stay out of it) per accepted step ("×": runs per timing). Plain Python runs a
+shorter span of the same case (its first "Py steps" steps), a quarter of a second too,
+less a run without steps (set-up, initial evaluation). As the work of a step varies
+along a run (the fluid film's fixed-point iterations, rejected attempts), its ratio to
+the kernel is per evaluation of the accelerations (counted by the C loop, which takes
+the kernel's every decision; without C: the kernel timed over the Python's span): so
+"Python/kernel" is not the ratio of the "Python" and "kernel" columns.
 """
 
 from __future__ import annotations
@@ -53,7 +56,7 @@ import scheme_references as R  # noqa: E402
 from engine.numerics.kernel import compiled_available  # noqa: E402
 
 C_TARGET = 2.0  # kernel at most 2× the C loop (issue 12)
-MAX_STEPS = 30_000_000  # the seed's table covers 400 s of 1e-5 s steps
+SPAN_STEPS = 200_000  # the longest run: 2 s of 1e-5 s steps, the seed deck's span
 
 
 @dataclass
@@ -62,7 +65,8 @@ class Row:
     c_ns: float | None
     python_ns: float  # over the Python's own span, its set-up left out
     python_ratio: float  # plain Python / kernel over that same span (nan: not measurable)
-    steps: int  # accepted steps of the kernel and C runs
+    steps: int  # accepted steps of a kernel or C run
+    runs: int  # runs per timing
     python_steps: int
 
 
@@ -72,6 +76,15 @@ def timed(run, *arguments) -> tuple[float, R.Outcome]:
     started = time.thread_time()
     outcome = run(*arguments)
     return time.thread_time() - started, outcome
+
+
+def repeated(run, job: R.Job, runs: int) -> tuple[float, R.Outcome]:
+    """CPU seconds of ``runs`` runs of ``job`` and their outcome (all the same)."""
+    total, outcome = 0.0, None
+    for _ in range(runs):
+        seconds, outcome = timed(run, job)
+        total += seconds
+    return total, outcome
 
 
 def stepping(run, job: R.Job, zero_job: R.Job, repeats: int) -> float:
@@ -116,35 +129,48 @@ def measure(entry: R.Reference, case: R.Case, c_function, target: float,
         python_job = job(4 * python_job.problem.n_steps)
     check(entry, case, "plain-Python", outcome, R.run_kernel(python_job))
     # n_steps of the timed runs (scaled on the spans: RUNGE_KUTTA's accepted steps vary)
-    steps = min(MAX_STEPS, max(first, math.ceil(first * target / fastest)))
+    needed = max(first, math.ceil(first * target / fastest))
+    steps = min(SPAN_STEPS, needed)  # a longer need repeats the run (the fluid seed's
+    runs = math.ceil(needed / steps)  # fixed point stops converging near t = 6 s)
     python_steps = math.ceil(python_job.problem.n_steps * target
                              / max(python_s - python_zero, 1.0e-4))
     timed_job, python_job = job(steps), job(python_steps)
     python_kernel = R.run_kernel(python_job)
-    # the stepping alone, for plain Python and the kernel over the Python's span: a run
-    # without steps (set-up, initial evaluation) is subtracted from each, as the work
-    # per step varies along a run (fixed-point iterations) and the span is short; the
-    # kernel's short runs are repeated (best of runs over ≥ 0.05 s) to rise above the noise
-    single = timed(R.run_kernel, python_job)[0] + timed(R.run_kernel, zero_job)[0]
-    repeats = max(3, min(200, math.ceil(0.05 / max(single, 1.0e-6))))
+    # Python/kernel: the work of a step varies along a run (fixed-point iterations,
+    # rejected attempts), and plain Python covers only the first steps; so the ratio is
+    # per evaluation of the accelerations, counted by the C loop (which takes the
+    # kernel's every decision), Python less a run without steps (set-up, initial
+    # evaluation). Without C: the kernel over the Python's span, less a run without
+    # steps, best of interleaved runs.
+    if c_function is not None:
+        evaluations = R.run_c(c_function, timed_job).evaluations
+        python_evaluations = (R.run_c(c_function, python_job).evaluations
+                              - R.run_c(c_function, zero_job).evaluations)
+    else:
+        single = timed(R.run_kernel, python_job)[0] + timed(R.run_kernel, zero_job)[0]
+        repeats = max(3, min(200, math.ceil(0.05 / max(single, 1.0e-6))))
     kernel_t, c_t, python_t, ratios = [], [], [], []
     for _ in range(rounds):  # interleaved; every run checked
-        seconds, kernel = timed(R.run_kernel, timed_job)
-        kernel_t.append(seconds / kernel.steps)
+        kernel_s, kernel = repeated(R.run_kernel, timed_job, runs)
+        kernel_t.append(kernel_s / (runs * kernel.steps))
         if c_function is not None:
-            seconds, outcome = timed(R.run_c, c_function, timed_job)
+            seconds, outcome = repeated(lambda job: R.run_c(c_function, job), timed_job, runs)
             check(entry, case, "C", outcome, kernel)
-            c_t.append(seconds / kernel.steps)
+            c_t.append(seconds / (runs * kernel.steps))
         seconds, outcome = timed(R.run_plain, python_job)
         check(entry, case, "plain-Python", outcome, python_kernel)
         python_span = seconds - timed(R.run_plain, zero_job)[0]
         python_t.append(python_span / python_kernel.steps)
-        kernel_span = stepping(R.run_kernel, python_job, zero_job, repeats)
-        ratios.append(python_span / kernel_span if kernel_span > 0.0 else math.nan)
+        if c_function is not None:
+            per_evaluation = kernel_s / (runs * evaluations)
+            ratios.append(python_span / python_evaluations / per_evaluation)
+        else:
+            kernel_span = stepping(R.run_kernel, python_job, zero_job, repeats)
+            ratios.append(python_span / kernel_span if kernel_span > 0.0 else math.nan)
     return Row(statistics.median(kernel_t) * 1e9,
                statistics.median(c_t) * 1e9 if c_t else None,
                statistics.median(python_t) * 1e9, statistics.median(ratios), kernel.steps,
-               python_kernel.steps)
+               runs, python_kernel.steps)
 
 
 def main(argv: list[str]) -> int:
@@ -164,7 +190,7 @@ def main(argv: list[str]) -> int:
               f"{compiled.description}")
         print("CPU ns per accepted step (this thread's CPU time), median of "
               f"{options.rounds} interleaved runs (shared machine: indicative figures)")
-        print(f"{'scheme':15s} {'case':34s} {'steps':>9s} {'kernel':>10s} {'C':>10s} "
+        print(f"{'scheme':15s} {'case':34s} {'steps':>9s} {'×':>2s} {'kernel':>10s} {'C':>10s} "
               f"{'kernel/C':>9s} {'Py steps':>8s} {'Python':>12s} {'Python/kernel':>14s}")
         for entry in chosen:
             function = compiled.function(entry)
@@ -178,7 +204,7 @@ def main(argv: list[str]) -> int:
                     c_cells = f"{'—':>10s} {'—':>9s}"
                 python_ratio = (f"{row.python_ratio:13.0f}×" if math.isfinite(row.python_ratio)
                                 else f"{'—':>14s}")
-                print(f"{entry.scheme:15s} {case.label:34s} {row.steps:9d} "
+                print(f"{entry.scheme:15s} {case.label:34s} {row.steps:9d}{row.runs:>3d} "
                       f"{row.kernel_ns:10.0f} {c_cells} {row.python_steps:8d} "
                       f"{row.python_ns:12.0f} {python_ratio}", flush=True)
             agreement = ("bit for bit" if entry.exact

@@ -47,7 +47,6 @@ CAPACITY = 4096  # archive rows, as the drivers' default chunk
 N_COUNTS = 4  # forces.h: accepted steps, rejected attempts, evaluations, archived rows
 N_OUT = 18  # choc archive columns (layout.N_OUT)
 C_FLAGS = ["-O2", "-fno-fast-math", "-ffp-contract=off", "-shared", "-fPIC"]
-SEED_TABLE = np.arange(0.0, 400.0, 0.0025)  # the seed's 2.5 ms table, long enough for any run
 
 FLUID, DRY, NO_CHOC = "fluid chocs", "dry chocs", "no choc"
 
@@ -157,7 +156,7 @@ def _chain(variant: str, modes: int, chocs: int, steps: int) -> TransientProblem
 
 
 def _seed(variant: str, steps: int) -> TransientProblem:
-    problem = seed_problem(1, t_end=steps * 1.0e-5, abscissae=SEED_TABLE)
+    problem = seed_problem(1, t_end=2.0)  # the seed's table covers 8.1 s
     problem.n_steps = steps
     if variant == NO_CHOC:
         return dataclasses.replace(problem, chocs=[])
@@ -193,6 +192,7 @@ class Outcome:
     a: np.ndarray
     choc: np.ndarray  # (nc, N_OUT)
     steps: int  # accepted steps (-1: not counted by this side)
+    evaluations: int = -1  # evaluations of the accelerations (-1: not counted)
 
     def agrees(self, other: Outcome, exact: bool = True) -> bool:
         pairs = [(np.array([self.t]), np.array([other.t])), (self.q, other.q),
@@ -330,4 +330,5 @@ def run_c(function, job: Job) -> Outcome:
     row = (int(counts[3]) - 1) % CAPACITY
     out_t, _, _, out_q, out_v, out_a, out_choc = out
     return Outcome(float(out_t[row]), out_q[row].copy(), out_v[row].copy(),
-                   out_a[row].copy(), out_choc[row].copy(), steps=int(counts[0]))
+                   out_a[row].copy(), out_choc[row].copy(), steps=int(counts[0]),
+                   evaluations=int(counts[2]))
