@@ -79,7 +79,9 @@ def test_a_suite_goes_on_after_a_deck_that_ran_out_of_time(tmp_path: Path, capsy
     good = tmp_path / "good.comm"
     good.write_text((DECKS / "mass_spring_1dof.comm").read_text())
     (tmp_path / "good.mail").write_text((DECKS / "mass_spring_1dof.mail").read_text())
-    assert cli.main(["run", str(endless), str(good), "--time-limit", "0.5", "--quiet"]) == 124
+    # the limit is per deck: the good one (0.57 s warm, measured at load 10 on 2 cores)
+    # must fit in it
+    assert cli.main(["run", str(endless), str(good), "--time-limit", "2", "--quiet"]) == 124
     assert "8/8 OK" in capsys.readouterr().out
 
 
