@@ -22,7 +22,7 @@ def run(data, q0, v0, extra):
     m, _, c, w2 = coef.tolist()
     h, t0, n_steps, every = data.dt, data.t0, data.n_steps, data.archive_every
     q, v = list(q0), list(v0)
-    states = model.initial_states()
+    states = model.initial_states(q, v)
 
     def total_force(t, q, v):
         nonlocal states

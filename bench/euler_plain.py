@@ -3,7 +3,7 @@
 Benchmark baseline only (``bench/kernel_bench.py``, ``bench/scheme_reference_bench.py``):
 the algorithm of ``engine/numerics/reference.py`` written the way one writes it in
 Python without numpy in the loop, on the shared force evaluation of ``plain_forces.py``
-(lists of floats, no friction, as in ``euler_reference.c``). The benchmarks check it
+(lists of floats, as ``euler_reference.c`` on ``reference/forces.h``). The benchmarks check it
 gives the compiled kernel's numbers bit for bit before timing it. It is *not* the
 interpreted twin of the kernel.
 """
@@ -25,7 +25,7 @@ def run(data, q0, v0, extra=None):
     t0, dt, n_steps, every = data.t0, data.dt, data.n_steps, data.archive_every
     q, v = list(q0), list(v0)
     a, states, outs = model.evaluate(q, v, [0.0] * n, model.forces(t0),
-                                     model.initial_states())
+                                     model.initial_states(q, v))
     archive = [(t0, 0, list(q), list(v), list(a), outs)]
     for step in range(1, n_steps + 1):
         for j in range(n):

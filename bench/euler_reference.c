@@ -8,7 +8,7 @@
  * benchmarks check that it gives the compiled kernel's numbers bit for bit before they
  * time anything. The force evaluation is shared with the other schemes' baselines
  * (reference/forces.h: diagonal matrices, every obstacle, fluid film, boundary layer,
- * dry contact; a problem with friction is refused, return value -1).
+ * dry contact, Coulomb friction).
  *
  * Archived rows go to a ring of `capacity` rows, as the driver reuses its buffers.
  */

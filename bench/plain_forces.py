@@ -3,7 +3,7 @@ forces (fluid film, boundary layer, dry contact) and one evaluation of the accel
 
 Benchmark baselines only (``bench/kernel_bench.py``, ``bench/scheme_reference_bench.py``):
 the algorithm of ``engine/numerics/forces.py`` and ``reference.py`` (diagonal matrices,
-every obstacle, fluid film, boundary layer, dry contact; no friction, as in
+every obstacle, fluid film, boundary layer, dry contact, Coulomb friction, as in
 ``reference/forces.h``) written the way one writes it in Python without numpy in the
 loop: lists of floats, local variables, no kernel decorators, no layout indirection. It
 reads the same packed arrays (``problem.KernelData``); the benchmarks check that each
@@ -17,11 +17,13 @@ from __future__ import annotations
 import math
 
 PLAN_Y, PLAN_Z, CERCLE, BI_PLAN_Y, BI_PLAN_Z = 0, 1, 2, 3, 4
-OUTSIDE = (False, 0.0)  # a choc's state: (in the boundary layer, its thickness)
+SLIDE_VELOCITY_MIN = 1.0e-6  # layout.SLIDE_VELOCITY_MIN
+# a choc's state: (in the boundary layer, its thickness, sticking (1.0/0.0), anchor
+# (3), previous tangential velocity (2))
 
 
 class Unsupported(ValueError):
-    """A problem these baselines do not write (friction, full matrices)."""
+    """A problem these baselines do not write (full matrices)."""
 
 
 def interpolate(x, y, left, right, t):
@@ -81,11 +83,10 @@ class Choc:
 
     def __init__(self, data, i):
         flags = data.choc_flags[i].tolist()
-        self.kind, self.two, self.fluid, friction, self.moves2 = flags
-        if friction:
-            raise Unsupported("the plain-Python baselines have no friction")
+        self.kind, self.two, self.fluid, self.friction, self.moves2 = flags
         (self.jeu, self.dist1, self.dist2, self.sign_y, self.sign_z, self.kn, self.cn,
-         _, _, _, self.alpha, self.beta, self.chi, self.delta) = data.choc_params[i].tolist()
+         self.kt, self.ct, self.mu, self.alpha, self.beta, self.chi,
+         self.delta) = data.choc_params[i].tolist()
         self.phi1 = data.choc_modes[i, 0].tolist()  # 3 lists of n
         self.phi2 = data.choc_modes[i, 1].tolist()
         geometry = data.choc_geometry[i].tolist()
@@ -124,6 +125,41 @@ class Choc:
             lacc[k] = p0 * acc[0] + p1 * acc[1] + p2 * acc[2]
         return pos1, pos2, lvel, lacc
 
+    def relative(self, pos1, pos2):
+        """The relative position (node 1 − node 2, or node 1 alone)."""
+        return tuple(pos1[k] - pos2[k] for k in range(3)) if self.two else tuple(pos1)
+
+    def friction_force(self, fn, rel, vel, cos_t, sin_t, stick, anchor, vt_prev):
+        """Coulomb friction with stick and slip (forces.py ``friction_force``):
+        (ft1, ft2, new stick, new anchor, new previous tangential velocity)."""
+        vt1 = -sin_t * vel[1] + cos_t * vel[2]
+        vt2 = vel[0]
+        speed = math.sqrt(vt1 * vt1 + vt2 * vt2)
+        reversal = vt1 * vt_prev[0] + vt2 * vt_prev[1] < 0.0
+        limit = self.mu * fn
+        sliding = stick != 1.0 and speed > SLIDE_VELOCITY_MIN and not reversal
+        ft1 = ft2 = 0.0
+        if not sliding:
+            dx = rel[0] - anchor[0]
+            dy = rel[1] - anchor[1]
+            dz = rel[2] - anchor[2]
+            dt1 = -sin_t * dy + cos_t * dz
+            dt2 = dx
+            ft1 = -self.kt * dt1 - self.ct * vt1
+            ft2 = -self.kt * dt2 - self.ct * vt2
+            if math.sqrt(ft1 * ft1 + ft2 * ft2) <= limit:
+                stick = 1.0
+            else:
+                sliding = True
+        if sliding:
+            if speed > 0.0:
+                ft1 = -limit * vt1 / speed
+                ft2 = -limit * vt2 / speed
+            else:
+                ft1 = ft2 = 0.0
+            stick, anchor = 0.0, rel
+        return ft1, ft2, stick, anchor, (vt1, vt2)
+
     def add_force(self, fx, fy, fz, r):
         (a0, a1, a2), (b0, b1, b2), (c0, c1, c2) = self.frame
         gx = a0 * fx + b0 * fy + c0 * fz
@@ -139,13 +175,13 @@ class Choc:
 
     def evaluate(self, q, v, a, state, r, mass):
         """Adds the choc's forces to r (and added mass to mass); returns the new state
-        (in_layer, layer) and the archive row (the 18 columns of layout.O_*)."""
+        and the archive row (the 18 columns of layout.O_*)."""
         pos1, pos2, vel, acc = self.kinematics(q, v, a, self.fluid)
         d, cos_t, sin_t = distance(self.kind, pos1[1], pos1[2], pos2[1], pos2[2], self.jeu,
                                    self.dist1, self.dist2, self.sign_y, self.sign_z)
         vn = vel[1] * cos_t + vel[2] * sin_t
         kn = self.kn
-        in_layer, layer = state
+        in_layer, layer, stick, anchor, vt_prev = state
         f_fluid = f_contact = 0.0
         in_contact = False
         if self.fluid:
@@ -178,13 +214,23 @@ class Choc:
         elif d <= 0.0:
             in_contact = True
             f_contact = max(0.0, -kn * d - self.cn * vn)
-        fy, fz = f_contact * cos_t, f_contact * sin_t
+        fx, fy, fz = 0.0, f_contact * cos_t, f_contact * sin_t
+        ft1 = ft2 = 0.0
+        rel = self.relative(pos1, pos2)
+        if in_contact and d <= 0.0 and self.friction:
+            ft1, ft2, stick, anchor, vt_prev = self.friction_force(
+                f_contact, rel, vel, cos_t, sin_t, stick, anchor, vt_prev)
+            fx = ft2
+            fy = fy - ft1 * sin_t
+            fz = fz + ft1 * cos_t
+        else:  # out of contact (or no friction): the friction state is reset
+            stick, anchor, vt_prev = 0.0, rel, (0.0, 0.0)
         if in_contact:
-            self.add_force(0.0, fy, fz, r)
-        out = (f_fluid + f_contact, d, vn, 0.0, f_fluid * cos_t + fy, f_fluid * sin_t + fz,
-               0.0, 0.0, -sin_t * vel[1] + cos_t * vel[2], vel[0], *pos1, *pos2, 0.0,
+            self.add_force(fx, fy, fz, r)
+        out = (f_fluid + f_contact, d, vn, fx, f_fluid * cos_t + fy, f_fluid * sin_t + fz,
+               ft1, ft2, -sin_t * vel[1] + cos_t * vel[2], vel[0], *pos1, *pos2, stick,
                1.0 if in_contact else 0.0)
-        return (in_layer, layer), out
+        return (in_layer, layer, stick, anchor, vt_prev), out
 
 
 class Model:
@@ -238,8 +284,18 @@ class Model:
                  for j in range(self.n)]
         return a_new, new_states, outs
 
-    def initial_states(self):
-        return [OUTSIDE] * len(self.chocs)
+    def initial_states(self, q=None, v=None):
+        """Outside the boundary layer, not sticking, anchors at the relative positions of
+        (q, v) — which friction needs (without friction they may be left out)."""
+        if q is None:
+            if any(c.friction for c in self.chocs):
+                raise Unsupported("with friction, initial_states needs the initial q, v")
+            return [(False, 0.0, 0.0, (0.0, 0.0, 0.0), (0.0, 0.0))] * len(self.chocs)
+        states = []
+        for choc in self.chocs:
+            pos1, pos2, _, _ = choc.kinematics(q, v, v, False)
+            states.append((False, 0.0, 0.0, choc.relative(pos1, pos2), (0.0, 0.0)))
+        return states
 
 
 def bounded(values) -> bool:

@@ -42,7 +42,7 @@ def run(data, q0, v0, extra):
     if h < dtmin:
         h = dtmin
     q, v = list(q0), list(v0)
-    a, states, outs = model.evaluate(q, v, v, model.forces(t), model.initial_states(),
+    a, states, outs = model.evaluate(q, v, v, model.forces(t), model.initial_states(q, v),
                                      diag=coef.tolist())
     archive = [(t, 0, list(q), list(v), list(a), outs, h)]
     steps = 0

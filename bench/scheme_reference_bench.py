@@ -6,8 +6,8 @@ The schemes and their baselines are the registry of ``scheme_references.py``. Th
 loops are compiled here with the system compiler (``cc -O2``, no fast-math, no FMA
 contraction) when there is one; otherwise the C column says so. Cases: the seed (1
 mode, 1 choc) and chains of 10 and 100 modes × 1, 10 and 50 chocs, with fluid chocs
-where the scheme takes them, dry chocs where it refuses the film (DEVOGE,
-RUNGE_KUTTA_*), no choc where it refuses chocs (NEWMARK: the seed's mode and 10 and
+where the scheme takes them, dry chocs with Coulomb friction (μ = 0.3) where it
+refuses the film (DEVOGE, RUNGE_KUTTA_*), no choc where it refuses chocs (NEWMARK: the seed's mode and 10 and
 100 modes). Modal damping ξ = 1 % on the chains; RUNGE_KUTTA with TOLERANCE = 1e-6
 and PAS_MAXI = PAS. The fluid chains start at rest; the dry chains start moving
 toward their walls at 10 m/s, so that every dry choc strikes (within 70 steps) and

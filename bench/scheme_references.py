@@ -40,7 +40,11 @@ from engine.numerics.cases import chain_modes, chain_problem, seed_problem  # no
 from engine.numerics.driver import run_transient  # noqa: E402
 from engine.numerics.problem import TransientProblem, initial_state, pack  # noqa: E402
 from engine.numerics.schemes.driver import run_scheme  # noqa: E402
-from engine.numerics.schemes.setup import SchemeSettings, prepare  # noqa: E402
+from engine.numerics.schemes.setup import (  # noqa: E402
+    SchemeSettings,
+    diagonal_terms,
+    prepare,
+)
 from engine.numerics.timestep import problem_limit_period  # noqa: E402
 
 CAPACITY = 4096  # archive rows, as the drivers' default chunk
@@ -77,8 +81,9 @@ def limit_period(problem: TransientProblem) -> float:
 def scheme_settings(scheme: str, problem: TransientProblem, **keywords) -> SchemeSettings:
     """``SCHEMA_TEMPS`` settings over the problem's span; modal damping ξ taken from the
     problem's damping (c = 2ξω), as a deck with AMOR_MODAL gives it."""
-    mass, stiffness = np.asarray(problem.mass, float), np.asarray(problem.stiffness, float)
+    mass, stiffness = diagonal_terms(problem)
     damping = np.asarray(problem.damping, float)
+    damping = np.diag(damping).copy() if damping.ndim == 2 else damping
     scale = 2.0 * np.sqrt(np.abs(stiffness * mass))
     xi = np.divide(damping, scale, out=np.zeros_like(damping), where=scale != 0.0)
     return SchemeSettings(scheme=scheme, t_end=problem.t0 + problem.n_steps * problem.dt,
@@ -131,8 +136,13 @@ class Case:
         return self.modes * (1 + self.chocs)
 
 
+COULOMB = 0.3  # the dry chocs' friction coefficient (as schemes_bench.py's)
+
+
 def _dry(problem: TransientProblem) -> TransientProblem:
-    return dataclasses.replace(problem, chocs=[dataclasses.replace(c, fluid=False)
+    """The chocs without their film, with Coulomb friction."""
+    return dataclasses.replace(problem, chocs=[dataclasses.replace(c, fluid=False,
+                                                                   coulomb=COULOMB)
                                                for c in problem.chocs])
 
 
@@ -151,7 +161,7 @@ def _chain(variant: str, modes: int, chocs: int, steps: int) -> TransientProblem
     if variant == NO_CHOC:
         return chain_problem(modes, 0, n_steps=steps)
     if variant == DRY:
-        return _struck(chain_problem(modes, chocs, n_steps=steps, fluid=False))
+        return _struck(_dry(chain_problem(modes, chocs, n_steps=steps)))
     return chain_problem(modes, chocs, n_steps=steps)
 
 

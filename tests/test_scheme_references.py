@@ -33,20 +33,30 @@ HAS_COMPILER = any(shutil.which(name) for name in ("cc", "gcc", "clang"))
 
 
 def mixed(entry: R.Reference, steps: int = 400):
-    """Five obstacle types, two excitations, initial motion; friction removed (the
-    baselines have none), the film kept only where the scheme takes it."""
+    """Five obstacle types, two excitations, initial motion, sliding friction; the film
+    kept only where the scheme takes it."""
     problem = mixed_problem(n_steps=steps)
     if entry.variant == R.NO_CHOC:
         return dataclasses.replace(problem, chocs=[])
     keep_film = entry.variant == R.FLUID
     return dataclasses.replace(problem, chocs=[
-        dataclasses.replace(c, coulomb=0.0, fluid=c.fluid and keep_film)
-        for c in problem.chocs])
+        dataclasses.replace(c, fluid=c.fluid and keep_film) for c in problem.chocs])
 
 
 def chain(entry: R.Reference):
-    chocs = 0 if entry.variant == R.NO_CHOC else 2
-    return chain_problem(4, chocs, n_steps=60, fluid=entry.variant == R.FLUID)
+    """A benchmark chain, small: the dry one struck, its chocs sticking."""
+    if entry.variant == R.NO_CHOC:
+        return chain_problem(4, 0, n_steps=60)
+    if entry.variant == R.DRY:
+        return R._struck(R._dry(chain_problem(4, 2, n_steps=300)))
+    return chain_problem(4, 2, n_steps=60)
+
+
+def archive(job: R.Job) -> np.ndarray:
+    """Every archived choc row of the kernel's run."""
+    if job.settings is None:
+        return run_in_memory(job.problem, interpreted=False).choc
+    return run_scheme_in_memory(job.problem, job.settings, interpreted=False).choc
 
 
 @pytest.fixture(scope="module")
@@ -58,17 +68,17 @@ def compiled(tmp_path_factory):
 
 
 @pytest.mark.parametrize("scheme", WITH_CHOCS)
-def test_the_test_problem_reaches_contact(scheme):
-    """The mixed problem really goes through contact with every choc (else the
-    comparisons below would not cover the contact forces)."""
+def test_the_test_problems_reach_contact_slip_and_stick(scheme):
+    """The mixed problem really goes through contact with every choc, sliding; the dry
+    chain sticks (else the comparisons below would not cover those forces)."""
     entry = R.reference(scheme)
-    job = R.Job.of(entry, mixed(entry))
-    if job.settings is None:
-        contact = run_in_memory(job.problem, interpreted=False).choc[:, :, L.O_CONTACT]
-    else:
-        contact = run_scheme_in_memory(job.problem, job.settings,
-                                       interpreted=False).choc[:, :, L.O_CONTACT]
-    assert np.all(contact.max(axis=0) == 1.0)
+    rows = archive(R.Job.of(entry, mixed(entry)))
+    contact = rows[:, :, L.O_CONTACT] == 1.0
+    assert np.all(contact.any(axis=0))
+    sliding = contact & (rows[:, :, L.O_STICK] == 0.0) & (rows[:, :, L.O_FORCE_TANG] != 0.0)
+    assert sliding.any()
+    if entry.variant == R.DRY:
+        assert (archive(R.Job.of(entry, chain(entry)))[:, :, L.O_STICK] == 1.0).any()
 
 
 @pytest.mark.parametrize("scheme", SCHEMES)
@@ -100,12 +110,15 @@ def test_agreement_is_bit_for_bit():
     assert not dataclasses.replace(kernel, steps=kernel.steps + 1).agrees(kernel)
 
 
-def test_baselines_refuse_friction(compiled):
-    """What the baselines do not write is refused, not silently computed otherwise."""
+def test_baselines_refuse_full_matrices(compiled):
+    """What the baselines do not write (full generalized matrices) is refused, not
+    silently computed otherwise."""
     entry = R.reference("DEVOGE")
-    problem = chain_problem(3, 1, n_steps=10, fluid=False, friction=True)
+    problem = R._dry(chain_problem(3, 1, n_steps=10))
+    problem = dataclasses.replace(problem, mass=np.diag(problem.mass))
     job = R.Job.of(entry, problem)
-    with pytest.raises(RuntimeError, match="status -1"):
+    assert R.run_kernel(job).steps == 10  # the kernel takes it
+    with pytest.raises(ValueError, match="diagonal matrices only"):
         R.run_c(compiled.function(entry), job)
-    with pytest.raises(ValueError, match="friction"):
+    with pytest.raises(ValueError, match="diagonal matrices only"):
         R.run_plain(job)

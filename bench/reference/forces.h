@@ -9,9 +9,8 @@
  * Every function is static: each scheme's .c file includes this header and is compiled
  * into a library of its own.
  *
- * Diagonal generalized matrices; every obstacle type; fluid film, boundary layer and
- * dry contact. Friction is not written here (the benchmark cases have none): a
- * problem with friction is refused by scheme_problem (return value -1).
+ * Diagonal generalized matrices; every obstacle type; fluid film, boundary layer, dry
+ * contact and Coulomb friction (stick and slip).
  */
 #ifndef RESSORT_REFERENCE_FORCES_H
 #define RESSORT_REFERENCE_FORCES_H
@@ -35,6 +34,8 @@ enum { S_IN_LAYER, S_LAYER, S_STICK, S_ANCHOR, S_VT_PREV = 6, N_STATE = 8 };
 enum { O_FORCE_NORMAL, O_DISTANCE, O_VELOCITY_NORMAL, O_FORCE_LOCAL, O_FORCE_TANG = 6,
        O_VELOCITY_TANG = 8, O_POSITION_1 = 10, O_POSITION_2 = 13, O_STICK = 16,
        O_CONTACT = 17, N_OUT = 18 };
+#define SLIDE_VELOCITY_MIN 1.0e-6  /* layout.SLIDE_VELOCITY_MIN */
+
 enum { STATUS_OK, STATUS_DIVERGED, STATUS_OUT_OF_RANGE, STATUS_NON_FINITE,
        STATUS_STEP_TOO_SMALL = 10, STATUS_UNSUPPORTED = -1, STATUS_NO_MEMORY = -2 };
 /* the schemes' extra arrays (engine/numerics/schemes/codes.py): coef rows, real and
@@ -74,11 +75,11 @@ typedef struct {
                         flags, params, modes, geometry, shape}
 #define SCHEME_ARCHIVE {capacity, 0, out_t, out_order, out_dt, out_q, out_v, out_a, out_choc}
 
-/* 0, or STATUS_UNSUPPORTED for what these baselines do not write (friction). */
+/* 0, or STATUS_UNSUPPORTED for a problem these baselines do not write: none left since
+ * friction is written (full matrices never reach them: the harness refuses those). */
 HELPER int check_problem(const Problem *p)
 {
-    for (int i = 0; i < p->nc; i++)
-        if (p->flags[i * N_FLAGS + F_FRICTION] == 1) return STATUS_UNSUPPORTED;
+    (void)p;
     return 0;
 }
 
@@ -233,6 +234,52 @@ HELPER void add_force(const Problem *p, int i, double fx, double fy, double fz, 
             r[j] += m2[j] * (-gx) + m2[n + j] * (-gy) + m2[2 * n + j] * (-gz);
 }
 
+/* Coulomb friction with stick and slip (forces.py friction_force): the tangential
+ * force (ft1, ft2) along t1 = (0, -sin, cos) and t2 = local x; trial row written. */
+HELPER void friction(double fn, const double *prm, const double *rel, const double *vel,
+                     double cs, double sn, const double *st, double *tr, double *ft1,
+                     double *ft2)
+{
+    double vt1 = -sn * vel[1] + cs * vel[2];
+    double vt2 = vel[0];
+    double speed = sqrt(vt1 * vt1 + vt2 * vt2);
+    int reversal = vt1 * st[S_VT_PREV] + vt2 * st[S_VT_PREV + 1] < 0.0;
+    double limit = prm[P_MU] * fn;
+    int sticking = st[S_STICK] == 1.0;
+    int sliding = !sticking && speed > SLIDE_VELOCITY_MIN && !reversal;
+    double f1 = 0.0, f2 = 0.0;
+    if (!sliding) {
+        double dx = rel[0] - st[S_ANCHOR];
+        double dy = rel[1] - st[S_ANCHOR + 1];
+        double dz = rel[2] - st[S_ANCHOR + 2];
+        double dt1 = -sn * dy + cs * dz;
+        double dt2 = dx;
+        f1 = -prm[P_KT] * dt1 - prm[P_CT] * vt1;
+        f2 = -prm[P_KT] * dt2 - prm[P_CT] * vt2;
+        if (sqrt(f1 * f1 + f2 * f2) <= limit) {
+            tr[S_STICK] = 1.0;
+            for (int k = 0; k < 3; k++) tr[S_ANCHOR + k] = st[S_ANCHOR + k];
+        } else {
+            sliding = 1;
+        }
+    }
+    if (sliding) {
+        if (speed > 0.0) {
+            f1 = -limit * vt1 / speed;
+            f2 = -limit * vt2 / speed;
+        } else {
+            f1 = 0.0;
+            f2 = 0.0;
+        }
+        tr[S_STICK] = 0.0;
+        for (int k = 0; k < 3; k++) tr[S_ANCHOR + k] = rel[k];
+    }
+    tr[S_VT_PREV] = vt1;
+    tr[S_VT_PREV + 1] = vt2;
+    *ft1 = f1;
+    *ft2 = f2;
+}
+
 /* Initial choc state: outside the boundary layer, anchors at the relative positions. */
 HELPER void reset_states(const Problem *p, const double *q, const double *v, double *state)
 {
@@ -298,19 +345,27 @@ HELPER void choc_forces(const Problem *p, const double *q, const double *v, cons
             in_contact = 1;
             f_contact = contact(d, vn, kn, prm[P_CN]);
         }
-        double fy = f_contact * cs, fz = f_contact * sn;
-        tr[S_STICK] = 0.0;  /* no friction: the friction state is reset */
-        for (int k = 0; k < 3; k++) tr[S_ANCHOR + k] = kin[2][k];
-        tr[S_VT_PREV] = tr[S_VT_PREV + 1] = 0.0;
-        if (in_contact) add_force(p, i, 0.0, fy, fz, r);
+        double fx = 0.0, fy = f_contact * cs, fz = f_contact * sn, ft1 = 0.0, ft2 = 0.0;
+        if (in_contact && d <= 0.0 && p->flags[i * N_FLAGS + F_FRICTION] == 1) {
+            friction(f_contact, prm, kin[2], kin[3], cs, sn, st, tr, &ft1, &ft2);
+            fx = ft2;
+            fy = fy - ft1 * sn;
+            fz = fz + ft1 * cs;
+        } else {  /* out of contact (or no friction): the friction state is reset */
+            tr[S_STICK] = 0.0;
+            for (int k = 0; k < 3; k++) tr[S_ANCHOR + k] = kin[2][k];
+            tr[S_VT_PREV] = tr[S_VT_PREV + 1] = 0.0;
+        }
+        if (in_contact) add_force(p, i, fx, fy, fz, r);
         double *o = out + i * N_OUT;
         o[O_FORCE_NORMAL] = f_fluid + f_contact;
         o[O_DISTANCE] = d;
         o[O_VELOCITY_NORMAL] = vn;
-        o[O_FORCE_LOCAL] = 0.0;
+        o[O_FORCE_LOCAL] = fx;
         o[O_FORCE_LOCAL + 1] = f_fluid * cs + fy;
         o[O_FORCE_LOCAL + 2] = f_fluid * sn + fz;
-        o[O_FORCE_TANG] = o[O_FORCE_TANG + 1] = 0.0;
+        o[O_FORCE_TANG] = ft1;
+        o[O_FORCE_TANG + 1] = ft2;
         o[O_VELOCITY_TANG] = -sn * kin[3][1] + cs * kin[3][2];
         o[O_VELOCITY_TANG + 1] = kin[3][0];
         for (int k = 0; k < 3; k++) {
