@@ -182,6 +182,9 @@ class Choc:
         vn = vel[1] * cos_t + vel[2] * sin_t
         kn = self.kn
         in_layer, layer, stick, anchor, vt_prev = state
+        rel = self.relative(pos1, pos2)
+        if anchor is None:  # the first evaluation, at the initial state
+            anchor = rel
         f_fluid = f_contact = 0.0
         in_contact = False
         if self.fluid:
@@ -216,7 +219,6 @@ class Choc:
             f_contact = max(0.0, -kn * d - self.cn * vn)
         fx, fy, fz = 0.0, f_contact * cos_t, f_contact * sin_t
         ft1 = ft2 = 0.0
-        rel = self.relative(pos1, pos2)
         if in_contact and d <= 0.0 and self.friction:
             ft1, ft2, stick, anchor, vt_prev = self.friction_force(
                 f_contact, rel, vel, cos_t, sin_t, stick, anchor, vt_prev)
@@ -286,11 +288,11 @@ class Model:
 
     def initial_states(self, q=None, v=None):
         """Outside the boundary layer, not sticking, anchors at the relative positions of
-        (q, v) — which friction needs (without friction they may be left out)."""
+        the initial (q, v). Without them, the anchors are taken at the first evaluation
+        (``None`` until then): the same numbers, as every scheme first evaluates at the
+        initial state."""
         if q is None:
-            if any(c.friction for c in self.chocs):
-                raise Unsupported("with friction, initial_states needs the initial q, v")
-            return [(False, 0.0, 0.0, (0.0, 0.0, 0.0), (0.0, 0.0))] * len(self.chocs)
+            return [(False, 0.0, 0.0, None, (0.0, 0.0))] * len(self.chocs)
         states = []
         for choc in self.chocs:
             pos1, pos2, _, _ = choc.kinematics(q, v, v, False)

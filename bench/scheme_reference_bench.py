@@ -7,11 +7,12 @@ loops are compiled here with the system compiler (``cc -O2``, no fast-math, no F
 contraction) when there is one; otherwise the C column says so. Cases: the seed (1
 mode, 1 choc) and chains of 10 and 100 modes × 1, 10 and 50 chocs, with fluid chocs
 where the scheme takes them, dry chocs with Coulomb friction (μ = 0.3) where it
-refuses the film (DEVOGE, RUNGE_KUTTA_*), no choc where it refuses chocs (NEWMARK: the seed's mode and 10 and
-100 modes). Modal damping ξ = 1 % on the chains; RUNGE_KUTTA with TOLERANCE = 1e-6
-and PAS_MAXI = PAS. The fluid chains start at rest; the dry chains start moving
-toward their walls at 10 m/s, so that every dry choc strikes (within 70 steps) and
-rattles; the seed's dry choc strikes its wall under the seed's drive.
+refuses the film (DEVOGE, RUNGE_KUTTA_*), no choc where it refuses chocs (NEWMARK:
+the seed's mode and 10 and 100 modes). Modal damping ξ = 1 % on the chains;
+RUNGE_KUTTA with TOLERANCE = 1e-6 and PAS_MAXI = PAS. The fluid chains start at rest;
+the dry chains start moving toward their walls at 10 m/s, so that every dry choc
+strikes (within 70 steps) and rattles; the seed's dry choc strikes its wall under
+the seed's drive.
 
 Before timing, each baseline must reproduce the kernel's last archived row (instant,
 q, v, a, choc columns) and its accepted steps bit for bit — and every timed run is
