@@ -162,35 +162,79 @@ KILLED_WRITER = textwrap.dedent("""
     from engine.concepts import RealList
     from engine.store.hdf5 import ResultsStore
 
-    store = ResultsStore(sys.argv[1], deck_path='case.comm')
-    times = RealList(values=np.linspace(0.0, 1.0, 5))
-    store.put('LINST', times, command='DEFI_LIST_REEL')
-    writer = store.open_stream('TRAN', 'tran_gene', {}, {'INST': ((), 'f8'), 'Q': ((3,), 'f8')})
-    for i in range(5):
-        writer.append(INST=np.arange(1000.0) + 1000 * i, Q=np.full((1000, 3), float(i)))
-    print('appended', flush=True)
-    time.sleep(60)
+    store = ResultsStore(sys.argv[1], deck_path='case.comm', flush_seconds=float(sys.argv[2]))
+    store.put('LINST', RealList(values=np.linspace(0.0, 1.0, 5)), command='DEFI_LIST_REEL')
+    store.commit()  # the end of the command: flushed
+    writer = store.open_stream('TRAN', 'tran_gene', {}, {'INST': ((), 'f8'), 'Q': ((3,), 'f8')},
+                               expected_rows=10**7)
+    flushed, start = 0, 0
+    while True:  # blocks of 700 rows (not a whole chunk: some stay staged at each flush)
+        steps = np.arange(start, start + 700, dtype=float)
+        writer.append(INST=steps, Q=np.stack([steps, -steps, steps % 7], axis=1))
+        start += 700
+        if writer.flushed_rows != flushed:
+            flushed = writer.flushed_rows
+            print('flushed', flushed, flush=True)
+        if start == 7000:
+            print('appended', start, flush=True)
+        time.sleep(0.002)
 """)
 
 
-def test_a_run_killed_with_sigkill_leaves_a_readable_file(tmp_path):
-    path = tmp_path / "killed.h5"
-    child = subprocess.Popen([sys.executable, "-c", KILLED_WRITER, str(path)],
+def killed_writer(path, flush_seconds: float, wait_for: str, lines: int) -> list[str]:
+    """Run KILLED_WRITER until it printed ``lines`` lines starting with ``wait_for``, then
+    SIGKILL it; the lines it printed."""
+    child = subprocess.Popen([sys.executable, "-c", KILLED_WRITER, str(path), str(flush_seconds)],
                              stdout=subprocess.PIPE, text=True)
+    seen: list[str] = []
     try:
-        assert child.stdout.readline().strip() == "appended"
-        with open_results(path) as reader:  # the run is still going on
-            assert reader.status == "running" and reader.get("TRAN").n_rows == 5000
+        while sum(line.startswith(wait_for) for line in seen) < lines:
+            line = child.stdout.readline()
+            assert line, "the writer stopped"
+            seen.append(line.strip())
     finally:
         child.send_signal(signal.SIGKILL)
         child.wait(timeout=30)
         child.stdout.close()
     assert child.returncode == -signal.SIGKILL
+    return seen
+
+
+def assert_transient_rows(tran, rows: int) -> None:
+    """Every committed row holds what the writer appended (step k: INST k, Q (k, -k, k % 7))."""
+    steps = np.arange(rows, dtype=float)
+    np.testing.assert_array_equal(tran.rows("INST", 0, rows), steps)
+    np.testing.assert_array_equal(tran.rows("Q", 0, rows),
+                                  np.stack([steps, -steps, steps % 7], axis=1))
+
+
+def test_a_run_killed_with_sigkill_keeps_every_row_up_to_the_last_flush(tmp_path):
+    path = tmp_path / "killed.h5"
+    seen = killed_writer(path, 0.2, "flushed", 3)
+    last_flushed = max(int(line.split()[1]) for line in seen if line.startswith("flushed"))
+    assert last_flushed > 0 and last_flushed % 700 == 0
+    with h5py.File(path, "r") as f:  # plain h5py opens the file of a killed run
+        assert f.attrs["status"] == "running" and f.attrs["finished"] == ""
+        assert f["concepts/TRAN"].attrs["rows"] >= last_flushed
     with open_results(path) as reader:
-        assert reader.status == "running" and reader.attrs["finished"] == ""
+        assert reader.status == "running"  # the run did not end: the file says so
         assert reader.names() == ["LINST", "TRAN"]
         assert reader.get("LINST").array("values").tolist() == [0.0, 0.25, 0.5, 0.75, 1.0]
         tran = reader.get("TRAN")
-        assert not tran.complete and tran.n_rows == 5000
-        assert tran.rows("INST", 4998).tolist() == [4998.0, 4999.0]
-        assert tran.rows("Q", 4999)[0].tolist() == [4.0, 4.0, 4.0]
+        assert not tran.complete
+        # the child may have flushed once more between its last line and the kill
+        assert last_flushed <= tran.n_rows <= last_flushed + 700 * 200
+        assert_transient_rows(tran, tran.n_rows)
+
+
+def test_rows_appended_since_the_last_flush_are_lost_to_a_kill(tmp_path):
+    """The bound is the flush interval: with an hour, 7000 appended rows are not on disk
+    yet (nothing written since the end of the first command), and the file is still
+    readable."""
+    path = tmp_path / "killed.h5"
+    seen = killed_writer(path, 3600.0, "appended", 1)
+    assert not any(line.startswith("flushed") for line in seen)
+    with open_results(path) as reader:
+        assert reader.status == "running"
+        assert reader.get("LINST").array("values").tolist() == [0.0, 0.25, 0.5, 0.75, 1.0]
+        assert "TRAN" not in reader or reader.get("TRAN").n_rows == 0

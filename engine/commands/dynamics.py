@@ -63,12 +63,11 @@ FAILURE_CODES = {
 
 
 def chunk_rows(n: int, nc: int) -> int:
-    """Rows per streamed block: the store's block for this row size (about 4 MB), so the
-    kernel's buffers fill whole HDF5 chunks. The store's cost is per block (h5py calls,
-    a flush): blocks of 8192 seed rows (0.7 MB) streamed at ~60 MB per CPU-second."""
-    from engine.store.hdf5 import block_rows
+    """Rows per streamed block: one HDF5 chunk of the store's columns for this transient
+    (about 4 MB), so a full kernel buffer goes to the file as it is, without staging."""
+    from engine.store.hdf5 import stream_rows
 
-    return block_rows(8 * (2 + 3 * n + 6 * nc))
+    return stream_rows(_columns(n, nc))
 
 
 @implements("DEFI_OBSTACLE")

@@ -29,6 +29,9 @@ import engine
 from engine.concepts import Concept
 from engine.diagnostics import Diagnostic, Span
 from engine.runtime import TestOutcome
+from engine.store import lowlevel
+from engine.store.lowlevel import parent_group as _parent
+from engine.store.stream import StreamWriter
 
 LAYOUT_VERSION = 1
 FINAL_STATUSES = ("ok", "nook", "error", "interrupted", "time-limit")
@@ -49,6 +52,12 @@ def block_rows(row_bytes: int) -> int:
     written twice, and a flush after each block has little left to write.
     """
     return max(1, min(_MAX_BLOCK_ROWS, BLOCK_BYTES // max(1, row_bytes)))
+
+
+def stream_rows(columns: Mapping[str, tuple[tuple[int, ...], Any]]) -> int:
+    """``block_rows`` for the columns of a stream ({path: (row shape, dtype)})."""
+    return block_rows(sum(np.dtype(dtype).itemsize * int(np.prod(tuple(shape), dtype=np.int64))
+                          for shape, dtype in columns.values()))
 _MAX_ERROR_CHARS = 8000
 
 # (column, dtype) of the /tests and /messages tables; str columns are UTF-8 strings
@@ -77,11 +86,15 @@ class StoredConcept:
     """Read access to one ``/concepts/<name>`` group.
 
     For streamed concepts only the committed rows (attribute ``rows``) are visible: a run
-    killed during an append may leave a few extra rows in some columns.
+    killed during an append may leave a few extra rows in some columns. A view shows the
+    concept as it was when the view was made (the live store makes a new one whenever
+    the concept is written again); it keeps the datasets it opened, with their shape and
+    type (each h5py lookup costs a fraction of a millisecond, TEST_RESU makes many).
     """
 
     def __init__(self, group: h5py.Group):
         self._group = group
+        self._datasets: dict[str, tuple[h5py.Dataset, tuple[int, ...], np.dtype, bool]] = {}
         self.name = group.name.rsplit("/", 1)[-1]
         self.attrs = _read_attrs(group.attrs)
         self.type_name: str = self.attrs.get("type", "")
@@ -96,7 +109,7 @@ class StoredConcept:
         """Committed rows of a streamed concept (None for ordinary concepts)."""
         if not self.streamed:
             return None
-        return int(self._group.attrs.get("rows", 0))
+        return int(self.attrs.get("rows", 0))
 
     def keys(self) -> list[str]:
         """Paths of all datasets, subgroups walked (``'groups_no/MASSES'``)."""
@@ -115,36 +128,41 @@ class StoredConcept:
     def __contains__(self, path: str) -> bool:
         return path in self._group
 
-    def _dataset(self, path: str) -> h5py.Dataset:
-        item = self._group.get(path)
-        if not isinstance(item, h5py.Dataset):
-            raise KeyError(f"concept {self.name} has no dataset '{path}'")
-        return item
+    def _dataset(self, path: str) -> tuple[h5py.Dataset, tuple[int, ...], np.dtype, bool]:
+        """(dataset, visible shape, dtype, holds strings) of ``path``, opened once."""
+        found = self._datasets.get(path)
+        if found is None:
+            item = self._group.get(path)
+            if not isinstance(item, h5py.Dataset):
+                raise KeyError(f"concept {self.name} has no dataset '{path}'")
+            shape = item.shape
+            if self.streamed and shape:
+                shape = (min(shape[0], self.n_rows or 0), *shape[1:])
+            found = (item, shape, item.dtype, h5py.check_string_dtype(item.dtype) is not None)
+            self._datasets[path] = found
+        return found
 
     def shape(self, path: str) -> tuple[int, ...]:
-        dataset = self._dataset(path)
-        if self.streamed and dataset.ndim:
-            return (min(dataset.shape[0], self.n_rows or 0), *dataset.shape[1:])
-        return dataset.shape
+        return self._dataset(path)[1]
 
     def array(self, path: str) -> Any:
         """The whole dataset: a numpy array, a list of str for string datasets."""
-        dataset = self._dataset(path)
-        if dataset.ndim == 0:
-            value = dataset.asstr()[()] if h5py.check_string_dtype(dataset.dtype) else dataset[()]
+        dataset, shape, _, text = self._dataset(path)
+        if not shape:
+            value = dataset.asstr()[()] if text else dataset[()]
             return value if isinstance(value, str) else np.asarray(value)
         return self.rows(path)
 
     def rows(self, path: str, start: int = 0, stop: int | None = None) -> Any:
         """Rows ``start:stop`` of a dataset, read from disk without loading the rest."""
-        dataset = self._dataset(path)
-        length = self.shape(path)[0]
+        dataset, shape, dtype, text = self._dataset(path)
+        length = shape[0]
         stop = length if stop is None else min(stop, length)
         start = max(0, start)
-        if h5py.check_string_dtype(dataset.dtype):
+        if text:
             return [str(s) for s in dataset.asstr()[start:stop]] if stop > start else []
         if stop <= start:
-            return np.empty((0, *dataset.shape[1:]), dtype=dataset.dtype)
+            return np.empty((0, *shape[1:]), dtype=dtype)
         return dataset[start:stop]
 
     def attrs_of(self, path: str) -> dict[str, Any]:
@@ -159,6 +177,7 @@ class _Reading:
     """Read API shared by the live store and the standalone reader."""
 
     _file: h5py.File
+    _concepts: h5py.Group
 
     @property
     def attrs(self) -> dict[str, Any]:
@@ -171,16 +190,16 @@ class _Reading:
 
     def names(self) -> list[str]:
         """Concept names in the order they were (last) written."""
-        return list(self._file[CONCEPTS].keys())
+        return list(self._concepts.keys())
 
     def get(self, name: str) -> StoredConcept:
-        group = self._file[CONCEPTS].get(name)
+        group = self._concepts.get(name)
         if group is None:
             raise KeyError(f"no concept '{name}' in the results")
         return StoredConcept(group)
 
     def __contains__(self, name: str) -> bool:
-        return name in self._file[CONCEPTS]
+        return name in self._concepts
 
     def tests(self) -> list[dict[str, Any]]:
         """The /tests table as one dict per comparison."""
@@ -197,6 +216,7 @@ class ResultsReader(_Reading):
         self.path = Path(path)
         # locking off: a file still open by a running engine can be inspected
         self._file = h5py.File(self.path, "r", locking=False)
+        self._concepts = self._file[CONCEPTS]
 
     def close(self) -> None:
         if self._file.id.valid:
@@ -217,115 +237,33 @@ def open_results(path: Path | str) -> ResultsReader:
 # ============================================================================ writing
 
 
-class StreamWriter:
-    """Appends rows to the resizable columns of one streamed concept; nothing kept in RAM."""
-
-    def __init__(self, store: ResultsStore, group: h5py.Group,
-                 columns: dict[str, tuple[tuple[int, ...], np.dtype]]):
-        self._store = store
-        self._group = group
-        self.name = group.name.rsplit("/", 1)[-1]
-        self._columns = {key: (tuple(shape), np.dtype(dtype))
-                         for key, (shape, dtype) in columns.items()}
-        self._datasets = {key: group[key] for key in columns}
-        self.rows = 0
-        self.closed = False
-
-    def append(self, data: Mapping[str, Any] | None = None, /, **columns: Any) -> None:
-        """Append k rows to every column (all columns, same k); flushed on return.
-
-        Column names with '/' can be passed as ``append({'choc/FN': a})`` or
-        ``append(**{'choc/FN': a})``. An array with exactly the column's row shape counts
-        as one row.
-        """
-        if self.closed:
-            raise RuntimeError(f"stream {self.name} is closed")
-        given = {**(data or {}), **columns}
-        missing = self._columns.keys() - given.keys()
-        unknown = given.keys() - self._columns.keys()
-        if missing or unknown:
-            raise ValueError(f"stream {self.name}: missing columns {sorted(missing)}, "
-                             f"unknown columns {sorted(unknown)}")
-        blocks: dict[str, np.ndarray] = {}
-        count = None
-        for key, (shape, dtype) in self._columns.items():
-            block = np.asarray(given[key], dtype=dtype)
-            if block.ndim == len(shape):
-                block = block[np.newaxis]
-            if block.shape[1:] != shape:
-                raise ValueError(f"stream {self.name}: column {key} rows have shape "
-                                 f"{block.shape[1:]}, expected {shape}")
-            if count is None:
-                count = block.shape[0]
-            elif block.shape[0] != count:
-                raise ValueError(f"stream {self.name}: columns disagree on the row count")
-            blocks[key] = block
-        if not count:
-            return
-        start, stop = self.rows, self.rows + count
-        for key, block in blocks.items():
-            dataset = self._datasets[key]
-            if dataset.shape[0] < stop:  # beyond the expected rows (or none expected)
-                dataset.resize(max(stop, 2 * dataset.shape[0]), axis=0)
-            dataset.write_direct(np.ascontiguousarray(block),
-                                 dest_sel=np.s_[start:stop] if block.ndim == 1 else
-                                 np.s_[start:stop, ...])
-        self.rows = stop
-        self._group.attrs["rows"] = stop  # rows are committed once every column holds them
-        self._store._forget(self.name)
-        self._store._flush()
-
-    def attrs(self, values: Mapping[str, Any]) -> None:
-        """Add or update attributes of the streamed concept (e.g. counters at the end)."""
-        for key in values:
-            if key in RESERVED_ATTRS:
-                raise ValueError(f"attribute '{key}' is reserved by the store")
-        _write_attrs(self._group, values)
-        self._store._forget(self.name)
-        self._store._flush()
-
-    def close(self, complete: bool = True) -> None:
-        """Mark the stream finished; ``complete=False`` records that it was cut short."""
-        if self.closed:
-            return
-        self.closed = True
-        if self._group.id.valid:
-            for dataset in self._datasets.values():
-                if dataset.shape[0] != self.rows:  # rows expected but not computed
-                    dataset.resize(self.rows, axis=0)
-            self._group.attrs["complete"] = bool(complete)
-            self._store._forget(self.name)
-            self._store._flush()
-        self._store._streams.pop(self.name, None)
-
-    def __enter__(self) -> StreamWriter:
-        return self
-
-    def __exit__(self, exc_type: object, *rest: object) -> None:
-        self.close(complete=exc_type is None)
-
-
 class ResultsStore(_Reading):
     """The HDF5 file of one run, created (overwritten) on construction.
 
     ``status`` is ``running`` until ``close``; close sets ``finished``, ``error`` and last
-    ``status``. Every write is flushed before the method returns.
+    ``status``. What survives a ``kill -9`` is what was flushed (docs/results.md, "What a
+    killed run keeps"): the file is flushed at the end of every command that wrote to it
+    (``commit``), at most every ``flush_seconds`` while a transient streams, before the
+    space of a replaced concept can be reused, and at ``close``. Flushing after every
+    write, as the store did, was a third of a small deck's store time and most of a
+    stream's.
     """
 
     def __init__(self, path: Path | str, *, deck_path: Path | str | None = None,
                  deck_sha256: str | None = None, engine_version: str | None = None,
-                 commit_seconds: float = 0.5):
+                 commit_seconds: float = 0.5, flush_seconds: float = 1.0):
         self.path = Path(path)
         self.commit_seconds = commit_seconds
-        self._tests_written = time.monotonic()
+        self.flush_seconds = flush_seconds
+        self._tests_written = self._flushed = time.monotonic()
+        self._dirty = True
         # no file lock: readers (``open_results``, plain h5py) may look while the run goes on
         self._file = h5py.File(self.path, "w", track_order=True, locking=False)
         self._streams: dict[str, StreamWriter] = {}
         self._reads: dict[str, dict[Any, Any]] = {}  # what was read back, per concept
-        self._tests = _Table(self._file.create_group(TESTS, track_order=True), TEST_COLUMNS)
-        self._messages = _Table(self._file.create_group(MESSAGES, track_order=True),
-                                MESSAGE_COLUMNS)
-        self._file.create_group(CONCEPTS, track_order=True)
+        self._tests = _Table(lowlevel.new_group(self._file, TESTS), TEST_COLUMNS)
+        self._messages = _Table(lowlevel.new_group(self._file, MESSAGES), MESSAGE_COLUMNS)
+        self._concepts = lowlevel.new_group(self._file, CONCEPTS)
         self.nook_count = 0
         if deck_sha256 is None and deck_path is not None and Path(deck_path).is_file():
             deck_sha256 = hashlib.sha256(Path(deck_path).read_bytes()).hexdigest()
@@ -346,30 +284,53 @@ class ResultsStore(_Reading):
     def closed(self) -> bool:
         return not self._file.id.valid
 
+    def _touch(self) -> None:
+        """Something was written that the next flush must carry to the file."""
+        self._dirty = True
+
+    def _flush_due(self) -> bool:
+        return time.monotonic() - self._flushed >= self.flush_seconds
+
     def _flush(self) -> None:
-        self._messages.write_pending()
-        self._file.flush()
+        """Write the queued messages, then flush the file if anything changed."""
+        if self._messages.pending:
+            self._messages.write_pending()
+            self._dirty = True
+        if self._dirty:
+            self._file.flush()
+            self._dirty = False
+            for stream in self._streams.values():
+                stream.flushed_rows = stream.synced_rows
+        self._flushed = time.monotonic()
 
     def commit(self, *, force: bool = False) -> None:
-        """Write and flush the queued test comparisons once ``commit_seconds`` have
-        passed since they were last written (or with ``force``).
+        """End of a command: write the queued test comparisons once ``commit_seconds``
+        have passed since they were last written (or with ``force``), then flush what
+        the command wrote.
 
-        The interpreter calls this after every command: comparisons reach the file in
-        batches, at most ``commit_seconds`` after they were made, and all of them when
-        the run ends, however it ends (a SIGKILL loses at most that last interval).
-        Writing the 17 columns of /tests costs about 1 ms per batch: per comparison,
-        as TEST_RESU used to do, that was most of the time a comparison took.
+        The interpreter calls this after every command, so a command's concepts and
+        messages are on disk before the next command starts (which may run for hours).
+        Comparisons reach the file in batches, at most ``commit_seconds`` after they
+        were made, and all of them when the run ends, however it ends (a SIGKILL loses
+        at most that last interval). Writing the 17 columns of /tests costs about 1 ms
+        per batch: per comparison, as TEST_RESU used to do, that was most of the time a
+        comparison took.
         """
-        if not self._tests.pending:
-            return
-        if force or time.monotonic() - self._tests_written >= self.commit_seconds:
+        if self._tests.pending and (
+                force or time.monotonic() - self._tests_written >= self.commit_seconds):
             self._tests.write_pending()
             self._tests_written = time.monotonic()
+            self._dirty = True
+        if self._dirty or self._messages.pending:
             self._flush()
 
     def tests(self) -> list[dict[str, Any]]:
         self.commit(force=True)
         return super().tests()
+
+    def messages(self) -> list[dict[str, Any]]:
+        self._flush()
+        return super().messages()
 
     # ------------------------------------------------------------------ concepts
 
@@ -380,6 +341,9 @@ class ResultsStore(_Reading):
     def get(self, name: str) -> StoredConcept:
         """As the reader's ``get``; kept until the concept is written again (reading a
         group's attributes costs about a millisecond, TEST_RESU asks once per occurrence)."""
+        stream = self._streams.get(name)
+        if stream is not None:  # its latest rows, as this process sees the file
+            stream.sync()
         reads = self._reads.setdefault(name, {})
         if "concept" not in reads:
             reads["concept"] = super().get(name)
@@ -400,34 +364,40 @@ class ResultsStore(_Reading):
         stream = self._streams.get(name)
         if stream is not None:
             stream.close(complete=False)
-        concepts = self._file[CONCEPTS]
+        concepts = self._concepts
+        self._forget(name)
         if name in concepts:
             del concepts[name]
-        self._forget(name)
-        group = concepts.create_group(name, track_order=True)
-        group.attrs["type"] = type_name
-        group.attrs["command"] = command
-        group.attrs["location"] = str(span) if span is not None else ""
-        group.attrs["streamed"] = streamed
-        group.attrs["complete"] = False
+            # the flushed file still points at the old group: flush before HDF5 reuses
+            # its space for new data, or a kill -9 would leave the old group garbled
+            self._touch()
+            self._flush()
+        group = lowlevel.new_group(concepts, name)
+        for key, value in (("type", type_name), ("command", command),
+                           ("location", str(span) if span is not None else ""),
+                           ("streamed", streamed), ("complete", False)):
+            lowlevel.set_attr(group, key, value)
+        self._touch()
         return group
+
+    def _write_concept_attrs(self, group: h5py.Group, values: Mapping[str, Any]) -> None:
+        _check_reserved(values)
+        _write_attrs(group, values)
+        self._touch()
 
     def put(self, name: str, concept: Concept, *, command: str = "",
             span: Span | str | None = None) -> None:
-        """Write (or replace) ``/concepts/<name>`` from ``concept.to_store()``."""
+        """Write (or replace) ``/concepts/<name>`` from ``concept.to_store()``; flushed
+        at the end of the command (``commit``)."""
         stored = concept.to_store()
+        _check_reserved(stored.attrs, f"{type(concept).__name__}.to_store: ")
         group = self._fresh_group(name, concept.type_name, command, span, streamed=False)
-        for key in stored.attrs:
-            if key in RESERVED_ATTRS:
-                raise ValueError(f"{type(concept).__name__}.to_store: attribute '{key}' "
-                                 "is reserved by the store")
         _write_attrs(group, stored.attrs)
         _write_attrs(group, _links(concept))
         for key, value in stored.arrays.items():
             _write_value(group, key, value)
-        group.attrs["complete"] = True
+        lowlevel.set_attr(group, "complete", True)
         self._forget(name)
-        self._flush()
 
     def open_stream(self, name: str, type_name: str, attrs: Mapping[str, Any],
                     columns: Mapping[str, tuple[tuple[int, ...], Any]], *, command: str = "",
@@ -442,25 +412,15 @@ class ResultsStore(_Reading):
         third of the streaming time. Only the ``rows`` attribute tells how many rows
         are written; ``close`` trims the datasets to it.
         """
+        _check_reserved(attrs)
         group = self._fresh_group(name, type_name, command, span, streamed=True)
-        group.attrs["rows"] = 0
-        for key in attrs:
-            if key in RESERVED_ATTRS:
-                raise ValueError(f"attribute '{key}' is reserved by the store")
+        lowlevel.set_attr(group, "rows", 0)
         _write_attrs(group, attrs)
-        chunk_rows = block_rows(sum(
-            np.dtype(dtype).itemsize * int(np.prod(tuple(shape), dtype=np.int64))
-            for shape, dtype in columns.values()))
-        for key, (shape, dtype) in columns.items():
-            shape = tuple(int(n) for n in shape)
-            dtype = np.dtype(dtype)
-            parent, leaf = _parent(group, key)
-            parent.create_dataset(leaf, shape=(max(0, int(expected_rows or 0)), *shape),
-                                  maxshape=(None, *shape), chunks=(chunk_rows, *shape),
-                                  dtype=dtype)
-        writer = StreamWriter(self, group, {k: tuple(v) for k, v in columns.items()})
+        expected = max(0, int(expected_rows or 0))
+        # a short transient is one chunk: no chunk padded beyond the rows it will hold
+        chunk_rows = min(stream_rows(columns), expected) if expected else stream_rows(columns)
+        writer = StreamWriter(self, group, columns, chunk_rows, expected)
         self._streams[name] = writer
-        self._flush()
         return writer
 
     # ------------------------------------------------------------------ tests and messages
@@ -492,7 +452,8 @@ class ResultsStore(_Reading):
             self.nook_count += 1
 
     def add_message(self, diagnostic: Diagnostic) -> None:
-        """Append one warning or error to /messages (flushed at once)."""
+        """Queue one warning or error for /messages (written and flushed at the end of
+        the command, ``commit``, and at ``close``)."""
         span = diagnostic.span
         self._messages.append({
             "code": diagnostic.code,
@@ -504,7 +465,7 @@ class ResultsStore(_Reading):
             "path": diagnostic.path or "",
             "hint": diagnostic.hint or "",
         })
-        self._flush()
+        self._touch()  # written at the end of the command (``commit``)
 
     # ------------------------------------------------------------------ end of run
 
@@ -517,11 +478,13 @@ class ResultsStore(_Reading):
         for stream in list(self._streams.values()):
             stream.close(complete=False)
         self._tests.write_pending()
-        self._file.attrs["finished"] = _now()
+        lowlevel.set_attr(self._file, "finished", _now())
         # attributes are limited to 64 KiB; the full text stays in /messages
-        self._file.attrs["error"] = _text(error or "")[:_MAX_ERROR_CHARS]
+        lowlevel.set_attr(self._file, "error", _text(error or "")[:_MAX_ERROR_CHARS])
+        self._touch()
         self._flush()
-        self._file.attrs["status"] = status
+        lowlevel.set_attr(self._file, "status", status)  # last, once all the rest is on disk
+        self._touch()
         self._flush()
         self._file.close()
 
@@ -554,12 +517,10 @@ class _Table:
     def __init__(self, group: h5py.Group, columns: tuple[tuple[str, Any], ...]):
         self._group = group
         self._columns = columns
-        group.attrs["columns"] = np.array([c for c, _ in columns], dtype=_STR)
-        group.attrs["rows"] = 0
-        for column, dtype in columns:
-            group.create_dataset(column, shape=(0,), maxshape=(None,), chunks=(256,),
-                                 dtype=dtype)
-        self._datasets = [(group[column], dtype) for column, dtype in columns]
+        lowlevel.set_attr(group, "columns", np.array([c for c, _ in columns], dtype=_STR))
+        lowlevel.set_attr(group, "rows", 0)
+        self._datasets = [(lowlevel.new_column(group, column, 0, (), np.dtype(dtype), 256),
+                           dtype) for column, dtype in columns]
         self.rows = 0
         self._pending: list[dict[str, Any]] = []
 
@@ -583,10 +544,10 @@ class _Table:
                 block = np.array([_text(v) for v in values], dtype=object)
             else:
                 block = np.array(values, dtype=dtype)
-            dataset.resize(stop, axis=0)
-            dataset[start:stop] = block
+            dataset.set_extent((stop,))
+            lowlevel.write_rows(dataset, start, block)
         self.rows = stop
-        self._group.attrs["rows"] = stop
+        lowlevel.set_attr(self._group, "rows", stop)
         self._pending.clear()
 
 
@@ -603,17 +564,6 @@ def _table_rows(group: h5py.Group) -> list[dict[str, Any]]:
     return [{c: data[c][i] for c in columns} for i in range(count)]
 
 
-def _parent(group: h5py.Group, path: str) -> tuple[h5py.Group, str]:
-    """The (created if needed) group holding ``path``'s last component, and that component."""
-    parts = path.split("/")
-    if any(p in ("", ".", "..") for p in parts):
-        raise ValueError(f"invalid store path {path!r}")
-    for part in parts[:-1]:
-        item = group.get(part)
-        group = item if item is not None else group.create_group(part, track_order=True)
-    return group, parts[-1]
-
-
 def _write_value(group: h5py.Group, key: str, value: Any) -> None:
     """One entry of ``Stored.arrays``: arrays, str lists, 0-d numbers, dicts (subgroups)."""
     if value is None:
@@ -622,27 +572,26 @@ def _write_value(group: h5py.Group, key: str, value: Any) -> None:
         parent, leaf = _parent(group, key)
         sub = parent.get(leaf)
         if sub is None:
-            sub = parent.create_group(leaf, track_order=True)
+            sub = lowlevel.new_group(parent, leaf)
         for inner, item in value.items():
             _write_value(sub, str(inner), item)
         return
     parent, leaf = _parent(group, key)
     if isinstance(value, str):
-        parent.create_dataset(leaf, data=_text(value), dtype=_STR)
+        lowlevel.new_dataset(parent, leaf, np.array(_text(value), dtype=_STR))
         return
     if isinstance(value, list | tuple) and all(isinstance(v, str) for v in value):
-        parent.create_dataset(leaf, data=np.array([_text(v) for v in value], dtype=_STR),
-                              dtype=_STR)
+        lowlevel.new_dataset(parent, leaf, np.array([_text(v) for v in value], dtype=_STR))
         return
     array = np.asarray(value)
     if array.dtype.kind == "O" and not all(isinstance(v, str) for v in array.ravel()):
         raise TypeError(f"cannot store '{key}': object array; store ragged data as a dict "
                         "of offsets and values")
     if array.dtype.kind in "USO":
-        parent.create_dataset(leaf, data=np.array([str(v) for v in array.ravel()], dtype=_STR)
-                              .reshape(array.shape), dtype=_STR)
+        lowlevel.new_dataset(parent, leaf, np.array([str(v) for v in array.ravel()],
+                                                    dtype=_STR).reshape(array.shape))
         return
-    parent.create_dataset(leaf, data=array)
+    lowlevel.new_dataset(parent, leaf, lowlevel.as_array(array))
 
 
 def _text(value: str) -> str:
@@ -673,7 +622,13 @@ def _attr_value(value: Any) -> Any:
 def _write_attrs(target: h5py.Group | h5py.File, values: Mapping[str, Any]) -> None:
     for key, value in values.items():
         if value is not None:
-            target.attrs[key] = _attr_value(value)
+            lowlevel.set_attr(target, key, _attr_value(value))
+
+
+def _check_reserved(attrs: Mapping[str, Any], who: str = "") -> None:
+    for key in attrs:
+        if key in RESERVED_ATTRS:
+            raise ValueError(f"{who}attribute '{key}' is reserved by the store")
 
 
 def _read_attrs(attrs: h5py.AttributeManager) -> dict[str, Any]:
