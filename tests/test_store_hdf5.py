@@ -314,6 +314,28 @@ def test_object_arrays_are_refused_with_a_clear_message(tmp_path):
         store.put("R", Ragged())
 
 
+def test_a_concept_that_could_not_be_written_says_so(tmp_path):
+    """``complete`` is written last, True only when every dataset was written."""
+    class Half(c.Concept):
+        type_name = "half"
+
+        def to_store(self):
+            return c.Stored(attrs={"n": 2}, arrays={"a": np.arange(3.0),
+                                                    "b": np.array([(1, 2), (3,)], dtype=object)})
+
+    path = tmp_path / "r.h5"
+    with pytest.raises(TypeError), ResultsStore(path) as store:
+        store.put("L", c.RealList(values=np.array([1.0])))
+        store.put("H", Half())
+    with h5py.File(path, "r") as f:
+        assert f.attrs["status"] == "error"
+        assert bool(f["concepts/L"].attrs["complete"]) is True
+        half = f["concepts/H"]
+        assert bool(half.attrs["complete"]) is False and half.attrs["n"] == 2
+        assert list(half.attrs)[-1] == "complete"  # after the concept's own attributes
+        assert half["a"][...].tolist() == [0.0, 1.0, 2.0] and "b" not in half
+
+
 def test_test_rows_are_written_together_at_commit(tmp_path):
     path = tmp_path / "r.h5"
     store = ResultsStore(path, commit_seconds=0.0)

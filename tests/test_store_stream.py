@@ -160,10 +160,12 @@ KILLED_WRITER = textwrap.dedent("""
     import sys, time
     import numpy as np
     from engine.concepts import RealList
+    from engine.diagnostics import Diagnostic
     from engine.store.hdf5 import ResultsStore
 
     store = ResultsStore(sys.argv[1], deck_path='case.comm', flush_seconds=float(sys.argv[2]))
     store.put('LINST', RealList(values=np.linspace(0.0, 1.0, 5)), command='DEFI_LIST_REEL')
+    store.add_message(Diagnostic('W-TEST', 'a warning of the first command', severity='warning'))
     store.commit()  # the end of the command: flushed
     writer = store.open_stream('TRAN', 'tran_gene', {}, {'INST': ((), 'f8'), 'Q': ((3,), 'f8')},
                                expected_rows=10**7)
@@ -220,6 +222,7 @@ def test_a_run_killed_with_sigkill_keeps_every_row_up_to_the_last_flush(tmp_path
         assert reader.status == "running"  # the run did not end: the file says so
         assert reader.names() == ["LINST", "TRAN"]
         assert reader.get("LINST").array("values").tolist() == [0.0, 0.25, 0.5, 0.75, 1.0]
+        assert [m["code"] for m in reader.messages()] == ["W-TEST"]
         tran = reader.get("TRAN")
         assert not tran.complete
         # the child may have flushed once more between its last line and the kill
@@ -237,4 +240,60 @@ def test_rows_appended_since_the_last_flush_are_lost_to_a_kill(tmp_path):
     with open_results(path) as reader:
         assert reader.status == "running"
         assert reader.get("LINST").array("values").tolist() == [0.0, 0.25, 0.5, 0.75, 1.0]
+        assert [m["code"] for m in reader.messages()] == ["W-TEST"]
         assert "TRAN" not in reader or reader.get("TRAN").n_rows == 0
+
+
+@pytest.mark.parametrize("blocks", [(7, 20, 45, 3, 1, 64, 20), (20,) * 9, (200,), (1,) * 70])
+def test_blocks_of_any_size_land_in_whole_chunks(tmp_path, monkeypatch, blocks):
+    """Rows are staged into chunks of ``stream_rows`` rows; blocks smaller, larger or
+    not aligned with a chunk, contiguous or strided (slices of one wider array, as the
+    kernel's choc outputs are), read back as written, and the live store sees every row."""
+    import engine.store.hdf5 as store_module
+
+    monkeypatch.setattr(store_module, "BLOCK_BYTES", 20 * 50)  # 50-byte rows: 20 a chunk
+    path = tmp_path / "r.h5"
+    total = sum(blocks)
+    with ResultsStore(path) as store:
+        writer = store.open_stream("TRAN", "tran_gene", {}, COLUMNS, expected_rows=150)
+        assert writer.chunk_rows == 20
+        start = 0
+        for count in blocks:
+            columns = block(start, count)
+            wide = np.zeros((count, 2, 3))  # FORCE_NORMALE as a strided view, like the kernel's
+            wide[:, :, 1] = columns["choc/FORCE_NORMALE"]
+            columns["choc/FORCE_NORMALE"] = wide[:, :, 1]
+            writer.append(columns)
+            start += count
+            assert store.get("TRAN").n_rows == start  # the live store syncs before reading
+        writer.close()
+    with h5py.File(path, "r") as f:
+        group = f["concepts/TRAN"]
+        assert group.attrs["rows"] == total and group.attrs["complete"]
+        assert group["DEPL"].chunks == (20, 3) and group["DEPL"].shape == (total, 3)
+        assert group["choc/ETAT"].chunks == (20, 2)
+        expected = block(0, total)
+        for key, values in expected.items():
+            np.testing.assert_array_equal(group[key][...], values, err_msg=key)
+
+
+def test_a_short_transient_is_one_chunk_of_its_own_length(tmp_path):
+    with ResultsStore(tmp_path / "r.h5") as store:
+        writer = store.open_stream("T", "tran_gene", {}, COLUMNS, expected_rows=37)
+        writer.append(block(0, 37))
+        writer.close()
+        assert store.get("T").n_rows == 37
+    with h5py.File(tmp_path / "r.h5", "r") as f:
+        assert f["concepts/T/INST"].chunks == (37,) and f["concepts/T/DEPL"].shape == (37, 3)
+
+
+def test_a_stream_longer_than_expected_grows_and_is_trimmed(tmp_path):
+    with ResultsStore(tmp_path / "r.h5") as store:
+        writer = store.open_stream("T", "tran_gene", {}, COLUMNS, expected_rows=10)
+        for start in range(0, 95, 19):
+            writer.append(block(start, 19))
+        writer.close()
+    with open_results(tmp_path / "r.h5") as reader:
+        tran = reader.get("T")
+        assert tran.n_rows == 95 and tran.shape("DEPL") == (95, 3)
+        np.testing.assert_array_equal(tran.array("INST"), block(0, 95)["INST"])

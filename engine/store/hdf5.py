@@ -14,6 +14,7 @@ answer ``names()`` and ``get(name) -> StoredConcept``.
 from __future__ import annotations
 
 import dataclasses
+import functools
 import hashlib
 import json
 import time
@@ -92,24 +93,56 @@ class StoredConcept:
     type (each h5py lookup costs a fraction of a millisecond, TEST_RESU makes many).
     """
 
-    def __init__(self, group: h5py.Group):
+    def __init__(self, group: h5py.Group, name: str | None = None):
         self._group = group
         self._datasets: dict[str, tuple[h5py.Dataset, tuple[int, ...], np.dtype, bool]] = {}
-        self.name = group.name.rsplit("/", 1)[-1]
-        self.attrs = _read_attrs(group.attrs)
-        self.type_name: str = self.attrs.get("type", "")
-        self.command: str = self.attrs.get("command", "")
-        self.location: str = self.attrs.get("location", "")
-        self.streamed = bool(self.attrs.get("streamed", False))
-        self.complete = bool(self.attrs.get("complete", False))
-        self.links = {k[len("link_"):]: v for k, v in self.attrs.items() if k.startswith("link_")}
+        self._some: dict[str, Any] = {}  # attributes read one by one, before ``attrs``
+        self.name = name if name is not None else group.name.rsplit("/", 1)[-1]
+
+    @functools.cached_property
+    def attrs(self) -> dict[str, Any]:
+        """All the group's attributes (read at the first use: reading one costs about
+        0.1 ms, and TEST_RESU's read-back only needs ``type``)."""
+        return _read_attrs(self._group.attrs)
+
+    def _attr(self, key: str, default: Any) -> Any:
+        if "attrs" in self.__dict__:
+            return self.attrs.get(key, default)
+        if key not in self._some:
+            raw = self._group.attrs.get(key)
+            self._some[key] = default if raw is None else _read_attrs({key: raw})[key]
+        return self._some[key]
+
+    @property
+    def type_name(self) -> str:
+        return self._attr("type", "")
+
+    @property
+    def command(self) -> str:
+        return self._attr("command", "")
+
+    @property
+    def location(self) -> str:
+        return self._attr("location", "")
+
+    @property
+    def streamed(self) -> bool:
+        return bool(self._attr("streamed", False))
+
+    @property
+    def complete(self) -> bool:
+        return bool(self._attr("complete", False))
+
+    @property
+    def links(self) -> dict[str, Any]:
+        return {k[len("link_"):]: v for k, v in self.attrs.items() if k.startswith("link_")}
 
     @property
     def n_rows(self) -> int | None:
         """Committed rows of a streamed concept (None for ordinary concepts)."""
         if not self.streamed:
             return None
-        return int(self.attrs.get("rows", 0))
+        return int(self._attr("rows", 0))
 
     def keys(self) -> list[str]:
         """Paths of all datasets, subgroups walked (``'groups_no/MASSES'``)."""
@@ -196,7 +229,7 @@ class _Reading:
         group = self._concepts.get(name)
         if group is None:
             raise KeyError(f"no concept '{name}' in the results")
-        return StoredConcept(group)
+        return StoredConcept(group, name)
 
     def __contains__(self, name: str) -> bool:
         return name in self._concepts
@@ -359,6 +392,9 @@ class ResultsStore(_Reading):
 
     def _fresh_group(self, name: str, type_name: str, command: str,
                      span: Span | str | None, streamed: bool) -> h5py.Group:
+        """A new, empty ``/concepts/<name>`` with the store's attributes; ``complete``
+        only for streams (False until closed): an ordinary concept gets it at the end
+        of ``put``, and nothing in between reaches the file (no flush)."""
         if not name or "/" in name or name in (".", ".."):
             raise ValueError(f"invalid concept name {name!r}")
         stream = self._streams.get(name)
@@ -375,8 +411,10 @@ class ResultsStore(_Reading):
         group = lowlevel.new_group(concepts, name)
         for key, value in (("type", type_name), ("command", command),
                            ("location", str(span) if span is not None else ""),
-                           ("streamed", streamed), ("complete", False)):
+                           ("streamed", streamed)):
             lowlevel.set_attr(group, key, value)
+        if streamed:
+            lowlevel.set_attr(group, "complete", False)
         self._touch()
         return group
 
@@ -392,12 +430,16 @@ class ResultsStore(_Reading):
         stored = concept.to_store()
         _check_reserved(stored.attrs, f"{type(concept).__name__}.to_store: ")
         group = self._fresh_group(name, concept.type_name, command, span, streamed=False)
-        _write_attrs(group, stored.attrs)
-        _write_attrs(group, _links(concept))
-        for key, value in stored.arrays.items():
-            _write_value(group, key, value)
-        lowlevel.set_attr(group, "complete", True)
-        self._forget(name)
+        complete = False
+        try:
+            _write_attrs(group, stored.attrs)
+            _write_attrs(group, _links(concept))
+            for key, value in stored.arrays.items():
+                _write_value(group, key, value)
+            complete = True
+        finally:  # last: a concept that could not be written says so
+            lowlevel.set_attr(group, "complete", complete)
+            self._forget(name)
 
     def open_stream(self, name: str, type_name: str, attrs: Mapping[str, Any],
                     columns: Mapping[str, tuple[tuple[int, ...], Any]], *, command: str = "",
@@ -631,7 +673,7 @@ def _check_reserved(attrs: Mapping[str, Any], who: str = "") -> None:
             raise ValueError(f"{who}attribute '{key}' is reserved by the store")
 
 
-def _read_attrs(attrs: h5py.AttributeManager) -> dict[str, Any]:
+def _read_attrs(attrs: h5py.AttributeManager | Mapping[str, Any]) -> dict[str, Any]:
     result: dict[str, Any] = {}
     for key, value in attrs.items():
         if isinstance(value, bytes):
