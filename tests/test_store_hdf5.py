@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import hashlib
 import json
+import subprocess
+import sys
 from datetime import datetime
 
 import h5py
@@ -366,3 +368,33 @@ def test_test_rows_wait_for_the_commit_interval_but_never_for_the_end(tmp_path):
     store.close("nook")  # the end of the run writes everything
     with open_results(path) as reader:
         assert [r["line"] for r in reader.tests()] == [1, 2]
+
+
+READ_ON_DISK = """
+import sys, h5py
+with h5py.File(sys.argv[1], 'r', locking=False) as f:
+    group = f['concepts'].get(sys.argv[2])
+    print(None if group is None else bool(group.attrs['complete']))
+"""
+
+
+def test_a_command_s_concept_is_on_disk_before_the_next_command_starts(tmp_path):
+    """What another process sees of the file when a command has just finished: its
+    concept, complete (the store flushes at the end of every command that wrote)."""
+    from engine.interpreter.pipeline import run_deck
+
+    deck = tmp_path / "case.comm"
+    deck.write_text("DEBUT()\nL1 = DEFI_LIST_REEL(VALE=(0.0, 1.0, 2.0))\n"
+                    "L2 = DEFI_LIST_REEL(VALE=(3.0,))\nFIN()\n")
+    path = tmp_path / "case.h5"
+    seen = {}
+
+    def on_command(event):
+        if event.finished and event.result:
+            seen[event.result] = subprocess.run(
+                [sys.executable, "-c", READ_ON_DISK, str(path), event.result],
+                capture_output=True, text=True, check=True).stdout.strip()
+
+    result = run_deck(deck, {}, path, on_command=on_command)
+    assert result.status in ("ok", "nook")
+    assert seen == {"L1": "True", "L2": "True"}

@@ -303,10 +303,10 @@ class Session:
         started = time.perf_counter()
         self.ctx.in_command = True  # left True if the command fails: the run ends there
         result = implementation(arguments, self.ctx)
-        if self.ctx.store is not None:
-            self.ctx.store.commit()  # the command's test comparisons, written together
         seconds = time.perf_counter() - started
         produced = self._publish(name, node, target, result)
+        if self.ctx.store is not None:  # the command's concepts, messages and comparisons
+            self.ctx.store.commit()  # reach the disk before the next command starts
         self.ctx.in_command = False
         event = CommandEvent(name, node.span, seconds, produced)
         self.events.append(event)

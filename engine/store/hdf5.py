@@ -1,9 +1,12 @@
 """The results store: one HDF5 file per run, written as the run goes.
 
-Everything a run produces lands in the file at once and is flushed, so a run that stops
-half-way (error, Ctrl-C, SIGKILL) leaves a readable file whose root ``status`` says
-``running``. The layout is documented in docs/results.md; the constants below are the
-names it speaks of.
+Concepts and messages reach the file at the end of the command that made them, a
+transient's rows as they stream, and the file is flushed at the end of every command
+that wrote to it, about once a second while a transient streams, and at the end of the
+run (``ResultsStore``'s docstring; what a ``kill -9`` keeps is in docs/results.md).
+A run that stops half-way (error, Ctrl-C, SIGKILL) leaves a readable file whose root
+``status`` says ``running``. The layout is documented in docs/results.md; the constants
+below are the names it speaks of.
 
 Writers: ``ResultsStore`` (``put`` a concept, ``open_stream`` for long transients,
 ``add_test``, ``add_message``, ``close``). Readers: the same object while the run goes
