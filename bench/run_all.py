@@ -4,7 +4,8 @@ Prints the machine first (CPU model, cores, load average), then: the time loop a
 plain C and plain Python (``kernel_bench.py``), the whole seed case warm and cold
 (``seed_deck_bench.py``), the cost of a test comparison (``test_commands_bench.py``),
 per-step cost of full-but-diagonal matrices (``coupling_bench.py``), HDF5 streaming and
-restitution memory (``store_bench.py``), parsing against ``ast.parse``
+restitution memory (``store_bench.py``), the store's share of the seed case
+(``store_deck_bench.py``), parsing against ``ast.parse``
 (``parse_bench.py``), then the choc statistics (``postpro_bench.py``) and the modes of
 a large beam model (``beam_modes_bench.py``). ``--quick`` runs shorter versions.
 """
@@ -42,6 +43,7 @@ def main(argv: list[str]) -> int:
             ("test_commands_bench.py", ["120"] if quick else []),
             ("coupling_bench.py", ["300"] if quick else []),
             ("store_bench.py", ["1000000"] if quick else []),
+            ("store_deck_bench.py", ["3"] if quick else []),
             ("parse_bench.py", ["20000"] if quick else []),
             ("schemes_bench.py", []),
             ("postpro_bench.py", []),
