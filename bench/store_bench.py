@@ -165,13 +165,14 @@ def main(argv: list[str]) -> int:
             wall = statistics.median(w for _, w in ours)
             plain_cpu = statistics.median(c for c, _ in plain)
             rate = size / cpu
-            verdict = "meets" if rate >= TARGET_MB_PER_CPU_S else "does NOT meet"
+            verdict = ("meets" if rate >= TARGET_MB_PER_CPU_S else "does NOT meet") + \
+                f" ≥ {TARGET_MB_PER_CPU_S:.0f}" if count == rows else "set-up included"
             print(f"{count:>9d} rows, {size:7.1f} MB: store {rate:6.0f} MB per CPU-second "
-                  f"({cpu:.2f} s CPU, {wall:.2f} s wall; {verdict} ≥ "
-                  f"{TARGET_MB_PER_CPU_S:.0f}); plain h5py {size / plain_cpu:6.0f} MB per "
-                  f"CPU-second ({plain_cpu:.2f} s CPU); store traced peak "
-                  f"{max(peaks) / 2**20:5.1f} MiB; REST_GENE_PHYS {rest_cpu * 1000:.0f} ms "
-                  f"CPU, traced peak {rest_peak / 2**20:5.1f} MiB", flush=True)
+                  f"({cpu:.2f} s CPU, {wall:.2f} s wall; {verdict}); plain h5py "
+                  f"{size / plain_cpu:6.0f} MB per CPU-second ({plain_cpu:.2f} s CPU); "
+                  f"store traced peak {max(peaks) / 2**20:5.1f} MiB; REST_GENE_PHYS "
+                  f"{rest_cpu * 1000:.0f} ms CPU, traced peak {rest_peak / 2**20:5.1f} MiB",
+                  flush=True)
     maxrss = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
     print(f"max RSS of the whole benchmark: {maxrss:.0f} MiB")
     return 0

@@ -279,10 +279,10 @@ class ResultsStore(_Reading):
     ``status`` is ``running`` until ``close``; close sets ``finished``, ``error`` and last
     ``status``. What survives a ``kill -9`` is what was flushed (docs/results.md, "What a
     killed run keeps"): the file is flushed at the end of every command that wrote to it
-    (``commit``), at most every ``flush_seconds`` while a transient streams, before the
-    space of a replaced concept can be reused, and at ``close``. Flushing after every
-    write, as the store did, was a third of a small deck's store time and most of a
-    stream's.
+    (``commit``), about every ``flush_seconds`` while a transient streams (at its first
+    block after that), before the space of a replaced concept can be reused, and at
+    ``close``. Flushing after every write, as the store did, was a third of the store's
+    time in a small deck and a tenth of a stream's.
     """
 
     def __init__(self, path: Path | str, *, deck_path: Path | str | None = None,
