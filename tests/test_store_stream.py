@@ -90,6 +90,14 @@ def test_bad_appends_are_refused_and_write_nothing(tmp_path):
         assert writer.rows == 0 and store.get("T").n_rows == 0
 
 
+@pytest.mark.parametrize("path", ["", "a//b", "a/", "/a", "a/..", "../a", "."])
+def test_bad_column_paths_are_refused_before_anything_is_written(tmp_path, path):
+    with ResultsStore(tmp_path / "r.h5") as store:
+        with pytest.raises(ValueError, match="invalid store path"):
+            store.open_stream("T", "tran_gene", {}, {"INST": ((), "f8"), path: ((), "f8")})
+        assert "T" not in store
+
+
 def test_streams_left_open_are_marked_incomplete_at_close(tmp_path):
     path = tmp_path / "r.h5"
     store = ResultsStore(path)

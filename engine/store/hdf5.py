@@ -458,6 +458,8 @@ class ResultsStore(_Reading):
         are written; ``close`` trims the datasets to it.
         """
         _check_reserved(attrs)
+        for key in columns:  # refused before anything is written
+            lowlevel.check_path(key)
         group = self._fresh_group(name, type_name, command, span, streamed=True)
         lowlevel.set_attr(group, "rows", 0)
         _write_attrs(group, attrs)

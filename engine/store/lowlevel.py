@@ -93,11 +93,18 @@ def new_group(parent: h5py.Group, name: str) -> h5py.Group:
     return h5py.Group(h5g.create(parent.id, encoded, lcpl=links, gcpl=_GROUP_CREATE))
 
 
-def parent_group(group: h5py.Group, path: str) -> tuple[h5py.Group, str]:
-    """The (created if needed) group holding ``path``'s last component, and that component."""
+def check_path(path: str) -> list[str]:
+    """The components of a dataset path inside a concept (``'choc/FORCE_NORMALE'``);
+    ValueError for an empty component, ``.`` or ``..``."""
     parts = path.split("/")
     if any(p in ("", ".", "..") for p in parts):
         raise ValueError(f"invalid store path {path!r}")
+    return parts
+
+
+def parent_group(group: h5py.Group, path: str) -> tuple[h5py.Group, str]:
+    """The (created if needed) group holding ``path``'s last component, and that component."""
+    parts = check_path(path)
     for part in parts[:-1]:
         item = group.get(part)
         group = item if item is not None else new_group(group, part)

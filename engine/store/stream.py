@@ -71,9 +71,15 @@ class StreamWriter:
         self.name = group.name.rsplit("/", 1)[-1]
         self.chunk_rows = chunk_rows
         self._columns: list[_Column] = []
+        parents: dict[str, h5py.Group] = {"": group}  # 'choc' looked up once, not per column
         for key, (shape, dtype) in columns.items():
             shape, dtype = tuple(int(n) for n in shape), np.dtype(dtype)
-            parent, leaf = lowlevel.parent_group(group, key)
+            lowlevel.check_path(key)
+            folder, _, leaf = key.rpartition("/")
+            parent = parents.get(folder)
+            if parent is None:
+                parent, _ = lowlevel.parent_group(group, f"{folder}/{leaf}")
+                parents[folder] = parent
             dataset = lowlevel.new_column(parent, leaf, expected_rows, shape, dtype,
                                           chunk_rows, cache_bytes=0)
             self._columns.append(_Column(key, shape, dtype, dataset, chunk_rows, expected_rows))
