@@ -6,6 +6,7 @@ import signal
 import subprocess
 import sys
 import textwrap
+import time
 
 import h5py
 import numpy as np
@@ -177,31 +178,34 @@ KILLED_WRITER = textwrap.dedent("""
     store.commit()  # the end of the command: flushed
     writer = store.open_stream('TRAN', 'tran_gene', {}, {'INST': ((), 'f8'), 'Q': ((3,), 'f8')},
                                expected_rows=10**7)
-    flushed, start = 0, 0
-    while True:  # blocks of 700 rows (not a whole chunk: some stay staged at each flush)
-        steps = np.arange(start, start + 700, dtype=float)
+    flushed, start, size = 0, 0, int(sys.argv[3])
+    while True:  # blocks of ``size`` rows (700: some rows stay staged at each flush)
+        steps = np.arange(start, start + size, dtype=float)
         writer.append(INST=steps, Q=np.stack([steps, -steps, steps % 7], axis=1))
-        start += 700
+        start += size
         if writer.flushed_rows != flushed:
             flushed = writer.flushed_rows
             print('flushed', flushed, flush=True)
-        if start == 7000:
+        if start == 10 * size:
             print('appended', start, flush=True)
-        time.sleep(0.002)
+        time.sleep(0.002 if size < 10_000 else 0.05)  # big blocks: a few MB a second
 """)
 
 
-def killed_writer(path, flush_seconds: float, wait_for: str, lines: int) -> list[str]:
-    """Run KILLED_WRITER until it printed ``lines`` lines starting with ``wait_for``, then
-    SIGKILL it; the lines it printed."""
-    child = subprocess.Popen([sys.executable, "-c", KILLED_WRITER, str(path), str(flush_seconds)],
-                             stdout=subprocess.PIPE, text=True)
+def killed_writer(path, flush_seconds: float, wait_for: str, lines: int,
+                  then_wait: float = 0.0, block: int = 700) -> list[str]:
+    """Run KILLED_WRITER (appending blocks of ``block`` rows) until it printed ``lines``
+    lines starting with ``wait_for``, wait ``then_wait`` seconds, then SIGKILL it; the
+    lines it printed."""
+    child = subprocess.Popen([sys.executable, "-c", KILLED_WRITER, str(path), str(flush_seconds),
+                              str(block)], stdout=subprocess.PIPE, text=True)
     seen: list[str] = []
     try:
         while sum(line.startswith(wait_for) for line in seen) < lines:
             line = child.stdout.readline()
             assert line, "the writer stopped"
             seen.append(line.strip())
+        time.sleep(then_wait)
     finally:
         child.send_signal(signal.SIGKILL)
         child.wait(timeout=30)
@@ -235,6 +239,20 @@ def test_a_run_killed_with_sigkill_keeps_every_row_up_to_the_last_flush(tmp_path
         assert not tran.complete
         # the child may have flushed once more between its last line and the kill
         assert last_flushed <= tran.n_rows <= last_flushed + 700 * 200
+        assert_transient_rows(tran, tran.n_rows)
+
+
+@pytest.mark.parametrize(("delay", "block"), [(0.03, 700), (0.11, 700), (0.07, 70_000)])
+def test_a_kill_between_flushes_leaves_the_last_flushed_state(tmp_path, delay, block):
+    """Killed at another moment of the interval (appending, staging, writing whole
+    chunks: 70 000 rows are more than a chunk of these 32-byte rows)."""
+    path = tmp_path / "killed.h5"
+    seen = killed_writer(path, 0.2, "flushed", 2, then_wait=delay, block=block)
+    last_flushed = max(int(line.split()[1]) for line in seen if line.startswith("flushed"))
+    with open_results(path) as reader:
+        assert reader.status == "running"
+        tran = reader.get("TRAN")
+        assert tran.n_rows >= last_flushed and not tran.complete
         assert_transient_rows(tran, tran.n_rows)
 
 
