@@ -323,3 +323,18 @@ def test_a_stream_longer_than_expected_grows_and_is_trimmed(tmp_path):
         tran = reader.get("T")
         assert tran.n_rows == 95 and tran.shape("DEPL") == (95, 3)
         np.testing.assert_array_equal(tran.array("INST"), block(0, 95)["INST"])
+
+
+@pytest.mark.parametrize(("modes", "chocs"), [(1, 1), (10, 3), (100, 0)])
+def test_the_time_loop_hands_over_whole_chunks(tmp_path, modes, chocs):
+    """DYNA_VIBRA's kernel buffers hold exactly one chunk of its stream's columns: a full
+    buffer is written as it is (its blocks of 4 MB were once sized by a stale row size)."""
+    from engine.commands.dynamics import _columns, chunk_rows
+
+    with ResultsStore(tmp_path / "r.h5") as store:
+        writer = store.open_stream("T", "tran_gene", {}, _columns(modes, chocs),
+                                   expected_rows=10**8)
+        assert writer.chunk_rows == chunk_rows(modes, chocs)
+        row_bytes = sum(np.dtype(d).itemsize * int(np.prod(s))
+                        for s, d in _columns(modes, chocs).values())
+        assert abs(writer.chunk_rows * row_bytes - (4 << 20)) <= row_bytes
