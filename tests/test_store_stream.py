@@ -328,8 +328,9 @@ def test_a_stream_longer_than_expected_grows_and_is_trimmed(tmp_path):
 @pytest.mark.parametrize(("modes", "chocs"), [(1, 1), (10, 3), (100, 0)])
 def test_the_time_loop_hands_over_whole_chunks(tmp_path, modes, chocs):
     """DYNA_VIBRA's kernel buffers hold exactly one chunk of its stream's columns: a full
-    buffer is written as it is (its blocks of 4 MB were once sized by a stale row size)."""
+    buffer is written as it is (its blocks were once sized by a stale row size)."""
     from engine.commands.dynamics import _columns, chunk_rows
+    from engine.store.hdf5 import BLOCK_BYTES
 
     with ResultsStore(tmp_path / "r.h5") as store:
         writer = store.open_stream("T", "tran_gene", {}, _columns(modes, chocs),
@@ -337,4 +338,4 @@ def test_the_time_loop_hands_over_whole_chunks(tmp_path, modes, chocs):
         assert writer.chunk_rows == chunk_rows(modes, chocs)
         row_bytes = sum(np.dtype(d).itemsize * int(np.prod(s))
                         for s, d in _columns(modes, chocs).values())
-        assert abs(writer.chunk_rows * row_bytes - (4 << 20)) <= row_bytes
+        assert abs(writer.chunk_rows * row_bytes - BLOCK_BYTES) <= row_bytes

@@ -64,7 +64,7 @@ FAILURE_CODES = {
 
 def chunk_rows(n: int, nc: int) -> int:
     """Rows per streamed block: one HDF5 chunk of the store's columns for this transient
-    (about 4 MB), so a full kernel buffer goes to the file as it is, without staging."""
+    (about 8 MB), so a full kernel buffer goes to the file as it is, without staging."""
     from engine.store.hdf5 import stream_rows
 
     return stream_rows(_columns(n, nc))

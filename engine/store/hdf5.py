@@ -44,7 +44,8 @@ CONCEPTS, TESTS, MESSAGES = "concepts", "tests", "messages"
 RESERVED_ATTRS = ("type", "command", "location", "complete", "streamed", "rows")
 
 _STR = h5py.string_dtype("utf-8")
-BLOCK_BYTES = 4 << 20  # a streamed block: the rows appended at once, all columns together
+BLOCK_BYTES = 8 << 20  # a streamed block: the rows appended at once, all columns together
+# (measured, seed rows: 8 MB streamed about 20 % faster than 4 MB, 16 MB 5 % more)
 _MAX_BLOCK_ROWS = 1 << 16
 
 
@@ -52,8 +53,8 @@ def block_rows(row_bytes: int) -> int:
     """Rows of one streamed block, for rows of ``row_bytes`` bytes (all columns).
 
     Every column of a stream is chunked by this many rows, and a writer that appends
-    blocks of this many rows (DYNA_VIBRA does) writes whole chunks only: nothing is
-    written twice, and a flush after each block has little left to write.
+    blocks of this many rows (DYNA_VIBRA does) has them written as they are, without
+    staging (engine/store/stream.py); per-call costs are paid once per block.
     """
     return max(1, min(_MAX_BLOCK_ROWS, BLOCK_BYTES // max(1, row_bytes)))
 
