@@ -6,6 +6,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 from enum import IntEnum
+from typing import NamedTuple
 
 
 class ExitStatus(IntEnum):
@@ -21,9 +22,13 @@ class ExitStatus(IntEnum):
     TERMINATED = 143  # stopped by SIGTERM (128 + 15); results so far are on disk
 
 
-@dataclass(frozen=True, slots=True)
-class Span:
-    """A region of a source file; lines and columns are 1-based, the end is exclusive."""
+class Span(NamedTuple):
+    """A region of a source file; lines and columns are 1-based, the end is exclusive.
+
+    A named tuple rather than a frozen dataclass: the parser makes one per AST node
+    (hundreds of thousands on a long deck), and a tuple is built about ten times
+    faster; it is just as immutable, compares and hashes by its fields alike.
+    """
 
     file: str
     line: int

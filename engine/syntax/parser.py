@@ -46,6 +46,8 @@ from engine.syntax import ast
 from engine.syntax.build import AstBuilder
 from engine.syntax.checks import check_module
 from engine.syntax.errors import ParseContext, diagnose
+from engine.syntax.fast import configure as configure_fast_path
+from engine.syntax.fast import parse_fast
 from engine.syntax.lexer import DeckLexer
 from engine.syntax.postlex import DeckPostLexer
 from engine.syntax.problems import SyntaxProblem
@@ -213,6 +215,7 @@ def _build() -> _Machinery:
                 if isinstance(t.pattern, PatternStr)}
     keywords = {value: name for name, value in literals.items() if value.isidentifier()}
     DeckLexer.configure(literals)
+    configure_fast_path(DeckLexer._keywords, DeckLexer._operators)
     return _Machinery(parser, builder, postlexer, frozenset(keywords.values()), literals,
                       _Driver(parser))
 
@@ -229,11 +232,17 @@ def _get_machinery() -> _Machinery:
 
 def parse(text: str, filename: str = "<deck>") -> ast.Module:
     """Parse a whole deck; raise DeckError (E-SYNTAX, E-INDENT, E-PY2, ...) on errors."""
+    return _parse(text, filename, fast=True)
+
+
+def _parse(text: str, filename: str, fast: bool) -> ast.Module:
+    """``parse``; ``fast=False`` leaves out the fast path (fast.py), for the tests that
+    compare the two paths."""
     try:
         text = normalise_newlines(text)
         if text.startswith("\ufeff"):
             text = text[1:]
-        body = _run(text, filename, expression=False)
+        body = _run(text, filename, expression=False, fast=fast)
         end_line = text.count("\n") + 1
         end_col = len(text) - (text.rfind("\n") + 1) + 1
         return ast.Module(body=body, source=text, span=Span(filename, 1, 1, end_line, end_col))
@@ -276,7 +285,7 @@ def _has_code(text: str) -> bool:
     return any(line.strip() and not line.lstrip().startswith("#") for line in text.split("\n"))
 
 
-def _run(text: str, filename: str, expression: bool):
+def _run(text: str, filename: str, expression: bool, fast: bool = False):
     source = text if expression or text.endswith("\n") else text + "\n"
     collecting = gc.isenabled()
     with _lock:
@@ -293,13 +302,11 @@ def _run(text: str, filename: str, expression: bool):
         gc.disable()
         start = "expression" if expression else "module"
         try:
-            tokens = postlexer.process(DeckLexer(None).lex(_Text(source), None))
-            try:
-                result = machinery.driver.parse(tokens, start)
-            except (_NoAction, UnexpectedInput):
-                # a syntax error: Lark's own loop reports it the way errors.py reads it
+            # the common shapes first (fast.py); anything else, the general path
+            result = parse_fast(source, filename, builder) if fast else None
+            if result is None:
                 builder.reset(filename, source)
-                result = machinery.lark.parse(source, start=start)
+                result = _general(machinery, source, filename, start)
             if expression:
                 check_module([], builder.functions, builder.suspensions)
             else:
@@ -320,6 +327,17 @@ def _run(text: str, filename: str, expression: bool):
                 gc.enable()
             builder.reset(filename, "")
             postlexer.text = ""
+
+
+def _general(machinery: _Machinery, source: str, filename: str, start: str):
+    """Our lexer, postlexer and LALR driver; Lark's own loop on a syntax error."""
+    tokens = machinery.postlexer.process(DeckLexer(None).lex(_Text(source), None))
+    try:
+        return machinery.driver.parse(tokens, start)
+    except (_NoAction, UnexpectedInput):
+        # a syntax error: Lark's own loop reports it the way errors.py reads it
+        machinery.builder.reset(filename, source)
+        return machinery.lark.parse(source, start=start)
 
 
 def _internal(error: Exception, filename: str) -> Diagnostic:
