@@ -23,8 +23,7 @@ from __future__ import annotations
 import re
 
 from engine.diagnostics import Span
-from engine.syntax import ast
-from engine.syntax import build
+from engine.syntax import ast, build
 from engine.syntax.build import AstBuilder
 from engine.syntax.lexer import _NUMBER, _STRING, DeckToken
 
@@ -40,18 +39,19 @@ class _GiveUp(Exception):
     """Not a shape this module reads; the general path takes the deck."""
 
 
-# Infix operators of a 'test' (everything) and of an 'arith' (no comparison, no
-# boolean operator): see the grammar's flat operator lists.
-_ARITH_INFIX = frozenset(("|", "^", "&", "<<", ">>", "+", "-", "*", "/", "//", "%", "@",
-                          "**"))
-_TEST_INFIX = _ARITH_INFIX | frozenset(("<", ">", "==", "!=", "<=", ">=", "in", "not", "is",
-                                        "or", "and"))
-_ARITH_PREFIX = frozenset(("+", "-", "~"))
-_TEST_PREFIX = _ARITH_PREFIX | frozenset(("not",))
+# Binding strength of the binary operators below the power (Python's table, as in
+# build.py); '**' and the prefix signs are read by ``_Parser.unary``.
+_RANKS = {"|": 5, "^": 6, "&": 7, "<<": 8, ">>": 8, "+": 9, "-": 9, "*": 10, "/": 10,
+          "//": 10, "%": 10, "@": 10}
+_SIGNS = frozenset(("+", "-", "~"))
+# Comparisons and boolean operators: left to the builder's precedence climbing.
+_LOGIC = frozenset(("<", ">", "==", "!=", "<=", ">=", "in", "not", "is", "or", "and"))
 # Tokens after which a comma-separated list goes on with another item.
 _ITEM_START = frozenset(("NAME", "NUMBER", "STRING", "(", "[", "{", "-", "+", "~", "not",
                          "None", "True", "False", "...", "lambda", "await", "*", "yield"))
 _CONSTANTS = {"None": None, "True": True, "False": False, "...": Ellipsis}
+_POSTFIX = frozenset(("(", ".", "["))
+_DEPTH = {"(": 1, "[": 1, "{": 1, ")": -1, "]": -1, "}": -1}
 
 
 class _Tables:
@@ -60,15 +60,16 @@ class _Tables:
     def __init__(self, keywords: dict[str, str], operators: dict[str, str]):
         alternatives = "|".join(re.escape(op) for op in sorted(operators, key=len,
                                                                 reverse=True))
-        # Blanks are part of each match, so that they cost no turn of the loop; the
+        # One match per token, its leading blanks included (they cost no turn of the
+        # loop); ``findall`` gives the groups as strings, without match objects. The
         # last alternative takes any other character (the general path reports it).
         self.pattern = re.compile(
-            r"[ \t\f]*(?:(?P<NL>(?:\n[ \t\f]*|#[^\n]*)+)"
-            rf"|(?P<STRING>{_STRING})"
-            r"|(?P<NAME>[^\W\d]\w*)"
-            rf"|(?P<NUMBER>{_NUMBER})"
-            rf"|(?P<OP>{alternatives})"
-            r"|(?P<OTHER>[\s\S]))")
+            r"([ \t\f]*)(?:((?:\n[ \t\f]*|#[^\n]*)+)"
+            rf"|({_STRING})"
+            r"|([^\W\d]\w*)"
+            rf"|({_NUMBER})"
+            rf"|({alternatives})"
+            r"|([\s\S]))")
         self.keywords = frozenset(keywords)
         self.types = {**keywords, **operators}  # token text → terminal name
 
@@ -88,93 +89,106 @@ def parse_fast(text: str, filename: str, builder: AstBuilder) -> list[ast.Stmt] 
     if _tables is None:
         return None
     try:
-        tokens = _tokenize(text, _tables)
+        tokens = _tokenize(text, filename, _tables)
         return _Parser(tokens, filename, builder).module()
     except Exception:  # noqa: BLE001 - any doubt: the general path decides
         return None
 
 
-def _tokenize(text: str, tables: _Tables) -> list[tuple]:
-    """Tokens as tuples (kind, text, start offset, line, col, end line, end col), with
-    NEWLINE, INDENT and DEDENT as the postlexer makes them; kind is the token's own
-    text for keywords and operators."""
+def _tokenize(text: str, filename: str, tables: _Tables) -> list[tuple]:
+    """Tokens as tuples (kind, text, start offset, span), with NEWLINE, INDENT and
+    DEDENT (span None) where the postlexer makes them; kind is the token's own text for
+    keywords and operators."""
     tokens: list[tuple] = []
     append = tokens.append
     keywords = tables.keywords
+    depths = _DEPTH
     line, line_start = 1, 0
     depth = 0
     indents = [0]
     size = len(text)
-    for found in tables.pattern.finditer(text):
-        kind = found.lastgroup
-        start, stop = found.span(kind)
-        value = text[start:stop]
-        if kind == "NAME":
-            col = start - line_start + 1
-            append((value if value in keywords else "NAME", value, start, line, col, line,
-                    col + stop - start))
-        elif kind == "OP":
-            col = start - line_start + 1
-            if value == "(" or value == "[" or value == "{":
-                depth += 1
-                if depth > _MAX_DEPTH:
+    pos = 0
+    for blanks, newline, string, name, number, op, _ in tables.pattern.findall(text):
+        if blanks:
+            pos += len(blanks)
+        if op:
+            col = pos - line_start + 1
+            stop = pos + len(op)
+            step = depths.get(op)
+            if step is not None:
+                depth += step
+                if depth < 0 or depth > _MAX_DEPTH:
                     raise _GiveUp
-            elif value == ")" or value == "]" or value == "}":
-                depth -= 1
-                if depth < 0:
-                    raise _GiveUp
-            append((value, value, start, line, col, line, col + stop - start))
-        elif kind == "NUMBER":
-            col = start - line_start + 1
-            append(("NUMBER", value, start, line, col, line, col + stop - start))
-        elif kind == "STRING":
-            col = start - line_start + 1
-            first_line = line
-            breaks = value.count("\n")
+            append((op, op, pos, _new_tuple(Span, (filename, line, col, line,
+                                                  col + stop - pos))))
+        elif name:
+            col = pos - line_start + 1
+            stop = pos + len(name)
+            append(("NAME" if name not in keywords else name, name, pos,
+                    _new_tuple(Span, (filename, line, col, line, col + stop - pos))))
+        elif number:
+            col = pos - line_start + 1
+            stop = pos + len(number)
+            append(("NUMBER", number, pos, _new_tuple(Span, (filename, line, col, line,
+                                                            col + stop - pos))))
+        elif newline:
+            stop = pos + len(newline)
+            breaks = newline.count("\n")
             if breaks:
                 line += breaks
-                line_start = start + value.rfind("\n") + 1
-            append(("STRING", value, start, first_line, col, line, stop - line_start + 1))
-        elif kind == "NL":
-            col = start - line_start + 1
-            first_line = line
-            breaks = value.count("\n")
-            if breaks:
-                line += breaks
-                line_start = start + value.rfind("\n") + 1
+                line_start = pos + newline.rfind("\n") + 1
             if depth:
+                pos = stop
                 continue
-            append(("NEWLINE", value, start, first_line, col, line, stop - line_start + 1))
+            append(("NEWLINE", newline, pos, None))
+            pos = stop
             if stop == size:
                 continue
-            indentation = value[value.rfind("\n") + 1:] if breaks else None
-            if indentation is None or "\t" in indentation or "\f" in indentation:
+            if not breaks:
                 raise _GiveUp
+            indentation = newline[newline.rfind("\n") + 1:]
+            if "\t" in indentation or "\f" in indentation:
+                raise _GiveUp  # the general path counts tabs (and refuses mixtures)
             width = len(indentation)
             if width > indents[-1]:
                 indents.append(width)
                 if len(indents) > _MAX_BLOCKS:
                     raise _GiveUp
-                append(("INDENT", "", stop, line, 0, line, 0))
+                append(("INDENT", "", stop, None))
             elif width < indents[-1]:
                 while width < indents[-1]:
                     indents.pop()
-                    append(("DEDENT", "", stop, line, 0, line, 0))
+                    append(("DEDENT", "", stop, None))
                 if width != indents[-1]:
                     raise _GiveUp
+            continue
+        elif string:
+            col = pos - line_start + 1
+            stop = pos + len(string)
+            first_line = line
+            breaks = string.count("\n")
+            if breaks:
+                line += breaks
+                line_start = pos + string.rfind("\n") + 1
+            append(("STRING", string, pos, _new_tuple(Span, (filename, first_line, col, line,
+                                                            stop - line_start + 1))))
         else:  # a character no token starts with, a backslash continuation...
             raise _GiveUp
-    if depth or not tokens or tokens[0][4] != 1:
+        pos = stop
+    if pos != size or depth or not tokens:
         raise _GiveUp
+    if tokens[0][3] is not None and tokens[0][3].col != 1:
+        raise _GiveUp  # an indented first line: the general path reports it
     for _ in range(len(indents) - 1):
-        append(("DEDENT", "", size, line, 0, line, 0))
-    append(("EOF", "", size, line, 0, line, 0))
-    append(("EOF", "", size, line, 0, line, 0))
+        append(("DEDENT", "", size, None))
+    append(("EOF", "", size, None))
+    append(("EOF", "", size, None))
     return tokens
 
 
 class _Parser:
-    """Recursive descent over the tuples of ``_tokenize``; see the module docstring."""
+    """Recursive descent over the tuples of ``_tokenize``; see the module docstring.
+    Each method reads one rule of grammar/aster.lark, from ``self.at`` on."""
 
     def __init__(self, tokens: list[tuple], filename: str, builder: AstBuilder):
         self.tokens = tokens
@@ -189,9 +203,10 @@ class _Parser:
 
     def _token(self, token: tuple) -> DeckToken:
         """The Lark token the general lexer would have made (for the builder's methods)."""
-        kind, value, start, line, col, end_line, end_col = token
+        kind, value, start, span = token
         name = kind if kind in ("NAME", "NUMBER", "STRING") else self.types[kind]
-        return DeckToken(name, value, start, line, col, end_line, end_col, start + len(value))
+        return DeckToken(name, value, start, span[1], span[2], span[3], span[4],
+                         start + len(value))
 
     def _expect(self, kind: str) -> tuple:
         token = self.tokens[self.at]
@@ -206,14 +221,14 @@ class _Parser:
         if outer is not None:
             return outer[0].line, outer[0].column
         span = node.span
-        return span.line, span.col
+        return span[1], span[2]
 
     def _end(self, node) -> tuple[int, int]:
         outer = self.parenthesized.get(id(node))
         if outer is not None:
             return outer[1].end_line, outer[1].end_column
         span = node.span
-        return span.end_line, span.end_col
+        return span[3], span[4]
 
     # ----------------------------------------------------------------- statements
 
@@ -255,9 +270,8 @@ class _Parser:
     def small(self):
         kinds = self.kinds
         if kinds[self.at] == "pass":
-            token = self.tokens[self.at]
             self.at += 1
-            return ast.Pass(span=Span(self.file, token[3], token[4], token[5], token[6]))
+            return ast.Pass(span=self.tokens[self.at - 1][3])
         first = self.testlist_star()
         if kinds[self.at] != "=":
             return self.builder.expr_stmt([first])
@@ -331,10 +345,10 @@ class _Parser:
             return first
         elts = [first]
         while kinds[self.at] == ",":
-            comma = self.tokens[self.at]
+            comma = self.tokens[self.at][3]
             self.at += 1
             if kinds[self.at] not in _ITEM_START:
-                end = comma[5], comma[6]
+                end = comma[3], comma[4]
                 break
             elts.append(item())
         else:
@@ -343,85 +357,118 @@ class _Parser:
         return ast.Tuple(elts=elts, parenthesized=False,
                          span=_new_tuple(Span, (self.file, line, col, end[0], end[1])))
 
-    def arith(self):
-        return self.test(_ARITH_PREFIX, _ARITH_INFIX)
-
-    def test(self, prefixes=_TEST_PREFIX, infixes=_TEST_INFIX):
-        """The flat operator list of the grammar's ``test`` (or ``arith``), given to the
-        builder's precedence climbing; a lone operand is returned as it is."""
+    def test(self):
+        """The grammar's ``test`` without its conditional expression: arithmetic is read
+        here (see ``arith``); comparisons, 'not', 'and' and 'or' between arithmetic
+        operands go to the builder's precedence climbing, as on the general path."""
         kinds = self.kinds
-        if kinds[self.at] not in prefixes:
-            operand = self.primary()
-            if kinds[self.at] not in infixes:
+        if kinds[self.at] != "not":
+            operand = self.arith()
+            if kinds[self.at] not in _LOGIC:
                 return operand
             flat = [operand]
         else:
             flat = []
-            self._operand(flat, prefixes)
-        while kinds[self.at] in infixes:
+            self._logic_operand(flat)
+        while kinds[self.at] in _LOGIC:
             token = self.tokens[self.at]
             self.at += 1
             flat.append(self._token(token))
             if token[0] == "not":
                 flat.append(self._token(self._expect("in")))
-            self._operand(flat, prefixes)
+            self._logic_operand(flat)
         return self.builder._operators(flat)
 
-    def _operand(self, flat: list, prefixes: frozenset) -> None:
-        """Prefix operators, then a primary, onto the flat list."""
+    def _logic_operand(self, flat: list) -> None:
         kinds = self.kinds
-        while kinds[self.at] in prefixes:
+        while kinds[self.at] == "not":
             flat.append(self._token(self.tokens[self.at]))
             self.at += 1
-        flat.append(self.primary())
+        flat.append(self.arith())
+
+    def arith(self, weakest: int = 5):
+        """Binary operators binding at least as strongly as ``weakest``, left to right:
+        the tree the builder's ``_operators`` makes of them."""
+        left = self.unary()
+        kinds = self.kinds
+        while True:
+            op = kinds[self.at]
+            rank = _RANKS.get(op)
+            if rank is None or rank < weakest:
+                return left
+            self.at += 1
+            right = self.arith(rank + 1)
+            line, col = self._start(left)
+            end_line, end_col = self._end(right)
+            left = _binop(op, left, right, _new_tuple(Span, (self.file, line, col, end_line,
+                                                            end_col)))
+
+    def unary(self):
+        """A signed operand, or a power: '-a ** -b' is -(a ** (-b)), as in Python."""
+        token = self.tokens[self.at]
+        kind = token[0]
+        if kind in _SIGNS:
+            self.at += 1
+            operand = self.unary()
+            end_line, end_col = self._end(operand)
+            start = token[3]
+            return _unaryop(kind, operand, _new_tuple(Span, (self.file, start[1], start[2],
+                                                            end_line, end_col)))
+        base = self.primary()
+        if self.kinds[self.at] != "**":
+            return base
+        self.at += 1
+        exponent = self.unary()
+        line, col = self._start(base)
+        end_line, end_col = self._end(exponent)
+        return _binop("**", base, exponent, _new_tuple(Span, (self.file, line, col, end_line,
+                                                             end_col)))
 
     def primary(self):
         token = self.tokens[self.at]
         kind = token[0]
         self.at += 1
         if kind == "NAME":
-            node = ast.Name(id=token[1], span=_new_tuple(Span, (self.file,) + token[3:]))
+            node = _name(token[1], token[3])
         elif kind == "NUMBER":
-            node = self.number(token)
+            node = _number(token[1], token[3])
         elif kind == "STRING":
             if self.kinds[self.at] == "STRING":
                 node = self.strings(token)
             else:
-                node = self.string(token)
+                node = _string(token[1], token[3])
         elif kind == "(":
             node = self.paren(token)
         elif kind == "[":
             node = self.list_display(token)
         elif kind in _CONSTANTS:
-            node = ast.Constant(value=_CONSTANTS[kind], text=kind,
-                                span=_new_tuple(Span, (self.file,) + token[3:]))
+            node = _constant(_CONSTANTS[kind], kind, token[3])
         else:
             raise _GiveUp
         kinds = self.kinds
-        while True:
+        while kinds[self.at] in _POSTFIX:
             kind = kinds[self.at]
             if kind == "(":
                 node = self.call(node)
             elif kind == ".":
                 self.at += 1
-                name = self._expect("NAME")
+                _, attr, _, end = self._expect("NAME")
                 line, col = self._start(node)
-                node = ast.Attribute(value=node, attr=name[1], span=_new_tuple(
-                    Span, (self.file, line, col, name[5], name[6])))
-            elif kind == "[":
+                node = ast.Attribute(value=node, attr=attr, span=_new_tuple(
+                    Span, (self.file, line, col, end[3], end[4])))
+            else:  # '['
                 self.at += 1
                 if kinds[self.at] == ":":
                     raise _GiveUp
                 index = self.test()
-                close = self._expect("]")
+                end = self._expect("]")[3]
                 line, col = self._start(node)
                 node = ast.Subscript(value=node, index=index, span=_new_tuple(
-                    Span, (self.file, line, col, close[5], close[6])))
-            else:
-                return node
+                    Span, (self.file, line, col, end[3], end[4])))
+        return node
 
     def call(self, func):
-        kinds, tokens = self.kinds, self.tokens
+        kinds, tokens, parenthesized = self.kinds, self.tokens, self.parenthesized
         self.at += 1  # '('
         args: list = []
         keywords: list = []
@@ -430,20 +477,22 @@ class _Parser:
         while kinds[self.at] != ")":
             kind = kinds[self.at]
             if kind == "NAME" and kinds[self.at + 1] == "=":
-                name = tokens[self.at]
+                _, word, _, name = tokens[self.at]
                 self.at += 2
                 value = self.test()
-                word = name[1]
                 if word in names:
                     raise _GiveUp  # the builder says it: keyword argument repeated
                 names.add(word)
-                end_line, end_col = self._end(value)
-                keywords.append(ast.Keyword(
-                    name=word, value=value,
-                    name_span=_new_tuple(Span, (file,) + name[3:]),
-                    span=_new_tuple(Span, (file, name[3], name[4], end_line, end_col))))
+                outer = parenthesized.get(id(value)) if parenthesized else None
+                if outer is None:
+                    end = value.span
+                    end_line, end_col = end[3], end[4]
+                else:
+                    end_line, end_col = outer[1].end_line, outer[1].end_column
+                keywords.append(_keyword(word, value, name, _new_tuple(
+                    Span, (file, name[1], name[2], end_line, end_col))))
             elif keywords or kind == "*" or kind == "**":
-                raise _GiveUp
+                raise _GiveUp  # the builder says what is wrong, or reads the unpacking
             else:
                 args.append(self.test())
             kind = kinds[self.at]
@@ -451,14 +500,14 @@ class _Parser:
                 self.at += 1
             elif kind != ")":
                 raise _GiveUp  # a generator expression, a walrus, an error...
-        close = tokens[self.at]
+        end = tokens[self.at][3]
         self.at += 1
         line, col = self._start(func)
-        return ast.Call(func=func, args=args, keywords=keywords,
-                        span=_new_tuple(Span, (file, line, col, close[5], close[6])))
+        return _call(func, args, keywords, _new_tuple(Span, (file, line, col, end[3],
+                                                             end[4])))
 
-    def _items(self, closer: str) -> tuple[list, tuple]:
-        """``a, b, c`` up to ``closer``; returns the items and the closing token."""
+    def _items(self, closer: str) -> tuple[list, Span]:
+        """``a, b, c`` up to ``closer``; returns the items and the closer's span."""
         kinds = self.kinds
         elts = [self.test()]
         while kinds[self.at] == ",":
@@ -466,15 +515,16 @@ class _Parser:
             if kinds[self.at] == closer:
                 break
             elts.append(self.test())
-        return elts, self._expect(closer)
+        return elts, self._expect(closer)[3]
 
     def paren(self, opening: tuple):
         kinds = self.kinds
+        start = opening[3]
         if kinds[self.at] == ")":
-            close = self.tokens[self.at]
+            end = self.tokens[self.at][3]
             self.at += 1
-            return ast.Tuple(elts=[], span=Span(self.file, opening[3], opening[4], close[5],
-                                                close[6]))
+            return _tuple([], _new_tuple(Span, (self.file, start[1], start[2], end[3],
+                                                end[4])))
         first = self.test()
         if kinds[self.at] == ")":
             close = self.tokens[self.at]
@@ -485,43 +535,22 @@ class _Parser:
             raise _GiveUp  # a generator expression, a walrus, an error...
         self.at += 1
         if kinds[self.at] == ")":
-            elts, close = [first], self._expect(")")
+            elts, end = [first], self._expect(")")[3]
         else:
-            elts, close = self._items(")")
+            elts, end = self._items(")")
             elts.insert(0, first)
-        return ast.Tuple(elts=elts, span=_new_tuple(Span, (self.file, opening[3], opening[4],
-                                                           close[5], close[6])))
+        return _tuple(elts, _new_tuple(Span, (self.file, start[1], start[2], end[3], end[4])))
 
     def list_display(self, opening: tuple):
         if self.kinds[self.at] == "]":
-            close = self.tokens[self.at]
+            end = self.tokens[self.at][3]
             self.at += 1
             elts = []
         else:
-            elts, close = self._items("]")
-        return ast.List(elts=elts, span=_new_tuple(Span, (self.file, opening[3], opening[4],
-                                                          close[5], close[6])))
-
-    # ----------------------------------------------------------------- literals
-
-    def number(self, token: tuple):
-        text = token[1]
-        # the builder's own test (build.AstBuilder.number)
-        if ("." in text or "e" in text or "E" in text) and text[-1] not in "jJlL" \
-                and text[1:2] not in _RADIX and "_" not in text:
-            value = float(text)
-        else:
-            value = build.number_value(text)  # looked up there, as the builder does
-        return ast.Constant(value=value, text=text, span=_new_tuple(Span, (self.file,)
-                                                                    + token[3:]))
-
-    def string(self, token: tuple):
-        text = token[1]
-        part = build.string_part(text)
-        span = _new_tuple(Span, (self.file,) + token[3:])
-        if part.is_fstring:
-            return ast.FString(text=text, span=span)
-        return ast.Constant(value=part.value, text=text, span=span)
+            elts, end = self._items("]")
+        start = opening[3]
+        return ast.List(elts=elts, span=_new_tuple(Span, (self.file, start[1], start[2],
+                                                          end[3], end[4])))
 
     def strings(self, first: tuple):
         parts = [self._token(first)]
@@ -529,3 +558,82 @@ class _Parser:
             parts.append(self._token(self.tokens[self.at]))
             self.at += 1
         return self.builder.strings(parts)
+
+
+# The nodes made by the thousand, made without the keyword call of their dataclass
+# constructor (about 2.5 times dearer); every field is set, as the constructor would.
+_new = object.__new__
+
+
+def _name(word: str, span: Span) -> ast.Name:
+    node = _new(ast.Name)
+    node.span = span
+    node.id = word
+    return node
+
+
+def _constant(value, text: str, span: Span) -> ast.Constant:
+    node = _new(ast.Constant)
+    node.span = span
+    node.value = value
+    node.text = text
+    return node
+
+
+def _binop(op: str, left, right, span: Span) -> ast.BinOp:
+    node = _new(ast.BinOp)
+    node.span = span
+    node.op = op
+    node.left = left
+    node.right = right
+    return node
+
+
+def _unaryop(op: str, operand, span: Span) -> ast.UnaryOp:
+    node = _new(ast.UnaryOp)
+    node.span = span
+    node.op = op
+    node.operand = operand
+    return node
+
+
+def _keyword(word: str, value, name_span: Span, span: Span) -> ast.Keyword:
+    node = _new(ast.Keyword)
+    node.span = span
+    node.name = word
+    node.value = value
+    node.name_span = name_span
+    return node
+
+
+def _call(func, args: list, keywords: list, span: Span) -> ast.Call:
+    node = _new(ast.Call)
+    node.span = span
+    node.func = func
+    node.args = args
+    node.keywords = keywords
+    return node
+
+
+def _tuple(elts: list, span: Span) -> ast.Tuple:
+    node = _new(ast.Tuple)
+    node.span = span
+    node.elts = elts
+    node.parenthesized = True
+    return node
+
+
+def _number(text: str, span: Span) -> ast.Constant:
+    # the builder's own test (build.AstBuilder.number); number_value and string_part
+    # are looked up in build, as the builder does
+    if ("." in text or "e" in text or "E" in text) and text[-1] not in "jJlL" \
+            and text[1:2] not in _RADIX and "_" not in text:
+        return _constant(float(text), text, span)
+    return _constant(build.number_value(text), text, span)
+
+
+def _string(text: str, span: Span):
+    part = build.string_part(text)
+    if part.is_fstring:
+        return ast.FString(text=text, span=span)
+    return _constant(part.value, text, span)
