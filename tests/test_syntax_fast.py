@@ -105,6 +105,8 @@ def test_the_benchmark_and_seed_decks_take_the_fast_path():
     "x = (1 +\n     2)  # comment\n\n\n# end", "x = 1 \\\n  + 2\n",
     "x = (" * 120 + "1" + ")" * 120 + "\n",
     "é = 'à'; ü = é\n", "x = $\n", "x = 'abc\n", "print 'x'\n",
+    "x = xr'a'\n", "x = rb'a' + Rb'b' + bR'c' + print'd'\n", "x = a==b\n", "(x := 1)\n",
+    "e = ...\nf = a.b . c\ng = 1 .real + .5 + 5.\n", "x = {}\n", "x[1:2]\n",
 ])
 def test_shapes_and_errors_read_the_same_both_ways(text):
     _same(text)

@@ -62,9 +62,16 @@ class _Tables:
                                                                 reverse=True))
         # One match per token, its leading blanks included (they cost no turn of the
         # loop); ``findall`` gives the groups as strings, without match objects. The
-        # last alternative takes any other character (the general path reports it).
+        # alternatives are those of lexer.py, reordered for speed without changing
+        # what matches: first the punctuation that starts no longer token, then a name
+        # not followed by a quote (possessive: it must not shrink to let one follow;
+        # otherwise it may be a string prefix), line ends, strings, names, numbers,
+        # the other operators (longest first). The last alternative takes any other
+        # character (the general path reports it).
         self.pattern = re.compile(
-            r"([ \t\f]*)(?:((?:\n[ \t\f]*|#[^\n]*)+)"
+            r"([ \t\f]*)(?:([(),\[\]{};~]|=(?!=)|:(?!=)|\.(?!\.\.|\d))"
+            r"|([^\W\d]\w*+)(?!['\"])"
+            r"|((?:\n[ \t\f]*|#[^\n]*)+)"
             rf"|({_STRING})"
             r"|([^\W\d]\w*)"
             rf"|({_NUMBER})"
@@ -108,9 +115,12 @@ def _tokenize(text: str, filename: str, tables: _Tables) -> list[tuple]:
     indents = [0]
     size = len(text)
     pos = 0
-    for blanks, newline, string, name, number, op, _ in tables.pattern.findall(text):
+    for blanks, punctuation, name, newline, string, prefixed, number, op, _ \
+            in tables.pattern.findall(text):
         if blanks:
             pos += len(blanks)
+        op = punctuation or op
+        name = name or prefixed
         if op:
             col = pos - line_start + 1
             stop = pos + len(op)
