@@ -51,6 +51,8 @@ _ITEM_START = frozenset(("NAME", "NUMBER", "STRING", "(", "[", "{", "-", "+", "~
                          "None", "True", "False", "...", "lambda", "await", "*", "yield"))
 _CONSTANTS = {"None": None, "True": True, "False": False, "...": Ellipsis}
 _POSTFIX = frozenset(("(", ".", "["))
+# Tokens that end an expression: a name or literal before one of them stands alone.
+_AFTER_OPERAND = frozenset((",", ")", "]", "}", ":", ";", "=", "NEWLINE"))
 _DEPTH = {"(": 1, "[": 1, "{": 1, ")": -1, "]": -1, "}": -1}
 
 
@@ -372,7 +374,18 @@ class _Parser:
         here (see ``arith``); comparisons, 'not', 'and' and 'or' between arithmetic
         operands go to the builder's precedence climbing, as on the general path."""
         kinds = self.kinds
-        if kinds[self.at] != "not":
+        at = self.at
+        if kinds[at + 1] in _AFTER_OPERAND:  # a lone name or literal, the common case
+            kind = kinds[at]
+            if kind == "NAME" or kind == "NUMBER" or kind == "STRING":
+                self.at = at + 1
+                token = self.tokens[at]
+                if kind == "NAME":
+                    return _name(token[1], token[3])
+                if kind == "NUMBER":
+                    return _number(token[1], token[3])
+                return _string(token[1], token[3])
+        if kinds[at] != "not":
             operand = self.arith()
             if kinds[self.at] not in _LOGIC:
                 return operand
