@@ -15,6 +15,10 @@ grammar analysis is cached on disk (in the user's cache folder): it costs more t
 parsing a long deck. Set RESSORT_NO_GRAMMAR_CACHE=1 to turn the cache off.
 Nothing from Lark leaves this package: every failure becomes a Diagnostic.
 
+A deck is first offered to the fast path (``fast.py``: a hand-written parser for the
+shapes that fill long decks, building the same AST); when it gives up, at the first
+shape it does not read or at any error, the deck goes the general way described below.
+
 Lark's own LALR loop is generic (one method call per token, a hashed ``Rule`` object
 per reduction, a callback even for the dozens of single-child reductions an
 expression climbs through); ``_Driver`` runs the same parse table and the same
