@@ -112,6 +112,22 @@ def test_shapes_and_errors_read_the_same_both_ways(text):
     _same(text)
 
 
+@pytest.mark.parametrize("text", [
+    "x = (a)\ny = ((a + b)) * c\nz = -(a) ** -(b)\n",
+    "A = F(X=(1), Y=(b,), Z=())[0].u\n(f)(x)\n",
+    "x = not a == b is not c not in d or e and f < g <= h\n",
+    "x = a | b ^ c & d << e >> f + g - h * i / j // k % l @ m ** n ** -o\n",
+    "for a, (b, c), in x:\n    if a:\n        pass\n    elif b: c = 1; d = 2;\n"
+    "    else:\n        e = a,\nelse:\n    f = 1\n",
+    "s = 'a' \"b\" '''c\nd''' r'\\e'\nt = b'x' + f'{y}' + u'z'\n",
+    "e = ...\nf = a.b . c\ng = 1 .real + .5 + 5. + None + True + False\n",
+    "x = [1, 2,]\ny = []\n(a) = 1\n[a, b] = c = d\n",
+])
+def test_the_fast_path_reads_these_shapes(text):
+    """Not a fallback in disguise: these are read by the fast path itself."""
+    assert _taken_by_fast_path(text)
+
+
 # ------------------------------------------------------------------ generated decks
 
 # Mostly valid pieces, some that are not (keywords as names, Python 2 literals, bad

@@ -107,7 +107,7 @@ def parse_fast(text: str, filename: str, builder: AstBuilder) -> list[ast.Stmt] 
 def _tokenize(text: str, filename: str, tables: _Tables) -> list[tuple]:
     """Tokens as tuples (kind, text, start offset, span), with NEWLINE, INDENT and
     DEDENT (span None) where the postlexer makes them; kind is the token's own text for
-    keywords and operators."""
+    keywords and operators, whose span is a plain tuple of the same fields."""
     tokens: list[tuple] = []
     append = tokens.append
     keywords = tables.keywords
@@ -131,8 +131,8 @@ def _tokenize(text: str, filename: str, tables: _Tables) -> list[tuple]:
                 depth += step
                 if depth < 0 or depth > _MAX_DEPTH:
                     raise _GiveUp
-            append((op, op, pos, _new_tuple(Span, (filename, line, col, line,
-                                                  col + stop - pos))))
+            # a plain tuple, read like a span: an operator's place is never a node's
+            append((op, op, pos, (filename, line, col, line, col + stop - pos)))
         elif name:
             col = pos - line_start + 1
             stop = pos + len(name)
@@ -189,7 +189,7 @@ def _tokenize(text: str, filename: str, tables: _Tables) -> list[tuple]:
         pos = stop
     if pos != size or depth or not tokens:
         raise _GiveUp
-    if tokens[0][3] is not None and tokens[0][3].col != 1:
+    if tokens[0][3] is not None and tokens[0][3][2] != 1:
         raise _GiveUp  # an indented first line: the general path reports it
     for _ in range(len(indents) - 1):
         append(("DEDENT", "", size, None))
@@ -465,7 +465,8 @@ class _Parser:
         elif kind == "[":
             node = self.list_display(token)
         elif kind in _CONSTANTS:
-            node = _constant(_CONSTANTS[kind], kind, token[3])
+            # a Span made of the place: '...' is an operator, whose place is a plain tuple
+            node = _constant(_CONSTANTS[kind], kind, _new_tuple(Span, token[3]))
         else:
             raise _GiveUp
         kinds = self.kinds
