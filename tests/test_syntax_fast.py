@@ -23,6 +23,16 @@ ROOT = Path(__file__).resolve().parent.parent
 DECKS = sorted((ROOT / "decks").glob("*.comm"))
 
 
+@pytest.fixture(autouse=True, scope="module")
+def _small_chunks():
+    """Tokens come in chunks of whole statements (fast._CHUNK tokens at least): small
+    chunks here, so that every test crosses chunk boundaries."""
+    default = fast._CHUNK
+    fast._CHUNK = 3
+    yield
+    fast._CHUNK = default
+
+
 def _outcome(text: str, use_fast: bool) -> str:
     """The tree as text (repr shows every field: 1 and True, 1 and 1.0 differ), or the
     diagnostics."""
@@ -80,10 +90,12 @@ def test_every_string_of_the_syntax_tests_reads_the_same_both_ways():
     assert taken > 100  # the comparison is not empty: many are read by the fast path
 
 
-def test_the_benchmark_and_seed_decks_take_the_fast_path():
+def test_the_benchmark_and_seed_decks_take_the_fast_path(monkeypatch):
     deck = _benchmark_deck(400)
     assert _taken_by_fast_path(deck)
     _same(deck)
+    monkeypatch.setattr(fast, "_CHUNK", 4096)  # the chunks of a real parse
+    _same(_benchmark_deck(2000))
     assert _taken_by_fast_path((ROOT / "decks" / "sdnd111a.comm").read_text("utf-8"))
 
 

@@ -21,6 +21,7 @@ with a backslash: otherwise the general path reads the deck.
 from __future__ import annotations
 
 import re
+from collections.abc import Iterator
 
 from engine.diagnostics import Span
 from engine.syntax import ast, build
@@ -54,6 +55,9 @@ _POSTFIX = frozenset(("(", ".", "["))
 # Tokens that end an expression: a name or literal before one of them stands alone.
 _AFTER_OPERAND = frozenset((",", ")", "]", "}", ":", ";", "=", "NEWLINE"))
 _DEPTH = {"(": 1, "[": 1, "{": 1, ")": -1, "]": -1, "}": -1}
+_CHUNK = 4096  # tokens at least per chunk of top-level statements
+# Keywords that go on with the statement before them at the same indentation.
+_CONTINUATIONS = frozenset(("else", "elif", "except", "finally"))
 
 
 class _Tables:
@@ -63,9 +67,8 @@ class _Tables:
         alternatives = "|".join(re.escape(op) for op in sorted(operators, key=len,
                                                                 reverse=True))
         # One match per token, its leading blanks included (they cost no turn of the
-        # loop); ``findall`` gives the groups as strings, without match objects. The
-        # alternatives are those of lexer.py, reordered for speed without changing
-        # what matches: first the punctuation that starts no longer token, then a name
+        # loop). The alternatives are those of lexer.py, reordered for speed without
+        # changing what matches: first the punctuation that starts no longer token, then a name
         # not followed by a quote (possessive: it must not shrink to let one follow;
         # otherwise it may be a string prefix), line ends, strings, names, numbers,
         # the other operators (longest first). The last alternative takes any other
@@ -98,17 +101,21 @@ def parse_fast(text: str, filename: str, builder: AstBuilder) -> list[ast.Stmt] 
     if _tables is None:
         return None
     try:
-        tokens = _tokenize(text, filename, _tables)
-        return _Parser(tokens, filename, builder).module()
+        return _Parser(filename, builder).module(_tokenize(text, filename, _tables))
     except Exception:  # noqa: BLE001 - any doubt: the general path decides
         return None
 
 
-def _tokenize(text: str, filename: str, tables: _Tables) -> list[tuple]:
+def _tokenize(text: str, filename: str, tables: _Tables) -> Iterator[list[tuple]]:
     """Tokens as tuples (kind, text, start offset, span), with NEWLINE, INDENT and
     DEDENT (span None) where the postlexer makes them; kind is the token's own text for
-    keywords and operators, whose span is a plain tuple of the same fields."""
+    keywords and operators, whose span is a plain tuple of the same fields.
+
+    They come in lists of whole top-level statements, each ended by two EOF tokens, so
+    that a long deck never has all its tokens in memory at once."""
     tokens: list[tuple] = []
+    cut = False  # the tokens so far end a top-level statement and make a chunk
+    checked = False  # the first line's indentation
     append = tokens.append
     keywords = tables.keywords
     depths = _DEPTH
@@ -117,12 +124,21 @@ def _tokenize(text: str, filename: str, tables: _Tables) -> list[tuple]:
     indents = [0]
     size = len(text)
     pos = 0
-    for blanks, punctuation, name, newline, string, prefixed, number, op, _ \
-            in tables.pattern.findall(text):
+    for found in tables.pattern.finditer(text):
+        blanks, punctuation, name, newline, string, prefixed, number, op, _ = found.groups()
         if blanks:
             pos += len(blanks)
         op = punctuation or op
         name = name or prefixed
+        if cut:
+            cut = False
+            if name not in _CONTINUATIONS:
+                checked = checked or _check_first(tokens)
+                append(("EOF", "", pos, None))
+                append(("EOF", "", pos, None))
+                yield tokens
+                tokens = []
+                append = tokens.append
         if op:
             col = pos - line_start + 1
             stop = pos + len(op)
@@ -173,6 +189,7 @@ def _tokenize(text: str, filename: str, tables: _Tables) -> list[tuple]:
                     append(("DEDENT", "", stop, None))
                 if width != indents[-1]:
                     raise _GiveUp
+            cut = width == 0 and len(tokens) >= _CHUNK
             continue
         elif string:
             col = pos - line_start + 1
@@ -187,24 +204,29 @@ def _tokenize(text: str, filename: str, tables: _Tables) -> list[tuple]:
         else:  # a character no token starts with, a backslash continuation...
             raise _GiveUp
         pos = stop
-    if pos != size or depth or not tokens:
+    if pos != size or depth or not (checked or _check_first(tokens)):
         raise _GiveUp
-    if tokens[0][3] is not None and tokens[0][3][2] != 1:
-        raise _GiveUp  # an indented first line: the general path reports it
     for _ in range(len(indents) - 1):
         append(("DEDENT", "", size, None))
     append(("EOF", "", size, None))
     append(("EOF", "", size, None))
-    return tokens
+    yield tokens
+
+
+def _check_first(tokens: list[tuple]) -> bool:
+    """True, or _GiveUp for an indented first line (the general path reports it)."""
+    if not tokens or tokens[0][3] is not None and tokens[0][3][2] != 1:
+        raise _GiveUp
+    return True
 
 
 class _Parser:
     """Recursive descent over the tuples of ``_tokenize``; see the module docstring.
     Each method reads one rule of grammar/aster.lark, from ``self.at`` on."""
 
-    def __init__(self, tokens: list[tuple], filename: str, builder: AstBuilder):
-        self.tokens = tokens
-        self.kinds = [token[0] for token in tokens]
+    def __init__(self, filename: str, builder: AstBuilder):
+        self.tokens: list[tuple] = []
+        self.kinds: list[str] = []
         self.at = 0
         self.file = filename
         self.builder = builder
@@ -244,21 +266,25 @@ class _Parser:
 
     # ----------------------------------------------------------------- statements
 
-    def module(self) -> list:
-        kinds = self.kinds
+    def module(self, chunks: Iterator[list[tuple]]) -> list:
         body: list = []
-        while True:
-            kind = kinds[self.at]
-            if kind == "EOF":
-                return body
-            if kind == "NEWLINE":
-                self.at += 1
-                continue
-            statement = self.statement()
-            if type(statement) is list:
-                body.extend(statement)
-            else:
-                body.append(statement)
+        for tokens in chunks:
+            self.tokens = tokens
+            self.kinds = kinds = [token[0] for token in tokens]
+            self.at = 0
+            while True:
+                kind = kinds[self.at]
+                if kind == "EOF":
+                    break
+                if kind == "NEWLINE":
+                    self.at += 1
+                    continue
+                statement = self.statement()
+                if type(statement) is list:
+                    body.extend(statement)
+                else:
+                    body.append(statement)
+        return body
 
     def statement(self):
         kind = self.kinds[self.at]
