@@ -30,7 +30,7 @@ def _through_lark(monkeypatch, text: str):
 
     with monkeypatch.context() as patch:
         patch.setattr(parser._get_machinery().driver, "parse", refuse)
-        return parser.parse(text, "t.comm")
+        return parser._parse(text, "t.comm", fast=False)
 
 
 def _outcome(parse, text: str) -> str:
@@ -44,7 +44,7 @@ def _outcome(parse, text: str) -> str:
 
 @pytest.mark.parametrize("text", SNIPPETS + [d.read_text("latin-1") for d in DECKS])
 def test_the_driver_builds_the_ast_lark_builds(monkeypatch, text):
-    ours = _outcome(lambda t: parser.parse(t, "t.comm"), text)
+    ours = _outcome(lambda t: parser._parse(t, "t.comm", fast=False), text)
     assert ours == _outcome(lambda t: _through_lark(monkeypatch, t), text)
 
 
