@@ -27,6 +27,7 @@ from typing import Any
 import numpy as np
 
 from engine.commands import implements
+from engine.compiled_expressions import compile_expression
 from engine.concepts import ComplexFunction, Concept, Formula, Function, RealList
 from engine.diagnostics import DeckError, Diagnostic
 from engine.expressions import BUILTIN_FUNCTIONS, CONSTANT_NAMES, MATH_NAMES, evaluate
@@ -292,9 +293,11 @@ def _parse_formula_text(text: str, ctx: RunContext) -> ast.Expr:
 class FormulaEvaluator:
     """``evaluate(**params)`` of a Formula: the parsed expression over frozen names.
 
-    The names the expression uses are resolved once (at FORMULE time) into a small dict;
-    each evaluation copies it, adds the parameters and walks the tree: about 5 µs per
-    call for a typical excitation such as ``AMPL*sin(OMEGA*INST)``.
+    The names the expression uses are resolved once (at FORMULE time) into a small dict.
+    The expression is compiled then into closures (``engine.compiled_expressions``: about
+    1 µs per call for a typical excitation such as ``AMPL*sin(OMEGA*INST)``, the same
+    numbers bit for bit); what does not compile, and every error, goes through the tree
+    evaluator, which copies the dict, adds the parameters and walks the tree.
     """
 
     def __init__(self, expression: ast.Expr, parameters: tuple[str, ...],
@@ -303,14 +306,22 @@ class FormulaEvaluator:
         self.parameters = parameters
         self.bound = bound
         self.text = text
+        self.names = frozenset(parameters)
+        self.compiled = compile_expression(expression, parameters, bound,
+                                           pure=lambda value: isinstance(value, TabulatedCall))
 
     def __call__(self, **params: float) -> Any:
-        if set(params) != set(self.parameters):
+        if params.keys() != self.names:
             missing = sorted(set(self.parameters) - set(params))
             extra = sorted(set(params) - set(self.parameters))
             raise DeckError(_formula_diagnostic(
                 f"formula {self.text!r} takes {self.parameters}; "
                 + (f"missing {missing}" if missing else f"unexpected {extra}")))
+        if self.compiled is not None:
+            try:
+                return self.compiled(params)
+            except Exception:  # noqa: BLE001 — the evaluator says what went wrong, where
+                pass
         names = dict(self.bound)
         names.update(params)
         return evaluate(self.expression, names)
@@ -358,8 +369,25 @@ def _comprehension_targets(expression: ast.Expr) -> set[str]:
 def _callable_value(value: Any) -> Any:
     """A tabulated function used inside a formula is called like ``F(INST)``."""
     if isinstance(value, Function):
-        return lambda x: evaluate_function(value, float(x))
+        return TabulatedCall(value)
     return value
+
+
+class TabulatedCall:
+    """``F(x)`` of a tabulated function inside a formula: its value at ``float(x)``
+    (pure: a formula calling it compiles, engine.compiled_expressions)."""
+
+    __slots__ = ("function",)
+
+    def __init__(self, function: Function):
+        self.function = function
+
+    def __call__(self, *args: Any, **kwargs: Any) -> Any:
+        if len(args) + len(kwargs) != 1:
+            name = self.function.name or "a tabulated function"
+            raise TypeError(f"{name} takes one value, {len(args) + len(kwargs)} given")
+        (x,) = (*args, *kwargs.values())
+        return evaluate_function(self.function, float(x))
 
 
 def did_you_mean(name: str, known: list[str]) -> str | None:
