@@ -101,11 +101,11 @@ def build_parser() -> argparse.ArgumentParser:
     run.add_argument("--verbose", action="store_true",
                      help="also print informational messages (step counts, defaults used)")
     _dialect_option(run)
-    from engine.suite import add_options as add_suite_options
+    from engine.suite_options import add_options as add_suite_options
 
     add_suite_options(run)
 
-    from engine.bless import add_parser as add_bless_parser
+    from engine.bless_options import add_parser as add_bless_parser
 
     add_bless_parser(sub, argparse.RawDescriptionHelpFormatter)
 
@@ -417,9 +417,11 @@ def _run(args: argparse.Namespace, colour: bool) -> int:
                                    hint="run the decks of a suite from their .export files"))
     if args.junit is not None:
         output_paths.refuse_unwritable({"JUnit report": (args.junit, None)})
-    from engine import suite
+    from engine import suite_options
 
-    if suite.wanted(args):  # parallel processes, here or on a Dask cluster
+    if suite_options.wanted(args):  # parallel processes, here or on a Dask cluster
+        from engine import suite
+
         return suite.run_suite(args, colour)
     runs = []
     taken: set[Path] = set()  # results files of the suite so far: each run gets its own

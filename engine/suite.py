@@ -36,6 +36,7 @@ from pathlib import Path
 from typing import Any
 
 from engine.diagnostics import DeckError, Diagnostic, ExitStatus, Span, render
+from engine.suite_options import add_options, wanted  # noqa: F401 — the options of ``run``
 
 GRACE_SECONDS = 5.0  # after the soft stop of a timed-out case, before it is killed
 # exit statuses from the least to the most serious: a suite reports its worst case
@@ -231,31 +232,6 @@ def progress_line(outcome: CaseOutcome, done: int, total: int) -> str:
     width = len(str(total))
     return (f"[{done:>{width}}/{total}] {outcome.record['status'].upper():<14} {counts:>10} "
             f"{report.format_duration(outcome.seconds):>10}  {outcome.spec.case}")
-
-
-def add_options(run) -> None:
-    """The options of ``ressort run`` that make a suite parallel."""
-    run.add_argument("--jobs", "-j", type=_positive_int, metavar="N",
-                     help="run the cases in N processes at once (one line per finished case)")
-    run.add_argument("--scheduler", metavar="ADDRESS",
-                     help="hand the cases to a Dask distributed scheduler (tcp://host:8786), "
-                          "or to a LocalCluster of --jobs workers with 'local' "
-                          "(needs ressort[cluster])")
-    run.add_argument("--case-timeout", type=float, metavar="SECONDS",
-                     help="with --jobs/--scheduler: stop a case that runs longer (E-SUITE-TIMEOUT)")
-
-
-def _positive_int(text: str) -> int:
-    import argparse
-
-    if not text.isdigit() or int(text) < 1:
-        raise argparse.ArgumentTypeError(f"expected a positive number of jobs, got '{text}'")
-    return int(text)
-
-
-def wanted(args) -> bool:
-    """Whether ``ressort run`` was asked to run its cases in parallel processes."""
-    return bool(getattr(args, "jobs", None) or getattr(args, "scheduler", None))
 
 
 def child_options(args) -> list[str]:

@@ -37,6 +37,18 @@ def implements(*names: str) -> Callable[[Implementation], Implementation]:
     return register
 
 
+def implementation_of(name: str, family: str) -> Implementation | None:
+    """The implementation of command ``name``, whose catalog family is ``family``: its
+    module ``engine.commands.<family>`` is imported the first time one of its commands
+    runs, so a run imports only the families its deck uses (the catalog still validates
+    every command beforehand). None when the family does not implement the command."""
+    if name not in IMPLEMENTATIONS:
+        import importlib
+
+        importlib.import_module(f"engine.commands.{family}")
+    return IMPLEMENTATIONS.get(name)
+
+
 def load_all() -> dict[str, Implementation]:
     """Import every family module so their ``@implements`` run; return the registry."""
     import importlib

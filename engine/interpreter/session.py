@@ -16,7 +16,7 @@ from types import MappingProxyType
 from typing import Any
 
 from engine import catalog
-from engine.commands import load_all
+from engine.commands import implementation_of
 from engine.concepts import Concept
 from engine.diagnostics import DeckError, Diagnostic, Span
 from engine.expressions import MATH_MODULE, MATH_NAMES, Evaluator, bind_target, fail
@@ -121,7 +121,6 @@ class Session:
                  on_command: Callable[[CommandEvent], None] | None = None):
         self.ctx = ctx
         self.namespace: dict[str, Any] = {}
-        self.implementations = load_all()
         self.on_command = on_command
         self.events: list[CommandEvent] = []
 
@@ -278,7 +277,7 @@ class Session:
     def run_command(self, node: ast.Call, target: str | None) -> None:
         name = node.func.id  # type: ignore[union-attr]
         self.ctx.stop_if_interrupted()
-        implementation = self.implementations.get(name)
+        implementation = implementation_of(name, catalog.command_family(name))
         if implementation is None:
             raise fail("E-NOT-SUPPORTED", f"command {name} is not implemented by Ressort yet",
                        node.func.span, hint="see docs/commands.md for the supported commands")
