@@ -41,7 +41,7 @@ def _occurrences(step: Pass, args: ArgList, name: str) -> list[ArgList]:
 def _producers(step: Pass) -> dict[str, str]:
     """Name → the command that made it (assignment or CO('NAME') inside a call)."""
     made: dict[str, str] = {}
-    for node in ast.walk(step.module):
+    for node in step.nodes():
         if isinstance(node, ast.Assign) and isinstance(node.value, ast.Call) \
                 and isinstance(node.value.func, ast.Name):
             for target in node.targets:

@@ -28,8 +28,9 @@ _INT_CALLS = frozenset({"len", "int"})
 _INT_PRESERVING = frozenset({"+", "-", "*", "//", "%", "/"})
 
 
-def integer_names(module: ast.Module) -> set[str]:
-    """Names that only ever hold integers (the greatest fixed point of the inference)."""
+def integer_names(module: ast.Module, nodes: list[ast.Node] | None = None) -> set[str]:
+    """Names that only ever hold integers (the greatest fixed point of the inference);
+    ``nodes``: the walk of ``module``, when the caller has it."""
     sources: dict[str, list[ast.Expr | None]] = {}
 
     def bind(target: ast.Expr, value: ast.Expr | None) -> None:
@@ -40,7 +41,7 @@ def integer_names(module: ast.Module) -> set[str]:
                 if isinstance(part, ast.Name):
                     sources.setdefault(part.id, []).append(None)
 
-    for node in ast.walk(module):
+    for node in ast.walk(module) if nodes is None else nodes:
         if isinstance(node, ast.Assign):
             for target in node.targets:
                 bind(target, node.value)
@@ -110,10 +111,14 @@ def _operator_position(step: Pass, node: ast.BinOp) -> int | None:
 def _division(step: Pass) -> None:
     if step.options.python != 2 or "/" not in step.text:
         return
-    integers = integer_names(step.module)
-    for node in ast.walk(step.module):
-        if not (isinstance(node, ast.BinOp) and node.op == "/"):
-            continue
+    divisions = [node for node in step.nodes()
+                 if isinstance(node, ast.BinOp) and node.op == "/"]
+    if not divisions:
+        return
+    integers = step.memo.get("integer-names")
+    if integers is None:
+        integers = step.memo["integer-names"] = integer_names(step.module, step.nodes())
+    for node in divisions:
         if not (is_integer(node.left, integers) and is_integer(node.right, integers)):
             continue
         position = _operator_position(step, node)

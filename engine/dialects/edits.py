@@ -47,9 +47,10 @@ class LineIndex:
     def __init__(self, text: str):
         self.text = text
         self.starts = [0]
-        for position, char in enumerate(text):
-            if char == "\n":
-                self.starts.append(position + 1)
+        found = text.find("\n")
+        while found >= 0:
+            self.starts.append(found + 1)
+            found = text.find("\n", found + 1)
 
     def offset(self, line: int, col: int) -> int:
         line = min(max(line, 1), len(self.starts))

@@ -140,11 +140,13 @@ def _days(first: str, second: str) -> int:
     return (date.fromisoformat(second) - date.fromisoformat(first)).days
 
 
-def modern_bounds(module: ast.Module) -> list[tuple[str, str]]:
-    """(form, first date) of each modern form the deck uses."""
+def modern_bounds(module: ast.Module,
+                  nodes: list[ast.Node] | None = None) -> list[tuple[str, str]]:
+    """(form, first date) of each modern form the deck uses (``nodes``: the walk of
+    ``module``, when the caller has it)."""
     found: list[tuple[str, str]] = []
     wanted = {command for command, _, _ in MODERN_FORMS}
-    for node in ast.walk(module):
+    for node in ast.walk(module) if nodes is None else nodes:
         if not (isinstance(node, ast.Call) and isinstance(node.func, ast.Name)
                 and node.func.id in wanted):
             continue

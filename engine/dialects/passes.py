@@ -63,11 +63,14 @@ def run_rules(module: ast.Module, filename: str, rules: Sequence[Rule],
         chain.maps.append(prelude.mapping)
         fired = {name: list(regions) for name, regions in prelude.fired.items()}
     outcome = Outcome(original, text, module, chain, fired=fired)
-    outcome.era = estimate_era(module, rules, options)
+    reading = Pass(module, text, options=options)
+    outcome.era = estimate_era(module, rules, options, dry=reading)
     seen_losses: set[tuple[str, tuple[int, int]]] = set()
     current = module
     for number in range(MAX_PASSES + 1):
         step = Pass(current, text, options=options, era=outcome.era)
+        if number == 0:
+            step.reading_of(reading)  # same tree, same text: read once
         for rule in rules:
             step.current_rule = rule.name
             rule.apply(step)
@@ -101,13 +104,15 @@ def run_rules(module: ast.Module, filename: str, rules: Sequence[Rule],
 
 
 def estimate_era(module: ast.Module, rules: Sequence[Rule],
-                 options: DialectOptions) -> Era:
+                 options: DialectOptions, dry: Pass | None = None) -> Era:
     """The dates the deck's constructs allow (see era.py): which dated rules would fire on
-    the deck as written, and which modern forms it uses."""
+    the deck as written, and which modern forms it uses. ``dry``: a fresh pass over
+    ``module`` to run the rules in (its reading is then shared with the first pass)."""
     from engine.dialects.rules import RULES  # every dated rule dates, whichever ones run
 
     era = Era(given=options.era)
-    dry = Pass(module, module.source, options=options)
+    if dry is None:
+        dry = Pass(module, module.source, options=options)
     for rule in RULES:
         if not rule.marker:
             continue
@@ -118,7 +123,7 @@ def estimate_era(module: ast.Module, rules: Sequence[Rule],
             era.old_forms.append(rule.name)
             era.low = max(era.low, rule.valid[0])
             era.high = min(era.high, rule.valid[1])
-    for form, first in modern_bounds(module):
+    for form, first in modern_bounds(module, dry.nodes()):
         era.modern_forms.append(form)
         era.low = max(era.low, first)
     return era

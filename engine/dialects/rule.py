@@ -15,7 +15,7 @@ from __future__ import annotations
 from collections.abc import Callable
 from dataclasses import dataclass, field
 
-from engine.dialects.calls import ArgList, Source, command_calls_any, occurrences
+from engine.dialects.calls import ArgList, Source, occurrences
 from engine.dialects.edits import TextEdit
 from engine.dialects.era import Era
 from engine.syntax import ast
@@ -79,9 +79,23 @@ class Pass:
     era: Era = field(default_factory=Era)
     _variables: set[str] | None = None
     _calls: dict[str, list[tuple[int, ast.Call]]] | None = None
+    _nodes: list[ast.Node] | None = None
+    _args: dict[int, ArgList] = field(default_factory=dict)
+    # what rules derive from the parse alone (parents, integer names ...), by rule's key
+    memo: dict[str, object] = field(default_factory=dict)
 
     def __post_init__(self) -> None:
         self.source = Source(self.text)
+
+    def reading_of(self, other: Pass) -> None:
+        """Take over what ``other`` read of the same parse of the same text (the walk,
+        the call index, the argument lists, the memo): a second pass over the same tree
+        (the era estimate's, then the first real one) does not read it again."""
+        assert other.module is self.module and other.text == self.text
+        self.source = other.source
+        self._variables, self._calls, self._nodes = other._variables, other._calls, \
+            other._nodes
+        self._args, self.memo = other._args, other.memo
 
     # ------------------------------------------------------------------- reading
 
@@ -92,7 +106,9 @@ class Pass:
         """
         if self._calls is None:
             index: dict[str, list[tuple[int, ast.Call]]] = {}
-            for number, node in enumerate(command_calls_any(self.module)):
+            calls = (node for node in self.nodes()
+                     if isinstance(node, ast.Call) and isinstance(node.func, ast.Name))
+            for number, node in enumerate(calls):  # the order of command_calls_any
                 index.setdefault(node.func.id, []).append((number, node))
             self._calls = index
         if len(names) == 1:
@@ -100,8 +116,18 @@ class Pass:
         found = [item for name in set(names) for item in self._calls.get(name, ())]
         return [call for _, call in sorted(found, key=lambda item: item[0])]
 
+    def nodes(self) -> list[ast.Node]:
+        """Every node of the deck in the order of ``ast.walk`` (walked once per parse)."""
+        if self._nodes is None:
+            self._nodes = list(ast.walk(self.module))
+        return self._nodes
+
     def args(self, owner: ast.Call | ast.Dict) -> ArgList:
-        return ArgList(owner, self.source)
+        """The named arguments of ``owner`` (read once per parse: rules only read them)."""
+        found = self._args.get(id(owner))
+        if found is None or found.owner is not owner:
+            found = self._args[id(owner)] = ArgList(owner, self.source)
+        return found
 
     def occurrences(self, arg_value: ast.Expr) -> list[ArgList]:
         return occurrences(arg_value, self.source)
@@ -116,7 +142,7 @@ class Pass:
         """Names the deck assigns anywhere (so a rule does not mistake them for old names)."""
         if self._variables is None:
             found: set[str] = set()
-            for node in ast.walk(self.module):
+            for node in self.nodes():
                 targets: list[ast.Expr] = []
                 if isinstance(node, ast.Assign):
                     targets = list(node.targets)

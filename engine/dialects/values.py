@@ -25,12 +25,15 @@ _BARE_PARENTS = (ast.Keyword, ast.Tuple, ast.List, ast.Set, ast.DictItem, ast.Ca
                  ast.Assign, ast.Return, ast.ExprStmt)
 
 
-def _parents(module: ast.Module) -> dict[int, ast.Node]:
-    parents: dict[int, ast.Node] = {}
-    for node in ast.walk(module):
-        for child in ast.iter_child_nodes(node):
-            parents[id(child)] = node
-    return parents
+def _parents(step: Pass) -> dict[int, ast.Node]:
+    parents = step.memo.get("parents")
+    if parents is None:
+        parents = {}
+        for node in step.nodes():
+            for child in ast.iter_child_nodes(node):
+                parents[id(child)] = node
+        step.memo["parents"] = parents
+    return parents  # type: ignore[return-value]
 
 
 def _needs_brackets(text: str, parent: ast.Node | None, node: ast.Node) -> bool:
@@ -66,9 +69,12 @@ def _missing_names(step: Pass, where: ast.Node, missing: list[str]) -> None:
 
 
 def _eval(step: Pass) -> None:
-    parents = _parents(step.module)
+    calls = step.calls("EVAL")
+    if not calls:
+        return
+    parents = _parents(step)
     keep = step.variables()
-    for call in step.calls("EVAL"):
+    for call in calls:
         if len(call.args) != 1 or call.keywords or not isinstance(call.args[0], ast.Constant) \
                 or not isinstance(call.args[0].value, str):
             step.loss("EVAL takes one string holding an expression", call, "EVAL",

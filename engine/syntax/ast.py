@@ -414,11 +414,25 @@ class Module(Node):
     encoding: str = "utf-8"
 
 
+# Field types that never hold a node: a walk does not look into them.
+_LEAF_TYPES = frozenset({"Span", "Span | None", "str", "str | None", "bool", "int",
+                         "list[str]"})
+_CHILD_FIELDS: dict[type, tuple[str, ...]] = {}
+
+
+def _child_fields(kind: type) -> tuple[str, ...]:
+    """The fields of a node class that may hold nodes (or lists of nodes), in order."""
+    fields = _CHILD_FIELDS.get(kind)
+    if fields is None:
+        fields = tuple(name for name, spec in kind.__dataclass_fields__.items()
+                       if name != "span" and spec.type not in _LEAF_TYPES)
+        _CHILD_FIELDS[kind] = fields
+    return fields
+
+
 def iter_child_nodes(node: Node):
     """Yield the direct children of ``node`` (fields that are nodes or lists of nodes)."""
-    for name in node.__dataclass_fields__:
-        if name == "span":
-            continue
+    for name in _child_fields(type(node)):
         value = getattr(node, name)
         if isinstance(value, Node):
             yield value
@@ -429,9 +443,26 @@ def iter_child_nodes(node: Node):
 
 
 def walk(node: Node):
-    """Yield ``node`` and all its descendants, depth first, in source order."""
+    """Yield ``node`` and all its descendants, depth first, in source order.
+
+    The decks' passes walk the tree many times (dialect rules, validation): the loop
+    is written out, not built on ``iter_child_nodes``, for speed; the order is the same.
+    """
     stack = [node]
+    pop, extend = stack.pop, stack.extend
+    fields_of = _CHILD_FIELDS
     while stack:
-        current = stack.pop()
+        current = pop()
         yield current
-        stack.extend(reversed(list(iter_child_nodes(current))))
+        kind = type(current)
+        fields = fields_of.get(kind) or _child_fields(kind)
+        children: list[Node] = []
+        for name in fields:
+            value = getattr(current, name)
+            if isinstance(value, Node):
+                children.append(value)
+            elif isinstance(value, list):
+                children += [item for item in value if isinstance(item, Node)]
+        if children:
+            children.reverse()
+            extend(children)
