@@ -37,3 +37,18 @@ def test_walk_order_is_the_plain_recursive_order(deck):
     assert len(walked) > 50
     children = list(ast.iter_child_nodes(module))
     assert children == module.body
+
+
+def test_nodes_compare_and_show_themselves_as_dataclasses_do():
+    from engine.diagnostics import Span
+
+    span = Span("deck.comm", 1, 1, 1, 2)
+    name = ast.Name(id="x", span=span)
+    assert repr(name) == f"Name(span={span!r}, id='x')"
+    assert name == ast.Name(id="x", span=span) and name != ast.Name(id="y", span=span)
+    assert name != ast.Constant(value="x", span=span) and (name == 3) is False
+    with pytest.raises(TypeError):
+        hash(name)
+    call = ast.Call(func=name, args=[], span=span)
+    call.args.append(call)  # a cycle is shown as a dataclass shows it
+    assert repr(call).endswith("args=[...], keywords=[])")

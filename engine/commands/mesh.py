@@ -16,7 +16,6 @@ from engine.commands.selection import as_names, unique_in_order
 from engine.concepts import Mesh
 from engine.diagnostics import DeckError
 from engine.formats.mail import CELL_SHAPES, read_mesh
-from engine.formats.med_mesh import MedReadError, read_med_mesh
 from engine.formats.text import suggest
 from engine.runtime import RunContext
 
@@ -133,6 +132,8 @@ def lire_maillage(args: dict[str, Any], ctx: RunContext) -> Mesh:
 
 
 def _read_med(args: dict[str, Any], ctx: RunContext) -> Mesh:
+    from engine.formats.med_mesh import MedReadError, read_med_mesh  # MED decks only
+
     path = ctx.unit_path(int(args.get("UNITE", 20)), "mesh file")
     try:
         mesh = read_med_mesh(path, args.get("NOM_MED"))

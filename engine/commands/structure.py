@@ -21,14 +21,17 @@ Reference semantics kept (elements.md §0.1, §1, §2, §3, §5):
 from __future__ import annotations
 
 import math
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from engine.commands.selection import as_floats, as_names, keyword_path, select_cells, select_nodes
 from engine.concepts import CaraElem, MaterialField, Model, SectionCharacteristic
-from engine.elements import ElementError, beam, frames, sections
+from engine.elements import ElementError, frames
 from engine.runtime import RunContext
+
+if TYPE_CHECKING:
+    from engine.elements.sections import Section
 
 DISCRETES = ("DIS_T", "DIS_TR")
 BEAMS = ("POU_D_E", "POU_D_T")
@@ -99,7 +102,9 @@ def _named_values(occ: dict[str, Any], ctx: RunContext, where: str) -> dict[str,
     return dict(zip(names, values, strict=True))
 
 
-def section_of(modelisation: str, item: SectionCharacteristic) -> sections.Section:
+def section_of(modelisation: str, item: SectionCharacteristic) -> Section:
+    from engine.elements import sections  # beams and bars only
+
     timoshenko = modelisation == "POU_D_T"
     section = sections.SECTIONS[item.section](item.values, timoshenko)
     return section if timoshenko else section.euler()
@@ -109,6 +114,8 @@ def sections_of(model: Model, family: str, allowed: tuple[str, ...],
                 occurrences: list[dict[str, Any]],
                 ctx: RunContext) -> dict[int, SectionCharacteristic]:
     """POUTRE or BARRE occurrences resolved to elements (checked values)."""
+    from engine.elements import sections  # beams and bars only
+
     out: dict[int, SectionCharacteristic] = {}
     for i, occ in enumerate(occurrences):
         where = keyword_path("AFFE_CARA_ELEM", family, i)
@@ -305,6 +312,8 @@ def _family_matrix(modelisation: str, item: SectionCharacteristic, family: str,
 
 def _local(modelisation: str, item: SectionCharacteristic, family: str,
            elas: dict[str, float], size: np.ndarray) -> np.ndarray:
+    from engine.elements import beam, sections  # beams and bars only
+
     young, poisson = elas["E"], elas["NU"]
     if modelisation in BEAMS:
         section = section_of(modelisation, item)
@@ -324,6 +333,8 @@ def _local(modelisation: str, item: SectionCharacteristic, family: str,
 def total_mass(model: Model, element: int, cara: CaraElem | None,
                materials: MaterialField | None) -> float:
     """ρ A L of a beam or bar (0 when it cannot be computed), for MASS_EFFE_UN."""
+    from engine.elements import sections  # beams and bars only
+
     item = cara.sections.get(element) if cara is not None else None
     cell = model.elements[element][0]
     material = materials.per_cell.get(cell) if materials is not None else None

@@ -46,7 +46,6 @@ from engine.concepts import (
     NodalField,
 )
 from engine.diagnostics import DeckError
-from engine.function_ops import nappe_value, value_at
 from engine.functions_eval import FunctionDomainError
 from engine.runtime import RunContext, TestOutcome
 from engine.store.views import read_back
@@ -591,7 +590,7 @@ def _mean_over_interval(source: Any, occurrence: dict[str, Any], ctx: RunContext
     """(P(b) − P(a)) / (b − a), P the TRAPEZE primitive on the function's own abscissae
     read back with its INTERPOL and PROL (postpro.md C4): between two abscissae P is
     interpolated as the function is, which is not the exact integral."""
-    from engine.function_ops import integrate
+    from engine.function_ops import integrate, value_at
 
     a, b = (float(v) for v in occurrence["INTERVALLE"])
     if not isinstance(source, Function) or isinstance(source, ComplexFunction):
@@ -613,6 +612,8 @@ def _function_value(source: Function | Nappe, by_name: dict[str, float], ctx: Ru
                     path: str) -> float | complex:
     """A tabulated function or nappe read as the reference's Python layer reads it
     (engine.function_ops: 1e-6 relative tolerance at the tabulated points)."""
+    from engine.function_ops import nappe_value, value_at  # TEST_FONCTION only
+
     try:
         if isinstance(source, Nappe):
             value = nappe_value(source, by_name[source.parameter],

@@ -8,30 +8,60 @@ rest as "not supported" at the node's span. Lark's concrete tree never leaves th
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+import reprlib
+from dataclasses import dataclass, field, fields
 
 from engine.diagnostics import Span
 
+# Node classes are dataclasses without generated __eq__ and __repr__: those of ``Node``
+# do the same for every class, from its fields (a dataclass builds both as source text
+# and compiles them, per class: a third of the start-up cost of this module).
+_node = dataclass(kw_only=True, eq=False, repr=False)
+_FIELD_NAMES: dict[type, tuple[str, ...]] = {}
 
-@dataclass(kw_only=True)
+
+def _field_names(kind: type) -> tuple[str, ...]:
+    names = _FIELD_NAMES.get(kind)
+    if names is None:
+        names = _FIELD_NAMES[kind] = tuple(f.name for f in fields(kind))
+    return names
+
+
+@_node
 class Node:
     span: Span
+
+    def __eq__(self, other: object) -> bool:
+        """As a dataclass compares: same class, then the fields in order."""
+        if other.__class__ is self.__class__:
+            names = _field_names(self.__class__)
+            return tuple(getattr(self, n) for n in names) == \
+                tuple(getattr(other, n) for n in names)
+        return NotImplemented
+
+    __hash__ = None  # type: ignore[assignment]  # mutable, compared by value: unhashable
+
+    @reprlib.recursive_repr()
+    def __repr__(self) -> str:
+        """As a dataclass shows itself: ``Name(span=..., id='x')``."""
+        shown = ", ".join(f"{n}={getattr(self, n)!r}" for n in _field_names(self.__class__))
+        return f"{self.__class__.__qualname__}({shown})"
 
 
 # ----------------------------------------------------------------------------- expressions
 
 
-@dataclass(kw_only=True)
+@_node
 class Expr(Node):
     pass
 
 
-@dataclass(kw_only=True)
+@_node
 class Name(Expr):
     id: str
 
 
-@dataclass(kw_only=True)
+@_node
 class Constant(Expr):
     """int, float, complex, str, bytes, bool, None or Ellipsis.
 
@@ -42,33 +72,33 @@ class Constant(Expr):
     text: str = ""
 
 
-@dataclass(kw_only=True)
+@_node
 class FString(Expr):
     """An f-string; kept as raw text (the interpreter does not evaluate it)."""
 
     text: str
 
 
-@dataclass(kw_only=True)
+@_node
 class UnaryOp(Expr):
     op: str  # '-', '+', '~', 'not'
     operand: Expr
 
 
-@dataclass(kw_only=True)
+@_node
 class BinOp(Expr):
     op: str  # '+', '-', '*', '/', '//', '%', '**', '@', '<<', '>>', '&', '|', '^'
     left: Expr
     right: Expr
 
 
-@dataclass(kw_only=True)
+@_node
 class BoolOp(Expr):
     op: str  # 'and' | 'or'
     values: list[Expr]
 
 
-@dataclass(kw_only=True)
+@_node
 class Compare(Expr):
     """``a < b <= c``: ops[i] compares comparators[i-1] (or left) with comparators[i]."""
 
@@ -77,14 +107,14 @@ class Compare(Expr):
     comparators: list[Expr]
 
 
-@dataclass(kw_only=True)
+@_node
 class IfExp(Expr):
     test: Expr
     body: Expr
     orelse: Expr
 
 
-@dataclass(kw_only=True)
+@_node
 class Keyword(Node):
     """``name=value`` in a call; ``name`` is None for ``**value``."""
 
@@ -93,56 +123,56 @@ class Keyword(Node):
     name_span: Span | None = None
 
 
-@dataclass(kw_only=True)
+@_node
 class Starred(Expr):
     """``*value`` in a call, a literal or an assignment target; ``**`` in a dict uses DictItem."""
 
     value: Expr
 
 
-@dataclass(kw_only=True)
+@_node
 class Call(Expr):
     func: Expr
     args: list[Expr] = field(default_factory=list)
     keywords: list[Keyword] = field(default_factory=list)
 
 
-@dataclass(kw_only=True)
+@_node
 class Attribute(Expr):
     value: Expr
     attr: str
 
 
-@dataclass(kw_only=True)
+@_node
 class Slice(Expr):
     lower: Expr | None = None
     upper: Expr | None = None
     step: Expr | None = None
 
 
-@dataclass(kw_only=True)
+@_node
 class Subscript(Expr):
     value: Expr
     index: Expr  # a Slice, a Tuple of indices/slices, or any expression
 
 
-@dataclass(kw_only=True)
+@_node
 class Tuple(Expr):
     elts: list[Expr]
     parenthesized: bool = True
 
 
-@dataclass(kw_only=True)
+@_node
 class List(Expr):
     elts: list[Expr]
 
 
-@dataclass(kw_only=True)
+@_node
 class Set(Expr):
     elts: list[Expr]
 
 
-@dataclass(kw_only=True)
+@_node
 class DictItem(Node):
     """``key: value``; ``key`` is None for ``**value``."""
 
@@ -150,12 +180,12 @@ class DictItem(Node):
     value: Expr
 
 
-@dataclass(kw_only=True)
+@_node
 class Dict(Expr):
     items: list[DictItem]
 
 
-@dataclass(kw_only=True)
+@_node
 class Comprehension(Node):
     """One ``for target in iter if cond...`` clause."""
 
@@ -165,38 +195,38 @@ class Comprehension(Node):
     is_async: bool = False
 
 
-@dataclass(kw_only=True)
+@_node
 class ListComp(Expr):
     elt: Expr
     generators: list[Comprehension]
 
 
-@dataclass(kw_only=True)
+@_node
 class SetComp(Expr):
     elt: Expr
     generators: list[Comprehension]
 
 
-@dataclass(kw_only=True)
+@_node
 class GeneratorExp(Expr):
     elt: Expr
     generators: list[Comprehension]
 
 
-@dataclass(kw_only=True)
+@_node
 class DictComp(Expr):
     key: Expr
     value: Expr
     generators: list[Comprehension]
 
 
-@dataclass(kw_only=True)
+@_node
 class Lambda(Expr):
     params: Parameters
     body: Expr
 
 
-@dataclass(kw_only=True)
+@_node
 class NamedExpr(Expr):
     """``target := value``."""
 
@@ -204,13 +234,13 @@ class NamedExpr(Expr):
     value: Expr
 
 
-@dataclass(kw_only=True)
+@_node
 class Yield(Expr):
     value: Expr | None = None
     is_from: bool = False
 
 
-@dataclass(kw_only=True)
+@_node
 class Await(Expr):
     value: Expr
 
@@ -218,7 +248,7 @@ class Await(Expr):
 # ----------------------------------------------------------------------------- parameters
 
 
-@dataclass(kw_only=True)
+@_node
 class Param(Node):
     name: str
     default: Expr | None = None
@@ -226,7 +256,7 @@ class Param(Node):
     kind: str = "normal"  # 'normal' | 'posonly' | 'kwonly' | 'varargs' (*a) | 'varkw' (**k)
 
 
-@dataclass(kw_only=True)
+@_node
 class Parameters(Node):
     params: list[Param] = field(default_factory=list)
 
@@ -234,17 +264,17 @@ class Parameters(Node):
 # ----------------------------------------------------------------------------- statements
 
 
-@dataclass(kw_only=True)
+@_node
 class Stmt(Node):
     pass
 
 
-@dataclass(kw_only=True)
+@_node
 class ExprStmt(Stmt):
     value: Expr
 
 
-@dataclass(kw_only=True)
+@_node
 class Assign(Stmt):
     """``a = b = value``: one target per ``=``; a target may be a Tuple/List to unpack."""
 
@@ -252,82 +282,82 @@ class Assign(Stmt):
     value: Expr
 
 
-@dataclass(kw_only=True)
+@_node
 class AugAssign(Stmt):
     target: Expr
     op: str  # '+', '-', ... (without the '=')
     value: Expr
 
 
-@dataclass(kw_only=True)
+@_node
 class AnnAssign(Stmt):
     target: Expr
     annotation: Expr
     value: Expr | None = None
 
 
-@dataclass(kw_only=True)
+@_node
 class Pass(Stmt):
     pass
 
 
-@dataclass(kw_only=True)
+@_node
 class Break(Stmt):
     pass
 
 
-@dataclass(kw_only=True)
+@_node
 class Continue(Stmt):
     pass
 
 
-@dataclass(kw_only=True)
+@_node
 class Return(Stmt):
     value: Expr | None = None
 
 
-@dataclass(kw_only=True)
+@_node
 class Delete(Stmt):
     targets: list[Expr]
 
 
-@dataclass(kw_only=True)
+@_node
 class Global(Stmt):
     names: list[str]
     nonlocal_: bool = False
 
 
-@dataclass(kw_only=True)
+@_node
 class Raise(Stmt):
     exc: Expr | None = None
     cause: Expr | None = None
 
 
-@dataclass(kw_only=True)
+@_node
 class Assert(Stmt):
     test: Expr
     msg: Expr | None = None
 
 
-@dataclass(kw_only=True)
+@_node
 class Alias(Node):
     name: str  # dotted name, e.g. 'os.path'; '*' for a star import
     asname: str | None = None
 
 
-@dataclass(kw_only=True)
+@_node
 class Import(Stmt):
     names: list[Alias]
 
 
-@dataclass(kw_only=True)
+@_node
 class ImportFrom(Stmt):
     module: str  # may be '' for 'from . import x'
     names: list[Alias]
     level: int = 0  # number of leading dots
 
 
-@dataclass(kw_only=True)
+@_node
 class If(Stmt):
     """``elif`` chains are nested Ifs in ``orelse``."""
 
@@ -336,7 +366,7 @@ class If(Stmt):
     orelse: list[Stmt] = field(default_factory=list)
 
 
-@dataclass(kw_only=True)
+@_node
 class For(Stmt):
     target: Expr
     iter: Expr
@@ -345,34 +375,34 @@ class For(Stmt):
     is_async: bool = False
 
 
-@dataclass(kw_only=True)
+@_node
 class While(Stmt):
     test: Expr
     body: list[Stmt]
     orelse: list[Stmt] = field(default_factory=list)
 
 
-@dataclass(kw_only=True)
+@_node
 class WithItem(Node):
     context: Expr
     target: Expr | None = None
 
 
-@dataclass(kw_only=True)
+@_node
 class With(Stmt):
     items: list[WithItem]
     body: list[Stmt]
     is_async: bool = False
 
 
-@dataclass(kw_only=True)
+@_node
 class ExceptHandler(Node):
     type: Expr | None = None
     name: str | None = None
     body: list[Stmt] = field(default_factory=list)
 
 
-@dataclass(kw_only=True)
+@_node
 class Try(Stmt):
     body: list[Stmt]
     handlers: list[ExceptHandler] = field(default_factory=list)
@@ -380,7 +410,7 @@ class Try(Stmt):
     finalbody: list[Stmt] = field(default_factory=list)
 
 
-@dataclass(kw_only=True)
+@_node
 class FunctionDef(Stmt):
     name: str
     params: Parameters
@@ -390,7 +420,7 @@ class FunctionDef(Stmt):
     is_async: bool = False
 
 
-@dataclass(kw_only=True)
+@_node
 class ClassDef(Stmt):
     name: str
     bases: list[Expr] = field(default_factory=list)
@@ -399,7 +429,7 @@ class ClassDef(Stmt):
     decorators: list[Expr] = field(default_factory=list)
 
 
-@dataclass(kw_only=True)
+@_node
 class Match(Stmt):
     """``match`` statement: parsed as opaque (rare in decks); the interpreter rejects it."""
 
@@ -407,7 +437,7 @@ class Match(Stmt):
     text: str = ""
 
 
-@dataclass(kw_only=True)
+@_node
 class Module(Node):
     body: list[Stmt]
     source: str = ""  # the decoded text, for diagnostics and rewriting
