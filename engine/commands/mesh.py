@@ -7,8 +7,10 @@ path in the error.
 
 from __future__ import annotations
 
+import copy
 import dataclasses
 from collections.abc import Callable, Iterable, Mapping, Sequence
+from pathlib import Path
 from typing import Any
 
 from engine.commands import implements
@@ -114,21 +116,50 @@ def lire_maillage(args: dict[str, Any], ctx: RunContext) -> Mesh:
         return _read_med(args, ctx)
     unit = int(args.get("UNITE", 20))
     path = ctx.unit_path(unit, "mesh file")
-    warnings: list = []
     sources = ctx.options.get("sources")
-    try:
-        mesh = read_mesh(path, warnings=warnings,
-                         sources=sources if isinstance(sources, dict) else None)
-    except DeckError as error:
-        called = f"read by LIRE_MAILLAGE at {ctx.current_span}" if ctx.current_span else ""
-        raise DeckError([dataclasses.replace(d, notes=(*d.notes, called)) if called else d
-                         for d in error.diagnostics]) from None
+    mesh, warnings = _read_native(path, ctx, sources if isinstance(sources, dict) else None)
     for warning in warnings:
         where = f"{warning.span}: " if warning.span else ""
         ctx.warn(warning.code, where + warning.message, hint=warning.hint)
     ctx.info(f"mesh {path.name}: {len(mesh.node_names)} nodes, {len(mesh.cell_names)} cells, "
              f"{len(mesh.groups_no)} node groups, {len(mesh.groups_ma)} cell groups")
     return mesh
+
+
+def _read_native(path: Path, ctx: RunContext, sources: dict | None) -> tuple[Mesh, list]:
+    """The mesh in ``path`` and the reader's warnings. ``ctx.options['mesh_cache']`` (a
+    dict shared by the check and the run of one deck) keeps each file read: the run
+    gets a copy of what the check read, unless the file changed in between."""
+    cache = ctx.options.get("mesh_cache")
+    key = _file_key(path) if isinstance(cache, dict) else None
+    if key is not None and key in cache:
+        mesh, warnings, read_sources = cache[key]
+        if sources is not None:
+            sources.update(read_sources)
+        return copy.deepcopy(mesh), list(warnings)
+    warnings: list = []
+    read_sources: dict = {}
+    try:
+        mesh = read_mesh(path, warnings=warnings, sources=read_sources)
+    except DeckError as error:
+        called = f"read by LIRE_MAILLAGE at {ctx.current_span}" if ctx.current_span else ""
+        raise DeckError([dataclasses.replace(d, notes=(*d.notes, called)) if called else d
+                         for d in error.diagnostics]) from None
+    finally:
+        if sources is not None:
+            sources.update(read_sources)
+    if key is not None:
+        cache[key] = (copy.deepcopy(mesh), list(warnings), read_sources)
+    return mesh, warnings
+
+
+def _file_key(path: Path) -> tuple | None:
+    """What tells that a file is still the one read: its path, inode, size and time."""
+    try:
+        status = path.stat()
+    except OSError:
+        return None
+    return (str(path.resolve()), status.st_ino, status.st_size, status.st_mtime_ns)
 
 
 def _read_med(args: dict[str, Any], ctx: RunContext) -> Mesh:

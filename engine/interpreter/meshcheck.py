@@ -45,16 +45,20 @@ class _MeshState:
     groups_certain: bool = True
 
 
-def check_with_mesh(module: ast.Module, units: dict[int, Path]) -> list[Diagnostic]:
-    """The mesh diagnostics of a (modern, validated) deck; [] when no mesh can be read."""
-    return _MeshCheck(module, units).run()
+def check_with_mesh(module: ast.Module, units: dict[int, Path],
+                    mesh_cache: dict | None = None) -> list[Diagnostic]:
+    """The mesh diagnostics of a (modern, validated) deck; [] when no mesh can be read.
+    ``mesh_cache``: where the meshes read are kept for the run that follows."""
+    return _MeshCheck(module, units, mesh_cache).run()
 
 
 class _MeshCheck:
-    def __init__(self, module: ast.Module, units: dict[int, Path]):
+    def __init__(self, module: ast.Module, units: dict[int, Path],
+                 mesh_cache: dict | None = None):
         self.module = module
         self.ctx = RunContext(deck_path=Path(module.span.file if module.span else "<deck>"),
-                              units=dict(units))
+                              units=dict(units),
+                              options={} if mesh_cache is None else {"mesh_cache": mesh_cache})
         self.meshes: dict[str, _MeshState] = {}
         self.models: dict[str, str] = {}  # model name → mesh name
         self.literals: dict[str, Any] = {}

@@ -57,21 +57,23 @@ def deep_stack():
 
 def check_deck(path: Path, syntax_only: bool = False, strict_dialect: bool = False,
                dialect: DialectOptions | None = None,
-               units: dict[int, Path] | None = None) -> CheckResult:
+               units: dict[int, Path] | None = None,
+               mesh_cache: dict | None = None) -> CheckResult:
     """Parse (and unless ``syntax_only``, rewrite and validate) one deck.
 
     ``strict_dialect`` refuses older syntax instead of rewriting it (``--dialect modern``);
     ``dialect`` says which Python the deck is read as and, optionally, its era.
     With ``units`` (the files attached to logical units), the names of groups, cells and
-    nodes are also checked against the mesh the deck reads (engine.interpreter.meshcheck).
+    nodes are also checked against the mesh the deck reads (engine.interpreter.meshcheck);
+    the meshes read are kept in ``mesh_cache`` (for the run: each file is read once).
     """
     with deep_stack():
-        return _check_deck(path, syntax_only, strict_dialect, dialect, units)
+        return _check_deck(path, syntax_only, strict_dialect, dialect, units, mesh_cache)
 
 
 def _check_deck(path: Path, syntax_only: bool, strict_dialect: bool,
                 dialect: DialectOptions | None,
-                units: dict[int, Path] | None) -> CheckResult:
+                units: dict[int, Path] | None, mesh_cache: dict | None) -> CheckResult:
     try:
         source = read_source(path)
     except DeckError as error:
@@ -94,7 +96,7 @@ def _check_deck(path: Path, syntax_only: bool, strict_dialect: bool,
     if units and not any(d.is_error for d in diagnostics):
         from engine.interpreter.meshcheck import check_with_mesh
 
-        diagnostics += check_with_mesh(module, units)
+        diagnostics += check_with_mesh(module, units, mesh_cache)
     diagnostics.sort(key=lambda d: (d.span.line, d.span.col) if d.span else (0, 0))
     return CheckResult(path, source, module, diagnostics)
 
@@ -164,14 +166,16 @@ def run_deck(path: Path, units: dict[int, Path], results_path: Path,
     started = time.perf_counter()
     time_limit = (options or {}).get("time_limit")
     deadline = time.monotonic() + float(time_limit) if time_limit is not None else None
+    meshes: dict = {}  # the mesh files the check reads, kept for the run
     checked = check_deck(path, strict_dialect=bool((options or {}).get("strict_dialect")),
-                         dialect=dialect_options(options), units=units)
+                         dialect=dialect_options(options), units=units, mesh_cache=meshes)
     if not checked.ok:
         return RunResult(checked, "error", [], [], [], None, time.perf_counter() - started)
     assert checked.module is not None and checked.source is not None
     sources: dict[str, SourceText] = {checked.source.path: checked.source}
     ctx = RunContext(deck_path=path, units=units, on_message=on_message,
-                     options={**(options or {}), "sources": sources}, deadline=deadline)
+                     options={**(options or {}), "sources": sources, "mesh_cache": meshes},
+                     deadline=deadline)
     results_path.parent.mkdir(parents=True, exist_ok=True)
     session = Session(ctx, on_command=on_command)
     status = "error"
