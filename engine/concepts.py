@@ -17,6 +17,8 @@ from typing import Any, ClassVar
 
 import numpy as np
 
+from engine.records import record
+
 COMPONENTS = ("DX", "DY", "DZ", "DRX", "DRY", "DRZ")
 TRANSLATIONS = COMPONENTS[:3]
 
@@ -46,7 +48,7 @@ class Concept:
 # ----------------------------------------------------------------------------- mesh & model
 
 
-@dataclass
+@record
 class Mesh(Concept):
     type_name: ClassVar[str] = "maillage"
     node_names: list[str]
@@ -93,7 +95,7 @@ class Mesh(Concept):
         )
 
 
-@dataclass
+@record
 class Model(Concept):
     """Finite elements on the mesh: here discrete (DIS_T / DIS_TR) elements.
 
@@ -121,7 +123,7 @@ class Model(Concept):
         )
 
 
-@dataclass
+@record
 class DiscreteCharacteristic:
     """One DISCRET assignment resolved to one element: matrix kind and values."""
 
@@ -131,7 +133,7 @@ class DiscreteCharacteristic:
     repere: str = "GLOBAL"
 
 
-@dataclass
+@record
 class Material(Concept):
     """DEFI_MATERIAU: the ELAS values given (E, NU, RHO, AMOR_ALPHA, AMOR_BETA...)."""
 
@@ -142,7 +144,7 @@ class Material(Concept):
         return Stored(attrs={f"ELAS_{k}": v for k, v in self.elas.items()})
 
 
-@dataclass
+@record
 class MaterialField(Concept):
     """AFFE_MATERIAU: the material of each cell that has one (cell index → material)."""
 
@@ -156,7 +158,7 @@ class MaterialField(Concept):
                               "material": [self.per_cell[c].name for c in cells]})
 
 
-@dataclass
+@record
 class SectionCharacteristic:
     """One POUTRE or BARRE assignment resolved to one element: its section values."""
 
@@ -166,7 +168,7 @@ class SectionCharacteristic:
     values: dict[str, float]
 
 
-@dataclass
+@record
 class CaraElem(Concept):
     type_name: ClassVar[str] = "cara_elem"
     model: Model
@@ -187,7 +189,7 @@ class CaraElem(Concept):
         )
 
 
-@dataclass
+@record
 class CharMeca(Concept):
     """Mechanical load: imposed dofs (node, component, value) and nodal forces."""
 
@@ -215,7 +217,7 @@ class CharMeca(Concept):
 # ----------------------------------------------------------------------------- assembly
 
 
-@dataclass
+@record
 class ElementaryMatrices(Concept):
     """CALC_MATR_ELEM result: per element, its dofs and its dense matrix."""
 
@@ -232,7 +234,7 @@ class ElementaryMatrices(Concept):
                       arrays={"n_elements": np.asarray(len(self.element_matrices))})
 
 
-@dataclass
+@record
 class ElementaryVectors(Concept):
     type_name: ClassVar[str] = "vect_elem_depl_r"
     option: str
@@ -243,7 +245,7 @@ class ElementaryVectors(Concept):
         return Stored(attrs={"option": self.option})
 
 
-@dataclass
+@record
 class DofNumbering(Concept):
     type_name: ClassVar[str] = "nume_ddl"
     model: Model
@@ -303,7 +305,7 @@ class AssembledMatrix(Concept):
                           np.int64), "indptr": csr.indptr.astype(np.int64)}})
 
 
-@dataclass
+@record
 class NodalField(Concept):
     """A nodal field (cham_no): one value per dof of ``numbering``."""
 
@@ -325,7 +327,7 @@ class NodalField(Concept):
 # ----------------------------------------------------------------------------- modes & projection
 
 
-@dataclass
+@record
 class ModalBasis(Concept):
     """MODE_ITER_SIMULT result: eigenpairs sorted by frequency.
 
@@ -380,7 +382,7 @@ class ModalBasis(Concept):
         )
 
 
-@dataclass
+@record
 class GeneralizedNumbering(Concept):
     type_name: ClassVar[str] = "nume_ddl_gene"
     basis: ModalBasis
@@ -390,7 +392,7 @@ class GeneralizedNumbering(Concept):
         return Stored(attrs={"storage": self.storage, "n_modes": self.basis.n_modes})
 
 
-@dataclass
+@record
 class GeneralizedMatrix(Concept):
     type_name: ClassVar[str] = "matr_asse_gene_r"
     basis: ModalBasis
@@ -401,7 +403,7 @@ class GeneralizedMatrix(Concept):
         return Stored(attrs={"storage": self.storage}, arrays={"values": self.values})
 
 
-@dataclass
+@record
 class GeneralizedVector(Concept):
     type_name: ClassVar[str] = "vect_asse_gene"
     basis: ModalBasis
@@ -415,7 +417,7 @@ class GeneralizedVector(Concept):
 # ----------------------------------------------------------------------------- functions & lists
 
 
-@dataclass
+@record
 class RealList(Concept):
     type_name: ClassVar[str] = "listr8"
     values: np.ndarray
@@ -424,7 +426,7 @@ class RealList(Concept):
         return Stored(arrays={"values": self.values})
 
 
-@dataclass
+@record
 class Function(Concept):
     """A tabulated function (DEFI_FONCTION, CALC_FONC_INTERP)."""
 
@@ -450,7 +452,7 @@ class Function(Concept):
         )
 
 
-@dataclass
+@record
 class ComplexFunction(Function):
     """A tabulated function with complex ordinates (fonction_c: FFT, EXTRACTION input)."""
 
@@ -464,7 +466,7 @@ class ComplexFunction(Function):
         return stored
 
 
-@dataclass
+@record
 class Nappe(Concept):
     """A family of functions indexed by a parameter (DEFI_NAPPE, SPEC_OSCI).
 
@@ -498,7 +500,7 @@ class Nappe(Concept):
             arrays=arrays)
 
 
-@dataclass
+@record
 class IntegerList(Concept):
     """DEFI_LIST_ENTI: a strictly increasing list of integers."""
 
@@ -531,7 +533,7 @@ INFO_FONCTION_COLUMNS = {
     "MOYENNE": "R", "ECART_TYPE": "R", "NORME": "R", "TYPE": "K8", "INTERVALLE": "I"}
 
 
-@dataclass
+@record
 class Table(Concept):
     """A table: ordered, typed columns and rows; a cell may be empty (absent from its row).
 
@@ -576,7 +578,7 @@ class Table(Concept):
         return Stored(attrs={"title": self.title, "n_rows": len(self.rows)}, arrays=arrays)
 
 
-@dataclass
+@record
 class Formula(Concept):
     """FORMULE: an expression of named parameters; ``evaluate`` closes over deck values."""
 
@@ -592,7 +594,7 @@ class Formula(Concept):
         return Stored(attrs={"NOM_PARA": ",".join(self.parameters), "VALE": self.expression})
 
 
-@dataclass
+@record
 class Obstacle(Concept):
     """DEFI_OBSTACLE: the obstacle's type (and, for DISCRET, its polygon)."""
 
@@ -619,7 +621,7 @@ def _ragged(rows, dtype=np.int64) -> dict[str, np.ndarray]:
 # ----------------------------------------------------------------------------- transients
 
 
-@dataclass
+@record
 class ChocDescription:
     """What a transient result keeps of one CHOC occurrence (for reports and restitution)."""
 
@@ -641,7 +643,7 @@ CHOC_COLUMN_WIDTH = {"FORCE_LOCALE": 3, "FORCE_TANGENTIELLE": 2, "VITESSE_TANGEN
                      "POSITION_1": 3, "POSITION_2": 3}
 
 
-@dataclass
+@record
 class GeneralizedTransient(Concept):
     """DYNA_TRAN_MODAL / DYNA_VIBRA(GENE) result (tran_gene).
 
@@ -696,7 +698,7 @@ class GeneralizedTransient(Concept):
         return Stored(attrs=attrs, arrays=dict(self.columns or {}))
 
 
-@dataclass
+@record
 class PhysicalTransient(Concept):
     """REST_GENE_PHYS result (dyna_trans): physical fields at the restored instants."""
 

@@ -8,44 +8,19 @@ rest as "not supported" at the node's span. Lark's concrete tree never leaves th
 
 from __future__ import annotations
 
-import reprlib
-from dataclasses import dataclass, field, fields
+from dataclasses import field
 
 from engine.diagnostics import Span
+from engine.records import record
 
-# Node classes are dataclasses without generated __eq__ and __repr__: those of ``Node``
-# do the same for every class, from its fields (a dataclass builds both as source text
-# and compiles them, per class: a third of the start-up cost of this module).
-_node = dataclass(kw_only=True, eq=False, repr=False)
-_FIELD_NAMES: dict[type, tuple[str, ...]] = {}
-
-
-def _field_names(kind: type) -> tuple[str, ...]:
-    names = _FIELD_NAMES.get(kind)
-    if names is None:
-        names = _FIELD_NAMES[kind] = tuple(f.name for f in fields(kind))
-    return names
+# Node classes share one __eq__ and __repr__ (engine.records): a dataclass would compile
+# both for each of the classes below.
+_node = record(kw_only=True)
 
 
 @_node
 class Node:
     span: Span
-
-    def __eq__(self, other: object) -> bool:
-        """As a dataclass compares: same class, then the fields in order."""
-        if other.__class__ is self.__class__:
-            names = _field_names(self.__class__)
-            return tuple(getattr(self, n) for n in names) == \
-                tuple(getattr(other, n) for n in names)
-        return NotImplemented
-
-    __hash__ = None  # type: ignore[assignment]  # mutable, compared by value: unhashable
-
-    @reprlib.recursive_repr()
-    def __repr__(self) -> str:
-        """As a dataclass shows itself: ``Name(span=..., id='x')``."""
-        shown = ", ".join(f"{n}={getattr(self, n)!r}" for n in _field_names(self.__class__))
-        return f"{self.__class__.__qualname__}({shown})"
 
 
 # ----------------------------------------------------------------------------- expressions
