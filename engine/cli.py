@@ -27,11 +27,12 @@ import json
 import os
 import sys
 import traceback
-from dataclasses import dataclass, field
+from dataclasses import field
 from pathlib import Path
 
 from engine import __version__, output_paths, pipe, stop
 from engine.diagnostics import DeckError, Diagnostic, ExitStatus, SourceText, Span, render
+from engine.records import record
 from engine.run_lock import exclusive_writer
 
 #: default of --max-output: the largest transient archive a run writes without being told
@@ -296,7 +297,7 @@ def _print_diagnostics(diagnostics: list[Diagnostic], source: SourceText | None,
 # ----------------------------------------------------------------------------- run
 
 
-@dataclass
+@record
 class _Case:
     """One deck to run, and every file it reads or writes (checked before any is opened)."""
 

@@ -7,6 +7,8 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from enum import IntEnum
 
+from engine.records import record
+
 
 class ExitStatus(IntEnum):
     """Documented process exit statuses of ``ressort``."""
@@ -85,7 +87,7 @@ class DeckError(Exception):
         super().__init__("; ".join(d.message for d in self.diagnostics))
 
 
-@dataclass
+@record
 class SourceText:
     """The decoded text of a file, kept so diagnostics can quote the offending line."""
 

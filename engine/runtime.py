@@ -9,15 +9,16 @@ from __future__ import annotations
 
 import time
 from collections.abc import Callable
-from dataclasses import dataclass, field
+from dataclasses import field
 from pathlib import Path
 from typing import Any, NoReturn
 
 from engine.diagnostics import DeckError, Diagnostic, Span
+from engine.records import record
 from engine.stop import TIME_LIMIT, RunStopped
 
 
-@dataclass
+@record
 class TestOutcome:
     """One comparison made by TEST_RESU / TEST_FONCTION / TEST_TABLE."""
 
@@ -45,7 +46,7 @@ class TestOutcome:
         return "OK" if self.ok else "NOOK"
 
 
-@dataclass
+@record
 class RunContext:
     """Shared state of one run. ``current_span``/``current_command`` are set by the interpreter."""
 

@@ -15,6 +15,7 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from engine.diagnostics import Span
+from engine.records import record
 
 
 class _Marker:
@@ -45,7 +46,7 @@ class Output:
     span: Span | None = None
 
 
-@dataclass
+@record
 class Arg:
     """One keyword (or list item) as written: its value and where it was written."""
 
@@ -54,7 +55,7 @@ class Arg:
     value_span: Span | None = None
 
 
-@dataclass
+@record
 class StaticConcept:
     """A name bound to a concept by an earlier command; ``type_name`` None when unknown."""
 
@@ -63,14 +64,14 @@ class StaticConcept:
     origin: str | None = None  # e.g. "MODE_ITER_SIMULT at line 40", for messages
 
 
-@dataclass
+@record
 class StaticSeq:
     """A tuple or list literal, item by item (each with its own span)."""
 
     items: list[Arg]
 
 
-@dataclass
+@record
 class StaticFactor:
     """``_F(...)`` (or a dict literal): one occurrence of a factor keyword.
 

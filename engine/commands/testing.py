@@ -27,7 +27,7 @@ import cmath
 import dataclasses
 import math
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass, field
+from dataclasses import field
 from typing import Any
 
 import numpy as np
@@ -47,6 +47,7 @@ from engine.concepts import (
 )
 from engine.diagnostics import DeckError
 from engine.functions_eval import FunctionDomainError
+from engine.records import record
 from engine.runtime import RunContext, TestOutcome
 from engine.store.views import read_back
 
@@ -57,7 +58,7 @@ ZERO_CALC = 1e-16  # below this |VALE_CALC|, ORDRE_GRANDEUR gives the scale of t
 TYPE_TESTS = ("SOMM_ABS", "SOMM", "MAX", "MIN")
 
 
-@dataclass
+@record
 class Extracted:
     """The value taken from a concept and a description of where it came from."""
 
@@ -72,7 +73,7 @@ class Extracted:
                         for key, value in self.where.items())
 
 
-@dataclass
+@record
 class Expectation:
     """One comparison to make: label, expected value(s), tolerance, criterion."""
 
@@ -83,7 +84,7 @@ class Expectation:
     keyword_path: str = ""  # e.g. "TEST_RESU / RESU[1] / VALE_CALC": where it is written
 
 
-@dataclass
+@record
 class Matching:
     """How to recognise an instant (or a frequency) among the stored ones."""
 

@@ -15,6 +15,7 @@ import bisect
 from dataclasses import dataclass, field
 
 from engine.diagnostics import Span
+from engine.records import record
 
 
 @dataclass(frozen=True)
@@ -70,7 +71,7 @@ class LineIndex:
         return self.offset(span.line, span.col), self.offset(span.end_line, span.end_col)
 
 
-@dataclass
+@record
 class _Piece:
     new_start: int
     new_end: int
@@ -79,7 +80,7 @@ class _Piece:
     copied: bool
 
 
-@dataclass
+@record
 class OffsetMap:
     """Where each position of an edited text came from in the text before the edits."""
 
@@ -146,7 +147,7 @@ def apply_edits(text: str, edits: list[TextEdit]) -> tuple[str, OffsetMap]:
     return "".join(out), mapping
 
 
-@dataclass
+@record
 class EditChain:
     """The maps of successive passes, newest last: carries a region back to the original."""
 

@@ -24,6 +24,7 @@ import re
 from dataclasses import dataclass, field
 
 from engine.dialects.edits import OffsetMap, TextEdit, apply_edits
+from engine.records import record
 
 PYTHON2_ERA = "2001–2013 (all Python versions of the reference code)"
 PYTHON2_VALID = ("2001-01-01", "2013-12-31")
@@ -110,7 +111,7 @@ TEXT_RULES: tuple[TextRule, ...] = (PRINT, EXCEPT, RAISE, OCTAL, NOT_EQUAL, BACK
                                     ESCAPES, NAMES)
 
 
-@dataclass
+@record
 class Prepass:
     """What the pre-pass did to one text."""
 

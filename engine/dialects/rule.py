@@ -18,6 +18,7 @@ from dataclasses import dataclass, field
 from engine.dialects.calls import ArgList, Source, occurrences
 from engine.dialects.edits import TextEdit
 from engine.dialects.era import Era
+from engine.records import record
 from engine.syntax import ast
 
 
@@ -36,14 +37,14 @@ class Rule:
     changed: str | None = None  # an old default made explicit: the date the default changed
 
 
-@dataclass
+@record
 class Proposal:
     rule: str
     edits: list[TextEdit]
     where: tuple[int, int]
 
 
-@dataclass
+@record
 class Loss:
     """A construct with no modern equivalent: reported, never dropped silently."""
 
@@ -64,7 +65,7 @@ class DialectOptions:
     era: str | None = None  # an ISO date (``--era``, an .export's version): overrides the estimate
 
 
-@dataclass
+@record
 class Pass:
     """One parse of the deck that every rule looks at in turn."""
 

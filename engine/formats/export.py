@@ -21,6 +21,7 @@ from pathlib import Path
 from engine.diagnostics import DeckError, Diagnostic, SourceText, Span
 from engine.formats.text import read_source, token_column
 from engine.inputs import SMALL_FILE_LIMIT
+from engine.records import record
 
 _MODES = {"D", "R", "DR", "RD", "DC", "RC", "DRC"}  # C: compressed, accepted and ignored
 
@@ -38,7 +39,7 @@ class ExportEntry:
     line: int
 
 
-@dataclass
+@record
 class ExportSpec:
     """What a launcher file asks for. ``units`` maps logical units to input files."""
 

@@ -26,6 +26,7 @@ import numpy as np
 from engine.concepts import Mesh
 from engine.diagnostics import DeckError, Diagnostic, SourceText, Span
 from engine.formats.text import find_token_column, read_source, suggest, token_column
+from engine.records import record
 
 
 @dataclass(frozen=True)
@@ -92,7 +93,7 @@ def parse_mesh(source: SourceText, *, warnings: list[Diagnostic] | None = None) 
     return _MeshReader(source, warnings if warnings is not None else []).read()
 
 
-@dataclass
+@record
 class _Group:
     name: str
     line: int

@@ -11,7 +11,7 @@ import sys
 import time
 from collections.abc import Callable
 from contextlib import contextmanager
-from dataclasses import dataclass, field
+from dataclasses import field
 from pathlib import Path
 
 from engine import catalog
@@ -19,6 +19,7 @@ from engine.diagnostics import DeckError, Diagnostic, SourceText, Span
 from engine.dialects import DialectOptions, parse_deck, rewrite
 from engine.interpreter.session import CommandEvent, Session
 from engine.interpreter.support import unsupported_constructs
+from engine.records import record
 from engine.runtime import RunContext, TestOutcome
 from engine.stop import TIME_LIMIT, describe, soft_stop
 from engine.syntax import ast
@@ -26,7 +27,7 @@ from engine.syntax.depth import MAX_DEPTH, nesting_problem
 from engine.syntax.source import read_source
 
 
-@dataclass
+@record
 class CheckResult:
     path: Path
     source: SourceText | None
@@ -139,7 +140,7 @@ def _warn_no_test(ctx: RunContext, path: str) -> None:
         ctx.on_message(warning)
 
 
-@dataclass
+@record
 class RunResult:
     check: CheckResult
     status: str  # 'ok' | 'nook' | 'error' | 'interrupted' | 'time-limit'

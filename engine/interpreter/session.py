@@ -11,7 +11,6 @@ from __future__ import annotations
 
 import time
 from collections.abc import Callable
-from dataclasses import dataclass
 from types import MappingProxyType
 from typing import Any
 
@@ -21,11 +20,12 @@ from engine.concepts import Concept
 from engine.diagnostics import DeckError, Diagnostic, Span
 from engine.expressions import MATH_MODULE, MATH_NAMES, Evaluator, bind_target, fail
 from engine.interpreter.support import import_problem
+from engine.records import record
 from engine.runtime import RunContext
 from engine.syntax import ast
 
 
-@dataclass
+@record
 class CommandEvent:
     """Reported to the caller after each command (live report, timings in JSON)."""
 
