@@ -33,6 +33,7 @@ SEED = ROOT / "decks" / "sdnd111a.export"
 
 _TWICE = r"""
 import os, sys, tempfile, time
+import numpy, scipy.linalg, scipy.sparse, scipy.sparse.linalg, h5py, lark, numba  # FLOOR
 import engine.cli as cli
 out = tempfile.mkdtemp()
 argv = ['run', sys.argv[1], '--quiet', '--out', out]
@@ -129,10 +130,10 @@ def main(argv: list[str]) -> int:
     print(f"    the deck itself, a second run in the same process: {median['second'][1]:.3f} s "
           f"CPU ({median['second'][0]:.3f} s wall; the time loop and the results file "
           "included)")
-    print(f"    a first run in a process, our modules imported, costs "
-          f"{median['first'][1] - median['second'][1]:.3f} s CPU more than the second "
-          "(numba's first call of the cached time loop, the grammar, first calls of "
-          "scipy/h5py)")
+    print(f"    a first run in a process (the floor and engine.cli imported) costs "
+          f"{median['first'][1] - median['second'][1]:.3f} s CPU more than the second: "
+          "importing the rest of ours, numba's first call of the cached time loop, "
+          "Lark's grammar, first calls into scipy and h5py")
     return 0
 
 
