@@ -2,7 +2,8 @@
 
 Prints the machine first (CPU model, cores, load average), then: the time loop against
 plain C and plain Python (``kernel_bench.py``), the whole seed case warm and cold
-(``seed_deck_bench.py``), the cost of a test comparison (``test_commands_bench.py``),
+(``seed_deck_bench.py``) and where its CPU goes (``startup_bench.py``), the cost of a
+test comparison (``test_commands_bench.py``),
 per-step cost of full-but-diagonal matrices (``coupling_bench.py``), HDF5 streaming and
 restitution memory (``store_bench.py``), parsing against ``ast.parse``
 (``parse_bench.py``), then the choc statistics (``postpro_bench.py``) and the modes of
@@ -39,6 +40,7 @@ def main(argv: list[str]) -> int:
     quick = "--quick" in argv
     runs = [("kernel_bench.py", ["--quick"] if quick else []),
             ("seed_deck_bench.py", ["3"] if quick else ["5"]),
+            ("startup_bench.py", ["1"] if quick else ["3"]),
             ("test_commands_bench.py", ["120"] if quick else []),
             ("coupling_bench.py", ["300"] if quick else []),
             ("store_bench.py", ["1000000"] if quick else []),
