@@ -32,6 +32,7 @@ from pathlib import Path
 from typing import Any
 
 from engine.diagnostics import Diagnostic, Span
+from engine.records import record
 from engine.runtime import TestOutcome
 from engine.syntax import ast
 
@@ -40,7 +41,7 @@ CALC_KEYWORDS = ("VALE_CALC", "VALE_CALC_I", "VALE_CALC_C", "VALE_CALC_K")
 OLD_KEYWORDS = ("VALE", "VALE_I", "VALE_C", "VALE_K")
 
 
-@dataclass(frozen=True)
+@record(frozen=True)
 class Edit:
     """Replace ``text[start:end]`` of the deck with ``new``."""
 
@@ -68,7 +69,7 @@ class BlessPlan:
             fromfile=name, tofile=f"{name} (blessed)"))
 
 
-@dataclass(frozen=True)
+@record(frozen=True)
 class _Written:
     """An expected value as the deck writes it: its keyword, its node, its occurrence."""
 

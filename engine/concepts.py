@@ -12,7 +12,7 @@ matrices are dense over that numbering; solvers work on the free subset.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import field
 from typing import Any, ClassVar
 
 import numpy as np
@@ -23,7 +23,7 @@ COMPONENTS = ("DX", "DY", "DZ", "DRX", "DRY", "DRZ")
 TRANSLATIONS = COMPONENTS[:3]
 
 
-@dataclass(frozen=True)
+@record(frozen=True)
 class Stored:
     """What a concept writes to the results store: scalar/str attributes and arrays.
 

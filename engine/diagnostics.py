@@ -23,7 +23,7 @@ class ExitStatus(IntEnum):
     TERMINATED = 143  # stopped by SIGTERM (128 + 15); results so far are on disk
 
 
-@dataclass(frozen=True, slots=True)
+@dataclass(frozen=True, slots=True)  # hashed often: generated methods
 class Span:
     """A region of a source file; lines and columns are 1-based, the end is exclusive."""
 

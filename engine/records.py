@@ -6,8 +6,8 @@ run imports well over a hundred of them. ``record`` lets the dataclass generate 
 ``__init__`` and gives the class the two functions below, which do what the generated
 ones do (same class, then the compared fields in order; ``Name(field=value, ...)`` over
 the shown fields, ``...`` on a cycle) and follow the same rules: a class that writes
-its own ``__eq__`` or ``__repr__`` keeps it, and a compared, mutable record is
-unhashable unless it defines ``__hash__``. For non-frozen classes only.
+its own ``__eq__`` or ``__repr__`` keeps it; a mutable record is unhashable and a
+frozen one hashes its compared fields, unless it defines ``__hash__`` itself.
 """
 
 from __future__ import annotations
@@ -20,6 +20,7 @@ T = TypeVar("T", bound=type)
 
 _COMPARED: dict[type, tuple[str, ...]] = {}
 _SHOWN: dict[type, tuple[str, ...]] = {}
+_HASHED: dict[type, tuple[str, ...]] = {}
 
 
 def _compared(kind: type) -> tuple[str, ...]:
@@ -36,6 +37,18 @@ def _shown(kind: type) -> tuple[str, ...]:
     return names
 
 
+def _hashed_fields(kind: type) -> tuple[str, ...]:
+    names = _HASHED.get(kind)
+    if names is None:
+        names = _HASHED[kind] = tuple(f.name for f in fields(kind)
+                                      if (f.compare if f.hash is None else f.hash))
+    return names
+
+
+def _hash(self: Any) -> int:
+    return hash(tuple(getattr(self, n) for n in _hashed_fields(self.__class__)))
+
+
 def _equal(self: Any, other: Any) -> Any:
     if other.__class__ is self.__class__:
         names = _compared(self.__class__)
@@ -50,21 +63,24 @@ def _shown_as(self: Any) -> str:
 
 
 def record(cls: T | None = None, /, **options: Any) -> Any:
-    """``@record`` or ``@record(kw_only=True, ...)``: ``@dataclass`` with the same options
-    (not ``frozen``, ``eq`` or ``repr``), its ``__eq__`` and ``__repr__`` shared."""
-    if options.get("frozen") or "eq" in options or "repr" in options:
-        raise TypeError("record: frozen, eq and repr are not options of a record")
+    """``@record`` or ``@record(frozen=True, kw_only=True, ...)``: ``@dataclass`` with the
+    same options (not ``eq``, ``repr`` or ``unsafe_hash``), its ``__eq__``, ``__repr__``
+    (and, frozen, ``__hash__``) shared."""
+    if {"eq", "repr", "unsafe_hash"} & set(options):
+        raise TypeError("record: eq, repr and unsafe_hash are not options of a record")
+    frozen = bool(options.get("frozen"))
 
     def wrap(kind: T) -> T:
         own = kind.__dict__
-        explicit_hash = own.get("__hash__", None) is not None
+        explicit_hash = "__hash__" in own and not (own["__hash__"] is None
+                                                    and "__eq__" in own)
         made = dataclass(kind, eq=False, repr=False, **options)
         if "__repr__" not in own:
             made.__repr__ = _shown_as
         if "__eq__" not in own:
             made.__eq__ = _equal
-        if not explicit_hash:
-            made.__hash__ = None  # as a dataclass with eq: mutable and compared, unhashable
+        if not explicit_hash:  # as a dataclass with eq: by value when frozen, else none
+            made.__hash__ = _hash if frozen else None
         return made
 
     return wrap if cls is None else wrap(cls)

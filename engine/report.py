@@ -12,11 +12,11 @@ from __future__ import annotations
 import math
 import xml.etree.ElementTree as ET
 from collections.abc import Iterable, Mapping, Sequence
-from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
 from engine.diagnostics import Diagnostic, Span
+from engine.records import record
 from engine.runtime import TestOutcome
 
 JSON_FORMAT_VERSION = 1
@@ -26,7 +26,7 @@ _GREEN, _RED, _YELLOW, _BOLD, _DIM, _RESET = (
     "\033[32m", "\033[31m", "\033[33m", "\033[1m", "\033[2m", "\033[0m")
 
 
-@dataclass(frozen=True)
+@record(frozen=True)
 class CommandTiming:
     """One executed command (the interpreter's CommandEvent has the same fields)."""
 

@@ -58,4 +58,18 @@ def test_a_class_keeps_what_it_writes_itself_and_subclasses_compare_by_class():
     cyclic.b.append(cyclic)
     assert repr(cyclic).endswith("Child(a=1, b=[...])")
     with pytest.raises(TypeError):
-        record(frozen=True)
+        record(eq=False)
+
+
+@pytest.mark.parametrize("options", [{"frozen": True}, {"frozen": True, "slots": True}])
+def test_a_frozen_record_hashes_and_refuses_changes_as_a_frozen_dataclass(options):
+    from dataclasses import FrozenInstanceError
+
+    plain, shared = _pair(**options)
+    for kind in (plain, shared):
+        x = kind(a=1, b=(2,), ignored=3.0)
+        assert hash(x) == hash((1, (2,), "h")) == hash(kind(a=1, b=(2,)))
+        assert x == kind(a=1, b=(2,)) and {x: 1}[kind(a=1, b=(2,))] == 1
+        with pytest.raises(FrozenInstanceError):
+            x.a = 2
+    assert repr(shared(a=1)) == repr(plain(a=1))

@@ -12,8 +12,6 @@ PRECISION 1e-6.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
-
 from engine.catalog.common import criterion, info, title
 from engine.catalog.functions import EXTENSIONS, INTERPOLATIONS
 from engine.catalog.schema import (
@@ -31,9 +29,10 @@ from engine.catalog.schema import (
     TypeIs,
 )
 from engine.catalog.values import ABSENT, UNKNOWN, concept_type, plain
+from engine.records import record
 
 
-@dataclass(frozen=True)
+@record(frozen=True)
 class CalcFonctionResult(ResultRule):
     """nappe for SPEC_OSCI and for operations on nappes; fonction_c for the FFT of a
     real function; fonction otherwise (the type of the operand inside the factor)."""

@@ -18,10 +18,10 @@ name, ``assd`` any concept; any other string is a concept type name (``mode_meca
 from __future__ import annotations
 
 from collections.abc import Callable, Mapping
-from dataclasses import dataclass
 from typing import Any
 
 from engine.catalog.values import ABSENT, MISSING, UNKNOWN, concept_type
+from engine.records import record
 
 INT, REAL, COMPLEX, TEXT = "I", "R", "C", "TXM"
 NODE, NODE_GROUP, CELL, CELL_GROUP = "no", "grno", "ma", "grma"
@@ -83,7 +83,7 @@ class Condition:
         return tuple(k for part in parts for k in part.keywords())
 
 
-@dataclass(frozen=True)
+@record(frozen=True)
 class Always(Condition):
     """Always true: a block that only carries rules for its level."""
 
@@ -94,7 +94,7 @@ class Always(Condition):
         return "always"
 
 
-@dataclass(frozen=True)
+@record(frozen=True)
 class Eq(Condition):
     keyword: str
     value: Any
@@ -109,7 +109,7 @@ class Eq(Condition):
         return f"{self.keyword} == {_repr_value(self.value)}"
 
 
-@dataclass(frozen=True)
+@record(frozen=True)
 class In(Condition):
     keyword: str
     values: tuple
@@ -124,7 +124,7 @@ class In(Condition):
         return f"{self.keyword} in ({', '.join(_repr_value(v) for v in self.values)})"
 
 
-@dataclass(frozen=True)
+@record(frozen=True)
 class Present(Condition):
     keyword: str
 
@@ -138,7 +138,7 @@ class Present(Condition):
         return f"{self.keyword} is given"
 
 
-@dataclass(frozen=True)
+@record(frozen=True)
 class Absent(Condition):
     keyword: str
 
@@ -152,7 +152,7 @@ class Absent(Condition):
         return f"{self.keyword} is not given"
 
 
-@dataclass(frozen=True)
+@record(frozen=True)
 class TypeIs(Condition):
     """The keyword holds a concept of one of ``types``."""
 
@@ -174,7 +174,7 @@ class TypeIs(Condition):
         return f"{self.keyword} is a {' or '.join(self.types)}"
 
 
-@dataclass(frozen=True)
+@record(frozen=True)
 class StartsWith(Condition):
     keyword: str
     prefix: str
@@ -189,7 +189,7 @@ class StartsWith(Condition):
         return f"{self.keyword} starts with {self.prefix!r}"
 
 
-@dataclass(frozen=True)
+@record(frozen=True)
 class All(Condition):
     parts: tuple[Condition, ...]
 
@@ -206,7 +206,7 @@ class All(Condition):
         return " and ".join(_wrap(part) for part in self.parts)
 
 
-@dataclass(frozen=True)
+@record(frozen=True)
 class AnyOf(Condition):
     parts: tuple[Condition, ...]
 
@@ -223,7 +223,7 @@ class AnyOf(Condition):
         return " or ".join(_wrap(part) for part in self.parts)
 
 
-@dataclass(frozen=True)
+@record(frozen=True)
 class Not(Condition):
     part: Condition
 
@@ -243,7 +243,7 @@ def _wrap(condition: Condition) -> str:
 # ----------------------------------------------------------------------------- rules
 
 
-@dataclass(frozen=True)
+@record(frozen=True)
 class Rule:
     """A rule on which keywords of one level (command or occurrence) are given."""
 
@@ -377,7 +377,7 @@ def describe_result(rule: str | ResultRule | None) -> str:
     return rule.describe()
 
 
-@dataclass(frozen=True)
+@record(frozen=True)
 class ByValue(ResultRule):
     keyword: str
     mapping: Mapping[Any, str]
@@ -402,7 +402,7 @@ class ByValue(ResultRule):
         return tuple(dict.fromkeys([*self.mapping.values(), *filter(None, [self.otherwise])]))
 
 
-@dataclass(frozen=True)
+@record(frozen=True)
 class ByType(ResultRule):
     """The type follows the concept type of an input keyword."""
 
@@ -427,7 +427,7 @@ class ByType(ResultRule):
         return tuple(dict.fromkeys(self.mapping.values()))
 
 
-@dataclass(frozen=True)
+@record(frozen=True)
 class ByPrefix(ResultRule):
     keyword: str
     mapping: Mapping[str, str]
@@ -449,7 +449,7 @@ class ByPrefix(ResultRule):
         return tuple(dict.fromkeys(self.mapping.values()))
 
 
-@dataclass(frozen=True)
+@record(frozen=True)
 class ByCondition(ResultRule):
     cases: tuple[tuple[Condition, str], ...]
     otherwise: str | None = None
@@ -481,7 +481,7 @@ def _types(value: str | tuple[str, ...]) -> tuple[str, ...]:
     return (value,) if isinstance(value, str) else tuple(value)
 
 
-@dataclass(frozen=True)
+@record(frozen=True)
 class Simple:
     """A simple keyword: one value, or a list of ``min``..``max`` values, of ``types``.
 
@@ -530,7 +530,7 @@ class Simple:
             return None
 
 
-@dataclass(frozen=True)
+@record(frozen=True)
 class Factor:
     """A factor keyword: ``_F(...)`` occurrences (``min``..``max``) of its own keywords.
 
@@ -561,7 +561,7 @@ class Factor:
             object.__setattr__(self, key, value)
 
 
-@dataclass(frozen=True)
+@record(frozen=True)
 class Block:
     """Keywords (and rules) that exist only while ``condition`` holds."""
 
@@ -584,7 +584,7 @@ KINDS = ("operator", "procedure", "macro")
 REUSE = ("no", "optional", "required")
 
 
-@dataclass(frozen=True)
+@record(frozen=True)
 class Command:
     """One command of the catalog.
 

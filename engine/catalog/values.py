@@ -11,7 +11,7 @@ worlds, so the static and the run-time verdicts cannot drift apart.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import field
 from typing import Any
 
 from engine.diagnostics import Span
@@ -38,7 +38,7 @@ ABSENT = _Marker("ABSENT")  # a keyword that was not given and has no default
 MISSING = _Marker("MISSING")  # "no default" in a catalog entry
 
 
-@dataclass(frozen=True)
+@record(frozen=True)
 class Output:
     """``CO("NAME")``: the name under which a macro command will store one of its outputs."""
 

@@ -30,15 +30,15 @@ Element dof order: node 1 components then node 2 components, in ``COMPONENTS`` o
 
 from __future__ import annotations
 
-from dataclasses import dataclass
-
 import numpy as np
+
+from engine.records import record
 
 FAMILIES = {"K": "stiffness", "M": "mass", "A": "damping"}
 IGNORED_BY_REFERENCE = frozenset({"M_T_D_L", "M_TR_D_L"})
 
 
-@dataclass(frozen=True)
+@record(frozen=True)
 class CaraKind:
     """What a CARA name says: family (K/M/A), rotations or not, diagonal, 1 or 2 nodes."""
 

@@ -13,10 +13,10 @@ from __future__ import annotations
 
 import difflib
 from collections.abc import Iterable, Sequence
-from dataclasses import dataclass
 from typing import Any, NoReturn
 
 from engine.concepts import Mesh
+from engine.records import record
 from engine.runtime import RunContext
 
 NODE_KEYWORDS = ("TOUT", "NOEUD", "GROUP_NO", "MAILLE", "GROUP_MA")
@@ -186,7 +186,7 @@ def cell_groups(mesh: Mesh, names: Sequence[str], ctx: RunContext, path: str) ->
 # ----------------------------------------------------------------------------- occurrences
 
 
-@dataclass(frozen=True)
+@record(frozen=True)
 class NodeSelection:
     """Nodes an occurrence designates, in node order; ``named`` were listed by NOEUD."""
 

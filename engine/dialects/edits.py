@@ -12,13 +12,13 @@ wrote.
 from __future__ import annotations
 
 import bisect
-from dataclasses import dataclass, field
+from dataclasses import field
 
 from engine.diagnostics import Span
 from engine.records import record
 
 
-@dataclass(frozen=True)
+@record(frozen=True)
 class TextEdit:
     """Replace ``text[start:end]`` by ``new``; ``origin`` is the old region ``new`` stands for."""
 

@@ -21,7 +21,7 @@ the interpreter, which follows ``--python``.
 from __future__ import annotations
 
 import re
-from dataclasses import dataclass, field
+from dataclasses import field
 
 from engine.dialects.edits import OffsetMap, TextEdit, apply_edits
 from engine.records import record
@@ -49,7 +49,7 @@ _NOT_A_PRINT_ARGUMENT = frozenset({"=", ".", ",", ")", "]", "}", ";", ":", "+=",
 _PY3_NAMES = {"xrange": "range", "unicode": "str", "long": "int"}
 
 
-@dataclass(frozen=True)
+@record(frozen=True)
 class Token:
     kind: str
     text: str
@@ -58,7 +58,7 @@ class Token:
     depth: int  # brackets open before the token
 
 
-@dataclass(frozen=True)
+@record(frozen=True)
 class TextRule:
     """A Python 2 construct rewritten by the pre-pass: data for docs/dialects.md and tests."""
 

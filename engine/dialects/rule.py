@@ -13,7 +13,7 @@ proposal of the same pass already edits, defers it to the next pass.
 from __future__ import annotations
 
 from collections.abc import Callable
-from dataclasses import dataclass, field
+from dataclasses import field
 
 from engine.dialects.calls import ArgList, Source, occurrences
 from engine.dialects.edits import TextEdit
@@ -22,7 +22,7 @@ from engine.records import record
 from engine.syntax import ast
 
 
-@dataclass(frozen=True)
+@record(frozen=True)
 class Rule:
     """One rewrite from an older syntax to the modern one."""
 
@@ -57,7 +57,7 @@ class Loss:
     severity: str = "error"  # 'warning' for what a rule tells without stopping
 
 
-@dataclass(frozen=True)
+@record(frozen=True)
 class DialectOptions:
     """How to read a deck: its Python (2, as the reference ran it, or 3) and its era."""
 

@@ -15,7 +15,7 @@ may be checked for existence; result paths are not checked.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import field
 from pathlib import Path
 
 from engine.diagnostics import DeckError, Diagnostic, SourceText, Span
@@ -26,7 +26,7 @@ from engine.records import record
 _MODES = {"D", "R", "DR", "RD", "DC", "RC", "DRC"}  # C: compressed, accepted and ignored
 
 
-@dataclass(frozen=True)
+@record(frozen=True)
 class ExportEntry:
     """One ``F`` (file) or ``R`` (directory) line."""
 

@@ -17,7 +17,7 @@ from __future__ import annotations
 import re
 from array import array
 from collections.abc import Iterator
-from dataclasses import dataclass, field
+from dataclasses import field
 from pathlib import Path
 from typing import NoReturn
 
@@ -29,7 +29,7 @@ from engine.formats.text import find_token_column, read_source, suggest, token_c
 from engine.records import record
 
 
-@dataclass(frozen=True)
+@record(frozen=True)
 class CellShape:
     """Node layout of a cell type: corner nodes first, then edge mid-nodes, then centres."""
 

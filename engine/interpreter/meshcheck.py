@@ -26,6 +26,7 @@ from pathlib import Path
 from typing import Any
 
 from engine.diagnostics import DeckError, Diagnostic
+from engine.records import record
 from engine.runtime import RunContext
 from engine.syntax import ast
 
@@ -241,7 +242,7 @@ class _MeshCheck:
         return _UNKNOWN
 
 
-@dataclass(frozen=True)
+@record(frozen=True)
 class _Concept:
     """A name the deck passes (a concept, or a variable this pass does not know)."""
 

@@ -10,7 +10,8 @@ from __future__ import annotations
 
 import bisect
 import re
-from dataclasses import dataclass
+
+from engine.records import record
 
 _PAIRS = {")": "(", "]": "[", "}": "{"}
 _CLOSER_OF = {"(": ")", "[": "]", "{": "}"}
@@ -27,7 +28,7 @@ _STRING_END = {
 }
 
 
-@dataclass(frozen=True)
+@record(frozen=True)
 class ScanProblem:
     """The first problem found: its kind, where it is, and the bracket it concerns."""
 
