@@ -8,6 +8,8 @@ from dataclasses import dataclass, field
 from enum import IntEnum
 from typing import NamedTuple
 
+from engine.records import record
+
 
 class ExitStatus(IntEnum):
     """Documented process exit statuses of ``ressort``."""
@@ -90,7 +92,7 @@ class DeckError(Exception):
         super().__init__("; ".join(d.message for d in self.diagnostics))
 
 
-@dataclass
+@record
 class SourceText:
     """The decoded text of a file, kept so diagnostics can quote the offending line."""
 

@@ -11,10 +11,11 @@ worlds, so the static and the run-time verdicts cannot drift apart.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import field
 from typing import Any
 
 from engine.diagnostics import Span
+from engine.records import record
 
 
 class _Marker:
@@ -37,7 +38,7 @@ ABSENT = _Marker("ABSENT")  # a keyword that was not given and has no default
 MISSING = _Marker("MISSING")  # "no default" in a catalog entry
 
 
-@dataclass(frozen=True)
+@record(frozen=True)
 class Output:
     """``CO("NAME")``: the name under which a macro command will store one of its outputs."""
 
@@ -45,7 +46,7 @@ class Output:
     span: Span | None = None
 
 
-@dataclass
+@record
 class Arg:
     """One keyword (or list item) as written: its value and where it was written."""
 
@@ -54,7 +55,7 @@ class Arg:
     value_span: Span | None = None
 
 
-@dataclass
+@record
 class StaticConcept:
     """A name bound to a concept by an earlier command; ``type_name`` None when unknown."""
 
@@ -63,14 +64,14 @@ class StaticConcept:
     origin: str | None = None  # e.g. "MODE_ITER_SIMULT at line 40", for messages
 
 
-@dataclass
+@record
 class StaticSeq:
     """A tuple or list literal, item by item (each with its own span)."""
 
     items: list[Arg]
 
 
-@dataclass
+@record
 class StaticFactor:
     """``_F(...)`` (or a dict literal): one occurrence of a factor keyword.
 

@@ -27,7 +27,7 @@ import cmath
 import dataclasses
 import math
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass, field
+from dataclasses import field
 from typing import Any
 
 import numpy as np
@@ -46,8 +46,8 @@ from engine.concepts import (
     NodalField,
 )
 from engine.diagnostics import DeckError
-from engine.function_ops import nappe_value, value_at
 from engine.functions_eval import FunctionDomainError
+from engine.records import record
 from engine.runtime import RunContext, TestOutcome
 from engine.store.views import read_back
 
@@ -58,7 +58,7 @@ ZERO_CALC = 1e-16  # below this |VALE_CALC|, ORDRE_GRANDEUR gives the scale of t
 TYPE_TESTS = ("SOMM_ABS", "SOMM", "MAX", "MIN")
 
 
-@dataclass
+@record
 class Extracted:
     """The value taken from a concept and a description of where it came from."""
 
@@ -73,7 +73,7 @@ class Extracted:
                         for key, value in self.where.items())
 
 
-@dataclass
+@record
 class Expectation:
     """One comparison to make: label, expected value(s), tolerance, criterion."""
 
@@ -84,7 +84,7 @@ class Expectation:
     keyword_path: str = ""  # e.g. "TEST_RESU / RESU[1] / VALE_CALC": where it is written
 
 
-@dataclass
+@record
 class Matching:
     """How to recognise an instant (or a frequency) among the stored ones."""
 
@@ -591,7 +591,7 @@ def _mean_over_interval(source: Any, occurrence: dict[str, Any], ctx: RunContext
     """(P(b) − P(a)) / (b − a), P the TRAPEZE primitive on the function's own abscissae
     read back with its INTERPOL and PROL (postpro.md C4): between two abscissae P is
     interpolated as the function is, which is not the exact integral."""
-    from engine.function_ops import integrate
+    from engine.function_ops import integrate, value_at
 
     a, b = (float(v) for v in occurrence["INTERVALLE"])
     if not isinstance(source, Function) or isinstance(source, ComplexFunction):
@@ -613,6 +613,8 @@ def _function_value(source: Function | Nappe, by_name: dict[str, float], ctx: Ru
                     path: str) -> float | complex:
     """A tabulated function or nappe read as the reference's Python layer reads it
     (engine.function_ops: 1e-6 relative tolerance at the tabulated points)."""
+    from engine.function_ops import nappe_value, value_at  # TEST_FONCTION only
+
     try:
         if isinstance(source, Nappe):
             value = nappe_value(source, by_name[source.parameter],

@@ -12,12 +12,13 @@ wrote.
 from __future__ import annotations
 
 import bisect
-from dataclasses import dataclass, field
+from dataclasses import field
 
 from engine.diagnostics import Span
+from engine.records import record
 
 
-@dataclass(frozen=True)
+@record(frozen=True)
 class TextEdit:
     """Replace ``text[start:end]`` by ``new``; ``origin`` is the old region ``new`` stands for."""
 
@@ -47,9 +48,10 @@ class LineIndex:
     def __init__(self, text: str):
         self.text = text
         self.starts = [0]
-        for position, char in enumerate(text):
-            if char == "\n":
-                self.starts.append(position + 1)
+        found = text.find("\n")
+        while found >= 0:
+            self.starts.append(found + 1)
+            found = text.find("\n", found + 1)
 
     def offset(self, line: int, col: int) -> int:
         line = min(max(line, 1), len(self.starts))
@@ -69,7 +71,7 @@ class LineIndex:
         return self.offset(span.line, span.col), self.offset(span.end_line, span.end_col)
 
 
-@dataclass
+@record
 class _Piece:
     new_start: int
     new_end: int
@@ -78,7 +80,7 @@ class _Piece:
     copied: bool
 
 
-@dataclass
+@record
 class OffsetMap:
     """Where each position of an edited text came from in the text before the edits."""
 
@@ -145,7 +147,7 @@ def apply_edits(text: str, edits: list[TextEdit]) -> tuple[str, OffsetMap]:
     return "".join(out), mapping
 
 
-@dataclass
+@record
 class EditChain:
     """The maps of successive passes, newest last: carries a region back to the original."""
 

@@ -21,9 +21,10 @@ the interpreter, which follows ``--python``.
 from __future__ import annotations
 
 import re
-from dataclasses import dataclass, field
+from dataclasses import field
 
 from engine.dialects.edits import OffsetMap, TextEdit, apply_edits
+from engine.records import record
 
 PYTHON2_ERA = "2001–2013 (all Python versions of the reference code)"
 PYTHON2_VALID = ("2001-01-01", "2013-12-31")
@@ -48,7 +49,7 @@ _NOT_A_PRINT_ARGUMENT = frozenset({"=", ".", ",", ")", "]", "}", ";", ":", "+=",
 _PY3_NAMES = {"xrange": "range", "unicode": "str", "long": "int"}
 
 
-@dataclass(frozen=True)
+@record(frozen=True)
 class Token:
     kind: str
     text: str
@@ -57,7 +58,7 @@ class Token:
     depth: int  # brackets open before the token
 
 
-@dataclass(frozen=True)
+@record(frozen=True)
 class TextRule:
     """A Python 2 construct rewritten by the pre-pass: data for docs/dialects.md and tests."""
 
@@ -110,7 +111,7 @@ TEXT_RULES: tuple[TextRule, ...] = (PRINT, EXCEPT, RAISE, OCTAL, NOT_EQUAL, BACK
                                     ESCAPES, NAMES)
 
 
-@dataclass
+@record
 class Prepass:
     """What the pre-pass did to one text."""
 

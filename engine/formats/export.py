@@ -15,17 +15,18 @@ may be checked for existence; result paths are not checked.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import field
 from pathlib import Path
 
 from engine.diagnostics import DeckError, Diagnostic, SourceText, Span
 from engine.formats.text import read_source, token_column
 from engine.inputs import SMALL_FILE_LIMIT
+from engine.records import record
 
 _MODES = {"D", "R", "DR", "RD", "DC", "RC", "DRC"}  # C: compressed, accepted and ignored
 
 
-@dataclass(frozen=True)
+@record(frozen=True)
 class ExportEntry:
     """One ``F`` (file) or ``R`` (directory) line."""
 
@@ -38,7 +39,7 @@ class ExportEntry:
     line: int
 
 
-@dataclass
+@record
 class ExportSpec:
     """What a launcher file asks for. ``units`` maps logical units to input files."""
 

@@ -17,7 +17,7 @@ from __future__ import annotations
 import re
 from array import array
 from collections.abc import Iterator
-from dataclasses import dataclass, field
+from dataclasses import field
 from pathlib import Path
 from typing import NoReturn
 
@@ -26,9 +26,10 @@ import numpy as np
 from engine.concepts import Mesh
 from engine.diagnostics import DeckError, Diagnostic, SourceText, Span
 from engine.formats.text import find_token_column, read_source, suggest, token_column
+from engine.records import record
 
 
-@dataclass(frozen=True)
+@record(frozen=True)
 class CellShape:
     """Node layout of a cell type: corner nodes first, then edge mid-nodes, then centres."""
 
@@ -92,7 +93,7 @@ def parse_mesh(source: SourceText, *, warnings: list[Diagnostic] | None = None) 
     return _MeshReader(source, warnings if warnings is not None else []).read()
 
 
-@dataclass
+@record
 class _Group:
     name: str
     line: int

@@ -26,6 +26,7 @@ from pathlib import Path
 from typing import Any
 
 from engine.diagnostics import DeckError, Diagnostic
+from engine.records import record
 from engine.runtime import RunContext
 from engine.syntax import ast
 
@@ -45,16 +46,20 @@ class _MeshState:
     groups_certain: bool = True
 
 
-def check_with_mesh(module: ast.Module, units: dict[int, Path]) -> list[Diagnostic]:
-    """The mesh diagnostics of a (modern, validated) deck; [] when no mesh can be read."""
-    return _MeshCheck(module, units).run()
+def check_with_mesh(module: ast.Module, units: dict[int, Path],
+                    mesh_cache: dict | None = None) -> list[Diagnostic]:
+    """The mesh diagnostics of a (modern, validated) deck; [] when no mesh can be read.
+    ``mesh_cache``: where the meshes read are kept for the run that follows."""
+    return _MeshCheck(module, units, mesh_cache).run()
 
 
 class _MeshCheck:
-    def __init__(self, module: ast.Module, units: dict[int, Path]):
+    def __init__(self, module: ast.Module, units: dict[int, Path],
+                 mesh_cache: dict | None = None):
         self.module = module
         self.ctx = RunContext(deck_path=Path(module.span.file if module.span else "<deck>"),
-                              units=dict(units))
+                              units=dict(units),
+                              options={} if mesh_cache is None else {"mesh_cache": mesh_cache})
         self.meshes: dict[str, _MeshState] = {}
         self.models: dict[str, str] = {}  # model name → mesh name
         self.literals: dict[str, Any] = {}
@@ -237,7 +242,7 @@ class _MeshCheck:
         return _UNKNOWN
 
 
-@dataclass(frozen=True)
+@record(frozen=True)
 class _Concept:
     """A name the deck passes (a concept, or a variable this pass does not know)."""
 

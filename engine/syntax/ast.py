@@ -8,12 +8,17 @@ rest as "not supported" at the node's span. Lark's concrete tree never leaves th
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import field
 
 from engine.diagnostics import Span
+from engine.records import record
+
+# Node classes share one __eq__ and __repr__ (engine.records): a dataclass would compile
+# both for each of the classes below.
+_node = record(kw_only=True)
 
 
-@dataclass(kw_only=True)
+@_node
 class Node:
     span: Span
 
@@ -21,17 +26,17 @@ class Node:
 # ----------------------------------------------------------------------------- expressions
 
 
-@dataclass(kw_only=True)
+@_node
 class Expr(Node):
     pass
 
 
-@dataclass(kw_only=True)
+@_node
 class Name(Expr):
     id: str
 
 
-@dataclass(kw_only=True)
+@_node
 class Constant(Expr):
     """int, float, complex, str, bytes, bool, None or Ellipsis.
 
@@ -42,33 +47,33 @@ class Constant(Expr):
     text: str = ""
 
 
-@dataclass(kw_only=True)
+@_node
 class FString(Expr):
     """An f-string; kept as raw text (the interpreter does not evaluate it)."""
 
     text: str
 
 
-@dataclass(kw_only=True)
+@_node
 class UnaryOp(Expr):
     op: str  # '-', '+', '~', 'not'
     operand: Expr
 
 
-@dataclass(kw_only=True)
+@_node
 class BinOp(Expr):
     op: str  # '+', '-', '*', '/', '//', '%', '**', '@', '<<', '>>', '&', '|', '^'
     left: Expr
     right: Expr
 
 
-@dataclass(kw_only=True)
+@_node
 class BoolOp(Expr):
     op: str  # 'and' | 'or'
     values: list[Expr]
 
 
-@dataclass(kw_only=True)
+@_node
 class Compare(Expr):
     """``a < b <= c``: ops[i] compares comparators[i-1] (or left) with comparators[i]."""
 
@@ -77,14 +82,14 @@ class Compare(Expr):
     comparators: list[Expr]
 
 
-@dataclass(kw_only=True)
+@_node
 class IfExp(Expr):
     test: Expr
     body: Expr
     orelse: Expr
 
 
-@dataclass(kw_only=True)
+@_node
 class Keyword(Node):
     """``name=value`` in a call; ``name`` is None for ``**value``."""
 
@@ -93,56 +98,56 @@ class Keyword(Node):
     name_span: Span | None = None
 
 
-@dataclass(kw_only=True)
+@_node
 class Starred(Expr):
     """``*value`` in a call, a literal or an assignment target; ``**`` in a dict uses DictItem."""
 
     value: Expr
 
 
-@dataclass(kw_only=True)
+@_node
 class Call(Expr):
     func: Expr
     args: list[Expr] = field(default_factory=list)
     keywords: list[Keyword] = field(default_factory=list)
 
 
-@dataclass(kw_only=True)
+@_node
 class Attribute(Expr):
     value: Expr
     attr: str
 
 
-@dataclass(kw_only=True)
+@_node
 class Slice(Expr):
     lower: Expr | None = None
     upper: Expr | None = None
     step: Expr | None = None
 
 
-@dataclass(kw_only=True)
+@_node
 class Subscript(Expr):
     value: Expr
     index: Expr  # a Slice, a Tuple of indices/slices, or any expression
 
 
-@dataclass(kw_only=True)
+@_node
 class Tuple(Expr):
     elts: list[Expr]
     parenthesized: bool = True
 
 
-@dataclass(kw_only=True)
+@_node
 class List(Expr):
     elts: list[Expr]
 
 
-@dataclass(kw_only=True)
+@_node
 class Set(Expr):
     elts: list[Expr]
 
 
-@dataclass(kw_only=True)
+@_node
 class DictItem(Node):
     """``key: value``; ``key`` is None for ``**value``."""
 
@@ -150,12 +155,12 @@ class DictItem(Node):
     value: Expr
 
 
-@dataclass(kw_only=True)
+@_node
 class Dict(Expr):
     items: list[DictItem]
 
 
-@dataclass(kw_only=True)
+@_node
 class Comprehension(Node):
     """One ``for target in iter if cond...`` clause."""
 
@@ -165,38 +170,38 @@ class Comprehension(Node):
     is_async: bool = False
 
 
-@dataclass(kw_only=True)
+@_node
 class ListComp(Expr):
     elt: Expr
     generators: list[Comprehension]
 
 
-@dataclass(kw_only=True)
+@_node
 class SetComp(Expr):
     elt: Expr
     generators: list[Comprehension]
 
 
-@dataclass(kw_only=True)
+@_node
 class GeneratorExp(Expr):
     elt: Expr
     generators: list[Comprehension]
 
 
-@dataclass(kw_only=True)
+@_node
 class DictComp(Expr):
     key: Expr
     value: Expr
     generators: list[Comprehension]
 
 
-@dataclass(kw_only=True)
+@_node
 class Lambda(Expr):
     params: Parameters
     body: Expr
 
 
-@dataclass(kw_only=True)
+@_node
 class NamedExpr(Expr):
     """``target := value``."""
 
@@ -204,13 +209,13 @@ class NamedExpr(Expr):
     value: Expr
 
 
-@dataclass(kw_only=True)
+@_node
 class Yield(Expr):
     value: Expr | None = None
     is_from: bool = False
 
 
-@dataclass(kw_only=True)
+@_node
 class Await(Expr):
     value: Expr
 
@@ -218,7 +223,7 @@ class Await(Expr):
 # ----------------------------------------------------------------------------- parameters
 
 
-@dataclass(kw_only=True)
+@_node
 class Param(Node):
     name: str
     default: Expr | None = None
@@ -226,7 +231,7 @@ class Param(Node):
     kind: str = "normal"  # 'normal' | 'posonly' | 'kwonly' | 'varargs' (*a) | 'varkw' (**k)
 
 
-@dataclass(kw_only=True)
+@_node
 class Parameters(Node):
     params: list[Param] = field(default_factory=list)
 
@@ -234,17 +239,17 @@ class Parameters(Node):
 # ----------------------------------------------------------------------------- statements
 
 
-@dataclass(kw_only=True)
+@_node
 class Stmt(Node):
     pass
 
 
-@dataclass(kw_only=True)
+@_node
 class ExprStmt(Stmt):
     value: Expr
 
 
-@dataclass(kw_only=True)
+@_node
 class Assign(Stmt):
     """``a = b = value``: one target per ``=``; a target may be a Tuple/List to unpack."""
 
@@ -252,82 +257,82 @@ class Assign(Stmt):
     value: Expr
 
 
-@dataclass(kw_only=True)
+@_node
 class AugAssign(Stmt):
     target: Expr
     op: str  # '+', '-', ... (without the '=')
     value: Expr
 
 
-@dataclass(kw_only=True)
+@_node
 class AnnAssign(Stmt):
     target: Expr
     annotation: Expr
     value: Expr | None = None
 
 
-@dataclass(kw_only=True)
+@_node
 class Pass(Stmt):
     pass
 
 
-@dataclass(kw_only=True)
+@_node
 class Break(Stmt):
     pass
 
 
-@dataclass(kw_only=True)
+@_node
 class Continue(Stmt):
     pass
 
 
-@dataclass(kw_only=True)
+@_node
 class Return(Stmt):
     value: Expr | None = None
 
 
-@dataclass(kw_only=True)
+@_node
 class Delete(Stmt):
     targets: list[Expr]
 
 
-@dataclass(kw_only=True)
+@_node
 class Global(Stmt):
     names: list[str]
     nonlocal_: bool = False
 
 
-@dataclass(kw_only=True)
+@_node
 class Raise(Stmt):
     exc: Expr | None = None
     cause: Expr | None = None
 
 
-@dataclass(kw_only=True)
+@_node
 class Assert(Stmt):
     test: Expr
     msg: Expr | None = None
 
 
-@dataclass(kw_only=True)
+@_node
 class Alias(Node):
     name: str  # dotted name, e.g. 'os.path'; '*' for a star import
     asname: str | None = None
 
 
-@dataclass(kw_only=True)
+@_node
 class Import(Stmt):
     names: list[Alias]
 
 
-@dataclass(kw_only=True)
+@_node
 class ImportFrom(Stmt):
     module: str  # may be '' for 'from . import x'
     names: list[Alias]
     level: int = 0  # number of leading dots
 
 
-@dataclass(kw_only=True)
+@_node
 class If(Stmt):
     """``elif`` chains are nested Ifs in ``orelse``."""
 
@@ -336,7 +341,7 @@ class If(Stmt):
     orelse: list[Stmt] = field(default_factory=list)
 
 
-@dataclass(kw_only=True)
+@_node
 class For(Stmt):
     target: Expr
     iter: Expr
@@ -345,34 +350,34 @@ class For(Stmt):
     is_async: bool = False
 
 
-@dataclass(kw_only=True)
+@_node
 class While(Stmt):
     test: Expr
     body: list[Stmt]
     orelse: list[Stmt] = field(default_factory=list)
 
 
-@dataclass(kw_only=True)
+@_node
 class WithItem(Node):
     context: Expr
     target: Expr | None = None
 
 
-@dataclass(kw_only=True)
+@_node
 class With(Stmt):
     items: list[WithItem]
     body: list[Stmt]
     is_async: bool = False
 
 
-@dataclass(kw_only=True)
+@_node
 class ExceptHandler(Node):
     type: Expr | None = None
     name: str | None = None
     body: list[Stmt] = field(default_factory=list)
 
 
-@dataclass(kw_only=True)
+@_node
 class Try(Stmt):
     body: list[Stmt]
     handlers: list[ExceptHandler] = field(default_factory=list)
@@ -380,7 +385,7 @@ class Try(Stmt):
     finalbody: list[Stmt] = field(default_factory=list)
 
 
-@dataclass(kw_only=True)
+@_node
 class FunctionDef(Stmt):
     name: str
     params: Parameters
@@ -390,7 +395,7 @@ class FunctionDef(Stmt):
     is_async: bool = False
 
 
-@dataclass(kw_only=True)
+@_node
 class ClassDef(Stmt):
     name: str
     bases: list[Expr] = field(default_factory=list)
@@ -399,7 +404,7 @@ class ClassDef(Stmt):
     decorators: list[Expr] = field(default_factory=list)
 
 
-@dataclass(kw_only=True)
+@_node
 class Match(Stmt):
     """``match`` statement: parsed as opaque (rare in decks); the interpreter rejects it."""
 
@@ -407,18 +412,32 @@ class Match(Stmt):
     text: str = ""
 
 
-@dataclass(kw_only=True)
+@_node
 class Module(Node):
     body: list[Stmt]
     source: str = ""  # the decoded text, for diagnostics and rewriting
     encoding: str = "utf-8"
 
 
+# Field types that never hold a node: a walk does not look into them.
+_LEAF_TYPES = frozenset({"Span", "Span | None", "str", "str | None", "bool", "int",
+                         "list[str]"})
+_CHILD_FIELDS: dict[type, tuple[str, ...]] = {}
+
+
+def _child_fields(kind: type) -> tuple[str, ...]:
+    """The fields of a node class that may hold nodes (or lists of nodes), in order."""
+    fields = _CHILD_FIELDS.get(kind)
+    if fields is None:
+        fields = tuple(name for name, spec in kind.__dataclass_fields__.items()
+                       if name != "span" and spec.type not in _LEAF_TYPES)
+        _CHILD_FIELDS[kind] = fields
+    return fields
+
+
 def iter_child_nodes(node: Node):
     """Yield the direct children of ``node`` (fields that are nodes or lists of nodes)."""
-    for name in node.__dataclass_fields__:
-        if name == "span":
-            continue
+    for name in _child_fields(type(node)):
         value = getattr(node, name)
         if isinstance(value, Node):
             yield value
@@ -429,9 +448,26 @@ def iter_child_nodes(node: Node):
 
 
 def walk(node: Node):
-    """Yield ``node`` and all its descendants, depth first, in source order."""
+    """Yield ``node`` and all its descendants, depth first, in source order.
+
+    The decks' passes walk the tree many times (dialect rules, validation): the loop
+    is written out, not built on ``iter_child_nodes``, for speed; the order is the same.
+    """
     stack = [node]
+    pop, extend = stack.pop, stack.extend
+    fields_of = _CHILD_FIELDS
     while stack:
-        current = stack.pop()
+        current = pop()
         yield current
-        stack.extend(reversed(list(iter_child_nodes(current))))
+        kind = type(current)
+        fields = fields_of.get(kind) or _child_fields(kind)
+        children: list[Node] = []
+        for name in fields:
+            value = getattr(current, name)
+            if isinstance(value, Node):
+                children.append(value)
+            elif isinstance(value, list):
+                children += [item for item in value if isinstance(item, Node)]
+        if children:
+            children.reverse()
+            extend(children)
