@@ -32,8 +32,12 @@ ENDS = AFFE_CHAR_MECA(MODELE=MODEL, DDL_IMPO=_F(GROUP_NO=('A', 'B'), LIAISON='EN
 ASSEMBLAGE(MODELE=MODEL, CHAM_MATER=MATER, CARA_ELEM=CARA, CHARGE=ENDS, NUME_DDL=CO('NUM'),
            MATR_ASSE=(_F(MATRICE=CO('K'), OPTION='RIGI_MECA'),
                       _F(MATRICE=CO('M'), OPTION='MASS_MECA')))
+# SEUIL: the a-posteriori residual of a low mode of this stiff tube, computed in
+# floating point, cannot fall below about eps*|K||phi|/|K phi| (5e-6 at 10^4 dofs; one
+# more inverse iteration with Rayleigh-Ritz does not lower it): the default 1e-6 stops.
 MODES = MODE_ITER_SIMULT(MATR_RIGI=K, MATR_MASS=M,
-                         CALC_FREQ=_F(OPTION='PLUS_PETITE', NMAX_FREQ=20))
+                         CALC_FREQ=_F(OPTION='PLUS_PETITE', NMAX_FREQ=20),
+                         VERI_MODE=_F(SEUIL=1.E-4))
 FIN()
 """
 

@@ -3,11 +3,13 @@
 Run: ``python bench/seed_deck_bench.py [runs]``. Each run is ``ressort run
 decks/sdnd111a.export`` in a new process (two 200 000-step transients, 18 comparisons).
 
-- warm: the usual case (after ``make``, or after any first run): Python's bytecode,
-  numba's compiled time loop and Lark's grammar analysis are cached on disk;
+- warm: the usual case (after ``make``): Python's bytecode, the ahead-of-time compiled
+  time loop (numba's cache after a plain ``pip install``) and Lark's grammar analysis
+  are on disk;
 - cold: the first run after a plain ``pip install`` (no ``make``): numba's cache and
-  the grammar cache are pointed at empty folders, so this run compiles the time loop
-  and analyses the grammar, as a fresh install's first run does.
+  the grammar cache are pointed at empty folders and the ahead-of-time kernels are
+  switched off (``RESSORT_AOT=0``: such an install has not built them), so this run
+  compiles the time loop and analyses the grammar, as a fresh install's first run does.
 
 Python writes no bytecode cache when ``PYTHONDONTWRITEBYTECODE`` is set (some sandboxes
 set it); the runs here unset it, as a user's Python has it, so that modules are compiled
@@ -52,7 +54,8 @@ def main(argv: list[str]) -> int:
         out = Path(folder)
         one_run(out, env)  # bytecode and caches in place
         warm = [one_run(out, env) for _ in range(runs)]
-        cold_env = {**env, "NUMBA_CACHE_DIR": str(out / "numba-cache"),
+        # no ahead-of-time module either: a plain pip install has none
+        cold_env = {**env, "NUMBA_CACHE_DIR": str(out / "numba-cache"), "RESSORT_AOT": "0",
                     "XDG_CACHE_HOME": str(out / "user-cache")}
         # the case's 60 s limit is for its computation; a first compilation on a loaded
         # machine can take longer

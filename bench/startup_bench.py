@@ -5,7 +5,8 @@ fresh processes, taken interleaved (a busy moment of the machine hits every figu
 
 - the whole run: ``ressort run decks/sdnd111a.export`` as ``engine.cli.main`` runs it,
   wall and CPU (user + system) of the process;
-- the floor: a process that only imports the libraries such a run needs (``FLOOR``);
+- the floor: a process that only imports the libraries such a run needs (``LIBRARIES``,
+  and numba when the run imports it: no ahead-of-time kernels);
   "ours" is the whole run's CPU minus the floor's;
 - our imports: after the floor, the CPU time of importing the ``engine`` modules the
   run imported, in the same order (``engine.numerics`` apart: the time loop's modules,
@@ -33,7 +34,7 @@ SEED = ROOT / "decks" / "sdnd111a.export"
 
 _TWICE = r"""
 import os, sys, tempfile, time
-import numpy, scipy.linalg, scipy.sparse, scipy.sparse.linalg, h5py, lark, numba  # FLOOR
+import numpy, scipy.linalg, scipy.sparse, scipy.sparse.linalg, h5py, lark  # LIBRARIES
 import engine.cli as cli
 out = tempfile.mkdtemp()
 argv = ['run', sys.argv[1], '--quiet', '--out', out]
@@ -55,13 +56,12 @@ import engine.cli as cli
 with contextlib.redirect_stdout(io.StringIO()):
     status = cli.main(['run', sys.argv[1], '--quiet', '--out', tempfile.mkdtemp()])
 assert status == 0, status
-print(" ".join(m for m in sys.modules if m.split(".")[0] == "engine"))
+print(" ".join(m for m in sys.modules if m.split(".")[0] == "engine" or m == "numba"))
 """
 
-# the libraries a run of the seed needs whatever we do (numba: until the time loop is
-# compiled ahead of time)
-FLOOR = ("numpy", "scipy.linalg", "scipy.sparse", "scipy.sparse.linalg", "h5py", "lark",
-         "numba")
+# the libraries a run of the seed needs whatever we do; numba only when the run imports
+# it (no ahead-of-time kernels, see engine/numerics/aot_build.py)
+LIBRARIES = ("numpy", "scipy.linalg", "scipy.sparse", "scipy.sparse.linalg", "h5py", "lark")
 
 _IMPORT_OURS = r"""
 import importlib, sys, time
@@ -103,7 +103,9 @@ def main(argv: list[str]) -> int:
     runs = int(argv[0]) if argv else 5
     env = {k: v for k, v in os.environ.items() if k != "PYTHONDONTWRITEBYTECODE"}
     once = [sys.executable, "-c", _RUN_ONCE, str(SEED)]
-    ours = _child_cpu(once, env)[2].split()  # bytecode and caches in place, our modules
+    imported = _child_cpu(once, env)[2].split()  # bytecode and caches in place
+    ours = [m for m in imported if m.split(".")[0] == "engine"]
+    FLOOR = LIBRARIES + (("numba",) if "numba" in imported else ())
     floor = [sys.executable, "-c", f"import {', '.join(FLOOR)}"]
     rows: dict[str, list[tuple[float, float]]] = {"run": [], "floor": [], "second": [],
                                                    "imports": [], "first": []}
@@ -132,8 +134,10 @@ def main(argv: list[str]) -> int:
           "included)")
     print(f"    a first run in a process (the floor and engine.cli imported) costs "
           f"{median['first'][1] - median['second'][1]:.3f} s CPU more than the second: "
-          "importing the rest of ours, numba's first call of the cached time loop, "
-          "Lark's grammar, first calls into scipy and h5py")
+          "importing the rest of ours, "
+          + ("numba's first call of the cached time loop, " if "numba" in FLOOR
+             else "loading the ahead-of-time kernels, ")
+          + "Lark's grammar, first calls into scipy and h5py")
     return 0
 
 
