@@ -45,20 +45,10 @@ def run(data, q0, v0, extra):
     def accelerations(q, v, a, fext, states, iterate):
         """One evaluation, or the added-mass fixed point from ``a``: (a, trial, outs)."""
         nonlocal evaluations
-        for _ in range(nmax_iter if iterate else 1):
-            a_new, trial, outs = model.evaluate(q, v, a, fext, states)
-            evaluations += 1
-            change = size = 0.0
-            for j in range(n):
-                diff = a_new[j] - a[j]
-                change += diff * diff
-                size += a_new[j] * a_new[j]
-            if not math.isfinite(size):
-                raise ArithmeticError("non-finite state")
-            a = a_new
-            if not iterate or change <= resi_rela * size:
-                return a, trial, outs
-        raise ArithmeticError("fixed point diverged")
+        a, trial, outs, count = model.settle(q, v, a, fext, states, iterate, nmax_iter,
+                                             resi_rela)
+        evaluations += count
+        return a, trial, outs
 
     t = data.t0
     q, v, vp = list(q0), list(v0), list(v0)

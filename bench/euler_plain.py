@@ -10,8 +10,6 @@ interpreted twin of the kernel.
 
 from __future__ import annotations
 
-import math
-
 from plain_forces import Model
 
 
@@ -33,22 +31,8 @@ def run(data, q0, v0, extra=None):
             q[j] = q[j] + dt * v[j]
         t = t0 + step * dt
         fext = model.forces(t)
-        for _ in range(data.nmax_iter if fluid else 1):
-            a_new, trial, outs = model.evaluate(q, v, a, fext, states)
-            change = size = 0.0
-            for j in range(n):
-                diff = a_new[j] - a[j]
-                change += diff * diff
-                size += a_new[j] * a_new[j]
-            if not math.isfinite(size):
-                raise ArithmeticError(f"non-finite state at t = {t}")
-            a = a_new
-            if fluid and change <= data.resi_rela * size:
-                break
-        else:
-            if fluid:
-                raise ArithmeticError(f"fixed point diverged at t = {t}")
-        states = trial
+        a, states, outs, _ = model.settle(q, v, a, fext, states, fluid, data.nmax_iter,
+                                          data.resi_rela)
         if step % every == 0 or step == n_steps:
             archive.append((t, step, list(q), list(v), list(a), outs))
     return q, v, a, archive

@@ -286,6 +286,25 @@ class Model:
                  for j in range(self.n)]
         return a_new, new_states, outs
 
+    def settle(self, q, v, a, fext, states, iterate, nmax_iter, resi_rela):
+        """One evaluation, or (``iterate``: a fluid film) the added-mass fixed point from
+        ``a`` with its sums-of-squares test: (a, new states, archive rows, evaluations).
+        A non-finite state or a fixed point that does not converge raises
+        ArithmeticError."""
+        for count in range(1, (nmax_iter if iterate else 1) + 1):
+            a_new, trial, outs = self.evaluate(q, v, a, fext, states)
+            change = size = 0.0
+            for j in range(self.n):
+                diff = a_new[j] - a[j]
+                change += diff * diff
+                size += a_new[j] * a_new[j]
+            if not math.isfinite(size):
+                raise ArithmeticError("non-finite state")
+            a = a_new
+            if not iterate or change <= resi_rela * size:
+                return a, trial, outs, count
+        raise ArithmeticError("fixed point diverged")
+
     def initial_states(self, q=None, v=None):
         """Outside the boundary layer, not sticking, anchors at the relative positions of
         the initial (q, v). Without them, the anchors are taken at the first evaluation
