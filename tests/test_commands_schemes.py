@@ -262,3 +262,22 @@ TRAN = DYNA_TRAN_MODAL(MATR_MASS=MGEN, MATR_RIGI=KGEN,
         t = f["concepts/TRAN/INST"][:]
         assert f["concepts/TRAN"].attrs["scheme"] == "NEWMARK"
     assert len(t) == 501 and t[-1] == pytest.approx(0.5)
+
+
+def test_recu_fonction_ptem_reads_each_archived_step(tmp_path: Path) -> None:
+    """NOM_CHAM='PTEM' on a variable-step result: the step that led to each archived
+    instant, i.e. the difference of consecutive instants (every step archived), not the
+    initial PAS."""
+    body = transient("RUNGE_KUTTA_54", "PAS=1.E-3", ", TOLERANCE=1.E-6") + """
+STEPS = RECU_FONCTION(RESU_GENE=TRAN, NOM_CHAM='PTEM')
+"""
+    path = deck(tmp_path, body, name="ptem")
+    result = run(path)
+    assert result.status == "ok", errors_of(result)
+    with h5py.File(path.with_suffix(".h5"), "r") as f:
+        t = f["concepts/TRAN"]["INST"][:]
+        steps = f["concepts/STEPS"]
+        x, y = steps["abscissae"][:], steps["ordinates"][:]
+    assert np.array_equal(x, t)
+    assert len(set(np.round(y[1:], 12))) > 3  # the steps vary
+    assert y[1:] == pytest.approx(np.diff(t), rel=1e-9)

@@ -191,6 +191,16 @@ def _transient(args: dict[str, Any], ctx: RunContext) -> Any:
     return source
 
 
+def _archived_steps(result: Any, count: int) -> np.ndarray:
+    """The step that led to each archived instant: the ``PAS`` column a transient
+    streams (variable with the adaptive and RUNGE_KUTTA schemes), or the constant
+    step of a result held in memory without it."""
+    try:
+        return np.asarray(result.column("PAS"), dtype=np.float64)
+    except KeyError:
+        return np.full(count, float(result.step))
+
+
 def _component_dof(numbering: Any, args: dict[str, Any], ctx: RunContext, path: str,
                    where: str = "") -> int:
     """The dof of NOEUD/GROUP_NO + NOM_CMP in ``numbering`` (E-RECU-CMP when absent)."""
@@ -232,8 +242,7 @@ def _from_generalized(args: dict[str, Any], ctx: RunContext) -> Function:
     orders = np.asarray(result.column("ORDRE"))
     rows, wanted = select_rows(instants, orders, args, ctx, path)
     if field == "PTEM":
-        steps = np.full(instants.size, float(result.step))
-        values = steps[:, None]
+        values = _archived_steps(result, instants.size)[:, None]
         weights = np.ones(1)
     else:
         values = None
