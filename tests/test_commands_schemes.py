@@ -281,3 +281,34 @@ STEPS = RECU_FONCTION(RESU_GENE=TRAN, NOM_CHAM='PTEM')
     assert np.array_equal(x, t)
     assert len(set(np.round(y[1:], 12))) > 3  # the steps vary
     assert y[1:] == pytest.approx(np.diff(t), rel=1e-9)
+
+
+def test_recu_fonction_ptem_interpolates_on_the_first_n_minus_2_instants(tmp_path: Path
+                                                                        ) -> None:
+    """The reference's quirk (postpro.md §2.1): with INTERP_NUME='LIN', PTEM is
+    interpolated on the archive without its last two instants, so an instant between
+    them is outside the range, while DEPL there interpolates."""
+    first = transient("RUNGE_KUTTA_54", "PAS=1.E-3", ", TOLERANCE=1.E-6")
+    path = deck(tmp_path, first, name="probe")
+    assert run(path).status == "ok"
+    with h5py.File(path.with_suffix(".h5"), "r") as f:
+        t, dt = f["concepts/TRAN"]["INST"][:], f["concepts/TRAN"]["PAS"][:]
+    inside = 0.5 * float(t[3] + t[4])
+    late = 0.5 * float(t[-2] + t[-1])
+    body = first + f"""
+STEPS = RECU_FONCTION(RESU_GENE=TRAN, NOM_CHAM='PTEM', INST={inside!r}, INTERP_NUME='LIN')
+LATE = RECU_FONCTION(RESU_GENE=TRAN, NOM_CHAM='DEPL', NUME_CMP_GENE=1, INST={late!r},
+                     INTERP_NUME='LIN')
+"""
+    path = deck(tmp_path, body, name="inside")
+    assert run(path).status == "ok"
+    with h5py.File(path.with_suffix(".h5"), "r") as f:
+        value = float(f["concepts/STEPS"]["ordinates"][0])
+    assert value == pytest.approx(0.5 * (dt[3] + dt[4]), rel=1e-12)
+    body = first + f"""
+STEPS = RECU_FONCTION(RESU_GENE=TRAN, NOM_CHAM='PTEM', INST={late!r}, INTERP_NUME='LIN')
+"""
+    path = deck(tmp_path, body, name="late")
+    result = run(path)
+    (error,) = errors_of(result)
+    assert error.code == "E-RECU-INST" and "outside" in error.message

@@ -266,7 +266,11 @@ def _from_generalized(args: dict[str, Any], ctx: RunContext) -> Function:
     series = values @ weights
     if wanted is not None:
         x = wanted
-        y = interpolate_rows(instants, series, wanted, str(args.get("CRITERE", "RELATIF")),
+        # the reference's quirk (postpro.md §2.1): PTEM interpolates on the first N−2
+        # archived instants only; beyond them the instant is outside the range
+        kept = max(instants.size - 2, 1) if field == "PTEM" else instants.size
+        y = interpolate_rows(instants[:kept], series[:kept], wanted,
+                             str(args.get("CRITERE", "RELATIF")),
                              float(args.get("PRECISION", 1e-6)), ctx, path)
     else:
         x, y = instants[rows], series[rows]
