@@ -10,25 +10,32 @@ the plain-Python twin when ``interpreted=True`` or when the environment has
 
 from __future__ import annotations
 
+import importlib
 import types
 
 from ._jit import interpreted_by_environment, interpreted_module, is_compiled
 
 
-def kernels(interpreted: bool | None = None) -> types.ModuleType:
-    """The module holding ``advance``: compiled unless ``interpreted`` (or the env)."""
+def kernel_module(name: str, interpreted: bool | None = None) -> types.ModuleType:
+    """The kernel module ``engine.numerics.<name>`` (``reference``, ``schemes.newmark``,
+    ...) as it runs: its plain-Python twin when ``interpreted`` (or the env), else the
+    ahead-of-time build when there is one for these sources, else numba's JIT."""
     if interpreted is None:
         interpreted = interpreted_by_environment()
     if interpreted:
-        return interpreted_module("reference")
+        return interpreted_module(name)
     from ._aot import entry_kernels
 
-    ahead_of_time = entry_kernels("reference")
+    ahead_of_time = entry_kernels(name)
     if ahead_of_time is not None:
         return ahead_of_time
-    from . import reference
+    return importlib.import_module(f"engine.numerics.{name}")
 
-    return reference
+
+def kernels(interpreted: bool | None = None) -> types.ModuleType:
+    """The module holding EULER's ``advance``: compiled unless ``interpreted`` (or the
+    env)."""
+    return kernel_module("reference", interpreted)
 
 
 def compiled_available() -> bool:

@@ -11,7 +11,6 @@ those of ``numerics/driver.py``.
 
 from __future__ import annotations
 
-import importlib
 import time
 import types
 from dataclasses import dataclass
@@ -19,10 +18,10 @@ from dataclasses import dataclass
 import numpy as np
 
 from .. import layout as L
-from .._aot import entry_kernels
-from .._jit import interpreted_by_environment, interpreted_module, is_compiled
+from .._jit import is_compiled
 from ..driver import ArchiveChunk, ChunkCallback, raise_for_status
 from ..errors import StepTooSmall
+from ..kernel import kernel_module
 from ..problem import TransientProblem, initial_state, pack
 from . import codes as S
 from .setup import SchemeSettings, prepare
@@ -54,15 +53,7 @@ class SchemeSummary:
 def scheme_module(scheme: str, interpreted: bool | None = None) -> types.ModuleType:
     """The kernel module of ``scheme``: compiled (ahead of time when built, see
     ``_aot.py``, else by numba's JIT), or its plain-Python twin."""
-    name = MODULES[scheme]
-    if interpreted is None:
-        interpreted = interpreted_by_environment()
-    if interpreted:
-        return interpreted_module(f"schemes.{name}")
-    ahead_of_time = entry_kernels(f"schemes.{name}")
-    if ahead_of_time is not None:
-        return ahead_of_time
-    return importlib.import_module(f"engine.numerics.schemes.{name}")
+    return kernel_module(f"schemes.{MODULES[scheme]}", interpreted)
 
 
 def expected_rows(problem: TransientProblem, settings: SchemeSettings,
