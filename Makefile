@@ -14,13 +14,13 @@ $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
 	$(BIN)/python -m pip install --quiet --upgrade pip
 	$(BIN)/python -m pip install --quiet -e '.[test,cluster]'
-	$(BIN)/python -m engine.numerics.kernel
-	$(BIN)/python -m engine.numerics.schemes.driver
+	$(BIN)/python -m ressort.numerics.kernel
+	$(BIN)/python -m ressort.numerics.schemes.driver
 	touch $(STAMP)
 
 # ahead-of-time kernels after the warm-ups (says so and leaves the JIT when it cannot)
 $(AOT): $(STAMP) $(NUMERICS)
-	$(BIN)/python -m engine.numerics.aot_build
+	$(BIN)/python -m ressort.numerics.aot_build
 	touch $(AOT)
 
 run: $(AOT)

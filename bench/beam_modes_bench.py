@@ -63,7 +63,7 @@ def run_size(dofs: int, folder: Path) -> None:
             "print(p.stdout); print(resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss, "
             "file=sys.stderr); sys.exit(p.returncode)")
     started = time.perf_counter()
-    done = subprocess.run([sys.executable, "-c", code, sys.executable, "-m", "engine", "run",
+    done = subprocess.run([sys.executable, "-c", code, sys.executable, "-m", "ressort", "run",
                            str(comm), "--mesh", str(mail), "--out", str(folder), "--json"],
                           capture_output=True, text=True)
     wall = time.perf_counter() - started

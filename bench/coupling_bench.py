@@ -17,10 +17,10 @@ import time
 
 import numpy as np
 
-from engine.numerics import driver
-from engine.numerics import layout as L
-from engine.numerics.cases import chain_problem
-from engine.numerics.problem import TransientProblem, pack
+from ressort.numerics import driver
+from ressort.numerics import layout as L
+from ressort.numerics.cases import chain_problem
+from ressort.numerics.problem import TransientProblem, pack
 
 
 def _problem(modes: int, steps: int, full: bool) -> TransientProblem:

@@ -28,10 +28,10 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 import euler_plain  # noqa: E402
 
-from engine.numerics.cases import chain_problem, seed_problem  # noqa: E402
-from engine.numerics.driver import run_transient  # noqa: E402
-from engine.numerics.kernel import compiled_available  # noqa: E402
-from engine.numerics.problem import initial_state, pack  # noqa: E402
+from ressort.numerics.cases import chain_problem, seed_problem  # noqa: E402
+from ressort.numerics.driver import run_transient  # noqa: E402
+from ressort.numerics.kernel import compiled_available  # noqa: E402
+from ressort.numerics.problem import initial_state, pack  # noqa: E402
 
 HERE = Path(__file__).resolve().parent
 C_TARGET = 2.0  # kernel at most 2x the C loop (issue 12)

@@ -13,7 +13,7 @@ import gc
 import sys
 import time
 
-from engine.syntax.parser import parse
+from ressort.syntax.parser import parse
 
 _HEADER = """\
 # -*- coding: utf-8 -*-

@@ -13,7 +13,7 @@ import time
 
 import numpy as np
 
-from engine.numerics import wear
+from ressort.numerics import wear
 
 
 def main(samples: int = 1_000_000) -> None:

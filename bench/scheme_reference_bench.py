@@ -54,7 +54,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 import scheme_references as R  # noqa: E402
 
-from engine.numerics.kernel import compiled_available  # noqa: E402
+from ressort.numerics.kernel import compiled_available  # noqa: E402
 
 C_TARGET = 2.0  # kernel at most 2× the C loop (issue 12)
 SPAN_STEPS = 200_000  # the longest run: 2 s of 1e-5 s steps, the seed deck's span

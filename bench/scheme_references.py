@@ -37,16 +37,16 @@ import euler_plain  # noqa: E402
 import newmark_plain  # noqa: E402
 import runge_kutta_plain  # noqa: E402
 
-from engine.numerics.cases import chain_modes, chain_problem, seed_problem  # noqa: E402
-from engine.numerics.driver import run_transient  # noqa: E402
-from engine.numerics.problem import TransientProblem, initial_state, pack  # noqa: E402
-from engine.numerics.schemes.driver import run_scheme  # noqa: E402
-from engine.numerics.schemes.setup import (  # noqa: E402
+from ressort.numerics.cases import chain_modes, chain_problem, seed_problem  # noqa: E402
+from ressort.numerics.driver import run_transient  # noqa: E402
+from ressort.numerics.problem import TransientProblem, initial_state, pack  # noqa: E402
+from ressort.numerics.schemes.driver import run_scheme  # noqa: E402
+from ressort.numerics.schemes.setup import (  # noqa: E402
     SchemeSettings,
     diagonal_terms,
     prepare,
 )
-from engine.numerics.timestep import problem_limit_period  # noqa: E402
+from ressort.numerics.timestep import problem_limit_period  # noqa: E402
 
 CAPACITY = 4096  # archive rows, as the drivers' default chunk
 N_COUNTS = 4  # forces.h: accepted steps, rejected attempts, evaluations, archived rows

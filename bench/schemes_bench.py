@@ -20,11 +20,11 @@ import time
 
 import numpy as np
 
-from engine.numerics.cases import chain_problem, seed_problem
-from engine.numerics.driver import run_transient
-from engine.numerics.schemes.driver import run_scheme
-from engine.numerics.schemes.setup import SchemeSettings
-from engine.numerics.timestep import problem_limit_period
+from ressort.numerics.cases import chain_problem, seed_problem
+from ressort.numerics.driver import run_transient
+from ressort.numerics.schemes.driver import run_scheme
+from ressort.numerics.schemes.setup import SchemeSettings
+from ressort.numerics.timestep import problem_limit_period
 
 MIN_SECONDS = 0.25
 SEED_MAX_STEPS = 200_000  # the seed deck's 2 s at PAS = 1e-5 s

@@ -37,7 +37,7 @@ def one_run(out: Path, env: dict[str, str], *extra: str) -> tuple[float, float]:
     before = resource.getrusage(resource.RUSAGE_CHILDREN)
     started = time.perf_counter()
     completed = subprocess.run(
-        [sys.executable, "-m", "engine", "run", str(ROOT / "decks" / "sdnd111a.export"),
+        [sys.executable, "-m", "ressort", "run", str(ROOT / "decks" / "sdnd111a.export"),
          "--quiet", "--out", str(out), *extra], capture_output=True, text=True, env=env)
     wall = time.perf_counter() - started
     after = resource.getrusage(resource.RUSAGE_CHILDREN)

@@ -3,13 +3,13 @@
 Run: ``python bench/startup_bench.py [runs]``. Each figure is a median of ``runs``
 fresh processes, taken interleaved (a busy moment of the machine hits every figure):
 
-- the whole run: ``ressort run decks/sdnd111a.export`` as ``engine.cli.main`` runs it,
+- the whole run: ``ressort run decks/sdnd111a.export`` as ``ressort.cli.main.main`` runs it,
   wall and CPU (user + system) of the process;
 - the floor: a process that only imports the libraries such a run needs (``LIBRARIES``,
   and numba when the run imports it: no ahead-of-time kernels);
   "ours" is the whole run's CPU minus the floor's;
 - our imports: after the floor, the CPU time of importing the ``engine`` modules the
-  run imported, in the same order (``engine.numerics`` apart: the time loop's modules,
+  run imported, in the same order (``ressort.numerics`` apart: the time loop's modules,
   numba's decorators included);
 - the deck itself: the run done twice in one process, the second one's CPU and wall
   (reading, dialect pass, validation, the commands — the two transients and the results
@@ -35,7 +35,7 @@ SEED = ROOT / "decks" / "sdnd111a.export"
 _TWICE = r"""
 import os, sys, tempfile, time
 import numpy, scipy.linalg, scipy.sparse, scipy.sparse.linalg, h5py, lark  # LIBRARIES
-import engine.cli as cli
+import ressort.cli.main as cli
 out = tempfile.mkdtemp()
 argv = ['run', sys.argv[1], '--quiet', '--out', out]
 import contextlib, io
@@ -52,11 +52,11 @@ print(first_cpu, wall, cpu)
 
 _RUN_ONCE = r"""
 import sys, tempfile, contextlib, io
-import engine.cli as cli
+import ressort.cli.main as cli
 with contextlib.redirect_stdout(io.StringIO()):
     status = cli.main(['run', sys.argv[1], '--quiet', '--out', tempfile.mkdtemp()])
 assert status == 0, status
-print(" ".join(m for m in sys.modules if m.split(".")[0] == "engine" or m == "numba"))
+print(" ".join(m for m in sys.modules if m.split(".")[0] == "ressort" or m == "numba"))
 """
 
 # the libraries a run of the seed needs whatever we do; numba only when the run imports
@@ -68,7 +68,7 @@ import importlib, sys, time
 for name in sys.argv[1].split(","):
     importlib.import_module(name)
 ours = [m for m in sys.argv[2].split() if "._interpreted" not in m]  # made by their parent
-numerics = [m for m in ours if m.startswith("engine.numerics")]
+numerics = [m for m in ours if m.startswith("ressort.numerics")]
 started = time.process_time()
 for name in numerics:
     importlib.import_module(name)
@@ -104,7 +104,7 @@ def main(argv: list[str]) -> int:
     env = {k: v for k, v in os.environ.items() if k != "PYTHONDONTWRITEBYTECODE"}
     once = [sys.executable, "-c", _RUN_ONCE, str(SEED)]
     imported = _child_cpu(once, env)[2].split()  # bytecode and caches in place
-    ours = [m for m in imported if m.split(".")[0] == "engine"]
+    ours = [m for m in imported if m.split(".")[0] == "ressort"]
     FLOOR = LIBRARIES + (("numba",) if "numba" in imported else ())
     floor = [sys.executable, "-c", f"import {', '.join(FLOOR)}"]
     rows: dict[str, list[tuple[float, float]]] = {"run": [], "floor": [], "second": [],
@@ -127,12 +127,12 @@ def main(argv: list[str]) -> int:
     print(f"  ours: the rest, {median['run'][1] - median['floor'][1]:.2f} s CPU, of which")
     print(f"    importing our {len(ours)} modules (after the floor): "
           f"{median['imports'][0] + median['imports'][1]:.3f} s CPU "
-          f"(engine.numerics {median['imports'][0]:.3f} s, the rest "
+          f"(ressort.numerics {median['imports'][0]:.3f} s, the rest "
           f"{median['imports'][1]:.3f} s)")
     print(f"    the deck itself, a second run in the same process: {median['second'][1]:.3f} s "
           f"CPU ({median['second'][0]:.3f} s wall; the time loop and the results file "
           "included)")
-    print(f"    a first run in a process (the floor and engine.cli imported) costs "
+    print(f"    a first run in a process (the floor and ressort.cli.main imported) costs "
           f"{median['first'][1] - median['second'][1]:.3f} s CPU more than the second: "
           "importing the rest of ours, "
           + ("numba's first call of the cached time loop, " if "numba" in FLOOR

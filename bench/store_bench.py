@@ -26,12 +26,12 @@ from pathlib import Path
 import h5py
 import numpy as np
 
-from engine.commands.dynamics import STEPS_PER_CALL, _chunk_columns, _columns, chunk_rows
-from engine.commands.restitution import rest_gene_phys
-from engine.concepts import GeneralizedTransient
-from engine.numerics import layout as L
-from engine.numerics.driver import ArchiveChunk
-from engine.store.hdf5 import ResultsStore
+from ressort.base.concepts import GeneralizedTransient
+from ressort.commands.dynamics import STEPS_PER_CALL, _chunk_columns, _columns, chunk_rows
+from ressort.commands.restitution import rest_gene_phys
+from ressort.numerics import layout as L
+from ressort.numerics.driver import ArchiveChunk
+from ressort.store.hdf5 import ResultsStore
 
 TARGET_MB_PER_CPU_S = 400.0
 
@@ -122,7 +122,7 @@ def plain_h5py(path: Path, rows: int) -> tuple[float, float]:
 
 def restitute(path: Path, rows: int) -> tuple[float, int]:
     """(CPU seconds, traced peak) of REST_GENE_PHYS at a few instants and order numbers."""
-    from engine.store.hdf5 import open_results
+    from ressort.store.hdf5 import open_results
 
     with open_results(path) as reader:
         result = GeneralizedTransient(basis=_Basis(), chocs=[], reader=reader.get("TRAN"),

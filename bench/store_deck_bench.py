@@ -21,8 +21,8 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
-import engine.store.hdf5 as store_module
-from engine.cli import main as ressort
+import ressort.store.hdf5 as store_module
+from ressort.cli.main import main as ressort
 
 DECK = Path(__file__).resolve().parent.parent / "decks" / "sdnd111a.export"
 ENTRY_POINTS = {

@@ -16,8 +16,8 @@ import tempfile
 import time
 from pathlib import Path
 
-from engine.commands import load_all
-from engine.interpreter.pipeline import run_deck
+from ressort.commands import load_all
+from ressort.interpreter.pipeline import run_deck
 
 ROOT = Path(__file__).resolve().parent.parent
 TARGET_MS = 0.2
@@ -94,7 +94,7 @@ def one_run(loops: int, folder: Path) -> tuple[float, float, int]:
 def main(argv: list[str]) -> int:
     comparisons = int(argv[0]) if argv else 600
     loops = max(1, comparisons // 3)
-    from engine.store.hdf5 import ResultsStore
+    from ressort.store.hdf5 import ResultsStore
 
     registry = load_all()
     for name in [n for n in registry if n.startswith("TEST_")]:

@@ -19,9 +19,9 @@ from pathlib import Path
 import h5py
 import numpy as np
 
-from engine.numerics.cases import seed_problem
-from engine.numerics.driver import ArchiveChunk, run_transient
-from engine.numerics.kernel import compiled_available
+from ressort.numerics.cases import seed_problem
+from ressort.numerics.driver import ArchiveChunk, run_transient
+from ressort.numerics.kernel import compiled_available
 
 
 def memory_of_streamed_run(steps: int, archive_every: int) -> None:
@@ -71,8 +71,8 @@ SEED_TABLE = {  # instant, VALE_CALC (reference code, PAS = 1e-5), VALE_REFE
 def refinement_study() -> None:
     """Seed results versus PAS, with the fixed point converged tightly and the sine
     tabulated every 0.1 ms: how far the converged model is from VALE_CALC/VALE_REFE."""
-    from engine.numerics.cases import seed_excitation
-    from engine.numerics.driver import run_in_memory
+    from ressort.numerics.cases import seed_excitation
+    from ressort.numerics.driver import run_in_memory
 
     fine = np.arange(0.0, 8.1 + 1e-12, 1.0e-4)
     print("relative difference to VALE_CALC | to VALE_REFE, per instant")

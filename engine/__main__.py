@@ -1,3 +1,3 @@
-from engine.cli import main
+from ressort.cli.main import main
 
 raise SystemExit(main())

@@ -1,1 +1,1 @@
-"""The command-language grammar (``aster.lark``), shipped inside the package as ``engine.grammar``."""
+"""The command-language grammar (``aster.lark``), shipped inside the package as ``ressort.grammar``."""

@@ -3,8 +3,8 @@
     .venv/bin/python docs/figures/obstacle_geometry.py
 
 Plain SVG text, no plotting package. The distances drawn are those of the engine's
-own obstacle formulas (engine.numerics.forces.obstacle_distance, fluid_film.md §3) and the
-axes of the last panel come from engine.numerics.frames.local_frame, so the drawing
+own obstacle formulas (ressort.numerics.forces.obstacle_distance, fluid_film.md §3) and the
+axes of the last panel come from ressort.numerics.frames.local_frame, so the drawing
 shows what the code computes, not what a comment says.
 """
 
@@ -15,9 +15,9 @@ from pathlib import Path
 
 import numpy as np
 
-from engine.numerics import layout
-from engine.numerics.forces import obstacle_distance
-from engine.numerics.frames import local_frame
+from ressort.numerics import layout
+from ressort.numerics.forces import obstacle_distance
+from ressort.numerics.frames import local_frame
 
 HERE = Path(__file__).resolve().parent
 PANEL = 300  # px, square panels

@@ -29,8 +29,8 @@ import subprocess
 import sys
 from pathlib import Path
 
-from engine.syntax import ast
-from engine.syntax.parser import parse
+from ressort.syntax import ast
+from ressort.syntax.parser import parse
 
 ROOT = Path(__file__).resolve().parents[2]
 HERE = Path(__file__).resolve().parent
@@ -70,7 +70,7 @@ def write_variants(folder: Path, gaps_mm=GAPS_MM) -> list[Path]:
 
 def run_suite(decks: list[Path], scheduler: str | None, jobs: int) -> dict:
     """``ressort run DECKS… --json`` on the scheduler; the suite's JSON record."""
-    command = [sys.executable, "-m", "engine", "run", *map(str, decks), "--json",
+    command = [sys.executable, "-m", "ressort", "run", *map(str, decks), "--json",
                "--jobs", str(jobs)]
     if scheduler:
         command += ["--scheduler", scheduler]

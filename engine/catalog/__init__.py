@@ -1,7 +1,7 @@
 """The command catalog: one declarative schema per command, and the checks built on it.
 
 ``CATALOG`` maps each command name to its ``Command`` schema (data: see
-``engine.catalog.schema``), gathered from one module per family — the same family names
+``ressort.catalog.schema``), gathered from one module per family — the same family names
 as ``engine/commands/``. On top of it:
 
 - ``validate(module)``: the whole deck, statically, in one pass, before anything runs;
@@ -16,7 +16,8 @@ from __future__ import annotations
 from collections.abc import Mapping
 from typing import Any
 
-from engine.catalog import (
+from ressort.base.diagnostics import Diagnostic, Span
+from ressort.catalog import (
     assembly,
     calculus,
     dynamics,
@@ -34,11 +35,10 @@ from engine.catalog import (
     tables,
     testing,
 )
-from engine.catalog import bind as _bind
-from engine.catalog import static as _static
-from engine.catalog.schema import Command
-from engine.catalog.values import Output
-from engine.diagnostics import Diagnostic, Span
+from ressort.catalog import bind as _bind
+from ressort.catalog import static as _static
+from ressort.catalog.schema import Command
+from ressort.catalog.values import Output
 
 FAMILIES = (session, mesh, material, model, assembly, modal, fields, projection, functions,
             dynamics, restitution, testing, output, calculus, postpro, tables)
@@ -68,7 +68,7 @@ def command_family(name: str) -> str:
 
 def bind(command: str, keywords: Mapping[str, Any], *, span: Span | None = None
          ) -> dict[str, Any]:
-    """Checked, defaulted, converted arguments of one call (see engine.commands)."""
+    """Checked, defaulted, converted arguments of one call (see ressort.commands)."""
     return _bind.bind(CATALOG, command, keywords, span)
 
 

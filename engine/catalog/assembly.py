@@ -10,8 +10,8 @@ options are valid and reported as not supported.
 
 from __future__ import annotations
 
-from engine.catalog.common import info, renumbering, solver, title
-from engine.catalog.schema import (
+from ressort.catalog.common import info, renumbering, solver, title
+from ressort.catalog.schema import (
     AU_MOINS_UN,
     CO,
     ELEM_MATRIX_TYPES,

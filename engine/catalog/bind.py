@@ -14,9 +14,10 @@ import difflib
 from collections.abc import Mapping
 from typing import Any
 
-from engine.catalog.check import Checker, _all_entries
-from engine.catalog.schema import CO, Command, Factor, Simple, evaluate_result, first_entry
-from engine.catalog.values import (
+from ressort.base.diagnostics import DeckError, Diagnostic, Span
+from ressort.catalog.check import Checker, _all_entries
+from ressort.catalog.schema import CO, Command, Factor, Simple, evaluate_result, first_entry
+from ressort.catalog.values import (
     ABSENT,
     MISSING,
     Arg,
@@ -25,7 +26,6 @@ from engine.catalog.values import (
     StaticSeq,
     plain,
 )
-from engine.diagnostics import DeckError, Diagnostic, Span
 
 
 def bind(catalog: Mapping[str, Command], command: str, keywords: Mapping[str, Any],

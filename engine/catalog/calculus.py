@@ -12,9 +12,10 @@ PRECISION 1e-6.
 
 from __future__ import annotations
 
-from engine.catalog.common import criterion, info, title
-from engine.catalog.functions import EXTENSIONS, INTERPOLATIONS
-from engine.catalog.schema import (
+from ressort.base.records import record
+from ressort.catalog.common import criterion, info, title
+from ressort.catalog.functions import EXTENSIONS, INTERPOLATIONS
+from ressort.catalog.schema import (
     INT,
     MANY,
     REAL,
@@ -28,8 +29,7 @@ from engine.catalog.schema import (
     Simple,
     TypeIs,
 )
-from engine.catalog.values import ABSENT, UNKNOWN, concept_type, plain
-from engine.records import record
+from ressort.catalog.values import ABSENT, UNKNOWN, concept_type, plain
 
 
 @record(frozen=True)

@@ -8,7 +8,7 @@ finding becomes a ``Diagnostic`` in ``self.diagnostics`` with the keyword path
 (``DYNA_VIBRA / CHOC[2] / DIST_1``), the best span available and a hint.
 
 Values may be plain Python values (run time) or the static stand-ins of
-``engine.catalog.values``; a value that is ``UNKNOWN`` is accepted as it is (the run
+``ressort.catalog.values``; a value that is ``UNKNOWN`` is accepted as it is (the run
 will tell), and a block whose condition cannot be decided statically tolerates its
 keywords without requiring them.
 """
@@ -21,7 +21,8 @@ import numbers
 from collections.abc import Callable, Mapping
 from typing import Any
 
-from engine.catalog.schema import (
+from ressort.base.diagnostics import Diagnostic, Span
+from ressort.catalog.schema import (
     ANY_CONCEPT,
     CO,
     COMPLEX,
@@ -37,7 +38,7 @@ from engine.catalog.schema import (
     supported_values,
     type_label,
 )
-from engine.catalog.values import (
+from ressort.catalog.values import (
     ABSENT,
     MISSING,
     UNKNOWN,
@@ -50,7 +51,6 @@ from engine.catalog.values import (
     concept_type,
     plain,
 )
-from engine.diagnostics import Diagnostic, Span
 
 #: an integer keyword must be held exactly by the kernel's 64-bit integers and by a
 #: float (2**53), with room for the kernel's own arithmetic on it

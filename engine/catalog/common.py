@@ -7,7 +7,7 @@ RELATIF/ABSOLU blocks), ``solver()``, and the mesh-entity selectors.
 
 from __future__ import annotations
 
-from engine.catalog.schema import (
+from ressort.catalog.schema import (
     CELL,
     CELL_GROUP,
     INT,

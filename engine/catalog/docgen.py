@@ -1,6 +1,6 @@
 """Generate the command reference (docs/commands.md) from the catalog itself.
 
-    python -m engine.catalog.docgen > docs/commands.md
+    python -m ressort.catalog.docgen > docs/commands.md
 
 The catalog is the single source: what the validator accepts is what the reference
 says, keyword by keyword (type, count, default, allowed values, what Ressort does not
@@ -12,7 +12,7 @@ from __future__ import annotations
 
 import sys
 
-from engine.catalog.schema import (
+from ressort.catalog.schema import (
     CO,
     MANY,
     Always,
@@ -24,7 +24,7 @@ from engine.catalog.schema import (
     supported_values,
     type_label,
 )
-from engine.catalog.values import MISSING
+from ressort.catalog.values import MISSING
 
 DIAGNOSTIC_CODES = (
     ("E-CATALOG-UNKNOWN-COMMAND", "an upper-case call that is neither a catalog command nor "
@@ -65,7 +65,7 @@ def generate(catalog: dict[str, Command], family_of: dict[str, str]) -> str:
     add("# Command reference")
     add("")
     add("Generated from the catalog (`engine/catalog/`) by "
-        "`python -m engine.catalog.docgen > docs/commands.md`; do not edit by hand.")
+        "`python -m ressort.catalog.docgen > docs/commands.md`; do not edit by hand.")
     add("")
     add("Every command of a deck is checked against these schemas before anything runs "
         "(`ressort check`), all problems at once, each with its file:line:col, keyword "
@@ -242,7 +242,7 @@ def _simple_line(entry: Simple) -> str:
 
 
 def main() -> int:
-    from engine.catalog import _FAMILY_OF, CATALOG
+    from ressort.catalog import _FAMILY_OF, CATALOG
 
     sys.stdout.write(generate(CATALOG, _FAMILY_OF))
     return 0

@@ -28,8 +28,8 @@ from __future__ import annotations
 
 from typing import Any
 
-from engine.catalog.common import criterion, info, title, yes_no
-from engine.catalog.schema import (
+from ressort.catalog.common import criterion, info, title, yes_no
+from ressort.catalog.schema import (
     ENSEMBLE,
     EXCLUS,
     FUNCTION_TYPES,

@@ -8,8 +8,8 @@ creates NOEU_DEPL_R fields by OPERATION='AFFE'; the rest is valid and not suppor
 
 from __future__ import annotations
 
-from engine.catalog.common import cells, everything, info, nodes, title
-from engine.catalog.schema import (
+from ressort.catalog.common import cells, everything, info, nodes, title
+from ressort.catalog.schema import (
     AU_MOINS_UN,
     COMPLEX,
     EXCLUS,

@@ -10,8 +10,8 @@ The pre-2003 FORMULE(REEL=...) form is a dialect rule, not a keyword.
 
 from __future__ import annotations
 
-from engine.catalog.common import info, title
-from engine.catalog.schema import (
+from ressort.catalog.common import info, title
+from ressort.catalog.schema import (
     ENSEMBLE,
     EXCLUS,
     INT,

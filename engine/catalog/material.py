@@ -9,8 +9,8 @@ recognised and reported as not supported.
 
 from __future__ import annotations
 
-from engine.catalog.common import cells, everything, info
-from engine.catalog.schema import (
+from ressort.catalog.common import cells, everything, info
+from ressort.catalog.schema import (
     AU_MOINS_UN,
     MANY,
     REAL,

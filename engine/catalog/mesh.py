@@ -8,8 +8,8 @@ keywords: UNITE, FORMAT, VERI_MAIL, the MED block, INFO). Geometric group select
 
 from __future__ import annotations
 
-from engine.catalog.common import everything, info, yes_no
-from engine.catalog.schema import (
+from ressort.catalog.common import everything, info, yes_no
+from ressort.catalog.schema import (
     AU_MOINS_UN,
     CELL,
     CELL_GROUP,

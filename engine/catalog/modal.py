@@ -9,8 +9,8 @@ symmetric eigenproblem K φ = ω² M φ directly, whatever METHODE says.
 
 from __future__ import annotations
 
-from engine.catalog.common import info, solver, title, yes_no
-from engine.catalog.schema import (
+from ressort.catalog.common import info, solver, title, yes_no
+from ressort.catalog.schema import (
     EXCLUS,
     INT,
     MANY,

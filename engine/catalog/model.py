@@ -12,8 +12,8 @@ recognised and reported as not supported. Note: FORCE_NODALE has no TOUT in the 
 
 from __future__ import annotations
 
-from engine.catalog.common import cells, everything, info, nodes
-from engine.catalog.schema import (
+from ressort.catalog.common import cells, everything, info, nodes
+from ressort.catalog.schema import (
     AU_MOINS_UN,
     CELL,
     EXCLUS,

@@ -9,8 +9,8 @@ as not supported.
 
 from __future__ import annotations
 
-from engine.catalog.common import cells, criterion, everything, info, ne, nodes, yes_no
-from engine.catalog.schema import (
+from ressort.catalog.common import cells, criterion, everything, info, ne, nodes, yes_no
+from ressort.catalog.schema import (
     AU_MOINS_UN,
     EXCLUS,
     FIELD_TYPES,

@@ -10,9 +10,9 @@ sources are valid keywords that Ressort does not compute.
 
 from __future__ import annotations
 
-from engine.catalog.common import criterion, info, title, yes_no
-from engine.catalog.functions import EXTENSIONS, INTERPOLATIONS
-from engine.catalog.schema import (
+from ressort.catalog.common import criterion, info, title, yes_no
+from ressort.catalog.functions import EXTENSIONS, INTERPOLATIONS
+from ressort.catalog.schema import (
     CELL,
     CELL_GROUP,
     EXCLUS,
@@ -41,7 +41,7 @@ _MULTI = "multi-support excitations are not supported by Ressort"
 
 def _table_filter() -> Factor:
     """FILTRE of tables (TEST_TABLE, RECU_FONCTION TABLE, CALC_TABLE, IMPR_TABLE)."""
-    from engine.catalog.tables import table_filter
+    from ressort.catalog.tables import table_filter
 
     return table_filter()
 

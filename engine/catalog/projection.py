@@ -11,8 +11,8 @@ rewrites it into PROJ_BASE before validation.
 
 from __future__ import annotations
 
-from engine.catalog.common import info
-from engine.catalog.schema import (
+from ressort.catalog.common import info
+from ressort.catalog.schema import (
     AU_MOINS_UN,
     CO,
     INT,

@@ -10,8 +10,8 @@ before validation.
 
 from __future__ import annotations
 
-from engine.catalog.common import cells, criterion, nodes, title
-from engine.catalog.schema import (
+from ressort.catalog.common import cells, criterion, nodes, title
+from ressort.catalog.schema import (
     EXCLUS,
     FUNCTION_TYPES,
     INT,

@@ -20,8 +20,8 @@ from __future__ import annotations
 from collections.abc import Callable, Mapping
 from typing import Any
 
-from engine.catalog.values import ABSENT, MISSING, UNKNOWN, concept_type
-from engine.records import record
+from ressort.base.records import record
+from ressort.catalog.values import ABSENT, MISSING, UNKNOWN, concept_type
 
 INT, REAL, COMPLEX, TEXT = "I", "R", "C", "TXM"
 NODE, NODE_GROUP, CELL, CELL_GROUP = "no", "grno", "ma", "grma"

@@ -10,8 +10,8 @@ None of these options changes Ressort's results.
 
 from __future__ import annotations
 
-from engine.catalog.common import info, yes_no
-from engine.catalog.schema import (
+from ressort.catalog.common import info, yes_no
+from ressort.catalog.schema import (
     ANY_CONCEPT,
     EXCLUS,
     INT,

@@ -21,13 +21,14 @@ from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 from typing import Any
 
-from engine.catalog.bind import outputs as outputs_of
-from engine.catalog.bind import result_type as result_type_of
-from engine.catalog.bind import unknown_command
-from engine.catalog.check import Checker
-from engine.catalog.schema import Command
-from engine.catalog.tables import column_problems, columns_made
-from engine.catalog.values import (
+from ressort.base.diagnostics import Diagnostic, Span
+from ressort.catalog.bind import outputs as outputs_of
+from ressort.catalog.bind import result_type as result_type_of
+from ressort.catalog.bind import unknown_command
+from ressort.catalog.check import Checker
+from ressort.catalog.schema import Command
+from ressort.catalog.tables import column_problems, columns_made
+from ressort.catalog.values import (
     UNKNOWN,
     Arg,
     Output,
@@ -35,8 +36,7 @@ from engine.catalog.values import (
     StaticFactor,
     StaticSeq,
 )
-from engine.diagnostics import Diagnostic, Span
-from engine.syntax import ast
+from ressort.syntax import ast
 
 MATH_NAMES = frozenset(name for name in dir(math) if not name.startswith("_"))
 PYTHON_BUILTINS = frozenset({

@@ -9,8 +9,8 @@ VALE_REFE and PRECISION 1e-3. VALE_CALC_K (a text cell) is tested for equality.
 
 from __future__ import annotations
 
-from engine.catalog.common import info, title
-from engine.catalog.schema import (
+from ressort.catalog.common import info, title
+from ressort.catalog.schema import (
     INT,
     MANY,
     REAL,
@@ -25,7 +25,7 @@ from engine.catalog.schema import (
     Present,
     Simple,
 )
-from engine.catalog.testing import REFERENCES
+from ressort.catalog.testing import REFERENCES
 
 COMPARISONS = ("EQ", "LT", "GT", "NE", "LE", "GE", "VIDE", "NON_VIDE", "MAXI", "MAXI_ABS",
                "MINI", "MINI_ABS")
@@ -187,7 +187,7 @@ def _known_columns(origin: str | None, made: dict[str, dict[str, str]]
                    ) -> tuple[dict[str, str], bool] | None:
     """Column types of a table whose producer fixes them, and whether that list is
     complete (None: not known statically)."""
-    from engine.concepts import IMPACT_COLUMNS, INFO_FONCTION_COLUMNS, USURE_COLUMNS
+    from ressort.base.concepts import IMPACT_COLUMNS, INFO_FONCTION_COLUMNS, USURE_COLUMNS
 
     if origin in made:
         return made[origin], True

@@ -17,7 +17,7 @@ form, with the same single comparison, before validation.
 
 from __future__ import annotations
 
-from engine.catalog.schema import (
+from ressort.catalog.schema import (
     AU_MOINS_UN,
     CELL,
     COMPLEX,

@@ -5,7 +5,7 @@ At run time ``bind`` receives plain Python values (numbers, str, tuples, dicts f
 expressions are reduced to the small set of stand-ins below: a literal when it can be
 folded, ``StaticConcept`` for a name produced by an earlier command, ``StaticSeq`` and
 ``StaticFactor`` for tuples and ``_F(...)`` with their source spans, ``UNKNOWN`` for
-anything that only the run can tell. One checker (``engine.catalog.check``) accepts both
+anything that only the run can tell. One checker (``ressort.catalog.check``) accepts both
 worlds, so the static and the run-time verdicts cannot drift apart.
 """
 
@@ -14,8 +14,8 @@ from __future__ import annotations
 from dataclasses import field
 from typing import Any
 
-from engine.diagnostics import Span
-from engine.records import record
+from ressort.base.diagnostics import Span
+from ressort.base.records import record
 
 
 class _Marker:

@@ -2,14 +2,14 @@
 
 An implementation receives the validated, defaulted arguments and the run context and
 returns the produced concept (or None for procedures; macros return a dict
-``{CO name: concept}``). Arguments, as delivered by ``engine.catalog.bind``:
+``{CO name: concept}``). Arguments, as delivered by ``ressort.catalog.bind``:
 
 - every keyword the user gave, plus every keyword with a default (absent optional
   keywords without a default are absent from the dict);
 - simple keywords declared with ``max == 1`` are scalars, others are tuples;
 - factor keywords are always a list of dicts (one per occurrence; empty if absent);
 - real values are float, integers int, texts str, concept references are the
-  ``engine.concepts`` objects; ``CO('X')`` outputs arrive as ``engine.catalog.Output``.
+  ``ressort.base.concepts`` objects; ``CO('X')`` outputs arrive as ``ressort.catalog.Output``.
 """
 
 from __future__ import annotations
@@ -17,7 +17,7 @@ from __future__ import annotations
 from collections.abc import Callable
 from typing import Any
 
-from engine.runtime import RunContext
+from ressort.commands.context import RunContext
 
 Implementation = Callable[[dict[str, Any], RunContext], Any]
 
@@ -39,13 +39,13 @@ def implements(*names: str) -> Callable[[Implementation], Implementation]:
 
 def implementation_of(name: str, family: str) -> Implementation | None:
     """The implementation of command ``name``, whose catalog family is ``family``: its
-    module ``engine.commands.<family>`` is imported the first time one of its commands
+    module ``ressort.commands.<family>`` is imported the first time one of its commands
     runs, so a run imports only the families its deck uses (the catalog still validates
     every command beforehand). None when the family does not implement the command."""
     if name not in IMPLEMENTATIONS:
         import importlib
 
-        importlib.import_module(f"engine.commands.{family}")
+        importlib.import_module(f"ressort.commands.{family}")
     return IMPLEMENTATIONS.get(name)
 
 
@@ -54,8 +54,8 @@ def load_all() -> dict[str, Implementation]:
     import importlib
     import pkgutil
 
-    import engine.commands as package
+    import ressort.commands as package
 
     for module in pkgutil.iter_modules(package.__path__):
-        importlib.import_module(f"engine.commands.{module.name}")
+        importlib.import_module(f"ressort.commands.{module.name}")
     return IMPLEMENTATIONS

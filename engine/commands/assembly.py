@@ -1,6 +1,6 @@
 """CALC_MATR_ELEM, CALC_VECT_ELEM, NUME_DDL, ASSE_MATRICE, ASSE_VECTEUR, ASSEMBLAGE.
 
-Matrices are sparse (CSR) over the full dof numbering (see ``engine.concepts``); blocked dofs
+Matrices are sparse (CSR) over the full dof numbering (see ``ressort.base.concepts``); blocked dofs
 stay in the numbering with their imposed value and are eliminated by the solvers. The
 reference code dualises them with Lagrange multipliers instead: the modes and every
 physical result are the same.
@@ -24,16 +24,7 @@ from typing import Any
 import numpy as np
 import scipy.sparse
 
-from engine.commands import implements, structure
-from engine.commands.model import MODELISATIONS, element_matrix, element_nodes
-from engine.commands.selection import (
-    as_list,
-    keyword_path,
-    output_name,
-    require_choice,
-    store_output,
-)
-from engine.concepts import (
+from ressort.base.concepts import (
     COMPONENTS,
     AssembledMatrix,
     CaraElem,
@@ -45,7 +36,16 @@ from engine.concepts import (
     Model,
     NodalField,
 )
-from engine.runtime import RunContext
+from ressort.commands import implements, structure
+from ressort.commands.context import RunContext
+from ressort.commands.model import MODELISATIONS, element_matrix, element_nodes
+from ressort.commands.selection import (
+    as_list,
+    keyword_path,
+    output_name,
+    require_choice,
+    store_output,
+)
 
 MATRIX_OPTIONS = {"RIGI_MECA": "K", "MASS_MECA": "M", "AMOR_MECA": "A", "MASS_MECA_DIAG": "MD"}
 

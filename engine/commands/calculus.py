@@ -1,7 +1,7 @@
 """CALC_FONCTION, INFO_FONCTION, DEFI_NAPPE, LIRE_FONCTION, DEFI_LIST_ENTI
 (shared/spec/postpro.md §3, §8, §10, §11).
 
-The arithmetic is ``engine.function_ops`` (the reference's Python function model); this
+The arithmetic is ``ressort.functions.operations`` (the reference's Python function model); this
 module reads the keywords, applies the attribute overrides of §3.1 (NOM_PARA, NOM_RESU,
 INTERPOL, PROL_* — for a nappe INTERPOL/PROL act on its parameter axis) and turns
 evaluation errors into located diagnostics.
@@ -15,11 +15,7 @@ from typing import Any
 
 import numpy as np
 
-from engine import function_ops as ops
-from engine.commands import implements
-from engine.commands.functions import tabulate
-from engine.commands.selection import as_tuple
-from engine.concepts import (
+from ressort.base.concepts import (
     ComplexFunction,
     Formula,
     Function,
@@ -29,8 +25,12 @@ from engine.concepts import (
     PhysicalTransient,
     Table,
 )
-from engine.functions_eval import FunctionDomainError, normalise_interpolation
-from engine.runtime import RunContext
+from ressort.commands import implements
+from ressort.commands.context import RunContext
+from ressort.commands.functions import tabulate
+from ressort.commands.selection import as_tuple
+from ressort.functions import operations as ops
+from ressort.functions.evaluate import FunctionDomainError, normalise_interpolation
 
 
 def _located(ctx: RunContext, path: str):

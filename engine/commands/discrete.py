@@ -32,7 +32,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from engine.records import record
+from ressort.base.records import record
 
 FAMILIES = {"K": "stiffness", "M": "mass", "A": "damping"}
 IGNORED_BY_REFERENCE = frozenset({"M_T_D_L", "M_TR_D_L"})

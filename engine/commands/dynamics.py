@@ -2,7 +2,7 @@
 
 This module turns the validated keywords into a ``TransientProblem`` (arrays only) and
 streams the archived instants of the integration into the results store; the algorithm
-itself lives in ``engine.numerics`` (fluid_film.md). Keyword semantics follow the
+itself lives in ``ressort.numerics`` (fluid_film.md). Keyword semantics follow the
 reference catalogs of 2011–2013: see engine/catalog/dynamics.py.
 """
 
@@ -17,18 +17,7 @@ from typing import Any
 
 import numpy as np
 
-from engine.commands import implements
-from engine.commands.transient_time import (
-    as_storage,
-    check_time_step,
-    first,
-    reduced_damping,
-    restart,
-    scheme_settings,
-    time_grid,
-    warn_archive_ignored,
-)
-from engine.concepts import (
+from ressort.base.concepts import (
     CHOC_COLUMN_WIDTH,
     CHOC_COLUMNS,
     COMPONENTS,
@@ -38,14 +27,25 @@ from engine.concepts import (
     ModalBasis,
     Obstacle,
 )
-from engine.numerics import layout
-from engine.numerics.driver import ArchiveChunk, initial_distances, run_transient
-from engine.numerics.errors import ProblemError, TransientError
-from engine.numerics.frames import local_frame
-from engine.numerics.problem import Choc, Excitation, TransientProblem
-from engine.numerics.schemes.driver import run_scheme
-from engine.numerics.schemes.setup import SchemeSettings
-from engine.runtime import RunContext
+from ressort.commands import implements
+from ressort.commands.context import RunContext
+from ressort.commands.transient_time import (
+    as_storage,
+    check_time_step,
+    first,
+    reduced_damping,
+    restart,
+    scheme_settings,
+    time_grid,
+    warn_archive_ignored,
+)
+from ressort.numerics import layout
+from ressort.numerics.driver import ArchiveChunk, initial_distances, run_transient
+from ressort.numerics.errors import ProblemError, TransientError
+from ressort.numerics.frames import local_frame
+from ressort.numerics.problem import Choc, Excitation, TransientProblem
+from ressort.numerics.schemes.driver import run_scheme
+from ressort.numerics.schemes.setup import SchemeSettings
 
 SUPPORTED_SCHEMES = ("EULER", "NEWMARK", "ADAPT_ORDRE2", "ADAPT_ORDRE1", "RUNGE_KUTTA_54",
                      "RUNGE_KUTTA_32", "DEVOGE")
@@ -65,7 +65,7 @@ FAILURE_CODES = {
 def chunk_rows(n: int, nc: int) -> int:
     """Rows per streamed block: one HDF5 chunk of the store's columns for this transient
     (about 8 MB), so a full kernel buffer goes to the file as it is, without staging."""
-    from engine.store.hdf5 import stream_rows
+    from ressort.store.hdf5 import stream_rows
 
     return stream_rows(_columns(n, nc))
 

@@ -27,8 +27,8 @@ import scipy.sparse
 import scipy.sparse.linalg
 import threadpoolctl
 
-from engine.numerics import stoppable
-from engine.runtime import RunContext
+from ressort.commands.context import RunContext
+from ressort.numerics import stoppable
 
 DENSE_LIMIT = 2500
 RIGID = 1e-12

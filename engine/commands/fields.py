@@ -14,9 +14,11 @@ from typing import Any
 
 import numpy as np
 
-from engine.commands import implements
-from engine.commands.assembly import numbering
-from engine.commands.selection import (
+from ressort.base.concepts import COMPONENTS, DofNumbering, Mesh, Model, NodalField
+from ressort.commands import implements
+from ressort.commands.assembly import numbering
+from ressort.commands.context import RunContext
+from ressort.commands.selection import (
     as_floats,
     as_names,
     keyword_path,
@@ -24,8 +26,6 @@ from engine.commands.selection import (
     select_nodes,
     unknown_name,
 )
-from engine.concepts import COMPONENTS, DofNumbering, Mesh, Model, NodalField
-from engine.runtime import RunContext
 
 CMD = "CREA_CHAMP"
 

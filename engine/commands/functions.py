@@ -14,7 +14,7 @@ Numbers follow the reference code where it matters for reproducing results:
   parameter, a deck variable known at that moment, or a math name: unknown names are
   an error there, not at first evaluation. The variables' values are those at the time
   of the FORMULE call.
-- Tabulated functions are evaluated by ``engine.functions_eval``.
+- Tabulated functions are evaluated by ``ressort.functions.evaluate``.
 """
 
 from __future__ import annotations
@@ -26,20 +26,20 @@ from typing import Any
 
 import numpy as np
 
-from engine.commands import implements
-from engine.compiled_expressions import compile_expression
-from engine.concepts import ComplexFunction, Concept, Formula, Function, RealList
-from engine.diagnostics import DeckError, Diagnostic
-from engine.expressions import BUILTIN_FUNCTIONS, CONSTANT_NAMES, MATH_NAMES, evaluate
-from engine.functions_eval import (
+from ressort.base.concepts import ComplexFunction, Concept, Formula, Function, RealList
+from ressort.base.diagnostics import DeckError, Diagnostic
+from ressort.commands import implements
+from ressort.commands.context import RunContext
+from ressort.expressions.compile import compile_expression
+from ressort.expressions.evaluate import BUILTIN_FUNCTIONS, CONSTANT_NAMES, MATH_NAMES, evaluate
+from ressort.functions.evaluate import (
     EXTRAPOLATIONS,
     FunctionDomainError,
     check_function_table,
     evaluate_function,
     normalise_interpolation,
 )
-from engine.runtime import RunContext
-from engine.syntax import ast
+from ressort.syntax import ast
 
 # The reference operator's tolerance on a step that does not divide its interval.
 STEP_TOLERANCE = 1e-3
@@ -266,8 +266,8 @@ def formule(args: dict[str, Any], ctx: RunContext) -> Formula:
 
 
 def _parse_formula_text(text: str, ctx: RunContext) -> ast.Expr:
-    from engine.syntax.depth import nesting_problem
-    from engine.syntax.parser import parse_expression
+    from ressort.syntax.depth import nesting_problem
+    from ressort.syntax.parser import parse_expression
 
     span = ctx.span_of("FORMULE / VALE") or ctx.current_span
     filename = span.file if span else "<formula>"
@@ -294,7 +294,7 @@ class FormulaEvaluator:
     """``evaluate(**params)`` of a Formula: the parsed expression over frozen names.
 
     The names the expression uses are resolved once (at FORMULE time) into a small dict.
-    The expression is compiled then into closures (``engine.compiled_expressions``: about
+    The expression is compiled then into closures (``ressort.expressions.compile``: about
     1 µs per call for a typical excitation such as ``AMPL*sin(OMEGA*INST)``, the same
     numbers bit for bit); what does not compile, and every error, goes through the tree
     evaluator, which copies the dict, adds the parameters and walks the tree.
@@ -375,7 +375,7 @@ def _callable_value(value: Any) -> Any:
 
 class TabulatedCall:
     """``F(x)`` of a tabulated function inside a formula: its value at ``float(x)``
-    (pure: a formula calling it compiles, engine.compiled_expressions)."""
+    (pure: a formula calling it compiles, ressort.expressions.compile)."""
 
     __slots__ = ("function",)
 

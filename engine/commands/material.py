@@ -9,15 +9,15 @@ from __future__ import annotations
 
 from typing import Any
 
-from engine.commands import implements
-from engine.commands.selection import (
+from ressort.base.concepts import Material, MaterialField, Mesh
+from ressort.commands import implements
+from ressort.commands.context import RunContext
+from ressort.commands.selection import (
     as_list,
     keyword_path,
     reject_unsupported_factors,
     select_cells,
 )
-from engine.concepts import Material, MaterialField, Mesh
-from engine.runtime import RunContext
 
 ELAS_VALUES = ("E", "NU", "RHO", "ALPHA", "AMOR_ALPHA", "AMOR_BETA", "AMOR_HYST")
 

@@ -13,13 +13,13 @@ from collections.abc import Callable, Iterable, Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
-from engine.commands import implements
-from engine.commands.selection import as_names, unique_in_order
-from engine.concepts import Mesh
-from engine.diagnostics import DeckError
-from engine.formats.mail import CELL_SHAPES, read_mesh
-from engine.formats.text import suggest
-from engine.runtime import RunContext
+from ressort.base.concepts import Mesh
+from ressort.base.diagnostics import DeckError
+from ressort.commands import implements
+from ressort.commands.context import RunContext
+from ressort.commands.selection import as_names, unique_in_order
+from ressort.formats.mail import CELL_SHAPES, read_mesh
+from ressort.formats.text import suggest
 
 _CELL_DIMENSION = {"POI": 0, "SEG": 1, "TRI": 2, "QUA": 2, "TET": 3, "PEN": 3, "HEX": 3,
                    "PYR": 3}
@@ -163,7 +163,7 @@ def _file_key(path: Path) -> tuple | None:
 
 
 def _read_med(args: dict[str, Any], ctx: RunContext) -> Mesh:
-    from engine.formats.med_mesh import MedReadError, read_med_mesh  # MED decks only
+    from ressort.formats.med_read import MedReadError, read_med_mesh  # MED decks only
 
     path = ctx.unit_path(int(args.get("UNITE", 20)), "mesh file")
     try:

@@ -45,16 +45,16 @@ import numpy as np
 import scipy.linalg
 import scipy.sparse
 
-from engine.commands import eigen, implements, static_modes
-from engine.commands.selection import (
+from ressort.base.concepts import AssembledMatrix, ModalBasis
+from ressort.commands import eigen, implements, static_modes
+from ressort.commands.context import RunContext
+from ressort.commands.selection import (
     as_floats,
     as_names,
     node_groups,
     nodes_named,
     require_choice,
 )
-from engine.concepts import AssembledMatrix, ModalBasis
-from engine.runtime import RunContext
 
 CMD = "MODE_ITER_SIMULT"
 OPTIONS = ("PLUS_PETITE", "PLUS_GRANDE", "CENTRE", "BANDE", "TOUT")

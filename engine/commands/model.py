@@ -29,9 +29,18 @@ from typing import Any
 
 import numpy as np
 
-from engine.commands import discrete as dis
-from engine.commands import implements, structure
-from engine.commands.selection import (
+from ressort.base.concepts import (
+    COMPONENTS,
+    CaraElem,
+    CharMeca,
+    DiscreteCharacteristic,
+    Mesh,
+    Model,
+)
+from ressort.commands import discrete as dis
+from ressort.commands import implements, structure
+from ressort.commands.context import RunContext
+from ressort.commands.selection import (
     NODE_KEYWORDS,
     as_floats,
     as_names,
@@ -42,9 +51,7 @@ from engine.commands.selection import (
     select_cells,
     select_nodes,
 )
-from engine.concepts import COMPONENTS, CaraElem, CharMeca, DiscreteCharacteristic, Mesh, Model
-from engine.elements import frames
-from engine.runtime import RunContext
+from ressort.elements import frames
 
 MODELISATIONS = {"DIS_T": COMPONENTS[:3], "DIS_TR": COMPONENTS, "POU_D_E": COMPONENTS,
                  "POU_D_T": COMPONENTS, "BARRE": COMPONENTS[:3], "2D_BARRE": COMPONENTS[:2]}

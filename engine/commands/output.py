@@ -3,7 +3,7 @@
 Every concept is already in the run's HDF5 file (docs/results.md), so printing never
 decides what is kept. These commands write a readable text listing to the file attached
 to their logical unit (``--unit N=FILE`` or an ``R`` line of the .export); without one,
-they say where the results are. FORMAT='MED' writes a MED file (engine/store/med.py) for
+they say where the results are. FORMAT='MED' writes a MED file (engine/formats/med_write.py) for
 ParaView / Salome; every IMPR_RESU of a run that names the same file adds to it.
 """
 
@@ -14,17 +14,7 @@ from typing import Any
 
 import numpy as np
 
-from engine import function_ops
-from engine.commands import implements
-from engine.commands.functions import tabulate
-from engine.commands.selection import (
-    NODE_KEYWORDS,
-    as_floats,
-    as_names,
-    has_any,
-    keyword_path,
-)
-from engine.concepts import (
+from ressort.base.concepts import (
     COMPONENTS,
     ComplexFunction,
     Concept,
@@ -36,10 +26,20 @@ from engine.concepts import (
     NodalField,
     PhysicalTransient,
 )
-from engine.formats import grace
-from engine.functions_eval import FunctionDomainError
-from engine.runtime import RunContext
-from engine.store import med
+from ressort.commands import implements
+from ressort.commands.context import RunContext
+from ressort.commands.functions import tabulate
+from ressort.commands.selection import (
+    NODE_KEYWORDS,
+    as_floats,
+    as_names,
+    has_any,
+    keyword_path,
+)
+from ressort.formats import grace
+from ressort.formats import med_write as med
+from ressort.functions import operations as function_ops
+from ressort.functions.evaluate import FunctionDomainError
 
 
 @implements("IMPR_RESU")

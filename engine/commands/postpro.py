@@ -26,11 +26,7 @@ from typing import Any
 
 import numpy as np
 
-from engine.commands import implements
-from engine.commands.functions import did_you_mean
-from engine.commands.selection import as_tuple
-from engine.commands.tables import apply_filters
-from engine.concepts import (
+from ressort.base.concepts import (
     IMPACT_COLUMNS,
     USURE_COLUMNS,
     ComplexFunction,
@@ -39,9 +35,13 @@ from engine.concepts import (
     PhysicalTransient,
     Table,
 )
-from engine.functions_eval import normalise_interpolation
-from engine.numerics import wear
-from engine.runtime import RunContext
+from ressort.commands import implements
+from ressort.commands.context import RunContext
+from ressort.commands.functions import did_you_mean
+from ressort.commands.selection import as_tuple
+from ressort.commands.tables import apply_filters
+from ressort.functions.evaluate import normalise_interpolation
+from ressort.numerics import wear
 
 FORTRAN_EPSILON = 1.4901161193847656e-08  # sqrt(machine epsilon), §1.3
 
@@ -390,7 +390,7 @@ def _from_physical(args: dict[str, Any], ctx: RunContext) -> Function:
         ctx.error("E-NOT-SUPPORTED", f"RECU_FONCTION reads transient physical results "
                   f"(dyna_trans); {result.name} is a {result.type_name}",
                   path=f"{path} / RESULTAT")
-    from engine.store.views import read_back
+    from ressort.store.views import read_back
 
     result = read_back(result, ctx.store)
     field = str(args["NOM_CHAM"])

@@ -22,9 +22,7 @@ from typing import Any
 
 import numpy as np
 
-from engine.commands import implements
-from engine.commands.selection import keyword_path, output_name, require_choice, store_output
-from engine.concepts import (
+from ressort.base.concepts import (
     AssembledMatrix,
     GeneralizedMatrix,
     GeneralizedNumbering,
@@ -32,7 +30,9 @@ from engine.concepts import (
     ModalBasis,
     NodalField,
 )
-from engine.runtime import RunContext
+from ressort.commands import implements
+from ressort.commands.context import RunContext
+from ressort.commands.selection import keyword_path, output_name, require_choice, store_output
 
 VECTOR_KINDS = ("FORC", "DEPL", "VITE", "ACCE")
 DIAGONAL_SLACK = 1e-8

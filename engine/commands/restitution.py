@@ -16,9 +16,9 @@ from typing import Any
 
 import numpy as np
 
-from engine.commands import implements
-from engine.concepts import GeneralizedTransient, ModalBasis, PhysicalTransient
-from engine.runtime import RunContext
+from ressort.base.concepts import GeneralizedTransient, ModalBasis, PhysicalTransient
+from ressort.commands import implements
+from ressort.commands.context import RunContext
 
 
 @implements("REST_GENE_PHYS")

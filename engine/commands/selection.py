@@ -15,9 +15,9 @@ import difflib
 from collections.abc import Iterable, Sequence
 from typing import Any, NoReturn
 
-from engine.concepts import Mesh
-from engine.records import record
-from engine.runtime import RunContext
+from ressort.base.concepts import Mesh
+from ressort.base.records import record
+from ressort.commands.context import RunContext
 
 NODE_KEYWORDS = ("TOUT", "NOEUD", "GROUP_NO", "MAILLE", "GROUP_MA")
 CELL_KEYWORDS = ("TOUT", "MAILLE", "GROUP_MA")
@@ -116,7 +116,7 @@ def reject_unsupported_factors(args: dict[str, Any], supported: Iterable[str],
 
 
 def output_name(value: Any, ctx: RunContext, path: str) -> str:
-    """The name of a macro output ``CO('NAME')`` (an ``engine.catalog.Output``)."""
+    """The name of a macro output ``CO('NAME')`` (an ``ressort.catalog.Output``)."""
     name = getattr(value, "name", None)
     if not isinstance(name, str) or not name:
         ctx.error("E-MACRO-OUTPUT", "an output of the macro has no name", path=path,

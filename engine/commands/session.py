@@ -10,8 +10,8 @@ from __future__ import annotations
 
 from typing import Any
 
-from engine.commands import implements
-from engine.runtime import RunContext
+from ressort.commands import implements
+from ressort.commands.context import RunContext
 
 
 @implements("DEBUT")

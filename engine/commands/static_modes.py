@@ -13,8 +13,8 @@ import scipy.linalg
 import scipy.sparse
 import scipy.sparse.linalg
 
-from engine.concepts import AssembledMatrix
-from engine.runtime import RunContext
+from ressort.base.concepts import AssembledMatrix
+from ressort.commands.context import RunContext
 
 SINGULAR = 1e-12
 

@@ -1,6 +1,6 @@
 """Beams and bars in the model: sections, frames and element matrices per element.
 
-The numbers come from ``engine.elements`` (the numerical layer); this module resolves
+The numbers come from ``ressort.elements`` (the numerical layer); this module resolves
 what a deck gave (AFFE_CARA_ELEM / POUTRE, BARRE, ORIENTATION; AFFE_MATERIAU) to each
 element and turns every impossible value into a located diagnostic that names the cell.
 
@@ -25,13 +25,13 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from engine.commands.selection import as_floats, as_names, keyword_path, select_cells, select_nodes
-from engine.concepts import CaraElem, MaterialField, Model, SectionCharacteristic
-from engine.elements import ElementError, frames
-from engine.runtime import RunContext
+from ressort.base.concepts import CaraElem, MaterialField, Model, SectionCharacteristic
+from ressort.commands.context import RunContext
+from ressort.commands.selection import as_floats, as_names, keyword_path, select_cells, select_nodes
+from ressort.elements import ElementError, frames
 
 if TYPE_CHECKING:
-    from engine.elements.sections import Section
+    from ressort.elements.sections import Section
 
 DISCRETES = ("DIS_T", "DIS_TR")
 BEAMS = ("POU_D_E", "POU_D_T")
@@ -103,7 +103,7 @@ def _named_values(occ: dict[str, Any], ctx: RunContext, where: str) -> dict[str,
 
 
 def section_of(modelisation: str, item: SectionCharacteristic) -> Section:
-    from engine.elements import sections  # beams and bars only
+    from ressort.elements import sections  # beams and bars only
 
     timoshenko = modelisation == "POU_D_T"
     section = sections.SECTIONS[item.section](item.values, timoshenko)
@@ -114,7 +114,7 @@ def sections_of(model: Model, family: str, allowed: tuple[str, ...],
                 occurrences: list[dict[str, Any]],
                 ctx: RunContext) -> dict[int, SectionCharacteristic]:
     """POUTRE or BARRE occurrences resolved to elements (checked values)."""
-    from engine.elements import sections  # beams and bars only
+    from ressort.elements import sections  # beams and bars only
 
     out: dict[int, SectionCharacteristic] = {}
     for i, occ in enumerate(occurrences):
@@ -312,7 +312,7 @@ def _family_matrix(modelisation: str, item: SectionCharacteristic, family: str,
 
 def _local(modelisation: str, item: SectionCharacteristic, family: str,
            elas: dict[str, float], size: np.ndarray) -> np.ndarray:
-    from engine.elements import beam, sections  # beams and bars only
+    from ressort.elements import beam, sections  # beams and bars only
 
     young, poisson = elas["E"], elas["NU"]
     if modelisation in BEAMS:
@@ -333,7 +333,7 @@ def _local(modelisation: str, item: SectionCharacteristic, family: str,
 def total_mass(model: Model, element: int, cara: CaraElem | None,
                materials: MaterialField | None) -> float:
     """ρ A L of a beam or bar (0 when it cannot be computed), for MASS_EFFE_UN."""
-    from engine.elements import sections  # beams and bars only
+    from ressort.elements import sections  # beams and bars only
 
     item = cara.sections.get(element) if cara is not None else None
     cell = model.elements[element][0]

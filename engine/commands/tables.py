@@ -1,7 +1,7 @@
 """Tables: CREA_TABLE, CALC_TABLE, IMPR_TABLE, TEST_TABLE (shared/spec/postpro.md §4, §5,
 §12–§14).
 
-A table (``engine.concepts.Table``) is a list of typed columns and a list of rows; a
+A table (``ressort.base.concepts.Table``) is a list of typed columns and a list of rows; a
 row leaves a cell empty by not holding it. The filters keep the rows whose cell passes:
 EQ on reals within CRITERE/PRECISION relative to the *cell* (RELATIF: |VALE − cell| ≤
 PRECISION·|cell|), exact comparisons otherwise, text compared without trailing blanks;
@@ -20,18 +20,18 @@ from typing import Any
 
 import numpy as np
 
-from engine.commands import implements
-from engine.commands.functions import did_you_mean
-from engine.commands.selection import as_tuple
-from engine.commands.testing import (
+from ressort.base.concepts import ComplexFunction, Formula, Table
+from ressort.base.diagnostics import DeckError
+from ressort.commands import implements
+from ressort.commands.context import RunContext
+from ressort.commands.functions import did_you_mean
+from ressort.commands.selection import as_tuple
+from ressort.commands.testing import (
     Expectation,
     Extracted,
     read_expectations,
     record_comparisons,
 )
-from engine.concepts import ComplexFunction, Formula, Table
-from engine.diagnostics import DeckError
-from engine.runtime import RunContext
 
 NUMERIC = ("I", "R")
 
@@ -401,7 +401,7 @@ def impr_table(args: dict[str, Any], ctx: RunContext) -> None:
     """Print a table (filtered, sorted, some columns) to the file of its unit."""
     table = args["TABLE"]
     if not isinstance(table, Table):
-        from engine.commands.output import listing, write_unit
+        from ressort.commands.output import listing, write_unit
 
         write_unit(args.get("UNITE"), listing(table), ctx)
         return
@@ -435,7 +435,7 @@ def impr_table(args: dict[str, Any], ctx: RunContext) -> None:
     lines = table_lines(table, rows, columns, titles, real_format,
                         str(args.get("SEPARATEUR", " ")), str(args.get("DEBUT_LIGNE", "")),
                         str(args.get("COMMENTAIRE", "#")))
-    from engine.commands.output import write_unit
+    from ressort.commands.output import write_unit
 
     write_unit(args.get("UNITE", 8), lines, ctx)
 

@@ -1,7 +1,7 @@
 """TEST_RESU and TEST_FONCTION: extract one value, compare it with expected values.
 
 Each factor-keyword occurrence gives one extracted value and one to three comparisons
-(``engine.runtime.TestOutcome``), per /spec/test_resu.md:
+(``ressort.commands.context.TestOutcome``), per /spec/test_resu.md:
 
 - ``VALE_CALC`` (or ``_I``/``_C``): non-regression, labelled ``NON_REGRESSION``,
   tolerance ``TOLE_MACHINE`` (first value, default 1e-6);
@@ -32,10 +32,7 @@ from typing import Any
 
 import numpy as np
 
-from engine.commands import implements
-from engine.commands.functions import did_you_mean
-from engine.commands.selection import as_tuple
-from engine.concepts import (
+from ressort.base.concepts import (
     ComplexFunction,
     DofNumbering,
     Formula,
@@ -45,11 +42,14 @@ from engine.concepts import (
     Nappe,
     NodalField,
 )
-from engine.diagnostics import DeckError
-from engine.functions_eval import FunctionDomainError
-from engine.records import record
-from engine.runtime import RunContext, TestOutcome
-from engine.store.views import read_back
+from ressort.base.diagnostics import DeckError
+from ressort.base.records import record
+from ressort.commands import implements
+from ressort.commands.context import RunContext, TestOutcome
+from ressort.commands.functions import did_you_mean
+from ressort.commands.selection import as_tuple
+from ressort.functions.evaluate import FunctionDomainError
+from ressort.store.views import read_back
 
 DEFAULT_TOLE_MACHINE = 1e-6
 DEFAULT_PRECISION = 1e-3
@@ -591,7 +591,7 @@ def _mean_over_interval(source: Any, occurrence: dict[str, Any], ctx: RunContext
     """(P(b) − P(a)) / (b − a), P the TRAPEZE primitive on the function's own abscissae
     read back with its INTERPOL and PROL (postpro.md C4): between two abscissae P is
     interpolated as the function is, which is not the exact integral."""
-    from engine.function_ops import integrate, value_at
+    from ressort.functions.operations import integrate, value_at
 
     a, b = (float(v) for v in occurrence["INTERVALLE"])
     if not isinstance(source, Function) or isinstance(source, ComplexFunction):
@@ -612,8 +612,8 @@ def _mean_over_interval(source: Any, occurrence: dict[str, Any], ctx: RunContext
 def _function_value(source: Function | Nappe, by_name: dict[str, float], ctx: RunContext,
                     path: str) -> float | complex:
     """A tabulated function or nappe read as the reference's Python layer reads it
-    (engine.function_ops: 1e-6 relative tolerance at the tabulated points)."""
-    from engine.function_ops import nappe_value, value_at  # TEST_FONCTION only
+    (ressort.functions.operations: 1e-6 relative tolerance at the tabulated points)."""
+    from ressort.functions.operations import nappe_value, value_at  # TEST_FONCTION only
 
     try:
         if isinstance(source, Nappe):

@@ -1,4 +1,4 @@
-"""Time data of the modal transient for ``engine.commands.dynamics`` (DYNA_TRAN_MODAL,
+"""Time data of the modal transient for ``ressort.commands.dynamics`` (DYNA_TRAN_MODAL,
 DYNA_VIBRA): INCREMENT, the step checks, the scheme keywords, the restart from a
 previous transient (schemes.md §1.3, §1.4, §1.7, §6). Not a command family of its
 own: no command is implemented here.
@@ -11,11 +11,11 @@ from typing import Any
 
 import numpy as np
 
-from engine.concepts import GeneralizedMatrix
-from engine.numerics.problem import TransientProblem
-from engine.numerics.schemes.setup import SchemeSettings
-from engine.numerics.timestep import admissible_step, problem_limit_period
-from engine.runtime import RunContext
+from ressort.base.concepts import GeneralizedMatrix
+from ressort.commands.context import RunContext
+from ressort.numerics.problem import TransientProblem
+from ressort.numerics.schemes.setup import SchemeSettings
+from ressort.numerics.timestep import admissible_step, problem_limit_period
 
 ADAPTIVE_SCHEMES = ("ADAPT_ORDRE2", "ADAPT_ORDRE1", "RUNGE_KUTTA_54", "RUNGE_KUTTA_32")
 MAX_STEPS = 1e12  # far beyond any real run; keeps step counts exact integers

@@ -18,15 +18,15 @@ from __future__ import annotations
 
 import dataclasses
 
-from engine.diagnostics import DeckError, Diagnostic
-from engine.dialects.edits import LineIndex
-from engine.dialects.passes import Outcome, remap_spans, run_rules
-from engine.dialects.python2 import TEXT_RULES, Prepass, prepass
-from engine.dialects.rule import DialectOptions, Rule
-from engine.dialects.rules import BY_NAME, RULES
-from engine.syntax import ast
-from engine.syntax.parser import parse
-from engine.syntax.source import normalise_newlines
+from ressort.base.diagnostics import DeckError, Diagnostic
+from ressort.dialects.edits import LineIndex
+from ressort.dialects.passes import Outcome, remap_spans, run_rules
+from ressort.dialects.python2 import TEXT_RULES, Prepass, prepass
+from ressort.dialects.rule import DialectOptions, Rule
+from ressort.dialects.rules import BY_NAME, RULES
+from ressort.syntax import ast
+from ressort.syntax.parser import parse
+from ressort.syntax.source import normalise_newlines
 
 __all__ = ["RULES", "TEXT_RULES", "DialectOptions", "Rule", "parse_deck", "rewrite",
            "upgrade_text", "notes_of"]

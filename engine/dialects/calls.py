@@ -13,8 +13,8 @@ from __future__ import annotations
 from collections.abc import Iterator, Mapping
 from dataclasses import dataclass
 
-from engine.dialects.edits import LineIndex, TextEdit
-from engine.syntax import ast
+from ressort.dialects.edits import LineIndex, TextEdit
+from ressort.syntax import ast
 
 FACTOR_CALL = "_F"
 

@@ -13,9 +13,9 @@ from __future__ import annotations
 import sys
 from pathlib import Path
 
-from engine.diagnostics import ExitStatus, render
-from engine.dialects import DialectOptions, upgrade_text
-from engine.syntax.source import read_source
+from ressort.base.diagnostics import ExitStatus, render
+from ressort.dialects import DialectOptions, upgrade_text
+from ressort.syntax.source import read_source
 
 
 def upgrade_command(deck: Path, output: Path | None = None, check: bool = False,

@@ -9,10 +9,10 @@ writes the old default explicitly, so the modern command computes what the old o
 
 from __future__ import annotations
 
-from engine.dialects.calls import Arg, ArgList
-from engine.dialects.edits import TextEdit
-from engine.dialects.rule import Pass, Rule
-from engine.syntax import ast
+from ressort.dialects.calls import Arg, ArgList
+from ressort.dialects.edits import TextEdit
+from ressort.dialects.rule import Pass, Rule
+from ressort.syntax import ast
 
 
 def _rename_command(step: Pass, call: ast.Call, new_name: str) -> TextEdit:

@@ -16,10 +16,10 @@ VECT_ASSE_GENE (VECT_ASSE is now DYNA_VIBRA's physical load, a cham_no).
 
 from __future__ import annotations
 
-from engine.dialects.calls import ArgList
-from engine.dialects.edits import TextEdit
-from engine.dialects.rule import Pass, Rule
-from engine.syntax import ast
+from ressort.dialects.calls import ArgList
+from ressort.dialects.edits import TextEdit
+from ressort.dialects.rule import Pass, Rule
+from ressort.syntax import ast
 
 STOCKAGE_CHANGED = "2011-06-29"
 AMOR_TAN_CHANGED = "2009-05-13"

@@ -19,10 +19,10 @@ at its location when the two languages would give different values.
 
 from __future__ import annotations
 
-from engine.dialects.edits import TextEdit
-from engine.dialects.python2 import PYTHON2_ERA, PYTHON2_VALID, tokens
-from engine.dialects.rule import Pass, Rule
-from engine.syntax import ast
+from ressort.dialects.edits import TextEdit
+from ressort.dialects.python2 import PYTHON2_ERA, PYTHON2_VALID, tokens
+from ressort.dialects.rule import Pass, Rule
+from ressort.syntax import ast
 
 _INT_CALLS = frozenset({"len", "int"})
 _INT_PRESERVING = frozenset({"+", "-", "*", "//", "%", "/"})

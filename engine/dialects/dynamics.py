@@ -14,9 +14,9 @@ from __future__ import annotations
 
 from collections.abc import Callable
 
-from engine.dialects.calls import ArgList
-from engine.dialects.edits import TextEdit
-from engine.dialects.rule import Pass, Rule
+from ressort.dialects.calls import ArgList
+from ressort.dialects.edits import TextEdit
+from ressort.dialects.rule import Pass, Rule
 
 ERA_METHODE = "≤ 2011 (versions ≤ 10)"
 OLD_FORM_KEYWORDS = ("METHODE", "MASS_GENE", "RIGI_GENE", "AMOR_GENE", "AMOR_REDUIT",

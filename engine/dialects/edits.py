@@ -14,8 +14,8 @@ from __future__ import annotations
 import bisect
 from dataclasses import field
 
-from engine.diagnostics import Span
-from engine.records import record
+from ressort.base.diagnostics import Span
+from ressort.base.records import record
 
 
 @record(frozen=True)

@@ -31,7 +31,7 @@ import re
 from dataclasses import dataclass, field
 from datetime import date
 
-from engine.syntax import ast
+from ressort.syntax import ast
 
 OLDEST = "2001-01-01"
 MODERN = "2013-09-27"

@@ -14,13 +14,13 @@ from __future__ import annotations
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 
-from engine.diagnostics import DeckError, Diagnostic
-from engine.dialects.edits import EditChain, LineIndex, apply_edits
-from engine.dialects.era import Era, modern_bounds
-from engine.dialects.python2 import Prepass
-from engine.dialects.rule import DialectOptions, Pass, Rule
-from engine.syntax import ast
-from engine.syntax.parser import parse
+from ressort.base.diagnostics import DeckError, Diagnostic
+from ressort.dialects.edits import EditChain, LineIndex, apply_edits
+from ressort.dialects.era import Era, modern_bounds
+from ressort.dialects.python2 import Prepass
+from ressort.dialects.rule import DialectOptions, Pass, Rule
+from ressort.syntax import ast
+from ressort.syntax.parser import parse
 
 MAX_PASSES = 8
 
@@ -108,7 +108,7 @@ def estimate_era(module: ast.Module, rules: Sequence[Rule],
     """The dates the deck's constructs allow (see era.py): which dated rules would fire on
     the deck as written, and which modern forms it uses. ``dry``: a fresh pass over
     ``module`` to run the rules in (its reading is then shared with the first pass)."""
-    from engine.dialects.rules import RULES  # every dated rule dates, whichever ones run
+    from ressort.dialects.rules import RULES  # every dated rule dates, whichever ones run
 
     era = Era(given=options.era)
     if dry is None:
@@ -153,7 +153,7 @@ def remap_spans(module: ast.Module, outcome: Outcome, filename: str) -> None:
 
 
 def _internal(filename: str, message: str) -> DeckError:
-    from engine.diagnostics import Span
+    from ressort.base.diagnostics import Span
 
     return DeckError(Diagnostic(
         "E-DIALECT-INTERNAL", f"internal error in the dialect rewrites: {message}",

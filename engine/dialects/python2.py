@@ -23,8 +23,8 @@ from __future__ import annotations
 import re
 from dataclasses import field
 
-from engine.dialects.edits import OffsetMap, TextEdit, apply_edits
-from engine.records import record
+from ressort.base.records import record
+from ressort.dialects.edits import OffsetMap, TextEdit, apply_edits
 
 PYTHON2_ERA = "2001–2013 (all Python versions of the reference code)"
 PYTHON2_VALID = ("2001-01-01", "2013-12-31")

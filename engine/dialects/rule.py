@@ -15,11 +15,11 @@ from __future__ import annotations
 from collections.abc import Callable
 from dataclasses import field
 
-from engine.dialects.calls import ArgList, Source, occurrences
-from engine.dialects.edits import TextEdit
-from engine.dialects.era import Era
-from engine.records import record
-from engine.syntax import ast
+from ressort.base.records import record
+from ressort.dialects.calls import ArgList, Source, occurrences
+from ressort.dialects.edits import TextEdit
+from ressort.dialects.era import Era
+from ressort.syntax import ast
 
 
 @record(frozen=True)

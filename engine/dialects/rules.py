@@ -9,14 +9,14 @@ from __future__ import annotations
 
 import dataclasses
 
-from engine.dialects.commands import (
+from ressort.dialects.commands import (
     AFFE_CHAM_NO_RULE,
     MACRO_MATR_ASSE_RULE,
     MACRO_PROJ_BASE_RULE,
     MODE_ITER_RULE,
     REST_BASE_PHYS_RULE,
 )
-from engine.dialects.defaults import (
+from ressort.dialects.defaults import (
     AMOR_TAN_RULE,
     FIELD_NAMES_RULE,
     MODE_STAT_RULE,
@@ -24,8 +24,8 @@ from engine.dialects.defaults import (
     STOCKAGE_RULE,
     VECT_ASSE_RULE,
 )
-from engine.dialects.division import DIVISION_RULE
-from engine.dialects.dynamics import (
+from ressort.dialects.division import DIVISION_RULE
+from ressort.dialects.dynamics import (
     AMOR_MODAL_RULE,
     ARCHIVAGE_RULE,
     CHOC_FRICTION_RULE,
@@ -36,10 +36,10 @@ from engine.dialects.dynamics import (
     PARA_LAME_FLUI_RULE,
     SCHEMA_RULE,
 )
-from engine.dialects.rule import Rule
-from engine.dialects.tables import CRIT_COMP_RULE
-from engine.dialects.testresu import TEST_FONCTION_RULE, TEST_RESU_RULE
-from engine.dialects.values import (
+from ressort.dialects.rule import Rule
+from ressort.dialects.tables import CRIT_COMP_RULE
+from ressort.dialects.testresu import TEST_FONCTION_RULE, TEST_RESU_RULE
+from ressort.dialects.values import (
     DEFI_VALEUR_RULE,
     EVAL_RULE,
     FORMULE_CASE_RULE,

@@ -5,8 +5,8 @@ version 11.2.12 (2012-09-12), same meaning (facts: dialects_keywords.md, TEST_TA
 
 from __future__ import annotations
 
-from engine.dialects.edits import TextEdit
-from engine.dialects.rule import Pass, Rule
+from ressort.dialects.edits import TextEdit
+from ressort.dialects.rule import Pass, Rule
 
 _RENAMED = {"ABS_MAXI": "MAXI_ABS", "ABS_MINI": "MINI_ABS"}
 _COMMANDS = ("TEST_TABLE", "IMPR_TABLE", "RECU_FONCTION", "CALC_TABLE")

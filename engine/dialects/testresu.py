@@ -28,10 +28,10 @@ tolerance and criterion:
 
 from __future__ import annotations
 
-from engine.dialects.calls import Arg, ArgList
-from engine.dialects.edits import TextEdit
-from engine.dialects.rule import Pass, Rule
-from engine.syntax import ast
+from ressort.dialects.calls import Arg, ArgList
+from ressort.dialects.edits import TextEdit
+from ressort.dialects.rule import Pass, Rule
+from ressort.syntax import ast
 
 FACTORS = ("RESU", "CHAM_NO", "GENE", "OBJET", "CHAM_ELEM", "CARTE")
 OLD_VALUES = ("VALE", "VALE_I", "VALE_C")

@@ -12,11 +12,11 @@ from __future__ import annotations
 
 import re
 
-from engine.dialects.calls import ArgList
-from engine.dialects.edits import TextEdit
-from engine.dialects.oldexpr import NO_EQUIVALENT, convert, quoted
-from engine.dialects.rule import Pass, Rule
-from engine.syntax import ast
+from ressort.dialects.calls import ArgList
+from ressort.dialects.edits import TextEdit
+from ressort.dialects.oldexpr import NO_EQUIVALENT, convert, quoted
+from ressort.dialects.rule import Pass, Rule
+from ressort.syntax import ast
 
 ERA_OLD_SUPERVISOR = "≤ 2003 (versions ≤ 6)"
 

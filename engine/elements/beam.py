@@ -17,8 +17,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from engine.elements import ElementError
-from engine.elements.sections import Section
+from ressort.elements import ElementError
+from ressort.elements.sections import Section
 
 
 def shear_modulus(young: float, poisson: float) -> float:

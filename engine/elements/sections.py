@@ -20,7 +20,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from engine.elements import ElementError
+from ressort.elements import ElementError
 
 FULL_DISC_TABLE = (
     (0.0, 1.16667), (0.05, 1.17442), (0.1, 1.19877), (0.2, 1.28947), (0.3, 1.41882),

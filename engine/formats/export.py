@@ -18,10 +18,10 @@ from __future__ import annotations
 from dataclasses import field
 from pathlib import Path
 
-from engine.diagnostics import DeckError, Diagnostic, SourceText, Span
-from engine.formats.text import read_source, token_column
-from engine.inputs import SMALL_FILE_LIMIT
-from engine.records import record
+from ressort.base.diagnostics import DeckError, Diagnostic, SourceText, Span
+from ressort.base.records import record
+from ressort.formats.text import read_source, token_column
+from ressort.host.inputs import SMALL_FILE_LIMIT
 
 _MODES = {"D", "R", "DR", "RD", "DC", "RC", "DRC"}  # C: compressed, accepted and ignored
 

@@ -23,10 +23,10 @@ from typing import NoReturn
 
 import numpy as np
 
-from engine.concepts import Mesh
-from engine.diagnostics import DeckError, Diagnostic, SourceText, Span
-from engine.formats.text import find_token_column, read_source, suggest, token_column
-from engine.records import record
+from ressort.base.concepts import Mesh
+from ressort.base.diagnostics import DeckError, Diagnostic, SourceText, Span
+from ressort.base.records import record
+from ressort.formats.text import find_token_column, read_source, suggest, token_column
 
 
 @record(frozen=True)

@@ -11,8 +11,8 @@ import re
 from collections.abc import Iterable
 from pathlib import Path
 
-from engine.diagnostics import DeckError, Diagnostic, SourceText
-from engine.inputs import MESH_LIMIT, read_bounded
+from ressort.base.diagnostics import DeckError, Diagnostic, SourceText
+from ressort.host.inputs import MESH_LIMIT, read_bounded
 
 _TOKEN = re.compile(r"\S+")
 
@@ -23,7 +23,7 @@ _SUGGEST_PREFILTER = 2000
 def read_source(path: Path | str, io_code: str, what: str,
                 limit: int = MESH_LIMIT) -> SourceText:
     """Read and decode ``path`` (at most ``limit`` bytes, a regular file: see
-    ``engine.inputs``); an unreadable file becomes a DeckError with ``io_code``."""
+    ``ressort.host.inputs``); an unreadable file becomes a DeckError with ``io_code``."""
     try:
         data = read_bounded(path, limit)
     except OSError as exc:

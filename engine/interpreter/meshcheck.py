@@ -25,10 +25,10 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from engine.diagnostics import DeckError, Diagnostic
-from engine.records import record
-from engine.runtime import RunContext
-from engine.syntax import ast
+from ressort.base.diagnostics import DeckError, Diagnostic
+from ressort.base.records import record
+from ressort.commands.context import RunContext
+from ressort.syntax import ast
 
 _UNKNOWN = object()
 MESH_KEYWORDS = {
@@ -42,7 +42,7 @@ SKIPPED_COMMANDS = frozenset({"DEFI_GROUP", "LIRE_MAILLAGE", "DETRUIRE"})
 
 @dataclass
 class _MeshState:
-    mesh: Any  # engine.concepts.Mesh
+    mesh: Any  # ressort.base.concepts.Mesh
     groups_certain: bool = True
 
 
@@ -96,7 +96,7 @@ class _MeshCheck:
     # ------------------------------------------------------------------ commands
 
     def command(self, name: str, call: ast.Call, target: str | None) -> None:
-        from engine.interpreter.session import keyword_spans
+        from ressort.interpreter.session import keyword_spans
 
         self.ctx.current_span = call.span
         self.ctx.current_command = name
@@ -121,7 +121,7 @@ class _MeshCheck:
                 self.check_cara(state, path, value_node, occurrence)
 
     def read_mesh(self, args: dict[str, Any], target: str | None) -> None:
-        from engine.commands.mesh import lire_maillage
+        from ressort.commands.mesh import lire_maillage
 
         if target is None or any(v is _UNKNOWN for v in args.values()):
             return
@@ -133,7 +133,7 @@ class _MeshCheck:
                                          groups_certain=not self.nested_defi_group)
 
     def define_groups(self, args: dict[str, Any], target: str | None) -> None:
-        from engine.commands.mesh import defi_group
+        from ressort.commands.mesh import defi_group
 
         mesh = args.get("MAILLAGE")
         state = self.meshes.get(mesh.name) if isinstance(mesh, _Concept) else None
@@ -168,7 +168,7 @@ class _MeshCheck:
 
     def check_names(self, state: _MeshState, path: str, keyword: str,
                     value_node: ast.Expr) -> None:
-        from engine.commands.selection import suggestion
+        from ressort.commands.selection import suggestion
 
         stem = _stem(keyword)
         if stem is None:
@@ -198,7 +198,7 @@ class _MeshCheck:
     def check_cara(self, state: _MeshState, path: str, value_node: ast.Expr,
                    occurrence: ast.Call) -> None:
         """A discrete characteristic on cells of another kind (K_T_D_N on a SEG2...)."""
-        from engine.commands import discrete
+        from ressort.commands import discrete
 
         cara = discrete.kind(str(self.literal(value_node)))
         if cara is None:

@@ -14,17 +14,17 @@ from contextlib import contextmanager
 from dataclasses import field
 from pathlib import Path
 
-from engine import catalog
-from engine.diagnostics import DeckError, Diagnostic, SourceText, Span
-from engine.dialects import DialectOptions, parse_deck, rewrite
-from engine.interpreter.session import CommandEvent, Session
-from engine.interpreter.support import unsupported_constructs
-from engine.records import record
-from engine.runtime import RunContext, TestOutcome
-from engine.stop import TIME_LIMIT, describe, soft_stop
-from engine.syntax import ast
-from engine.syntax.depth import MAX_DEPTH, nesting_problem
-from engine.syntax.source import read_source
+from ressort import catalog
+from ressort.base.diagnostics import DeckError, Diagnostic, SourceText, Span
+from ressort.base.records import record
+from ressort.commands.context import RunContext, TestOutcome
+from ressort.dialects import DialectOptions, parse_deck, rewrite
+from ressort.host.stop import TIME_LIMIT, describe, soft_stop
+from ressort.interpreter.session import CommandEvent, Session
+from ressort.interpreter.support import unsupported_constructs
+from ressort.syntax import ast
+from ressort.syntax.depth import MAX_DEPTH, nesting_problem
+from ressort.syntax.source import read_source
 
 
 @record
@@ -47,7 +47,7 @@ _FRAMES_PER_LEVEL = 4
 @contextmanager
 def deep_stack():
     """Let the recursive passes walk expressions as deep as CPython compiles them
-    (``engine.syntax.depth.MAX_DEPTH``): Python's default limit of 1 000 frames is less."""
+    (``ressort.syntax.depth.MAX_DEPTH``): Python's default limit of 1 000 frames is less."""
     previous = sys.getrecursionlimit()
     sys.setrecursionlimit(max(previous, MAX_DEPTH * _FRAMES_PER_LEVEL + 1000))
     try:
@@ -65,7 +65,7 @@ def check_deck(path: Path, syntax_only: bool = False, strict_dialect: bool = Fal
     ``strict_dialect`` refuses older syntax instead of rewriting it (``--dialect modern``);
     ``dialect`` says which Python the deck is read as and, optionally, its era.
     With ``units`` (the files attached to logical units), the names of groups, cells and
-    nodes are also checked against the mesh the deck reads (engine.interpreter.meshcheck);
+    nodes are also checked against the mesh the deck reads (ressort.interpreter.meshcheck);
     the meshes read are kept in ``mesh_cache`` (for the run: each file is read once).
     """
     with deep_stack():
@@ -95,7 +95,7 @@ def _check_deck(path: Path, syntax_only: bool, strict_dialect: bool,
     diagnostics += catalog.validate(module)
     diagnostics += _deck_start(module, str(path))
     if units and not any(d.is_error for d in diagnostics):
-        from engine.interpreter.meshcheck import check_with_mesh
+        from ressort.interpreter.meshcheck import check_with_mesh
 
         diagnostics += check_with_mesh(module, units, mesh_cache)
     diagnostics.sort(key=lambda d: (d.span.line, d.span.col) if d.span else (0, 0))
@@ -160,9 +160,9 @@ def run_deck(path: Path, units: dict[int, Path], results_path: Path,
     """Check then execute a deck; results go to ``results_path`` (HDF5).
 
     ``options['time_limit']`` (seconds, from the start of this call) stops the run at its
-    next safe point, as a stop signal does (``engine.stop``).
+    next safe point, as a stop signal does (``ressort.host.stop``).
     """
-    from engine.store.hdf5 import ResultsStore
+    from ressort.store.hdf5 import ResultsStore
 
     started = time.perf_counter()
     time_limit = (options or {}).get("time_limit")

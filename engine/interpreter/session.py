@@ -1,10 +1,10 @@
 """The interpreter: executes a validated deck statement by statement.
 
-Deck values are evaluated by ``engine.expressions`` (never Python's eval). A call of a
+Deck values are evaluated by ``ressort.expressions.evaluate`` (never Python's eval). A call of a
 catalog command is bound through the catalog (types checked, defaults filled), run by
 its implementation, and its concept is named, kept in the namespace and written to the
 results store. Statements outside the safe subset were already reported statically by
-``engine.interpreter.support``; the checks here are the run-time safety net.
+``ressort.interpreter.support``; the checks here are the run-time safety net.
 """
 
 from __future__ import annotations
@@ -14,15 +14,15 @@ from collections.abc import Callable
 from types import MappingProxyType
 from typing import Any
 
-from engine import catalog
-from engine.commands import implementation_of
-from engine.concepts import Concept
-from engine.diagnostics import DeckError, Diagnostic, Span
-from engine.expressions import MATH_MODULE, MATH_NAMES, Evaluator, bind_target, fail
-from engine.interpreter.support import import_problem
-from engine.records import record
-from engine.runtime import RunContext
-from engine.syntax import ast
+from ressort import catalog
+from ressort.base.concepts import Concept
+from ressort.base.diagnostics import DeckError, Diagnostic, Span
+from ressort.base.records import record
+from ressort.commands import implementation_of
+from ressort.commands.context import RunContext
+from ressort.expressions.evaluate import MATH_MODULE, MATH_NAMES, Evaluator, bind_target, fail
+from ressort.interpreter.support import import_problem
+from ressort.syntax import ast
 
 
 @record

@@ -10,10 +10,10 @@ from __future__ import annotations
 
 import difflib
 
-from engine.catalog.static import PYTHON_BUILTINS, bound_names
-from engine.diagnostics import Diagnostic
-from engine.expressions import BUILTIN_FUNCTIONS, CONSTANT_NAMES, MATH_NAMES
-from engine.syntax import ast
+from ressort.base.diagnostics import Diagnostic
+from ressort.catalog.static import PYTHON_BUILTINS, bound_names
+from ressort.expressions.evaluate import BUILTIN_FUNCTIONS, CONSTANT_NAMES, MATH_NAMES
+from ressort.syntax import ast
 
 # Imports that real decks carry and that change nothing for us: the reference code's
 # own command modules (their names are our catalog) and the math module.

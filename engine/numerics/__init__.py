@@ -5,7 +5,7 @@
 - ``frames.py``   — the obstacle frame P from NORM_OBST / ANGL_VRIL;
 - ``forces.py``   — obstacle distance and normal, fluid film, boundary layer, dry
   contact, Coulomb friction (kernel code);
-- ``reference.py`` — the EULER loop with the added-mass fixed point (kernel code, the
+- ``euler.py`` — the EULER loop with the added-mass fixed point (kernel code, the
   algorithm in one readable place); ``kernel.py`` picks the compiled or the
   plain-Python execution of it (``_jit.py`` explains how one source gives both);
 - ``driver.py``   — the chunked driver (bounded memory, callback per chunk);

@@ -42,8 +42,8 @@ import numpy as np
 from ._jit import candidate_folders, interpreted_by_environment, sources_digest
 
 ENV_SWITCH = "RESSORT_AOT"
-# the kernel modules whose ``advance`` Python calls (relative to engine.numerics)
-ENTRY_MODULES = ("reference", "schemes.newmark", "schemes.adaptive",
+# the kernel modules whose ``advance`` Python calls (relative to ressort.numerics)
+ENTRY_MODULES = ("euler", "schemes.newmark", "schemes.adaptive",
                  "schemes.runge_kutta", "schemes.devoge")
 _NOT_LOADED = object()
 _loaded: Any = _NOT_LOADED
@@ -136,8 +136,8 @@ class AotEntry:
 
 
 def jit_module(name: str) -> types.ModuleType:
-    """The numba-compiled kernel module ``engine.numerics.<name>`` (imports numba)."""
-    return importlib.import_module(f"engine.numerics.{name}")
+    """The numba-compiled kernel module ``ressort.numerics.<name>`` (imports numba)."""
+    return importlib.import_module(f"ressort.numerics.{name}")
 
 
 class AotKernels(types.ModuleType):
@@ -145,7 +145,7 @@ class AotKernels(types.ModuleType):
     helper a test calls) comes from the JIT-compiled module, imported when asked."""
 
     def __init__(self, name: str, entry: AotEntry) -> None:
-        super().__init__(f"engine.numerics._aot.{name}", "AOT-compiled entry kernel")
+        super().__init__(f"ressort.numerics._aot.{name}", "AOT-compiled entry kernel")
         self.advance = entry
         self._jit_name = name
         # compiled from the very same source file as the JIT kernel and the twin

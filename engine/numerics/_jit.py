@@ -1,12 +1,12 @@
 """One algorithm, two executions: compiled with numba, or plain Python.
 
-The numerical kernels (``forces.py``, ``reference.py``) are written once, as ordinary
+The numerical kernels (``forces.py``, ``euler.py``) are written once, as ordinary
 Python functions over numpy arrays and scalars, and decorated with ``@kernel``.
 
-- Imported normally (``engine.numerics.reference``) they are compiled by numba
+- Imported normally (``ressort.numerics.euler``) they are compiled by numba
   (``njit(cache=True)``: compiled code is kept on disk next to the sources, so the
   compilation cost is paid once per machine, not once per run).
-- Imported a second time under the synthetic package ``engine.numerics._interpreted``
+- Imported a second time under the synthetic package ``ressort.numerics._interpreted``
   (see ``interpreted_module``) the very same source lines run as plain Python: that is
   the readable "twin" used for debugging and for the compiled/interpreted benchmark.
   Because the twin is a second import of the same files, its helper calls resolve to
@@ -35,7 +35,7 @@ from typing import Any, TypeVar
 
 F = TypeVar("F", bound=Callable[..., Any])
 
-INTERPRETED_PACKAGE = "engine.numerics._interpreted"
+INTERPRETED_PACKAGE = "ressort.numerics._interpreted"
 ENV_SWITCH = "RESSORT_INTERPRETED"
 
 
@@ -161,10 +161,10 @@ def is_compiled(function: Any) -> bool:
 
 
 def interpreted_module(name: str) -> types.ModuleType:
-    """Import ``engine.numerics.<name>`` a second time, as plain Python.
+    """Import ``ressort.numerics.<name>`` a second time, as plain Python.
 
-    The synthetic package ``engine.numerics._interpreted`` has the numerics folder as
-    its path, so ``engine.numerics._interpreted.reference`` is ``reference.py`` again,
+    The synthetic package ``ressort.numerics._interpreted`` has the numerics folder as
+    its path, so ``ressort.numerics._interpreted.euler`` is ``euler.py`` again,
     and its relative imports (``from .forces import ...``) pick the interpreted
     ``forces.py``.
     """

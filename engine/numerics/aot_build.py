@@ -1,4 +1,4 @@
-"""Build the ahead-of-time kernel module (install time: ``python -m engine.numerics.aot_build``).
+"""Build the ahead-of-time kernel module (install time: ``python -m ressort.numerics.aot_build``).
 
 Runs the JIT warm-ups (``kernel.warm_up``, ``schemes.driver.warm_up``), so that every
 entry kernel's dispatcher holds the signatures a deck calls it with, then hands each

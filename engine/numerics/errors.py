@@ -1,7 +1,7 @@
 """Failures of a transient computation, as exceptions carrying the numbers.
 
 The numerics layer knows nothing of decks: it raises these; the command layer turns
-them into ``engine.diagnostics.Diagnostic`` values located at the deck command. Every
+them into ``ressort.base.diagnostics.Diagnostic`` values located at the deck command. Every
 one of them is raised *after* the results archived so far have been delivered to the
 caller's callback, so they can still be saved.
 """

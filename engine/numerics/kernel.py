@@ -1,10 +1,10 @@
 """Which execution of the transient kernels to use: compiled (numba) or plain Python.
 
 ``kernels()`` returns a module exposing ``advance`` (and the helpers of
-``reference.py``): the compiled one by default — ahead of time when the install step
+``euler.py``): the compiled one by default — ahead of time when the install step
 built it for these sources (``_aot.py``: no numba import at run time), else numba's JIT —
 the plain-Python twin when ``interpreted=True`` or when the environment has
-``RESSORT_INTERPRETED=1``. All are the same source lines (``reference.py`` and
+``RESSORT_INTERPRETED=1``. All are the same source lines (``euler.py`` and
 ``forces.py``); see ``_jit.py``.
 """
 
@@ -17,7 +17,7 @@ from ._jit import interpreted_by_environment, interpreted_module, is_compiled
 
 
 def kernel_module(name: str, interpreted: bool | None = None) -> types.ModuleType:
-    """The kernel module ``engine.numerics.<name>`` (``reference``, ``schemes.newmark``,
+    """The kernel module ``ressort.numerics.<name>`` (``euler``, ``schemes.newmark``,
     ...) as it runs: its plain-Python twin when ``interpreted`` (or the env), else the
     ahead-of-time build when there is one for these sources, else numba's JIT."""
     if interpreted is None:
@@ -29,13 +29,13 @@ def kernel_module(name: str, interpreted: bool | None = None) -> types.ModuleTyp
     ahead_of_time = entry_kernels(name)
     if ahead_of_time is not None:
         return ahead_of_time
-    return importlib.import_module(f"engine.numerics.{name}")
+    return importlib.import_module(f"ressort.numerics.{name}")
 
 
 def kernels(interpreted: bool | None = None) -> types.ModuleType:
     """The module holding EULER's ``advance``: compiled unless ``interpreted`` (or the
     env)."""
-    return kernel_module("reference", interpreted)
+    return kernel_module("euler", interpreted)
 
 
 def compiled_available() -> bool:

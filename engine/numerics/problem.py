@@ -142,7 +142,7 @@ class TransientProblem:
 
 
 class KernelData(NamedTuple):
-    """Everything the kernels read, in the order of ``reference.advance``'s arguments."""
+    """Everything the kernels read, in the order of ``euler.advance``'s arguments."""
 
     full: int  # layout.MATRICES_*: diagonal storage, full (PLEIN), full but diagonal
     modal_diag: np.ndarray  # (3, n): mass, stiffness, damping (diagonals)

@@ -29,13 +29,13 @@ from typing import Any
 import h5py
 import numpy as np
 
-import engine
-from engine.concepts import Concept
-from engine.diagnostics import Diagnostic, Span
-from engine.runtime import TestOutcome
-from engine.store import lowlevel
-from engine.store.lowlevel import parent_group as _parent
-from engine.store.stream import StreamWriter
+import ressort
+from ressort.base.concepts import Concept
+from ressort.base.diagnostics import Diagnostic, Span
+from ressort.commands.context import TestOutcome
+from ressort.store import lowlevel
+from ressort.store.lowlevel import parent_group as _parent
+from ressort.store.stream import StreamWriter
 
 LAYOUT_VERSION = 1
 FINAL_STATUSES = ("ok", "nook", "error", "interrupted", "time-limit")
@@ -306,7 +306,7 @@ class ResultsStore(_Reading):
             deck_sha256 = hashlib.sha256(Path(deck_path).read_bytes()).hexdigest()
         _write_attrs(self._file, {
             "engine": "ressort",
-            "engine_version": engine_version or engine.__version__,
+            "engine_version": engine_version or ressort.__version__,
             "layout_version": LAYOUT_VERSION,
             "deck_path": str(deck_path) if deck_path is not None else "",
             "deck_sha256": deck_sha256 or "",

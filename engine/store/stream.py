@@ -22,10 +22,10 @@ from typing import TYPE_CHECKING, Any
 import h5py
 import numpy as np
 
-from engine.store import lowlevel
+from ressort.store import lowlevel
 
 if TYPE_CHECKING:
-    from engine.store.hdf5 import ResultsStore
+    from ressort.store.hdf5 import ResultsStore
 
 
 class _Column:

@@ -14,7 +14,7 @@ from typing import Any
 
 import numpy as np
 
-from engine.concepts import (
+from ressort.base.concepts import (
     Concept,
     GeneralizedVector,
     ModalBasis,

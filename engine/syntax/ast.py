@@ -10,10 +10,10 @@ from __future__ import annotations
 
 from dataclasses import field
 
-from engine.diagnostics import Span
-from engine.records import record
+from ressort.base.diagnostics import Span
+from ressort.base.records import record
 
-# Node classes share one __eq__ and __repr__ (engine.records): a dataclass would compile
+# Node classes share one __eq__ and __repr__ (ressort.base.records): a dataclass would compile
 # both for each of the classes below.
 _node = record(kw_only=True)
 

@@ -15,10 +15,10 @@ from __future__ import annotations
 
 from lark import Token
 
-from engine.diagnostics import Span
-from engine.syntax import ast
-from engine.syntax.literals import LiteralError, number_value, string_part
-from engine.syntax.problems import SyntaxProblem
+from ressort.base.diagnostics import Span
+from ressort.syntax import ast
+from ressort.syntax.literals import LiteralError, number_value, string_part
+from ressort.syntax.problems import SyntaxProblem
 
 # Binding strength of operators, loosest first (Python's precedence table).
 _TERNARY, _OR, _AND, _NOT, _COMPARE = 0, 1, 2, 3, 4
@@ -58,7 +58,7 @@ _ITEMS, _COMP = "items", "comp"
 
 
 class AstBuilder:
-    """Lark callbacks that build ``engine.syntax.ast`` nodes; see the module docstring."""
+    """Lark callbacks that build ``ressort.syntax.ast`` nodes; see the module docstring."""
 
     def __init__(self) -> None:
         self.reset("<deck>", "")

@@ -10,9 +10,9 @@ against the spans of the functions it built.
 
 from __future__ import annotations
 
-from engine.diagnostics import Span
-from engine.syntax import ast
-from engine.syntax.problems import SyntaxProblem
+from ressort.base.diagnostics import Span
+from ressort.syntax import ast
+from ressort.syntax.problems import SyntaxProblem
 
 
 def check_module(body: list[ast.Stmt], functions: list, suspensions: list) -> None:

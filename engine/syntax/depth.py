@@ -4,14 +4,14 @@ CPython compiles an expression nested up to about 2 990 levels (``1+1+…+1`` wi
 terms, as many unary minus, ``not``, ``**``, ``[0]`` or conditional expressions) and
 refuses deeper ones. Ressort accepts the same depth — every later pass (dialect rules,
 validation, the interpreter) walks the tree recursively, under the interpreter stack
-that ``engine.interpreter.pipeline`` raises for this — and reports deeper decks here,
+that ``ressort.interpreter.pipeline`` raises for this — and reports deeper decks here,
 before any of those passes, as ``E-TOO-DEEP`` at the expression that is too deep.
 """
 
 from __future__ import annotations
 
-from engine.diagnostics import Diagnostic
-from engine.syntax import ast
+from ressort.base.diagnostics import Diagnostic
+from ressort.syntax import ast
 
 #: nodes on a path from a statement of the deck down to a leaf (CPython 3.11: about 2 990)
 MAX_DEPTH = 2995

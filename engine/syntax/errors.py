@@ -14,9 +14,9 @@ from dataclasses import dataclass
 from lark import Token
 from lark.exceptions import UnexpectedCharacters, UnexpectedInput, UnexpectedToken
 
-from engine.diagnostics import Diagnostic, Span
-from engine.syntax import ast
-from engine.syntax.scan import ScanProblem, closer_of, first_problem
+from ressort.base.diagnostics import Diagnostic, Span
+from ressort.syntax import ast
+from ressort.syntax.scan import ScanProblem, closer_of, first_problem
 
 _EXPRESSION_STARTERS = frozenset((
     "NAME", "NUMBER", "STRING", "LPAR", "LSQB", "LBRACE", "MINUS", "PLUS", "TILDE", "NOT",

@@ -23,10 +23,10 @@ from __future__ import annotations
 import re
 from collections.abc import Iterator
 
-from engine.diagnostics import Span
-from engine.syntax import ast, build
-from engine.syntax.build import AstBuilder
-from engine.syntax.lexer import _NUMBER, _STRING, DeckToken
+from ressort.base.diagnostics import Span
+from ressort.syntax import ast, build
+from ressort.syntax.build import AstBuilder
+from ressort.syntax.lexer import _NUMBER, _STRING, DeckToken
 
 __all__ = ["parse_fast"]
 

@@ -22,8 +22,8 @@ from lark import Token
 from lark.exceptions import UnexpectedCharacters
 from lark.lexer import Lexer
 
-from engine.diagnostics import Span
-from engine.syntax.problems import SyntaxProblem
+from ressort.base.diagnostics import Span
+from ressort.syntax.problems import SyntaxProblem
 
 # The same literal forms as the NUMBER and STRING terminals of the grammar.
 _NUMBER = (r"(?:0[xX](?:_?[0-9a-fA-F])+|0[oO](?:_?[0-9])+|0[bB](?:_?[0-9])+"

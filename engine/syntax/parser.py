@@ -1,4 +1,4 @@
-"""Deck text → our AST (``engine.syntax.ast``), or DeckError with located diagnostics.
+"""Deck text → our AST (``ressort.syntax.ast``), or DeckError with located diagnostics.
 
 Public API (other layers code against exactly this):
 
@@ -45,17 +45,17 @@ from lark.lexer import PatternStr
 from lark.parse_tree_builder import ChildFilter, ExpandSingleChild
 from lark.parsers.lalr_analysis import Shift
 
-from engine.diagnostics import DeckError, Diagnostic, Span
-from engine.syntax import ast
-from engine.syntax.build import AstBuilder
-from engine.syntax.checks import check_module
-from engine.syntax.errors import ParseContext, diagnose
-from engine.syntax.fast import configure as configure_fast_path
-from engine.syntax.fast import parse_fast
-from engine.syntax.lexer import DeckLexer
-from engine.syntax.postlex import DeckPostLexer
-from engine.syntax.problems import SyntaxProblem
-from engine.syntax.source import normalise_newlines, read_source
+from ressort.base.diagnostics import DeckError, Diagnostic, Span
+from ressort.syntax import ast
+from ressort.syntax.build import AstBuilder
+from ressort.syntax.checks import check_module
+from ressort.syntax.errors import ParseContext, diagnose
+from ressort.syntax.fast import configure as configure_fast_path
+from ressort.syntax.fast import parse_fast
+from ressort.syntax.lexer import DeckLexer
+from ressort.syntax.postlex import DeckPostLexer
+from ressort.syntax.problems import SyntaxProblem
+from ressort.syntax.source import normalise_newlines, read_source
 
 __all__ = ["parse", "parse_file", "parse_expression"]
 
@@ -205,7 +205,7 @@ def _cache_file() -> str | bool:
 
 
 def _build() -> _Machinery:
-    grammar = resources.files("engine.grammar").joinpath("aster.lark").read_text("utf-8")
+    grammar = resources.files("ressort.grammar").joinpath("aster.lark").read_text("utf-8")
     builder = AstBuilder()
     postlexer = DeckPostLexer()
     options = dict(parser="lalr", lexer=DeckLexer, postlex=postlexer, transformer=builder,

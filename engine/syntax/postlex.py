@@ -14,8 +14,8 @@ from collections.abc import Iterator
 from lark import Token
 from lark.indenter import Indenter
 
-from engine.diagnostics import Span
-from engine.syntax.problems import SyntaxProblem
+from ressort.base.diagnostics import Span
+from ressort.syntax.problems import SyntaxProblem
 
 _OPENERS = ("LPAR", "LSQB", "LBRACE")
 _CLOSERS = ("RPAR", "RSQB", "RBRACE")

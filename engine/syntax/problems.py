@@ -2,12 +2,12 @@
 
 Lexing, the AST builder and the post-parse checks raise ``SyntaxProblem`` at the point
 where they see the problem; ``parser.parse`` turns it into a Diagnostic. It is never
-seen outside ``engine.syntax``.
+seen outside ``ressort.syntax``.
 """
 
 from __future__ import annotations
 
-from engine.diagnostics import Diagnostic, Span
+from ressort.base.diagnostics import Diagnostic, Span
 
 
 class SyntaxProblem(Exception):

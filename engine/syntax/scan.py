@@ -11,7 +11,7 @@ from __future__ import annotations
 import bisect
 import re
 
-from engine.records import record
+from ressort.base.records import record
 
 _PAIRS = {")": "(", "]": "[", "}": "{"}
 _CLOSER_OF = {"(": ")", "[": "]", "{": "}"}

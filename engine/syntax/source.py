@@ -13,8 +13,8 @@ import codecs
 import re
 from pathlib import Path
 
-from engine.diagnostics import DeckError, Diagnostic, SourceText, Span
-from engine.inputs import DECK_LIMIT, read_bounded
+from ressort.base.diagnostics import DeckError, Diagnostic, SourceText, Span
+from ressort.host.inputs import DECK_LIMIT, read_bounded
 
 # PEP 263: the declaration must be on line 1 or 2, in a comment.
 _CODING_LINE = re.compile(rb"^[ \t\f]*#.*?coding[:=][ \t]*([-\w.]+)")

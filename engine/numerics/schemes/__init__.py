@@ -3,7 +3,7 @@
 One readable kernel module per scheme (``newmark.py``, ``adaptive.py``,
 ``runge_kutta.py``, ``devoge.py``), all with the same ``advance`` signature so that one
 chunked driver (``driver.py``) runs any of them. They share, unchanged, the force
-evaluation of ``forces.py`` / ``reference.py`` and the archive writer of ``archive.py``;
+evaluation of ``forces.py`` / ``euler.py`` and the archive writer of ``archive.py``;
 like EULER they are compiled by numba and run as their plain-Python twin under
 ``--interpreted`` (``_jit.py``). ``setup.py`` turns a ``TransientProblem`` and a
 ``SchemeSettings`` into the scheme's extra arrays (effective matrices, coefficients).

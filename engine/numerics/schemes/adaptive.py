@@ -36,8 +36,8 @@ import math
 
 from .. import layout as L
 from .._jit import kernel
+from ..euler import commit, evaluate, excitation_force, sums_of_squares
 from ..forces import reset_choc_states
-from ..reference import commit, evaluate, excitation_force, sums_of_squares
 from . import codes as S
 from .archive import store_record
 

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from .._jit import kernel
-from ..reference import store_row
+from ..euler import store_row
 
 
 @kernel

@@ -26,8 +26,8 @@ from __future__ import annotations
 
 from .. import layout as L
 from .._jit import kernel
+from ..euler import commit, excitation_force
 from ..forces import choc_contribution, reset_choc_states
-from ..reference import commit, excitation_force
 from . import codes as S
 from .archive import store_record
 

@@ -167,7 +167,7 @@ def run_scheme_in_memory(problem: TransientProblem, settings: SchemeSettings, *,
 def warm_up() -> bool:
     """Compile every scheme's kernel now (or load it from numba's on-disk cache), so that
     the first deck using a scheme does not pay for its compilation. Run at install time
-    (``make``) after EULER's ``engine.numerics.kernel``. Returns whether compiled."""
+    (``make``) after EULER's ``ressort.numerics.kernel``. Returns whether compiled."""
     import numpy as np
 
     from ..cases import mixed_problem

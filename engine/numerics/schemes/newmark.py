@@ -26,7 +26,7 @@ from __future__ import annotations
 
 from .. import layout as L
 from .._jit import kernel
-from ..reference import excitation_force
+from ..euler import excitation_force
 from . import codes as S
 from .archive import store_record
 
@@ -108,7 +108,7 @@ def advance(full, modal_diag, modal_full, exc_table, exc_coef, exc_vectors, exc_
             max_steps, out_t, out_order, out_dt, out_q, out_v, out_a, out_choc):
     """Advance NEWMARK; the common scheme signature (see ``driver.py``).
 
-    Returns (rows written, status, t, count, value) like ``reference.advance``.
+    Returns (rows written, status, t, count, value) like ``euler.advance``.
     """
     n = q.shape[0]
     capacity = out_t.shape[0]

@@ -26,8 +26,8 @@ import numpy as np
 
 from .. import layout as L
 from .._jit import kernel
+from ..euler import commit, evaluate, excitation_force
 from ..forces import reset_choc_states
-from ..reference import commit, evaluate, excitation_force
 from . import codes as S
 from .archive import store_record
 

@@ -1,0 +1,1 @@
+"""Values every layer speaks: records, diagnostics, concepts."""

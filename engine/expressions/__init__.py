@@ -1,0 +1,1 @@
+"""Deck expressions: safe evaluation over our syntax tree, and compilation to closures."""

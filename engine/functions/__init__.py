@@ -1,0 +1,1 @@
+"""The tabulated-function model and its operations."""

@@ -1,0 +1,108 @@
+"""Stopping a run cleanly: SIGINT, SIGTERM, SIGHUP and the time limit.
+
+A stop request never kills the run in the middle of a write. The first signal only
+*asks*: the running statement or command stops at its next safe point (the next deck
+loop iteration, the next chunk of a transient, the next poll of the eigensolver), the
+results file is closed with its status marked, and the process exits with 128 + the
+signal's number (130, 143, 129). A second signal of the same run stops at once (the
+file is still closed by the store). The time limit (``P time_limit`` of the .export,
+``--time-limit``) is checked at the same safe points and ends the run with status
+``time-limit`` (exit 124, as ``timeout(1)`` does).
+"""
+
+from __future__ import annotations
+
+import contextlib
+import signal
+import threading
+from collections.abc import Callable, Iterator
+
+from ressort.base.diagnostics import ExitStatus
+
+TIME_LIMIT = "time-limit"
+#: the signals that stop a run cleanly, by the name a stop reason carries
+STOP_SIGNALS = {"SIGINT": signal.SIGINT, "SIGTERM": signal.SIGTERM}
+if hasattr(signal, "SIGHUP"):  # not on Windows
+    STOP_SIGNALS["SIGHUP"] = signal.SIGHUP
+
+_EXIT = {"SIGINT": ExitStatus.INTERRUPTED, "SIGTERM": ExitStatus.TERMINATED,
+         "SIGHUP": ExitStatus.HANGUP, TIME_LIMIT: ExitStatus.TIME_LIMIT}
+
+
+class RunStopped(KeyboardInterrupt):
+    """The run was asked to stop (``reason``: a signal name or ``time-limit``).
+
+    A KeyboardInterrupt, so that every clean-up written for Ctrl-C (the store marks
+    its file ``interrupted``, open streams ``complete = False``) applies unchanged.
+    """
+
+    def __init__(self, reason: str = "SIGINT"):
+        super().__init__(reason)
+        self.reason = reason
+
+
+def exit_status(reason: str | None) -> ExitStatus:
+    """The documented exit status of a run stopped for ``reason`` (default: SIGINT)."""
+    return _EXIT.get(reason or "SIGINT", ExitStatus.INTERRUPTED)
+
+
+def describe(reason: str | None, time_limit: float | None = None) -> str:
+    """The sentence kept in the results file and shown to the user."""
+    if reason == TIME_LIMIT:
+        limit = f" of {time_limit:g} s" if time_limit is not None else ""
+        return f"stopped: the time limit{limit} was reached"
+    if reason in (None, "", "SIGINT"):
+        return "interrupted by the user"
+    return f"stopped by {reason}"
+
+
+def _reason_of(signum: int) -> str:
+    return next((name for name, number in STOP_SIGNALS.items() if number == signum), "SIGINT")
+
+
+@contextlib.contextmanager
+def stop_at_once_on_signals() -> Iterator[None]:
+    """Outside a run (parsing, reporting), SIGTERM and SIGHUP stop the process as Ctrl-C
+    does, by raising ``RunStopped`` — so the exit status says which signal it was."""
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+
+    def at_once(signum, frame) -> None:
+        raise RunStopped(_reason_of(signum))
+
+    with _handling([number for name, number in STOP_SIGNALS.items() if name != "SIGINT"],
+                   at_once):
+        yield
+
+
+@contextlib.contextmanager
+def soft_stop(request: Callable[[str], None], already: Callable[[], bool]) -> Iterator[None]:
+    """During the ``with`` block, the first stop signal calls ``request(reason)``; a
+    signal arriving when ``already()`` is true raises ``RunStopped`` at once.
+    The previous handlers are put back on exit."""
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+
+    def on_signal(signum, frame) -> None:
+        reason = _reason_of(signum)
+        if already():
+            raise RunStopped(reason)
+        request(reason)
+
+    with _handling(list(STOP_SIGNALS.values()), on_signal):
+        yield
+
+
+@contextlib.contextmanager
+def _handling(numbers: list[int], handler: Callable) -> Iterator[None]:
+    """``handler`` for the signals ``numbers`` during the block; the previous ones after."""
+    previous = {number: signal.getsignal(number) for number in numbers}
+    for number in numbers:
+        signal.signal(number, handler)
+    try:
+        yield
+    finally:
+        for number, old in previous.items():
+            signal.signal(number, old)

@@ -1,0 +1,121 @@
+"""``ressort run --jobs N`` / ``--scheduler``: a suite in parallel processes."""
+
+from __future__ import annotations
+
+import importlib.util
+import json
+import xml.etree.ElementTree as ET
+from pathlib import Path
+
+import pytest
+
+from ressort.cli import suite
+from ressort.cli.main import main
+
+LINE = """\
+DEBUT()
+LINE = DEFI_FONCTION(NOM_PARA='X', VALE=(0., 1., 10., 21.))
+TEST_FONCTION(VALEUR=_F(FONCTION=LINE, VALE_PARA={x}, VALE_CALC={calc}))
+FIN()
+"""
+LOOP = "DEBUT()\nfor i in range(10**9):\n    a = i\nFIN()\n"
+
+
+def _deck(folder: Path, name: str, text: str) -> Path:
+    folder.mkdir(parents=True, exist_ok=True)
+    path = folder / f"{name}.comm"
+    path.write_text(text)
+    return path
+
+
+def test_jobs_runs_a_suite_with_the_reports_of_a_sequential_one(tmp_path, capsys):
+    ok = _deck(tmp_path, "ok", LINE.format(x=5., calc=11.))
+    nook = _deck(tmp_path, "nook", LINE.format(x=5., calc=12.))
+    broken = _deck(tmp_path, "broken", LINE.format(x=5., calc=11.).replace("LINE =", "LINE ="
+                                                                             " 1 +"))
+    junit = tmp_path / "suite.xml"
+    status = main(["run", str(ok), str(nook), str(broken), "--jobs", "2", "--junit", str(junit)])
+    assert status == 2  # the worst: an error of the user's input
+    out, err = capsys.readouterr()
+    progress = [line for line in out.splitlines() if line.startswith("[")]
+    assert len(progress) == 3 and {line[:5] for line in progress} == {"[1/3]", "[2/3]", "[3/3]"}
+    assert any("NOOK" in line and "0/1 OK" in line and "nook.comm" in line for line in progress)
+    assert "12" in out and "11" in out  # the NOOK case's test table, under its line
+    summary = out.split("suite:")[1].splitlines()[1:]
+    assert [line.split()[0] for line in summary] == ["OK", "NOOK", "ERROR"]  # suite order
+    assert "broken.comm:2" in err  # the error, located, as a single run shows it
+    document = ET.parse(junit).getroot()
+    assert [s.get("name") for s in document] == ["ok", "nook", "broken"]
+    assert document.get("failures") == "1" and document.get("errors") == "1"
+    for name in ("ok", "nook"):  # results next to each deck, as without --jobs
+        assert (tmp_path / f"{name}.h5").exists()
+
+
+def test_same_named_cases_never_share_a_results_file(tmp_path, capsys):
+    first = _deck(tmp_path / "one", "case", LINE.format(x=1., calc=3.))
+    second = _deck(tmp_path / "two", "case", LINE.format(x=10., calc=21.))
+    out = tmp_path / "results"
+    assert main(["run", str(first), str(second), str(first), "--jobs", "3", "--out", str(out),
+                 "--json"]) == 0
+    record = json.loads(capsys.readouterr().out)  # --json: the record of a suite
+    assert record["format"] == "ressort-suite"
+    runs = record["runs"]
+    assert [r["tests"][0]["value"] for r in runs] == [3.0, 21.0, 3.0]
+    files = [Path(r["results_file"]) for r in runs]
+    assert len(set(files)) == 3 and all(f.exists() for f in files)
+    assert files[0] == out / "case.h5"
+
+
+def test_a_case_over_its_time_limit_is_stopped_and_reported(tmp_path, capsys, monkeypatch):
+    monkeypatch.setattr(suite, "GRACE_SECONDS", 1.0)
+    slow = _deck(tmp_path, "slow", LOOP)
+    junit = tmp_path / "suite.xml"
+    status = main(["run", str(slow), "--jobs", "1", "--case-timeout", "3",
+                   "--junit", str(junit)])
+    out, err = capsys.readouterr()
+    assert status == 124  # as for the time limit of a run
+    assert "TIME-LIMIT" in out and "E-SUITE-TIMEOUT" in err and "3 s" in err
+    errors = ET.parse(junit).getroot().findall(".//error")
+    assert [e.get("type") for e in errors] == ["E-SUITE-TIMEOUT"]  # the first reason given
+
+
+def test_bad_suite_options_are_refused(tmp_path, capsys):
+    deck = _deck(tmp_path, "a", LINE.format(x=1., calc=3.))
+    with pytest.raises(SystemExit):
+        main(["run", str(deck), "--jobs", "0"])
+    assert main(["run", str(deck), "--jobs", "2", "--case-timeout", "-1"]) == 2
+    assert "E-CLI" in capsys.readouterr().err
+
+
+@pytest.mark.skipif(importlib.util.find_spec("distributed") is None,
+                    reason="the optional extra ressort[cluster] (dask.distributed) is not "
+                           "installed")
+def test_a_suite_on_a_dask_local_cluster(tmp_path, capsys):
+    decks = [_deck(tmp_path, f"x{i}", LINE.format(x=float(i), calc=1. + 2. * i))
+             for i in range(2)]
+    broken = _deck(tmp_path, "nook", LINE.format(x=2., calc=0.))
+    junit = tmp_path / "suite.xml"
+    status = main(["run", *map(str, decks), str(broken), "--scheduler", "local", "--jobs", "2",
+                   "--junit", str(junit)])
+    out, _ = capsys.readouterr()
+    assert status == 1
+    assert len([line for line in out.splitlines() if line.startswith("[")]) == 3
+    assert [line.split()[0] for line in out.split("suite:")[1].splitlines()[1:]] == [
+        "OK", "OK", "NOOK"]
+    assert ET.parse(junit).getroot().get("failures") == "1"
+
+
+def test_a_worker_that_cannot_run_ressort_is_an_internal_error(tmp_path, monkeypatch):
+    """A Python without Ressort (a badly set up cluster worker) prints no run record:
+    the case is not a NOOK but a failure of the worker, status 3."""
+    deck = _deck(tmp_path, "a", LINE.format(x=1., calc=3.))
+    python = tmp_path / "python"
+    python.write_text("#!/bin/sh\necho 'No module named engine' >&2\nexit 1\n")
+    python.chmod(0o755)
+    monkeypatch.setattr(suite.sys, "executable", str(python))
+    [spec] = suite.case_specs([deck], [], None, None)
+    outcome = suite.run_case(spec)
+    assert outcome.exit_status == 3 and outcome.record["status"] == "internal-error"
+    [diagnostic] = outcome.record["diagnostics"]
+    assert diagnostic["code"] == "E-SUITE-WORKER" and "No module named engine" in (
+        diagnostic["hint"])

@@ -1,0 +1,1 @@
+"""Helpers the tests share: model builders, independent solutions, diagnostic look-ups."""
