@@ -1,7 +1,7 @@
 """TEST_RESU and TEST_FONCTION: extract one value, compare it with expected values.
 
 Each factor-keyword occurrence gives one extracted value and one to three comparisons
-(``ressort.commands.context.TestOutcome``), per /spec/test_resu.md:
+(``ressort.base.outcomes.TestOutcome``), per /spec/test_resu.md:
 
 - ``VALE_CALC`` (or ``_I``/``_C``): non-regression, labelled ``NON_REGRESSION``,
   tolerance ``TOLE_MACHINE`` (first value, default 1e-6);
@@ -43,9 +43,10 @@ from ressort.base.concepts import (
     NodalField,
 )
 from ressort.base.diagnostics import DeckError
+from ressort.base.outcomes import TestOutcome
 from ressort.base.records import record
 from ressort.commands import implements
-from ressort.commands.context import RunContext, TestOutcome
+from ressort.commands.context import RunContext
 from ressort.commands.functions import did_you_mean
 from ressort.commands.selection import as_tuple
 from ressort.functions.evaluate import FunctionDomainError

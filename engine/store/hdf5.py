@@ -32,7 +32,7 @@ import numpy as np
 import ressort
 from ressort.base.concepts import Concept
 from ressort.base.diagnostics import Diagnostic, Span
-from ressort.commands.context import TestOutcome
+from ressort.base.outcomes import TestOutcome
 from ressort.store import lowlevel
 from ressort.store.lowlevel import parent_group as _parent
 from ressort.store.stream import StreamWriter

@@ -12,9 +12,9 @@ import h5py
 import numpy as np
 import pytest
 
-import ressort.commands.context as runtime
 from ressort.base import concepts as c
 from ressort.base.diagnostics import Diagnostic, Span
+from ressort.base.outcomes import TestOutcome
 from ressort.store.hdf5 import ResultsStore, open_results
 
 
@@ -226,14 +226,14 @@ def test_reserved_attribute_names_are_refused(tmp_path):
         store.put("BAD", Bad())
 
 
-def outcome(ok: bool, line: int, **changes) -> runtime.TestOutcome:
+def outcome(ok: bool, line: int, **changes) -> TestOutcome:
     values = dict(span=Span.point("case.comm", line, 1), command="TEST_RESU",
                   what="RESULTAT=DYNA NOM_CHAM=DEPL NOEUD=N2 NOM_CMP=DX INST=0.5",
                   extracted={"RESULTAT": "DYNA", "INST": np.float64(0.5), "NOEUD": "N2"},
                   reference="ANALYTIQUE", legend="", value=1.0005, expected=1.0,
                   error=5e-4, tolerance=1e-3, criterion="RELATIF", ok=ok)
     values.update(changes)
-    return runtime.TestOutcome(**values)
+    return TestOutcome(**values)
 
 
 def test_tests_and_messages_tables(tmp_path):
@@ -398,3 +398,12 @@ def test_a_command_s_concept_is_on_disk_before_the_next_command_starts(tmp_path)
     result = run_deck(deck, {}, path, on_command=on_command)
     assert result.status in ("ok", "nook")
     assert seen == {"L1": "True", "L2": "True"}
+
+
+def test_the_store_imports_nothing_above_its_layer():
+    """base < host < store: the store knows no command, no interpreter, no CLI."""
+    code = ("import json, sys, ressort.store, ressort.store.views; print(json.dumps(sorted("
+            "{m.split('.')[1] for m in sys.modules if m.startswith('ressort.')})))")
+    found = json.loads(subprocess.run([sys.executable, "-c", code], capture_output=True,
+                                      text=True, check=True).stdout)
+    assert set(found) <= {"base", "host", "store", "formats"}, found
