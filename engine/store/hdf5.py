@@ -35,7 +35,7 @@ from ressort.base.diagnostics import Diagnostic, Span
 from ressort.base.outcomes import TestOutcome
 from ressort.store import lowlevel
 from ressort.store.lowlevel import parent_group as _parent
-from ressort.store.stream import StreamWriter
+from ressort.store.stream import StreamOwner, StreamWriter
 
 LAYOUT_VERSION = 1
 FINAL_STATUSES = ("ok", "nook", "error", "interrupted", "time-limit")
@@ -274,7 +274,7 @@ def open_results(path: Path | str) -> ResultsReader:
 # ============================================================================ writing
 
 
-class ResultsStore(_Reading):
+class ResultsStore(_Reading, StreamOwner):
     """The HDF5 file of one run, created (overwritten) on construction.
 
     ``status`` is ``running`` until ``close``; close sets ``finished``, ``error`` and last
@@ -315,20 +315,25 @@ class ResultsStore(_Reading):
             "error": "",
             "status": "running",
         })
-        self._flush()
+        self.flush()
 
     @property
     def closed(self) -> bool:
         return not self._file.id.valid
 
-    def _touch(self) -> None:
-        """Something was written that the next flush must carry to the file."""
+    # ------------------------------------------------------------------ StreamOwner
+
+    def changed(self, name: str | None = None) -> None:
+        """Something was written that the next flush must carry to the file; ``name``:
+        that concept changed, what was read back of it is dropped."""
+        if name is not None:
+            self._forget_reads(name)
         self._dirty = True
 
-    def _flush_due(self) -> bool:
+    def flush_due(self) -> bool:
         return time.monotonic() - self._flushed >= self.flush_seconds
 
-    def _flush(self) -> None:
+    def flush(self) -> None:
         """Write the queued messages, then flush the file if anything changed."""
         if self._messages.pending:
             self._messages.write_pending()
@@ -339,6 +344,9 @@ class ResultsStore(_Reading):
             for stream in self._streams.values():
                 stream.flushed_rows = stream.synced_rows
         self._flushed = time.monotonic()
+
+    def stream_closed(self, name: str) -> None:
+        self._streams.pop(name, None)
 
     def commit(self, *, force: bool = False) -> None:
         """End of a command: write the queued test comparisons once ``commit_seconds``
@@ -359,19 +367,19 @@ class ResultsStore(_Reading):
             self._tests_written = time.monotonic()
             self._dirty = True
         if self._dirty or self._messages.pending:
-            self._flush()
+            self.flush()
 
     def tests(self) -> list[dict[str, Any]]:
         self.commit(force=True)
         return super().tests()
 
     def messages(self) -> list[dict[str, Any]]:
-        self._flush()
+        self.flush()
         return super().messages()
 
     # ------------------------------------------------------------------ concepts
 
-    def _forget(self, name: str) -> None:
+    def _forget_reads(self, name: str) -> None:
         """Drop what was read of ``name``: it is being rewritten or extended."""
         self._reads.pop(name, None)
 
@@ -405,13 +413,13 @@ class ResultsStore(_Reading):
         if stream is not None:
             stream.close(complete=False)
         concepts = self._concepts
-        self._forget(name)
+        self._forget_reads(name)
         if name in concepts:
             del concepts[name]
             # the flushed file still points at the old group: flush before HDF5 reuses
             # its space for new data, or a kill -9 would leave the old group garbled
-            self._touch()
-            self._flush()
+            self.changed()
+            self.flush()
         group = lowlevel.new_group(concepts, name)
         for key, value in (("type", type_name), ("command", command),
                            ("location", str(span) if span is not None else ""),
@@ -419,13 +427,13 @@ class ResultsStore(_Reading):
             lowlevel.set_attr(group, key, value)
         if streamed:
             lowlevel.set_attr(group, "complete", False)
-        self._touch()
+        self.changed()
         return group
 
-    def _write_concept_attrs(self, group: h5py.Group, values: Mapping[str, Any]) -> None:
+    def write_concept_attrs(self, group: h5py.Group, values: Mapping[str, Any]) -> None:
         _check_reserved(values)
         _write_attrs(group, values)
-        self._touch()
+        self.changed()
 
     def put(self, name: str, concept: Concept, *, command: str = "",
             span: Span | str | None = None) -> None:
@@ -443,7 +451,7 @@ class ResultsStore(_Reading):
             complete = True
         finally:  # last: a concept that could not be written says so
             lowlevel.set_attr(group, "complete", complete)
-            self._forget(name)
+            self._forget_reads(name)
 
     def open_stream(self, name: str, type_name: str, attrs: Mapping[str, Any],
                     columns: Mapping[str, tuple[tuple[int, ...], Any]], *, command: str = "",
@@ -513,7 +521,7 @@ class ResultsStore(_Reading):
             "path": diagnostic.path or "",
             "hint": diagnostic.hint or "",
         })
-        self._touch()  # written at the end of the command (``commit``)
+        self.changed()  # written at the end of the command (``commit``)
 
     # ------------------------------------------------------------------ end of run
 
@@ -529,11 +537,11 @@ class ResultsStore(_Reading):
         lowlevel.set_attr(self._file, "finished", _now())
         # attributes are limited to 64 KiB; the full text stays in /messages
         lowlevel.set_attr(self._file, "error", _text(error or "")[:_MAX_ERROR_CHARS])
-        self._touch()
-        self._flush()
+        self.changed()
+        self.flush()
         lowlevel.set_attr(self._file, "status", status)  # last, once all the rest is on disk
-        self._touch()
-        self._flush()
+        self.changed()
+        self.flush()
         self._file.close()
 
     def __enter__(self) -> ResultsStore:

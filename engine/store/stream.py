@@ -17,15 +17,37 @@ reads the concept. A ``kill -9`` therefore loses at most the rows of the last
 from __future__ import annotations
 
 from collections.abc import Mapping
-from typing import TYPE_CHECKING, Any
+from typing import Any, Protocol
 
 import h5py
 import numpy as np
 
 from ressort.store import lowlevel
 
-if TYPE_CHECKING:
-    from ressort.store.hdf5 import ResultsStore
+
+class StreamOwner(Protocol):
+    """What a stream needs of the store that opened it (``ResultsStore`` is one).
+
+    The writer owns its columns; the store owns the file's flushing, what it has read
+    back of each concept, the attributes' rules and its list of open streams. This is
+    all the writer may ask of it, so that the store's insides can change freely.
+    """
+
+    def changed(self, name: str | None = None) -> None:
+        """Something was written that the next flush must carry; ``name``: the rows or
+        attributes of that concept changed (what was read of it is stale)."""
+
+    def flush_due(self) -> bool:
+        """True when the last flush is older than the store's flush interval."""
+
+    def flush(self) -> None:
+        """Carry everything written so far to the file on disk."""
+
+    def write_concept_attrs(self, group: h5py.Group, values: Mapping[str, Any]) -> None:
+        """Write attributes on a concept's group, refusing the store's reserved ones."""
+
+    def stream_closed(self, name: str) -> None:
+        """The stream of concept ``name`` is finished: no longer the store's to close."""
 
 
 class _Column:
@@ -63,7 +85,7 @@ class _Column:
 class StreamWriter:
     """Appends rows to the columns of one streamed concept (see the module's docstring)."""
 
-    def __init__(self, store: ResultsStore, group: h5py.Group,
+    def __init__(self, store: StreamOwner, group: h5py.Group,
                  columns: Mapping[str, tuple[tuple[int, ...], Any]], chunk_rows: int,
                  expected_rows: int):
         self._store = store
@@ -139,11 +161,10 @@ class StreamWriter:
                 self._chunk_start += self.chunk_rows
                 self._staged = 0
         self.rows += count
-        self._store._forget(self.name)
-        self._store._touch()
-        if self._store._flush_due():
+        self._store.changed(self.name)
+        if self._store.flush_due():
             self.sync()
-            self._store._flush()
+            self._store.flush()
 
     def sync(self) -> None:
         """Write the staged rows and the ``rows`` attribute (not flushed: the store does)."""
@@ -154,12 +175,12 @@ class StreamWriter:
                 column.write(self._chunk_start, column.stage[:self._staged])
         lowlevel.set_attr(self._group, "rows", self.rows)  # once every column holds them
         self.synced_rows = self.rows
-        self._store._touch()
+        self._store.changed()
 
     def attrs(self, values: Mapping[str, Any]) -> None:
         """Add or update attributes of the streamed concept (e.g. counters at the end)."""
-        self._store._write_concept_attrs(self._group, values)
-        self._store._forget(self.name)
+        self._store.write_concept_attrs(self._group, values)
+        self._store.changed(self.name)
 
     def close(self, complete: bool = True) -> None:
         """Mark the stream finished (flushed); ``complete=False``: it was cut short."""
@@ -170,11 +191,10 @@ class StreamWriter:
             for column in self._columns:  # rows expected but not computed
                 column.trim(self.rows)
             lowlevel.set_attr(self._group, "complete", bool(complete))
-            self._store._forget(self.name)
-            self._store._touch()
-            self._store._flush()  # trimming freed file space: flush before it is reused
+            self._store.changed(self.name)
+            self._store.flush()  # trimming freed file space: flush before it is reused
         self.closed = True
-        self._store._streams.pop(self.name, None)
+        self._store.stream_closed(self.name)
 
     def __enter__(self) -> StreamWriter:
         return self

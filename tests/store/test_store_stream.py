@@ -339,3 +339,51 @@ def test_the_time_loop_hands_over_whole_chunks(tmp_path, modes, chocs):
         row_bytes = sum(np.dtype(d).itemsize * int(np.prod(s))
                         for s, d in _columns(modes, chocs).values())
         assert abs(writer.chunk_rows * row_bytes - BLOCK_BYTES) <= row_bytes
+
+
+class _Owner:
+    """A stand-in for the store: a stream asks of its owner only ``StreamOwner``."""
+
+    def __init__(self, due: bool):
+        self.due, self.calls = due, []
+
+    def changed(self, name=None):
+        self.calls.append(("changed", name))
+
+    def flush_due(self):
+        return self.due
+
+    def flush(self):
+        self.calls.append(("flush",))
+
+    def write_concept_attrs(self, group, values):
+        group.attrs.update(values)
+
+    def stream_closed(self, name):
+        self.calls.append(("closed", name))
+
+
+def test_a_stream_needs_only_the_stream_owner_protocol(tmp_path):
+    from ressort.store.stream import StreamWriter
+
+    with h5py.File(tmp_path / "bare.h5", "w") as file:
+        owner = _Owner(due=True)
+        writer = StreamWriter(owner, file.create_group("TRAN"), COLUMNS, chunk_rows=4,
+                              expected_rows=6)
+        writer.append(block(0, 6))
+        assert owner.calls == [("changed", "TRAN"), ("changed", None), ("flush",)]
+        writer.attrs({"n_steps": 6})
+        writer.close()
+        assert owner.calls[-2:] == [("flush",), ("closed", "TRAN")]
+        assert file["TRAN"].attrs["rows"] == 6 and file["TRAN"].attrs["n_steps"] == 6
+        assert np.array_equal(file["TRAN/DEPL"][:], block(0, 6)["DEPL"])
+
+
+def test_the_store_is_a_stream_owner(tmp_path):
+    from ressort.store.stream import StreamOwner
+
+    with ResultsStore(tmp_path / "r.h5") as store:
+        assert StreamOwner in type(store).__mro__  # says so; and has every member
+        for member in ("changed", "flush_due", "flush", "write_concept_attrs",
+                       "stream_closed"):
+            assert callable(getattr(store, member))
