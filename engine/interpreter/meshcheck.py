@@ -96,7 +96,7 @@ class _MeshCheck:
     # ------------------------------------------------------------------ commands
 
     def command(self, name: str, call: ast.Call, target: str | None) -> None:
-        from ressort.interpreter.session import keyword_spans
+        from ressort.interpreter.execution import keyword_spans
 
         self.ctx.current_span = call.span
         self.ctx.current_command = name

@@ -21,7 +21,7 @@ from ressort.base.records import record
 from ressort.commands.context import RunContext
 from ressort.dialects import DialectOptions, parse_deck, rewrite
 from ressort.host.stop import TIME_LIMIT, describe, soft_stop
-from ressort.interpreter.session import CommandEvent, Session
+from ressort.interpreter.execution import CommandEvent, DeckExecution
 from ressort.interpreter.support import unsupported_constructs
 from ressort.syntax import ast
 from ressort.syntax.depth import MAX_DEPTH, nesting_problem
@@ -179,7 +179,7 @@ def run_deck(path: Path, units: dict[int, Path], results_path: Path,
                      options={**(options or {}), "sources": sources, "mesh_cache": meshes},
                      deadline=deadline)
     results_path.parent.mkdir(parents=True, exist_ok=True)
-    session = Session(ctx, on_command=on_command)
+    execution = DeckExecution(ctx, on_command=on_command)
     status = "error"
     with ResultsStore(results_path, deck_path=str(path)) as store:  # it hashes the deck
         ctx.store = store
@@ -201,7 +201,7 @@ def run_deck(path: Path, units: dict[int, Path], results_path: Path,
         with soft_stop(ctx.request_stop, at_once):
             try:
                 with deep_stack():
-                    session.run(checked.module)
+                    execution.run(checked.module)
                 finishing = True
                 status = "nook" if any(not t.ok for t in ctx.tests) else "ok"
                 if not ctx.tests:
@@ -229,7 +229,7 @@ def run_deck(path: Path, units: dict[int, Path], results_path: Path,
                 store.close(status, error=error_text)
         if stopped_by is None and ctx.interrupted and ctx.stop_reason != TIME_LIMIT:
             stopped_by = ctx.stop_reason  # a signal while the file was closed: stop a suite
-    return RunResult(checked, status, ctx.tests, ctx.messages, session.events, results_path,
+    return RunResult(checked, status, ctx.tests, ctx.messages, execution.events, results_path,
                      time.perf_counter() - started, sources, stopped_by)
 
 

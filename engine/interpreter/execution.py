@@ -1,4 +1,6 @@
-"""The interpreter: executes a validated deck statement by statement.
+"""The interpreter: one execution of a validated deck, statement by statement.
+
+(Named apart from ``ressort.commands.session``, the DEBUT/FIN family of commands.)
 
 Deck values are evaluated by ``ressort.expressions.evaluate`` (never Python's eval). A call of a
 catalog command is bound through the catalog (types checked, defaults filled), run by
@@ -80,12 +82,12 @@ class _Return(Exception):
 class DeckFunction:
     """A ``def`` of the deck: runs its body with the interpreter, in a local scope."""
 
-    def __init__(self, node: ast.FunctionDef, session: Session):
-        self.node, self.session = node, session
+    def __init__(self, node: ast.FunctionDef, execution: DeckExecution):
+        self.node, self.execution = node, execution
 
     def __call__(self, *args: Any, **kwargs: Any) -> Any:
         params = self.node.params.params
-        scope = dict(self.session.namespace)
+        scope = dict(self.execution.namespace)
         positional = [p for p in params if p.kind in ("normal", "posonly")]
         if len(args) > len(positional):
             raise fail("E-EVAL", f"{self.node.name}() takes {len(positional)} positional "
@@ -99,23 +101,24 @@ class DeckFunction:
                 if param.default is None:
                     raise fail("E-EVAL", f"{self.node.name}() missing argument '{param.name}'",
                                self.node.span)
-                scope[param.name] = self.session.evaluator(scope)(param.default)
+                scope[param.name] = self.execution.evaluator(scope)(param.default)
         if kwargs:
             raise fail("E-EVAL", f"{self.node.name}() got unexpected arguments {sorted(kwargs)}",
                        self.node.span)
-        saved = self.session.namespace
-        self.session.namespace = scope
+        saved = self.execution.namespace
+        self.execution.namespace = scope
         try:
-            self.session.execute_block(self.node.body)
+            self.execution.execute_block(self.node.body)
         except _Return as result:
             return result.value
         finally:
-            self.session.namespace = saved
+            self.execution.namespace = saved
         return None
 
 
-class Session:
-    """State of one deck run: the namespace (variables and concepts) and the context."""
+class DeckExecution:
+    """One execution of a deck: its namespace (variables and concepts), the run's
+    context and the commands run so far."""
 
     def __init__(self, ctx: RunContext,
                  on_command: Callable[[CommandEvent], None] | None = None):
