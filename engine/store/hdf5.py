@@ -19,6 +19,7 @@ from __future__ import annotations
 import dataclasses
 import functools
 import hashlib
+import itertools
 import json
 import time
 from collections.abc import Callable, Iterator, Mapping
@@ -78,6 +79,9 @@ MESSAGE_COLUMNS: tuple[tuple[str, Any], ...] = (
     ("code", _STR), ("severity", _STR), ("message", _STR), ("file", _STR),
     ("line", np.int64), ("col", np.int64), ("path", _STR), ("hint", _STR),
 )
+
+
+_MEMORY_FILES = itertools.count(1)  # in-memory stores: a name of their own each
 
 
 def _now() -> str:
@@ -284,18 +288,28 @@ class ResultsStore(_Reading, StreamOwner):
     block after that), before the space of a replaced concept can be reused, and at
     ``close``. Flushing after every write, as the store did, was a third of the store's
     time in a small deck and a tenth of a stream's.
+
+    ``in_memory``: the file is kept in memory and never written to disk (HDF5's core
+    driver without a backing store), for results thrown away once read: the tests of
+    single commands, which run with a real store as every command does.
     """
 
     def __init__(self, path: Path | str, *, deck_path: Path | str | None = None,
                  deck_sha256: str | None = None, engine_version: str | None = None,
-                 commit_seconds: float = 0.5, flush_seconds: float = 1.0):
+                 commit_seconds: float = 0.5, flush_seconds: float = 1.0,
+                 in_memory: bool = False):
         self.path = Path(path)
         self.commit_seconds = commit_seconds
         self.flush_seconds = flush_seconds
         self._tests_written = self._flushed = time.monotonic()
         self._dirty = True
         # no file lock: readers (``open_results``, plain h5py) may look while the run goes on
-        self._file = h5py.File(self.path, "w", track_order=True, locking=False)
+        if in_memory:  # HDF5 refuses two open files of one name, even in memory
+            name = f"{self.path}.{next(_MEMORY_FILES)}"
+            self._file = h5py.File(name, "w", track_order=True, locking=False, driver="core",
+                                   backing_store=False)
+        else:
+            self._file = h5py.File(self.path, "w", track_order=True, locking=False)
         self._streams: dict[str, StreamWriter] = {}
         self._reads: dict[str, dict[Any, Any]] = {}  # what was read back, per concept
         self._tests = _Table(lowlevel.new_group(self._file, TESTS), TEST_COLUMNS)

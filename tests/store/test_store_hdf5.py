@@ -400,6 +400,18 @@ def test_a_command_s_concept_is_on_disk_before_the_next_command_starts(tmp_path)
     assert seen == {"L1": "True", "L2": "True"}
 
 
+def test_an_in_memory_store_writes_nothing_to_disk(tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    first = ResultsStore("same.h5", in_memory=True)
+    second = ResultsStore("same.h5", in_memory=True)  # one name, two files
+    first.put("L", c.RealList(values=np.array([1.0, 2.0])), command="DEFI_LIST_REEL")
+    first.commit()
+    assert first.get("L").array("values").tolist() == [1.0, 2.0] and "L" not in second
+    first.close("ok")
+    second.close("ok")
+    assert list(tmp_path.iterdir()) == []
+
+
 def test_the_store_imports_nothing_above_its_layer():
     """base < host < store: the store knows no command, no interpreter, no CLI."""
     code = ("import json, sys, ressort.store, ressort.store.views; print(json.dumps(sorted("
