@@ -386,7 +386,7 @@ def bless_command(args, colour: bool) -> int:
     blesses anyway); 2: the case does not run to its end (nothing is written).
     """
     from ressort.base.diagnostics import ExitStatus, render
-    from ressort.cli.main import dialect_of, input_units, read_case
+    from ressort.cli.main import dialect_of, input_units, read_case, run_options
     from ressort.interpreter.pipeline import run_deck
 
     worst = ExitStatus.OK
@@ -395,9 +395,7 @@ def bless_command(args, colour: bool) -> int:
         dialect = dialect_of(args, read_case(args, case))  # read as `run` reads it
         with tempfile.TemporaryDirectory(prefix="ressort-bless-") as scratch:
             results = (args.out or Path(scratch)) / (deck.stem + ".h5")
-            result = run_deck(deck, units, results, options={
-                "interpreted": False, "strict_dialect": args.dialect == "modern",
-                "python": dialect.python, "era": dialect.era})
+            result = run_deck(deck, units, results, options=run_options(args, dialect))
         diagnostics = result.check.diagnostics + result.messages
         errors = [d for d in diagnostics if d.is_error]
         if result.status not in ("ok", "nook"):

@@ -375,6 +375,17 @@ def dialect_of(args: argparse.Namespace, case: _Case):
     return _dialect(args, case.version)
 
 
+def run_options(args: argparse.Namespace, dialect, **limits):
+    """The RunOptions of one run, ``run`` and ``bless`` alike: how the deck is read
+    (--dialect, and ``dialect``: --python, --era) and how the transient runs
+    (--interpreted); ``limits``: what only ``run`` sets (time limit, output cap, inputs)."""
+    from ressort.commands.context import RunOptions
+
+    return RunOptions(interpreted=bool(getattr(args, "interpreted", False)),
+                      strict_dialect=getattr(args, "dialect", None) == "modern",
+                      python=dialect.python, era=dialect.era, **limits)
+
+
 def _export_time_limit(text: str | None, export: Path) -> float | None:
     """``P time_limit`` in seconds (the reference's unit); absent or 0: no limit."""
     if not text:
@@ -513,13 +524,12 @@ def _execute(case: _Case, results_path: Path, args: argparse.Namespace, colour: 
             print(render(diagnostic, colour=colour), file=sys.stderr, flush=True)
 
     dialect = _dialect(args, case.version)
-    options = {"interpreted": args.interpreted, "strict_dialect": args.dialect == "modern",
-               "python": dialect.python, "era": dialect.era,
-               "progress_callback": progress.update if progress is not None else None,
-               "time_limit": case.time_limit, "max_output": args.max_output or None,
-               "protected_inputs": tuple(case.inputs)}
+    options = run_options(args, dialect, time_limit=case.time_limit,
+                          max_output=args.max_output or None,
+                          protected_inputs=tuple(case.inputs))
     result = run_deck(deck, case.units, results_path, on_command=on_command,
-                      on_message=on_message, options=options)
+                      on_message=on_message, options=options,
+                      on_progress=progress.update if progress is not None else None)
     if progress is not None:
         progress.clear()
     status = {"ok": ExitStatus.OK, "nook": ExitStatus.NOOK, "error": ExitStatus.USER_ERROR,

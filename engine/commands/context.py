@@ -1,42 +1,102 @@
-"""What a running command may use: logical units, the results store, messages.
+"""What a running command may use: the run's options, its call, units, store, messages.
 
 The interpreter creates one ``RunContext`` per run and hands it to every command
 implementation. Commands never print: they report through ``info``/``warn`` and fail
 through ``error``, which raises a ``DeckError`` located at the running command.
+
+Three kinds of state live here, each typed: ``RunOptions``, what the user asked for,
+fixed for the whole run (``ressort run`` and ``ressort bless`` build it alike);
+``CommandCall``, what the interpreter knows of the command being run, replaced before
+each one; and the run's own memory (meshes read, MED files being written, warnings
+already given), which lasts as long as the run.
 """
 
 from __future__ import annotations
 
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Mapping
 from dataclasses import field
 from pathlib import Path
-from typing import Any, NoReturn
+from types import MappingProxyType
+from typing import TYPE_CHECKING, Any, NoReturn
 
-from ressort.base.diagnostics import DeckError, Diagnostic, Span
+from ressort.base.diagnostics import DeckError, Diagnostic, SourceText, Span
 from ressort.base.outcomes import TestOutcome
 from ressort.base.records import record
 from ressort.host.stop import TIME_LIMIT, RunStopped
 
-__all__ = ["RunContext", "TestOutcome"]  # TestOutcome: where the commands' callers look
+if TYPE_CHECKING:
+    from ressort.base.concepts import Mesh
+    from ressort.formats.med_write import NodalSeries
+    from ressort.store.hdf5 import ResultsStore
+
+__all__ = ["CommandCall", "MeshCache", "ProgressHook", "RunContext", "RunOptions",
+           "TestOutcome"]
+
+#: the meshes a run has read: (path, inode, size, mtime) → (mesh, reader warnings,
+#: sources read); shared by the check against the mesh and the run, so a file is read once
+MeshCache = dict[tuple, tuple["Mesh", list[Diagnostic], dict[str, SourceText]]]
+#: a transient's progress: (steps done, steps in all, instant reached, seconds elapsed)
+ProgressHook = Callable[[int, int, float, float], None]
+
+
+@record(frozen=True)
+class RunOptions:
+    """What the user asked of one run (command line, .export), fixed while it runs."""
+
+    interpreted: bool = False  # the transient runs its plain-Python twin (--interpreted)
+    strict_dialect: bool = False  # older syntax is refused, not rewritten (--dialect modern)
+    python: int = 2  # the Python the deck is read as (--python)
+    era: str | None = None  # the date the deck was written for (--era, P version)
+    time_limit: float | None = None  # wall-clock seconds from the start of the run
+    max_output: int | None = None  # bytes a transient's archive may take (None: no cap)
+    protected_inputs: tuple[Path, ...] = ()  # files the run reads: never written
+
+    def __post_init__(self) -> None:
+        if self.python not in (2, 3):
+            raise ValueError(f"python must be 2 or 3, not {self.python!r}")
+
+
+@record(frozen=True)
+class CommandCall:
+    """The command being run, as the interpreter calls it."""
+
+    name: str  # 'DYNA_VIBRA'; '' before the first command
+    span: Span | None  # the whole call in the deck
+    target: str | None = None  # the name its result is assigned to (X = CMD(...))
+    # keyword path → span of its value in the deck, e.g. "DYNA_VIBRA / CHOC[1] / NOEUD_1"
+    # (first occurrences also without "[1]"), for diagnostics at the right keyword
+    keyword_spans: Mapping[str, Span] = field(default_factory=lambda: MappingProxyType({}))
+    # a read-only view of the deck's names (FORMULE copies those it uses)
+    namespace: Mapping[str, Any] = field(default_factory=lambda: MappingProxyType({}))
+
+
+NO_CALL = CommandCall("", None)
 
 
 @record
 class RunContext:
-    """Shared state of one run. ``current_span``/``current_command`` are set by the interpreter."""
+    """Shared state of one run. ``call`` is set by the interpreter before each command."""
 
     deck_path: Path
+    store: ResultsStore  # where the run's concepts, messages and comparisons go
+    options: RunOptions = RunOptions()
     units: dict[int, Path] = field(default_factory=dict)  # logical unit → file
-    store: Any = None  # ressort.store.hdf5.ResultsStore (None in some unit tests)
+    call: CommandCall = NO_CALL
+    statement_span: Span | None = None  # the deck statement being executed
     messages: list[Diagnostic] = field(default_factory=list)
     tests: list[TestOutcome] = field(default_factory=list)
-    current_span: Span | None = None
-    current_command: str = ""
+    case_name: str | None = None  # DEBUT's CODE / NOM, kept for the report
     on_message: Callable[[Diagnostic], None] | None = None  # live reporting hook (CLI)
-    # keyword path of the running command → span of its value in the deck, e.g.
-    # "DYNA_VIBRA / CHOC[1] / NOEUD_1" (first occurrences also without "[1]")
-    keyword_spans: dict[str, Span] = field(default_factory=dict)
-    options: dict[str, Any] = field(default_factory=dict)  # e.g. {'interpreted': True}
+    on_progress: ProgressHook | None = None  # a transient's progress line (CLI)
+    # the run's memory: the files read (deck, meshes) for diagnostics, the meshes read
+    # (shared with the check), the MED files being written (file → mesh name → (mesh,
+    # field name → series)) and the divisions already warned about (W-PY2-DIVISION)
+    sources: dict[str, SourceText] = field(default_factory=dict)
+    mesh_cache: MeshCache = field(default_factory=dict)
+    med_files: dict[Path, dict[str, tuple[Mesh, dict[str, NodalSeries]]]] = \
+        field(default_factory=dict)
+    divisions_reported: set[Span] = field(default_factory=set)
     # set by the first Ctrl-C (SIGTERM, SIGHUP) or when the time limit is reached: long
     # commands stop at their next safe point (a transient after its current chunk, its
     # rows written), then the run ends as interrupted; ``stop_reason`` says why
@@ -46,7 +106,16 @@ class RunContext:
     # True while a command runs (it may be writing the store: a stop waits for its safe
     # point); between commands a stop signal raises at once, wherever the deck is
     in_command: bool = False
-    statement_span: Span | None = None  # the deck statement being executed
+
+    @property
+    def current_command(self) -> str:
+        """The running command's name (the last one run, between commands)."""
+        return self.call.name
+
+    @property
+    def current_span(self) -> Span | None:
+        """The running command's call in the deck: where its diagnostics point."""
+        return self.call.span
 
     def request_stop(self, reason: str) -> None:
         """Ask the run to stop at its next safe point (a signal handler calls this)."""
@@ -80,12 +149,12 @@ class RunContext:
 
     def output_path(self, unit: int | None) -> Path | None:
         """The file a command writes on ``unit`` (None: nothing attached), refused when
-        it is one of the run's inputs (``options['protected_inputs']``: deck, mesh...)."""
+        it is one of the run's inputs (``options.protected_inputs``: deck, mesh...)."""
         from ressort.host.output_paths import same_file
 
         path = self.units.get(unit) if unit is not None else None
         if path is not None:
-            for source in self.options.get("protected_inputs", ()):
+            for source in self.options.protected_inputs:
                 if same_file(Path(path), Path(source)):
                     self.error("E-OUTPUT-IS-INPUT", f"unit {unit} is attached to '{path}', an "
                                "input of the run: writing there would destroy it",
@@ -95,7 +164,7 @@ class RunContext:
     def span_of(self, path: str | None) -> Span | None:
         """The deck location of a keyword path, or of its nearest enclosing keyword."""
         while path and " / " in path:
-            span = self.keyword_spans.get(path)
+            span = self.call.keyword_spans.get(path)
             if span is not None:
                 return span
             path = path.rsplit(" / ", 1)[0]

@@ -446,11 +446,10 @@ def _check_output_size(problem: TransientProblem, chosen: np.ndarray | None,
     """Refuse, before it starts, a transient whose archive would not fit: over the
     ``--max-output`` cap, or over the free space of the results file's disk."""
     projected = archive_bytes(problem, chosen)
-    cap = ctx.options.get("max_output")
+    cap = ctx.options.max_output
     free = None
-    if ctx.store is not None:
-        with contextlib.suppress(OSError):
-            free = shutil.disk_usage(ctx.store.path.parent).free
+    with contextlib.suppress(OSError):
+        free = shutil.disk_usage(ctx.store.path.parent).free
     rows = len(chosen) if chosen is not None else problem.n_archives
     what = (f"the archive of this transient would take {_bytes(projected)} ({rows} "
             f"instants of {_bytes(projected // max(rows, 1))})")
@@ -515,22 +514,19 @@ def _chunk_columns(chunk: ArchiveChunk, dt: float) -> dict[str, np.ndarray]:
 def _integrate(problem: TransientProblem, result: GeneralizedTransient, ctx: RunContext,
                chosen: np.ndarray | None = None,
                settings: SchemeSettings | None = None) -> None:
-    """Run the kernel, streaming each chunk to the store (or to memory without a store).
+    """Run the kernel, streaming each chunk to the store.
 
     ``chosen``: the only steps to keep (ARCHIVAGE by instants; the kernel then archives
     every step and the rows are filtered here, chunk by chunk).
     """
-    name = ctx.options.get("target") or "TRAN_GENE"
+    name = ctx.call.target or "TRAN_GENE"
     n, nc = problem.n_modes, len(problem.chocs)
-    progress = ctx.options.get("progress_callback")
-    writer = None
-    pieces: list[dict[str, np.ndarray]] = []
-    if ctx.store is not None:
-        writer = ctx.store.open_stream(name, result.type_name, result.to_store().attrs,
-                                       _columns(n, nc), command=ctx.current_command,
-                                       span=ctx.current_span,
-                                       expected_rows=problem.n_archives if chosen is None
-                                       else len(chosen))
+    progress = ctx.on_progress
+    writer = ctx.store.open_stream(name, result.type_name, result.to_store().attrs,
+                                   _columns(n, nc), command=ctx.current_command,
+                                   span=ctx.current_span,
+                                   expected_rows=problem.n_archives if chosen is None
+                                   else len(chosen))
     started = time.perf_counter()
 
     def on_chunk(chunk: ArchiveChunk) -> bool:
@@ -538,10 +534,7 @@ def _integrate(problem: TransientProblem, result: GeneralizedTransient, ctx: Run
         if chosen is not None:
             keep = np.isin(chunk.order, chosen)
             columns = {key: value[keep] for key, value in columns.items()}
-        if writer is not None:
-            writer.append(columns)
-        else:
-            pieces.append({key: np.array(value) for key, value in columns.items()})
+        writer.append(columns)
         if progress is not None:
             reached = float(chunk.t[-1]) if chunk.rows else problem.t0
             progress(chunk.steps_done, chunk.n_steps, reached, time.perf_counter() - started)
@@ -549,7 +542,7 @@ def _integrate(problem: TransientProblem, result: GeneralizedTransient, ctx: Run
 
     complete = False
     try:
-        interpreted = bool(ctx.options.get("interpreted")) or None
+        interpreted = ctx.options.interpreted or None
         if settings is None:
             summary = run_transient(problem, on_chunk, chunk_rows=chunk_rows(n, nc),
                                     steps_per_call=STEPS_PER_CALL,
@@ -571,8 +564,7 @@ def _integrate(problem: TransientProblem, result: GeneralizedTransient, ctx: Run
                          path=f"{ctx.current_command} / INCREMENT")
             result.n_steps = summary.steps_done
         complete = summary.completed
-        if writer is not None:
-            writer.attrs({**counts, "n_steps": counts["steps"]})
+        writer.attrs({**counts, "n_steps": counts["steps"]})
         ctx.stop_if_interrupted()
         evaluations = counts.get("acceleration_evaluations")
         ctx.info(f"{result.scheme}: {counts['steps']} steps ({counts['rejected_steps']} "
@@ -585,11 +577,6 @@ def _integrate(problem: TransientProblem, result: GeneralizedTransient, ctx: Run
         ctx.error(FAILURE_CODES.get(type(failure).__name__, "E-DYNA-FAILURE"), str(failure),
                   hint="the instants archived before this one are saved in the results file")
     finally:
-        if writer is not None:
-            writer.close(complete=complete)
-            result.reader = ctx.store.get(name)
-            result.streamed = True
-        else:
-            keys = _columns(n, nc)
-            result.columns = {key: np.concatenate([p[key] for p in pieces]) if pieces
-                              else np.zeros((0, *shape)) for key, (shape, _) in keys.items()}
+        writer.close(complete=complete)
+        result.reader = ctx.store.get(name)
+        result.streamed = True

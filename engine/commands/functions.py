@@ -259,8 +259,7 @@ def formule(args: dict[str, Any], ctx: RunContext) -> Formula:
     # Like the reference code: the lines of a multi-line expression are joined.
     text = "".join(str(args["VALE"]).splitlines()).strip()
     expression = _parse_formula_text(text, ctx)
-    namespace: Mapping[str, Any] = ctx.options.get("namespace") or {}
-    bound = _bind_names(expression, parameters, namespace, text, ctx)
+    bound = _bind_names(expression, parameters, ctx.call.namespace, text, ctx)
     return Formula(parameters=parameters, expression=text,
                    evaluate=FormulaEvaluator(expression, parameters, bound, text))
 

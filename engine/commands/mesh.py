@@ -116,8 +116,7 @@ def lire_maillage(args: dict[str, Any], ctx: RunContext) -> Mesh:
         return _read_med(args, ctx)
     unit = int(args.get("UNITE", 20))
     path = ctx.unit_path(unit, "mesh file")
-    sources = ctx.options.get("sources")
-    mesh, warnings = _read_native(path, ctx, sources if isinstance(sources, dict) else None)
+    mesh, warnings = _read_native(path, ctx)
     for warning in warnings:
         where = f"{warning.span}: " if warning.span else ""
         ctx.warn(warning.code, where + warning.message, hint=warning.hint)
@@ -126,16 +125,15 @@ def lire_maillage(args: dict[str, Any], ctx: RunContext) -> Mesh:
     return mesh
 
 
-def _read_native(path: Path, ctx: RunContext, sources: dict | None) -> tuple[Mesh, list]:
-    """The mesh in ``path`` and the reader's warnings. ``ctx.options['mesh_cache']`` (a
-    dict shared by the check and the run of one deck) keeps each file read: the run
-    gets a copy of what the check read, unless the file changed in between."""
-    cache = ctx.options.get("mesh_cache")
-    key = _file_key(path) if isinstance(cache, dict) else None
+def _read_native(path: Path, ctx: RunContext) -> tuple[Mesh, list]:
+    """The mesh in ``path`` and the reader's warnings; its text joins ``ctx.sources``.
+    ``ctx.mesh_cache`` (shared by the check and the run of one deck) keeps each file
+    read: the run gets a copy of what the check read, unless the file changed in between."""
+    cache, sources = ctx.mesh_cache, ctx.sources
+    key = _file_key(path)
     if key is not None and key in cache:
         mesh, warnings, read_sources = cache[key]
-        if sources is not None:
-            sources.update(read_sources)
+        sources.update(read_sources)
         return copy.deepcopy(mesh), list(warnings)
     warnings: list = []
     read_sources: dict = {}
@@ -146,8 +144,7 @@ def _read_native(path: Path, ctx: RunContext, sources: dict | None) -> tuple[Mes
         raise DeckError([dataclasses.replace(d, notes=(*d.notes, called)) if called else d
                          for d in error.diagnostics]) from None
     finally:
-        if sources is not None:
-            sources.update(read_sources)
+        sources.update(read_sources)
     if key is not None:
         cache[key] = (copy.deepcopy(mesh), list(warnings), read_sources)
     return mesh, warnings

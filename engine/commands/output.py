@@ -251,7 +251,6 @@ def write_unit(unit: int | None, lines: list[str], ctx: RunContext) -> None:
 # ----------------------------------------------------------------------------- MED
 
 _SUBSET = (*NODE_KEYWORDS[1:], "SANS_NOEUD", "SANS_GROUP_NO", "SANS_MAILLE", "SANS_GROUP_MA")
-_MED_FILES = "med_files"  # ctx.options key: file → {mesh name: (Mesh, {field: series})}
 
 
 def _impr_med(args: dict[str, Any], ctx: RunContext) -> None:
@@ -268,7 +267,7 @@ def _impr_med(args: dict[str, Any], ctx: RunContext) -> None:
                  "in MED", hint=f"attach one: --unit {unit}=FILE, or an .export line "
                  f"'F rmed FILE R {unit}'; the results are in the HDF5 results file")
         return
-    content = ctx.options.setdefault(_MED_FILES, {}).setdefault(Path(target), {})
+    content = ctx.med_files.setdefault(Path(target), {})
     for index, occurrence in enumerate(args.get("RESU", []), start=1):
         _collect(occurrence, content, ctx, keyword_path("IMPR_RESU", "RESU", index))
     try:

@@ -428,8 +428,7 @@ def _from_table(args: dict[str, Any], ctx: RunContext) -> Function:
         if len(cells) != 1:
             ctx.error("E-TABLE-FILTER", f"the filters leave {len(cells)} functions in column "
                       f"'{column}': one is needed", path=f"{path} / FILTRE")
-        namespace = ctx.options.get("namespace") or {}
-        source = namespace.get(str(cells[0]).strip())
+        source = ctx.call.namespace.get(str(cells[0]).strip())
         if not isinstance(source, Function):
             ctx.error("E-TABLE-COLUMN", f"'{cells[0]}' does not name a function",
                       path=f"{path} / NOM_PARA_TABL")

@@ -20,7 +20,8 @@ def debut(args: dict[str, Any], ctx: RunContext) -> None:
     code = args.get("CODE") or []
     name = code[0].get("NOM") if code else None
     if name:
-        ctx.options.setdefault("case_name", str(name))
+        if ctx.case_name is None:
+            ctx.case_name = str(name)
         ctx.info(f"DEBUT: case {name}", code="I-SESSION")
     else:
         ctx.info("DEBUT", code="I-SESSION")

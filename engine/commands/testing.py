@@ -276,12 +276,11 @@ def record_comparisons(ctx: RunContext, command: str, extracted: Extracted,
             extracted=dict(extracted.where), reference=expectation.reference, legend=legend,
             value=_plain(value), expected=_plain(expected), error=error,
             tolerance=expectation.tolerance, criterion=expectation.criterion, ok=ok,
-            expected_span=ctx.keyword_spans.get(expectation.keyword_path),
+            expected_span=ctx.call.keyword_spans.get(expectation.keyword_path),
             expected_keyword=expectation.keyword_path.rsplit(" / ", 1)[-1] or None,
         )
         ctx.tests.append(outcome)
-        if ctx.store is not None:
-            ctx.store.add_test(outcome)
+        ctx.store.add_test(outcome)
 
 
 def _magnitude(value: Any) -> float:

@@ -21,7 +21,7 @@ from ressort.base.concepts import Concept
 from ressort.base.diagnostics import DeckError, Diagnostic, Span
 from ressort.base.records import record
 from ressort.commands import implementation_of
-from ressort.commands.context import RunContext
+from ressort.commands.context import CommandCall, RunContext
 from ressort.expressions.evaluate import MATH_MODULE, MATH_NAMES, Evaluator, bind_target, fail
 from ressort.interpreter.support import import_problem
 from ressort.syntax import ast
@@ -217,18 +217,17 @@ class DeckExecution:
     # ------------------------------------------------------------------ expressions
     def evaluator(self, names: dict[str, Any] | None = None) -> Evaluator:
         return Evaluator(self.namespace if names is None else names, self._call_hook,
-                         python=int(self.ctx.options.get("python") or 2),
-                         on_division=self._division_differs)
+                         python=self.ctx.options.python, on_division=self._division_differs)
 
     def _division_differs(self, node: ast.BinOp, left: int, right: int, used: object,
                           other: object) -> None:
         """W-PY2-DIVISION once per place: int / int gives different values in Python 2 and
         3 (a division the upgrade could not prove to be between integers)."""
-        seen = self.ctx.options.setdefault("_divisions_reported", set())
+        seen = self.ctx.divisions_reported
         if node.span in seen:
             return
         seen.add(node.span)
-        language = int(self.ctx.options.get("python") or 2)
+        language = self.ctx.options.python
         self.ctx._emit(Diagnostic(
             "W-PY2-DIVISION", f"{left} / {right} is {used!r} in Python {language}, the "
             f"deck's language (Python {5 - language} gives {other!r}); {used!r} is used",
@@ -289,17 +288,15 @@ class DeckExecution:
                        node.args[0].span)
         keywords = self.evaluator().keywords(node.keywords)
         reuse = keywords.pop("reuse", None)
-        self.ctx.current_span, self.ctx.current_command = node.span, name
+        # a read-only view of the names (FORMULE copies those it uses), not a copy per command
+        self.ctx.call = CommandCall(name, node.span, target, keyword_spans(name, node),
+                                    MappingProxyType(self.namespace))
         if reuse is not None:
             same = target is not None and reuse is self.namespace.get(target)
             if not isinstance(reuse, Concept) or not same:
                 raise fail("E-REUSE", "reuse= must name the concept being assigned", node.span,
                            hint=f"write {target or 'X'} = {name}(reuse={target or 'X'}, ...)")
         arguments = catalog.bind(name, keywords, span=node.span)
-        # a read-only view (FORMULE copies the names it uses), not a copy per command
-        self.ctx.options["namespace"] = MappingProxyType(self.namespace)
-        self.ctx.keyword_spans = keyword_spans(name, node)
-        self.ctx.options["target"] = target
         if self.on_command is not None:
             self.on_command(CommandEvent(name, node.span, 0.0, target, finished=False))
         started = time.perf_counter()
@@ -307,8 +304,9 @@ class DeckExecution:
         result = implementation(arguments, self.ctx)
         seconds = time.perf_counter() - started
         produced = self._publish(name, node, target, result)
-        if self.ctx.store is not None:  # the command's concepts, messages and comparisons
-            self.ctx.store.commit()  # reach the disk before the next command starts
+        # the command's concepts, messages and comparisons reach the disk before the next
+        # command starts
+        self.ctx.store.commit()
         self.ctx.in_command = False
         event = CommandEvent(name, node.span, seconds, produced)
         self.events.append(event)
@@ -335,6 +333,6 @@ class DeckExecution:
     def _keep(self, name: str, concept: Any, command: str, span: Span) -> None:
         if isinstance(concept, Concept):
             concept.name = name
-            if self.ctx.store is not None and not getattr(concept, "streamed", False):
+            if not getattr(concept, "streamed", False):
                 self.ctx.store.put(name, concept, command=command, span=span)
         self.namespace[name] = concept

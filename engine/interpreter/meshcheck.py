@@ -23,12 +23,15 @@ from __future__ import annotations
 from collections.abc import Iterator
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any, NoReturn, cast
 
 from ressort.base.diagnostics import DeckError, Diagnostic
 from ressort.base.records import record
-from ressort.commands.context import RunContext
+from ressort.commands.context import CommandCall, MeshCache, RunContext
 from ressort.syntax import ast
+
+if TYPE_CHECKING:
+    from ressort.store.hdf5 import ResultsStore
 
 _UNKNOWN = object()
 MESH_KEYWORDS = {
@@ -47,19 +50,29 @@ class _MeshState:
 
 
 def check_with_mesh(module: ast.Module, units: dict[int, Path],
-                    mesh_cache: dict | None = None) -> list[Diagnostic]:
+                    mesh_cache: MeshCache | None = None) -> list[Diagnostic]:
     """The mesh diagnostics of a (modern, validated) deck; [] when no mesh can be read.
     ``mesh_cache``: where the meshes read are kept for the run that follows."""
     return _MeshCheck(module, units, mesh_cache).run()
 
 
+class _NoResults:
+    """The results store of the check's context. The check runs LIRE_MAILLAGE and
+    DEFI_GROUP for real, and they keep no results: any use of this store is a bug, and
+    fails loudly. Not an in-memory ``ResultsStore``: ``ressort check`` would then load
+    HDF5, a tenth of its time."""
+
+    def __getattr__(self, name: str) -> NoReturn:
+        raise AssertionError(f"the check against the mesh keeps no results (store.{name})")
+
+
 class _MeshCheck:
     def __init__(self, module: ast.Module, units: dict[int, Path],
-                 mesh_cache: dict | None = None):
+                 mesh_cache: MeshCache | None = None):
         self.module = module
         self.ctx = RunContext(deck_path=Path(module.span.file if module.span else "<deck>"),
-                              units=dict(units),
-                              options={} if mesh_cache is None else {"mesh_cache": mesh_cache})
+                              store=cast("ResultsStore", _NoResults()), units=dict(units),
+                              mesh_cache={} if mesh_cache is None else mesh_cache)
         self.meshes: dict[str, _MeshState] = {}
         self.models: dict[str, str] = {}  # model name → mesh name
         self.literals: dict[str, Any] = {}
@@ -98,9 +111,7 @@ class _MeshCheck:
     def command(self, name: str, call: ast.Call, target: str | None) -> None:
         from ressort.interpreter.execution import keyword_spans
 
-        self.ctx.current_span = call.span
-        self.ctx.current_command = name
-        self.ctx.keyword_spans = keyword_spans(name, call)
+        self.ctx.call = CommandCall(name, call.span, target, keyword_spans(name, call))
         args = {k.name: self.literal(k.value) for k in call.keywords if k.name}
         if name == "LIRE_MAILLAGE":
             self.read_mesh(args, target)

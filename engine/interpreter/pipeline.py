@@ -18,7 +18,7 @@ from ressort import catalog
 from ressort.base.diagnostics import DeckError, Diagnostic, SourceText, Span
 from ressort.base.outcomes import TestOutcome
 from ressort.base.records import record
-from ressort.commands.context import RunContext
+from ressort.commands.context import MeshCache, ProgressHook, RunContext, RunOptions
 from ressort.dialects import DialectOptions, parse_deck, rewrite
 from ressort.host.stop import TIME_LIMIT, describe, soft_stop
 from ressort.interpreter.execution import CommandEvent, DeckExecution
@@ -60,7 +60,7 @@ def deep_stack():
 def check_deck(path: Path, syntax_only: bool = False, strict_dialect: bool = False,
                dialect: DialectOptions | None = None,
                units: dict[int, Path] | None = None,
-               mesh_cache: dict | None = None) -> CheckResult:
+               mesh_cache: MeshCache | None = None) -> CheckResult:
     """Parse (and unless ``syntax_only``, rewrite and validate) one deck.
 
     ``strict_dialect`` refuses older syntax instead of rewriting it (``--dialect modern``);
@@ -75,7 +75,7 @@ def check_deck(path: Path, syntax_only: bool = False, strict_dialect: bool = Fal
 
 def _check_deck(path: Path, syntax_only: bool, strict_dialect: bool,
                 dialect: DialectOptions | None,
-                units: dict[int, Path] | None, mesh_cache: dict | None) -> CheckResult:
+                units: dict[int, Path] | None, mesh_cache: MeshCache | None) -> CheckResult:
     try:
         source = read_source(path)
     except DeckError as error:
@@ -157,40 +157,40 @@ class RunResult:
 def run_deck(path: Path, units: dict[int, Path], results_path: Path,
              on_command: Callable[[CommandEvent], None] | None = None,
              on_message: Callable[[Diagnostic], None] | None = None,
-             options: dict | None = None) -> RunResult:
+             options: RunOptions | None = None,
+             on_progress: ProgressHook | None = None) -> RunResult:
     """Check then execute a deck; results go to ``results_path`` (HDF5).
 
-    ``options['time_limit']`` (seconds, from the start of this call) stops the run at its
-    next safe point, as a stop signal does (``ressort.host.stop``).
+    ``options``: what the user asked (the defaults when None); ``options.time_limit``
+    (seconds, from the start of this call) stops the run at its next safe point, as a
+    stop signal does (``ressort.host.stop``). ``on_progress`` is told how far a
+    transient has come, at each chunk of its time loop.
     """
     from ressort.store.hdf5 import ResultsStore
 
     started = time.perf_counter()
-    time_limit = (options or {}).get("time_limit")
+    options = options if options is not None else RunOptions()
+    time_limit = options.time_limit
     deadline = time.monotonic() + float(time_limit) if time_limit is not None else None
-    meshes: dict = {}  # the mesh files the check reads, kept for the run
-    checked = check_deck(path, strict_dialect=bool((options or {}).get("strict_dialect")),
+    meshes: MeshCache = {}  # the mesh files the check reads, kept for the run
+    checked = check_deck(path, strict_dialect=options.strict_dialect,
                          dialect=dialect_options(options), units=units, mesh_cache=meshes)
     if not checked.ok:
         return RunResult(checked, "error", [], [], [], None, time.perf_counter() - started)
     assert checked.module is not None and checked.source is not None
     sources: dict[str, SourceText] = {checked.source.path: checked.source}
-    ctx = RunContext(deck_path=path, units=units, on_message=on_message,
-                     options={**(options or {}), "sources": sources, "mesh_cache": meshes},
-                     deadline=deadline)
     results_path.parent.mkdir(parents=True, exist_ok=True)
-    execution = DeckExecution(ctx, on_command=on_command)
     status = "error"
     with ResultsStore(results_path, deck_path=str(path)) as store:  # it hashes the deck
-        ctx.store = store
-        forward = ctx.on_message
-
-        def record(diagnostic: Diagnostic) -> None:
+        def keep_message(diagnostic: Diagnostic) -> None:
             store.add_message(diagnostic)
-            if forward is not None:
-                forward(diagnostic)
+            if on_message is not None:
+                on_message(diagnostic)
 
-        ctx.on_message = record
+        ctx = RunContext(deck_path=path, store=store, options=options, units=units,
+                         on_message=keep_message, on_progress=on_progress, sources=sources,
+                         mesh_cache=meshes, deadline=deadline)
+        execution = DeckExecution(ctx, on_command=on_command)
         error_text = None
         stopped_by = None
         finishing = False  # from the end of the deck on, a signal waits for the file's close
@@ -233,7 +233,6 @@ def run_deck(path: Path, units: dict[int, Path], results_path: Path,
                      time.perf_counter() - started, sources, stopped_by)
 
 
-def dialect_options(options: dict | None) -> DialectOptions:
-    """The run options ``python`` (2 or 3) and ``era`` (an ISO date) as DialectOptions."""
-    options = options or {}
-    return DialectOptions(python=int(options.get("python") or 2), era=options.get("era"))
+def dialect_options(options: RunOptions) -> DialectOptions:
+    """How the run options read the deck: its Python (2 or 3) and its era (an ISO date)."""
+    return DialectOptions(python=options.python, era=options.era)

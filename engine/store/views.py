@@ -4,13 +4,14 @@ TEST_RESU checks what the results file holds, not a private in-memory copy: for 
 concept kind it tests, ``read_back`` returns an object of the same class whose numeric
 arrays come from the store (``StoredConcept.array``), while the dof layout and the mesh
 (the names the test selects by) come from the live concept. Where nothing was stored
-(no store, or a concept created outside the interpreter) the concept itself is returned.
+(a concept created outside the interpreter, or not a concept) the concept itself is
+returned.
 """
 
 from __future__ import annotations
 
 import dataclasses
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -22,32 +23,31 @@ from ressort.base.concepts import (
     PhysicalTransient,
 )
 
+if TYPE_CHECKING:
+    from ressort.store.hdf5 import ResultsStore
 
-def read_back(concept: Any, store: Any) -> Any:
+
+def read_back(concept: Any, store: ResultsStore) -> Any:
     """``concept`` with its tested arrays replaced by the stored ones.
 
     Read once per concept and kept by the store until that concept is written again
     (``ResultsStore.memo``): a TEST_RESU of many occurrences reads the file once.
     """
-    memo = getattr(store, "memo", None)
-    name = getattr(concept, "name", None)
-    if memo is None or not isinstance(concept, Concept) or not name:
-        return _read_back(concept, store)
-    kept, view = memo(name, ("view", id(concept)),
-                      lambda: (concept, _read_back(concept, store)))
+    if not isinstance(concept, Concept) or not concept.name:
+        return concept
+    kept, view = store.memo(concept.name, ("view", id(concept)),
+                            lambda: (concept, _read_back(concept, store)))
     return view if kept is concept else _read_back(concept, store)
 
 
-def _read_back(concept: Any, store: Any) -> Any:
+def _read_back(concept: Concept, store: ResultsStore) -> Any:
     view = _stored_view(concept, store)
     if view is not concept:
         view.name = concept.name
     return view
 
 
-def _stored_view(concept: Any, store: Any) -> Any:
-    if store is None or not isinstance(concept, Concept) or not concept.name:
-        return concept
+def _stored_view(concept: Concept, store: ResultsStore) -> Any:
     if concept.name not in store:
         return concept
     stored = store.get(concept.name)

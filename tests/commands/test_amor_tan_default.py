@@ -4,10 +4,10 @@
 from __future__ import annotations
 
 import math
-from pathlib import Path
 
 import numpy as np
 import pytest
+from support.context import context
 
 from ressort.base.concepts import RealList
 from ressort.commands.context import RunContext
@@ -15,7 +15,7 @@ from ressort.commands.dynamics import _amor_tan, default_amor_tan
 
 
 def _ctx() -> RunContext:
-    return RunContext(deck_path=Path("deck.comm"), current_command="DYNA_VIBRA")
+    return context("deck.comm", command="DYNA_VIBRA")
 
 
 def test_heaviest_mode_with_modal_damping() -> None:

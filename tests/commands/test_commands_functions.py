@@ -3,10 +3,10 @@
 from __future__ import annotations
 
 import math
-from pathlib import Path
 
 import numpy as np
 import pytest
+from support.context import context
 from support.diagnostics import error_of
 
 from ressort.base.concepts import Formula, Function, RealList
@@ -17,12 +17,8 @@ from ressort.functions.evaluate import FunctionDomainError, evaluate_function, e
 
 
 def make_ctx(command: str, namespace: dict | None = None) -> RunContext:
-    ctx = RunContext(deck_path=Path("case.comm"))
-    ctx.current_span = Span("case.comm", 7, 5, 7, 30)
-    ctx.current_command = command
-    if namespace is not None:
-        ctx.options["namespace"] = namespace
-    return ctx
+    return context("case.comm", command=command, span=Span("case.comm", 7, 5, 7, 30),
+                   namespace=namespace)
 
 
 def interval_list(start: float, *intervals: dict) -> tuple[np.ndarray, RunContext]:

@@ -3,10 +3,10 @@
 from __future__ import annotations
 
 import pytest
+from support.context import context
 
 from ressort.base.concepts import Mesh
 from ressort.base.diagnostics import DeckError, Span
-from ressort.commands.context import RunContext
 from ressort.commands.mesh import defi_group, lire_maillage, nodes_of_cells
 
 MESH = """\
@@ -46,10 +46,8 @@ def ctx(tmp_path):
     mesh_file = tmp_path / "case.mail"
     mesh_file.write_text(MESH)
     deck = tmp_path / "case.comm"
-    context = RunContext(deck_path=deck, units={20: mesh_file})
-    context.current_command = "LIRE_MAILLAGE"
-    context.current_span = Span.point(str(deck), 2, 6)
-    return context
+    return context(deck, command="LIRE_MAILLAGE", span=Span.point(str(deck), 2, 6),
+                   units={20: mesh_file})
 
 
 @pytest.fixture

@@ -2,10 +2,9 @@
 
 from __future__ import annotations
 
-from pathlib import Path
-
 import numpy as np
 import pytest
+from support.context import context
 from support.structure import mesh
 
 from ressort.base.concepts import GeneralizedTransient, ModalBasis, RealList
@@ -18,7 +17,7 @@ from ressort.commands.restitution import rest_gene_phys
 
 def one_mode() -> ModalBasis:
     """One node moving along X on a spring: a single mode, unit shape on N1 DX."""
-    ctx = RunContext(deck_path=Path("t.comm"))
+    ctx = context()
     commands = load_all()
 
     def call(name: str, **keywords):
@@ -55,7 +54,7 @@ def transient() -> GeneralizedTransient:
 
 
 def restore(ctx: RunContext | None = None, **args):
-    ctx = ctx or RunContext(deck_path=Path("t.comm"), current_command="REST_GENE_PHYS")
+    ctx = ctx or context(command="REST_GENE_PHYS")
     return rest_gene_phys({"RESU_GENE": transient(), "NOM_CHAM": ("DEPL", "VITE"), **args}, ctx)
 
 
@@ -104,7 +103,7 @@ def test_order_numbers_and_every_instant() -> None:
 def test_instant_outside_the_computed_interval_restores_the_nearest_end(interpol) -> None:
     """The reference's leniency: past the end (or before the start) the fields of the
     nearest end are restored, with a warning; the instant asked for labels them."""
-    ctx = RunContext(deck_path=Path("t.comm"), current_command="REST_GENE_PHYS")
+    ctx = context(command="REST_GENE_PHYS")
     result = restore(ctx, INST=(0.5, 1.05, -0.2), INTERPOL=interpol)
     assert dx_of_no1(result) == pytest.approx([0.25, 1.0, 0.0])  # q = t², ends 0 and 1
     assert dx_of_no1(result, "VITE") == pytest.approx([1.0, 2.0, 0.0])

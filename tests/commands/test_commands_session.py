@@ -2,10 +2,9 @@
 
 from __future__ import annotations
 
-from pathlib import Path
-
 import numpy as np
 import pytest
+from support.context import context
 
 from ressort.base.concepts import RealList
 from ressort.base.diagnostics import DeckError, Span
@@ -14,21 +13,18 @@ from ressort.commands.context import RunContext
 
 
 def make_ctx(command: str) -> RunContext:
-    ctx = RunContext(deck_path=Path("case.comm"))
-    ctx.current_span = Span("case.comm", 1, 1, 1, 40)
-    ctx.current_command = command
-    return ctx
+    return context("case.comm", command=command, span=Span("case.comm", 1, 1, 1, 40))
 
 
 def test_debut_records_the_case_name_and_changes_nothing_else():
     ctx = make_ctx("DEBUT")
     assert session.debut({"CODE": [{"NOM": "SDND111A", "NIV_PUB_WEB": "INTERNET"}],
                           "DEBUG": [{"SDVERI": "OUI"}], "PAR_LOT": "OUI"}, ctx) is None
-    assert ctx.options["case_name"] == "SDND111A"
+    assert ctx.case_name == "SDND111A"
     assert [m.severity for m in ctx.messages] == ["info"] and not ctx.tests
     bare = make_ctx("DEBUT")
     session.debut({"PAR_LOT": "OUI"}, bare)
-    assert "case_name" not in bare.options
+    assert bare.case_name is None
 
 
 def test_poursuite_is_refused_clearly():

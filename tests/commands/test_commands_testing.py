@@ -2,10 +2,9 @@
 
 from __future__ import annotations
 
-from pathlib import Path
-
 import numpy as np
 import pytest
+from support.context import context, memory_store
 from support.diagnostics import error_of
 
 from ressort.base.concepts import (
@@ -24,16 +23,6 @@ from ressort.commands.context import RunContext
 
 INSTANTS = np.array([0.13, 0.2684, 0.3902, 0.531])
 DX_NO1 = np.array([-3.5435e-3, 5.965776e-3, -3.78001303e-3, 5.61641064e-3])
-
-
-class RecordingStore:
-    """Collects what TEST_RESU writes (the real store writes /tests in HDF5)."""
-
-    def __init__(self):
-        self.tests = []
-
-    def add_test(self, outcome):
-        self.tests.append(outcome)
 
 
 class FakeTransient:
@@ -83,11 +72,9 @@ def transient() -> FakeTransient:
     return FakeTransient(numbering(), {"DEPL": depl}, {"PAS": np.full(4, 1e-5)})
 
 
-def make_ctx(store=None) -> RunContext:
-    ctx = RunContext(deck_path=Path("sdnd111a.comm"), store=store)
-    ctx.current_span = Span("sdnd111a.comm", 212, 1, 220, 10)
-    ctx.current_command = "TEST_RESU"
-    return ctx
+def make_ctx(store=None, command: str = "TEST_RESU") -> RunContext:
+    return context("sdnd111a.comm", command=command, span=Span("sdnd111a.comm", 212, 1, 220, 10),
+                   store=store)
 
 
 def resu(**keywords) -> dict:
@@ -107,7 +94,7 @@ def run_resu(*occurrences, store=None) -> RunContext:
 
 
 def test_vale_calc_is_one_non_regression_comparison_with_tole_machine():
-    store = RecordingStore()
+    store = memory_store()
     ctx = run_resu(resu(NUME_ORDRE=1, VALE_CALC=-3.5435000000000002e-3,
                         TOLE_MACHINE=(1e-3,)), store=store)
     (outcome,) = ctx.tests
@@ -118,7 +105,8 @@ def test_vale_calc_is_one_non_regression_comparison_with_tole_machine():
     assert outcome.extracted == {"RESULTAT": "DYNATRAN", "NUME_ORDRE": 1, "INST": 0.13,
                                  "NOM_CHAM": "DEPL", "NOEUD": "NO1", "NOM_CMP": "DX"}
     assert "DYNATRAN" in outcome.what and "NO1" in outcome.what and "DX" in outcome.what
-    assert store.tests == ctx.tests
+    (row,) = store.tests()
+    assert row["value"] == outcome.value and row["verdict"] == "OK"
 
 
 def test_default_tole_machine_is_one_in_a_million():
@@ -327,8 +315,7 @@ def test_test_fonction_on_functions_and_formulas():
     surface = Formula(parameters=("X", "Y"), expression="X + 10*Y",
                       evaluate=lambda X, Y: X + 10 * Y)
     surface.name = "SURF"
-    ctx = make_ctx()
-    ctx.current_command = "TEST_FONCTION"
+    ctx = make_ctx(command="TEST_FONCTION")
     testing.run_test_fonction({"VALEUR": [
         {"FONCTION": ramp, "VALE_PARA": 0.5, "VALE_CALC": (2.5,), "TOLE_MACHINE": 1e-6,
          "CRITERE": "RELATIF"},

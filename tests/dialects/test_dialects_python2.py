@@ -13,6 +13,7 @@ from pathlib import Path
 import pytest
 
 from ressort.base.diagnostics import DeckError
+from ressort.commands.context import RunOptions
 from ressort.dialects import DialectOptions, parse_deck, rewrite, upgrade_text
 from ressort.dialects.division import integer_names
 from ressort.dialects.python2 import TEXT_RULES, prepass
@@ -138,7 +139,7 @@ def test_division_rule(before, after):
 def _run(tmp_path: Path, text: str, python: int):
     deck = tmp_path / "div.comm"
     deck.write_text(text, encoding="utf-8")
-    return run_deck(deck, {}, tmp_path / f"div{python}.h5", options={"python": python})
+    return run_deck(deck, {}, tmp_path / f"div{python}.h5", options=RunOptions(python=python))
 
 
 DYNAMIC = ("DEBUT()\n"

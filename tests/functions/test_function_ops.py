@@ -140,12 +140,13 @@ def test_inverse_fft_gives_the_signal_back() -> None:
 
 
 def test_commands_on_nappes_tables_and_intervals(tmp_path) -> None:
+    from support.context import calling, context
+
     from ressort.commands.calculus import calc_fonction, info_fonction
-    from ressort.commands.context import RunContext
     from ressort.commands.postpro import recu_fonction
     from ressort.commands.tables import crea_table
 
-    ctx = RunContext(deck_path=tmp_path / "x.comm")
+    ctx = context(tmp_path / "x.comm")
     low = line([0.0, 1.0], [1.0, 3.0])
     high = line([0.0, 1.0], [2.0, 2.0])
     nappe = Nappe(parameter="AMOR", function_parameter="INST", result="R",
@@ -160,7 +161,7 @@ def test_commands_on_nappes_tables_and_intervals(tmp_path) -> None:
                      "INST_MAX": 0.5, "INST": 0.5, "DEPL": 2.0}]
     names = crea_table({"LISTE": [{"PARA": "FONCTION", "LISTE_K": ("LOW",), "TYPE_K": "K8"},
                                   {"PARA": "NUME_ORDRE", "LISTE_I": (1,)}]}, ctx)
-    ctx.options["namespace"] = {"LOW": low}
+    calling(ctx, "RECU_FONCTION", namespace={"LOW": low})
     copy = recu_fonction({"TABLE": names, "NOM_PARA_TABL": "FONCTION",
                           "FILTRE": [{"NOM_PARA": "NUME_ORDRE", "CRIT_COMP": "EQ",
                                       "VALE_I": (1,)}], "PROL_DROITE": "CONSTANT"}, ctx)
@@ -168,14 +169,15 @@ def test_commands_on_nappes_tables_and_intervals(tmp_path) -> None:
 
 
 def test_test_fonction_intervalle_is_the_mean_of_the_trapeze_primitive(tmp_path) -> None:
-    from ressort.commands.context import RunContext
+    from support.context import context
+
     from ressort.commands.testing import run_test_fonction
 
     # C4 of the notes: x^2 sampled at 0, 1, 2 has the primitive P = 0, 0.5, 3 read back
     # linearly: (P(1.5) - P(0.5)) / 1 = 1.75 - 0.25 = 1.5 (the exact mean would be 1.25)
     squares = line([0.0, 1.0, 2.0], [0.0, 1.0, 4.0])
     squares.name = "SQUARES"
-    ctx = RunContext(deck_path=tmp_path / "x.comm")
+    ctx = context(tmp_path / "x.comm")
     run_test_fonction({"VALEUR": [{"FONCTION": squares, "INTERVALLE": (0.5, 1.5),
                                    "VALE_CALC": (1.5,)}]}, ctx)
     assert ctx.tests[0].value == pytest.approx(1.5, rel=1e-15) and ctx.tests[0].ok

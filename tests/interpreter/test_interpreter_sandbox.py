@@ -17,6 +17,7 @@ from pathlib import Path
 
 import pytest
 
+from ressort.commands.context import RunOptions
 from ressort.dialects import DialectOptions
 from ressort.interpreter.pipeline import check_deck, run_deck
 
@@ -27,7 +28,7 @@ def run_text(tmp_path: Path, text: str, name: str = "deck", python: int = 2):
     deck = tmp_path / f"{name}.comm"
     deck.write_text(text, encoding="utf-8")
     return run_deck(deck, {20: ONE_DOF.with_suffix(".mail")}, tmp_path / f"{name}.h5",
-                    options={"python": python})
+                    options=RunOptions(python=python))
 
 
 def errors(result) -> list:

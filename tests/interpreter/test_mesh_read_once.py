@@ -6,9 +6,9 @@ import shutil
 from pathlib import Path
 
 import numpy as np
+from support.context import context
 
 import ressort.commands.mesh as mesh_commands
-from ressort.commands.context import RunContext
 from ressort.interpreter.pipeline import run_deck
 
 DECKS = Path(__file__).resolve().parents[2] / "decks"
@@ -42,9 +42,7 @@ def test_a_file_changed_since_the_check_is_read_again(tmp_path, monkeypatch):
     reads = _counting(monkeypatch)
     mesh = tmp_path / "m.mail"
     shutil.copyfile(DECKS / "sdnd111a.mail", mesh)
-    cache: dict = {}
-    ctx = RunContext(deck_path=tmp_path / "d.comm", units={20: mesh},
-                     options={"mesh_cache": cache})
+    ctx = context(tmp_path / "d.comm", units={20: mesh})
     first = mesh_commands.lire_maillage({"UNITE": 20}, ctx)
     again = mesh_commands.lire_maillage({"UNITE": 20}, ctx)
     assert len(reads) == 1 and again is not first  # a copy: DEFI_GROUP may change it

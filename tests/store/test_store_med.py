@@ -15,6 +15,7 @@ import h5py
 import medcoupling as mc
 import numpy as np
 import pytest
+from support.context import context
 
 from ressort.base.concepts import (
     DofNumbering,
@@ -172,7 +173,7 @@ def chain(folder: Path):
 
 
 def run_impr(args: dict, units: dict[int, Path], ctx: RunContext | None = None) -> RunContext:
-    ctx = ctx or RunContext(deck_path=Path("t.comm"), units=units)
+    ctx = ctx or context(units=units)
     impr_resu({"FORMAT": "MED", "UNITE": 80, **args}, ctx)
     return ctx
 

@@ -7,7 +7,6 @@ delivers (factor keywords: lists of dicts; multi-valued keywords: tuples).
 from __future__ import annotations
 
 from dataclasses import dataclass
-from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -28,7 +27,10 @@ def run(command: str, ctx: RunContext | None = None, **args: Any) -> Any:
 
 
 def context() -> RunContext:
-    return RunContext(deck_path=Path("t.comm"))
+    """A context with a results store in memory (``support.context``)."""
+    from support.context import context as with_store
+
+    return with_store("t.comm")
 
 
 @dataclass(frozen=True)
