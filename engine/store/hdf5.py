@@ -19,6 +19,7 @@ from __future__ import annotations
 import dataclasses
 import functools
 import hashlib
+import itertools
 import json
 import time
 from collections.abc import Callable, Iterator, Mapping
@@ -32,10 +33,10 @@ import numpy as np
 import ressort
 from ressort.base.concepts import Concept
 from ressort.base.diagnostics import Diagnostic, Span
-from ressort.commands.context import TestOutcome
+from ressort.base.outcomes import TestOutcome
 from ressort.store import lowlevel
 from ressort.store.lowlevel import parent_group as _parent
-from ressort.store.stream import StreamWriter
+from ressort.store.stream import StreamOwner, StreamWriter
 
 LAYOUT_VERSION = 1
 FINAL_STATUSES = ("ok", "nook", "error", "interrupted", "time-limit")
@@ -78,6 +79,9 @@ MESSAGE_COLUMNS: tuple[tuple[str, Any], ...] = (
     ("code", _STR), ("severity", _STR), ("message", _STR), ("file", _STR),
     ("line", np.int64), ("col", np.int64), ("path", _STR), ("hint", _STR),
 )
+
+
+_MEMORY_FILES = itertools.count(1)  # in-memory stores: a name of their own each
 
 
 def _now() -> str:
@@ -274,7 +278,7 @@ def open_results(path: Path | str) -> ResultsReader:
 # ============================================================================ writing
 
 
-class ResultsStore(_Reading):
+class ResultsStore(_Reading, StreamOwner):
     """The HDF5 file of one run, created (overwritten) on construction.
 
     ``status`` is ``running`` until ``close``; close sets ``finished``, ``error`` and last
@@ -284,18 +288,28 @@ class ResultsStore(_Reading):
     block after that), before the space of a replaced concept can be reused, and at
     ``close``. Flushing after every write, as the store did, was a third of the store's
     time in a small deck and a tenth of a stream's.
+
+    ``in_memory``: the file is kept in memory and never written to disk (HDF5's core
+    driver without a backing store), for results thrown away once read: the tests of
+    single commands, which run with a real store as every command does.
     """
 
     def __init__(self, path: Path | str, *, deck_path: Path | str | None = None,
                  deck_sha256: str | None = None, engine_version: str | None = None,
-                 commit_seconds: float = 0.5, flush_seconds: float = 1.0):
+                 commit_seconds: float = 0.5, flush_seconds: float = 1.0,
+                 in_memory: bool = False):
         self.path = Path(path)
         self.commit_seconds = commit_seconds
         self.flush_seconds = flush_seconds
         self._tests_written = self._flushed = time.monotonic()
         self._dirty = True
         # no file lock: readers (``open_results``, plain h5py) may look while the run goes on
-        self._file = h5py.File(self.path, "w", track_order=True, locking=False)
+        if in_memory:  # HDF5 refuses two open files of one name, even in memory
+            name = f"{self.path}.{next(_MEMORY_FILES)}"
+            self._file = h5py.File(name, "w", track_order=True, locking=False, driver="core",
+                                   backing_store=False)
+        else:
+            self._file = h5py.File(self.path, "w", track_order=True, locking=False)
         self._streams: dict[str, StreamWriter] = {}
         self._reads: dict[str, dict[Any, Any]] = {}  # what was read back, per concept
         self._tests = _Table(lowlevel.new_group(self._file, TESTS), TEST_COLUMNS)
@@ -315,20 +329,25 @@ class ResultsStore(_Reading):
             "error": "",
             "status": "running",
         })
-        self._flush()
+        self.flush()
 
     @property
     def closed(self) -> bool:
         return not self._file.id.valid
 
-    def _touch(self) -> None:
-        """Something was written that the next flush must carry to the file."""
+    # ------------------------------------------------------------------ StreamOwner
+
+    def changed(self, name: str | None = None) -> None:
+        """Something was written that the next flush must carry to the file; ``name``:
+        that concept changed, what was read back of it is dropped."""
+        if name is not None:
+            self._forget_reads(name)
         self._dirty = True
 
-    def _flush_due(self) -> bool:
+    def flush_due(self) -> bool:
         return time.monotonic() - self._flushed >= self.flush_seconds
 
-    def _flush(self) -> None:
+    def flush(self) -> None:
         """Write the queued messages, then flush the file if anything changed."""
         if self._messages.pending:
             self._messages.write_pending()
@@ -339,6 +358,9 @@ class ResultsStore(_Reading):
             for stream in self._streams.values():
                 stream.flushed_rows = stream.synced_rows
         self._flushed = time.monotonic()
+
+    def stream_closed(self, name: str) -> None:
+        self._streams.pop(name, None)
 
     def commit(self, *, force: bool = False) -> None:
         """End of a command: write the queued test comparisons once ``commit_seconds``
@@ -359,19 +381,19 @@ class ResultsStore(_Reading):
             self._tests_written = time.monotonic()
             self._dirty = True
         if self._dirty or self._messages.pending:
-            self._flush()
+            self.flush()
 
     def tests(self) -> list[dict[str, Any]]:
         self.commit(force=True)
         return super().tests()
 
     def messages(self) -> list[dict[str, Any]]:
-        self._flush()
+        self.flush()
         return super().messages()
 
     # ------------------------------------------------------------------ concepts
 
-    def _forget(self, name: str) -> None:
+    def _forget_reads(self, name: str) -> None:
         """Drop what was read of ``name``: it is being rewritten or extended."""
         self._reads.pop(name, None)
 
@@ -405,13 +427,13 @@ class ResultsStore(_Reading):
         if stream is not None:
             stream.close(complete=False)
         concepts = self._concepts
-        self._forget(name)
+        self._forget_reads(name)
         if name in concepts:
             del concepts[name]
             # the flushed file still points at the old group: flush before HDF5 reuses
             # its space for new data, or a kill -9 would leave the old group garbled
-            self._touch()
-            self._flush()
+            self.changed()
+            self.flush()
         group = lowlevel.new_group(concepts, name)
         for key, value in (("type", type_name), ("command", command),
                            ("location", str(span) if span is not None else ""),
@@ -419,13 +441,13 @@ class ResultsStore(_Reading):
             lowlevel.set_attr(group, key, value)
         if streamed:
             lowlevel.set_attr(group, "complete", False)
-        self._touch()
+        self.changed()
         return group
 
-    def _write_concept_attrs(self, group: h5py.Group, values: Mapping[str, Any]) -> None:
+    def write_concept_attrs(self, group: h5py.Group, values: Mapping[str, Any]) -> None:
         _check_reserved(values)
         _write_attrs(group, values)
-        self._touch()
+        self.changed()
 
     def put(self, name: str, concept: Concept, *, command: str = "",
             span: Span | str | None = None) -> None:
@@ -443,7 +465,7 @@ class ResultsStore(_Reading):
             complete = True
         finally:  # last: a concept that could not be written says so
             lowlevel.set_attr(group, "complete", complete)
-            self._forget(name)
+            self._forget_reads(name)
 
     def open_stream(self, name: str, type_name: str, attrs: Mapping[str, Any],
                     columns: Mapping[str, tuple[tuple[int, ...], Any]], *, command: str = "",
@@ -513,7 +535,7 @@ class ResultsStore(_Reading):
             "path": diagnostic.path or "",
             "hint": diagnostic.hint or "",
         })
-        self._touch()  # written at the end of the command (``commit``)
+        self.changed()  # written at the end of the command (``commit``)
 
     # ------------------------------------------------------------------ end of run
 
@@ -529,11 +551,11 @@ class ResultsStore(_Reading):
         lowlevel.set_attr(self._file, "finished", _now())
         # attributes are limited to 64 KiB; the full text stays in /messages
         lowlevel.set_attr(self._file, "error", _text(error or "")[:_MAX_ERROR_CHARS])
-        self._touch()
-        self._flush()
+        self.changed()
+        self.flush()
         lowlevel.set_attr(self._file, "status", status)  # last, once all the rest is on disk
-        self._touch()
-        self._flush()
+        self.changed()
+        self.flush()
         self._file.close()
 
     def __enter__(self) -> ResultsStore:
