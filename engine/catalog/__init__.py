@@ -89,5 +89,5 @@ def validate(module) -> list[Diagnostic]:
     return _static.validate(module, CATALOG)
 
 
-__all__ = ["CATALOG", "Command", "Output", "bind", "command_family", "outputs",
-           "result_type", "validate"]
+__all__ = ["CATALOG", "Output", "bind", "command_family", "outputs", "result_type",
+           "validate"]

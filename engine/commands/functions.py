@@ -26,7 +26,7 @@ from typing import Any
 
 import numpy as np
 
-from ressort.base.concepts import ComplexFunction, Concept, Formula, Function, RealList
+from ressort.base.concepts import ComplexFunction, Formula, Function, RealList
 from ressort.base.diagnostics import DeckError, Diagnostic
 from ressort.commands import implements
 from ressort.commands.context import RunContext
@@ -467,11 +467,6 @@ def tabulate(source: Any, points: np.ndarray, ctx: RunContext) -> np.ndarray:
                       f"{point:.10g}, not a real number")
         values[i] = value
     return values
-
-
-def evaluate_at(source: Concept, point: float, ctx: RunContext) -> float:
-    """One value of a Function or a Formula (one parameter), located errors."""
-    return float(tabulate(source, np.asarray([point], dtype=np.float64), ctx)[0])
 
 
 # ----------------------------------------------------------------------------- helpers

@@ -28,8 +28,7 @@ from ressort.syntax import ast
 from ressort.syntax.parser import parse
 from ressort.syntax.source import normalise_newlines
 
-__all__ = ["RULES", "TEXT_RULES", "DialectOptions", "Rule", "parse_deck", "rewrite",
-           "upgrade_text", "notes_of"]
+__all__ = ["RULES", "DialectOptions", "notes_of", "parse_deck", "rewrite", "upgrade_text"]
 
 _ALL_RULES = {**{rule.name: rule for rule in TEXT_RULES}, **BY_NAME}
 

@@ -255,14 +255,6 @@ def occurrences(value: ast.Expr, source: Source) -> list[ArgList]:
     return []
 
 
-def command_calls(module: ast.Module, names: frozenset[str] | set[str]) -> Iterator[ast.Call]:
-    """Every call of a command in ``names`` anywhere in the deck, in source order."""
-    for node in ast.walk(module):
-        if isinstance(node, ast.Call) and isinstance(node.func, ast.Name) \
-                and node.func.id in names:
-            yield node
-
-
 def command_calls_any(module: ast.Module) -> Iterator[ast.Call]:
     """Every call of a plain name (``NAME(...)``) anywhere in the deck, in walk order."""
     for node in ast.walk(module):

@@ -4,10 +4,7 @@ Every reader returns plain objects (``ressort.base.concepts.Mesh``, ``ExportSpec
 mistakes as ``DeckError`` located in the file it read.
 """
 
-from ressort.formats.export import ExportEntry, ExportSpec, parse_export, read_export
-from ressort.formats.mail import CELL_SHAPES, CellShape, parse_mesh, read_mesh
+from ressort.formats.export import read_export
+from ressort.formats.mail import read_mesh
 
-__all__ = [
-    "CELL_SHAPES", "CellShape", "ExportEntry", "ExportSpec", "parse_export", "parse_mesh",
-    "read_export", "read_mesh",
-]
+__all__ = ["read_export", "read_mesh"]

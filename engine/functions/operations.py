@@ -150,13 +150,6 @@ def values_at(function: Function, points: np.ndarray) -> np.ndarray:
 # ----------------------------------------------------------------------------- nappes
 
 
-def _parameter_function(nappe: Nappe) -> Function:
-    return Function(parameter=nappe.parameter, result=nappe.result,
-                    abscissae=np.asarray(nappe.values, dtype=np.float64),
-                    ordinates=np.zeros(len(nappe.values)), interpolation=nappe.interpolation,
-                    left=nappe.left, right=nappe.right)
-
-
 def nappe_value(nappe: Nappe, p: float, x: float) -> float:
     """The nappe at parameter ``p``, abscissa ``x`` (§3.10: §1.2 on both axes)."""
     values = np.asarray(nappe.values, dtype=np.float64)
