@@ -16,8 +16,8 @@ from pathlib import Path
 from typing import Any
 
 from ressort.base.diagnostics import Diagnostic, Span
+from ressort.base.outcomes import TestOutcome
 from ressort.base.records import record
-from ressort.commands.context import TestOutcome
 
 JSON_FORMAT_VERSION = 1
 NO_TEST = "W-NO-TEST"  # the warning of a deck that ran without testing anything

@@ -14,36 +14,9 @@ from pathlib import Path
 from typing import Any, NoReturn
 
 from ressort.base.diagnostics import DeckError, Diagnostic, Span
+from ressort.base.outcomes import TestOutcome
 from ressort.base.records import record
 from ressort.host.stop import TIME_LIMIT, RunStopped
-
-
-@record
-class TestOutcome:
-    """One comparison made by TEST_RESU / TEST_FONCTION / TEST_TABLE."""
-
-    __test__ = False  # not a pytest test class, despite its name
-
-    span: Span | None  # location of the TEST_* call in the deck
-    command: str  # 'TEST_RESU'
-    what: str  # human description of the extracted quantity
-    extracted: dict[str, Any]  # RESULTAT, NUME_ORDRE/INST, NOM_CHAM, NOEUD, NOM_CMP, PARA...
-    reference: str  # 'NON_REGRESSION', 'ANALYTIQUE', 'SOURCE_EXTERNE', 'AUTRE_ASTER', 'NON_DEFINI'
-    legend: str
-    value: float | complex | int
-    expected: float | complex | int
-    error: float  # relative (as a fraction) or absolute error, per criterion
-    tolerance: float
-    criterion: str  # 'RELATIF' | 'ABSOLU'
-    ok: bool
-    # where the expected value is written (the value of VALE_CALC, VALE_REFE…) and that
-    # keyword's name: ``ressort bless`` writes computed values there
-    expected_span: Span | None = None
-    expected_keyword: str | None = None
-
-    @property
-    def status(self) -> str:
-        return "OK" if self.ok else "NOOK"
 
 
 @record

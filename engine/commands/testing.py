@@ -43,9 +43,10 @@ from ressort.base.concepts import (
     NodalField,
 )
 from ressort.base.diagnostics import DeckError
+from ressort.base.outcomes import TestOutcome
 from ressort.base.records import record
 from ressort.commands import implements
-from ressort.commands.context import RunContext, TestOutcome
+from ressort.commands.context import RunContext
 from ressort.commands.functions import did_you_mean
 from ressort.commands.selection import as_tuple
 from ressort.functions.evaluate import FunctionDomainError

@@ -16,8 +16,9 @@ from pathlib import Path
 
 from ressort import catalog
 from ressort.base.diagnostics import DeckError, Diagnostic, SourceText, Span
+from ressort.base.outcomes import TestOutcome
 from ressort.base.records import record
-from ressort.commands.context import RunContext, TestOutcome
+from ressort.commands.context import RunContext
 from ressort.dialects import DialectOptions, parse_deck, rewrite
 from ressort.host.stop import TIME_LIMIT, describe, soft_stop
 from ressort.interpreter.session import CommandEvent, Session

@@ -197,7 +197,7 @@ def test_bless_an_integer_value(tmp_path, capsys):
 
 
 def _outcome(value, expected, span):
-    from ressort.commands.context import TestOutcome
+    from ressort.base.outcomes import TestOutcome
 
     return TestOutcome(span=span, command="TEST_TABLE", what="T", extracted={},
                        reference="NON_REGRESSION", legend="", value=value, expected=expected,

@@ -1,0 +1,41 @@
+"""The outcome of one test comparison (TEST_RESU, TEST_FONCTION, TEST_TABLE).
+
+Made by the test commands, kept by the run, stored in the results file, reported as a
+table, JSON and JUnit, and written back into the deck by ``ressort bless``: so many
+layers speak it that it lives at the bottom, beside the diagnostics.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+from ressort.base.diagnostics import Span
+from ressort.base.records import record
+
+
+@record
+class TestOutcome:
+    """One comparison made by TEST_RESU / TEST_FONCTION / TEST_TABLE."""
+
+    __test__ = False  # not a pytest test class, despite its name
+
+    span: Span | None  # location of the TEST_* call in the deck
+    command: str  # 'TEST_RESU'
+    what: str  # human description of the extracted quantity
+    extracted: dict[str, Any]  # RESULTAT, NUME_ORDRE/INST, NOM_CHAM, NOEUD, NOM_CMP, PARA...
+    reference: str  # 'NON_REGRESSION', 'ANALYTIQUE', 'SOURCE_EXTERNE', 'AUTRE_ASTER', 'NON_DEFINI'
+    legend: str
+    value: float | complex | int
+    expected: float | complex | int
+    error: float  # relative (as a fraction) or absolute error, per criterion
+    tolerance: float
+    criterion: str  # 'RELATIF' | 'ABSOLU'
+    ok: bool
+    # where the expected value is written (the value of VALE_CALC, VALE_REFE…) and that
+    # keyword's name: ``ressort bless`` writes computed values there
+    expected_span: Span | None = None
+    expected_keyword: str | None = None
+
+    @property
+    def status(self) -> str:
+        return "OK" if self.ok else "NOOK"
