@@ -4,6 +4,7 @@ status follows; every other layer only creates, collects or raises them."""
 
 from __future__ import annotations
 
+from collections.abc import Iterable
 from dataclasses import dataclass, field
 from enum import IntEnum
 from typing import NamedTuple
@@ -22,6 +23,26 @@ class ExitStatus(IntEnum):
     HANGUP = 129  # stopped by SIGHUP (128 + 1); results so far are on disk
     INTERRUPTED = 130  # stopped by the user (SIGINT); results so far are on disk
     TERMINATED = 143  # stopped by SIGTERM (128 + 15); results so far are on disk
+
+
+#: The exit statuses from the least to the most serious: an action over several cases (a
+#: suite, ``ressort bless``) exits with the worst of theirs. A stop asked by a signal
+#: outranks everything (it stops the whole suite), a bug outranks any finding about the
+#: input, and a time limit (one case's own) outranks an error in that input.
+WORST_LAST = (ExitStatus.OK, ExitStatus.NOOK, ExitStatus.USER_ERROR, ExitStatus.TIME_LIMIT,
+              ExitStatus.INTERNAL_ERROR, ExitStatus.HANGUP, ExitStatus.TERMINATED,
+              ExitStatus.INTERRUPTED)
+
+
+def seriousness(status: int) -> int:
+    """The rank of ``status`` in ``WORST_LAST``; a status it does not know (a worker
+    killed by a signal, say) ranks above every known one."""
+    return WORST_LAST.index(status) if status in WORST_LAST else len(WORST_LAST)
+
+
+def worst_status(statuses: Iterable[int], default: int = ExitStatus.OK) -> int:
+    """The most serious of ``statuses`` (the first of equals); ``default`` when none."""
+    return max(statuses, key=seriousness, default=default)
 
 
 class Span(NamedTuple):
