@@ -31,9 +31,10 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from ressort.base.diagnostics import Diagnostic, Span
+from ressort.base.diagnostics import Diagnostic, ExitStatus, Span, render, worst_status
+from ressort.base.outcomes import TestOutcome
 from ressort.base.records import record
-from ressort.commands.context import TestOutcome
+from ressort.cli.cases import dialect_of, read_case
 from ressort.syntax import ast
 
 CALC_KEYWORDS = ("VALE_CALC", "VALE_CALC_I", "VALE_CALC_C", "VALE_CALC_K")
@@ -375,24 +376,19 @@ def write_atomically(path: Path, text: str) -> None:
 # ----------------------------------------------------------------------------- command
 
 
-# the options live apart so that ``ressort run`` builds its parser without importing this
-from ressort.cli.bless_options import EPILOG, add_parser  # noqa: E402,F401
-
-
 def bless_command(args, colour: bool) -> int:
     """Run each case, then bless its deck; the exit status is the worst case's.
 
     0: blessed (or already right); 1: refused, a VALE_REFE comparison fails (``--force``
     blesses anyway); 2: the case does not run to its end (nothing is written).
     """
-    from ressort.base.diagnostics import ExitStatus, render
-    from ressort.cli.main import dialect_of, input_units, read_case
     from ressort.interpreter.pipeline import run_deck
 
     worst = ExitStatus.OK
-    for case in args.decks:
-        deck, units = input_units(args, case)  # result files of an .export: not written
-        dialect = dialect_of(args, read_case(args, case))  # read as `run` reads it
+    for argument in args.decks:
+        case = read_case(args, argument)
+        deck, units = case.deck, case.read_units()  # result files of an .export: not written
+        dialect = dialect_of(args, case)  # read as `run` reads it
         with tempfile.TemporaryDirectory(prefix="ressort-bless-") as scratch:
             results = (args.out or Path(scratch)) / (deck.stem + ".h5")
             result = run_deck(deck, units, results, options={
@@ -408,7 +404,7 @@ def bless_command(args, colour: bool) -> int:
             print(f"{deck}: {result.status.upper()}: not blessed", file=sys.stderr)
             if result.status == "interrupted":
                 return ExitStatus.INTERRUPTED
-            worst = max(worst, ExitStatus.USER_ERROR)
+            worst = worst_status((worst, ExitStatus.USER_ERROR))
             continue
         blessing = plan(deck, result.tests)
         for note in blessing.notes:
@@ -420,7 +416,7 @@ def bless_command(args, colour: bool) -> int:
             print(f"{deck}: not blessed: {len(blessing.refused)} comparison(s) with an "
                   "independent reference fail (the computed values may be wrong); "
                   "--force blesses anyway", file=sys.stderr)
-            worst = max(worst, ExitStatus.NOOK)
+            worst = worst_status((worst, ExitStatus.NOOK))
             continue
         if not blessing.edits:
             print(f"{deck}: nothing to bless (every VALE_CALC is already the computed value)")

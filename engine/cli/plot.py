@@ -19,7 +19,6 @@ says how to install it and exits with status 2.
 from __future__ import annotations
 
 import argparse
-from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -40,21 +39,6 @@ def _pyplot():
     import matplotlib.pyplot as plt
 
     return plt
-
-
-def add_parser(sub: Any) -> None:
-    plot = sub.add_parser("plot", help="draw stored functions, histories and choc quantities "
-                          "of a results file to PNG (needs matplotlib: ressort[plot])")
-    plot.add_argument("results", type=Path, metavar="RESULTS.h5")
-    plot.add_argument("names", nargs="*", metavar="NAME",
-                      help="concepts to draw on one figure (none: list what can be drawn)")
-    plot.add_argument("-o", "--output", type=Path, metavar="FILE.png",
-                      help="the picture (default: RESULTS_NAME.png next to the results)")
-    plot.add_argument("--choc", metavar="LABEL", help="a choc of the transient (its INTITULE)")
-    plot.add_argument("--kind", choices=("history", "force-gap", "phase"), default="history")
-    plot.add_argument("--field", choices=("DEPL", "VITE", "ACCE"), default="DEPL")
-    plot.add_argument("--dof", type=int, default=0, help="dof index of a dyna_trans")
-    plot.add_argument("--title", default="")
 
 
 def _fail(code: str, message: str, hint: str | None = None) -> DeckError:

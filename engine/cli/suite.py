@@ -35,14 +35,16 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from ressort.base.diagnostics import DeckError, Diagnostic, ExitStatus, Span, render
-from ressort.cli.suite_options import add_options, wanted  # noqa: F401 — the options of ``run``
+from ressort.base.diagnostics import (
+    DeckError,
+    Diagnostic,
+    ExitStatus,
+    Span,
+    render,
+    worst_status,
+)
 
 GRACE_SECONDS = 5.0  # after the soft stop of a timed-out case, before it is killed
-# exit statuses from the least to the most serious: a suite reports its worst case
-SEVERITY = (ExitStatus.OK, ExitStatus.NOOK, ExitStatus.USER_ERROR, ExitStatus.TIME_LIMIT,
-            ExitStatus.INTERNAL_ERROR, ExitStatus.HANGUP, ExitStatus.TERMINATED,
-            ExitStatus.INTERRUPTED)
 _STATUS_OF_EXIT = {0: "ok", 1: "nook", 2: "error", 3: "internal-error", 124: "time-limit",
                    129: "interrupted", 130: "interrupted", 143: "interrupted"}
 
@@ -296,11 +298,7 @@ def run_suite(args, colour: bool, emit: Callable[[str], None] = print) -> int:
             [diagnostic_from_json(d) for d in o.record["diagnostics"]],
             float(o.record.get("seconds") or o.seconds)) for o in outcomes]
         args.junit.write_text(report.junit_document(suites), encoding="utf-8")
-    return max((o.exit_status for o in outcomes), key=_severity, default=ExitStatus.OK)
-
-
-def _severity(status: int) -> int:
-    return SEVERITY.index(status) if status in SEVERITY else len(SEVERITY)
+    return worst_status(o.exit_status for o in outcomes)
 
 
 def _show_problems(outcome: CaseOutcome, colour: bool, args) -> None:

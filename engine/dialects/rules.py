@@ -9,13 +9,6 @@ from __future__ import annotations
 
 import dataclasses
 
-from ressort.dialects.commands import (
-    AFFE_CHAM_NO_RULE,
-    MACRO_MATR_ASSE_RULE,
-    MACRO_PROJ_BASE_RULE,
-    MODE_ITER_RULE,
-    REST_BASE_PHYS_RULE,
-)
 from ressort.dialects.defaults import (
     AMOR_TAN_RULE,
     FIELD_NAMES_RULE,
@@ -35,6 +28,13 @@ from ressort.dialects.dynamics import (
     MATRICES_RULE,
     PARA_LAME_FLUI_RULE,
     SCHEMA_RULE,
+)
+from ressort.dialects.renamed_commands import (
+    AFFE_CHAM_NO_RULE,
+    MACRO_MATR_ASSE_RULE,
+    MACRO_PROJ_BASE_RULE,
+    MODE_ITER_RULE,
+    REST_BASE_PHYS_RULE,
 )
 from ressort.dialects.rule import Rule
 from ressort.dialects.tables import CRIT_COMP_RULE

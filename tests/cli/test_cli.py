@@ -170,9 +170,11 @@ def test_dialect_modern_refuses_old_syntax_that_auto_rewrites(capsys) -> None:
 def test_progress_line_is_throttled_and_erased(monkeypatch) -> None:
     import io
 
+    from ressort.cli.run import Progress
+
     screen = io.StringIO()
     monkeypatch.setattr(cli.sys, "stderr", screen)
-    progress = cli.Progress()
+    progress = Progress()
     progress.update(10, 100, 0.1, elapsed=0.1)  # too early: nothing shown
     assert screen.getvalue() == ""
     progress.update(50, 100, 0.5, elapsed=1.0)

@@ -17,8 +17,8 @@ from pathlib import Path
 import pytest
 
 from ressort.base.diagnostics import DeckError
+from ressort.cli.upgrade import upgrade_command
 from ressort.dialects import rewrite, upgrade_text
-from ressort.dialects.command import upgrade_command
 from ressort.dialects.docs import rule_table
 from ressort.interpreter.pipeline import check_deck
 from ressort.syntax import ast

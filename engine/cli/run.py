@@ -1,0 +1,201 @@
+"""``ressort run DECK|CASE...``: run a deck, or a suite of them one after the other.
+
+What a run writes is made safe before any file is opened, in modules of its own:
+``ressort.host.output_paths`` (no result overwrites an input; unwritable results refused
+up front), ``ressort.host.run_lock`` (one writer per results file), ``ressort.host.stop``
+(signals and the time limit). A suite in parallel processes (``--jobs``, ``--scheduler``)
+is ``ressort.cli.suite``; it prints the same reports and exits with the same worst status.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+
+from ressort.base.diagnostics import DeckError, Diagnostic, ExitStatus, render, worst_status
+from ressort.cli.cases import Case, dialect_of, read_case
+from ressort.cli.options import parallel_wanted
+from ressort.host import output_paths, stop
+from ressort.host.run_lock import exclusive_writer
+
+
+def run_command(args: argparse.Namespace, colour: bool) -> int:
+    """Run one deck, or a suite of decks one after the other (``ressort run a b c``)."""
+    from ressort.cli import report
+
+    if len(args.decks) > 1 and (args.mesh is not None or args.unit):
+        raise DeckError(Diagnostic("E-CLI", "--mesh and --unit apply to a single deck",
+                                   hint="run the decks of a suite from their .export files"))
+    if args.junit is not None:
+        output_paths.refuse_unwritable({"JUnit report": (args.junit, None)})
+    if parallel_wanted(args):  # parallel processes, here or on a Dask cluster
+        from ressort.cli import suite
+
+        return suite.run_suite(args, colour)
+    runs = []
+    taken: set[Path] = set()  # results files of the suite so far: each run gets its own
+    for deck_argument in args.decks:
+        status, deck, result = run_one(deck_argument, args, colour, taken)
+        runs.append((status, deck, result))
+        if result.stopped_by in stop.STOP_SIGNALS:  # a signal stops the suite
+            break
+    if args.json:
+        records = [_run_record(deck, result) for _, deck, result in runs]
+        if len(args.decks) == 1:
+            print(json.dumps(records[0], indent=2))
+        else:
+            print(json.dumps({"format": "ressort-suite", "runs": records,
+                              "status": {r["deck"]: r["status"] for r in records}}, indent=2))
+    elif len(runs) > 1:
+        print("\nsuite:")
+        for _, deck, result in runs:
+            counts = f"{sum(t.ok for t in result.tests)}/{len(result.tests)} OK"
+            print(f"  {result.status.upper():<12} {counts:>10}  {deck}")
+    if args.junit is not None:
+        suites = [report.junit_testsuite(deck, result.tests,
+                                         result.check.diagnostics + result.messages,
+                                         result.seconds) for _, deck, result in runs]
+        args.junit.write_text(report.junit_document(suites), encoding="utf-8")
+    return worst_status(status for status, _, _ in runs)
+
+
+def _run_record(deck: Path, result) -> dict:
+    from ressort.cli import report
+
+    record = report.run_to_json(deck, result.status, result.events, result.tests,
+                                result.check.diagnostics + result.messages,
+                                seconds=result.seconds)
+    record["results_file"] = str(result.results_path) if result.results_path else None
+    return record
+
+
+def run_one(deck_argument: Path, args: argparse.Namespace, colour: bool,
+            taken: set[Path] | None = None):
+    """Run one deck (or .export) and print its report; returns (status, deck, result).
+
+    Before any file is opened: no result may be an input, every result must be writable,
+    and the results file gets a name no earlier run of the suite uses (``taken``).
+    """
+    case = read_case(args, deck_argument)
+    out_dir = args.out if args.out is not None else case.deck.parent
+    results_path = output_paths.unique_results_path(out_dir / (case.deck.stem + ".h5"),
+                                                    set() if taken is None else taken)
+    results = {**case.results, "results file": (results_path, None)}
+    if args.junit is not None:
+        results["JUnit report"] = (args.junit, None)
+    output_paths.refuse_results_that_are_inputs(case.inputs, results)
+    output_paths.refuse_unwritable(results, create_folders=[out_dir] if args.out else [])
+    out_dir.mkdir(parents=True, exist_ok=True)
+    with exclusive_writer(results_path):
+        for path in case.fresh.values():  # a fresh run starts fresh result files
+            path.write_text("", encoding="utf-8")
+        return _execute(case, results_path, args, colour)
+
+
+def _execute(case: Case, results_path: Path, args: argparse.Namespace, colour: bool):
+    """Run the checked case with the live report, then print and write its results."""
+    from ressort.cli import report
+    from ressort.interpreter.pipeline import run_deck
+
+    deck = case.deck
+    live = not args.json and not args.quiet
+    progress = Progress() if sys.stderr.isatty() and not args.json else None
+
+    def on_command(event) -> None:
+        if not event.finished:  # on a terminal, say what is running until it is done
+            if live and progress is not None:
+                progress.show(report.format_command_start(event.name, event.span, colour))
+            return
+        if progress is not None:
+            progress.clear()
+        if live:
+            print(report.format_command_line(event.name, event.span, event.seconds, event.result,
+                                             colour=colour), flush=True)
+
+    def on_message(diagnostic: Diagnostic) -> None:
+        if progress is not None:
+            progress.clear()
+        if not args.json and (diagnostic.severity == "warning" or
+                              (diagnostic.severity == "info" and args.verbose)):
+            print(render(diagnostic, colour=colour), file=sys.stderr, flush=True)
+
+    dialect = dialect_of(args, case)
+    options = {"interpreted": args.interpreted, "strict_dialect": args.dialect == "modern",
+               "python": dialect.python, "era": dialect.era,
+               "progress_callback": progress.update if progress is not None else None,
+               "time_limit": case.time_limit, "max_output": args.max_output or None,
+               "protected_inputs": tuple(case.inputs)}
+    result = run_deck(deck, case.units, results_path, on_command=on_command,
+                      on_message=on_message, options=options)
+    if progress is not None:
+        progress.clear()
+    status = {"ok": ExitStatus.OK, "nook": ExitStatus.NOOK, "error": ExitStatus.USER_ERROR,
+              }.get(result.status, stop.exit_status(result.stopped_by))
+    if not args.json:
+        errors = [d for d in result.check.diagnostics + result.messages if d.is_error]
+        sources = result.sources or ({result.check.source.path: result.check.source}
+                                     if result.check.source else {})
+        for diagnostic in errors:
+            print(render(diagnostic, sources, colour=colour), file=sys.stderr)
+        if result.tests:
+            print(report.format_test_report(result.tests, colour=colour,
+                                            digits=getattr(args, "digits", None)))
+        reading = report.format_reading(report.reading_summary(
+            result.check.diagnostics + result.messages))
+        if reading and not args.quiet:
+            print(reading)
+        where = f"; results in {result.results_path}" if result.results_path else ""
+        print(f"{deck}: {result.status.upper()} in {report.format_duration(result.seconds)}"
+              f"{where}")
+    _write_output_units(case.outputs, result, deck)
+    return status, deck, result
+
+
+def _write_output_units(outputs: dict[int, Path], result, deck: Path) -> None:
+    """The reference code's own result files, when the .export asks for them: the
+    message file (unit 6: commands, timings, messages) and the result file (unit 8:
+    after what IMPR_RESU printed there, the TEST_RESU report, with OK/NOOK per line)."""
+    from ressort.cli import report
+
+    if 6 in outputs:
+        lines = [report.format_command_line(e.name, e.span, e.seconds, e.result)
+                 for e in result.events]
+        lines += [render(d) for d in result.check.diagnostics + result.messages]
+        lines.append(f"{deck}: {result.status.upper()}")
+        outputs[6].write_text("\n".join(lines) + "\n", encoding="utf-8")
+    if 8 in outputs and result.tests:
+        with outputs[8].open("a", encoding="utf-8") as resu:
+            resu.write(report.format_test_report(result.tests) + "\n")
+
+
+class Progress:
+    """One self-erasing status line on a terminal for long transients (at most 5 per s)."""
+
+    def __init__(self) -> None:
+        self.shown = False
+        self.last = 0.0
+
+    def update(self, done: int, total: int, t: float, elapsed: float) -> None:
+        import time
+
+        now = time.monotonic()
+        if now - self.last < 0.2 or total <= 0 or elapsed < 0.5:
+            return
+        self.last = now
+        eta = elapsed * (total - done) / done if done else 0.0
+        self.show(f"  {100 * done / total:5.1f} %  step {done}/{total}  "
+                  f"t = {t:.6g} s  ETA {eta:.1f} s ")
+
+    def show(self, text: str) -> None:
+        """A status line that the next output replaces."""
+        sys.stderr.write("\r\033[K" + text)
+        sys.stderr.flush()
+        self.shown = True
+
+    def clear(self) -> None:
+        if self.shown:
+            sys.stderr.write("\r\033[K")
+            sys.stderr.flush()
+            self.shown = False
