@@ -1,1 +1,1 @@
-"""Values every layer speaks: records, diagnostics, concepts."""
+"""What every layer speaks: records, diagnostics and exit statuses, concepts, test outcomes."""

@@ -1,3 +1,4 @@
-"""The ``ressort`` command line: its actions (run, check, bless, upgrade, plot, suites).
+"""The ``ressort`` command line: one module per action, their options, the reports.
 
-And the reports they print. The top floor: nothing else imports it."""
+The top layer: nothing of the engine imports it (``main`` parses and dispatches,
+``options`` holds every action's options, ``cases`` reads a case for any action)."""

@@ -1,4 +1,4 @@
-"""Readers of the user's input files other than decks: meshes and launcher files.
+"""The files around a deck: meshes (.mail, MED) and .export read; MED and Grace written.
 
 Every reader returns plain objects (``ressort.base.concepts.Mesh``, ``ExportSpec``) and reports
 mistakes as ``DeckError`` located in the file it read.

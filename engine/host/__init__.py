@@ -1,3 +1,5 @@
-"""What surrounds a run on the operating system.
+"""The operating system around a run: signals, time limits, pipes, locks, output paths.
 
-Signals and time limits, a closed pipe, the results lock, output paths, bounded inputs."""
+``stop`` (signals and the time limit), ``pipe`` (a closed standard output), ``run_lock``
+(one writer per results file), ``output_paths`` (no result overwrites an input),
+``inputs`` (bounded reads of regular files)."""

@@ -188,7 +188,7 @@ def test_progress_line_is_throttled_and_erased(monkeypatch) -> None:
 def _broken_cases():
     """The catalog suite's mistakes, less the one that is valid older syntax: COULOMB
     without FROTTEMENT is how decks before 2011 asked for friction, and the dialect rule
-    'choc-frottement' rewrites it (tests/test_dialects_rules.py)."""
+    'choc-frottement' rewrites it (tests/dialects/test_dialects_rules.py)."""
     from catalog.test_catalog_static import CASES
 
     return [case for case in CASES if case[0] != "keyword-of-inactive-block"]
