@@ -1,4 +1,4 @@
-"""The time loop and its physics, arrays in and arrays out: kernels and their twins.
+"""numerics layer: arrays in, arrays out.
 
 - ``problem.py``  — ``TransientProblem`` (modal matrices, excitations, chocs) and its
   packing into kernel arrays; ``layout.py`` the codes and columns they share;
