@@ -1,8 +1,7 @@
-"""The outcome of one test comparison (TEST_RESU, TEST_FONCTION, TEST_TABLE).
+"""The outcome of one comparison of TEST_RESU, TEST_FONCTION or TEST_TABLE.
 
-Made by the test commands, kept by the run, stored in the results file, reported as a
-table, JSON and JUnit, and written back into the deck by ``ressort bless``: so many
-layers speak it that it lives at the bottom, beside the diagnostics.
+It lives at the bottom layer because three layers speak of it: the commands that make
+it, the results store that writes it to /tests, and the CLI that reports and blesses it.
 """
 
 from __future__ import annotations
