@@ -1,7 +1,7 @@
 """TEST_RESU and TEST_FONCTION: extract one value, compare it with expected values.
 
 Each factor-keyword occurrence gives one extracted value and one to three comparisons
-(``ressort.commands.context.TestOutcome``), per /spec/test_resu.md:
+(``ressort.base.outcomes.TestOutcome``), per /spec/test_resu.md:
 
 - ``VALE_CALC`` (or ``_I``/``_C``): non-regression, labelled ``NON_REGRESSION``,
   tolerance ``TOLE_MACHINE`` (first value, default 1e-6);
