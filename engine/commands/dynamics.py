@@ -24,6 +24,7 @@ from ressort.base.concepts import (
     ChocDescription,
     GeneralizedMatrix,
     GeneralizedTransient,
+    Mesh,
     ModalBasis,
     Obstacle,
 )
@@ -105,7 +106,9 @@ def dyna_tran_modal(args: dict[str, Any], ctx: RunContext) -> GeneralizedTransie
             chosen = None
     _check_initial_gaps(problem, ctx)
     chocs = [_description(choc, basis) for choc in problem.chocs]
-    labels = [c.label for c in chocs]
+    # one occurrence by cells gives several links of one INTITULE on purpose: count the
+    # occurrences, not the links
+    labels = [str(o.get("INTITULE", f"CHOC_{i + 1}")) for i, o in enumerate(args.get("CHOC", []))]
     for label in sorted({x for x in labels if labels.count(x) > 1}):
         ctx.warn("W-DYNA-INTITULE", f"{labels.count(label)} CHOC occurrences are named "
                  f"'{label}': their results are told apart by position only",
@@ -169,7 +172,8 @@ def build_problem(args: dict[str, Any], basis: ModalBasis, ctx: RunContext,
             excitations=[_excitation(e, i, n, ctx) for i, e in enumerate(args.get("EXCIT", []))],
             chocs=[_choc(occurrence, i, basis, ctx,
                          lambda rigi_tan: default_amor_tan(rigi_tan, args, m, k, c, ctx))
-                   for i, occurrence in enumerate(args.get("CHOC", []))],
+                   for i, occurrence in choc_occurrences(args.get("CHOC", []),
+                                                         basis.numbering.model.mesh, ctx)],
             q0=q0, v0=v0,
             lam=float(fluid["LAMBDA"]),
             nmax_iter=int(fluid["NMAX_ITER"]),
@@ -255,6 +259,69 @@ def _excitation(occurrence: dict[str, Any], index: int, n: int, ctx: RunContext)
     return Excitation(vector=vector, abscissae=np.asarray(function.abscissae, dtype=float),
                       ordinates=np.asarray(function.ordinates, dtype=float),
                       left=function.left, right=function.right)
+
+
+def choc_occurrences(occurrences: list[dict[str, Any]], mesh: Mesh,
+                     ctx: RunContext) -> list[tuple[int, dict[str, Any]]]:
+    """Each CHOC occurrence as (its index, keywords) with one link per occurrence: a
+    CHOC given by GROUP_MA / MAILLE becomes one link per cell, NOEUD_1 and NOEUD_2 the
+    cell's first and second nodes, every link with the occurrence's INTITULE (the
+    reference's mdchst, 2013; longtail_nonlinear.md §2.1). The cells must be SEG2."""
+    expanded: list[tuple[int, dict[str, Any]]] = []
+    for index, occurrence in enumerate(occurrences):
+        if "GROUP_MA" not in occurrence and "MAILLE" not in occurrence:
+            expanded.append((index, occurrence))
+            continue
+        links, problem = cell_links(occurrence, mesh)
+        if problem is not None:
+            keyword, message, hint = problem
+            ctx.error("E-DYNA-CHOC-CELL", message, hint=hint,
+                      path=f"{ctx.current_command} / CHOC[{index + 1}] / {keyword}")
+        for node_1, node_2 in links:
+            link = {k: v for k, v in occurrence.items() if k not in ("GROUP_MA", "MAILLE")}
+            link.update(NOEUD_1=mesh.node_names[node_1], NOEUD_2=mesh.node_names[node_2])
+            expanded.append((index, link))
+    return expanded
+
+
+def cell_links(occurrence: dict[str, Any], mesh: Mesh
+               ) -> tuple[list[tuple[int, int]], tuple[str, str, str | None] | None]:
+    """The (node 1, node 2) of each cell a CHOC names by GROUP_MA or MAILLE, in the order
+    given (groups in order, each group's cells in its order), or the first problem as
+    (keyword, message, hint): an unknown group or cell, or a cell that is not a SEG2.
+    Shared by the run and by ``ressort check``, so both refuse the same decks."""
+    import difflib
+
+    cells: list[tuple[str, int]] = []
+    for keyword in ("GROUP_MA", "MAILLE"):
+        names = occurrence.get(keyword)
+        if names is None:
+            continue
+        for name in [names] if isinstance(names, str) else list(names):
+            if keyword == "GROUP_MA":
+                members = mesh.groups_ma.get(name)
+                if members is None:
+                    close = difflib.get_close_matches(name, list(mesh.groups_ma), n=1)
+                    return [], (keyword, f"cell group '{name}' is not in the mesh",
+                                f"did you mean '{close[0]}'?" if close else None)
+                cells.extend((keyword, int(cell)) for cell in members)
+            else:
+                try:
+                    cells.append((keyword, mesh.cell_index(name)))
+                except KeyError:
+                    close = difflib.get_close_matches(name, mesh.cell_names, n=1)
+                    return [], (keyword, f"cell '{name}' is not in the mesh",
+                                f"did you mean '{close[0]}'?" if close else None)
+    links: list[tuple[int, int]] = []
+    for keyword, cell in cells:
+        kind = mesh.cell_types[cell]
+        if kind != "SEG2":
+            return [], (keyword, f"cell '{mesh.cell_names[cell]}' is a {kind}: a CHOC "
+                        "given by cells needs SEG2 cells (node 1 and node 2 of the link)",
+                        "give the nodes with NOEUD_1 / NOEUD_2, or name SEG2 cells")
+        node_1, node_2 = mesh.cell_nodes[cell][:2]
+        links.append((int(node_1), int(node_2)))
+    return links, None
 
 
 def _node(occurrence: dict[str, Any], which: int, index: int, basis: ModalBasis,
@@ -354,10 +421,9 @@ def _choc(occurrence: dict[str, Any], index: int, basis: ModalBasis, ctx: RunCon
     if two_nodes and n2 is None:
         ctx.error("E-CATALOG-MISSING", f"obstacle {kind} needs a second node",
                   hint="give NOEUD_2 or GROUP_NO_2", path=path)
-    if not two_nodes and n2 is not None:
-        ctx.error("E-NOT-SUPPORTED", f"a second node with obstacle {kind} (motion relative "
-                  "to a moving node) is not supported", hint="use a BI_* obstacle, or drop "
-                  "NOEUD_2", path=f"{path} / NOEUD_2")
+    # A second node on a one-node obstacle is kept (it names the link in the results)
+    # but takes no part in the force: the reference reads node 2's motion only for BI_*
+    # obstacles (mdfcho, 2013), and sdnl32a gives NOEUD_2 = NOEUD_1 on a PLAN_Y.
     normal = np.asarray(occurrence["NORM_OBST"], dtype=np.float64)
     if not np.all(np.isfinite(normal)) or not np.any(normal):
         ctx.error("E-DYNA-NORM", f"NORM_OBST must be a finite, non-zero vector, not "

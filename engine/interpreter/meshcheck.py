@@ -130,6 +130,8 @@ class _MeshCheck:
             self.check_names(state, path, keyword, value_node)
             if name == "AFFE_CARA_ELEM" and keyword == "CARA" and occurrence is not None:
                 self.check_cara(state, path, value_node, occurrence)
+            if keyword in ("GROUP_MA", "MAILLE") and "/ CHOC[" in path:
+                self.check_choc_cells(state, path, keyword, value_node)
 
     def read_mesh(self, args: dict[str, Any], target: str | None) -> None:
         from ressort.commands.mesh import lire_maillage
@@ -231,6 +233,23 @@ class _MeshCheck:
                 f"{len(wrong)} of the cells given are not (first: {mesh.cell_types[first]} "
                 f"cell {mesh.cell_names[first]})", value_node.span,
                 hint="_N kinds go on POI1 cells or nodes, _L kinds on SEG2 cells", path=path))
+
+    def check_choc_cells(self, state: _MeshState, path: str, keyword: str,
+                         value_node: ast.Expr) -> None:
+        """A CHOC placed by cells: each must be a SEG2 (its two nodes are the link's),
+        the rule the run applies (commands/dynamics.py ``cell_links``). Unknown names
+        are reported by ``check_names``; only the cells that exist are looked at here."""
+        from ressort.commands.dynamics import cell_links
+
+        if keyword == "GROUP_MA" and not state.groups_certain:
+            return
+        known = self.known(state.mesh, keyword)
+        names = tuple(n for n in _names(self.literal(value_node)) if n in known)
+        _, problem = cell_links({keyword: names}, state.mesh)
+        if problem is not None:
+            _, message, hint = problem
+            self.diagnostics.append(Diagnostic("E-DYNA-CHOC-CELL", message, value_node.span,
+                                               hint=hint, path=path))
 
     # ------------------------------------------------------------------ literals
 
