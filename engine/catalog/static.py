@@ -26,6 +26,13 @@ from ressort.catalog.bind import outputs as outputs_of
 from ressort.catalog.bind import result_type as result_type_of
 from ressort.catalog.bind import unknown_command
 from ressort.catalog.check import Checker
+from ressort.catalog.kernel_formulas import (
+    TRANSIENT_COMMANDS,
+    StaticFormula,
+    excitation_problems,
+    record_formula,
+    static_value,
+)
 from ressort.catalog.schema import Command
 from ressort.catalog.tables import column_problems, columns_made
 from ressort.catalog.values import (
@@ -125,6 +132,7 @@ class Validator:
         self.catalog = catalog
         self.diagnostics: list[Diagnostic] = []
         self.table_columns: dict[str, dict[str, str]] = {}  # CREA_TABLE origin → columns
+        self.formulas: dict[str, StaticFormula] = {}  # FORMULE name → what the text tells
         self.scope = Scope()
         self.module_names = bound_names(module.body, deep=True)
         self.star_import = False
@@ -323,6 +331,7 @@ class Validator:
         bound = checker.run(args, partial=partial)
         self.diagnostics += checker.diagnostics
         self._check_reuse(schema, reuse, target, call)
+        self._check_formulas(name, target, bound, args)
         made = columns_made(name, bound)
         if made is not None:
             self.table_columns[f"{name} at line {call.span.line}"] = made
@@ -347,6 +356,34 @@ class Validator:
         if schema.result is None:
             return Symbol("unknown")
         return Symbol("concept", type_name=produced, origin=origin)
+
+    def _check_formulas(self, name: str, target: str | None, bound: dict[str, Any],
+                        args: dict[str, Arg]) -> None:
+        """Record a FORMULE; refuse a FONC_MULT formula the time loop cannot run
+        (catalog/kernel_formulas.py), as the run would."""
+        if name == "FORMULE" and target is not None:
+            self.formulas[target] = record_formula(bound, self._frozen_value)
+        if name not in TRANSIENT_COMMANDS:
+            return
+        where = args.get("EXCIT")
+        for index, reason in excitation_problems(bound, self.formulas):
+            span = (where.value_span or where.name_span) if where else None
+            if where is not None and isinstance(where.value, StaticSeq) \
+                    and index < len(where.value.items):
+                span = where.value.items[index].value_span or span  # the occurrence
+            self._report("E-DYNA-FORMULA", reason, span,
+                         f"{name} / EXCIT[{index + 1}] / FONC_MULT",
+                         hint="write the load with the arithmetic and math functions of "
+                              "INST, or tabulate it first with CALC_FONC_INTERP")
+
+    def _frozen_value(self, name: str) -> Any:
+        """The value a FORMULE written here freezes for ``name`` (None: math or builtin)."""
+        symbol = self.scope.find(name)
+        if symbol is None:
+            return None
+        if symbol.kind == "concept" and symbol.type_name == "formule" and name in self.formulas:
+            return self.formulas[name]
+        return static_value(symbol.kind, name, symbol.static_value(name))
 
     def _check_reuse(self, schema: Command, reuse: ast.Keyword | None, target: str | None,
                      call: ast.Call) -> None:
