@@ -22,6 +22,7 @@ from ressort.base.concepts import (
     CHOC_COLUMNS,
     COMPONENTS,
     ChocDescription,
+    Formula,
     GeneralizedMatrix,
     GeneralizedTransient,
     Mesh,
@@ -40,6 +41,7 @@ from ressort.commands.transient_time import (
     time_grid,
     warn_archive_ignored,
 )
+from ressort.expressions.postfix import NotKernel, Program, postfix_program
 from ressort.numerics import layout
 from ressort.numerics.driver import ArchiveChunk, initial_distances, run_transient
 from ressort.numerics.errors import ProblemError, TransientError
@@ -249,10 +251,12 @@ def _excitation(occurrence: dict[str, Any], index: int, n: int, ctx: RunContext)
     function = occurrence.get("FONC_MULT")
     if function is None:
         return Excitation(vector=vector, coef=coef)
+    if function.type_name == "formule":
+        return Excitation(vector=vector, coef=coef,
+                          program=formula_program(function, f"{path} / FONC_MULT", ctx))
     if function.type_name != "fonction":
-        ctx.error("E-NOT-SUPPORTED", "FONC_MULT must be a tabulated function here",
-                  hint="tabulate the formula with CALC_FONC_INTERP first",
-                  path=f"{path} / FONC_MULT")
+        ctx.error("E-NOT-SUPPORTED", f"FONC_MULT must be a function or a formula of INST, "
+                  f"not a {function.type_name}", path=f"{path} / FONC_MULT")
     if tuple(function.interpolation) != ("LIN", "LIN"):
         ctx.error("E-NOT-SUPPORTED", f"FONC_MULT interpolation {function.interpolation} "
                   "is not supported (LIN only)", path=f"{path} / FONC_MULT")
@@ -322,6 +326,35 @@ def cell_links(occurrence: dict[str, Any], mesh: Mesh
         node_1, node_2 = mesh.cell_nodes[cell][:2]
         links.append((int(node_1), int(node_2)))
     return links, None
+
+
+def formula_program(formula: Formula, path: str, ctx: RunContext) -> Program:
+    """The postfix program of a FORMULE of INST that the time loop evaluates at each of
+    its instants (expressions/postfix.py), or E-DYNA-FORMULA for what it cannot run —
+    the refusal ``check`` gives when it can read the formula (catalog/kernel_formulas.py).
+    """
+    from ressort.commands.functions import FormulaEvaluator
+
+    def inline(value: Any) -> tuple[Any, tuple[str, ...], Any] | None:
+        if isinstance(value, Formula) and isinstance(value.evaluate, FormulaEvaluator):
+            return value.evaluate.expression, value.parameters, value.evaluate.bound
+        return None
+
+    hint = ("write the load with the arithmetic and math functions of INST, or tabulate "
+            "it first with CALC_FONC_INTERP")
+    if tuple(formula.parameters) != ("INST",):
+        ctx.error("E-DYNA-FORMULA", f"FONC_MULT formula of {tuple(formula.parameters)}: a "
+                  "load multiplier is a formula of INST alone", hint=hint, path=path)
+    found = inline(formula)
+    if found is None:
+        ctx.error("E-DYNA-FORMULA", "FONC_MULT: this formula has no expression the time "
+                  "loop can read", hint=hint, path=path)
+    expression, parameters, bound = found
+    try:
+        return postfix_program(expression, parameters, bound, inline)
+    except NotKernel as error:
+        ctx.error("E-DYNA-FORMULA", f"FONC_MULT formula {formula.expression!r}: {error}",
+                  hint=hint, path=path)
 
 
 def _node(occurrence: dict[str, Any], which: int, index: int, basis: ModalBasis,
