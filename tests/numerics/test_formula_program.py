@@ -14,6 +14,7 @@ from ressort.expressions.postfix import NotKernel, postfix_program, stack_depth
 from ressort.numerics import formula
 from ressort.numerics._jit import interpreted_module
 from ressort.numerics.errors import ProblemError
+from ressort.numerics.formula_codes import encode
 from ressort.syntax.parser import parse_expression
 
 INSTANTS = np.concatenate([np.linspace(-0.3, 5.0, 331), [0.0, 0.1, 0.5, 1e-9, 4.96]])
@@ -56,7 +57,7 @@ def test_the_program_is_the_evaluator_bit_for_bit(text: str, bound: dict,
                                                   interpreted: bool) -> None:
     tree = parse_expression(text)
     program = postfix_program(tree, ("INST",), bound, inline)
-    codes, values, depth = formula.encode(program)
+    codes, values, depth = encode(program)
     assert depth == stack_depth(program)
     module = interpreted_module("formula") if interpreted else formula
     stack = np.zeros(depth)
@@ -75,8 +76,8 @@ def test_constant_parts_are_frozen_as_one_value_each() -> None:
 
 
 def test_several_programs_back_to_back_each_read_its_slice() -> None:
-    first = formula.encode(postfix_program(parse_expression("2*INST"), ("INST",), {}, inline))
-    second = formula.encode(postfix_program(parse_expression("INST - 1"), ("INST",), {},
+    first = encode(postfix_program(parse_expression("2*INST"), ("INST",), {}, inline))
+    second = encode(postfix_program(parse_expression("INST - 1"), ("INST",), {},
                                             inline))
     codes = np.concatenate([first[0], second[0]])
     values = np.concatenate([first[1], second[1]])
@@ -111,4 +112,4 @@ def test_what_the_time_loop_cannot_evaluate_is_said(text: str, bound: dict,
 ])
 def test_a_malformed_program_is_refused(program) -> None:
     with pytest.raises(ProblemError):
-        formula.encode(program)
+        encode(program)
