@@ -59,7 +59,8 @@ MODE_ITER_SIMULT = Command(
            unsupported={"MODE_FLAMB": "buckling modes are not supported",
                         "GENERAL": "general eigenproblems are not supported"}),
     Simple("OPTION", TEXT, default="SANS", into=("MODE_RIGIDE", "SANS"),
-           unsupported={"MODE_RIGIDE": "rigid-body mode search is not supported"}),
+           doc="MODE_RIGIDE (METHODE='TRI_DIAG' only): the reference seeds its Lanczos "
+               "basis with the rigid-body modes; Ressort's solver finds the same modes"),
     Block(
         Eq("TYPE_RESU", "DYNAMIQUE"),
         Simple("MATR_RIGI", ("matr_asse_depl_r", "matr_asse_depl_c", "matr_asse_gene_r",
@@ -91,9 +92,13 @@ MODE_ITER_SIMULT = Command(
             Simple("DIM_SOUS_ESPACE", INT, doc=_NO_EFFECT),
             Simple("COEF_DIM_ESPACE", INT, doc=_NO_EFFECT),
             Simple("NMAX_ITER_SHIFT", INT, default=3, val_min=0,
-                   doc=_NO_EFFECT + " (default 5 before 2013)"),
-            Simple("PREC_SHIFT", REAL, default=5.0e-2, val_min=0.0, doc=_NO_EFFECT),
-            Simple("SEUIL_FREQ", REAL, default=1.0e-2, val_min=0.0, doc=_NO_EFFECT),
+                   doc="BANDE: moves of a bound whose K − σM is singular (default 5 before "
+                       "2013)"),
+            Simple("PREC_SHIFT", REAL, default=5.0e-2, val_min=0.0,
+                   doc="BANDE: relative move of a singular bound, doubled at each retry"),
+            Simple("SEUIL_FREQ", REAL, default=1.0e-2, val_min=0.0,
+                   doc="BANDE: a singular bound below this frequency (Hz) becomes ∓SEUIL_FREQ "
+                       "(so rigid-body modes are counted)"),
             Simple("NPREC_SOLVEUR", INT, val_min=0, doc="version 10 keyword; " + _NO_EFFECT),
             status="d", rules=(EXCLUS("DIM_SOUS_ESPACE", "COEF_DIM_ESPACE"),),
             doc="which eigenfrequencies")),
@@ -103,7 +108,9 @@ MODE_ITER_SIMULT = Command(
            yes_no("STOP_ERREUR", "OUI"), Simple("PREC_SHIFT", REAL, default=5.0e-3, val_min=0.0),
            Simple("SEUIL", REAL, default=1.0e-6, val_min=0.0,
                   doc="accepted a-posteriori error of the modes"),
-           yes_no("STURM", "OUI"), status="d", doc="checks of the computed modes"),
+           yes_no("STURM", "OUI", doc="Sturm count check of the range of the modes found, "
+                  "widened by PREC_SHIFT"),
+           status="d", doc="checks of the computed modes"),
     yes_no("STOP_BANDE_VIDE", "OUI", doc="error when no mode lies in the band"),
     yes_no("STOP_FREQ_VIDE", doc="version 10 name of STOP_BANDE_VIDE"),
     info(),

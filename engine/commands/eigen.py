@@ -2,19 +2,23 @@
 
 Two paths, one answer:
 
-- small problems (at most ``DENSE_LIMIT`` free dofs): every eigenpair with LAPACK. When
-  K is positive definite the inverse pencil (M, K) is solved (μ = 1/ω², largest μ
-  kept): the low frequencies then carry an error relative to themselves, not to the
-  largest eigenvalue (elements.md §12 C1); otherwise (rigid-body modes) the direct
-  pencil, or (M, K + sM) when the mass is singular.
+- small problems (at most ``DENSE_LIMIT`` free dofs): every eigenpair with LAPACK, always
+  on an inverse pencil (elements.md §12 C1): (M, K) giving μ = 1/ω² when K is positive
+  definite, so the low frequencies carry an error relative to themselves, not to the
+  largest eigenvalue; (M, K + sM), a shift-invert about σ = −s, when K is singular
+  (rigid-body modes) — never the direct pencil (K, M), whose low modes are only good to
+  ε·ω²_max (sdnl132a: a rocking mode off by 2e-6 and rigid modes that are not rigid).
+  s is the lowest flexible ω², found by a first solve (see ``_singular``).
 - large problems: ``scipy.sparse.linalg.eigsh`` in shift-invert mode about σ (what the
-  reference's Sorensen solver does): memory stays linear in the model size. The
-  number of modes available is the number of free dofs (no Sturm count is made).
-  The Lanczos vectors are thin (n × ~2k): BLAS threads only slow their products
-  down (by 10× on a loaded 2-core machine), so the solve runs on one BLAS thread.
+  reference's Sorensen solver does): memory stays linear in the model size. A shift
+  whose factorisation is singular (at a rigid-body mode: a pivot loses more than 8
+  digits, sturm.py) is moved below it. The number of modes available is the number of
+  free dofs. The Lanczos vectors are thin (n × ~2k): BLAS threads only slow their
+  products down (by 10× on a loaded 2-core machine), so the solve runs on one BLAS
+  thread.
 
-Vectors come out M-orthonormal; rigid-body ω² (|ω²| ≤ 1e-12 × spectrum scale) are set
-to exactly 0.
+Vectors come out M-orthonormal, tied groups in the reference's basis (tied_modes.py);
+rigid-body ω² (|ω²| ≤ 1e-12 × spectrum scale) are set to exactly 0.
 """
 
 from __future__ import annotations
@@ -27,11 +31,13 @@ import scipy.sparse
 import scipy.sparse.linalg
 import threadpoolctl
 
+from ressort.commands import sturm, tied_modes
 from ressort.commands.context import RunContext
 from ressort.numerics import stoppable
 
 DENSE_LIMIT = 2500
 RIGID = 1e-12
+SHIFT = 1e-8
 
 
 @dataclass
@@ -49,16 +55,23 @@ def _scale(k: scipy.sparse.spmatrix, m: scipy.sparse.spmatrix) -> float:
     return float(scipy.sparse.linalg.norm(k, 1) / norm_m) if norm_m > 0 else 0.0
 
 
+def _rigid_level(omega2: np.ndarray, scale: float) -> float:
+    """|ω²| at or below which a mode is a rigid-body mode."""
+    return RIGID * max(scale, np.abs(omega2).max(initial=0.0))
+
+
 def _zero_rigid(omega2: np.ndarray, scale: float, ctx: RunContext, command: str) -> np.ndarray:
-    rigid = np.abs(omega2) <= RIGID * max(scale, np.abs(omega2).max(initial=0.0))
+    rigid = np.abs(omega2) <= _rigid_level(omega2, scale)
     if rigid.any():
         ctx.info(f"{command}: {int(rigid.sum())} rigid-body mode(s) (frequency 0)",
                  code="I-MODES")
     return np.where(rigid, 0.0, omega2)
 
 
-def dense_spectrum(k: np.ndarray, m: np.ndarray, ctx: RunContext, command: str) -> Spectrum:
-    """Every finite eigenpair of a small problem."""
+def dense_spectrum(k: np.ndarray, m: np.ndarray, ctx: RunContext, command: str,
+                   start: np.ndarray | None = None) -> Spectrum:
+    """Every finite eigenpair of a small problem; ``start`` (M times the start vector,
+    see tied_modes.py) orients the tied groups."""
     norm_m = np.linalg.norm(m, 1)
     if norm_m == 0.0:
         ctx.error("E-MODES-NO-MASS", "the mass matrix is zero on the free dofs", path=command,
@@ -75,35 +88,58 @@ def dense_spectrum(k: np.ndarray, m: np.ndarray, ctx: RunContext, command: str) 
             ctx.info(f"{command}: the mass is singular on the free dofs; "
                      f"{int((~keep).sum())} infinite eigenvalue(s) dropped", code="I-MODES")
         mu, vectors = mu[keep][::-1], vectors[:, keep][:, ::-1]
-        omega2, vectors = 1.0 / mu, vectors / np.sqrt(mu)  # K-normed → M-normed
+        omega2, vectors, sigma = 1.0 / mu, vectors / np.sqrt(mu), 0.0  # K-normed → M-normed
     else:
-        omega2, vectors = _indefinite(k, m, ctx, command)
-    omega2 = _zero_rigid(omega2, np.linalg.norm(k, 1) / norm_m, ctx, command)
+        omega2, vectors, sigma = _singular(k, m, ctx, command)
+    scale = np.linalg.norm(k, 1) / norm_m or 1.0  # K = 0: every mode is rigid
+    if start is not None:
+        vectors = tied_modes.orient(omega2, vectors, m, start, sigma,
+                                    _rigid_level(omega2, scale))
+    omega2 = _zero_rigid(omega2, scale, ctx, command)
     return Spectrum(omega2, vectors, len(omega2), complete=True)
 
 
-def _indefinite(k: np.ndarray, m: np.ndarray, ctx: RunContext,
-                command: str) -> tuple[np.ndarray, np.ndarray]:
-    try:
-        return _eigh(k, m, ctx)
-    except np.linalg.LinAlgError:
-        pass
-    scale = np.linalg.norm(k, 1) / np.linalg.norm(m, 1)
-    for shift in (1e-2 * scale, scale):
+def _singular(k: np.ndarray, m: np.ndarray, ctx: RunContext,
+              command: str) -> tuple[np.ndarray, np.ndarray, float]:
+    """A singular K (rigid-body modes): shift-invert about σ = −s, the pencil (M, K + sM).
+
+    A mode's error is about ε (ω² + s)²/s, so s should not be far below the modes wanted.
+    A first solve with s = ``SHIFT`` × ‖K‖₁/‖M‖₁ (K + sM factorises robustly) finds the
+    lowest flexible ω²; if that is larger, a second solve uses it as s. (Below ≈ ε‖K‖ the
+    low ω² of a singular K is set by the round-off of K's entries, whatever the solver.)"""
+    scale = np.linalg.norm(k, 1) / np.linalg.norm(m, 1) or 1.0  # K = 0: all rigid
+    for shift in (SHIFT * scale, 1e-2 * scale, scale):
         try:
-            mu, vectors = _eigh(m, k + shift * m, ctx)
+            omega2, vectors = _shifted_pencil(k, m, shift, ctx, command)
         except np.linalg.LinAlgError:
             continue
-        keep = mu > RIGID * mu.max(initial=0.0)
-        omega2 = 1.0 / mu[keep] - shift
-        vectors = vectors[:, keep] / np.sqrt(mu[keep])
-        order = np.argsort(omega2, kind="stable")
-        ctx.info(f"{command}: the mass is singular on the free dofs; "
-                 f"{int((~keep).sum())} infinite eigenvalue(s) dropped", code="I-MODES")
-        return omega2[order], vectors[:, order]
+        flexible = omega2[np.abs(omega2) > _rigid_level(omega2, scale)]
+        better = float(np.abs(flexible).min(initial=np.inf))
+        if np.isfinite(better) and better > shift:
+            try:
+                omega2, vectors = _shifted_pencil(k, m, better, ctx, None)
+                shift = better
+            except np.linalg.LinAlgError:
+                pass
+        return omega2, vectors, -shift
     ctx.error("E-MODES-SINGULAR", "some free dofs have neither stiffness nor mass: the "
               "eigenproblem is undetermined", path=command,
               hint="block those dofs (DDL_IMPO) or give them a mass or a stiffness")
+
+
+def _shifted_pencil(k: np.ndarray, m: np.ndarray, shift: float, ctx: RunContext,
+                    command: str | None) -> tuple[np.ndarray, np.ndarray]:
+    """ω² ascending and M-normed vectors from (M, K + sM); infinite ones dropped (and
+    said, when ``command`` is given)."""
+    mu, vectors = _eigh(m, k + shift * m, ctx)
+    keep = mu > RIGID * mu.max(initial=0.0)
+    omega2 = 1.0 / mu[keep] - shift
+    vectors = vectors[:, keep] / np.sqrt(mu[keep])
+    order = np.argsort(omega2, kind="stable")
+    if command is not None and (~keep).any():
+        ctx.info(f"{command}: the mass is singular on the free dofs; "
+                 f"{int((~keep).sum())} infinite eigenvalue(s) dropped", code="I-MODES")
+    return omega2[order], vectors[:, order]
 
 
 def _stoppable(function, ctx: RunContext, *args, size: int):
@@ -127,7 +163,8 @@ def _lanczos(k, count, m, sigma, inverse):
 
 
 def shifted_spectrum(k: scipy.sparse.spmatrix, m: scipy.sparse.spmatrix, shift: float,
-                     count: int, ctx: RunContext, command: str) -> Spectrum:
+                     count: int, ctx: RunContext, command: str,
+                     start: np.ndarray | None = None) -> Spectrum:
     """The ``count`` eigenpairs nearest ``shift`` (in ω²) of a large problem."""
     size = k.shape[0]
     count = min(count, size - 1)
@@ -135,6 +172,8 @@ def shifted_spectrum(k: scipy.sparse.spmatrix, m: scipy.sparse.spmatrix, shift: 
     if scale == 0.0:
         ctx.error("E-MODES-NO-MASS", "the mass matrix is zero on the free dofs", path=command)
     sigma = shift
+    if abs(shift) <= RIGID * scale and sturm.inertia(k, m, shift).singular:
+        sigma = shift - SHIFT * scale  # at a rigid-body mode: shift-invert from below
     for attempt in range(4):
         try:
             operator = scipy.sparse.linalg.splu((k - sigma * m).tocsc())
@@ -147,6 +186,9 @@ def shifted_spectrum(k: scipy.sparse.spmatrix, m: scipy.sparse.spmatrix, shift: 
         order = np.argsort(omega2, kind="stable")
         omega2, vectors = omega2[order], vectors[:, order]
         vectors = vectors / np.sqrt(np.einsum("ij,ij->j", vectors, m @ vectors))
+        if start is not None:
+            vectors = tied_modes.orient(omega2, vectors, m, start, sigma,
+                                        _rigid_level(omega2, scale))
         return Spectrum(_zero_rigid(omega2, scale, ctx, command), vectors, size,
                         complete=False)
     ctx.error("E-MODES-SINGULAR", "K − σM stays singular around the shift: some free dofs "

@@ -46,7 +46,7 @@ import scipy.linalg
 import scipy.sparse
 
 from ressort.base.concepts import AssembledMatrix, ModalBasis
-from ressort.commands import eigen, implements, static_modes
+from ressort.commands import eigen, implements, static_modes, sturm
 from ressort.commands.context import RunContext
 from ressort.commands.selection import (
     as_floats,
@@ -66,23 +66,88 @@ BAND = 1e-10
 @implements("MODE_ITER_SIMULT")
 def mode_iter_simult(args: dict[str, Any], ctx: RunContext) -> ModalBasis:
     stiffness, mass = _matrices(args, ctx, CMD)
-    require_choice(ctx, args.get("METHODE", "SORENSEN"), ("SORENSEN", "JACOBI", "TRI_DIAG",
-                   "QZ"), f"{CMD} / METHODE", "METHODE")
+    method = require_choice(ctx, args.get("METHODE", "SORENSEN"), ("SORENSEN", "JACOBI",
+                            "TRI_DIAG", "QZ"), f"{CMD} / METHODE", "METHODE")
     require_choice(ctx, args.get("TYPE_RESU", "DYNAMIQUE"), ("DYNAMIQUE",),
                    f"{CMD} / TYPE_RESU", "TYPE_RESU")
+    if args.get("OPTION", "SANS") == "MODE_RIGIDE" and method != "TRI_DIAG":
+        ctx.error("E-MODES-RIGIDE", f"OPTION='MODE_RIGIDE' needs METHODE='TRI_DIAG', not "
+                  f"'{method}'", path=f"{CMD} / OPTION",
+                  hint="METHODE='TRI_DIAG', or OPTION='SANS' (the same modes)")
     settings = (args.get("CALC_FREQ") or [{}])[0]
     k_free, m_free, free, transform = free_matrices(stiffness, mass, ctx, CMD)
     where = f"{CMD} / CALC_FREQ"
     option = require_choice(ctx, settings.get("OPTION", "PLUS_PETITE"), OPTIONS,
                             f"{where} / OPTION", "OPTION")
-    spectrum = _spectrum(k_free, m_free, option, settings, ctx, CMD)
+    if option == "BANDE":
+        settings = dict(settings, FREQ=_effective_band(k_free, m_free, settings, args, ctx))
+    start = start_dual(mass, free, transform)
+    spectrum = _spectrum(k_free, m_free, option, settings, ctx, CMD, start)
     chosen = _select(spectrum.omega2, settings, args, ctx, spectrum.available)
-    _verify(k_free, m_free, spectrum.omega2[chosen], spectrum.vectors[:, chosen],
-            (args.get("VERI_MODE") or [{}])[0], ctx)
+    veri = (args.get("VERI_MODE") or [{}])[0]
+    _verify(k_free, m_free, spectrum.omega2[chosen], spectrum.vectors[:, chosen], veri, ctx)
+    if veri.get("STURM", "OUI") == "OUI" and spectrum.complete:
+        _verify_sturm(k_free, m_free, spectrum.omega2, chosen, veri, ctx)
     ranks = chosen + 1 if spectrum.complete or option == "PLUS_PETITE" else \
         np.arange(1, len(chosen) + 1)
     return build_basis(stiffness, mass, free, spectrum.omega2[chosen],
                        _expand(transform, spectrum.vectors[:, chosen]), ranks, ctx, CMD)
+
+
+def start_dual(mass: AssembledMatrix, free: np.ndarray,
+               transform: np.ndarray | None) -> np.ndarray:
+    """M times the reference's first start vector, diag(M) on the free dofs, in the
+    solver's coordinates: what decides the basis of a tied eigenvalue (tied_modes.py)."""
+    m_free = mass.sparse[free][:, free]
+    dual = np.asarray(m_free @ m_free.diagonal()).ravel()
+    return dual if transform is None else transform.T @ dual
+
+
+def _effective_band(k: Any, m: Any, settings: dict[str, Any], args: dict[str, Any],
+                    ctx: RunContext) -> tuple[float, float]:
+    """BANDE's FREQ = (f1, f2) with the bounds the reference's Sturm count uses: a bound
+    whose K − σM is singular moves (sturm.py; longtail_commands.md §19.3, T10)."""
+    where = f"{CMD} / CALC_FREQ / FREQ"
+    bounds = as_floats(settings.get("FREQ"))
+    if len(bounds) != 2 or bounds[0] > bounds[1]:
+        ctx.error("E-MODES-FREQ", "BANDE needs FREQ=(f1, f2) with f1 <= f2", path=where)
+    rules = sturm.ShiftRules.of(settings, (args.get("SOLVEUR") or [{}])[0])
+    effective = []
+    for bound, direction in zip(bounds, (-1, 1), strict=True):
+        sigma, _ = sturm.corrected_bound(k, m, sturm.omega2_of(bound), direction, rules,
+                                         ctx, where)
+        if sigma == sturm.omega2_of(bound):
+            effective.append(bound)
+            continue
+        effective.append(sturm.frequency(sigma))
+        ctx.info(f"{CMD}: K − σM is singular at {bound:g} Hz; the band's "
+                 f"{'lower' if direction < 0 else 'upper'} bound moves to "
+                 f"{effective[-1]:.6g} Hz", code="I-MODES")
+    return effective[0], effective[1]
+
+
+def _verify_sturm(k: Any, m: Any, omega2: np.ndarray, chosen: np.ndarray,
+                  settings: dict[str, Any], ctx: RunContext) -> None:
+    """VERI_MODE STURM='OUI': the Sturm count between the lowest and highest mode found,
+    widened by PREC_SHIFT, is the number of eigenvalues the solver found there."""
+    if chosen.size == 0:
+        return
+    widen = float(settings.get("PREC_SHIFT", 5.0e-3))
+    low, high = omega2[chosen].min(), omega2[chosen].max()
+    floor = 1e-12 * max(abs(low), abs(high), 1.0)
+    low, high = low - widen * max(abs(low), floor), high + widen * max(abs(high), floor)
+    below, above = (sturm.inertia(k, m, sigma) for sigma in (low, high))
+    if below.singular or above.singular or min(below.negative, above.negative) < 0:
+        return  # an eigenvalue on the widened bound: the count would not be decisive
+    found = int(((omega2 >= low) & (omega2 < high)).sum())
+    counted = above.negative - below.negative
+    if counted != found:
+        message = (f"the Sturm count finds {counted} mode(s) between {sturm.frequency(low):.6g}"
+                   f" and {sturm.frequency(high):.6g} Hz, the solver {found}")
+        if settings.get("STOP_ERREUR", "OUI") == "OUI":
+            ctx.error("E-MODES-STURM", message, path=f"{CMD} / VERI_MODE",
+                      hint="STOP_ERREUR='NON' or STURM='NON' goes on")
+        ctx.warn("W-MODES-STURM", message, path=f"{CMD} / VERI_MODE")
 
 
 def _verify(k: Any, m: Any, omega2: np.ndarray, vectors: np.ndarray,
@@ -154,10 +219,11 @@ def free_matrices(stiffness: AssembledMatrix, mass: AssembledMatrix, ctx: RunCon
 
 
 def _spectrum(k: Any, m: Any, option: str, settings: dict[str, Any], ctx: RunContext,
-              command: str) -> eigen.Spectrum:
-    """All eigenpairs (small problems) or the candidates the option needs (large ones)."""
+              command: str, start: np.ndarray | None = None) -> eigen.Spectrum:
+    """All eigenpairs (small problems) or the candidates the option needs (large ones);
+    ``start`` orients tied groups (tied_modes.py)."""
     if k.shape[0] <= eigen.DENSE_LIMIT:
-        return eigen.dense_spectrum(k.toarray(), m.toarray(), ctx, command)
+        return eigen.dense_spectrum(k.toarray(), m.toarray(), ctx, command, start)
     where = f"{command} / CALC_FREQ / OPTION"
     if option in ("TOUT", "PLUS_GRANDE"):
         ctx.error("E-NOT-SUPPORTED", f"OPTION='{option}' on a model of {k.shape[0]} free dofs "
@@ -165,15 +231,16 @@ def _spectrum(k: Any, m: Any, option: str, settings: dict[str, Any], ctx: RunCon
                   hint="ask for the lowest modes (PLUS_PETITE), a CENTRE or a BANDE")
     wanted = int(settings.get("NMAX_FREQ", 10))
     if option == "PLUS_PETITE":
-        return eigen.shifted_spectrum(k, m, 0.0, wanted + 2, ctx, command)
+        return eigen.shifted_spectrum(k, m, 0.0, wanted + 2, ctx, command, start)
     frequencies = as_floats(settings.get("FREQ"))
     if option == "CENTRE":
         shift = np.sign(frequencies[0]) * (2.0 * np.pi * frequencies[0]) ** 2
-        return eigen.shifted_spectrum(k, m, shift, wanted + 2, ctx, command)
+        return eigen.shifted_spectrum(k, m, shift, wanted + 2, ctx, command, start)
     low, high = ((2.0 * np.pi * f) ** 2 * np.sign(f) for f in frequencies[:2])
     count = 12
     while True:
-        spectrum = eigen.shifted_spectrum(k, m, 0.5 * (low + high), count, ctx, command)
+        spectrum = eigen.shifted_spectrum(k, m, 0.5 * (low + high), count, ctx, command,
+                                           start)
         if count >= k.shape[0] - 1 or (spectrum.omega2.min() < low
                                        and spectrum.omega2.max() > high):
             return spectrum
@@ -347,8 +414,9 @@ def mode_iter_inv(args: dict[str, Any], ctx: RunContext) -> ModalBasis:
     if option == "PROCHE":
         omega2, vectors, ranks = [], [], []
         dense = k_free.shape[0] <= eigen.DENSE_LIMIT
-        spectrum = eigen.dense_spectrum(k_free.toarray(), m_free.toarray(), ctx, INV) \
-            if dense else None
+        start = start_dual(mass, free, transform)
+        spectrum = eigen.dense_spectrum(k_free.toarray(), m_free.toarray(), ctx, INV,
+                                        start) if dense else None
         for shift in shifts:
             if not dense:
                 spectrum = eigen.shifted_spectrum(k_free, m_free, shift, 1, ctx, INV)
@@ -364,7 +432,8 @@ def mode_iter_inv(args: dict[str, Any], ctx: RunContext) -> ModalBasis:
         ctx.error("E-MODES-FREQ", f"OPTION='{option}' needs at least two increasing FREQ "
                   "values: the band to search", path=f"{where} / FREQ")
     band = {"OPTION": "BANDE", "FREQ": (frequencies[0], frequencies[-1])}
-    spectrum = _spectrum(k_free, m_free, "BANDE", band, ctx, INV)
+    spectrum = _spectrum(k_free, m_free, "BANDE", band, ctx, INV,
+                         start_dual(mass, free, transform))
     chosen = _band(spectrum.omega2, band["FREQ"], {"STOP_BANDE_VIDE": "OUI"}, ctx, where)
     count = int(settings.get("NMAX_FREQ", 0))
     if count > 0:
