@@ -1,4 +1,4 @@
-"""Modal analysis: MODE_ITER_SIMULT, MODE_ITER_INV, NORM_MODE, EXTR_MODE.
+"""Modal analysis: MODE_ITER_SIMULT, MODE_ITER_INV, NORM_MODE, EXTR_MODE, INFO_MODE.
 
 Facts from the reference code's version 11 stable catalog (2013, ``cataSTA11``): the
 matrices are MATR_RIGI / MATR_MASS (the ≤ 2012 names MATR_A / MATR_B are a dialect rule);
@@ -270,4 +270,41 @@ MODE_STATIQUE = Command(
     doc="Static modes: imposed unit displacements of blocked dofs (MODE_STAT), unit forces "
         "(FORCE_NODALE), unit accelerations (PSEUDO_MODE).")
 
-COMMANDS = (MODE_ITER_SIMULT, MODE_ITER_INV, NORM_MODE, EXTR_MODE, MODE_STATIQUE)
+INFO_MODE = Command(
+    "INFO_MODE",
+    Simple("TYPE_MODE", TEXT, default="DYNAMIQUE",
+           into=("DYNAMIQUE", "MODE_COMPLEXE", "MODE_FLAMB", "GENERAL"),
+           unsupported={"MODE_COMPLEXE": "counting complex modes is not supported",
+                        "MODE_FLAMB": "counting buckling modes is not supported",
+                        "GENERAL": "counting general eigenproblems is not supported"}),
+    Simple("MATR_RIGI", ("matr_asse_depl_r", "matr_asse_gene_r", "matr_asse_pres_r",
+                         "matr_asse_depl_c", "matr_asse_gene_c"), mandatory=True,
+           doc="stiffness matrix K"),
+    Simple("MATR_MASS", ("matr_asse_depl_r", "matr_asse_gene_r", "matr_asse_pres_r"),
+           mandatory=True, doc="mass matrix M"),
+    Block(Eq("TYPE_MODE", "DYNAMIQUE"),
+          Simple("FREQ", REAL, mandatory=True, min=2, max=MANY,
+                 doc="increasing frequencies (Hz): one count per interval")),
+    Block(In("TYPE_MODE", ("MODE_COMPLEXE", "MODE_FLAMB", "GENERAL")), open=True),
+    Factor("COMPTAGE",
+           Simple("METHODE", TEXT, default="AUTO", into=("AUTO", "STURM", "APM"),
+                  unsupported={"APM": "argument-principle counting is not supported"},
+                  doc="AUTO: a Sturm count for real symmetric matrices"),
+           Simple("SEUIL_FREQ", REAL, default=1.0e-2, val_min=0.0,
+                  doc="a singular bound below this frequency (Hz) becomes ∓SEUIL_FREQ"),
+           Simple("PREC_SHIFT", REAL, default=5.0e-2, val_min=0.0,
+                  doc="relative move of a singular bound, doubled at each retry"),
+           Simple("NMAX_ITER_SHIFT", INT, default=3, val_min=0,
+                  doc="moves of a singular bound"),
+           status="d", open=True, doc="how the modes are counted"),
+    solver(methods=("MULT_FRONT", "LDLT", "MUMPS")),
+    Simple("NIVEAU_PARALLELISME", TEXT, default="COMPLET", into=("PARTIEL", "COMPLET"),
+           doc=_NO_EFFECT),
+    Factor("PARALLELISME_MACRO", open=True, doc=_NO_EFFECT),
+    info(),
+    title(),
+    result="table",
+    doc="How many eigenfrequencies each interval of FREQ holds (Sturm count of K − σM, "
+        "bounds moved as the reference moves a singular shift); a table with NB_MODE.")
+
+COMMANDS = (MODE_ITER_SIMULT, MODE_ITER_INV, NORM_MODE, EXTR_MODE, MODE_STATIQUE, INFO_MODE)

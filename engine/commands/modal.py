@@ -719,3 +719,7 @@ def _selected_dofs(numbering: Any, occ: dict[str, Any], want_blocked: bool, ctx:
     if not chosen:
         ctx.error("E-STAT-EMPTY", "this occurrence selects no dof", path=where)
     return chosen
+
+
+# INFO_MODE belongs to this family; its module needs free_matrices from this one.
+from ressort.commands import info_mode as _info_mode  # noqa: E402, F401  (registers it)
