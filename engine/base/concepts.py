@@ -305,6 +305,13 @@ class AssembledMatrix(Concept):
                           np.int64), "indptr": csr.indptr.astype(np.int64)}})
 
 
+class ComplexAssembledMatrix(AssembledMatrix):
+    """An assembled matrix with complex entries (COMB_MATR_ASSE COMB_C): a distinct type,
+    so that the catalog refuses it wherever only real matrices are allowed."""
+
+    type_name: ClassVar[str] = "matr_asse_depl_c"
+
+
 @record
 class NodalField(Concept):
     """A nodal field (cham_no): one value per dof of ``numbering``."""

@@ -23,6 +23,7 @@ from ressort.catalog.schema import (
     TEXT,
     UN_PARMI,
     Block,
+    ByCondition,
     ByType,
     ByValue,
     Command,
@@ -192,24 +193,32 @@ ASSEMBLAGE = Command(
 
 COMMANDS = (CALC_MATR_ELEM, CALC_VECT_ELEM, NUME_DDL, ASSE_MATRICE, ASSE_VECTEUR, ASSEMBLAGE)
 
+_COMBINED = ("matr_asse_depl_r", "matr_asse_depl_c", "matr_asse_temp_r", "matr_asse_pres_r")
+
 COMB_MATR_ASSE = Command(
     "COMB_MATR_ASSE",
     Factor("COMB_R",
-           Simple("MATR_ASSE", ("matr_asse_depl_r", "matr_asse_depl_c", "matr_asse_temp_r",
-                                "matr_asse_pres_r"), mandatory=True),
+           Simple("MATR_ASSE", _COMBINED, mandatory=True),
            Simple("COEF_R", REAL, mandatory=True, doc="real coefficient of this matrix"),
            Simple("PARTIE", TEXT, into=("REEL", "IMAG"),
-                  unsupported="parts of complex matrices are not supported"),
-           max=MANY, doc="Σ COEF_R · MATR_ASSE"),
-    Factor("COMB_C", max=MANY, open=True,
-           unsupported="complex combinations (COMB_C) are not supported"),
+                  doc="the part of a complex matrix that is combined (mandatory for one)"),
+           max=MANY, doc="Σ COEF_R · MATR_ASSE: a real matrix"),
+    Factor("COMB_C",
+           Simple("MATR_ASSE", _COMBINED, mandatory=True),
+           Simple("COEF_R", REAL, doc="real coefficient of this matrix"),
+           Simple("COEF_C", "C",
+                  doc="complex coefficient: ('RI', re, im) or ('MP', modulus, degrees)"),
+           max=MANY, rules=(UN_PARMI("COEF_R", "COEF_C"),),
+           doc="Σ COEF · MATR_ASSE: a complex matrix"),
     Factor("CALC_AMOR_GENE", open=True,
            unsupported="CALC_AMOR_GENE is not supported"),
     Simple("SANS_CMP", TEXT, into=("LAGR",),
            doc="drop the Lagrange terms; Ressort eliminates blocked dofs instead of "
                "dualising them, so there are none (no effect)"),
-    result="matr_asse_depl_r",
+    result=ByCondition(((Present("COMB_C"), "matr_asse_depl_c"),),
+                       otherwise="matr_asse_depl_r"),
     rules=(UN_PARMI("COMB_R", "COMB_C", "CALC_AMOR_GENE"),),
-    doc="A linear combination of assembled matrices on the same numbering.")
+    doc="A linear combination of assembled matrices on the same numbering (COMB_C: "
+        "complex coefficients, a complex matrix).")
 
 COMMANDS = (*COMMANDS, COMB_MATR_ASSE)

@@ -19,6 +19,8 @@ Decisions where the reference semantics need a translation:
 
 from __future__ import annotations
 
+import cmath
+import math
 from typing import Any
 
 import numpy as np
@@ -29,6 +31,7 @@ from ressort.base.concepts import (
     AssembledMatrix,
     CaraElem,
     CharMeca,
+    ComplexAssembledMatrix,
     DofNumbering,
     ElementaryMatrices,
     ElementaryVectors,
@@ -270,24 +273,60 @@ def assemblage(args: dict[str, Any], ctx: RunContext) -> dict[str, Any]:
 @implements("COMB_MATR_ASSE")
 def comb_matr_asse(args: dict[str, Any], ctx: RunContext) -> AssembledMatrix:
     """Σ c_i A_i entry by entry (elements.md §6.3). The blocked dofs stay those of the
-    numbering: the constraint rows the reference keeps in K − ω²M are the elimination's."""
-    terms = args.get("COMB_R", [])
+    numbering: the constraint rows the reference keeps in K − ω²M are the elimination's.
+
+    COMB_R gives a real matrix (a complex input needs PARTIE='REEL' or 'IMAG': its part);
+    COMB_C gives a complex one (COEF_C, or COEF_R as a real coefficient)."""
+    factor = "COMB_C" if args.get("COMB_C") else "COMB_R"
+    terms = args.get(factor, [])
     if not terms:
-        ctx.error("E-NOT-SUPPORTED", "only real combinations (COMB_R) are supported",
+        ctx.error("E-NOT-SUPPORTED", "only combinations COMB_R and COMB_C are supported",
                   path="COMB_MATR_ASSE")
     first: AssembledMatrix = terms[0]["MATR_ASSE"]
     total = None
     for i, occ in enumerate(terms):
         matrix = occ["MATR_ASSE"]
-        where = keyword_path("COMB_MATR_ASSE", "COMB_R", i)
+        where = keyword_path("COMB_MATR_ASSE", factor, i)
         if not isinstance(matrix, AssembledMatrix):
-            ctx.error("E-NOT-SUPPORTED", "only real assembled matrices are combined",
-                      path=f"{where} / MATR_ASSE")
+            ctx.error("E-NOT-SUPPORTED", "only assembled matrices on physical dofs are "
+                      "combined", path=f"{where} / MATR_ASSE")
         if matrix.numbering is not first.numbering and (
                 matrix.numbering.dofs != first.numbering.dofs
                 or not np.array_equal(matrix.numbering.blocked, first.numbering.blocked)):
             ctx.error("E-COMB-NUMBERING", "the matrices have different dof numberings",
                       path=f"{where} / MATR_ASSE", hint="assemble them with the same NUME_DDL")
-        term = float(occ["COEF_R"]) * matrix.sparse
+        term = _coefficient(occ) * _combined_part(matrix, occ, factor, ctx, where)
         total = term if total is None else total + term
+    if factor == "COMB_C":
+        return ComplexAssembledMatrix(numbering=first.numbering,
+                                      sparse=total.astype(np.complex128), option="COMB_C")
     return AssembledMatrix(numbering=first.numbering, sparse=total, option="COMB_R")
+
+
+def _coefficient(occ: dict[str, Any]) -> complex | float:
+    """COEF_R, or COEF_C given as a number or as ('RI', re, im) / ('MP', modulus, °)."""
+    if occ.get("COEF_C") is None:
+        return float(occ["COEF_R"])
+    value = occ["COEF_C"]
+    if isinstance(value, tuple | list):
+        form, a, b = value
+        return complex(float(a), float(b)) if form == "RI" else \
+            cmath.rect(float(a), math.radians(float(b)))
+    return complex(value)
+
+
+def _combined_part(matrix: AssembledMatrix, occ: dict[str, Any], factor: str,
+                   ctx: RunContext, where: str) -> Any:
+    """The matrix COMB_R/COMB_C adds: a complex one's PARTIE in COMB_R, else itself."""
+    complex_input = np.iscomplexobj(matrix.sparse.data)
+    part = occ.get("PARTIE")
+    if factor == "COMB_C" or (not complex_input and part is None):
+        return matrix.sparse
+    if not complex_input:
+        ctx.error("E-COMB-PARTIE", "PARTIE applies to a complex matrix; this one is real",
+                  path=f"{where} / PARTIE", hint="remove PARTIE")
+    if part is None:
+        ctx.error("E-COMB-PARTIE", "COMB_R of a complex matrix needs PARTIE='REEL' or "
+                  "'IMAG'", path=f"{where} / MATR_ASSE",
+                  hint="PARTIE='REEL' or 'IMAG', or combine it in COMB_C")
+    return (matrix.sparse.real if part == "REEL" else matrix.sparse.imag).tocsr()

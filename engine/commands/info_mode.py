@@ -20,7 +20,12 @@ from typing import Any
 import numpy as np
 import scipy.sparse
 
-from ressort.base.concepts import AssembledMatrix, GeneralizedMatrix, Table
+from ressort.base.concepts import (
+    AssembledMatrix,
+    ComplexAssembledMatrix,
+    GeneralizedMatrix,
+    Table,
+)
 from ressort.commands import implements, sturm
 from ressort.commands.context import RunContext
 from ressort.commands.modal import free_matrices
@@ -71,6 +76,10 @@ def _hertz(sigma: float, given: float) -> float:
 def _matrices(args: dict[str, Any], ctx: RunContext) -> tuple[Any, Any]:
     """K and M on the free dofs (assembled matrices) or whole (generalized ones)."""
     stiffness, mass = args.get("MATR_RIGI"), args.get("MATR_MASS")
+    if isinstance(stiffness, ComplexAssembledMatrix) or isinstance(
+            getattr(stiffness, "values", None), np.ndarray) and np.iscomplexobj(stiffness.values):
+        ctx.error("E-NOT-SUPPORTED", "MATR_RIGI is complex: counting complex modes is not "
+                  "supported", path=f"{CMD} / MATR_RIGI")
     if isinstance(stiffness, AssembledMatrix) and isinstance(mass, AssembledMatrix):
         if stiffness.numbering is not mass.numbering and \
                 stiffness.numbering.dofs != mass.numbering.dofs:

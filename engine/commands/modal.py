@@ -45,7 +45,7 @@ import numpy as np
 import scipy.linalg
 import scipy.sparse
 
-from ressort.base.concepts import AssembledMatrix, ModalBasis
+from ressort.base.concepts import AssembledMatrix, ComplexAssembledMatrix, ModalBasis
 from ressort.commands import eigen, implements, static_modes, sturm
 from ressort.commands.context import RunContext
 from ressort.commands.selection import (
@@ -297,6 +297,9 @@ def _matrices(args: dict[str, Any], ctx: RunContext,
         if not isinstance(matrix, AssembledMatrix):
             ctx.error("E-NOT-SUPPORTED", f"{what} must be an assembled matrix on physical "
                       "dofs (ASSE_MATRICE / ASSEMBLAGE)", path=f"{command} / {what}")
+        if isinstance(matrix, ComplexAssembledMatrix):
+            ctx.error("E-NOT-SUPPORTED", f"{what} is complex: complex eigenproblems are not "
+                      "supported", path=f"{command} / {what}")
         scale = abs(matrix.sparse).max() if matrix.sparse.nnz else 0.0
         asymmetry = matrix.sparse - matrix.sparse.T
         if asymmetry.nnz and abs(asymmetry).max() > 1e-12 * scale:

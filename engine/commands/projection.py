@@ -64,6 +64,9 @@ def project_matrix(matrix: Any, numbering: GeneralizedNumbering, ctx: RunContext
     if not isinstance(matrix, AssembledMatrix):
         ctx.error("E-NOT-SUPPORTED", "only assembled matrices on physical dofs (MATR_ASSE) "
                   "are projected", path=path)
+    if np.iscomplexobj(matrix.sparse.data):
+        ctx.error("E-NOT-SUPPORTED", "complex matrices (COMB_MATR_ASSE COMB_C) are not "
+                  "projected: generalized complex matrices are not supported", path=path)
     basis = numbering.basis
     if matrix.numbering is not basis.numbering and matrix.numbering.dofs != basis.numbering.dofs:
         ctx.error("E-PROJ-NUMBERING", "the matrix and the basis have different dof "
