@@ -100,28 +100,40 @@ def dense_spectrum(k: np.ndarray, m: np.ndarray, ctx: RunContext, command: str,
 
 
 def _singular(k: np.ndarray, m: np.ndarray, ctx: RunContext,
-              command: str) -> tuple[np.ndarray, np.ndarray, float]:
+              command: str) -> tuple[np.ndarray, np.ndarray, float | None]:
     """A singular K (rigid-body modes): shift-invert about σ = −s, the pencil (M, K + sM).
 
     A mode's error is about ε (ω² + s)²/s, so s should not be far below the modes wanted.
     A first solve with s = ``SHIFT`` × ‖K‖₁/‖M‖₁ (K + sM factorises robustly) finds the
     lowest flexible ω²; if that is larger, a second solve uses it as s. (Below ≈ ε‖K‖ the
-    low ω² of a singular K is set by the round-off of K's entries, whatever the solver.)"""
+    low ω² of a singular K is set by the round-off of K's entries, whatever the solver.)
+    An indefinite K (a negative stiffness, which the reference accepts and prints as a
+    negative frequency) falls back on the direct pencil (σ None); a K + sM that stays
+    singular (massless dofs) on larger shifts."""
     scale = np.linalg.norm(k, 1) / np.linalg.norm(m, 1) or 1.0  # K = 0: all rigid
-    for shift in (SHIFT * scale, 1e-2 * scale, scale):
-        try:
-            omega2, vectors = _shifted_pencil(k, m, shift, ctx, command)
-        except np.linalg.LinAlgError:
-            continue
+    try:
+        omega2, vectors = _shifted_pencil(k, m, SHIFT * scale, ctx, command)
+    except np.linalg.LinAlgError:
+        pass  # K + sM indefinite (a negative stiffness) or singular (a dof with neither)
+    else:
         flexible = omega2[np.abs(omega2) > _rigid_level(omega2, scale)]
         better = float(np.abs(flexible).min(initial=np.inf))
-        if np.isfinite(better) and better > shift:
+        if np.isfinite(better) and better > SHIFT * scale:
             try:
-                omega2, vectors = _shifted_pencil(k, m, better, ctx, None)
-                shift = better
+                return (*_shifted_pencil(k, m, better, ctx, None), -better)
             except np.linalg.LinAlgError:
                 pass
-        return omega2, vectors, -shift
+        return omega2, vectors, -SHIFT * scale
+    try:  # K indefinite, M definite: the direct pencil (no inverse is definite)
+        omega2, vectors = _eigh(k, m, ctx)
+        return omega2, vectors, None
+    except np.linalg.LinAlgError:
+        pass
+    for shift in (1e-2 * scale, scale):
+        try:
+            return (*_shifted_pencil(k, m, shift, ctx, command), -shift)
+        except np.linalg.LinAlgError:
+            continue
     ctx.error("E-MODES-SINGULAR", "some free dofs have neither stiffness nor mass: the "
               "eigenproblem is undetermined", path=command,
               hint="block those dofs (DDL_IMPO) or give them a mass or a stiffness")

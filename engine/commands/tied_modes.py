@@ -39,14 +39,15 @@ NEAR = 1.0e-8
 INDEPENDENT = 1.0e-6
 
 
-def tied_groups(omega2: np.ndarray, sigma: float,
+def tied_groups(omega2: np.ndarray, sigma: float | None,
                 rigid: float = 0.0) -> list[tuple[int, int]]:
     """(start, stop) of each run of at least two tied eigenvalues (ω² ascending); every
-    |ω²| ≤ ``rigid`` (rigid-body modes, later set to 0) ties with the others."""
+    |ω²| ≤ ``rigid`` (rigid-body modes, later set to 0) ties with the others. ``sigma``
+    None: the direct pencil, whose error is relative to max|ω²| (ν = ω²)."""
     if len(omega2) < 2:
         return []
     with np.errstate(divide="ignore"):
-        nu = 1.0 / (omega2 - sigma)
+        nu = omega2.astype(np.float64) if sigma is None else 1.0 / (omega2 - sigma)
     finite = np.isfinite(nu)
     scale = np.abs(nu[finite]).max(initial=0.0)
     groups, start = [], 0
@@ -64,7 +65,7 @@ def tied_groups(omega2: np.ndarray, sigma: float,
 
 
 def orient(omega2: np.ndarray, vectors: np.ndarray, m, start_dual: np.ndarray,
-           sigma: float, rigid: float = 0.0) -> np.ndarray:
+           sigma: float | None, rigid: float = 0.0) -> np.ndarray:
     """``vectors`` (M-orthonormal, ω² ascending) with every tied group rebased by the rule
     above; ``start_dual`` is M times the start vector, in the solver's coordinates (with
     LIAISON_DDL, Tᵀ M diag(M) on the free dofs)."""
