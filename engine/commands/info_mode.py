@@ -28,7 +28,7 @@ from ressort.base.concepts import (
 )
 from ressort.commands import implements, sturm
 from ressort.commands.context import RunContext
-from ressort.commands.modal import free_matrices
+from ressort.commands.free_dofs import free_matrices
 from ressort.commands.selection import as_floats
 
 CMD = "INFO_MODE"

@@ -42,12 +42,12 @@ import sys
 from typing import Any
 
 import numpy as np
-import scipy.linalg
-import scipy.sparse
 
 from ressort.base.concepts import AssembledMatrix, ComplexAssembledMatrix, ModalBasis
 from ressort.commands import eigen, implements, static_modes, sturm
+from ressort.commands import info_mode as _info_mode  # noqa: F401  (registers INFO_MODE)
 from ressort.commands.context import RunContext
+from ressort.commands.free_dofs import free_matrices
 from ressort.commands.selection import (
     as_floats,
     as_names,
@@ -175,47 +175,6 @@ def _verify(k: Any, m: Any, omega2: np.ndarray, vectors: np.ndarray,
 
 def _expand(transform: np.ndarray | None, vectors: np.ndarray) -> np.ndarray:
     return vectors if transform is None else transform @ vectors
-
-
-def free_matrices(stiffness: AssembledMatrix, mass: AssembledMatrix, ctx: RunContext,
-                  command: str) -> tuple[Any, Any, np.ndarray, np.ndarray | None]:
-    """K and M on the free dofs, and with LIAISON_DDL relations on their null space.
-
-    Returns (K_r, M_r, free, T): a mode is ``T y`` on the free dofs (T None without
-    relations). The finite eigenpairs of the dualised problem are those of the
-    constrained one (elements.md §6.2); dependent or contradictory relations make the
-    reference's matrix singular, and are an error here.
-    """
-    numbering = stiffness.numbering
-    free = np.flatnonzero(numbering.free)
-    if free.size == 0:
-        ctx.error("E-MODES-NO-FREE-DOF", "every dof is blocked: there is no mode to compute",
-                  path=command)
-    k, m = stiffness.sparse[free][:, free], mass.sparse[free][:, free]
-    if not numbering.relations:
-        return k, m, free, None
-    if free.size > eigen.DENSE_LIMIT:
-        ctx.error("E-NOT-SUPPORTED", f"LIAISON_DDL on a model of {free.size} free dofs (above "
-                  f"{eigen.DENSE_LIMIT}) is not supported", path=command)
-    column = {int(dof): j for j, dof in enumerate(free)}
-    rows = np.zeros((len(numbering.relations), free.size))
-    for r, (equations, coefs, _) in enumerate(numbering.relations):
-        for equation, coef in zip(equations, coefs, strict=True):
-            if int(equation) in column:  # a blocked dof adds to the right-hand side only
-                rows[r, column[int(equation)]] += coef
-    transform = scipy.linalg.null_space(rows)
-    if rows.shape[0] - (free.size - transform.shape[1]) != 0:
-        names = numbering.model.mesh.node_names
-        first = numbering.relations[int(np.argmin(np.abs(rows).sum(axis=1)))]
-        node, component = numbering.dofs[int(first[0][0])]
-        ctx.error("E-LIAISON-SINGULAR", "the LIAISON_DDL relations are dependent or "
-                  "contradictory (with each other or with DDL_IMPO): the constrained matrix "
-                  f"is singular (a relation on node {names[node]} {component})", path=command,
-                  hint="remove the relations that repeat others, or that only involve "
-                       "blocked dofs")
-    dense_k, dense_m = k.toarray(), m.toarray()
-    return (scipy.sparse.csr_matrix(transform.T @ dense_k @ transform),
-            scipy.sparse.csr_matrix(transform.T @ dense_m @ transform), free, transform)
 
 
 def _spectrum(k: Any, m: Any, option: str, settings: dict[str, Any], ctx: RunContext,
@@ -722,7 +681,3 @@ def _selected_dofs(numbering: Any, occ: dict[str, Any], want_blocked: bool, ctx:
     if not chosen:
         ctx.error("E-STAT-EMPTY", "this occurrence selects no dof", path=where)
     return chosen
-
-
-# INFO_MODE belongs to this family; its module needs free_matrices from this one.
-from ressort.commands import info_mode as _info_mode  # noqa: E402, F401  (registers it)
