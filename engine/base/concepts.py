@@ -410,6 +410,13 @@ class GeneralizedMatrix(Concept):
         return Stored(attrs={"storage": self.storage}, arrays={"values": self.values})
 
 
+class ComplexGeneralizedMatrix(GeneralizedMatrix):
+    """A generalized matrix with complex entries (COMB_MATR_ASSE COMB_C on projected
+    matrices): a distinct type, refused wherever only real ones are computed."""
+
+    type_name: ClassVar[str] = "matr_asse_gene_c"
+
+
 @record
 class GeneralizedVector(Concept):
     type_name: ClassVar[str] = "vect_asse_gene"

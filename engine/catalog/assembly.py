@@ -10,6 +10,7 @@ options are valid and reported as not supported.
 
 from __future__ import annotations
 
+from ressort.base.records import record
 from ressort.catalog.common import info, renumbering, solver, title
 from ressort.catalog.schema import (
     AU_MOINS_UN,
@@ -23,7 +24,6 @@ from ressort.catalog.schema import (
     TEXT,
     UN_PARMI,
     Block,
-    ByCondition,
     ByType,
     ByValue,
     Command,
@@ -31,8 +31,10 @@ from ressort.catalog.schema import (
     Factor,
     In,
     Present,
+    ResultRule,
     Simple,
 )
+from ressort.catalog.values import ABSENT, UNKNOWN, concept_type
 
 MATRIX_OPTIONS = ("RIGI_MECA", "MASS_MECA", "RIGI_GEOM", "AMOR_MECA", "RIGI_THER", "IMPE_MECA",
                   "ONDE_FLUI", "AMOR_MECA_ABSO", "MASS_FLUI_STRU", "RIGI_FLUI_STRU",
@@ -193,7 +195,37 @@ ASSEMBLAGE = Command(
 
 COMMANDS = (CALC_MATR_ELEM, CALC_VECT_ELEM, NUME_DDL, ASSE_MATRICE, ASSE_VECTEUR, ASSEMBLAGE)
 
-_COMBINED = ("matr_asse_depl_r", "matr_asse_depl_c", "matr_asse_temp_r", "matr_asse_pres_r")
+_COMBINED = ("matr_asse_depl_r", "matr_asse_depl_c", "matr_asse_temp_r", "matr_asse_pres_r",
+             "matr_asse_gene_r", "matr_asse_gene_c")
+
+
+@record(frozen=True)
+class _ByCombination(ResultRule):
+    """COMB_MATR_ASSE's type: generalized when its first MATR_ASSE is, complex with COMB_C."""
+
+    def evaluate(self, lookup):
+        for factor, kind in (("COMB_C", "c"), ("COMB_R", "r")):
+            value = lookup(factor)
+            if value is UNKNOWN:
+                return None
+            if value is ABSENT:
+                continue
+            first = value[0] if isinstance(value, tuple) else value
+            matrix = first.get("MATR_ASSE") if isinstance(first, dict) else \
+                getattr(first, "args", {}).get("MATR_ASSE")
+            found = concept_type(getattr(matrix, "value", matrix))
+            if found is UNKNOWN or found is None:
+                return None
+            return f"matr_asse_{'gene' if 'gene' in found else 'depl'}_{kind}"
+        return "matr_asse_depl_r"
+
+    def describe(self):
+        return ("matr_asse_depl_c or matr_asse_gene_c with COMB_C, matr_asse_depl_r or "
+                "matr_asse_gene_r with COMB_R, after the first MATR_ASSE")
+
+    def possible(self):
+        return ("matr_asse_depl_r", "matr_asse_depl_c", "matr_asse_gene_r", "matr_asse_gene_c")
+
 
 COMB_MATR_ASSE = Command(
     "COMB_MATR_ASSE",
@@ -215,8 +247,7 @@ COMB_MATR_ASSE = Command(
     Simple("SANS_CMP", TEXT, into=("LAGR",),
            doc="drop the Lagrange terms; Ressort eliminates blocked dofs instead of "
                "dualising them, so there are none (no effect)"),
-    result=ByCondition(((Present("COMB_C"), "matr_asse_depl_c"),),
-                       otherwise="matr_asse_depl_r"),
+    result=_ByCombination(),
     rules=(UN_PARMI("COMB_R", "COMB_C", "CALC_AMOR_GENE"),),
     doc="A linear combination of assembled matrices on the same numbering (COMB_C: "
         "complex coefficients, a complex matrix).")

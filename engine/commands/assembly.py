@@ -32,9 +32,11 @@ from ressort.base.concepts import (
     CaraElem,
     CharMeca,
     ComplexAssembledMatrix,
+    ComplexGeneralizedMatrix,
     DofNumbering,
     ElementaryMatrices,
     ElementaryVectors,
+    GeneralizedMatrix,
     MaterialField,
     Model,
     NodalField,
@@ -282,25 +284,55 @@ def comb_matr_asse(args: dict[str, Any], ctx: RunContext) -> AssembledMatrix:
     if not terms:
         ctx.error("E-NOT-SUPPORTED", "only combinations COMB_R and COMB_C are supported",
                   path="COMB_MATR_ASSE")
-    first: AssembledMatrix = terms[0]["MATR_ASSE"]
+    first = terms[0]["MATR_ASSE"]
+    if isinstance(first, GeneralizedMatrix):
+        return _combined_generalized(terms, factor, ctx)
     total = None
     for i, occ in enumerate(terms):
         matrix = occ["MATR_ASSE"]
         where = keyword_path("COMB_MATR_ASSE", factor, i)
         if not isinstance(matrix, AssembledMatrix):
-            ctx.error("E-NOT-SUPPORTED", "only assembled matrices on physical dofs are "
-                      "combined", path=f"{where} / MATR_ASSE")
+            ctx.error("E-COMB-KIND", "assembled and generalized matrices cannot be mixed",
+                      path=f"{where} / MATR_ASSE", hint="combine matrices of one kind")
         if matrix.numbering is not first.numbering and (
                 matrix.numbering.dofs != first.numbering.dofs
                 or not np.array_equal(matrix.numbering.blocked, first.numbering.blocked)):
             ctx.error("E-COMB-NUMBERING", "the matrices have different dof numberings",
                       path=f"{where} / MATR_ASSE", hint="assemble them with the same NUME_DDL")
-        term = _coefficient(occ) * _combined_part(matrix, occ, factor, ctx, where)
+        term = _coefficient(occ) * _combined_part(matrix.sparse, occ, factor, ctx, where)
         total = term if total is None else total + term
     if factor == "COMB_C":
         return ComplexAssembledMatrix(numbering=first.numbering,
                                       sparse=total.astype(np.complex128), option="COMB_C")
     return AssembledMatrix(numbering=first.numbering, sparse=total, option="COMB_R")
+
+
+def _combined_generalized(terms: list[dict[str, Any]], factor: str,
+                          ctx: RunContext) -> GeneralizedMatrix:
+    """The same sum on matrices projected on one modal basis (dense values)."""
+    first: GeneralizedMatrix = terms[0]["MATR_ASSE"]
+    total = None
+    for i, occ in enumerate(terms):
+        matrix = occ["MATR_ASSE"]
+        where = keyword_path("COMB_MATR_ASSE", factor, i)
+        if not isinstance(matrix, GeneralizedMatrix):
+            ctx.error("E-COMB-KIND", "assembled and generalized matrices cannot be mixed",
+                      path=f"{where} / MATR_ASSE", hint="combine matrices of one kind")
+        if matrix.basis is not first.basis or matrix.values.shape != first.values.shape:
+            ctx.error("E-COMB-NUMBERING", "the generalized matrices are not on the same "
+                      "modal basis", path=f"{where} / MATR_ASSE",
+                      hint="project them with the same NUME_DDL_GENE")
+        term = _coefficient(occ) * _combined_part(np.asarray(matrix.values), occ, factor, ctx,
+                                                  where)
+        total = term if total is None else total + term
+    storage = first.storage if all(occ["MATR_ASSE"].storage == first.storage
+                                   for occ in terms) else "PLEIN"
+    if factor == "COMB_C":
+        return ComplexGeneralizedMatrix(basis=first.basis,
+                                        values=np.asarray(total, dtype=np.complex128),
+                                        storage=storage)
+    return GeneralizedMatrix(basis=first.basis, values=np.asarray(total, dtype=np.float64),
+                             storage=storage)
 
 
 def _coefficient(occ: dict[str, Any]) -> complex | float:
@@ -315,13 +347,14 @@ def _coefficient(occ: dict[str, Any]) -> complex | float:
     return complex(value)
 
 
-def _combined_part(matrix: AssembledMatrix, occ: dict[str, Any], factor: str,
+def _combined_part(values: Any, occ: dict[str, Any], factor: str,
                    ctx: RunContext, where: str) -> Any:
-    """The matrix COMB_R/COMB_C adds: a complex one's PARTIE in COMB_R, else itself."""
-    complex_input = np.iscomplexobj(matrix.sparse.data)
+    """The values COMB_R/COMB_C adds (sparse or dense): a complex matrix's PARTIE in
+    COMB_R, else the matrix itself."""
+    complex_input = np.iscomplexobj(values)
     part = occ.get("PARTIE")
     if factor == "COMB_C" or (not complex_input and part is None):
-        return matrix.sparse
+        return values
     if not complex_input:
         ctx.error("E-COMB-PARTIE", "PARTIE applies to a complex matrix; this one is real",
                   path=f"{where} / PARTIE", hint="remove PARTIE")
@@ -329,4 +362,5 @@ def _combined_part(matrix: AssembledMatrix, occ: dict[str, Any], factor: str,
         ctx.error("E-COMB-PARTIE", "COMB_R of a complex matrix needs PARTIE='REEL' or "
                   "'IMAG'", path=f"{where} / MATR_ASSE",
                   hint="PARTIE='REEL' or 'IMAG', or combine it in COMB_C")
-    return (matrix.sparse.real if part == "REEL" else matrix.sparse.imag).tocsr()
+    chosen = values.real if part == "REEL" else values.imag
+    return chosen.tocsr() if scipy.sparse.issparse(chosen) else chosen

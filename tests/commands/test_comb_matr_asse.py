@@ -101,3 +101,36 @@ FIN()
         dense = scipy.sparse.csr_matrix((group["data"][:], group["indices"][:],
                                          group["indptr"][:])).toarray()
     np.testing.assert_allclose(dense, (100 + 1j) * np.eye(3), atol=1e-15)
+
+
+def _generalized(ctx, stiffness, mass):
+    from support.structure import Output
+
+    modes = run("MODE_ITER_SIMULT", ctx, MATR_RIGI=stiffness, MATR_MASS=mass,
+                METHODE="SORENSEN", CALC_FREQ=[])
+    made = run("PROJ_BASE", ctx, BASE=modes, STOCKAGE="DIAG", MATR_ASSE_GENE=[
+        {"MATRICE": Output("KG"), "MATR_ASSE": stiffness},
+        {"MATRICE": Output("MG"), "MATR_ASSE": mass}])
+    return modes, made["KG"], made["MG"]
+
+
+def test_comb_c_of_generalized_matrices_stays_on_their_basis():
+    """(1 + 0.02 i) diag(k_j) − 0.5 diag(m_j): the projected chain's modal values."""
+    ctx, stiffness, mass = _chain()
+    modes, k_gene, m_gene = _generalized(ctx, stiffness, mass)
+    combined = run("COMB_MATR_ASSE", ctx, COMB_C=[
+        {"MATR_ASSE": k_gene, "COEF_C": ("RI", 1.0, 0.02)},
+        {"MATR_ASSE": m_gene, "COEF_R": -0.5}])
+    assert type(combined).type_name == "matr_asse_gene_c" and combined.basis is modes
+    np.testing.assert_allclose(np.diag(combined.values), (1 + 0.02j) * modes.stiffness_gene
+                               - 0.5 * modes.mass_gene, rtol=1e-12)
+    real = run("COMB_MATR_ASSE", ctx, COMB_R=[
+        {"MATR_ASSE": combined, "COEF_R": 1.0, "PARTIE": "IMAG"}])
+    assert type(real).type_name == "matr_asse_gene_r"
+    np.testing.assert_allclose(np.diag(real.values), 0.02 * modes.stiffness_gene, rtol=1e-12)
+    code, _, _ = error_of(lambda: run("COMB_MATR_ASSE", ctx, COMB_R=[
+        {"MATR_ASSE": k_gene, "COEF_R": 1.0}, {"MATR_ASSE": stiffness, "COEF_R": 1.0}]))
+    assert code == "E-COMB-KIND"
+    code, message, _ = error_of(lambda: run("INFO_MODE", ctx, MATR_RIGI=combined,
+                                            MATR_MASS=m_gene, FREQ=(0.0, 1.0)))
+    assert code == "E-NOT-SUPPORTED" and "complex" in message
