@@ -69,7 +69,7 @@ def inertia(k, m, sigma: float, nprec: int = 8) -> Inertia:
     if not np.array_equal(lu.perm_r, lu.perm_c):  # a zero diagonal pivot was swapped out
         return Inertia(_eigen_count(shifted), True)
     pivots = lu.U.diagonal()
-    before = np.abs(diagonal[lu.perm_c])
+    before = np.abs(diagonal[np.argsort(lu.perm_c)])  # pivot j is dof perm_c⁻¹[j]
     lost = np.abs(pivots) < 10.0 ** (-nprec) * np.where(before > 0.0, before,
                                                          np.abs(pivots).max(initial=1.0))
     return Inertia(int((pivots < 0.0).sum()), bool(lost.any()))

@@ -218,6 +218,21 @@ def test_a_shift_on_an_eigenvalue_is_singular():
     assert not sturm.inertia(diagonal, m, 9.0 * (1 + 1e-12)).singular
 
 
+def test_each_pivot_is_judged_against_its_own_diagonal_term():
+    """A stiff uncoupled dof (1e12) next to the coupled pair of the test above, at
+    σ = 1e6 (1 + 1e-7): the pair's pivot lost 7 digits against its own 1e6 (not singular),
+    but 13 against the stiff dof's term — wherever the ordering puts that dof."""
+    pair = 1e6 * np.array([[2.0, -1.0], [-1.0, 2.0]])
+    for stiff in range(3):
+        k = np.zeros((3, 3))
+        rest = [i for i in range(3) if i != stiff]
+        k[np.ix_(rest, rest)] = pair
+        k[stiff, stiff] = 1e12
+        found = sturm.inertia(scipy.sparse.csr_matrix(k), scipy.sparse.identity(3, format="csr"),
+                              1e6 * (1 + 1e-7))
+        assert not found.singular and found.negative == 1
+
+
 def test_a_band_from_just_above_zero_includes_the_rigid_mode():
     """LC §19.3: σ_min = (2π·1e-3)² on a singular K is declared singular and becomes
     −(2π·SEUIL_FREQ)²; the rigid mode is returned, with the flexible one."""
