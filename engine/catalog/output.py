@@ -1,4 +1,4 @@
-"""Printing: IMPR_RESU, IMPR_FONCTION, IMPR_TABLE.
+"""Printing: IMPR_RESU, IMPR_FONCTION, IMPR_TABLE, IMPR_CO.
 
 Facts from the reference code's catapy catalogs (IMPR_RESU 2013, IMPR_FONCTION 2004,
 IMPR_TABLE, keywords of its version 10–11 era). Ressort writes FORMAT='MED' (HDF5, read
@@ -11,6 +11,7 @@ from __future__ import annotations
 
 from ressort.catalog.common import cells, criterion, everything, info, ne, nodes, yes_no
 from ressort.catalog.schema import (
+    ANY_CONCEPT,
     AU_MOINS_UN,
     EXCLUS,
     FIELD_TYPES,
@@ -141,4 +142,25 @@ IMPR_FONCTION = Command(
     kind="procedure",
     doc="Print functions as tables of values.")
 
-COMMANDS = (IMPR_RESU, IMPR_FONCTION)
+IMPR_CO = Command(
+    "IMPR_CO",
+    Factor("CONCEPT", Simple("NOM", ANY_CONCEPT, mandatory=True, max=MANY,
+                             doc="concepts to print"),
+           max=MANY, doc="the concepts to print"),
+    Simple("CHAINE", TEXT, unsupported="internal database objects of the reference code "
+                                       "do not exist in Ressort"),
+    Simple("POSITION", INT, default=1),
+    Simple("TOUT", TEXT, into=("OUI",), unsupported="internal database objects of the "
+                                                     "reference code do not exist in Ressort"),
+    Simple("UNITE", INT, default=8),
+    Simple("NIVEAU", INT, default=2, into=(-1, 0, 1, 2)),
+    Simple("ATTRIBUT", TEXT, default="NON", into=("NON", "OUI")),
+    Simple("CONTENU", TEXT, default="OUI", into=("NON", "OUI")),
+    Simple("BASE", TEXT, default="G", into=(" ", "G", "V", "L")),
+    kind="procedure",
+    rules=(UN_PARMI("CONCEPT", "CHAINE", "TOUT"),),
+    doc="Developer dump of concepts. The reference printed its memory manager's objects; "
+        "Ressort writes a readable listing of each concept (a list's values, a result's "
+        "instants...) to the unit and changes nothing.")
+
+COMMANDS = (IMPR_RESU, IMPR_FONCTION, IMPR_CO)

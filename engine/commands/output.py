@@ -1,4 +1,4 @@
-"""IMPR_RESU, IMPR_FONCTION: print results for the user (IMPR_TABLE: engine/commands/tables.py).
+"""IMPR_RESU, IMPR_FONCTION, IMPR_CO: print results (IMPR_TABLE: engine/commands/tables.py).
 
 Every concept is already in the run's HDF5 file (docs/results.md), so printing never
 decides what is kept. These commands write a readable text listing to the file attached
@@ -21,10 +21,12 @@ from ressort.base.concepts import (
     Formula,
     Function,
     GeneralizedTransient,
+    IntegerList,
     ModalBasis,
     Nappe,
     NodalField,
     PhysicalTransient,
+    RealList,
 )
 from ressort.commands import implements
 from ressort.commands.context import RunContext
@@ -52,6 +54,21 @@ def impr_resu(args: dict[str, Any], ctx: RunContext) -> None:
         for key in ("RESULTAT", "CHAM_GD", "MAILLAGE"):
             if key in occurrence:
                 lines += listing(occurrence[key])
+    write_unit(args.get("UNITE"), lines, ctx)
+
+
+@implements("IMPR_CO")
+def impr_co(args: dict[str, Any], ctx: RunContext) -> None:
+    """A readable listing of each named concept on UNITE; nothing else changes.
+
+    The reference dumped its memory manager's objects, a layout tied to its internals
+    that no test reads; the listing here gives the same information a user looks for
+    (a list's values, a result's instants, a basis's frequencies).
+    """
+    lines: list[str] = []
+    for occurrence in args.get("CONCEPT", []):
+        for concept in occurrence.get("NOM", ()):
+            lines += listing(concept)
     write_unit(args.get("UNITE"), lines, ctx)
 
 
@@ -234,6 +251,12 @@ def listing(concept: Concept) -> list[str]:
         return [head, f"  {len(instants)} instants, {span}"]
     if isinstance(concept, NodalField):
         return [head, *(f"  dof {i:>6} {v:22.14E}" for i, v in enumerate(concept.values))]
+    if isinstance(concept, RealList):
+        return [head, f"  {len(concept.values)} values",
+                *(f"  {k:>6} {v:22.14E}" for k, v in enumerate(concept.values, start=1))]
+    if isinstance(concept, IntegerList):
+        return [head, f"  {len(concept.values)} values",
+                *(f"  {k:>6} {int(v):>12}" for k, v in enumerate(concept.values, start=1))]
     return [head]
 
 

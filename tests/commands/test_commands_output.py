@@ -28,3 +28,31 @@ FIN()""")
     printed = (tmp_path / "f.txt").read_text()
     assert "INST" in printed and " 2.00000E+00  3.00000E+00" in printed
     assert any(d.code == "W-IMPR-MED-UNIT" for d in result.messages)
+
+
+def test_impr_co_lists_the_values_of_a_list_and_changes_nothing(tmp_path: Path) -> None:
+    deck = tmp_path / "case.comm"
+    deck.write_text("""DEBUT()
+L = DEFI_LIST_REEL(DEBUT=0., INTERVALLE=_F(JUSQU_A=1., NOMBRE=4))
+IMPR_CO(CONCEPT=_F(NOM=L))
+IMPR_CO(CONCEPT=_F(NOM=(L, L)), UNITE=8, NIVEAU=-1)
+F = DEFI_FONCTION(NOM_PARA='INST', VALE_PARA=L, VALE_FONC=L)
+TEST_FONCTION(VALEUR=_F(FONCTION=F, VALE_PARA=0.75, VALE_CALC=0.75, REFERENCE='ANALYTIQUE',
+                        VALE_REFE=0.75))
+FIN()
+""")
+    result = run_deck(deck, {8: tmp_path / "case.resu"}, tmp_path / "case.h5")
+    assert result.status == "ok", result.messages
+    listing = (tmp_path / "case.resu").read_text().splitlines()
+    # three dumps of L (the 5 instants 0, 0.25, ..., 1), each with its values in order
+    assert listing.count("L (listr8)") == 3
+    values = [float(line.split()[1]) for line in listing if line.strip().startswith("3 ")]
+    assert values == [0.5, 0.5, 0.5]
+
+
+def test_impr_co_refuses_the_internal_objects_of_the_reference(tmp_path: Path) -> None:
+    deck = tmp_path / "case.comm"
+    deck.write_text("DEBUT()\nIMPR_CO(CHAINE='&&OP0017')\nFIN()\n")
+    result = run_deck(deck, {}, tmp_path / "case.h5")
+    assert result.status != "ok"
+    assert any(d.code == "E-NOT-SUPPORTED" for d in result.check.diagnostics)
