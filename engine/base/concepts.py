@@ -254,6 +254,9 @@ class DofNumbering(Concept):
     imposed_values: np.ndarray  # float, per dof (0 where free)
     # LIAISON_DDL: Σ coefs · u[equations] = value, one (equations, coefs, value) each
     relations: list[tuple[np.ndarray, np.ndarray, float]] = field(default_factory=list)
+    # A profile of part of the mesh (REST_GENE_PHYS on NOEUD/GROUP_NO/...): the numbering it
+    # was cut from. Nothing that needs a whole numbering (matrices, energies) accepts it.
+    part_of: DofNumbering | None = None
 
     @property
     def free(self) -> np.ndarray:
@@ -709,17 +712,25 @@ class PhysicalTransient(Concept):
     # requested instants outside the computed interval, restored from its nearest end
     # (a leniency of the reference, W-REST-INST-OUTSIDE); TEST_RESU refuses to test them
     outside: tuple[float, ...] = ()
+    # order number of the first instant: 0 when REST_GENE_PHYS picked archived instants
+    # (INTERPOL='NON') starting at the first one, as the reference numbers them; else 1
+    first_order: int = 1
 
     def field(self, nom_cham: str) -> np.ndarray:
         return self.fields[nom_cham]
 
     @property
     def order_numbers(self) -> np.ndarray:
-        return np.arange(1, len(self.instants) + 1, dtype=np.int64)
+        return np.arange(self.first_order, self.first_order + len(self.instants),
+                         dtype=np.int64)
 
     def to_store(self) -> Stored:
         stored = Stored(arrays={"INST": self.instants, "NUME_ORDRE": self.order_numbers,
                                 **{name: values for name, values in self.fields.items()}})
         if self.outside:
             stored.arrays["INST_OUTSIDE"] = np.asarray(self.outside, dtype=np.float64)
+        if self.numbering.part_of is not None:  # its own profile: say which dofs it holds
+            stored.arrays["dof_node"] = np.asarray([n for n, _ in self.numbering.dofs],
+                                                   dtype=np.int64)
+            stored.arrays["dof_component"] = [c for _, c in self.numbering.dofs]
         return stored

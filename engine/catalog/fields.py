@@ -1,14 +1,15 @@
-"""Fields: CREA_CHAMP (OPERATION='AFFE' of a NOEU_DEPL_R field).
+"""Fields: CREA_CHAMP (OPERATION 'AFFE', 'ASSE', 'EXTR' of a NOEU_DEPL_R field).
 
 Facts from the reference code's version 11 stable catalog (2013, ``cataSTA11``). The
 reference's TYPE_CHAM list is every location (CART_, NOEU_, ELEM_, ELNO_, ELGA_) of
 every physical quantity; here it is the locations of the common quantities. Ressort
-creates NOEU_DEPL_R fields by OPERATION='AFFE'; the rest is valid and not supported.
+creates NOEU_DEPL_R fields by OPERATION='AFFE', 'ASSE' (pieces of other fields) and
+'EXTR' (a field of a result); the rest is valid and not supported.
 """
 
 from __future__ import annotations
 
-from ressort.catalog.common import cells, everything, info, nodes, title
+from ressort.catalog.common import cells, criterion, everything, info, nodes, title, yes_no
 from ressort.catalog.schema import (
     AU_MOINS_UN,
     COMPLEX,
@@ -16,6 +17,7 @@ from ressort.catalog.schema import (
     FUNCTION_TYPES,
     INT,
     MANY,
+    PRESENT_PRESENT,
     REAL,
     TEXT,
     UN_PARMI,
@@ -38,6 +40,7 @@ LOCATIONS = ("CART_", "NOEU_", "ELEM_", "ELNO_", "ELGA_")
 FIELD_KINDS = tuple(location + quantity for location in LOCATIONS for quantity in QUANTITIES
                     if not (quantity == "VARI_R" and location in ("CART_", "NOEU_")))
 OPERATIONS = ("AFFE", "ASSE", "EVAL", "EXTR", "DISC", "NORMALE", "R2C", "C2R", "COMB")
+_DONE = ("AFFE", "ASSE", "EXTR")
 
 CREA_CHAMP = Command(
     "CREA_CHAMP",
@@ -54,8 +57,8 @@ CREA_CHAMP = Command(
     Factor("AFFE_SP", Simple("CARA_ELEM", "cara_elem", mandatory=True),
            unsupported="sub-point fields are not supported"),
     Simple("OPERATION", TEXT, mandatory=True, into=OPERATIONS,
-           unsupported={op: "Ressort creates fields by OPERATION='AFFE' only"
-                        for op in OPERATIONS if op != "AFFE"}),
+           unsupported={op: "Ressort creates fields by OPERATION='AFFE', 'ASSE' or 'EXTR'"
+                        for op in OPERATIONS if op not in _DONE}),
     Block(
         Eq("OPERATION", "AFFE"),
         Simple("MAILLAGE", "maillage"),
@@ -74,12 +77,46 @@ CREA_CHAMP = Command(
                       UN_PARMI("VALE", "VALE_I", "VALE_C", "VALE_F")),
                doc="values per part of the mesh; later occurrences override earlier ones"),
         rules=(UN_PARMI("MAILLAGE", "MODELE"),)),
-    Block(In("OPERATION", tuple(op for op in OPERATIONS if op != "AFFE")), open=True),
+    Block(
+        Eq("OPERATION", "ASSE"),
+        Simple("MAILLAGE", "maillage"),
+        Simple("MODELE", "modele"),
+        Factor("ASSE",
+               everything(), *cells(), *nodes(),
+               Simple("CHAM_GD", "cham_no", mandatory=True, doc="the field to take values from"),
+               Simple("NOM_CMP", TEXT, max=MANY, doc="only these components"),
+               Simple("NOM_CMP_RESU", TEXT, max=MANY, doc="renamed to these"),
+               yes_no("CUMUL", "NON", doc="add to the values of earlier occurrences"),
+               Simple("COEF_R", REAL, default=1.0, doc="factor on the values taken"),
+               Simple("COEF_C", COMPLEX, unsupported="complex fields are not supported"),
+               status="o", max=MANY,
+               rules=(AU_MOINS_UN("TOUT", "GROUP_MA", "GROUP_NO", "MAILLE", "NOEUD"),
+                      PRESENT_PRESENT("NOM_CMP_RESU", "NOM_CMP")),
+               doc="pieces of fields, in order: a later one overwrites (or adds, CUMUL)"),
+        rules=(UN_PARMI("MAILLAGE", "MODELE"),)),
+    Block(
+        Eq("OPERATION", "EXTR"),
+        Simple("RESULTAT", ("dyna_trans", "mode_meca"), doc="the result to take a field of"),
+        Simple("NOM_CHAM", TEXT, doc="the field (DEPL, VITE, ACCE)"),
+        Simple("NUME_ORDRE", INT), Simple("NUME_MODE", INT), Simple("INST", REAL),
+        Simple("FREQ", REAL),
+        Simple("TYPE_MAXI", TEXT, unsupported="extremum fields are not supported"),
+        Simple("CHAM_GD", "cham_no", unsupported="extracting from a field is not supported"),
+        Simple("TABLE", "table", unsupported="extracting from a table is not supported"),
+        Simple("MAILLAGE", "maillage",
+               unsupported="extracting the geometry of a mesh is not supported"),
+        *criterion(),
+        Simple("INTERPOL", TEXT, default="NON", into=("NON", "LIN"),
+               unsupported={"LIN": "interpolating between orders is not supported"}),
+        rules=(PRESENT_PRESENT("RESULTAT", "NOM_CHAM"),
+               EXCLUS("NUME_ORDRE", "NUME_MODE", "INST", "FREQ"))),
+    Block(In("OPERATION", tuple(op for op in OPERATIONS if op not in _DONE)), open=True),
     info(),
     title(),
     result=ByPrefix("TYPE_CHAM", {"CART_": "carte", "NOEU_": "cham_no", "EL": "cham_elem"}),
     reuse="optional",
     rules=(EXCLUS("NUME_DDL", "CHAM_NO"),),
-    doc="Create a field; here a nodal displacement field (cham_no) by assigning values.")
+    doc="Create a nodal displacement field (cham_no): by assigning values (AFFE), from "
+        "pieces of other fields (ASSE) or as a field of a result (EXTR).")
 
 COMMANDS = (CREA_CHAMP,)

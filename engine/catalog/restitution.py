@@ -27,7 +27,6 @@ from ressort.catalog.schema import (
 )
 
 _FIELDS = "Ressort restores DEPL, VITE and ACCE"
-_RESTRICT = "restoring on a part of the mesh only is not supported yet"
 _SUPPORT = "imposed support motion is not supported"
 _FREQ = "harmonic results are not supported"
 
@@ -65,8 +64,8 @@ REST_GENE_PHYS = Command(
                  unsupported={f: _FIELDS for f in ("ACCE_ABSOLU", "EFGE_ELNO", "SIPO_ELNO",
                                                    "SIGM_ELNO", "FORC_NODA")},
                  doc="fields to restore (default ACCE)")),
-    *nodes(unsupported=_RESTRICT),
-    *cells(unsupported=_RESTRICT),
+    *nodes(),
+    *cells(),
     Simple("ACCE_MONO_APPUI", FUNCTION_TYPES, unsupported=_SUPPORT),
     Simple("DIRECTION", REAL, min=3, max=3),
     title(),

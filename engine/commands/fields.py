@@ -1,4 +1,6 @@
-"""CREA_CHAMP(OPERATION='AFFE', TYPE_CHAM='NOEU_DEPL_R'): a nodal displacement field.
+"""CREA_CHAMP(TYPE_CHAM='NOEU_DEPL_R'): a nodal displacement field.
+
+OPERATION='ASSE' and 'EXTR' are in ``field_pieces``; 'AFFE' is here.
 
 Layout (which dofs the field has), first found of: CHAM_NO (the dofs of that field),
 NUME_DDL, MODELE (every dof of the model), else the (node, component) pairs the AFFE
@@ -18,6 +20,7 @@ from ressort.base.concepts import COMPONENTS, DofNumbering, Mesh, Model, NodalFi
 from ressort.commands import implements
 from ressort.commands.assembly import numbering
 from ressort.commands.context import RunContext
+from ressort.commands.field_pieces import assemble_pieces, field_of_result
 from ressort.commands.selection import (
     as_floats,
     as_names,
@@ -32,10 +35,18 @@ CMD = "CREA_CHAMP"
 
 @implements("CREA_CHAMP")
 def crea_champ(args: dict[str, Any], ctx: RunContext) -> NodalField:
-    require_choice(ctx, args.get("OPERATION", ""), ("AFFE",), f"{CMD} / OPERATION",
-                   "OPERATION")
+    operation = require_choice(ctx, args.get("OPERATION", ""), ("AFFE", "ASSE", "EXTR"),
+                               f"{CMD} / OPERATION", "OPERATION")
     require_choice(ctx, args.get("TYPE_CHAM", ""), ("NOEU_DEPL_R",), f"{CMD} / TYPE_CHAM",
                    "TYPE_CHAM")
+    if operation == "EXTR":
+        return field_of_result(args, ctx)
+    if operation == "ASSE":
+        return assemble_pieces(args, ctx)
+    return _assign(args, ctx)
+
+
+def _assign(args: dict[str, Any], ctx: RunContext) -> NodalField:
     layout = _layout(args, ctx)
     mesh = _mesh(args, layout, ctx)
     assigned: dict[tuple[int, str], float] = {}

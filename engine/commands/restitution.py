@@ -5,9 +5,18 @@ archived instants with INTERPOL='LIN', or matched among them with INTERPOL='NON'
 within PRECISION/CRITERE), NUME_ORDRE (the order numbers of the transient, i.e. its
 stored ORDRE column: the step number of each archived instant, as the reference code
 numbers them) or TOUT_INST / TOUT_ORDRE (every archived instant). Order numbers of
-the result are 1..n in the requested order. Only the rows needed are read from the
-store. The older REST_BASE_PHYS arrives here as REST_GENE_PHYS through the dialect
-rule ``rest-base-phys``.
+the result follow the requested order from 1, or from 0 when archived instants were
+picked (INTERPOL='NON') starting at the first archived one, as the reference numbers
+them (seismic_phys_harm.md §1.7). Only the rows needed are read from the store.
+
+NOEUD / GROUP_NO / MAILLE / GROUP_MA restrict the result to part of the mesh
+(longtail_commands.md §2): the union of the nodes named and of the named cells' nodes,
+in mesh order whatever the deck's order, each with the components the basis's numbering
+carries there, in catalogue order. The fields get a numbering of their own (``part_of``
+names the whole one); their values are the whole restitution's at those dofs.
+
+The older REST_BASE_PHYS arrives here as REST_GENE_PHYS through the dialect rule
+``rest-base-phys``.
 """
 
 from __future__ import annotations
@@ -16,9 +25,18 @@ from typing import Any
 
 import numpy as np
 
-from ressort.base.concepts import GeneralizedTransient, ModalBasis, PhysicalTransient
+from ressort.base.concepts import (
+    COMPONENTS,
+    DofNumbering,
+    GeneralizedTransient,
+    ModalBasis,
+    PhysicalTransient,
+)
 from ressort.commands import implements
 from ressort.commands.context import RunContext
+from ressort.commands.selection import has_any, select_nodes
+
+_PART = ("NOEUD", "GROUP_NO", "MAILLE", "GROUP_MA")
 
 
 @implements("REST_GENE_PHYS")
@@ -36,6 +54,10 @@ def rest_gene_phys(args: dict[str, Any], ctx: RunContext) -> PhysicalTransient:
     outside: list[float] = []
     instants, lower, weight = _requested(args, result, archived, ctx, outside)
     needed = np.unique(np.concatenate([lower, np.minimum(lower + 1, len(archived) - 1)]))
+    numbering, shapes = basis.numbering, basis.shapes
+    if has_any(args, _PART):
+        numbering, rows = part_of_numbering(basis.numbering, args, ctx)
+        shapes = shapes[rows]
     restored: dict[str, np.ndarray] = {}
     for name in fields:
         rows = result.rows(name, needed)
@@ -43,9 +65,38 @@ def rest_gene_phys(args: dict[str, Any], ctx: RunContext) -> PhysicalTransient:
         below = rows[[position[int(i)] for i in lower]]
         above = rows[[position[int(min(i + 1, len(archived) - 1))] for i in lower]]
         generalized = below + weight[:, None] * (above - below)
-        restored[name] = generalized @ basis.shapes.T
-    return PhysicalTransient(numbering=basis.numbering, instants=instants, fields=restored,
-                             outside=tuple(outside))
+        restored[name] = generalized @ shapes.T
+    picked = "NUME_ORDRE" in args or args.get("INTERPOL", "NON") == "NON"
+    first_order = 0 if picked and len(lower) and int(lower[0]) == 0 else 1
+    return PhysicalTransient(numbering=numbering, instants=instants, fields=restored,
+                             outside=tuple(outside), first_order=first_order)
+
+
+def part_of_numbering(whole: DofNumbering, args: dict[str, Any], ctx: RunContext
+                      ) -> tuple[DofNumbering, np.ndarray]:
+    """The profile of the selected nodes, and the rows of ``whole`` it keeps.
+
+    Nodes in increasing mesh number, each with the components ``whole`` carries there
+    in catalogue order (longtail_commands.md §2.2–2.3, trap T4): the deck's order of
+    names never matters. Blocked dofs stay (their value is 0, as in the whole field).
+    """
+    mesh = whole.model.mesh
+    selected = select_nodes(mesh, args, ctx, ctx.current_command).nodes
+    chosen = set(selected)
+    rank = {c: k for k, c in enumerate(COMPONENTS)}
+    rows = sorted((i for i, (node, _) in enumerate(whole.dofs) if node in chosen),
+                  key=lambda i: (whole.dofs[i][0], rank.get(whole.dofs[i][1], len(rank))))
+    if not rows:
+        names = ", ".join(mesh.node_names[n] for n in selected[:5])
+        ctx.error("E-REST-PART", f"the selected node(s) {names or '(none)'} carry no dof "
+                  "of the modal basis", hint="select nodes of the model",
+                  path=ctx.current_command)
+    index = np.asarray(rows, dtype=np.int64)
+    part = DofNumbering(model=whole.model, dofs=[whole.dofs[i] for i in rows],
+                        blocked=np.asarray(whole.blocked)[index].copy(),
+                        imposed_values=np.asarray(whole.imposed_values)[index].copy(),
+                        part_of=whole)
+    return part, index
 
 
 def _requested(args: dict[str, Any], result: GeneralizedTransient, archived: SortedColumn,

@@ -373,7 +373,8 @@ def extract_transient(result: Any, occurrence: dict[str, Any], ctx: RunContext, 
     """
     instants = np.asarray(result.instants, dtype=np.float64)
     where: dict[str, Any] = {"RESULTAT": _name(result)}
-    index = _select_instant(instants, occurrence, ctx, path, matching, where, _name(result))
+    index = _select_instant(instants, occurrence, ctx, path, matching, where, _name(result),
+                            getattr(result, "order_numbers", None))
     if float(instants[index]) in set(getattr(result, "outside", ()) or ()):
         ctx.error("E-TEST-OUTSIDE", f"instant {float(instants[index])!r} of {_name(result)} "
                   "lies outside the computed transient: REST_GENE_PHYS restored the nearest "

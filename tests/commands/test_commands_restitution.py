@@ -150,3 +150,88 @@ def test_a_stored_column_is_searched_block_by_block_as_numpy_would(tmp_path, mon
     assert column.at(picked).tolist() == instants[picked].tolist()
     assert store.get("T").shape("INST") == (rows,)  # the extra expected rows were trimmed
     store.close("ok")
+
+
+# ----------------------------------------------------------------------------- part of the mesh
+
+
+def three_node_basis() -> ModalBasis:
+    """Three nodes: N1, N3 with DX DY DZ (DIS_T), N2 with six dofs; two arbitrary modes.
+
+    The dofs are listed N3 first on purpose: the restricted profile must be in mesh
+    order whatever order the whole numbering lists them in.
+    """
+    from ressort.base.concepts import COMPONENTS, DofNumbering, Model
+
+    on = mesh([(0.0, 0.0, 0.0), (1.0, 0.0, 0.0), (2.0, 0.0, 0.0)], segments=((0, 1), (1, 2)),
+              groups_no={"END": [2, 0]}, groups_ma={"LEFT": [3]})
+    carried = {0: COMPONENTS[:3], 1: COMPONENTS, 2: COMPONENTS[:3]}
+    model = Model(mesh=on, elements=[], node_components=carried)
+    dofs = [(n, c) for n in (2, 0, 1) for c in carried[n]]
+    blocked = np.array([c == "DZ" for _, c in dofs])
+    numbering = DofNumbering(model=model, dofs=dofs, blocked=blocked,
+                             imposed_values=np.zeros(len(dofs)))
+    shapes = np.random.default_rng(7).normal(size=(len(dofs), 2))
+    shapes[blocked] = 0.0
+    return ModalBasis(numbering=numbering, frequencies=np.array([1.0, 2.0]),
+                      omega2=np.array([1.0, 4.0]) * (2 * np.pi) ** 2, shapes=shapes,
+                      mass_gene=np.ones(2), stiffness_gene=np.ones(2))
+
+
+def two_mode_transient(basis: ModalBasis) -> GeneralizedTransient:
+    t = np.arange(5) * 0.25
+    q = np.column_stack([np.sin(t), t**2])
+    return GeneralizedTransient(basis=basis, chocs=[], columns={
+        "INST": t, "ORDRE": np.arange(5), "DEPL": q, "VITE": q + 1.0, "ACCE": q - 1.0})
+
+
+@pytest.mark.parametrize("selection, expected_nodes", [
+    ({"NOEUD": ("N3", "N1")}, [0, 2]),
+    ({"GROUP_NO": ("END",)}, [0, 2]),
+    ({"MAILLE": ("S2",)}, [1, 2]),
+    ({"GROUP_MA": ("LEFT",), "NOEUD": ("N3",)}, [0, 1, 2]),
+])
+def test_a_part_of_the_mesh_holds_the_whole_values_at_its_dofs_in_mesh_order(
+        selection, expected_nodes) -> None:
+    basis = three_node_basis()
+    result = two_mode_transient(basis)
+    args = {"RESU_GENE": result, "NOM_CHAM": ("DEPL", "ACCE"), "TOUT_INST": "OUI"}
+    whole = rest_gene_phys(args, context(command="REST_GENE_PHYS"))
+    part = rest_gene_phys({**args, **selection}, context(command="REST_GENE_PHYS"))
+    dofs = part.numbering.dofs
+    assert sorted({n for n, _ in dofs}) == expected_nodes
+    assert dofs == sorted(dofs, key=lambda d: (d[0], ("DX", "DY", "DZ", "DRX", "DRY",
+                                                       "DRZ").index(d[1])))
+    assert part.numbering.part_of is basis.numbering
+    for name in ("DEPL", "ACCE"):
+        for row, (node, component) in enumerate(dofs):
+            column = basis.numbering.index(node, component)
+            # the whole restitution, and independently Φ q at that dof
+            np.testing.assert_array_equal(part.fields[name][:, row],
+                                          whole.fields[name][:, column])
+            np.testing.assert_allclose(part.fields[name][:, row],
+                                       result.columns[name] @ basis.shapes[column])
+    assert part.fields["DEPL"].shape == (5, len(dofs))
+
+
+def test_orders_count_from_0_when_archived_instants_are_picked_from_the_first() -> None:
+    basis = three_node_basis()
+    result = two_mode_transient(basis)
+    ctx = context(command="REST_GENE_PHYS")
+    picked = rest_gene_phys({"RESU_GENE": result, "NOM_CHAM": "DEPL", "INST": (0.0, 0.5),
+                             "INTERPOL": "NON"}, ctx)
+    assert list(picked.order_numbers) == [0, 1]
+    later = rest_gene_phys({"RESU_GENE": result, "NOM_CHAM": "DEPL", "INST": (0.25, 0.5),
+                            "INTERPOL": "NON"}, ctx)
+    assert list(later.order_numbers) == [1, 2]
+    interpolated = rest_gene_phys({"RESU_GENE": result, "NOM_CHAM": "DEPL",
+                                   "INST": (0.0, 0.5), "INTERPOL": "LIN"}, ctx)
+    assert list(interpolated.order_numbers) == [1, 2]
+
+
+def test_an_unknown_node_of_the_part_is_refused_with_a_hint() -> None:
+    result = two_mode_transient(three_node_basis())
+    with pytest.raises(DeckError) as error:
+        rest_gene_phys({"RESU_GENE": result, "NOM_CHAM": "DEPL", "TOUT_INST": "OUI",
+                        "NOEUD": ("N4",)}, context(command="REST_GENE_PHYS"))
+    assert error.value.diagnostics[0].code == "E-UNKNOWN-NODE"

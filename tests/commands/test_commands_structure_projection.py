@@ -157,7 +157,7 @@ def test_crea_champ_layouts_overrides_and_errors():
             run("CREA_CHAMP", ctx, **args)
         return caught.value.diagnostics[0]
 
-    assert crea(OPERATION="ASSE").code == "E-NOT-SUPPORTED"
+    assert crea(OPERATION="EVAL").code == "E-NOT-SUPPORTED"
     assert crea(AFFE=[{"NOEUD": ("N1",), "NOM_CMP": ("DRX",), "VALE": (1.0,)}]).code == \
         "E-DOF-ABSENT"
     wrong = crea(AFFE=[{"NOEUD": ("N1",), "NOM_CMP": ("DXX",), "VALE": (1.0,)}])
