@@ -715,12 +715,16 @@ class PhysicalTransient(Concept):
     # order number of the first instant: 0 when REST_GENE_PHYS picked archived instants
     # (INTERPOL='NON') starting at the first one, as the reference numbers them; else 1
     first_order: int = 1
+    # order numbers kept by EXTR_RESU (not renumbered); None: consecutive from first_order
+    orders: np.ndarray | None = None
 
     def field(self, nom_cham: str) -> np.ndarray:
         return self.fields[nom_cham]
 
     @property
     def order_numbers(self) -> np.ndarray:
+        if self.orders is not None:
+            return np.asarray(self.orders, dtype=np.int64)
         return np.arange(self.first_order, self.first_order + len(self.instants),
                          dtype=np.int64)
 

@@ -31,6 +31,7 @@ from ressort.catalog import (
     postpro,
     projection,
     restitution,
+    results,
     session,
     tables,
     testing,
@@ -41,7 +42,7 @@ from ressort.catalog.schema import Command
 from ressort.catalog.values import Output
 
 FAMILIES = (session, mesh, material, model, assembly, modal, fields, projection, functions,
-            dynamics, restitution, testing, output, calculus, postpro, tables)
+            dynamics, restitution, results, testing, output, calculus, postpro, tables)
 
 
 def _build() -> tuple[dict[str, Command], dict[str, str]]:

@@ -529,12 +529,16 @@ def extract_generalized_vector(vector: GeneralizedVector, occurrence: dict[str, 
 
 def extract_generalized_transient(result: Any, occurrence: dict[str, Any], ctx: RunContext,
                                   path: str, matching: Matching) -> Extracted:
-    """A tran_gene. Protocol: ``instants``, ``generalized(nom_cham) -> (n_inst, n_modes)``."""
+    """A tran_gene. Protocol: ``instants``, ``generalized(nom_cham) -> (n_inst, n_modes)``.
+
+    NUME_ORDRE=n is the n-th archived instant (the initial one is the first), not the
+    stored order (step) number: the reference's TEST_RESU reads a tran_gene by rank
+    (longtail_commands.md trap T5), whereas RECU_FONCTION and REST_GENE_PHYS take
+    NUME_ORDRE as the step number.
+    """
     instants = np.asarray(result.instants, dtype=np.float64)
     where: dict[str, Any] = {"RESU_GENE": _name(result)}
-    orders = result.column("ORDRE") if hasattr(result, "column") else None
-    index = _select_instant(instants, occurrence, ctx, path, matching, where, _name(result),
-                            orders)
+    index = _select_instant(instants, occurrence, ctx, path, matching, where, _name(result))
     field_name = _field_name(occurrence, ctx, path)
     where["NOM_CHAM"] = field_name
     try:

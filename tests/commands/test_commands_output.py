@@ -56,3 +56,23 @@ def test_impr_co_refuses_the_internal_objects_of_the_reference(tmp_path: Path) -
     result = run_deck(deck, {}, tmp_path / "case.h5")
     assert result.status != "ok"
     assert any(d.code == "E-NOT-SUPPORTED" for d in result.check.diagnostics)
+
+
+def test_extr_resu_keeps_its_orders_numbers_and_refuses_what_it_dropped(tmp_path: Path) -> None:
+    """EXTR_RESU of deck restitution_part: the dropped field and order are gone."""
+    base = (DECKS / "restitution_part.comm").read_text()
+    shutil.copy(DECKS / "restitution_part.mail", tmp_path / "case.mail")
+    for extra, code in (
+            ("TEST_RESU(RESU=_F(RESULTAT=LATE, NUME_ORDRE=3, NOM_CHAM='VITE', NOEUD='N2', "
+             "NOM_CMP='DX', VALE_CALC=1.))", "E-TEST-FIELD"),
+            ("TEST_RESU(RESU=_F(RESULTAT=LATE, NUME_ORDRE=1, NOM_CHAM='DEPL', NOEUD='N2', "
+             "NOM_CMP='DX', VALE_CALC=1.))", "E-TEST-ORDER"),
+            ("TEST_RESU(RESU=_F(RESULTAT=TIP, NUME_ORDRE=1, NOM_CHAM='DEPL', NOEUD='N1', "
+             "NOM_CMP='DX', VALE_CALC=1.))", "E-TEST-CMP"),
+            ("X = EXTR_RESU(RESULTAT=TIP, ARCHIVAGE=_F(INST=0.125))", "E-EXTR-INST"),
+            ("X = EXTR_RESU(RESULTAT=TIP, ARCHIVAGE=_F(NUME_ORDRE=7))", "E-EXTR-ORDER")):
+        deck = tmp_path / "case.comm"
+        deck.write_text(base.replace("\nFIN()\n", f"\n{extra}\nFIN()\n"))
+        result = run_deck(deck, {20: tmp_path / "case.mail"}, tmp_path / "case.h5")
+        assert result.status == "error"
+        assert [d.code for d in result.messages if d.is_error] == [code], extra

@@ -17,7 +17,7 @@ from ressort.base.concepts import (
     Model,
     NodalField,
 )
-from ressort.base.diagnostics import Span
+from ressort.base.diagnostics import DeckError, Span
 from ressort.commands import testing
 from ressort.commands.context import RunContext
 
@@ -349,11 +349,18 @@ def test_the_engines_own_transient_concepts_follow_the_protocol():
     testing.run_test_resu({
         "RESU": [resu(RESULTAT=physical, INST=0.531, VALE_CALC=5.61641064e-3)],
         "GENE": [{"RESU_GENE": generalized, "NOM_CHAM": "DEPL", "NUME_CMP_GENE": 2,
-                  "NUME_ORDRE": 0, "VALE_CALC": -0.13},  # a tran_gene's orders: step numbers
+                  "NUME_ORDRE": 1, "VALE_CALC": -0.13},  # a tran_gene's NUME_ORDRE: a rank
                  {"RESU_GENE": generalized, "NOM_CHAM": "DEPL", "NUME_CMP_GENE": 1,
-                  "NUME_ORDRE": 10, "VALE_CALC": float(INSTANTS[1])}],
+                  "NUME_ORDRE": 2, "VALE_CALC": float(INSTANTS[1])}],
     }, ctx)
     assert [t.ok for t in ctx.tests] == [True, True, True]
+    # the stored order numbers (step numbers 0, 10, 20...) are not what NUME_ORDRE counts:
+    # order 10 would be the 10th archived instant, which this short transient lacks
+    with pytest.raises(DeckError) as beyond:
+        testing.run_test_resu({"GENE": [{"RESU_GENE": generalized, "NOM_CHAM": "DEPL",
+                                         "NUME_CMP_GENE": 1, "NUME_ORDRE": INSTANTS.size + 1,
+                                         "VALE_CALC": 0.0}]}, make_ctx())
+    assert beyond.value.diagnostics[0].code == "E-TEST-ORDER"
     code, _, hint = error_of(lambda: run_resu(resu(RESULTAT=physical, NUME_ORDRE=1,
                                                    NOM_CHAM="DEPLL", VALE_CALC=1.0)))
     assert code == "E-TEST-FIELD" and "'DEPL'" in hint
