@@ -21,6 +21,7 @@ from ressort.catalog import (
     assembly,
     calculus,
     dynamics,
+    energies,
     fields,
     functions,
     material,
@@ -42,7 +43,8 @@ from ressort.catalog.schema import Command
 from ressort.catalog.values import Output
 
 FAMILIES = (session, mesh, material, model, assembly, modal, fields, projection, functions,
-            dynamics, restitution, results, testing, output, calculus, postpro, tables)
+            dynamics, restitution, results, testing, output, calculus, postpro, energies,
+            tables)
 
 
 def _build() -> tuple[dict[str, Command], dict[str, str]]:
