@@ -2,9 +2,9 @@
 
 Facts from the reference code's catapy catalogs (IMPR_RESU 2013, IMPR_FONCTION 2004,
 IMPR_TABLE, keywords of its version 10–11 era). Ressort writes FORMAT='MED' (HDF5, read
-by ParaView and Salome) and 'RESULTAT' (text) for IMPR_RESU, and tables of values for
-IMPR_FONCTION / IMPR_TABLE (FORMAT='TABLEAU'); the other formats are valid and reported
-as not supported.
+by ParaView and Salome), 'GMSH' (Gmsh's MSH 2.2) and 'RESULTAT' (text) for IMPR_RESU,
+and tables of values for IMPR_FONCTION / IMPR_TABLE (FORMAT='TABLEAU'); the other
+formats are valid and reported as not supported.
 """
 
 from __future__ import annotations
@@ -42,8 +42,8 @@ IMPR_RESU = Command(
     "IMPR_RESU",
     Simple("FORMAT", TEXT, default="RESULTAT",
            into=("RESULTAT", "IDEAS", "ASTER", "CASTEM", "MED", "GMSH"),
-           unsupported={f: _FORMAT for f in ("IDEAS", "ASTER", "CASTEM", "GMSH")},
-           doc="MED (HDF5) or RESULTAT (text)"),
+           unsupported={f: _FORMAT for f in ("IDEAS", "ASTER", "CASTEM")},
+           doc="MED (HDF5), GMSH (Gmsh MSH 2.2) or RESULTAT (text)"),
     Block(ne("FORMAT", "MED"), Simple("MODELE", "modele")),
     Block(Eq("FORMAT", "RESULTAT"), Simple("UNITE", INT, default=8)),
     Block(Eq("FORMAT", "IDEAS"), Simple("UNITE", INT, default=30),
@@ -85,7 +85,8 @@ IMPR_RESU = Command(
               Simple("NOM_PARA", TEXT, max=MANY),
               Simple("FORM_TABL", TEXT, default="NON", into=("OUI", "NON", "EXCEL")),
               rules=(EXCLUS("TOUT_PARA", "NOM_PARA"),)),
-        Block(All(_FIELD_OR_RESULT, In("FORMAT", ("CASTEM", "RESULTAT", "IDEAS", "MED"))),
+        Block(All(_FIELD_OR_RESULT, In("FORMAT", ("CASTEM", "RESULTAT", "IDEAS", "MED",
+                                                  "GMSH"))),
               Simple("TOUT_CMP", TEXT, into=("OUI",)), Simple("NOM_CMP", TEXT, max=MANY),
               rules=(EXCLUS("TOUT_CMP", "NOM_CMP"),)),
         Block(All(_FIELD_OR_RESULT, Eq("FORMAT", "MED")),
@@ -98,7 +99,13 @@ IMPR_RESU = Command(
               Simple("BORNE_SUP", REAL), Simple("BORNE_INF", REAL),
               yes_no("IMPR_COOR", "NON")),
         Block(In("FORMAT", ("RESULTAT", "ASTER")), Simple("FORMAT_R", TEXT, default="1PE21.14")),
-        Block(Eq("FORMAT", "GMSH"), open=True),
+        Block(Eq("FORMAT", "GMSH"),
+              Simple("TYPE_CHAM", TEXT, default="SCALAIRE",
+                     into=("SCALAIRE", "VECT_2D", "VECT_3D", "TENS_2D", "TENS_3D"),
+                     unsupported={t: "tensor views are not supported" for t in
+                                  ("TENS_2D", "TENS_3D")},
+                     doc="SCALAIRE: a view per component; VECT_2D/VECT_3D: the components "
+                         "NOM_CMP (default DX, DY[, DZ]) as one vector")),
         Simple("SOUS_TITRE", TEXT, max=MANY),
         max=MANY,
         rules=(AU_MOINS_UN("CHAM_GD", "RESULTAT", "MAILLAGE"), EXCLUS("CHAM_GD", "RESULTAT")),

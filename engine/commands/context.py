@@ -96,6 +96,7 @@ class RunContext:
     mesh_cache: MeshCache = field(default_factory=dict)
     med_files: dict[Path, dict[str, tuple[Mesh, dict[str, NodalSeries]]]] = \
         field(default_factory=dict)
+    gmsh_files: dict[Path, str] = field(default_factory=dict)  # file → its mesh's name
     divisions_reported: set[Span] = field(default_factory=set)
     # set by the first Ctrl-C (SIGTERM, SIGHUP) or when the time limit is reached: long
     # commands stop at their next safe point (a transient after its current chunk, its

@@ -49,6 +49,11 @@ def impr_resu(args: dict[str, Any], ctx: RunContext) -> None:
     if args.get("FORMAT") == "MED":
         _impr_med(args, ctx)
         return
+    if args.get("FORMAT") == "GMSH":
+        from ressort.commands.gmsh_output import impr_gmsh
+
+        impr_gmsh(args, ctx, _orders)
+        return
     lines: list[str] = []
     for occurrence in args.get("RESU", []):
         for key in ("RESULTAT", "CHAM_GD", "MAILLAGE"):

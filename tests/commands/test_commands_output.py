@@ -5,6 +5,8 @@ from __future__ import annotations
 import shutil
 from pathlib import Path
 
+import pytest
+
 from ressort.interpreter.pipeline import run_deck
 
 DECKS = Path(__file__).resolve().parents[2] / "decks"
@@ -76,3 +78,55 @@ def test_extr_resu_keeps_its_orders_numbers_and_refuses_what_it_dropped(tmp_path
         result = run_deck(deck, {20: tmp_path / "case.mail"}, tmp_path / "case.h5")
         assert result.status == "error"
         assert [d.code for d in result.messages if d.is_error] == [code], extra
+
+
+def read_msh_views(text: str) -> dict[tuple[str, int], dict[int, list[float]]]:
+    """A small independent reader of MSH 2.2 $NodeData blocks: (name, step) → node → values."""
+    lines = text.splitlines()
+    views: dict[tuple[str, int], dict[int, list[float]]] = {}
+    k = 0
+    while k < len(lines):
+        if lines[k] == "$NodeData":
+            name = lines[k + 2].strip('"')
+            step, _, count = (int(v) for v in lines[k + 6:k + 9])
+            rows = [line.split() for line in lines[k + 9:k + 9 + count]]
+            views[(name, step)] = {int(r[0]): [float(v) for v in r[1:]] for r in rows}
+            k += 9 + count
+        k += 1
+    return views
+
+
+def test_impr_resu_gmsh_writes_the_mesh_and_one_view_per_order(tmp_path: Path) -> None:
+    """The views of deck restitution_part's BOTH (nodes N1, N2) hold its DEPL values:
+    vectors (DX, DY, DZ) for VECT_3D, and the DX alone per node for SCALAIRE."""
+    base = (DECKS / "restitution_part.comm").read_text()
+    shutil.copy(DECKS / "restitution_part.mail", tmp_path / "case.mail")
+    deck = tmp_path / "case.comm"
+    deck.write_text(base.replace("\nFIN()\n", """
+IMPR_RESU(FORMAT='GMSH', UNITE=37, RESU=_F(RESULTAT=BOTH, TYPE_CHAM='VECT_3D',
+                                           NOM_CHAM='DEPL', NOM_CMP=('DX', 'DY', 'DZ')))
+IMPR_RESU(FORMAT='GMSH', UNITE=37, RESU=_F(RESULTAT=TIP, NOM_CHAM='DEPL', NOM_CMP='DX',
+                                           INST=0.2))
+T_U1 = RECU_FONCTION(RESULTAT=BOTH, NOM_CHAM='DEPL', NOEUD='N1', NOM_CMP='DX')
+IMPR_FONCTION(FORMAT='TABLEAU', UNITE=29, COURBE=_F(FONCTION=T_U1))
+FIN()
+"""))
+    units = {20: tmp_path / "case.mail", 37: tmp_path / "out.msh", 29: tmp_path / "u1.txt"}
+    result = run_deck(deck, units, tmp_path / "case.h5")
+    assert result.status == "ok", [d for d in result.messages if d.is_error]
+    text = (tmp_path / "out.msh").read_text()
+    assert text.startswith("$MeshFormat\n2.2 0 8\n") and text.count("$Nodes") == 1
+    nodes = text.split("$Nodes\n")[1].split("\n")
+    assert nodes[0] == "2" and [float(v) for v in nodes[2].split()[1:]] == [1.0, 0.0, 0.0]
+    elements = text.split("$Elements\n")[1].split("\n")
+    assert elements[0] == "3" and elements[3].split()[1] == "1"  # S12 is a Gmsh line (1)
+    views = read_msh_views(text)
+    # the values of N1 DX printed by IMPR_FONCTION (3 orders, 0.05, 0.1234, 0.2)
+    printed = [float(line.split()[1]) for line in (tmp_path / "u1.txt").read_text()
+               .splitlines() if line.strip() and line.split()[0][0].isdigit()]
+    assert len(printed) == 3
+    for step, value in enumerate(printed, start=1):
+        vector = views[("BOTH_DEPL", step)][1]
+        assert vector[0] == pytest.approx(value, rel=1e-5) and vector[1:] == [0.0, 0.0]
+    # TIP holds N2 only; INST=0.2 is its order 3; one scalar per node
+    assert set(views[("TIP_DEPL_DX", 3)]) == {2} and len(views) == 4
