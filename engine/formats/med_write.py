@@ -16,7 +16,10 @@ here reads like one written there:
 - a result's field is named ``RESULT__FIELD`` (the result name padded with '_' to 8
   characters, then the field name), a cham_no by its own name;
 - every time step of a result has iteration = order = NUME_ORDRE and, as time, the
-  instant (INST) or else the frequency (FREQ); a cham_no has no time step (-1, -1).
+  instant (INST) or else the frequency (FREQ); a cham_no has no time step (-1, -1);
+- a field on part of the mesh (REST_GENE_PHYS on NOEUD, GROUP_NO...) is written on its
+  nodes only, with a node profile named ``PFL_`` + the field's name (the reference's
+  profile naming was not read: longtail_commands.md §2.6 leaves it open).
 """
 
 from __future__ import annotations
@@ -89,6 +92,9 @@ class NodalSeries:
     name: str
     components: tuple[str, ...]
     steps: list[TimeStep] = field(default_factory=list)
+    # a field on part of the mesh: its nodes (0-based, mesh order), each step's values
+    # holding those rows only, written with a MED node profile; None: every node
+    nodes: np.ndarray | None = None
 
 
 def med_field_name(result: str, nom_cham: str) -> str:
@@ -176,7 +182,7 @@ def _write(mc, path: Path | str, mesh: Mesh, fields: Sequence[NodalSeries],
         support.setCoords(coords)
         support.allocateCells(0)
     for series in fields:
-        _write_series(mc, path, support, series)
+        _write_series(mc, path, support, series, med_mesh)
 
 
 def _levels(mesh: Mesh) -> dict[int, list[int]]:
@@ -209,17 +215,27 @@ def _write_groups(mc, med_mesh, mesh: Mesh, where: dict[int, tuple[int, int]]) -
         med_mesh.setGroupsAtLevel(level, groups)
 
 
-def _write_series(mc, path: Path | str, support, series: NodalSeries) -> None:
+def _write_series(mc, path: Path | str, support, series: NodalSeries,
+                  med_mesh=None) -> None:
     multi = mc.MEDFileFieldMultiTS()
     med_field = mc.MEDCouplingFieldDouble(mc.ON_NODES, mc.ONE_TIME)
     med_field.setName(series.name)
     med_field.setMesh(support)
+    profile = None
+    if series.nodes is not None:
+        profile = mc.DataArrayInt([int(n) for n in series.nodes])
+        profile.setName(f"PFL_{series.name}"[:64])
     for step in series.steps:
         array = mc.DataArrayDouble(np.ascontiguousarray(step.values, dtype=np.float64))
         array.setInfoOnComponents(list(series.components))
         med_field.setArray(array)
         med_field.setTime(float(step.time), int(step.iteration), int(step.iteration))
-        multi.appendFieldNoProfileSBT(med_field)
+        if profile is None:
+            multi.appendFieldNoProfileSBT(med_field)
+        else:
+            one = mc.MEDFileField1TS()
+            one.setFieldProfile(med_field, med_mesh, 1, profile)
+            multi.pushBackTimeStep(one)
     multi.write(str(path), 0)
 
 
@@ -239,9 +255,13 @@ def dof_series(name: str, numbering: DofNumbering, n_nodes: int,
                components: Sequence[str] | None = None) -> NodalSeries:
     """A NodalSeries from per-dof values: ``steps`` are (time, iteration, values (ndof,))."""
     series = NodalSeries(name, ())
+    if numbering.part_of is not None:  # on part of the mesh: a node profile
+        series.nodes = np.asarray(sorted({n for n, _ in numbering.dofs}), dtype=np.int64)
     for time, iteration, values in steps:
         names, per_node = scatter(numbering, values, n_nodes, components)
         series.components = names
+        if series.nodes is not None:
+            per_node = per_node[series.nodes]
         series.steps.append(TimeStep(time, iteration, per_node))
     if not series.steps:
         series.components = scatter(numbering, np.zeros(len(numbering.dofs)), n_nodes,
@@ -253,7 +273,12 @@ def merge(older: NodalSeries, newer: NodalSeries) -> NodalSeries:
     """``older`` with the steps of ``newer`` added; a step of the same iteration is replaced."""
     if older.components != newer.components:
         return newer
+    if older.nodes is not None or newer.nodes is not None:
+        same = older.nodes is not None and newer.nodes is not None and \
+            np.array_equal(older.nodes, newer.nodes)
+        if not same:
+            return newer
     kept = {s.iteration: s for s in older.steps}
     kept.update({s.iteration: s for s in newer.steps})
     return NodalSeries(newer.name, newer.components,
-                       [kept[i] for i in sorted(kept)])
+                       [kept[i] for i in sorted(kept)], newer.nodes)

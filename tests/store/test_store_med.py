@@ -311,3 +311,35 @@ def test_deck_writes_the_modes_to_unit_80(tmp_path: Path) -> None:
     assert values[1] == pytest.approx(np.array([[1, 0, 0], [-1 / GOLDEN, 0, 0]]), abs=1e-9)
     back = mc.MEDFileUMesh(str(out))
     assert back.getName() == "MESH" and set(back.getGroupsNames()) == {"MASSES", "TIP"}
+
+
+def test_a_result_on_part_of_the_mesh_is_written_with_a_node_profile(tmp_path: Path) -> None:
+    """Deck restitution_part's TIP holds node N2 only: its MED field lists N2 alone (a
+    profile), with the values RECU_FONCTION reads from the same result."""
+    base = (DECKS / "restitution_part.comm").read_text()
+    shutil.copy(DECKS / "restitution_part.mail", tmp_path / "case.mail")
+    deck = tmp_path / "case.comm"
+    deck.write_text(base.replace("\nFIN()\n", """
+IMPR_RESU(FORMAT='MED', UNITE=80, RESU=(_F(RESULTAT=TIP, NOM_CHAM='DEPL'),
+                                        _F(RESULTAT=BOTH, NOM_CHAM='DEPL')))
+T_U2 = RECU_FONCTION(RESULTAT=TIP, NOM_CHAM='DEPL', NOEUD='N2', NOM_CMP='DX')
+IMPR_FONCTION(FORMAT='TABLEAU', UNITE=29, COURBE=_F(FONCTION=T_U2))
+FIN()
+"""))
+    units = {20: tmp_path / "case.mail", 80: tmp_path / "out.med", 29: tmp_path / "u2.txt"}
+    result = run_deck(deck, units, tmp_path / "case.h5")
+    assert result.status == "ok", [d for d in result.messages if d.is_error]
+    med_mesh = mc.MEDFileUMesh.New(str(tmp_path / "out.med"))
+    printed = [float(line.split()[1]) for line in (tmp_path / "u2.txt").read_text()
+               .splitlines() if line.strip() and line.split()[0][0].isdigit()]
+    tip = mc.MEDFileFieldMultiTS.New(str(tmp_path / "out.med"), "TIP_____DEPL")
+    assert [s[0] for s in tip.getTimeSteps()] == [1, 2, 3]
+    for step, expected in enumerate(printed):
+        values, profile = tip[step].getFieldWithProfile(mc.ON_NODES, 0, med_mesh)
+        assert profile.toNumPyArray().tolist() == [1]  # N2, 0-based
+        dx = values.toNumPyArray().reshape(1, -1)[0, 0]
+        assert dx == pytest.approx(expected, rel=1e-5)
+    both = mc.MEDFileFieldMultiTS.New(str(tmp_path / "out.med"), "BOTH____DEPL")
+    values, profile = both[2].getFieldWithProfile(mc.ON_NODES, 0, med_mesh)
+    assert profile.toNumPyArray().tolist() == [0, 1]
+    assert values.toNumPyArray()[1, 0] == pytest.approx(printed[2], rel=1e-5)
