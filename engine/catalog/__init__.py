@@ -22,6 +22,7 @@ from ressort.catalog import (
     calculus,
     dynamics,
     energies,
+    extraction,
     fields,
     functions,
     material,
@@ -44,7 +45,7 @@ from ressort.catalog.values import Output
 
 FAMILIES = (session, mesh, material, model, assembly, modal, fields, projection, functions,
             dynamics, restitution, results, testing, output, calculus, postpro, energies,
-            tables)
+            extraction, tables)
 
 
 def _build() -> tuple[dict[str, Command], dict[str, str]]:

@@ -39,7 +39,7 @@ EXPECTED_COMPARISONS = {
     "periodic_bounce": 20,
     "history_functions": 59,
     "steady_sliding": 14,
-    "restitution_part": 45,
+    "restitution_part": 55,
 }
 
 
