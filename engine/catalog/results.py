@@ -1,9 +1,11 @@
-"""Results as a whole: EXTR_RESU (keep some orders and fields of a result).
+"""Results as a whole: EXTR_RESU (keep some orders and fields of a result), LIRE_RESU.
 
 Facts from the reference code's 2013 catalog (extr_resu): RESULTAT, the factor
 ARCHIVAGE (one occurrence; one way of choosing the orders; CHAM_EXCLU or NOM_CHAM),
 RESTREINT (restrict to part of the mesh), reuse allowed. Ressort extracts from the
-transients it restores (dyna_trans); the rest is valid and refused.
+transients it restores (dyna_trans); the rest is valid and refused. LIRE_RESU (2013
+catalog lire_resu, longtail_commands.md §9): Ressort reads modes (TYPE_RESU='MODE_MECA')
+from a MED file; the other formats and result types are valid and refused.
 """
 
 from __future__ import annotations
@@ -20,6 +22,7 @@ from ressort.catalog.schema import (
     AnyOf,
     Block,
     ByType,
+    ByValue,
     Command,
     Factor,
     Present,
@@ -65,4 +68,44 @@ EXTR_RESU = Command(
     doc="A result holding only some of the orders (with their own order numbers) and "
         "fields of another.")
 
-COMMANDS = (EXTR_RESU,)
+_READ_TYPES = ("EVOL_THER", "EVOL_ELAS", "EVOL_NOLI", "MODE_MECA", "MODE_MECA_C",
+               "DYNA_TRANS", "DYNA_HARMO", "EVOL_CHAR", "EVOL_VARC", "MODE_EMPI")
+_READ_FORMATS = ("IDEAS", "IDEAS_DS58", "ENSIGHT", "MED")
+
+LIRE_RESU = Command(
+    "LIRE_RESU",
+    Simple("TYPE_RESU", TEXT, mandatory=True, into=_READ_TYPES,
+           unsupported={t: "Ressort reads modes (TYPE_RESU='MODE_MECA') only"
+                        for t in _READ_TYPES if t != "MODE_MECA"}),
+    Simple("FORMAT", TEXT, mandatory=True, into=_READ_FORMATS,
+           unsupported={f: "Ressort reads MED files only" for f in _READ_FORMATS
+                        if f != "MED"}),
+    Simple("INFO", INT, default=1, into=(1, 2)),
+    Simple("TITRE", TEXT, max=MANY),
+    Simple("UNITE", INT, default=81, doc="the unit of the MED file"),
+    Simple("MAILLAGE", "maillage", doc="the mesh the field lies on"),
+    Simple("MODELE", "modele"),
+    Simple("MATR_RIGI", ("matr_asse_depl_r",), doc="stiffness: gives the numbering"),
+    Simple("MATR_MASS", ("matr_asse_depl_r",), doc="mass"),
+    Factor("FORMAT_MED",
+           Simple("NOM_CHAM", TEXT, mandatory=True, into=("DEPL",),
+                  doc="the field of the result"),
+           Simple("NOM_CHAM_MED", TEXT, mandatory=True, doc="its name in the MED file"),
+           Simple("NOM_CMP", TEXT, max=MANY, unsupported="renaming components is not "
+                                                        "supported"),
+           Simple("NOM_CMP_MED", TEXT, max=MANY, unsupported="renaming components is not "
+                                                            "supported"),
+           max=MANY, doc="which MED field gives which field"),
+    Simple("PROL_ZERO", TEXT, default="NON", into=("OUI", "NON")),
+    Simple("TOUT_ORDRE", TEXT, into=("OUI",), doc="every step of the file (default)"),
+    Simple("NUME_ORDRE", INT, max=MANY, doc="these step numbers"),
+    Simple("INST", REAL, max=MANY, unsupported="Ressort selects modes by NUME_ORDRE"),
+    Simple("LIST_INST", "listr8", unsupported="Ressort selects modes by NUME_ORDRE"),
+    Simple("FREQ", REAL, max=MANY, unsupported="Ressort selects modes by NUME_ORDRE"),
+    Simple("LIST_FREQ", "listr8", unsupported="Ressort selects modes by NUME_ORDRE"),
+    *criterion(),
+    result=ByValue("TYPE_RESU", {t: t.lower() for t in _READ_TYPES}),
+    rules=(EXCLUS("TOUT_ORDRE", "NUME_ORDRE", "INST", "LIST_INST", "FREQ", "LIST_FREQ"),),
+    doc="Modes read back from a MED file (as IMPR_RESU FORMAT='MED' writes them).")
+
+COMMANDS = (EXTR_RESU, LIRE_RESU)

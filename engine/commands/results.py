@@ -1,4 +1,4 @@
-"""EXTR_RESU: a result holding some orders and fields of another (longtail_commands.md §3).
+"""EXTR_RESU (some orders and fields of a result, longtail_commands.md §3) and LIRE_RESU.
 
 Orders kept (a mark per stored rank, trap T7):
 - no ARCHIVAGE: every order;
@@ -13,6 +13,14 @@ Orders kept (a mark per stored rank, trap T7):
 Fields kept: all, those of NOM_CHAM (each must be stored), or all but CHAM_EXCLU.
 The orders keep their original numbers and instants; the fields are copied unchanged,
 with their numbering (a result on part of the mesh stays on that part).
+
+LIRE_RESU FORMAT='MED', TYPE_RESU='MODE_MECA' (§9): the MED nodal field NOM_CHAM_MED
+of the unit's file, one mode per time step (all, or the step numbers NUME_ORDRE), its
+frequency the step's time value, as IMPR_RESU writes them. The shapes are numbered by
+MATR_RIGI's numbering; dofs the file does not give are 0. The reference leaves the
+other modal parameters undefined (§9, UNSURE); Ressort gives MASS_GENE = φᵀMφ and
+RIGI_GENE = φᵀKφ from MATR_MASS / MATR_RIGI, so that a basis read back projects as the
+one written.
 """
 
 from __future__ import annotations
@@ -21,10 +29,11 @@ from typing import Any
 
 import numpy as np
 
-from ressort.base.concepts import PhysicalTransient
+from ressort.base.concepts import ModalBasis, PhysicalTransient
 from ressort.commands import implements
 from ressort.commands.context import RunContext
 from ressort.commands.selection import as_names, as_tuple
+from ressort.formats.med_read import MedReadError, read_nodal_steps
 from ressort.store.views import read_back
 
 CMD = "EXTR_RESU"
@@ -110,3 +119,54 @@ def _kept_fields(result: PhysicalTransient, archive: dict[str, Any],
         return [name for name in stored if name in wanted]
     dropped = set(as_names(archive.get("CHAM_EXCLU")))
     return [name for name in stored if name not in dropped]
+
+
+@implements("LIRE_RESU")
+def lire_resu(args: dict[str, Any], ctx: RunContext) -> ModalBasis:
+    command = "LIRE_RESU"
+    stiffness, mass = args.get("MATR_RIGI"), args.get("MATR_MASS")
+    if stiffness is None:
+        ctx.error("E-LIRE-RESU", "MATR_RIGI is needed: its numbering numbers the modes",
+                  path=command)
+    numbering = stiffness.numbering
+    mesh = args.get("MAILLAGE") or numbering.model.mesh
+    if mesh is not numbering.model.mesh:
+        ctx.error("E-MESH-MISMATCH", "MAILLAGE is not the mesh of MATR_RIGI's numbering",
+                  path=f"{command} / MAILLAGE")
+    occurrences = args.get("FORMAT_MED") or []
+    if len(occurrences) != 1:
+        ctx.error("E-LIRE-RESU", "give one FORMAT_MED occurrence (NOM_CHAM='DEPL' and its "
+                  "NOM_CHAM_MED)", path=f"{command} / FORMAT_MED")
+    unit = int(args.get("UNITE", 81))
+    path = ctx.unit_path(unit, "MED file")
+    med_name = str(occurrences[0]["NOM_CHAM_MED"])
+    try:
+        steps = read_nodal_steps(path, med_name, len(mesh.node_names))
+    except MedReadError as exc:
+        ctx.error("E-LIRE-RESU", f"cannot read field '{med_name}': {exc}",
+                  path=f"{command} / FORMAT_MED")
+    if args.get("NUME_ORDRE") is not None:
+        wanted = [int(v) for v in as_tuple(args["NUME_ORDRE"])]
+        present = {iteration for iteration, *_ in steps}
+        missing = [n for n in wanted if n not in present]
+        if missing:
+            ctx.error("E-LIRE-RESU", f"the file has no step {missing[0]} of '{med_name}'",
+                      hint=f"its steps: {sorted(present)}", path=f"{command} / NUME_ORDRE")
+        steps = [s for s in steps if s[0] in set(wanted)]
+    if not steps:
+        ctx.error("E-LIRE-RESU", f"field '{med_name}' has no time step", path=command)
+    shapes = np.zeros((len(numbering.dofs), len(steps)))
+    for j, (_, _, components, values) in enumerate(steps):
+        column = {c: k for k, c in enumerate(components)}
+        for row, (node, component) in enumerate(numbering.dofs):
+            if component in column:
+                shapes[row, j] = values[node, column[component]]
+    frequencies = np.asarray([time for _, time, _, _ in steps], dtype=np.float64)
+    stiffness_gene = np.einsum("ij,ij->j", shapes, stiffness.sparse @ shapes)
+    mass_gene = (np.einsum("ij,ij->j", shapes, mass.sparse @ shapes) if mass is not None
+                 else np.full(len(steps), np.nan))
+    return ModalBasis(numbering=numbering, frequencies=frequencies,
+                      omega2=(2.0 * np.pi * frequencies) ** 2, shapes=shapes,
+                      mass_gene=mass_gene, stiffness_gene=stiffness_gene,
+                      stiffness=stiffness, mass=mass,
+                      extra={"NUME_MODE": np.asarray([s[0] for s in steps], dtype=np.int64)})

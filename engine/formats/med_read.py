@@ -128,3 +128,42 @@ def _groups(med, families: list[int | None], negative: bool) -> dict[str, list[i
         full[short] = name
         out[short] = members
     return out
+
+
+def read_nodal_steps(path: Path, field_name: str, n_nodes: int
+                     ) -> list[tuple[int, float, tuple[str, ...], np.ndarray]]:
+    """The time steps of the nodal field ``field_name`` of a MED file, in file order:
+    (iteration, time, component names, values (n_nodes, n_components)); nodes outside
+    a partial profile are 0. MedReadError when the file or the field is not there, or
+    its mesh does not have ``n_nodes`` nodes."""
+    import h5py
+
+    if not Path(path).is_file() or not h5py.is_hdf5(path):
+        raise MedReadError(f"{Path(path).name} is not a MED file")
+    import medcoupling as mc
+
+    try:
+        names = list(mc.GetAllFieldNames(str(path)))
+        if field_name not in names:
+            raise MedReadError(f"{Path(path).name} has no field '{field_name}' (it has: "
+                               f"{', '.join(names) or 'none'})")
+        mesh = mc.MEDFileUMesh.New(str(path))
+        if mesh.getNumberOfNodes() != n_nodes:
+            raise MedReadError(f"the mesh of {Path(path).name} has {mesh.getNumberOfNodes()} "
+                               f"nodes, MAILLAGE {n_nodes}")
+        steps = []
+        for one in mc.MEDFileFieldMultiTS.New(str(path), field_name):
+            iteration, _, time = one.getTime()
+            values, profile = one.getFieldWithProfile(mc.ON_NODES, 0, mesh)
+            components = tuple(str(c).strip() for c in values.getInfoOnComponents())
+            data = values.toNumPyArray().reshape(-1, len(components))
+            nodes = profile.toNumPyArray() if profile is not None else np.zeros(0)
+            full = np.zeros((n_nodes, len(components)))
+            if len(nodes) == 0 and len(data) == n_nodes:
+                full[:] = data
+            else:
+                full[np.asarray(nodes, dtype=np.int64)] = data
+            steps.append((int(iteration), float(time), components, full))
+    except mc.InterpKernelException as exc:
+        raise MedReadError(f"{Path(path).name}: {str(exc).strip()}") from exc
+    return steps

@@ -343,3 +343,40 @@ FIN()
     values, profile = both[2].getFieldWithProfile(mc.ON_NODES, 0, med_mesh)
     assert profile.toNumPyArray().tolist() == [0, 1]
     assert values.toNumPyArray()[1, 0] == pytest.approx(printed[2], rel=1e-5)
+
+
+def test_lire_resu_reads_back_the_modes_imprs_resu_wrote(tmp_path: Path) -> None:
+    """Modes of deck chain_2dof written to MED and read back with LIRE_RESU: the same
+    frequencies (step times), the same shapes and generalized masses (closed forms)."""
+    base = (DECKS / "chain_2dof.comm").read_text()
+    shutil.copy(DECKS / "chain_2dof.mail", tmp_path / "case.mail")
+    deck = tmp_path / "case.comm"
+    deck.write_text(base.replace("\nFIN()", """
+IMPR_RESU(FORMAT='MED', UNITE=81, RESU=_F(MAILLAGE=MESH, RESULTAT=MODES, NOM_CHAM='DEPL'))
+BACK = LIRE_RESU(FORMAT='MED', UNITE=81, TYPE_RESU='MODE_MECA', MAILLAGE=MESH,
+                 MATR_RIGI=K, MATR_MASS=M, TOUT_ORDRE='OUI',
+                 FORMAT_MED=_F(NOM_CHAM='DEPL', NOM_CHAM_MED='MODES___DEPL'))
+SECOND = LIRE_RESU(FORMAT='MED', UNITE=81, TYPE_RESU='MODE_MECA', MATR_RIGI=K,
+                   NUME_ORDRE=2, FORMAT_MED=_F(NOM_CHAM='DEPL', NOM_CHAM_MED='MODES___DEPL'))
+TEST_RESU(RESU=(
+    _F(RESULTAT=BACK, NUME_ORDRE=2, PARA='FREQ', VALE_CALC=8.1434375812063,
+       REFERENCE='ANALYTIQUE', VALE_REFE=f2, PRECISION=1.E-9),
+    _F(RESULTAT=BACK, NUME_ORDRE=1, NOM_CHAM='DEPL', NOEUD='N1', NOM_CMP='DX',
+       VALE_CALC=0.61803398875, REFERENCE='ANALYTIQUE', VALE_REFE=1. / golden,
+       PRECISION=1.E-9),
+    _F(RESULTAT=BACK, NUME_ORDRE=1, PARA='MASS_GENE', VALE_CALC=1.38196601125,
+       REFERENCE='ANALYTIQUE', VALE_REFE=m * (1. + 1. / golden**2), PRECISION=1.E-9),
+    _F(RESULTAT=SECOND, NUME_ORDRE=1, NOM_CHAM='DEPL', NOEUD='N2', NOM_CMP='DX',
+       VALE_CALC=-0.61803398875, REFERENCE='ANALYTIQUE', VALE_REFE=-1. / golden,
+       PRECISION=1.E-9),
+))
+BAD = LIRE_RESU(FORMAT='MED', UNITE=81, TYPE_RESU='MODE_MECA', MATR_RIGI=K,
+                FORMAT_MED=_F(NOM_CHAM='DEPL', NOM_CHAM_MED='MODES___VITE'))
+FIN()"""))
+    units = {20: tmp_path / "case.mail", 81: tmp_path / "modes.med"}
+    result = run_deck(deck, units, tmp_path / "case.h5")
+    read_back_tests = [t for t in result.tests if "BACK" in str(t.extracted)
+                       or "SECOND" in str(t.extracted)]
+    assert len(read_back_tests) == 8 and all(t.ok for t in read_back_tests)
+    errors = [d for d in result.messages if d.is_error]
+    assert [d.code for d in errors] == ["E-LIRE-RESU"] and "MODES___DEPL" in errors[0].message
