@@ -37,6 +37,7 @@ from ressort.catalog import (
     session,
     tables,
     testing,
+    transfer,
 )
 from ressort.catalog import bind as _bind
 from ressort.catalog import static as _static
@@ -45,7 +46,7 @@ from ressort.catalog.values import Output
 
 FAMILIES = (session, mesh, material, model, assembly, modal, fields, projection, functions,
             dynamics, restitution, results, testing, output, calculus, postpro, energies,
-            extraction, tables)
+            extraction, transfer, tables)
 
 
 def _build() -> tuple[dict[str, Command], dict[str, str]]:
