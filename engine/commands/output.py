@@ -253,7 +253,10 @@ def listing(concept: Concept) -> list[str]:
     if isinstance(concept, (PhysicalTransient, GeneralizedTransient)):
         instants = np.asarray(concept.instants)
         span = f"{instants[0]:.6g} … {instants[-1]:.6g} s" if len(instants) else "empty"
-        return [head, f"  {len(instants)} instants, {span}"]
+        lines = [head, f"  {len(instants)} instants, {span}"]
+        if isinstance(concept, PhysicalTransient):
+            lines += _field_values(concept)
+        return lines
     if isinstance(concept, NodalField):
         return [head, *(f"  dof {i:>6} {v:22.14E}" for i, v in enumerate(concept.values))]
     if isinstance(concept, RealList):
@@ -263,6 +266,26 @@ def listing(concept: Concept) -> list[str]:
         return [head, f"  {len(concept.values)} values",
                 *(f"  {k:>6} {int(v):>12}" for k, v in enumerate(concept.values, start=1))]
     return [head]
+
+
+def _field_values(concept: PhysicalTransient) -> list[str]:
+    """Per order and field, one line per node with the values it holds (its own
+    components only: a result on part of the mesh prints its nodes alone)."""
+    names = concept.numbering.model.mesh.node_names
+    per_node: dict[int, list[tuple[str, int]]] = {}
+    for k, (node, component) in enumerate(concept.numbering.dofs):
+        per_node.setdefault(node, []).append((component, k))
+    lines = []
+    orders = concept.order_numbers
+    for row, (order, instant) in enumerate(zip(orders.tolist(),
+                                               np.asarray(concept.instants).tolist(),
+                                               strict=True)):
+        for field_name, values in concept.fields.items():
+            lines.append(f"  NUME_ORDRE {order:>6}  INST {instant:22.14E}  {field_name}")
+            for node in sorted(per_node):
+                cells = " ".join(f"{c}={values[row, k]:.14E}" for c, k in per_node[node])
+                lines.append(f"    {names[node]:<8} {cells}")
+    return lines
 
 
 def write_unit(unit: int | None, lines: list[str], ctx: RunContext) -> None:

@@ -130,3 +130,29 @@ FIN()
         assert vector[0] == pytest.approx(value, rel=1e-5) and vector[1:] == [0.0, 0.0]
     # TIP holds N2 only; INST=0.2 is its order 3; one scalar per node
     assert set(views[("TIP_DEPL_DX", 3)]) == {2} and len(views) == 4
+
+
+def test_impr_resu_resultat_prints_the_nodes_a_result_on_part_of_the_mesh_holds(
+        tmp_path: Path) -> None:
+    base = (DECKS / "restitution_part.comm").read_text()
+    shutil.copy(DECKS / "restitution_part.mail", tmp_path / "case.mail")
+    deck = tmp_path / "case.comm"
+    deck.write_text(base.replace("\nFIN()\n", """
+IMPR_RESU(FORMAT='RESULTAT', UNITE=8, RESU=_F(RESULTAT=TIP))
+V2 = RECU_FONCTION(RESULTAT=TIP, NOM_CHAM='VITE', NOEUD='N2', NOM_CMP='DX')
+IMPR_FONCTION(FORMAT='TABLEAU', UNITE=29, COURBE=_F(FONCTION=V2))
+FIN()
+"""))
+    units = {20: tmp_path / "case.mail", 8: tmp_path / "case.resu", 29: tmp_path / "v2.txt"}
+    result = run_deck(deck, units, tmp_path / "case.h5")
+    assert result.status == "ok", [d for d in result.messages if d.is_error]
+    lines = (tmp_path / "case.resu").read_text().splitlines()
+    node_lines = [line.split() for line in lines if line.startswith("    ")]
+    assert {fields[0] for fields in node_lines} == {"N2"}  # N1 is not part of TIP
+    assert len(node_lines) == 3 * 2  # 3 orders, DEPL and VITE
+    printed = [float(line.split()[1]) for line in (tmp_path / "v2.txt").read_text()
+               .splitlines() if line.strip() and line.split()[0][0].isdigit()]
+    vite = [float(fields[1].split("=")[1]) for fields, line in
+            zip(node_lines, [x for x in lines if x.startswith("    ")], strict=True)
+            if "VITE" in lines[lines.index(line) - 1]]
+    assert vite == pytest.approx(printed, rel=1e-5)
