@@ -110,10 +110,10 @@ def test_old_test_resu_keeps_its_single_comparison_and_verdict(old_run):
 
 def test_old_precision_pair_selects_the_instant(old_run):
     *_, gene = old_run.tests
-    # archived every 0.01 s: 0.0502 is instant 0.05 (step 500, the transient's order
-    # number) within the relative 1e-2 of the second PRECISION value; the modern default
-    # 1e-6 would match nothing
-    assert gene.extracted["NUME_ORDRE"] == 500 and gene.extracted["INST"] == 0.0502
+    # archived every 0.01 s: 0.0502 is instant 0.05 (the 6th archived instant, the
+    # NUME_ORDRE TEST_RESU GENE counts in) within the relative 1e-2 of the second
+    # PRECISION value; the modern default 1e-6 would match nothing
+    assert gene.extracted["NUME_ORDRE"] == 6 and gene.extracted["INST"] == 0.0502
     assert gene.ok and gene.tolerance == 1e-2
     assert gene.value == pytest.approx(displacement(0.05), rel=1e-2)
 
