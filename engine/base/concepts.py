@@ -702,6 +702,19 @@ class GeneralizedTransient(Concept):
 
 
 @record
+class ElnoField:
+    """A field by cell and cell node (ELNO) at each order of a result (CALC_CHAMP).
+
+    ``values[k, i, j, c]``: order k, cell ``cells[i]``, j-th node of its connectivity,
+    component ``components[c]``.
+    """
+
+    cells: np.ndarray
+    components: tuple[str, ...]
+    values: np.ndarray
+
+
+@record
 class PhysicalTransient(Concept):
     """REST_GENE_PHYS result (dyna_trans): physical fields at the restored instants."""
 
@@ -717,6 +730,7 @@ class PhysicalTransient(Concept):
     first_order: int = 1
     # order numbers kept by EXTR_RESU (not renumbered); None: consecutive from first_order
     orders: np.ndarray | None = None
+    elno: dict[str, ElnoField] = field(default_factory=dict)  # CALC_CHAMP: SIPM_ELNO...
 
     def field(self, nom_cham: str) -> np.ndarray:
         return self.fields[nom_cham]
@@ -733,6 +747,10 @@ class PhysicalTransient(Concept):
                                 **{name: values for name, values in self.fields.items()}})
         if self.outside:
             stored.arrays["INST_OUTSIDE"] = np.asarray(self.outside, dtype=np.float64)
+        for name, cell_field in self.elno.items():
+            stored.arrays[name] = {"values": cell_field.values,
+                                   "cells": np.asarray(cell_field.cells, dtype=np.int64),
+                                   "components": list(cell_field.components)}
         if self.numbering.part_of is not None:  # its own profile: say which dofs it holds
             stored.arrays["dof_node"] = np.asarray([n for n, _ in self.numbering.dofs],
                                                    dtype=np.int64)

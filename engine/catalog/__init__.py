@@ -35,6 +35,7 @@ from ressort.catalog import (
     restitution,
     results,
     session,
+    stresses,
     tables,
     testing,
     transfer,
@@ -46,7 +47,7 @@ from ressort.catalog.values import Output
 
 FAMILIES = (session, mesh, material, model, assembly, modal, fields, projection, functions,
             dynamics, restitution, results, testing, output, calculus, postpro, energies,
-            extraction, transfer, tables)
+            extraction, transfer, stresses, tables)
 
 
 def _build() -> tuple[dict[str, Command], dict[str, str]]:

@@ -395,6 +395,10 @@ def extract_transient(result: Any, occurrence: dict[str, Any], ctx: RunContext, 
         return Extracted(_plain(np.asarray(parameters[parameter])[index]), where)
     field_name = _field_name(occurrence, ctx, path)
     where["NOM_CHAM"] = field_name
+    cell_fields = getattr(result, "elno", None) or {}
+    if field_name in cell_fields:
+        return Extracted(_cell_node_value(cell_fields[field_name], index, result, occurrence,
+                                          ctx, path, where), where)
     try:
         values = np.asarray(result.field(field_name))
     except (KeyError, ValueError, LookupError):
@@ -406,6 +410,37 @@ def extract_transient(result: Any, occurrence: dict[str, Any], ctx: RunContext, 
                   path=f"{path} / NOM_CHAM")
     return Extracted(_dof_value(values[index], result.numbering, occurrence, ctx, path, where),
                      where)
+
+
+def _cell_node_value(cell_field: Any, row: int, result: Any, occurrence: dict[str, Any],
+                     ctx: RunContext, path: str, where: dict[str, Any]) -> float:
+    """An ELNO value: component NOM_CMP at node NOEUD of cell MAILLE (longtail §13.3)."""
+    mesh = result.numbering.model.mesh
+    cells = as_tuple(occurrence.get("MAILLE"))
+    if len(cells) != 1:
+        ctx.error("E-TEST-CMP", "an ELNO field is tested at one cell (MAILLE) and one of its "
+                  "nodes (NOEUD)", path=f"{path} / MAILLE")
+    cell_name = str(cells[0])
+    if cell_name not in mesh.cell_names:
+        ctx.error("E-TEST-CMP", f"cell '{cell_name}' does not exist",
+                  hint=did_you_mean(cell_name, list(mesh.cell_names)) or None,
+                  path=f"{path} / MAILLE")
+    cell = mesh.cell_index(cell_name)
+    node = _single_node(occurrence, mesh, ctx, path)
+    component = str(occurrence.get("NOM_CMP", ""))
+    where.update({"MAILLE": cell_name, "NOEUD": mesh.node_names[node], "NOM_CMP": component})
+    positions = np.flatnonzero(np.asarray(cell_field.cells) == cell)
+    connectivity = list(mesh.cell_nodes[cell])
+    if positions.size == 0 or node not in connectivity:
+        ctx.error("E-TEST-CMP", f"the field has no value at node {mesh.node_names[node]} of "
+                  f"cell {cell_name}", path=f"{path} / NOEUD")
+    if component not in cell_field.components:
+        ctx.error("E-TEST-CMP", f"the field has no component {component}",
+                  hint=f"components: {', '.join(cell_field.components)}",
+                  path=f"{path} / NOM_CMP")
+    values = np.asarray(cell_field.values)
+    return float(values[row, int(positions[0]), connectivity.index(node),
+                        cell_field.components.index(component)])
 
 
 def _select_instant(instants: np.ndarray, occurrence: dict[str, Any], ctx: RunContext,

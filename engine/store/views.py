@@ -61,7 +61,10 @@ def _stored_view(concept: Concept, store: ResultsStore) -> Any:
             shapes=np.ascontiguousarray(np.asarray(stored.array("DEPL")).T))
     if isinstance(concept, PhysicalTransient):
         fields = {name: stored.array(name) for name in concept.fields}
-        return dataclasses.replace(concept, instants=stored.array("INST"), fields=fields)
+        elno = {name: dataclasses.replace(cells, values=stored.array(f"{name}/values"))
+                for name, cells in concept.elno.items()}
+        return dataclasses.replace(concept, instants=stored.array("INST"), fields=fields,
+                                   elno=elno)
     if isinstance(concept, (NodalField, GeneralizedVector)):
         return dataclasses.replace(concept, values=stored.array("values"))
     return concept  # streamed transients already read through the store
