@@ -74,3 +74,20 @@ def test_without_acceleration_the_inertia_is_left_out_with_a_warning() -> None:
                       "CONTRAINTE": ("SIPM_ELNO",)}, ctx)
     np.testing.assert_allclose(out.elno["SIPM_ELNO"].values[1], 0.0, atol=1e-6)
     assert any(d.code == "W-CALC-CHAMP-ACCE" for d in ctx.messages)
+
+
+def test_the_elno_field_goes_to_the_results_store_and_back() -> None:
+    from support.context import memory_store
+
+    from ressort.store.views import read_back
+
+    ctx, model, materials, cara, result, _, _ = beam_result()
+    out = calc_champ({"RESULTAT": result, "CHAM_MATER": materials, "CARA_ELEM": cara,
+                      "CONTRAINTE": ("SIPM_ELNO",)}, ctx)
+    out.name = "STRESS"
+    store = memory_store()
+    store.put("STRESS", out, command="CALC_CHAMP")
+    stored = store.get("STRESS")
+    assert list(stored.array("SIPM_ELNO/cells")) == [0]
+    view = read_back(out, store)
+    np.testing.assert_array_equal(view.elno["SIPM_ELNO"].values, out.elno["SIPM_ELNO"].values)
