@@ -156,3 +156,24 @@ FIN()
             zip(node_lines, [x for x in lines if x.startswith("    ")], strict=True)
             if "VITE" in lines[lines.index(line) - 1]]
     assert vite == pytest.approx(printed, rel=1e-5)
+
+
+@pytest.mark.parametrize("extra, code", [
+    ("X = POST_ELEM(MODELE=MODEL, CARA_ELEM=CARA, RESULTAT=TIP, ENER_CIN=_F(TOUT='OUI'))",
+     "E-POST-ELEM-PART"),
+    ("X = RECU_TABLE(CO=MODES, NOM_PARA='AMOR_REDUIT')", "E-RECU-TABLE-PARA"),
+    ("X = POST_RELEVE_T(ACTION=_F(OPERATION='EXTRACTION', INTITULE='T', RESULTAT=TIP, "
+     "NOM_CHAM='ACCE', TOUT='OUI', NOM_CMP='DX'))", "E-RELEVE-FIELD"),
+    ("X = CREA_CHAMP(OPERATION='EXTR', TYPE_CHAM='NOEU_DEPL_R', RESULTAT=TIP, "
+     "NOM_CHAM='DEPL', INST=0.125)", "E-CHAMP-EXTR"),
+    ("X = CREA_CHAMP(OPERATION='ASSE', TYPE_CHAM='NOEU_DEPL_R', MAILLAGE=MESH, NUME_DDL=NUM, "
+     "ASSE=_F(NOEUD='N1', CHAM_GD=CH))", "E-CHAMP-ASSE"),
+])
+def test_the_new_readers_refuse_what_they_cannot_answer(tmp_path: Path, extra: str,
+                                                        code: str) -> None:
+    base = (DECKS / "restitution_part.comm").read_text()
+    shutil.copy(DECKS / "restitution_part.mail", tmp_path / "case.mail")
+    deck = tmp_path / "case.comm"
+    deck.write_text(base.replace("\nFIN()\n", f"\n{extra}\nFIN()\n"))
+    result = run_deck(deck, {20: tmp_path / "case.mail"}, tmp_path / "case.h5")
+    assert [d.code for d in result.messages if d.is_error] == [code]
