@@ -37,6 +37,7 @@ from ressort.commands.selection import (
     as_names,
     has_any,
     keyword_path,
+    select_nodes,
 )
 from ressort.formats import grace
 from ressort.formats import med_write as med
@@ -346,14 +347,40 @@ def _collect(occurrence: dict[str, Any], content: dict, ctx: RunContext, path: s
                  "field to write in MED; skipped", path=path,
                  hint="MED output takes mode_meca, dyna_trans and cham_no")
         return
-    if has_any(occurrence, _SUBSET):
-        ctx.warn("W-IMPR-MED-SUBSET", "the fields are written on the whole mesh (node and "
-                 "cell restrictions are not applied in MED)", path=path)
     mesh = concept.numbering.model.mesh
+    chosen = _printed_nodes(mesh, occurrence, ctx, path)
     fields = _entry(content, mesh)
     for series in _series(concept, occurrence, len(mesh.node_names), ctx, path):
+        if chosen is not None:
+            series = _restricted(series, chosen, len(mesh.node_names))
+            if series is None:
+                ctx.warn("W-IMPR-MED-SUBSET", "the selected nodes carry none of the field's "
+                         "values: nothing is written for it", path=path)
+                continue
         fields[series.name] = (med.merge(fields[series.name], series)
                                if series.name in fields else series)
+
+
+def _printed_nodes(mesh: Any, occurrence: dict[str, Any], ctx: RunContext,
+                   path: str) -> np.ndarray | None:
+    """The nodes NOEUD / GROUP_NO / MAILLE / GROUP_MA (minus SANS_*) select; None: all."""
+    if not has_any(occurrence, _SUBSET):
+        return None
+    positive = has_any(occurrence, ("NOEUD", "GROUP_NO", "MAILLE", "GROUP_MA"))
+    selection = occurrence if positive else {**occurrence, "TOUT": "OUI"}
+    return np.asarray(select_nodes(mesh, selection, ctx, path).nodes, dtype=np.int64)
+
+
+def _restricted(series: med.NodalSeries, chosen: np.ndarray, n_nodes: int
+                ) -> med.NodalSeries | None:
+    """``series`` on the nodes of ``chosen`` it has (a node profile), None if none."""
+    present = series.nodes if series.nodes is not None else np.arange(n_nodes)
+    keep = np.flatnonzero(np.isin(present, chosen))
+    if keep.size == 0:
+        return None
+    steps = [med.TimeStep(step.time, step.iteration, step.values[keep])
+             for step in series.steps]
+    return med.NodalSeries(series.name, series.components, steps, present[keep])
 
 
 def _entry(content: dict, mesh: Any) -> dict:

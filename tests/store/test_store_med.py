@@ -287,9 +287,22 @@ def test_warnings_no_unit_no_nodal_field_subset(tmp_path: Path) -> None:
     out = tmp_path / "w.rmed"
     ctx = run_impr({"RESU": [{"RESULTAT": gene}, {"RESULTAT": modes, "GROUP_NO": ("TIP",)}]},
                    {80: out})
-    assert [d.code for d in ctx.messages] == ["W-IMPR-MED-TYPE", "W-IMPR-MED-SUBSET",
-                                              "I-IMPR-MED"]
+    assert [d.code for d in ctx.messages] == ["W-IMPR-MED-TYPE", "I-IMPR-MED"]
     assert mc.MEDFileFields(str(out)).getFieldsNames() == ("MODES___DEPL",)
+    # GROUP_NO='TIP' (node N2) prints the modes on N2 alone: a node profile
+    med_mesh = mc.MEDFileUMesh.New(str(out))
+    series = mc.MEDFileFieldMultiTS.New(str(out), "MODES___DEPL")
+    values, profile = series[1].getFieldWithProfile(mc.ON_NODES, 0, med_mesh)
+    assert profile.toNumPyArray().tolist() == [1]
+    assert values.toNumPyArray().ravel()[0] == pytest.approx(-1 / GOLDEN, rel=1e-9)
+    # SANS_NOEUD alone: every node but N2; a selection of no node of the field: a warning
+    ctx = run_impr({"RESU": [{"RESULTAT": modes, "SANS_NOEUD": ("N2",)}]}, {80: out})
+    values, profile = mc.MEDFileFieldMultiTS.New(str(out), "MODES___DEPL")[0] \
+        .getFieldWithProfile(mc.ON_NODES, 0, med_mesh)
+    assert profile.toNumPyArray().tolist() == [0]
+    ctx = run_impr({"RESU": [{"RESULTAT": modes, "NOEUD": ("N2",), "SANS_NOEUD": ("N2",)}]},
+                   {80: tmp_path / "none.rmed"})
+    assert "W-IMPR-MED-SUBSET" in [d.code for d in ctx.messages]
 
 
 def test_deck_writes_the_modes_to_unit_80(tmp_path: Path) -> None:
