@@ -18,8 +18,9 @@ here reads like one written there:
 - every time step of a result has iteration = order = NUME_ORDRE and, as time, the
   instant (INST) or else the frequency (FREQ); a cham_no has no time step (-1, -1);
 - a field on part of the mesh (REST_GENE_PHYS on NOEUD, GROUP_NO..., or IMPR_RESU's
-  own NOEUD, GROUP_NO... selection) is written on its nodes only, with a node profile named ``PFL_`` + the field's name (the reference's
-  profile naming was not read: longtail_commands.md §2.6 leaves it open).
+  own NOEUD, GROUP_NO... selection) is written on its nodes only, with a node profile
+  named ``PFL_`` + the field's name (the reference's profile naming was not read:
+  longtail_commands.md §2.6 leaves it open).
 """
 
 from __future__ import annotations
