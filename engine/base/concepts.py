@@ -308,6 +308,13 @@ class AssembledMatrix(Concept):
                           np.int64), "indptr": csr.indptr.astype(np.int64)}})
 
 
+class ComplexAssembledMatrix(AssembledMatrix):
+    """An assembled matrix with complex entries (COMB_MATR_ASSE COMB_C): a distinct type,
+    so that the catalog refuses it wherever only real matrices are allowed."""
+
+    type_name: ClassVar[str] = "matr_asse_depl_c"
+
+
 @record
 class NodalField(Concept):
     """A nodal field (cham_no): one value per dof of ``numbering``."""
@@ -404,6 +411,13 @@ class GeneralizedMatrix(Concept):
 
     def to_store(self) -> Stored:
         return Stored(attrs={"storage": self.storage}, arrays={"values": self.values})
+
+
+class ComplexGeneralizedMatrix(GeneralizedMatrix):
+    """A generalized matrix with complex entries (COMB_MATR_ASSE COMB_C on projected
+    matrices): a distinct type, refused wherever only real ones are computed."""
+
+    type_name: ClassVar[str] = "matr_asse_gene_c"
 
 
 @record
