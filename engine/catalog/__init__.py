@@ -21,6 +21,8 @@ from ressort.catalog import (
     assembly,
     calculus,
     dynamics,
+    energies,
+    extraction,
     fields,
     functions,
     material,
@@ -31,9 +33,12 @@ from ressort.catalog import (
     postpro,
     projection,
     restitution,
+    results,
     session,
+    stresses,
     tables,
     testing,
+    transfer,
 )
 from ressort.catalog import bind as _bind
 from ressort.catalog import static as _static
@@ -41,7 +46,8 @@ from ressort.catalog.schema import Command
 from ressort.catalog.values import Output
 
 FAMILIES = (session, mesh, material, model, assembly, modal, fields, projection, functions,
-            dynamics, restitution, testing, output, calculus, postpro, tables)
+            dynamics, restitution, results, testing, output, calculus, postpro, energies,
+            extraction, transfer, stresses, tables)
 
 
 def _build() -> tuple[dict[str, Command], dict[str, str]]:
