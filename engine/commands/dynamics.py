@@ -252,8 +252,10 @@ def _excitation(occurrence: dict[str, Any], index: int, n: int, ctx: RunContext)
     if function is None:
         return Excitation(vector=vector, coef=coef)
     if function.type_name == "formule":
-        return Excitation(vector=vector, coef=coef,
-                          program=formula_program(function, f"{path} / FONC_MULT", ctx))
+        formula_program(function, f"{path} / FONC_MULT", ctx)  # E-DYNA-FORMULA first
+        ctx.error("E-NOT-SUPPORTED", "FONC_MULT given a FORMULE is not evaluated by the "
+                  "time loop of this build", hint="tabulate the formula with "
+                  "CALC_FONC_INTERP first", path=f"{path} / FONC_MULT")
     if function.type_name != "fonction":
         ctx.error("E-NOT-SUPPORTED", f"FONC_MULT must be a function or a formula of INST, "
                   f"not a {function.type_name}", path=f"{path} / FONC_MULT")
