@@ -84,9 +84,12 @@ def outputs(command: str, keywords: Mapping[str, Any]) -> list[tuple[str, str | 
     return _bind.outputs(CATALOG, command, keywords)
 
 
-def validate(module) -> list[Diagnostic]:
-    """Every catalog and name problem of a whole deck, in one pass, before it runs."""
-    return _static.validate(module, CATALOG)
+def validate(module, names: _static.Scope | None = None,
+             include: _static.IncludeReader | None = None) -> list[Diagnostic]:
+    """Every catalog and name problem of a whole deck, in one pass, before it runs.
+    ``names``: the names a previous command file of the session left (a ``Scope``,
+    updated); ``include``: how INCLUDE(UNITE=n) reads its unit (else it is not read)."""
+    return _static.validate(module, CATALOG, names, include)
 
 
 __all__ = ["CATALOG", "Output", "bind", "command_family", "outputs", "result_type",

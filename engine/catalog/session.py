@@ -2,9 +2,9 @@
 
 Facts (keyword names, defaults, allowed values) from the reference code's catalogs:
 DEBUT and POURSUITE from the version 11 stable catalog (2013, as shipped with the Eficas
-editor, ``cataSTA11``); ``CODE/NOM`` is the version 10 keyword (dropped in 11), kept
-because decks of that era use it. FIN from the 2009 catalog (v10). DETRUIRE from the
-2006–2010 catalog; ``ALARME`` was dropped in v11 and is accepted here (no effect).
+editor, ``cataSTA11``), where ``CODE`` is a factor in both; ``CODE/NOM`` is the version
+10 keyword (dropped in 11), kept because decks of that era use it. FIN from the 2009
+catalog (v10). DETRUIRE from the 2006–2010 catalog; ``ALARME`` was dropped in v11 and is accepted here (no effect).
 None of these options changes Ressort's results.
 """
 
@@ -61,27 +61,33 @@ def _session_options(code: object) -> tuple:
     )
 
 
-DEBUT = Command(
-    "DEBUT",
-    *_session_options(Factor(
+def _code_factor() -> Factor:
+    return Factor(
         "CODE",
         Simple("NOM", TEXT, doc="name of the test case (version 10 decks)"),
         Simple("NIV_PUB_WEB", TEXT, into=("INTERNET", "INTRANET"),
                doc="publication level of a test case (mandatory in version 11)"),
         yes_no("VISU_EFICAS", "OUI"),
-        doc="test-case identification; " + _NO_EFFECT)),
+        doc="test-case identification; " + _NO_EFFECT)
+
+
+DEBUT = Command(
+    "DEBUT",
+    *_session_options(_code_factor()),
     kind="procedure",
     doc="Start of a study. Its options tune the reference code's resources and change "
         "nothing in Ressort's results.")
 
 POURSUITE = Command(
     "POURSUITE",
-    *_session_options(Simple("CODE", TEXT, default="NON", into=("OUI", "NON"),
-                             doc="test-case flag; " + _NO_EFFECT)),
+    # CODE is a factor, as DEBUT's, up to the catalog of late 2013; it became a simple
+    # 'OUI'/'NON' keyword after (12.0.14, October 2013), a later dialect
+    *_session_options(_code_factor()),
     kind="procedure",
-    doc="Continue a study from the database saved by a previous run. Accepted by the "
-        "catalog; Ressort keeps no such database, so the commands of this deck must "
-        "rebuild what they use.")
+    doc="Continue the study: in a case of several command files (an .export's F comm "
+        "lines), the file after the first starts with POURSUITE and goes on with the "
+        "concepts and Python names the one before left. Alone, it would need the "
+        "reference code's saved database, which Ressort does not keep: refused.")
 
 FIN = Command(
     "FIN",

@@ -119,13 +119,25 @@ class StopDeck(Exception):
     """FIN() reached at the top level: the reference code ignores the rest."""
 
 
+#: how the validator reads ``INCLUDE(UNITE=n)``: the unit and the call's span → the
+#: included module (None when it cannot be read) and the diagnostics of its reading
+IncludeReader = Callable[[int, Span | None], tuple[ast.Module | None, list[Diagnostic]]]
+
+#: INCLUDE inside included files, this deep at most (a file that includes itself)
+MAX_INCLUDE_DEPTH = 8
+
+
 class Validator:
-    def __init__(self, module: ast.Module, catalog: Mapping[str, Command]):
+    def __init__(self, module: ast.Module, catalog: Mapping[str, Command],
+                 names: Scope | None = None, include: IncludeReader | None = None):
         self.module = module
         self.catalog = catalog
         self.diagnostics: list[Diagnostic] = []
         self.table_columns: dict[str, dict[str, str]] = {}  # CREA_TABLE origin → columns
-        self.scope = Scope()
+        # ``names``: what the previous command files of the session left (kept up to date)
+        self.scope = names if names is not None else Scope()
+        self.include = include
+        self._include_depth = 0
         self.module_names = bound_names(module.body, deep=True)
         self.star_import = False
         self._context: list[str] = []  # keyword path of the value being read, for messages
@@ -461,6 +473,8 @@ class Validator:
                     return self._factor(node)
                 if name == "CO":
                     return self._output(node)
+                if name == "INCLUDE":
+                    return self._include(node)
                 if name not in BUILTINS and _looks_like_command(name) and \
                         not (self.scope.function and name in self.module_names):
                     self.diagnostics.append(unknown_command(self.catalog, name, func.span))
@@ -471,6 +485,31 @@ class Validator:
                     return _fold_call(FOLDABLE_CALLS[name], values)
         self._expr(func)
         self._arguments(node)
+        return UNKNOWN
+
+    def _include(self, node: ast.Call) -> Any:
+        """``INCLUDE(UNITE=n)``: the included file's statements checked here, in this
+        scope, as the run executes them (when the check knows the deck's units)."""
+        self._arguments(node)
+        unit = next((self._expr(k.value) for k in node.keywords if k.name == "UNITE"),
+                    UNKNOWN)
+        if self.include is None or isinstance(unit, bool) or not isinstance(unit, int):
+            return UNKNOWN
+        if self._include_depth >= MAX_INCLUDE_DEPTH:
+            self._report("E-INCLUDE", f"INCLUDE nested more than {MAX_INCLUDE_DEPTH} deep "
+                         "(a file that includes itself?)", node.span, "INCLUDE")
+            return UNKNOWN
+        module, diagnostics = self.include(unit, node.span)
+        self.diagnostics += diagnostics
+        if module is not None and not any(d.is_error for d in diagnostics):
+            self._include_depth += 1
+            saved = self.module_names
+            self.module_names = saved | bound_names(module.body, deep=True)
+            try:
+                self._block(module.body)
+            finally:
+                self._include_depth -= 1
+                self.module_names = saved
         return UNKNOWN
 
     def _arguments(self, node: ast.Call) -> None:
@@ -545,8 +584,11 @@ class Validator:
         self.diagnostics.append(Diagnostic(code, message, span, hint=hint, path=path))
 
 
-def validate(module: ast.Module, catalog: Mapping[str, Command]) -> list[Diagnostic]:
-    return Validator(module, catalog).run()
+def validate(module: ast.Module, catalog: Mapping[str, Command], names: Scope | None = None,
+             include: IncludeReader | None = None) -> list[Diagnostic]:
+    """The deck's diagnostics. ``names``: the scope a previous command file of the same
+    session left (updated with what this one binds); ``include`` reads INCLUDEd units."""
+    return Validator(module, catalog, names, include).run()
 
 
 # ----------------------------------------------------------------------------- helpers

@@ -391,7 +391,7 @@ def bless_command(args, colour: bool) -> int:
         dialect = dialect_of(args, case)  # read as `run` reads it
         with tempfile.TemporaryDirectory(prefix="ressort-bless-") as scratch:
             results = (args.out or Path(scratch)) / (deck.stem + ".h5")
-            result = run_deck(deck, units, results, options=run_options(args, dialect))
+            result = run_deck(case.decks, units, results, options=run_options(args, dialect))
         diagnostics = result.check.diagnostics + result.messages
         errors = [d for d in diagnostics if d.is_error]
         if result.status not in ("ok", "nook"):

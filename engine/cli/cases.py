@@ -25,7 +25,10 @@ if TYPE_CHECKING:
 class Case:
     """One deck to run, and every file it reads or writes (checked before any is opened)."""
 
-    deck: Path  # the .comm
+    deck: Path  # the .comm (of an .export: its first command file)
+    # the command files run after ``deck`` in the same session (an .export's later
+    # ``F comm`` lines: .com1, .com2...), in order
+    following: list[Path] = field(default_factory=list)
     units: dict[int, Path] = field(default_factory=dict)  # logical unit → file
     outputs: dict[int, Path] = field(default_factory=dict)  # result units (R, DR)
     fresh: dict[int, Path] = field(default_factory=dict)  # result-only units, emptied first
@@ -39,6 +42,11 @@ class Case:
         files a run would empty first — for the actions that read a case without running
         it as ``run`` does (``check``, ``bless``), which neither empty nor check those."""
         return {unit: path for unit, path in self.units.items() if unit not in self.fresh}
+
+    @property
+    def decks(self) -> list[Path]:
+        """Every command file of the case, in the order one session runs them."""
+        return [self.deck, *self.following]
 
 
 def read_case(args: argparse.Namespace, argument: Path) -> Case:
@@ -73,7 +81,7 @@ def _read_export(case: Case, export_path: Path) -> None:
     from ressort.formats.export import read_export
 
     export = read_export(export_path)
-    case.deck = export.comm
+    case.deck, *case.following = export.comm_files
     case.version = export.parameters.get("version") or None
     case.units.update(export.units)
     # a DR file is read then rewritten on purpose: an input the run may write

@@ -24,7 +24,7 @@ def check_command(args: argparse.Namespace, colour: bool) -> int:
     for argument in args.decks:
         case = read_case(args, argument)  # an .export: its deck, with its mesh
         path = case.deck
-        result = check_deck(path, syntax_only=args.syntax_only,
+        result = check_deck(case.decks, syntax_only=args.syntax_only,
                             strict_dialect=args.dialect == "modern", dialect=dialect,
                             units=case.read_units())
         all_ok &= result.ok
@@ -34,15 +34,18 @@ def check_command(args: argparse.Namespace, colour: bool) -> int:
                               "reading": reading_summary(result.diagnostics, dialect)}))
         else:
             shown = [d for d in result.diagnostics if args.verbose or d.severity != "info"]
-            print_diagnostics(shown, result.source, colour)
+            print_diagnostics(shown, result.sources, colour)
             if result.ok:
                 print(f"{path}: ok")
     return ExitStatus.OK if all_ok else ExitStatus.USER_ERROR
 
 
-def print_diagnostics(diagnostics: list[Diagnostic], source: SourceText | None,
+def print_diagnostics(diagnostics: list[Diagnostic],
+                      source: SourceText | dict[str, SourceText] | None,
                       colour: bool) -> None:
-    """Each diagnostic on standard error, quoting its line of ``source``."""
-    sources = {source.path: source} if source is not None else {}
+    """Each diagnostic on standard error, quoting its line of ``source`` (or of the file
+    it points to, among several: the command files of a session)."""
+    sources = source if isinstance(source, dict) else \
+        {source.path: source} if source is not None else {}
     for diagnostic in diagnostics:
         print(render(diagnostic, sources, colour=colour), file=sys.stderr)

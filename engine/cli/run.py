@@ -125,7 +125,7 @@ def _execute(case: Case, results_path: Path, args: argparse.Namespace, colour: b
     options = run_options(args, dialect, time_limit=case.time_limit,
                           max_output=args.max_output or None,
                           protected_inputs=tuple(case.inputs))
-    result = run_deck(deck, case.units, results_path, on_command=on_command,
+    result = run_deck(case.decks, case.units, results_path, on_command=on_command,
                       on_message=on_message, options=options,
                       on_progress=progress.update if progress is not None else None)
     if progress is not None:

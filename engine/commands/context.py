@@ -106,6 +106,9 @@ class RunContext:
     # True while a command runs (it may be writing the store: a stop waits for its safe
     # point); between commands a stop signal raises at once, wherever the deck is
     in_command: bool = False
+    # which command file of the session runs (an .export's ``F comm`` lines, from 0):
+    # POURSUITE in a later one goes on with what the ones before left
+    session_part: int = 0
 
     @property
     def current_command(self) -> str:

@@ -2,8 +2,10 @@
 
 Their options (memory, debug checks, database formats) steer the reference code's own
 machinery and never change a result, so Ressort accepts them and records what it was
-asked. POURSUITE continues a previous run from its saved database, which Ressort does
-not keep: it is refused with a clear message rather than silently run from scratch.
+asked. POURSUITE continues the study: after another command file of the same case it
+goes on in the same session; as the first command of a run it would need the reference
+code's saved database, which Ressort does not keep: refused with a clear message rather
+than silently run from scratch.
 """
 
 from __future__ import annotations
@@ -29,12 +31,19 @@ def debut(args: dict[str, Any], ctx: RunContext) -> None:
 
 @implements("POURSUITE")
 def poursuite(args: dict[str, Any], ctx: RunContext) -> None:
-    """Continuing a saved run needs the reference code's database: not supported."""
+    """In a later command file of a session, go on with what the files before left (the
+    interpreter keeps its namespace and the store between them). Alone, continuing a
+    saved run needs the reference code's database: not supported."""
     del args
+    if ctx.session_part > 0:
+        ctx.info(f"POURSUITE: command file {ctx.session_part + 1} of the case goes on with "
+                 "the concepts and names of the ones before", code="I-SESSION")
+        return
     ctx.error("E-NOT-SUPPORTED",
               "POURSUITE (continue a previous run from its saved database) is not supported "
               "by Ressort",
-              hint="merge the decks of the run and of its continuation into one deck that "
+              hint="give both command files in one .export (F comm a.comm D 1, then F comm "
+                   "a.com1 D 1): they run as one session; or merge them into one deck that "
                    "starts with DEBUT()")
 
 

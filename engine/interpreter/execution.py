@@ -22,7 +22,9 @@ from ressort.base.diagnostics import DeckError, Diagnostic, Span
 from ressort.base.records import record
 from ressort.commands import implementation_of
 from ressort.commands.context import CommandCall, RunContext
+from ressort.dialects import DialectOptions
 from ressort.expressions.evaluate import MATH_MODULE, MATH_NAMES, Evaluator, bind_target, fail
+from ressort.interpreter.include import MAX_INCLUDE_DEPTH, include_unit, read_included
 from ressort.interpreter.support import import_problem
 from ressort.syntax import ast
 
@@ -126,6 +128,7 @@ class DeckExecution:
         self.namespace: dict[str, Any] = {}
         self.on_command = on_command
         self.events: list[CommandEvent] = []
+        self.include_depth = 0  # INCLUDE inside included files
 
     # ------------------------------------------------------------------ statements
     def run(self, module: ast.Module) -> None:
@@ -250,6 +253,8 @@ class DeckExecution:
             values = [evaluator(arg) for arg in node.args]
             self.ctx.info_at(node.span, "I-PRINT", " ".join(str(v) for v in values))
             return None
+        if name == "INCLUDE":
+            return self._include(node, evaluator)
         if name == "CO":
             if len(node.args) != 1 or node.keywords:
                 raise fail("E-CO", "CO() takes exactly one name", node.span)
@@ -262,6 +267,32 @@ class DeckExecution:
             raise fail("E-NOT-SUPPORTED", f"{name} called inside an expression",
                        node.span, hint=f"write it as its own statement: X = {name}(...)")
         return NotImplemented
+
+    def _include(self, node: ast.Call, evaluator: Evaluator) -> None:
+        """``INCLUDE(UNITE=n)``: the unit's file run here, in the deck's namespace."""
+        if node.args:
+            raise fail("E-CATALOG-POSITIONAL", "INCLUDE takes keyword arguments only",
+                       node.args[0].span)
+        unit = include_unit(evaluator.keywords(node.keywords), node.span)
+        if self.include_depth >= MAX_INCLUDE_DEPTH:
+            raise fail("E-INCLUDE", f"INCLUDE nested more than {MAX_INCLUDE_DEPTH} deep (a "
+                       "file that includes itself?)", node.span)
+        options = self.ctx.options
+        module, source, problems = read_included(
+            unit, self.ctx.units, node.span, DialectOptions(python=options.python,
+                                                            era=options.era),
+            options.strict_dialect)
+        self.ctx.sources[source.path] = source
+        errors = [d for d in problems if d.is_error]
+        if errors:
+            raise DeckError(errors)
+        self.include_depth += 1
+        try:
+            self.execute_block(module.body)
+        finally:
+            self.include_depth -= 1
+            self.ctx.statement_span = node.span
+        return None
 
     def _factor(self, node: ast.Call, evaluator: Evaluator) -> dict[str, Any]:
         if node.args:

@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import sys
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from contextlib import contextmanager
 from dataclasses import field
 from pathlib import Path
@@ -18,10 +18,12 @@ from ressort import catalog
 from ressort.base.diagnostics import DeckError, Diagnostic, SourceText, Span
 from ressort.base.outcomes import TestOutcome
 from ressort.base.records import record
+from ressort.catalog.static import Scope
 from ressort.commands.context import MeshCache, ProgressHook, RunContext, RunOptions
 from ressort.dialects import DialectOptions, parse_deck, rewrite
 from ressort.host.stop import TIME_LIMIT, describe, soft_stop
 from ressort.interpreter.execution import CommandEvent, DeckExecution
+from ressort.interpreter.include import read_included
 from ressort.interpreter.support import unsupported_constructs
 from ressort.syntax import ast
 from ressort.syntax.depth import MAX_DEPTH, nesting_problem
@@ -30,14 +32,30 @@ from ressort.syntax.source import read_source
 
 @record
 class CheckResult:
+    """The check of a deck; of a session of several command files, the first file's
+    path, source and module, every file's diagnostics (in file order), and in ``parts``
+    the check of each file (the first included)."""
+
     path: Path
     source: SourceText | None
     module: ast.Module | None
     diagnostics: list[Diagnostic] = field(default_factory=list)
+    parts: list[CheckResult] = field(default_factory=list)
+    included: dict[str, SourceText] = field(default_factory=dict)  # INCLUDEd files read
 
     @property
     def ok(self) -> bool:
         return not any(d.is_error for d in self.diagnostics)
+
+    @property
+    def sources(self) -> dict[str, SourceText]:
+        """Every file read (each command file, the INCLUDEd ones): to quote diagnostics."""
+        found = dict(self.included)
+        for part in self.parts or [self]:
+            if part.source is not None:
+                found[part.source.path] = part.source
+            found.update(part.included)
+        return found
 
 
 #: Python frames per level of nesting in the deepest of our recursive passes (the
@@ -57,11 +75,14 @@ def deep_stack():
         sys.setrecursionlimit(previous)
 
 
-def check_deck(path: Path, syntax_only: bool = False, strict_dialect: bool = False,
-               dialect: DialectOptions | None = None,
+def check_deck(path: Path | Sequence[Path], syntax_only: bool = False,
+               strict_dialect: bool = False, dialect: DialectOptions | None = None,
                units: dict[int, Path] | None = None,
                mesh_cache: MeshCache | None = None) -> CheckResult:
-    """Parse (and unless ``syntax_only``, rewrite and validate) one deck.
+    """Parse (and unless ``syntax_only``, rewrite and validate) one deck, or the command
+    files of one session (a sequence of paths: an .export's ``F comm`` lines), each
+    checked in the names the ones before it leave, each after the first starting with
+    POURSUITE.
 
     ``strict_dialect`` refuses older syntax instead of rewriting it (``--dialect modern``);
     ``dialect`` says which Python the deck is read as and, optionally, its era.
@@ -69,13 +90,24 @@ def check_deck(path: Path, syntax_only: bool = False, strict_dialect: bool = Fal
     nodes are also checked against the mesh the deck reads (ressort.interpreter.meshcheck);
     the meshes read are kept in ``mesh_cache`` (for the run: each file is read once).
     """
+    paths = [path] if isinstance(path, Path | str) else list(path)
+    names = Scope()  # what the files checked so far leave to the next one
+    parts: list[CheckResult] = []
     with deep_stack():
-        return _check_deck(path, syntax_only, strict_dialect, dialect, units, mesh_cache)
+        for number, one in enumerate(paths):
+            parts.append(_check_deck(Path(one), syntax_only, strict_dialect, dialect, units,
+                                     mesh_cache, names, continued=number > 0))
+    if len(parts) == 1:
+        return parts[0]
+    first = parts[0]
+    return CheckResult(first.path, first.source, first.module,
+                       [d for part in parts for d in part.diagnostics], parts)
 
 
 def _check_deck(path: Path, syntax_only: bool, strict_dialect: bool,
                 dialect: DialectOptions | None,
-                units: dict[int, Path] | None, mesh_cache: MeshCache | None) -> CheckResult:
+                units: dict[int, Path] | None, mesh_cache: MeshCache | None,
+                names: Scope | None = None, continued: bool = False) -> CheckResult:
     try:
         source = read_source(path)
     except DeckError as error:
@@ -93,22 +125,37 @@ def _check_deck(path: Path, syntax_only: bool, strict_dialect: bool,
     module, notes = rewrite(module, strict=strict_dialect, options=dialect, prelude=before)
     diagnostics = list(notes)
     diagnostics += unsupported_constructs(module)
-    diagnostics += catalog.validate(module)
-    diagnostics += _deck_start(module, str(path))
+    included: dict[str, SourceText] = {}
+
+    def include(unit: int, span: Span | None) -> tuple[ast.Module | None, list[Diagnostic]]:
+        try:
+            found, text, problems = read_included(unit, units or {}, span, dialect,
+                                                  strict_dialect)
+        except DeckError as error:
+            return None, error.diagnostics
+        included[text.path] = text
+        return found, problems
+
+    # without units (a bare .comm checked alone) an INCLUDE is not read: the run says
+    diagnostics += catalog.validate(module, names, include if units is not None else None)
+    diagnostics += _deck_start(module, str(path), continued)
     if units and not any(d.is_error for d in diagnostics):
         from ressort.interpreter.meshcheck import check_with_mesh
 
         diagnostics += check_with_mesh(module, units, mesh_cache)
-    diagnostics.sort(key=lambda d: (d.span.line, d.span.col) if d.span else (0, 0))
-    return CheckResult(path, source, module, diagnostics)
+    diagnostics.sort(key=lambda d: (d.span.file != str(path), d.span.file, d.span.line,
+                                    d.span.col) if d.span else (False, "", 0, 0))
+    return CheckResult(path, source, module, diagnostics, included=included)
 
 
 STARTING_COMMANDS = ("DEBUT", "POURSUITE")
 
 
-def _deck_start(module: ast.Module, path: str) -> list[Diagnostic]:
+def _deck_start(module: ast.Module, path: str, continued: bool = False) -> list[Diagnostic]:
     """The reference code stops on a deck that holds nothing, or whose first command is
-    not DEBUT (or POURSUITE): so do we. Python statements may come before DEBUT."""
+    not DEBUT (or POURSUITE): so do we. Python statements may come before DEBUT. A
+    command file after the first one of a session (``continued``) goes on with what the
+    one before left: it starts with POURSUITE (DEBUT would start a new study)."""
     first = None
     for statement in module.body:
         value = getattr(statement, "value", None)
@@ -127,6 +174,12 @@ def _deck_start(module: ast.Module, path: str) -> list[Diagnostic]:
         return [Diagnostic("E-DECK-NO-DEBUT", f"the deck {found}: the first command must be "
                            "DEBUT()", span, hint="add DEBUT() before the first command, as "
                            "the reference code requires")]
+    if continued and first.func.id != "POURSUITE":  # type: ignore[union-attr]
+        return [Diagnostic("E-SESSION-NO-POURSUITE", "this command file comes after another "
+                           "one of the same case: it must start with POURSUITE(), not "
+                           f"{first.func.id}", first.span,  # type: ignore[union-attr]
+                           hint="start it with POURSUITE() to go on with the concepts of "
+                                "the file before it")]
     return []
 
 
@@ -154,12 +207,13 @@ class RunResult:
     stopped_by: str | None = None  # status 'interrupted' or 'time-limit': the signal, or why
 
 
-def run_deck(path: Path, units: dict[int, Path], results_path: Path,
+def run_deck(path: Path | Sequence[Path], units: dict[int, Path], results_path: Path,
              on_command: Callable[[CommandEvent], None] | None = None,
              on_message: Callable[[Diagnostic], None] | None = None,
              options: RunOptions | None = None,
              on_progress: ProgressHook | None = None) -> RunResult:
-    """Check then execute a deck; results go to ``results_path`` (HDF5).
+    """Check then execute a deck (or the command files of one session, in order, in one
+    namespace: see ``check_deck``); results go to ``results_path`` (HDF5).
 
     ``options``: what the user asked (the defaults when None); ``options.time_limit``
     (seconds, from the start of this call) stops the run at its next safe point, as a
@@ -169,16 +223,20 @@ def run_deck(path: Path, units: dict[int, Path], results_path: Path,
     from ressort.store.hdf5 import ResultsStore
 
     started = time.perf_counter()
+    paths = [Path(path)] if isinstance(path, Path | str) else [Path(p) for p in path]
+    path = paths[0]
     options = options if options is not None else RunOptions()
     time_limit = options.time_limit
     deadline = time.monotonic() + float(time_limit) if time_limit is not None else None
     meshes: MeshCache = {}  # the mesh files the check reads, kept for the run
-    checked = check_deck(path, strict_dialect=options.strict_dialect,
+    checked = check_deck(paths, strict_dialect=options.strict_dialect,
                          dialect=dialect_options(options), units=units, mesh_cache=meshes)
     if not checked.ok:
-        return RunResult(checked, "error", [], [], [], None, time.perf_counter() - started)
+        return RunResult(checked, "error", [], [], [], None, time.perf_counter() - started,
+                         checked.sources)
     assert checked.module is not None and checked.source is not None
-    sources: dict[str, SourceText] = {checked.source.path: checked.source}
+    sources: dict[str, SourceText] = checked.sources
+    modules = [part.module for part in checked.parts] if checked.parts else [checked.module]
     results_path.parent.mkdir(parents=True, exist_ok=True)
     status = "error"
     with ResultsStore(results_path, deck_path=str(path)) as store:  # it hashes the deck
@@ -201,7 +259,10 @@ def run_deck(path: Path, units: dict[int, Path], results_path: Path,
         with soft_stop(ctx.request_stop, at_once):
             try:
                 with deep_stack():
-                    execution.run(checked.module)
+                    for number, module in enumerate(modules):
+                        ctx.session_part = number  # POURSUITE goes on from part 0
+                        assert module is not None
+                        execution.run(module)
                 finishing = True
                 status = "nook" if any(not t.ok for t in ctx.tests) else "ok"
                 if not ctx.tests:
