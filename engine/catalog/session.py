@@ -4,8 +4,8 @@ Facts (keyword names, defaults, allowed values) from the reference code's catalo
 DEBUT and POURSUITE from the version 11 stable catalog (2013, as shipped with the Eficas
 editor, ``cataSTA11``), where ``CODE`` is a factor in both; ``CODE/NOM`` is the version
 10 keyword (dropped in 11), kept because decks of that era use it. FIN from the 2009
-catalog (v10). DETRUIRE from the 2006–2010 catalog; ``ALARME`` was dropped in v11 and is accepted here (no effect).
-None of these options changes Ressort's results.
+catalog (v10). DETRUIRE from the 2006–2010 catalog; ``ALARME`` was dropped in v11 and
+is accepted here (no effect). None of these options changes Ressort's results.
 """
 
 from __future__ import annotations
