@@ -50,7 +50,7 @@ PYTHON_BUILTINS = frozenset({
     "LookupError", "Warning", "UserWarning", "FloatingPointError", "OverflowError",
     "__name__", "__file__",
 })
-DECK_BUILTINS = frozenset({"_F", "CO", "INCLUDE"})
+DECK_BUILTINS = frozenset({"_F", "CO", "INCLUDE", "aster"})
 BUILTINS = MATH_NAMES | PYTHON_BUILTINS | DECK_BUILTINS
 #: math functions whose cost grows with their integer arguments: never folded here (the
 #: interpreter runs them with size caps)
@@ -176,6 +176,8 @@ class Validator:
             folded = _fold_binary(node.op, current, value)
             if isinstance(node.target, ast.Name):
                 self._bind_name(node.target.id, _value_symbol(folded))
+            else:
+                self._mutated(node.target)
         elif isinstance(node, ast.If):
             self._expr(node.test)
             self._block(node.body)
@@ -233,6 +235,7 @@ class Validator:
                     self.scope.remove(target.id)
                 else:
                     self._expr(target)
+                    self._mutated(target)
         elif isinstance(node, ast.Assert):
             self._expr(node.test)
             if node.msg is not None:
@@ -296,8 +299,19 @@ class Validator:
                 self._bind_target(element, items[index].value if items else UNKNOWN)
         elif isinstance(target, ast.Starred):
             self._bind_target(target.value, UNKNOWN)
-        else:  # subscript or attribute: the base must exist
+        else:  # subscript or attribute: the base must exist, and its value changes
             self._expr(target)
+            self._mutated(target)
+
+    def _mutated(self, node: ast.Expr) -> None:
+        """The deck's list (dict, array) under ``node`` changes (an item assigned, a
+        method such as append called): its folded value is no longer known."""
+        while isinstance(node, ast.Subscript | ast.Attribute):
+            node = node.value
+        if isinstance(node, ast.Name):
+            symbol = self.scope.find(node.id)
+            if symbol is not None and symbol.kind == "value":
+                self._bind_name(node.id, Symbol("unknown"))
 
     # ------------------------------------------------------------------ commands
     def _command_name(self, call: ast.Call) -> str | None:
@@ -485,6 +499,8 @@ class Validator:
                     return _fold_call(FOLDABLE_CALLS[name], values)
         self._expr(func)
         self._arguments(node)
+        if isinstance(func, ast.Attribute):  # l.append(x), l.sort(): l changes
+            self._mutated(func)
         return UNKNOWN
 
     def _include(self, node: ast.Call) -> Any:

@@ -17,6 +17,9 @@ from types import MappingProxyType
 from typing import Any
 
 from ressort.base.diagnostics import DeckError, Diagnostic, Span
+from ressort.expressions import arrays
+from ressort.expressions.methods import method_of
+from ressort.expressions.modules import PRELOADED_MODULES
 from ressort.syntax import ast
 
 _MAX_INT_EXPONENT = 10_000
@@ -253,7 +256,7 @@ class Evaluator:
     def lookup(self, name: str, span: Span) -> Any:
         if name in self.names:
             return self.names[name]
-        for table in (CONSTANT_NAMES, MATH_NAMES, BUILTIN_FUNCTIONS):
+        for table in (CONSTANT_NAMES, MATH_NAMES, BUILTIN_FUNCTIONS, PRELOADED_MODULES):
             if name in table:
                 return table[name]
         import difflib
@@ -275,7 +278,7 @@ class Evaluator:
             return method(node)
         except DeckError:
             raise
-        except SizeCapExceeded as exc:
+        except (SizeCapExceeded, arrays.ArrayCapExceeded) as exc:
             raise fail("E-EVAL", str(exc), node.span,
                        hint="decks compute with numbers and lists of values, not with "
                             "gigabytes; the caps are listed in docs/diagnostics.md") from None
@@ -301,6 +304,8 @@ class Evaluator:
     # -- operators
     def eval_UnaryOp(self, node: ast.UnaryOp) -> Any:
         value = self(node.operand)
+        if node.op == "-" and arrays.is_array(value):
+            return arrays.negative(value)
         if node.op == "-":
             return -value
         if node.op == "+":
@@ -316,6 +321,8 @@ class Evaluator:
         if function is None:
             raise fail("E-NOT-SUPPORTED", f"operator '{node.op}' is not supported", node.span)
         left, right = self(node.left), self(node.right)
+        if arrays.is_array(left) or arrays.is_array(right):
+            return arrays.binary(node.op, function, left, right)
         _check_binary(node.op, left, right)
         if node.op == "/" and isinstance(left, int) and isinstance(right, int):
             return self._integer_division(node, left, right)
@@ -334,8 +341,21 @@ class Evaluator:
             return MATH_NAMES[node.attr]
         if base is MATH_MODULE:
             raise fail("E-IMPORT", f"math has no public name '{node.attr}'", node.span)
+        try:
+            if isinstance(base, arrays.NumpyView):
+                return arrays.module_attribute(base, node.attr)
+            if arrays.is_array(base):
+                return arrays.array_attribute(base, node.attr)
+            if isinstance(base, list | dict | str):
+                return method_of(base, node.attr, _MAX_SEQUENCE, _too_large)
+        except AttributeError as error:
+            raise fail("E-NOT-SUPPORTED", str(error), node.span,
+                       hint="the names a deck may use are listed in docs/language.md"
+                       ) from None
         raise fail("E-NOT-SUPPORTED", "attribute access (methods of concepts or modules) is "
-                   "not supported", node.span)
+                   "not supported", node.span,
+                   hint="decks may call the methods of their own lists, dicts, strings and "
+                        "arrays, and the names of math and numpy listed in docs/language.md")
 
     def eval_BoolOp(self, node: ast.BoolOp) -> Any:
         value: Any = None
@@ -345,8 +365,13 @@ class Evaluator:
                 return value
         return value
 
-    def eval_Compare(self, node: ast.Compare) -> bool:
+    def eval_Compare(self, node: ast.Compare) -> Any:
         left = self(node.left)
+        if len(node.ops) == 1 and node.ops[0] not in ("in", "not in"):
+            right = self(node.comparators[0])
+            if arrays.is_array(left) or arrays.is_array(right):  # an array of booleans
+                arrays.broadcast_size(left, right)
+                return arrays.checked(_COMPARE[node.ops[0]](left, right))
         for op, comparator in zip(node.ops, node.comparators, strict=True):
             right = self(comparator)
             if op in ("in", "not in") and isinstance(right, range) \
@@ -389,7 +414,11 @@ class Evaluator:
         return values
 
     def eval_Subscript(self, node: ast.Subscript) -> Any:
-        return self(node.value)[self(node.index)]
+        base, index = self(node.value), self(node.index)
+        if arrays.is_array(base):
+            arrays.check_subscript(base, index)
+            return arrays.checked(base[index])
+        return base[index]
 
     def eval_Slice(self, node: ast.Slice) -> slice:
         part = lambda e: None if e is None else self(e)  # noqa: E731
@@ -454,20 +483,62 @@ class Evaluator:
         return values
 
 
-def bind_target(target: ast.Expr, value: Any, scope: dict[str, Any]) -> None:
-    """Assign ``value`` to a Name target, or unpack it into a Tuple/List of names."""
+def bind_target(target: ast.Expr, value: Any, scope: dict[str, Any],
+                evaluator: Evaluator | None = None) -> None:
+    """Assign ``value`` to a Name target, unpack it into a Tuple/List of names, or (with
+    the ``evaluator`` of the container and index) store it into an item or a slice of a
+    deck's own list, dict or array."""
     if isinstance(target, ast.Name):
         scope[target.id] = value
     elif isinstance(target, (ast.Tuple, ast.List)):
-        values = list(value)
+        values = list(_bounded(value)) if not arrays.is_array(value) else list(value)
         if len(values) != len(target.elts):
             raise fail("E-EVAL", f"cannot unpack {len(values)} values into {len(target.elts)}",
                        target.span)
         for element, item in zip(target.elts, values, strict=True):
-            bind_target(element, item, scope)
+            bind_target(element, item, scope, evaluator)
+    elif isinstance(target, ast.Subscript) and evaluator is not None:
+        container, index = evaluator(target.value), evaluator(target.index)
+        try:
+            store_item(container, index, value)
+        except (SizeCapExceeded, arrays.ArrayCapExceeded) as error:
+            raise fail("E-EVAL", str(error), target.span) from None
+        except (TypeError, ValueError, IndexError, KeyError) as error:
+            raise fail("E-EVAL", f"cannot assign this item: {error}", target.span) from None
     else:
         raise fail("E-NOT-SUPPORTED", f"assignment to {_describe(target)} is not supported",
                    target.span)
+
+
+def store_item(container: Any, index: Any, value: Any) -> None:
+    """``container[index] = value`` for a deck's own list, dict or array only (never a
+    concept's data), within the caps: a slice may not grow a list beyond them."""
+    if arrays.is_array(container):
+        arrays.set_item(container, index, value)
+    elif isinstance(container, list):
+        if isinstance(index, slice):
+            items = list(_bounded(value))
+            removed = len(range(*index.indices(len(container))))
+            if len(container) - removed + len(items) > _MAX_SEQUENCE:
+                raise _too_large(f"a list of more than {_MAX_SEQUENCE:,} items is")
+            container[index] = items
+        else:
+            container[index] = value
+    elif isinstance(container, dict):
+        if len(container) >= _MAX_SEQUENCE and index not in container:
+            raise _too_large(f"a dict of more than {_MAX_SEQUENCE:,} items is")
+        container[index] = value
+    else:
+        raise TypeError(f"items of a {type(container).__name__} cannot be assigned in a deck "
+                        "(only those of its own lists, dicts and arrays)")
+
+
+def delete_item(container: Any, index: Any) -> None:
+    """``del container[index]`` for a deck's own list or dict."""
+    if isinstance(container, list | dict):
+        del container[index]
+    else:
+        raise TypeError(f"items of a {type(container).__name__} cannot be deleted in a deck")
 
 
 def evaluate(expr: ast.Expr, names: Mapping[str, Any]) -> Any:

@@ -17,13 +17,22 @@ from types import MappingProxyType
 from typing import Any
 
 from ressort import catalog
-from ressort.base.concepts import Concept
+from ressort.base.concepts import Concept, Function
 from ressort.base.diagnostics import DeckError, Diagnostic, Span
 from ressort.base.records import record
 from ressort.commands import implementation_of
 from ressort.commands.context import CommandCall, RunContext
 from ressort.dialects import DialectOptions
-from ressort.expressions.evaluate import MATH_MODULE, MATH_NAMES, Evaluator, bind_target, fail
+from ressort.expressions import arrays
+from ressort.expressions.evaluate import (
+    MATH_MODULE,
+    MATH_NAMES,
+    Evaluator,
+    bind_target,
+    delete_item,
+    fail,
+)
+from ressort.expressions.modules import ASTER_MODULE, OPAQUE_MODULES
 from ressort.interpreter.include import MAX_INCLUDE_DEPTH, include_unit, read_included
 from ressort.interpreter.support import import_problem
 from ressort.syntax import ast
@@ -155,7 +164,8 @@ class DeckExecution:
             current = self.evaluator()(node.target)
             combined = ast.BinOp(op=node.op, left=ast.Constant(value=current, span=node.span),
                                  right=node.value, span=node.span)
-            bind_target(node.target, self.evaluator()(combined), self.namespace)
+            bind_target(node.target, self.evaluator()(combined), self.namespace,
+                        self.evaluator())
         elif isinstance(node, ast.If):
             branch = node.body if self.evaluator()(node.test) else node.orelse
             self.execute_block(branch)
@@ -173,6 +183,8 @@ class DeckExecution:
                 raise fail("E-ASSERT", message, node.span)
         elif isinstance(node, (ast.Import, ast.ImportFrom)):
             self._import(node)
+        elif isinstance(node, ast.Delete):
+            self._delete(node)
         elif isinstance(node, ast.Pass):
             pass
         else:
@@ -189,15 +201,40 @@ class DeckExecution:
             return
         result = self.evaluator()(value)
         for target in node.targets:
-            bind_target(target, result, self.namespace)
+            bind_target(target, result, self.namespace, self.evaluator())
+
+    def _delete(self, node: ast.Delete) -> None:
+        """``del name`` forgets a Python name (concepts too: DETRUIRE's job, but the
+        reference code's decks also ``del`` their arrays); ``del l[i]`` an item."""
+        for target in node.targets:
+            parts = target.elts if isinstance(target, ast.Tuple | ast.List) else [target]
+            for part in parts:
+                if isinstance(part, ast.Name):
+                    if part.id not in self.namespace:
+                        raise fail("E-NAME-UNDEFINED", f"name '{part.id}' is not defined",
+                                   part.span)
+                    del self.namespace[part.id]
+                elif isinstance(part, ast.Subscript):
+                    evaluator = self.evaluator()
+                    container, index = evaluator(part.value), evaluator(part.index)
+                    try:
+                        delete_item(container, index)
+                    except (TypeError, IndexError, KeyError) as error:
+                        raise fail("E-EVAL", f"cannot delete this item: {error}",
+                                   part.span) from None
+                else:
+                    raise fail("E-NOT-SUPPORTED", "del takes names or items of lists and "
+                               "dicts", part.span)
 
     def _for(self, node: ast.For) -> None:
         iterable = self.evaluator()(node.iter)
+        if arrays.is_array(iterable):  # its items as the numbers a deck computes with
+            iterable = [arrays.checked(item) for item in iterable]
         for item in iterable:
             if self.ctx.should_stop():  # a stop signal or the time limit, at each iteration
                 self.ctx.statement_span = node.span
                 self.ctx.stop_if_interrupted()
-            bind_target(node.target, item, self.namespace)
+            bind_target(node.target, item, self.namespace, self.evaluator())
             self.execute_block(node.body)
         else:
             self.execute_block(node.orelse)
@@ -212,10 +249,22 @@ class DeckExecution:
             for alias in node.names:
                 if alias.name == "math":
                     self.namespace[alias.asname or "math"] = MATH_MODULE
+                elif alias.name in arrays.MODULES:
+                    # ``import numpy.linalg`` binds numpy, ``... as LA`` the linalg view
+                    view = arrays.MODULES[alias.name] if alias.asname else arrays.NUMPY
+                    self.namespace[alias.asname or "numpy"] = view
+                elif alias.name in OPAQUE_MODULES:
+                    self.namespace[alias.asname or alias.name] = OPAQUE_MODULES[alias.name]
         elif node.module == "math":
             for alias in node.names:
                 if alias.name != "*":
                     self.namespace[alias.asname or alias.name] = MATH_NAMES[alias.name]
+        elif node.module in arrays.MODULES:
+            view = arrays.MODULES[node.module]
+            for alias in node.names:
+                names = view.names if alias.name == "*" else \
+                    {alias.asname or alias.name: view.names[alias.name]}
+                self.namespace.update(names)
 
     # ------------------------------------------------------------------ expressions
     def evaluator(self, names: dict[str, Any] | None = None) -> Evaluator:
@@ -241,9 +290,9 @@ class DeckExecution:
     def _call_hook(self, node: ast.Call, evaluator: Evaluator) -> Any:
         if not isinstance(node.func, ast.Name):
             if isinstance(node.func, ast.Attribute) and \
-                    evaluator(node.func.value) is not MATH_MODULE:
-                raise fail("E-NOT-SUPPORTED", "method calls are not supported", node.span)
-            return NotImplemented
+                    evaluator(node.func.value) is ASTER_MODULE:
+                return self._aster(node, evaluator)
+            return NotImplemented  # the evaluator's allow-lists decide (methods, numpy)
         name = node.func.id
         if name in evaluator.names:
             return NotImplemented
@@ -293,6 +342,29 @@ class DeckExecution:
             self.include_depth -= 1
             self.ctx.statement_span = node.span
         return None
+
+    def _aster(self, node: ast.Call, evaluator: Evaluator) -> Any:
+        """``aster.getvectjev('NAME               .VALE')``: a function's values, all its
+        abscissae then all its ordinates (the reference code's internal vector); the one
+        internal object of the reference code a deck may read here."""
+        attribute = node.func.attr  # type: ignore[union-attr]
+        if attribute != "getvectjev":
+            raise fail("E-NOT-SUPPORTED", f"aster.{attribute} is not available in Ressort",
+                       node.func.span, hint="decks may read aster.getvectjev('NAME.VALE') "
+                                            "of a function only")
+        args = [evaluator(arg) for arg in node.args]
+        if len(args) != 1 or node.keywords or not isinstance(args[0], str):
+            raise fail("E-EVAL", "aster.getvectjev takes one string: the concept's name "
+                       "padded to 19 characters, then the object ('.VALE')", node.span)
+        name, suffix = args[0][:19].strip(), args[0][19:].strip()
+        concept = self.namespace.get(name)
+        if suffix != ".VALE" or not isinstance(concept, Function):
+            raise fail("E-NOT-SUPPORTED", f"aster.getvectjev('{args[0].strip()}'): only the "
+                       "'.VALE' vector of a tabulated function can be read", node.span,
+                       hint=f"'{name}' must be a function (DEFI_FONCTION, RECU_FONCTION...) "
+                            "and the object its .VALE")
+        return tuple(float(v) for v in concept.abscissae) + \
+            tuple(float(v) for v in concept.ordinates)
 
     def _factor(self, node: ast.Call, evaluator: Evaluator) -> dict[str, Any]:
         if node.args:

@@ -12,16 +12,20 @@ import difflib
 
 from ressort.base.diagnostics import Diagnostic
 from ressort.catalog.static import PYTHON_BUILTINS, bound_names
+from ressort.expressions import arrays
 from ressort.expressions.evaluate import BUILTIN_FUNCTIONS, CONSTANT_NAMES, MATH_NAMES
+from ressort.expressions.methods import ALL_METHODS
+from ressort.expressions.modules import OPAQUE_MODULES, PRELOADED_MODULES
 from ressort.syntax import ast
 
 # Imports that real decks carry and that change nothing for us: the reference code's
 # own command modules (their names are our catalog) and the math module.
-HARMLESS_MODULES = ("Accas", "Cata", "Noyau", "Macro", "code_aster", "Utilitai", "math")
+HARMLESS_MODULES = ("Accas", "Cata", "Noyau", "Macro", "code_aster", "Utilitai", "math",
+                    *OPAQUE_MODULES)
 
 #: names the interpreter gives a deck besides its own: math, the builtins it runs, _F...
 _PROVIDED = set(MATH_NAMES) | set(BUILTIN_FUNCTIONS) | set(CONSTANT_NAMES) | {
-    "_F", "CO", "print"}
+    "_F", "CO", "print", "INCLUDE", *PRELOADED_MODULES}
 #: Python builtins that the validation lets a deck name (the other ones are undefined
 #: names there) but that the interpreter does not give it
 _WITHHELD_BUILTINS = PYTHON_BUILTINS - _PROVIDED
@@ -33,7 +37,6 @@ _STATEMENTS_NOT_SUPPORTED = {
     ast.ClassDef: "class definitions are not supported",
     ast.Raise: "'raise' is not supported",
     ast.Global: "'global'/'nonlocal' is not supported",
-    ast.Delete: "'del' is not supported (use DETRUIRE for concepts)",
     ast.Match: "'match' statements are not supported",
     ast.AnnAssign: "annotated assignments are not supported",
     ast.Break: "'break' is not supported",
@@ -71,6 +74,25 @@ def import_problem(node: ast.Import | ast.ImportFrom) -> Diagnostic | None:
     modules = [alias.name for alias in node.names] if isinstance(node, ast.Import) \
         else [node.module or ""]
     for module in modules:
+        if module.startswith("numpy"):
+            if module not in arrays.MODULES:
+                return Diagnostic("E-NUMPY", f"'{module}' is not part of the numpy a deck "
+                                  "may use", node.span, hint="import numpy (or numpy.linalg)"
+                                  "; the names allowed are listed in docs/language.md")
+            if isinstance(node, ast.ImportFrom):
+                for alias in node.names:
+                    if alias.name != "*" and alias.name not in arrays.MODULES[module].names:
+                        return Diagnostic("E-NUMPY", f"'{alias.name}' is not among the "
+                                          f"{module} names a deck may use", node.span,
+                                          hint="see docs/language.md (numpy)")
+            continue
+        if module.split(".")[0] in OPAQUE_MODULES:
+            if isinstance(node, ast.ImportFrom) or module not in OPAQUE_MODULES:
+                return Diagnostic("E-NOT-SUPPORTED", f"nothing of the module '{module}' is "
+                                  "available in a deck", node.span,
+                                  hint=f"'import {module.split('.')[0]}' alone is accepted "
+                                       "(real decks carry it unused); its names are not")
+            continue
         if module.startswith("math."):
             return Diagnostic("E-IMPORT", f"there is no module '{module}'", node.span,
                               hint="import math, then write math.sqrt(2.)")
@@ -104,6 +126,15 @@ class _Walker:
         self.math_aliases = {alias.asname or "math" for statement in ast.walk(module)
                              if isinstance(statement, ast.Import)
                              for alias in statement.names if alias.name == "math"}
+        imports = [alias for statement in ast.walk(module) if isinstance(statement, ast.Import)
+                   for alias in statement.names]
+        # ``import numpy.linalg`` binds numpy; ``import numpy.linalg as LA`` the linalg
+        self.numpy_aliases = {alias.asname or "numpy": alias.name if alias.asname
+                              else "numpy" for alias in imports
+                              if alias.name in arrays.MODULES}
+        self.opaque_aliases = {alias.asname or alias.name: alias.name for alias in imports
+                               if alias.name in OPAQUE_MODULES}
+        self.opaque_aliases.setdefault("aster", "aster")  # given without an import
 
     def report(self, message: str, node: ast.Node, code: str = "E-NOT-SUPPORTED",
                hint: str | None = HINT) -> None:
@@ -134,13 +165,14 @@ class _Walker:
             if problem is not None:
                 self.found.append(problem)
             return True
-        if isinstance(node, ast.Assign | ast.AugAssign | ast.AnnAssign):
-            targets = node.targets if isinstance(node, ast.Assign) else [node.target]
+        if isinstance(node, ast.Assign | ast.AugAssign | ast.AnnAssign | ast.Delete):
+            targets = node.targets if isinstance(node, ast.Assign | ast.Delete) \
+                else [node.target]
             for target in targets:
-                for part in ast.walk(target):
-                    if isinstance(part, ast.Attribute | ast.Subscript):
-                        self.report("assignment to an attribute or an item is not supported",
-                                    part)
+                for part in _target_parts(target):
+                    if isinstance(part, ast.Attribute):
+                        self.report("assignment to an attribute is not supported (items of "
+                                    "a deck's lists and arrays may be assigned)", part)
                         return True
         if isinstance(node, ast.Attribute):
             return self._attribute(node)
@@ -163,9 +195,51 @@ class _Walker:
                 self.report(f"math has no public name '{node.attr}'", node, code="E-IMPORT",
                             hint=_math_hint(node.attr))
             return True
+        view = self._numpy_view(base)
+        if view is not None:
+            if node.attr not in view.names:
+                self.report(f"'{node.attr}' is not among the {view.name} names a deck may "
+                            "use", node, code="E-NUMPY", hint=_numpy_hint(node.attr, view))
+            return True
+        if isinstance(base, ast.Name) and base.id in self.opaque_aliases:
+            if not (self.opaque_aliases[base.id] == "aster" and node.attr == "getvectjev"):
+                self.report(f"nothing of the module {self.opaque_aliases[base.id]} is "
+                            f"available in a deck ({node.attr})", node,
+                            hint="aster.getvectjev('NAME.VALE') of a function is the one "
+                                 "such name a deck may use")
+            return True
+        if node.attr in ALL_METHODS | arrays.ARRAY_ATTRIBUTES:
+            return False  # a method of the deck's own value: the run checks its type
         self.report("attribute access (methods of concepts or modules) is not supported",
-                    node)
+                    node, hint="decks may call the methods of their own lists, dicts, "
+                               "strings and arrays listed in docs/language.md")
         return True
+
+    def _numpy_view(self, node: ast.Expr) -> arrays.NumpyView | None:
+        """The numpy view ``node`` names statically (``NP``, ``numpy.linalg``, ``LA``)."""
+        if isinstance(node, ast.Name):
+            module = self.numpy_aliases.get(node.id)
+            return arrays.MODULES[module] if module else None
+        if isinstance(node, ast.Attribute):
+            outer = self._numpy_view(node.value)
+            inner = outer.names.get(node.attr) if outer is not None else None
+            return inner if isinstance(inner, arrays.NumpyView) else None
+        return None
+
+
+def _target_parts(target: ast.Expr) -> list[ast.Expr]:
+    """The outermost targets of an assignment: unpacked names, items, attributes."""
+    if isinstance(target, ast.Tuple | ast.List):
+        return [part for element in target.elts for part in _target_parts(element)]
+    if isinstance(target, ast.Starred):
+        return _target_parts(target.value)
+    return [target]
+
+
+def _numpy_hint(name: str, view: arrays.NumpyView) -> str:
+    close = difflib.get_close_matches(name, list(view.names), n=1)
+    listed = "the numpy names a deck may use are listed in docs/language.md"
+    return f"did you mean '{close[0]}'? ({listed})" if close else listed
 
 
 def _has_surrogate(text: str) -> bool:

@@ -57,9 +57,9 @@ THIS_IS_IGNORED_AFTER_FIN(X=1)
     ("f = lambda x: x\n", "lambda"),
     ("try:\n    x = 1\nexcept:\n    x = 2\n", "'try'"),
     ("class A:\n    pass\n", "class"),
-    ("x = [1].append(2)\n", "attribute"),
+    ("x = x.__class__\n", "attribute"),
     ("x = f'{1}'\n", "f-string"),
-    ("del x\n", "'del'"),
+    ("with x:\n    pass\n", "'with'"),
 ])
 def test_constructs_outside_the_subset_are_reported_before_running(
         tmp_path: Path, snippet: str, words: str) -> None:
@@ -74,7 +74,7 @@ def test_constructs_outside_the_subset_are_reported_before_running(
 @pytest.mark.parametrize("text, code, line", [
     ("DEBUT()\nx = 1 / 0\nFIN()\n", "E-EVAL", 2),
     ("DEBUT()\nx = 1\nassert x == 2, 'x must be 2'\nFIN()\n", "E-ASSERT", 3),
-    ("DEBUT()\nimport os\nFIN()\n", "E-NOT-SUPPORTED", 2),
+    ("DEBUT()\nimport subprocess\nFIN()\n", "E-NOT-SUPPORTED", 2),
     ("DEBUT()\nx = [1, 2][5]\nFIN()\n", "E-EVAL", 2),
     ("DEBUT()\nx = 10 ** 10 ** 10\nFIN()\n", "E-EVAL", 2),
 ])

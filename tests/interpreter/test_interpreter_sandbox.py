@@ -108,7 +108,8 @@ def test_a_misspelt_math_attribute_is_found_by_check(tmp_path: Path) -> None:
 
 
 @pytest.mark.parametrize("line, code", [
-    ("import os", "E-NOT-SUPPORTED"),
+    ("import os.path", "E-NOT-SUPPORTED"),
+    ("import os\nos.system('ls')", "E-NOT-SUPPORTED"),
     ("from os import system", "E-NOT-SUPPORTED"),
     ("import subprocess as math", "E-NOT-SUPPORTED"),
     ("x = getattr(1, 'real')", "E-NOT-SUPPORTED"),
@@ -120,7 +121,8 @@ def test_a_misspelt_math_attribute_is_found_by_check(tmp_path: Path) -> None:
 def test_imports_and_builtins_outside_the_subset_are_found_by_check(
         tmp_path: Path, line: str, code: str) -> None:
     found = check_errors(tmp_path, f"DEBUT()\n{line}\nFIN()\n")
-    assert [d.code for d in found] == [code] and found[0].span.line == 2, found
+    assert [d.code for d in found] == [code] and found[0].span.line == line.count("\n") + 2, \
+        found
 
 
 def test_a_deck_may_define_a_name_that_shadows_a_builtin(tmp_path: Path) -> None:
