@@ -31,6 +31,7 @@ from ressort.expressions.evaluate import (
     bind_target,
     delete_item,
     fail,
+    store_item,
 )
 from ressort.expressions.modules import ASTER_MODULE, OPAQUE_MODULES
 from ressort.interpreter.include import MAX_INCLUDE_DEPTH, include_unit, read_included
@@ -194,14 +195,31 @@ class DeckExecution:
     def _assign(self, node: ast.Assign) -> None:
         value = node.value
         if isinstance(value, ast.Call) and self._command_name(value):
+            if len(node.targets) == 1 and isinstance(node.targets[0], ast.Subscript):
+                self._command_into_item(value, node.targets[0])
+                return
             if len(node.targets) != 1 or not isinstance(node.targets[0], ast.Name):
-                raise fail("E-NOT-SUPPORTED", "a command result must be assigned to one name",
-                           node.span)
+                raise fail("E-NOT-SUPPORTED", "a command result must be assigned to one name "
+                           "or one item of a list", node.span)
             self.run_command(value, target=node.targets[0].id)
             return
         result = self.evaluator()(value)
         for target in node.targets:
             bind_target(target, result, self.namespace, self.evaluator())
+
+    def _command_into_item(self, call: ast.Call, target: ast.Subscript) -> None:
+        """``DS[k] = CREA_CHAMP(...)``: the concept goes into the deck's list, named after
+        the item (``DS[2]``, a name no deck variable can have) in the results."""
+        evaluator = self.evaluator()
+        container, index = evaluator(target.value), evaluator(target.index)
+        base = target.value.id if isinstance(target.value, ast.Name) else "item"
+        name = f"{base}[{index!r}]"
+        self.run_command(call, target=name)
+        concept = self.namespace.pop(name, None)
+        try:
+            store_item(container, index, concept)
+        except (TypeError, ValueError, IndexError, KeyError) as error:
+            raise fail("E-EVAL", f"cannot assign this item: {error}", target.span) from None
 
     def _delete(self, node: ast.Delete) -> None:
         """``del name`` forgets a Python name (concepts too: DETRUIRE's job, but the

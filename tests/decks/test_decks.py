@@ -39,12 +39,13 @@ EXPECTED_COMPARISONS = {
     "periodic_bounce": 20,
     "history_functions": 59,
     "steady_sliding": 14,
+    "session_numpy": 6,  # all in its second command file: a skipped .com1 fails here
 }
 
 
 def run_case(export: Path, out: Path):
     case = read_export(export)
-    return run_deck(case.comm, case.units, out / (export.stem + ".h5"))
+    return run_deck(case.comm_files, case.units, out / (export.stem + ".h5"))
 
 
 @pytest.mark.parametrize("export", EXPORTS, ids=[e.stem for e in EXPORTS])

@@ -169,3 +169,26 @@ def test_docs_list_every_name_a_deck_may_use() -> None:
         arrays.ARRAY_ATTRIBUTES | methods.ALL_METHODS
     missing = sorted(name for name in names if f"`{name}`" not in page)
     assert not missing, missing
+
+
+def test_a_command_result_goes_into_an_item_of_a_list(tmp_path: Path) -> None:
+    # DS[k] = DEFI_LIST_REEL(...): the list holds the concepts, each read back later
+    result = run_text(tmp_path, """DEBUT()
+DS = [None] * 3
+for k in range(3):
+    DS[k] = DEFI_LIST_REEL(VALE=(0., 1. + k))
+F = DEFI_FONCTION(NOM_PARA='INST', VALE_PARA=DS[0], VALE_FONC=DS[2])
+TEST_FONCTION(VALEUR=_F(FONCTION=F, VALE_PARA=0.5, VALE_CALC=1.5, VALE_REFE=1.5,
+                        REFERENCE='ANALYTIQUE', PRECISION=1.E-14))
+FIN()
+""")
+    assert result.status == "ok", errors(result)
+    assert items_named_in_results(result)
+
+
+def items_named_in_results(result) -> bool:
+    """The items' concepts are named DS[0]... in the results, not deck variables."""
+    import h5py
+
+    with h5py.File(result.results_path, "r") as results:
+        return {"DS[0]", "DS[1]", "DS[2]"} <= set(results["concepts"])
