@@ -1,8 +1,9 @@
-"""Mesh commands: LIRE_MAILLAGE, DEFI_GROUP.
+"""Mesh commands: LIRE_MAILLAGE, DEFI_GROUP, CREA_MAILLAGE.
 
 Facts from the reference code's catalogs: DEFI_GROUP from the version 11 stable catalog
 (2013, ``cataSTA11``); LIRE_MAILLAGE from the catapy catalog (its version 10–11
-keywords: UNITE, FORMAT, VERI_MAIL, the MED block, INFO). Geometric group selections
+keywords: UNITE, FORMAT, VERI_MAIL, the MED block, INFO); CREA_MAILLAGE from the 2013
+catalog (its operations listed, CREA_POI1 only implemented). Geometric group selections
 (OPTION='SPHERE', 'PLAN'...) are valid deck syntax that Ressort does not compute yet.
 """
 
@@ -120,4 +121,30 @@ DEFI_GROUP = Command(
     doc="Add (or delete) groups of cells and nodes in a mesh, in place: "
         "MA = DEFI_GROUP(reuse=MA, MAILLAGE=MA, ...).")
 
-COMMANDS = (LIRE_MAILLAGE, DEFI_GROUP)
+_OTHER_OPERATIONS = ("CREA_MAILLE", "CREA_GROUP_MA", "DETR_GROUP_MA", "COQU_VOLU",
+                     "CREA_FISS", "LINE_QUAD", "QUAD_LINE", "MODI_MAILLE", "HEXA20_27",
+                     "PENTA15_18", "QUAD_TRIA3", "ECLA_PG", "RESTREINT", "REPERE")
+
+CREA_MAILLAGE = Command(
+    "CREA_MAILLAGE",
+    Simple("MAILLAGE", "maillage", doc="the mesh the new one starts from (left unchanged)"),
+    Factor(
+        "CREA_POI1",
+        everything(),
+        Simple("GROUP_MA", CELL_GROUP, max=MANY, doc="the nodes of these cells"),
+        Simple("MAILLE", CELL, max=MANY), Simple("GROUP_NO", NODE_GROUP, max=MANY),
+        Simple("NOEUD", NODE, max=MANY),
+        Simple("NOM_GROUP_MA", CELL_GROUP, doc="name of the cell group of the new cells"),
+        rules=(AU_MOINS_UN("TOUT", "GROUP_MA", "MAILLE", "GROUP_NO", "NOEUD"),),
+        max=MANY, doc="one POI1 cell per selected node, named like the node"),
+    *(Factor(name, open=True, max=MANY,
+             unsupported=f"CREA_MAILLAGE / {name} is not supported by Ressort (CREA_POI1 is)")
+      for name in _OTHER_OPERATIONS),
+    Simple("TITRE", TEXT, max=MANY),
+    Simple("INFO", INT, default=1, into=(1, 2)),
+    result="maillage",
+    rules=(UN_PARMI("CREA_POI1", *_OTHER_OPERATIONS),),
+    doc="A new mesh made from another (2013 catalog, operator 167); Ressort implements "
+        "CREA_POI1: point cells on nodes.")
+
+COMMANDS = (LIRE_MAILLAGE, DEFI_GROUP, CREA_MAILLAGE)

@@ -1,4 +1,5 @@
-"""Mesh family: LIRE_MAILLAGE (read a mesh file) and DEFI_GROUP (edit its groups).
+"""Mesh family: LIRE_MAILLAGE (read a mesh file), DEFI_GROUP (edit its groups) and
+CREA_MAILLAGE (a new mesh from another: point cells on nodes).
 
 Besides the two commands, the module offers the name resolution other families need
 (``cells_of``, ``nodes_of``): names → indices with a did-you-mean hint and the keyword
@@ -352,3 +353,72 @@ def _slice(nodes: list[int], keywords: Mapping[str, Any], ctx: RunContext,
                   f"{len(nodes)} nodes", path=f"{path} / NUME_INIT",
                   hint="need 1 <= NUME_INIT <= NUME_FIN <= number of nodes")
     return nodes[int(first) - 1:last]
+
+
+# ============================================================================ CREA_MAILLAGE
+
+
+@implements("CREA_MAILLAGE")
+def crea_maillage(args: dict[str, Any], ctx: RunContext) -> Mesh:
+    """A new mesh: MAILLAGE's nodes, cells and groups, plus (CREA_POI1) one POI1 cell per
+    selected node, named like the node, in increasing node number after the existing
+    cells (none where a cell of that name exists: a warning), and for each occurrence
+    with NOM_GROUP_MA a cell group of its nodes' cells. MAILLAGE is left unchanged."""
+    source = args.get("MAILLAGE")
+    if not isinstance(source, Mesh):
+        ctx.error("E-CATALOG-MISSING", "CREA_MAILLAGE needs MAILLAGE=, the mesh to start from",
+                  path="CREA_MAILLAGE / MAILLAGE")
+    occurrences = list(args.get("CREA_POI1") or [])
+    chosen: list[list[int]] = []
+    for number, keywords in enumerate(occurrences, 1):
+        path = f"CREA_MAILLAGE / CREA_POI1[{number}]"
+        chosen.append(_poi1_nodes(source, keywords, ctx, path))
+    cell_names, cell_types = list(source.cell_names), list(source.cell_types)
+    cell_nodes = list(source.cell_nodes)
+    groups_ma = {name: list(members) for name, members in source.groups_ma.items()}
+    existing = {name: index for index, name in enumerate(cell_names)}
+    skipped: list[str] = []
+    for node in sorted({n for nodes in chosen for n in nodes}):
+        name = source.node_names[node]
+        if name in existing:
+            skipped.append(name)
+            continue
+        existing[name] = len(cell_names)
+        cell_names.append(name)
+        cell_types.append("POI1")
+        cell_nodes.append((node,))
+    if skipped:
+        ctx.warn("W-MESH-CELL-EXISTS", f"CREA_POI1: a cell is already named like node(s) "
+                 f"{', '.join(skipped[:5])}{'...' if len(skipped) > 5 else ''}: no new "
+                 "cell for them", path="CREA_MAILLAGE / CREA_POI1")
+    for number, (keywords, nodes) in enumerate(zip(occurrences, chosen, strict=True), 1):
+        group = keywords.get("NOM_GROUP_MA")
+        if group is None:
+            continue
+        if group in groups_ma:
+            ctx.error("E-MESH-GROUP-EXISTS", f"cell group '{group}' already exists in the mesh",
+                      hint="choose another NOM_GROUP_MA",
+                      path=f"CREA_MAILLAGE / CREA_POI1[{number}] / NOM_GROUP_MA")
+        groups_ma[group] = [existing[source.node_names[n]] for n in sorted(nodes)]
+    ctx.info(f"CREA_MAILLAGE: {len(cell_names) - len(source.cell_names)} POI1 cell(s) added "
+             f"({len(cell_names)} cells)", code="I-INFO")
+    return Mesh(node_names=list(source.node_names), coords=source.coords.copy(),
+                cell_names=cell_names, cell_types=cell_types, cell_nodes=cell_nodes,
+                groups_no={name: list(m) for name, m in source.groups_no.items()},
+                groups_ma=groups_ma, title=source.title)
+
+
+def _poi1_nodes(mesh: Mesh, keywords: Mapping[str, Any], ctx: RunContext,
+                path: str) -> list[int]:
+    """The nodes one CREA_POI1 occurrence selects: everything, the nodes of its cells,
+    its nodes and node groups (each once)."""
+    if keywords.get("TOUT") == "OUI":
+        return list(range(len(mesh.node_names)))
+    nodes: list[int] = []
+    if keywords.get("GROUP_MA") is not None or keywords.get("MAILLE") is not None:
+        cells = cells_of(mesh, ctx, path, cells=keywords.get("MAILLE"),
+                         groups=keywords.get("GROUP_MA"))
+        nodes += nodes_of_cells(mesh, cells)
+    nodes += nodes_of(mesh, ctx, path, nodes=keywords.get("NOEUD"),
+                      groups=keywords.get("GROUP_NO"))
+    return unique_in_order(nodes)

@@ -4,8 +4,8 @@ The catalog validation knows keywords and types, not the mesh: a CHOC on a node 
 that does not exist used to pass ``check`` and stop the run only when DYNA_VIBRA came,
 after every earlier command had run. With the mesh file at hand (the ``.export``'s unit
 20, ``--mesh``, or the deck's sibling ``.mail``) this pass follows the deck's mesh
-commands — the real LIRE_MAILLAGE and DEFI_GROUP implementations, fed with the literal
-arguments of the deck — and checks every ``GROUP_MA``, ``GROUP_NO``, ``MAILLE``,
+commands — the real LIRE_MAILLAGE, DEFI_GROUP and CREA_MAILLAGE implementations, fed
+with the literal arguments of the deck — and checks every ``GROUP_MA``, ``GROUP_NO``, ``MAILLE``,
 ``NOEUD`` (and their ``_1``/``_2`` forms) that the commands name, wherever they are
 (AFFE_MODELE, AFFE_CARA_ELEM, AFFE_CHAR_MECA / DDL_IMPO, DYNA_VIBRA / CHOC, TEST_RESU…),
 and that a discrete characteristic (``K_T_D_N``…) goes on cells of its kind (``_N``: one
@@ -40,7 +40,7 @@ MESH_KEYWORDS = {
     "MAILLE": ("cell", "E-MESH-UNKNOWN-CELL"),
     "NOEUD": ("node", "E-MESH-UNKNOWN-NODE"),
 }
-SKIPPED_COMMANDS = frozenset({"DEFI_GROUP", "LIRE_MAILLAGE", "DETRUIRE"})
+SKIPPED_COMMANDS = frozenset({"DEFI_GROUP", "LIRE_MAILLAGE", "DETRUIRE", "CREA_MAILLAGE"})
 
 
 @dataclass
@@ -117,6 +117,8 @@ class _MeshCheck:
             self.read_mesh(args, target)
         elif name == "DEFI_GROUP":
             self.define_groups(args, target)
+        elif name == "CREA_MAILLAGE":
+            self.create_mesh(args, target)
         elif name == "AFFE_MODELE" and target is not None:
             mesh = args.get("MAILLAGE")
             if isinstance(mesh, _Concept) and mesh.name in self.meshes:
@@ -164,6 +166,27 @@ class _MeshCheck:
             raise
         if target is not None and target != mesh.name:
             self.meshes[target] = state
+
+    def create_mesh(self, args: dict[str, Any], target: str | None) -> None:
+        """CREA_MAILLAGE run for real on the literal arguments: the new mesh's names
+        (its POI1 cells and their groups) are checked in the commands after it."""
+        from ressort.commands.mesh import crea_maillage
+
+        mesh = args.get("MAILLAGE")
+        state = self.meshes.get(mesh.name) if isinstance(mesh, _Concept) else None
+        if state is None or target is None:
+            return
+        if _has_unknown(args) or not state.groups_certain:
+            self.meshes[target] = _MeshState(state.mesh, groups_certain=False)
+            return
+        factors = {key: _occurrences(value) for key, value in args.items()
+                   if key == "CREA_POI1"}
+        try:
+            made = crea_maillage({**args, **factors, "MAILLAGE": state.mesh}, self.ctx)
+        except DeckError:
+            self.meshes[target] = _MeshState(state.mesh, groups_certain=False)
+            raise
+        self.meshes[target] = _MeshState(made)
 
     def mesh_for(self, args: dict[str, Any]) -> _MeshState | None:
         """The mesh a command's names refer to: its MAILLAGE, its MODELE's, or the only one."""
