@@ -22,6 +22,7 @@ from ressort.catalog import (
     calculus,
     dynamics,
     fields,
+    files,
     functions,
     material,
     mesh,
@@ -41,7 +42,7 @@ from ressort.catalog.schema import Command
 from ressort.catalog.values import Output
 
 FAMILIES = (session, mesh, material, model, assembly, modal, fields, projection, functions,
-            dynamics, restitution, testing, output, calculus, postpro, tables)
+            dynamics, restitution, testing, output, calculus, postpro, tables, files)
 
 
 def _build() -> tuple[dict[str, Command], dict[str, str]]:

@@ -1,4 +1,4 @@
-"""Session commands: DEBUT, POURSUITE, FIN, DETRUIRE.
+"""Session commands: DEBUT, POURSUITE, FIN, DETRUIRE, DEBUG.
 
 Facts (keyword names, defaults, allowed values) from the reference code's catalogs:
 DEBUT and POURSUITE from the version 11 stable catalog (2013, as shipped with the Eficas
@@ -114,4 +114,14 @@ DETRUIRE = Command(
     kind="procedure", rules=(UN_PARMI("CONCEPT", "OBJET"),),
     doc="Forget concepts (their names may then be reused).")
 
-COMMANDS = (DEBUT, POURSUITE, FIN, DETRUIRE)
+DEBUG = Command(
+    "DEBUG",
+    yes_no("SDVERI", None, doc="check the data structures after each command"),
+    yes_no("JXVERI", None, doc="check the memory segments"),
+    yes_no("JEVEUX", None, doc="force the swapping of the memory manager"),
+    yes_no("IMPR_MACRO", None, doc="print the sub-commands of macros"),
+    kind="procedure",
+    doc="Developer checks of the reference code switched on or off between two commands "
+        "(2013 catalog, operator 137); " + _NO_EFFECT + ".")
+
+COMMANDS = (DEBUT, POURSUITE, FIN, DETRUIRE, DEBUG)

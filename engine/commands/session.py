@@ -1,4 +1,4 @@
-"""Session commands: DEBUT, POURSUITE, FIN, DETRUIRE.
+"""Session commands: DEBUT, POURSUITE, FIN, DETRUIRE, DEBUG.
 
 Their options (memory, debug checks, database formats) steer the reference code's own
 machinery and never change a result, so Ressort accepts them and records what it was
@@ -71,3 +71,10 @@ def detruire(args: dict[str, Any], ctx: RunContext) -> None:
     listed = ", ".join(names) if names else "nothing"
     ctx.info(f"DETRUIRE ({listed}): no effect in Ressort, concepts stay available",
              code="I-SESSION")
+
+
+@implements("DEBUG")
+def debug(args: dict[str, Any], ctx: RunContext) -> None:
+    """The reference code's developer checks never change a result: recorded only."""
+    asked = ", ".join(f"{k}={v}" for k, v in sorted(args.items()) if v is not None)
+    ctx.info(f"DEBUG ({asked or 'nothing'}): no effect in Ressort", code="I-SESSION")

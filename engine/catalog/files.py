@@ -1,0 +1,69 @@
+"""File commands: DEFI_FICHIER (a logical unit attached to a file), TEST_FICHIER (the
+numbers of a printed file, summed and counted).
+
+Facts (keyword names, defaults, allowed values) from the reference code's 2013 catalogs
+(defi_fichier, test_fichier and its C_TEST_REFERENCE('FICHIER')); the semantics are in
+longtail_commands.md §7 and §8.1–8.2.
+"""
+
+from __future__ import annotations
+
+from ressort.catalog.common import info
+from ressort.catalog.schema import (
+    AU_MOINS_UN,
+    INT,
+    MANY,
+    REAL,
+    TEXT,
+    UN_PARMI,
+    Block,
+    Command,
+    Eq,
+    Simple,
+)
+
+DEFI_FICHIER = Command(
+    "DEFI_FICHIER",
+    Simple("ACTION", TEXT, default="ASSOCIER", into=("ASSOCIER", "LIBERER", "RESERVER"),
+           doc="attach a file to a unit, or release the unit"),
+    Block(Eq("ACTION", "ASSOCIER"),
+          Simple("UNITE", INT, val_min=1, doc="the logical unit (Ressort needs it given)"),
+          Simple("FICHIER", TEXT, doc="the file, relative to the run's folder"),
+          Simple("TYPE", TEXT, default="ASCII", into=("ASCII", "BINARY", "LIBRE")),
+          Block(Eq("TYPE", "ASCII"),
+                Simple("ACCES", TEXT, default="NEW", into=("NEW", "APPEND", "OLD"))),
+          rules=(AU_MOINS_UN("FICHIER", "UNITE"),)),
+    Block(Eq("ACTION", "LIBERER"),
+          Simple("UNITE", INT, val_min=1), Simple("FICHIER", TEXT),
+          rules=(UN_PARMI("FICHIER", "UNITE"),)),
+    Block(Eq("ACTION", "RESERVER"),
+          Simple("UNITE", INT, val_min=1), Simple("FICHIER", TEXT),
+          Simple("TYPE", TEXT, default="ASCII", into=("ASCII", "BINARY", "LIBRE")),
+          Simple("ACCES", TEXT, default="NEW", into=("NEW", "APPEND", "OLD"))),
+    info(),
+    kind="procedure",
+    doc="Attach a file to a logical unit (ASSOCIER), so that the commands writing on that "
+        "unit write to it, or forget the association (LIBERER). Paths stay inside the "
+        "run's folder and never name one of the run's inputs.")
+
+TEST_FICHIER = Command(
+    "TEST_FICHIER",
+    Simple("FICHIER", TEXT, mandatory=True, doc="the file, relative to the run's folder"),
+    Simple("NB_VALE", INT, mandatory=True, doc="how many numbers the file holds"),
+    Simple("EXPR_IGNORE", TEXT, max=MANY, doc="regular expressions of lines to ignore"),
+    Simple("VALE_CALC", REAL, doc="the sum of the numbers (0: not tested, as the "
+                                  "reference code does)"),
+    Simple("VALE_CALC_K", TEXT, doc="MD5 digest of the text without its numbers"),
+    Simple("TYPE_TEST", TEXT, default="SOMM", into=("SOMM_ABS", "SOMM", "MAX", "MIN"),
+           unsupported={v: "the reference code's TEST_FICHIER stops on MAX and MIN (its "
+                              "macro knows SOMM and SOMM_ABS only)" for v in ("MAX", "MIN")},
+           doc="sum of the numbers, or of their absolute values"),
+    Simple("TOLE_MACHINE", REAL, default=1.0e-6),
+    Simple("CRITERE", TEXT, default="RELATIF", into=("RELATIF", "ABSOLU")),
+    Simple("LEGENDE", TEXT),
+    info(),
+    kind="procedure",
+    doc="Test a printed file: the count of the numbers in it (exactly), their sum, the "
+        "digest of its words.")
+
+COMMANDS = (DEFI_FICHIER, TEST_FICHIER)

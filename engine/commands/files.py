@@ -1,0 +1,170 @@
+"""File commands: DEFI_FICHIER and TEST_FICHIER.
+
+DEFI_FICHIER attaches a file to a logical unit for the commands that write on it
+(IMPR_TABLE, IMPR_FONCTION...). A deck's path is taken from the run's folder (where the
+results file goes); it may not leave that folder nor name one of the run's inputs, and
+the folders it names (the reference's ``./REPE_OUT``) are made there. TEST_FICHIER counts
+and sums the numbers of a printed file as the reference code's macro reads them
+(longtail_commands.md §8.2): each digit counts, also those of names.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import re
+from pathlib import Path
+from typing import Any
+
+from ressort.base.outcomes import TestOutcome
+from ressort.commands import implements
+from ressort.commands.context import RunContext
+from ressort.commands.testing import compare
+from ressort.host.inputs import SMALL_FILE_LIMIT
+
+#: the numbers of a line, in the three passes of the reference's macro (each pass removes
+#: what it found): with an exponent (D for E), then decimals, then unsigned integers
+_EXPONENT = re.compile(r"[-+]?[0-9.]+[eED][-+]?[0-9]+")
+_DECIMAL = re.compile(r"[-+]?[0-9]+\.[0-9]*")
+_INTEGER = re.compile(r"[0-9]+")
+#: lines per chunk, as the macro reads them (a number never spans two chunks)
+_CHUNK = 1000
+
+
+def run_folder(ctx: RunContext) -> Path:
+    """The folder a deck's relative paths start from: the results file's."""
+    return ctx.store.path.parent.resolve()
+
+
+def deck_file(ctx: RunContext, text: str, path: str) -> Path:
+    """The file a deck names (FICHIER=): inside the run's folder, else refused."""
+    folder = run_folder(ctx)
+    given = Path(text)
+    if given.is_absolute():
+        ctx.error("E-FILE-OUTSIDE", f"'{text}' is an absolute path: a deck's files stay "
+                  "inside the run's folder", hint="write a path relative to the run's "
+                  "folder, such as './REPE_OUT/file.txt'", path=path)
+    where = (folder / given).resolve()
+    if where != folder and folder not in where.parents:
+        ctx.error("E-FILE-OUTSIDE", f"'{text}' leads out of the run's folder ({folder})",
+                  hint="write a path inside the run's folder", path=path)
+    return where
+
+
+@implements("DEFI_FICHIER")
+def defi_fichier(args: dict[str, Any], ctx: RunContext) -> None:
+    """ASSOCIER: unit → file for the rest of the run (its folder made; emptied with
+    ACCES='NEW', kept with 'APPEND' and 'OLD'); LIBERER: the unit forgotten (the file
+    stays)."""
+    action = args.get("ACTION", "ASSOCIER")
+    unit, text = args.get("UNITE"), args.get("FICHIER")
+    if action == "RESERVER":
+        ctx.error("E-NOT-SUPPORTED", "DEFI_FICHIER ACTION='RESERVER' is not supported",
+                  path="DEFI_FICHIER / ACTION")
+    if action == "LIBERER":
+        if unit is None:
+            target = deck_file(ctx, str(text), "DEFI_FICHIER / FICHIER")
+            unit = next((u for u, p in ctx.units.items() if Path(p).resolve() == target),
+                        None)
+        if unit is None or ctx.units.pop(unit, None) is None:
+            ctx.warn("W-FILE-NOT-ATTACHED", f"DEFI_FICHIER LIBERER: no file is attached to "
+                     f"{'unit ' + str(unit) if unit is not None else repr(text)}",
+                     path="DEFI_FICHIER")
+        return
+    if unit is None:
+        ctx.error("E-NOT-SUPPORTED", "DEFI_FICHIER without UNITE (a free unit number returned "
+                  "as a concept) is not supported", hint="give UNITE=n",
+                  path="DEFI_FICHIER / FICHIER")
+    if text is None:
+        ctx.error("E-NOT-SUPPORTED", "DEFI_FICHIER without FICHIER (a file named by the unit "
+                  "alone) is not supported", hint="give FICHIER='./name'",
+                  path="DEFI_FICHIER / UNITE")
+    where = deck_file(ctx, str(text), "DEFI_FICHIER / FICHIER")
+    if args.get("ACCES") == "OLD" and not where.exists():
+        ctx.error("E-UNIT", f"DEFI_FICHIER ACCES='OLD': '{text}' does not exist",
+                  path="DEFI_FICHIER / FICHIER")
+    previous = ctx.units.get(unit)
+    ctx.units[unit] = where
+    ctx.output_path(unit)  # refused when it is one of the run's inputs
+    if previous is not None and Path(previous).resolve() != where:
+        ctx.info(f"DEFI_FICHIER: unit {unit} now designates {where} (was {previous})")
+    where.parent.mkdir(parents=True, exist_ok=True)
+    if args.get("ACCES", "NEW") == "NEW" and args.get("TYPE", "ASCII") == "ASCII":
+        where.write_bytes(b"")  # a new file: what a previous run printed there is gone
+
+
+def file_numbers(text: str, ignore: list[str]) -> tuple[list[float], str]:
+    """The numbers of ``text`` as the reference's TEST_FICHIER reads them (lines that
+    match an ``ignore`` expression dropped), and the text left without them."""
+    patterns = [re.compile(expression) for expression in ignore]
+    lines = [line for line in text.splitlines(keepends=True)
+             if not any(p.search(line) for p in patterns)]
+    numbers: list[float] = []
+    rest: list[str] = []
+    for start in range(0, len(lines), _CHUNK):
+        chunk = "".join(lines[start:start + _CHUNK])
+        for pattern in (_EXPONENT, _DECIMAL, _INTEGER):
+            found = pattern.findall(chunk)
+            numbers += [_number(n) for n in found]
+            chunk = pattern.sub("", chunk)
+        rest.append(chunk)
+    return numbers, "".join(rest)
+
+
+def _number(text: str) -> float:
+    try:
+        return float(text.replace("D", "E"))
+    except ValueError:  # '1.2.3E4': digits and dots, as the macro's pattern takes them
+        return 0.0
+
+
+@implements("TEST_FICHIER")
+def test_fichier(args: dict[str, Any], ctx: RunContext) -> None:
+    """NB_VALE against the count of numbers (exactly), VALE_CALC (when not 0) against
+    their sum (SOMM) or the sum of their absolute values (SOMM_ABS), VALE_CALC_K against
+    the MD5 digest of the text left, without spaces."""
+    text = str(args["FICHIER"])
+    where = deck_file(ctx, text, "TEST_FICHIER / FICHIER")
+    if any(Path(p).resolve() == where for p in ctx.units.values()):
+        ctx.error("E-FILE-OPEN", f"TEST_FICHIER: '{text}' is still attached to a unit",
+                  hint="release it first: DEFI_FICHIER(ACTION='LIBERER', UNITE=n)",
+                  path="TEST_FICHIER / FICHIER")
+    if not where.is_file():
+        ctx.error("E-UNIT", f"TEST_FICHIER: '{text}' does not exist ({where})",
+                  path="TEST_FICHIER / FICHIER")
+    if where.stat().st_size > SMALL_FILE_LIMIT:
+        ctx.error("E-FILE-TOO-LARGE", f"TEST_FICHIER: '{text}' is larger than "
+                  f"{SMALL_FILE_LIMIT:,} bytes", path="TEST_FICHIER / FICHIER")
+    content = where.read_text(encoding="utf-8", errors="replace")
+    numbers, rest = file_numbers(content, list(args.get("EXPR_IGNORE") or ()))
+    legend = str(args.get("LEGENDE") or "")
+    spans = ctx.call.keyword_spans
+
+    def record(what: str, value: Any, expected: Any, tolerance: float, criterion: str,
+               keyword: str) -> None:
+        if isinstance(expected, str):  # a digest: 1 when it matches
+            ok = value == expected
+            value, expected, error = int(ok), 1, 0.0 if ok else 1.0
+        else:
+            value, expected, error, ok = compare(value, [expected], tolerance, criterion)
+        outcome = TestOutcome(
+            span=ctx.current_span, command="TEST_FICHIER", what=f"{text} {what}",
+            extracted={"FICHIER": text}, reference="NON_REGRESSION", legend=legend,
+            value=value, expected=expected, error=error, tolerance=tolerance,
+            criterion=criterion, ok=ok, expected_span=spans.get(f"TEST_FICHIER / {keyword}"),
+            expected_keyword=keyword)
+        ctx.tests.append(outcome)
+        ctx.store.add_test(outcome)
+
+    record("NB_VALE", len(numbers), int(args["NB_VALE"]), 0.0, "ABSOLU", "NB_VALE")
+    expected = args.get("VALE_CALC")
+    if expected:  # a VALE_CALC of 0 is not tested, as the reference's macro does
+        absolute = args.get("TYPE_TEST", "SOMM") == "SOMM_ABS"
+        total = sum(abs(n) for n in numbers) if absolute else sum(numbers)
+        record("SOMM_ABS" if absolute else "SOMM", total, float(expected),
+               float(args.get("TOLE_MACHINE", 1.0e-6)), str(args.get("CRITERE", "RELATIF")),
+               "VALE_CALC")
+    digest = args.get("VALE_CALC_K")
+    if digest is not None:
+        words = re.sub(r"\s", "", rest)
+        record("MD5", hashlib.md5(words.encode("utf-8")).hexdigest(), str(digest), 0.0,
+               "ABSOLU", "VALE_CALC_K")
