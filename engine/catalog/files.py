@@ -1,9 +1,10 @@
 """File commands: DEFI_FICHIER (a logical unit attached to a file), TEST_FICHIER (the
-numbers of a printed file, summed and counted).
+numbers of a printed file, summed and counted), PRE_IDEAS (an I-DEAS universal file
+converted into a native mesh file).
 
 Facts (keyword names, defaults, allowed values) from the reference code's 2013 catalogs
-(defi_fichier, test_fichier and its C_TEST_REFERENCE('FICHIER')); the semantics are in
-longtail_commands.md §7 and §8.1–8.2.
+(defi_fichier, test_fichier and its C_TEST_REFERENCE('FICHIER'), pre_ideas); the
+semantics are in longtail_commands.md §5, §7 and §8.1–8.2.
 """
 
 from __future__ import annotations
@@ -66,4 +67,16 @@ TEST_FICHIER = Command(
     doc="Test a printed file: the count of the numbers in it (exactly), their sum, the "
         "digest of its words.")
 
-COMMANDS = (DEFI_FICHIER, TEST_FICHIER)
+PRE_IDEAS = Command(
+    "PRE_IDEAS",
+    Simple("UNITE_IDEAS", INT, default=19, doc="unit of the I-DEAS universal file read"),
+    Simple("UNITE_MAILLAGE", INT, default=20, doc="unit of the native mesh file written "
+                                                 "(a working file when none is attached)"),
+    Simple("CREA_GROUP_COUL", TEXT, default="NON", into=("OUI", "NON"),
+           unsupported={"OUI": "groups by colour are not supported by Ressort"},
+           doc="groups of nodes and cells by colour"),
+    kind="procedure",
+    doc="Convert an I-DEAS universal file into a native mesh file, that LIRE_MAILLAGE "
+        "then reads on UNITE_MAILLAGE (longtail_commands.md §5).")
+
+COMMANDS = (DEFI_FICHIER, TEST_FICHIER, PRE_IDEAS)

@@ -1,4 +1,4 @@
-"""File commands: DEFI_FICHIER and TEST_FICHIER.
+"""File commands: DEFI_FICHIER, TEST_FICHIER and PRE_IDEAS.
 
 DEFI_FICHIER attaches a file to a logical unit for the commands that write on it
 (IMPR_TABLE, IMPR_FONCTION...). A deck's path is taken from the run's folder (where the
@@ -19,7 +19,9 @@ from ressort.base.outcomes import TestOutcome
 from ressort.commands import implements
 from ressort.commands.context import RunContext
 from ressort.commands.testing import compare
+from ressort.formats.ideas import native_text, read_universal
 from ressort.host.inputs import SMALL_FILE_LIMIT
+from ressort.syntax.source import read_source
 
 #: the numbers of a line, in the three passes of the reference's macro (each pass removes
 #: what it found): with an exponent (D for E), then decimals, then unsigned integers
@@ -168,3 +170,25 @@ def test_fichier(args: dict[str, Any], ctx: RunContext) -> None:
         words = re.sub(r"\s", "", rest)
         record("MD5", hashlib.md5(words.encode("utf-8")).hexdigest(), str(digest), 0.0,
                "ABSOLU", "VALE_CALC_K")
+
+
+@implements("PRE_IDEAS")
+def pre_ideas(args: dict[str, Any], ctx: RunContext) -> None:
+    """The universal file of UNITE_IDEAS written as a native mesh file on UNITE_MAILLAGE:
+    the file attached to that unit, else a working file of the run's folder (``fort.n``,
+    as the reference code names it) that the next LIRE_MAILLAGE of the unit reads."""
+    source_unit, mesh_unit = int(args.get("UNITE_IDEAS", 19)), int(args.get("UNITE_MAILLAGE", 20))
+    source = read_source(ctx.unit_path(source_unit, "I-DEAS universal file"))
+    ctx.sources[source.path] = source
+    mesh = read_universal(source)
+    for warning in mesh.warnings:
+        ctx.messages.append(warning)
+        if ctx.on_message is not None:
+            ctx.on_message(warning)
+    if mesh_unit not in ctx.units:
+        ctx.units[mesh_unit] = run_folder(ctx) / f"fort.{mesh_unit}"
+    target = ctx.output_path(mesh_unit)
+    assert target is not None
+    Path(target).write_text(native_text(mesh), encoding="utf-8")
+    ctx.info(f"PRE_IDEAS: {len(mesh.nodes)} node(s), {len(mesh.cells)} cell(s), "
+             f"{len(mesh.groups)} group(s) written on unit {mesh_unit} ({target})")

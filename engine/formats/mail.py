@@ -125,12 +125,16 @@ class _MeshReader:
         self.cell_record_lines: dict[int, list[int]] = {}  # cells written over several lines
         self.groups: dict[str, dict[str, _Group]] = {k: {} for k in GROUP_SECTIONS}
         self.long_names: list[tuple[str, int]] = []
+        self.head_lines = 0  # raw lines of a section head still to skip (NBLIGE)
 
     # ------------------------------------------------------------------ lines and errors
 
     def _lines(self) -> Iterator[tuple[int, list[str]]]:
         for number, raw in enumerate(self.source.text.splitlines(), 1):
             self.last_line = number
+            if self.head_lines > 0:  # the rest of a NBLIGE section head: not data
+                self.head_lines -= 1
+                continue
             cut = raw.find("%")
             tokens = (raw if cut < 0 else raw[:cut]).split()
             if tokens:
@@ -225,6 +229,7 @@ class _MeshReader:
         while (item := self._next()) is not None:
             line, tokens = item
             keyword, header = tokens[0], tokens[1:]
+            self._section_head(keyword, line, header)
             if keyword == "FIN":
                 saw_fin = True
                 break
@@ -250,6 +255,23 @@ class _MeshReader:
         if self.errors:
             raise DeckError(self.errors)
         return mesh
+
+    def _section_head(self, keyword: str, line: int, header: list[str]) -> None:
+        """``NBLIGE=n`` on a section's keyword line (as PRE_IDEAS and the reference code's
+        own tools write): the head is ``n`` lines long with the keyword's, so the next
+        ``n - 1`` lines (counters, author, date, comments) are skipped before the data."""
+        if keyword not in SECTION_KEYWORDS and keyword != "TITRE":
+            return
+        value = next((v for k, v in _OPTION.findall(" ".join(header)) if k.upper() == "NBLIGE"),
+                     None)
+        if value is None:
+            return
+        if not value.isdigit() or int(value) < 1:
+            self._error("E-MESH-SYNTAX", f"NBLIGE={value} after {keyword}: the length of the "
+                        "section head must be a positive integer",
+                        self._token_span(line, 0, keyword), hint="write NBLIGE=n, n >= 1")
+            return
+        self.head_lines = int(value) - 1
 
     def _section_hint(self, keyword: str) -> str:
         if keyword.upper() in SECTION_KEYWORDS or keyword.upper() == "FIN":
