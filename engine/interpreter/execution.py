@@ -33,9 +33,9 @@ from ressort.expressions.evaluate import (
     fail,
     store_item,
 )
-from ressort.expressions.modules import ASTER_MODULE, OPAQUE_MODULES
+from ressort.expressions.modules import ASTER_MODULE, OPAQUE_MODULES, OpaqueModule
 from ressort.interpreter.include import MAX_INCLUDE_DEPTH, include_unit, read_included
-from ressort.interpreter.support import import_problem
+from ressort.interpreter.support import ModuleAliases, import_problem
 from ressort.syntax import ast
 
 
@@ -348,7 +348,7 @@ class DeckExecution:
         module, source, problems = read_included(
             unit, self.ctx.units, node.span, DialectOptions(python=options.python,
                                                             era=options.era),
-            options.strict_dialect)
+            options.strict_dialect, self._module_aliases())
         self.ctx.sources[source.path] = source
         errors = [d for d in problems if d.is_error]
         if errors:
@@ -360,6 +360,18 @@ class DeckExecution:
             self.include_depth -= 1
             self.ctx.statement_span = node.span
         return None
+
+    def _module_aliases(self) -> ModuleAliases:
+        """The names the deck gave its modules so far (an included file uses them too)."""
+        aliases = ModuleAliases()
+        for name, value in self.namespace.items():
+            if value is MATH_MODULE:
+                aliases.math.add(name)
+            elif isinstance(value, arrays.NumpyView):
+                aliases.numpy[name] = value.name
+            elif isinstance(value, OpaqueModule):
+                aliases.opaque[name] = value.name
+        return aliases
 
     def _aster(self, node: ast.Call, evaluator: Evaluator) -> Any:
         """``aster.getvectjev('NAME               .VALE')``: a function's values, all its

@@ -13,7 +13,7 @@ from pathlib import Path
 
 from ressort.base.diagnostics import DeckError, Diagnostic, SourceText, Span
 from ressort.dialects import DialectOptions, parse_deck, rewrite
-from ressort.interpreter.support import unsupported_constructs
+from ressort.interpreter.support import ModuleAliases, unsupported_constructs
 from ressort.syntax import ast
 from ressort.syntax.source import read_source
 
@@ -37,11 +37,13 @@ def include_unit(keywords: dict[str, object], span: Span | None) -> int:
 
 
 def read_included(unit: int, units: dict[int, Path], span: Span | None,
-                  dialect: DialectOptions | None, strict: bool = False
+                  dialect: DialectOptions | None, strict: bool = False,
+                  aliases: ModuleAliases | None = None
                   ) -> tuple[ast.Module, SourceText, list[Diagnostic]]:
     """The included file of ``unit`` parsed and rewritten as a deck is, with the notes
     of its reading and what the interpreter could not run in it. Raises DeckError (a
-    unit attached to no file, a file that cannot be read or parsed)."""
+    unit attached to no file, a file that cannot be read or parsed). ``aliases``: the
+    module names of the including deck (an included file may use its ``NP``)."""
     path = units.get(unit)
     if path is None:
         raise DeckError(Diagnostic(
@@ -51,5 +53,5 @@ def read_included(unit: int, units: dict[int, Path], span: Span | None,
     source = read_source(path)
     module, before = parse_deck(source.text, str(path), dialect)
     module, notes = rewrite(module, strict=strict, options=dialect, prelude=before)
-    diagnostics = list(notes) + unsupported_constructs(module)
+    diagnostics = list(notes) + unsupported_constructs(module, aliases)
     return module, source, diagnostics

@@ -24,7 +24,7 @@ from ressort.dialects import DialectOptions, parse_deck, rewrite
 from ressort.host.stop import TIME_LIMIT, describe, soft_stop
 from ressort.interpreter.execution import CommandEvent, DeckExecution
 from ressort.interpreter.include import read_included
-from ressort.interpreter.support import unsupported_constructs
+from ressort.interpreter.support import ModuleAliases, unsupported_constructs
 from ressort.syntax import ast
 from ressort.syntax.depth import MAX_DEPTH, nesting_problem
 from ressort.syntax.source import read_source
@@ -92,11 +92,12 @@ def check_deck(path: Path | Sequence[Path], syntax_only: bool = False,
     """
     paths = [path] if isinstance(path, Path | str) else list(path)
     names = Scope()  # what the files checked so far leave to the next one
+    aliases = ModuleAliases()  # and the names they gave their imported modules
     parts: list[CheckResult] = []
     with deep_stack():
         for number, one in enumerate(paths):
             parts.append(_check_deck(Path(one), syntax_only, strict_dialect, dialect, units,
-                                     mesh_cache, names, continued=number > 0))
+                                     mesh_cache, names, aliases, continued=number > 0))
     if len(parts) == 1:
         return parts[0]
     first = parts[0]
@@ -107,7 +108,8 @@ def check_deck(path: Path | Sequence[Path], syntax_only: bool = False,
 def _check_deck(path: Path, syntax_only: bool, strict_dialect: bool,
                 dialect: DialectOptions | None,
                 units: dict[int, Path] | None, mesh_cache: MeshCache | None,
-                names: Scope | None = None, continued: bool = False) -> CheckResult:
+                names: Scope | None = None, aliases: ModuleAliases | None = None,
+                continued: bool = False) -> CheckResult:
     try:
         source = read_source(path)
     except DeckError as error:
@@ -124,13 +126,14 @@ def _check_deck(path: Path, syntax_only: bool, strict_dialect: bool,
         return CheckResult(path, source, module)
     module, notes = rewrite(module, strict=strict_dialect, options=dialect, prelude=before)
     diagnostics = list(notes)
-    diagnostics += unsupported_constructs(module)
+    aliases = aliases if aliases is not None else ModuleAliases()
+    diagnostics += unsupported_constructs(module, aliases)
     included: dict[str, SourceText] = {}
 
     def include(unit: int, span: Span | None) -> tuple[ast.Module | None, list[Diagnostic]]:
         try:
             found, text, problems = read_included(unit, units or {}, span, dialect,
-                                                  strict_dialect)
+                                                  strict_dialect, aliases)
         except DeckError as error:
             return None, error.diagnostics
         included[text.path] = text

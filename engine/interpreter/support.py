@@ -9,6 +9,7 @@ pass as the catalog validation, so that a deck never fails half-way for this rea
 from __future__ import annotations
 
 import difflib
+from dataclasses import dataclass, field
 
 from ressort.base.diagnostics import Diagnostic
 from ressort.catalog.static import PYTHON_BUILTINS, bound_names
@@ -56,10 +57,22 @@ HINT = ("Ressort runs a safe subset of the deck language: assignments, arithmeti
         "for-loops over ranges or lists, if/else, simple functions; see README")
 
 
-def unsupported_constructs(module: ast.Module) -> list[Diagnostic]:
-    """One diagnostic per construct the interpreter cannot run (outermost ones only)."""
+@dataclass
+class ModuleAliases:
+    """The names a deck gave its imported modules (``import numpy as NP``): kept from one
+    command file of a session to the next, and into the files they INCLUDE."""
+
+    math: set[str] = field(default_factory=set)
+    numpy: dict[str, str] = field(default_factory=dict)  # alias → 'numpy' | 'numpy.linalg'
+    opaque: dict[str, str] = field(default_factory=lambda: {"aster": "aster"})
+
+
+def unsupported_constructs(module: ast.Module,
+                           aliases: ModuleAliases | None = None) -> list[Diagnostic]:
+    """One diagnostic per construct the interpreter cannot run (outermost ones only).
+    ``aliases``: the module names the files before this one bound (updated with its own)."""
     found: list[Diagnostic] = []
-    walker = _Walker(module, found)
+    walker = _Walker(module, found, aliases if aliases is not None else ModuleAliases())
     for statement in module.body:
         if walker.fin_seen:
             break  # the reference code ignores everything after FIN()
@@ -119,22 +132,22 @@ class _Walker:
     """The walk of ``unsupported_constructs``: knows which names the deck binds (a deck
     may define its own ``type``) and which of them name the math module."""
 
-    def __init__(self, module: ast.Module, found: list[Diagnostic]):
+    def __init__(self, module: ast.Module, found: list[Diagnostic], aliases: ModuleAliases):
         self.found = found
         self.fin_seen = False
         self.deck_names = bound_names(module.body, deep=True)
-        self.math_aliases = {alias.asname or "math" for statement in ast.walk(module)
-                             if isinstance(statement, ast.Import)
-                             for alias in statement.names if alias.name == "math"}
         imports = [alias for statement in ast.walk(module) if isinstance(statement, ast.Import)
                    for alias in statement.names]
+        aliases.math |= {alias.asname or "math" for alias in imports if alias.name == "math"}
         # ``import numpy.linalg`` binds numpy; ``import numpy.linalg as LA`` the linalg
-        self.numpy_aliases = {alias.asname or "numpy": alias.name if alias.asname
+        aliases.numpy.update({alias.asname or "numpy": alias.name if alias.asname
                               else "numpy" for alias in imports
-                              if alias.name in arrays.MODULES}
-        self.opaque_aliases = {alias.asname or alias.name: alias.name for alias in imports
-                               if alias.name in OPAQUE_MODULES}
-        self.opaque_aliases.setdefault("aster", "aster")  # given without an import
+                              if alias.name in arrays.MODULES})
+        aliases.opaque.update({alias.asname or alias.name: alias.name for alias in imports
+                               if alias.name in OPAQUE_MODULES})
+        self.math_aliases = aliases.math
+        self.numpy_aliases = aliases.numpy
+        self.opaque_aliases = aliases.opaque
 
     def report(self, message: str, node: ast.Node, code: str = "E-NOT-SUPPORTED",
                hint: str | None = HINT) -> None:

@@ -128,3 +128,19 @@ def test_an_include_of_itself_stops_at_the_depth_cap(tmp_path: Path) -> None:
     assert [d.code for d in result.diagnostics if d.is_error] == ["E-INCLUDE"]
     ran = run_deck(case.decks, case.units, tmp_path / "case.h5")
     assert ran.status == "error"
+
+
+def test_a_module_imported_by_the_first_file_serves_the_second(tmp_path: Path) -> None:
+    # NP bound in case.comm; case.com1 and its included file use it: no false refusal,
+    # while a name outside the numpy list is still refused there
+    case = session(tmp_path, "POURSUITE()\nINCLUDE(UNITE=61)\nx = NP.sqrt(k) + y\n"
+                             "assert x == 5.\nFIN()\n",
+                   "F libr case.61 D 61\n", {"case.61": "y = NP.sum(NP.zeros(3)) + 3.\n"})
+    (tmp_path / "case.comm").write_text("DEBUT()\nimport numpy as NP\nk = 4.\nFIN()\n")
+    assert check_deck(case.decks, units=case.units).ok
+    result = run_deck(case.decks, case.units, tmp_path / "case.h5")
+    assert result.status == "ok", result.messages
+    (tmp_path / "case.com1").write_text("POURSUITE()\nx = NP.load('a')\nFIN()\n")
+    checked = check_deck(case.decks, units=case.units)
+    assert [(d.code, d.span.line) for d in checked.diagnostics if d.is_error] == \
+        [("E-NUMPY", 2)]
