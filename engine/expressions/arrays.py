@@ -100,15 +100,36 @@ def _dtype(value: Any) -> Any:
 
 
 def _array_argument(value: Any) -> Any:
-    """A deck's list, tuple or array as numbers: never an array of objects."""
+    """A deck's list, tuple or array, checked to hold numbers or booleans (never Python
+    objects) and at most ``MAX_ITEMS`` of them before numpy sees it; passed unchanged
+    (``concatenate([a, b])`` of arrays of different lengths stays valid)."""
     if isinstance(value, np.ndarray):
         return checked(value)
     if isinstance(value, list | tuple | range):
-        if len(value) > MAX_ITEMS:
-            raise ArrayCapExceeded(f"a sequence of {len(value):,} items is too large")
-        array = np.asarray(value)
-        return checked(array)
+        _check_size(_items_of(value))
     return value
+
+
+def _items_of(value: Any, budget: int = MAX_ITEMS) -> int:
+    """How many numbers a (nested) sequence of numbers and arrays holds; beyond
+    ``budget`` the count stops early. Anything but numbers, booleans and arrays of them
+    is refused."""
+    if isinstance(value, np.ndarray):
+        checked(value)
+        return int(value.size)
+    if isinstance(value, bool | int | float | complex | np.number | np.bool_):
+        return 1
+    if isinstance(value, range):
+        return len(value)
+    if isinstance(value, list | tuple):
+        total = 0
+        for item in value:
+            total += _items_of(item, budget - total)
+            if total > budget:
+                break
+        return total
+    raise ArrayCapExceeded(f"arrays hold numbers or booleans only, not "
+                           f"{type(value).__name__} values")
 
 
 def _wrap(function: Callable[..., Any], *, sizes: Callable[..., int] | None = None
@@ -151,6 +172,14 @@ def _array(value: Any, dtype: Any = None) -> Any:
     return checked(np.array(_array_argument(value), dtype=_dtype(dtype)))
 
 
+def _concatenate(arrays: Any, *args: Any, **kwargs: Any) -> Any:
+    """``concatenate``: the total size is checked before numpy joins the arrays."""
+    if not isinstance(arrays, list | tuple):
+        raise ArrayCapExceeded("concatenate takes a list of arrays")
+    _check_size(sum(_items_of(a) for a in arrays))
+    return checked(np.concatenate(list(arrays), *args, **kwargs))
+
+
 #: the numpy functions a deck may call (by name in the module view)
 FUNCTIONS: dict[str, Callable[..., Any]] = {
     "array": _array, "asarray": _array,
@@ -162,11 +191,12 @@ FUNCTIONS: dict[str, Callable[..., Any]] = {
         "arcsin", "arccos", "arctan", "arctan2", "sinh", "cosh", "tanh", "floor", "ceil",
         "round", "fabs", "hypot", "maximum", "minimum", "sum", "cumsum", "prod", "cumprod",
         "mean", "std", "max", "min", "amax", "amin", "argmax", "argmin", "nonzero", "where",
-        "dot", "transpose", "sort", "argsort", "diff", "interp", "concatenate", "all", "any",
+        "dot", "transpose", "sort", "argsort", "diff", "interp", "all", "any",
         "logical_and", "logical_or", "logical_not", "logical_xor", "isnan", "isfinite",
         "real", "imag", "conj", "ravel", "shape", "size", "trapezoid", "count_nonzero")},
 }
 FUNCTIONS["trapz"] = FUNCTIONS["trapezoid"]  # the name of 2013
+FUNCTIONS["concatenate"] = _concatenate
 CONSTANTS: dict[str, Any] = {"pi": math.pi, "e": math.e, "inf": math.inf, "nan": math.nan,
                              "newaxis": None}
 #: ``numpy.linalg``: what a small dense problem needs

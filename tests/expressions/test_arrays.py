@@ -51,6 +51,16 @@ FIN()
     assert result.status == "ok", errors(result)
 
 
+def test_arrays_of_different_lengths_are_joined(tmp_path: Path) -> None:
+    result = run_text(tmp_path, """DEBUT()
+import numpy as NP
+j = NP.concatenate([NP.zeros(2), NP.ones(3)])
+assert len(j) == 5 and NP.sum(j) == 3. and NP.sum([1., 2.]) == 3.
+FIN()
+""")
+    assert result.status == "ok", errors(result)
+
+
 def test_boolean_arrays_subtract_as_the_numpy_of_2013_did(tmp_path: Path) -> None:
     # b = F F T T F: b[1:] - b[:-1] is the exclusive or F T F T (numpy < 1.9)
     result = run_text(tmp_path, """DEBUT()
@@ -116,6 +126,8 @@ def test_numpy_names_outside_the_list_are_refused_by_the_check(tmp_path: Path, l
     "x = NP.array([NP])",
     "x = NP.zeros(3, dtype=object)",
     "x = NP.zeros(4)\nx.tofile('f')",
+    "a = NP.zeros(10 ** 6)\nb = NP.concatenate([a] * 20)",  # 2e7 items joined
+    "x = NP.sum([1., None])",
 ])
 def test_arrays_beyond_the_caps_or_of_objects_are_refused_at_their_line(
         tmp_path: Path, line: str) -> None:
