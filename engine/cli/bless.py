@@ -376,6 +376,45 @@ def write_atomically(path: Path, text: str) -> None:
 # ----------------------------------------------------------------------------- command
 
 
+def _tests_by_file(decks: list[Path], tests: Sequence[TestOutcome]
+                   ) -> list[tuple[Path, list[TestOutcome]]]:
+    """Each command file of the case with the comparisons whose expected value it holds
+    (those with no known place go with the first file, which notes them)."""
+    if len(decks) == 1:
+        return [(decks[0], list(tests))]
+    placed = [(deck, [t for t in tests if t.expected_span is not None
+                      and _same_file(t.expected_span.file, deck)]) for deck in decks]
+    claimed = {id(t) for _, group in placed for t in group}
+    placed[0][1].extend(t for t in tests if id(t) not in claimed)
+    return placed
+
+
+def _bless_file(deck: Path, tests: list[TestOutcome], result, args, colour: bool) -> int:
+    """Bless one command file with its comparisons; the exit status of that file."""
+    blessing = plan(deck, tests)
+    for note in blessing.notes:
+        print(render(note, result.sources, colour=colour), file=sys.stderr)
+    if blessing.refused and not args.force:
+        from ressort.cli import report
+
+        print(report.format_test_table(blessing.refused, colour=colour), file=sys.stderr)
+        print(f"{deck}: not blessed: {len(blessing.refused)} comparison(s) with an "
+              "independent reference fail (the computed values may be wrong); "
+              "--force blesses anyway", file=sys.stderr)
+        return ExitStatus.NOOK
+    if not blessing.edits:
+        print(f"{deck}: nothing to bless (every VALE_CALC is already the computed value)")
+        return ExitStatus.OK
+    sys.stdout.write(blessing.diff())
+    if args.dry_run:
+        print(f"{deck}: {len(blessing.edits)} value(s) would be blessed (--dry-run: "
+              "not written)")
+        return ExitStatus.OK
+    write_atomically(deck, blessing.new_text)
+    print(f"{deck}: {len(blessing.edits)} value(s) blessed")
+    return ExitStatus.OK
+
+
 def bless_command(args, colour: bool) -> int:
     """Run each case, then bless its deck; the exit status is the worst case's.
 
@@ -404,26 +443,6 @@ def bless_command(args, colour: bool) -> int:
                 return ExitStatus.INTERRUPTED
             worst = worst_status((worst, ExitStatus.USER_ERROR))
             continue
-        blessing = plan(deck, result.tests)
-        for note in blessing.notes:
-            print(render(note, result.sources, colour=colour), file=sys.stderr)
-        if blessing.refused and not args.force:
-            from ressort.cli import report
-
-            print(report.format_test_table(blessing.refused, colour=colour), file=sys.stderr)
-            print(f"{deck}: not blessed: {len(blessing.refused)} comparison(s) with an "
-                  "independent reference fail (the computed values may be wrong); "
-                  "--force blesses anyway", file=sys.stderr)
-            worst = worst_status((worst, ExitStatus.NOOK))
-            continue
-        if not blessing.edits:
-            print(f"{deck}: nothing to bless (every VALE_CALC is already the computed value)")
-            continue
-        sys.stdout.write(blessing.diff())
-        if args.dry_run:
-            print(f"{deck}: {len(blessing.edits)} value(s) would be blessed (--dry-run: "
-                  "not written)")
-            continue
-        write_atomically(deck, blessing.new_text)
-        print(f"{deck}: {len(blessing.edits)} value(s) blessed")
+        for file, tests in _tests_by_file(case.decks, result.tests):
+            worst = worst_status((worst, _bless_file(file, tests, result, args, colour)))
     return worst

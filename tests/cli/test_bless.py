@@ -286,3 +286,19 @@ def test_bless_test_table_values_numbers_and_texts(tmp_path, capsys):
     assert "VALE_CALC_K='b')" in text
     capsys.readouterr()
     assert main(["run", str(deck)]) == 0
+
+
+def test_bless_writes_each_command_file_of_a_session(tmp_path, capsys):
+    # the first file's test and the second file's test are each blessed in their file
+    (tmp_path / "s.comm").write_text(
+        "DEBUT()\nL = DEFI_LIST_REEL(VALE=(0., 2.))\n"
+        "F = DEFI_FONCTION(NOM_PARA='INST', VALE_PARA=L, VALE_FONC=L)\n"
+        "TEST_FONCTION(VALEUR=_F(FONCTION=F, VALE_PARA=1., VALE_CALC=9.))\nFIN()\n")
+    (tmp_path / "s.com1").write_text(
+        "POURSUITE()\nTEST_FONCTION(VALEUR=_F(FONCTION=F, VALE_PARA=0.5, VALE_CALC=9.))\n"
+        "FIN()\n")
+    (tmp_path / "s.export").write_text("F comm s.comm D 1\nF comm s.com1 D 1\n")
+    assert main(["bless", str(tmp_path / "s.export")]) == 0
+    assert "VALE_CALC=1.0" in (tmp_path / "s.comm").read_text()
+    assert "VALE_CALC=0.5" in (tmp_path / "s.com1").read_text()
+    assert main(["run", str(tmp_path / "s.export")]) == 0
