@@ -1,6 +1,7 @@
 """File commands: DEFI_FICHIER (a logical unit attached to a file), TEST_FICHIER (the
 numbers of a printed file, summed and counted), PRE_IDEAS (an I-DEAS universal file
-converted into a native mesh file).
+converted into a native mesh file), IMPR_GENE (generalized vectors printed as the
+reference prints them, for TEST_FICHIER to count).
 
 Facts (keyword names, defaults, allowed values) from the reference code's 2013 catalogs
 (defi_fichier, test_fichier and its C_TEST_REFERENCE('FICHIER'), pre_ideas); the
@@ -12,6 +13,7 @@ from __future__ import annotations
 from ressort.catalog.common import info
 from ressort.catalog.schema import (
     AU_MOINS_UN,
+    EXCLUS,
     INT,
     MANY,
     REAL,
@@ -20,6 +22,7 @@ from ressort.catalog.schema import (
     Block,
     Command,
     Eq,
+    Factor,
     Simple,
 )
 
@@ -79,4 +82,36 @@ PRE_IDEAS = Command(
     doc="Convert an I-DEAS universal file into a native mesh file, that LIRE_MAILLAGE "
         "then reads on UNITE_MAILLAGE (longtail_commands.md §5).")
 
-COMMANDS = (DEFI_FICHIER, TEST_FICHIER, PRE_IDEAS)
+IMPR_GENE = Command(
+    "IMPR_GENE",
+    Simple("UNITE", INT, default=8, doc="unit of the file printed to"),
+    Simple("FORMAT", TEXT, default="RESULTAT", into=("RESULTAT",)),
+    Factor(
+        "GENE",
+        Simple("RESU_GENE", ("vect_asse_gene", "tran_gene", "mode_gene", "harm_gene"),
+               mandatory=True, doc="the generalized vector or result printed"),
+        Simple("TOUT_ORDRE", TEXT, into=("OUI",)), Simple("NUME_ORDRE", INT, max=MANY),
+        Simple("LIST_ORDRE", "listis"), Simple("INST", REAL, max=MANY),
+        Simple("LIST_INST", "listr8"), Simple("TOUT_INST", TEXT, into=("OUI",)),
+        Simple("FREQ", REAL, max=MANY, unsupported="IMPR_GENE of a harm_gene is not supported"),
+        Simple("LIST_FREQ", "listr8", unsupported="IMPR_GENE of a harm_gene is not supported"),
+        Simple("TOUT_MODE", TEXT, into=("OUI",)), Simple("NUME_MODE", INT, max=MANY),
+        Simple("CRITERE", TEXT, default="RELATIF", into=("RELATIF", "ABSOLU")),
+        Simple("PRECISION", REAL, default=1.0e-6),
+        Simple("TOUT_CMP_GENE", TEXT, into=("OUI", "NON")),
+        Simple("NUME_CMP_GENE", INT, max=MANY, doc="the components printed (1, 2...)"),
+        Simple("TOUT_CHAM", TEXT, into=("OUI", "NON")), Simple("NOM_CHAM", TEXT, max=MANY),
+        Simple("TOUT_PARA", TEXT, into=("OUI", "NON")), Simple("NOM_PARA", TEXT, max=MANY),
+        Simple("SOUS_TITRE", TEXT, max=MANY),
+        Simple("INFO_CMP_GENE", TEXT, into=("OUI", "NON")),
+        Simple("INFO_GENE", TEXT, into=("OUI", "NON")),
+        rules=(EXCLUS("TOUT_ORDRE", "NUME_ORDRE", "LIST_ORDRE", "INST", "LIST_INST",
+                      "TOUT_INST", "FREQ", "LIST_FREQ", "TOUT_MODE", "NUME_MODE"),
+               EXCLUS("TOUT_CMP_GENE", "NUME_CMP_GENE"), EXCLUS("TOUT_CHAM", "NOM_CHAM"),
+               EXCLUS("TOUT_PARA", "NOM_PARA")),
+        min=1, max=MANY, status="o"),
+    kind="procedure",
+    doc="Print generalized vectors and transients in the reference's layout "
+        "(longtail_commands.md §8.4); a mode_gene (sub-structuring) is not supported.")
+
+COMMANDS = (DEFI_FICHIER, TEST_FICHIER, PRE_IDEAS, IMPR_GENE)

@@ -15,6 +15,8 @@ import re
 from pathlib import Path
 from typing import Any
 
+import numpy as np
+
 from ressort.base.outcomes import TestOutcome
 from ressort.commands import implements
 from ressort.commands.context import RunContext
@@ -192,3 +194,127 @@ def pre_ideas(args: dict[str, Any], ctx: RunContext) -> None:
     Path(target).write_text(native_text(mesh), encoding="utf-8")
     ctx.info(f"PRE_IDEAS: {len(mesh.nodes)} node(s), {len(mesh.cells)} cell(s), "
              f"{len(mesh.groups)} group(s) written on unit {mesh_unit} ({target})")
+
+
+# ============================================================================ IMPR_GENE
+
+_MAX_PRINTED = 10_000_000  # generalized values one IMPR_GENE may print
+_FIELDS = ("DEPL", "VITE", "ACCE")
+
+
+def _d12(value: float) -> str:
+    """Fortran's 1PD12.5: ``1.00000D+00``, the form TEST_FICHIER then reads."""
+    return f"{float(value):12.5E}".replace("E", "D")
+
+
+@implements("IMPR_GENE")
+def impr_gene(args: dict[str, Any], ctx: RunContext) -> None:
+    """Each GENE occurrence in the reference's layout (longtail_commands.md §8.4): a rule,
+    the concept's line, then the vector (one line per generalized component: number,
+    value and, with INFO_CMP_GENE, the modal basis, PROPRE and the frequency), for a
+    tran_gene once per selected instant and field. Appended to the file of UNITE."""
+    from ressort.base.concepts import GeneralizedTransient, GeneralizedVector
+    from ressort.commands.output import write_unit
+
+    lines: list[str] = []
+    for number, occurrence in enumerate(args.get("GENE") or [], 1):
+        path = f"IMPR_GENE / GENE[{number}]"
+        concept = occurrence["RESU_GENE"]
+        name = getattr(concept, "name", "") or ""
+        lines += ["", " " + "-" * 80,
+                  f" CONCEPT  {name:<19}  DE TYPE  {concept.type_name.upper()}"]
+        if isinstance(concept, GeneralizedVector):
+            lines += _vector_lines(concept.basis, concept.values, occurrence)
+        elif isinstance(concept, GeneralizedTransient):
+            lines += _transient_lines(concept, occurrence, ctx, path)
+        else:
+            ctx.error("E-NOT-SUPPORTED", f"IMPR_GENE of a {concept.type_name} is not "
+                      "supported (vect_asse_gene and tran_gene are)",
+                      path=f"{path} / RESU_GENE")
+    write_unit(args.get("UNITE", 8), lines, ctx)
+
+
+def _vector_lines(basis: Any, values: Any, occurrence: dict[str, Any]) -> list[str]:
+    """One generalized vector: every component, or those of NUME_CMP_GENE (a number
+    beyond the last component prints nothing); with the history columns unless
+    INFO_CMP_GENE='NON'. The components of a modal basis are its eigenmodes (PROPRE)."""
+    history = occurrence.get("INFO_CMP_GENE", "OUI") != "NON"
+    wanted = occurrence.get("NUME_CMP_GENE")
+    chosen = set(wanted) if wanted is not None else None
+    head = " NUME_CMP     VALEUR  " + ("  BASE_MODALE TYPE_MODE   FREQUENCE   APPLICATION"
+                                      if history else "")
+    lines = ["", head]
+    basis_name = (getattr(basis, "name", "") or "")[:8]
+    for im, value in enumerate(values, 1):
+        if chosen is not None and im not in chosen:
+            continue
+        row = f"{im:5d} {_d12(value)}"
+        if history:
+            row += f" {basis_name:<8} {'PROPRE':<9} {_d12(basis.frequencies[im - 1])}"
+        lines.append(row)
+    return lines
+
+
+def _transient_lines(result: Any, occurrence: dict[str, Any], ctx: RunContext,
+                     path: str) -> list[str]:
+    """A tran_gene: for each selected instant, each selected field's vector."""
+    instants = np.asarray(result.instants, dtype=np.float64)
+    orders = np.asarray(result.column("ORDRE"))
+    indices = _selected_instants(instants, orders, occurrence, ctx, path)
+    fields = list(occurrence.get("NOM_CHAM") or ()) or \
+        ([] if occurrence.get("TOUT_CHAM") == "NON" else list(_FIELDS))
+    modes = result.basis.n_modes
+    if len(indices) * max(len(fields), 1) * modes > _MAX_PRINTED:
+        ctx.error("E-IMPR-TOO-LARGE", f"IMPR_GENE would print {len(indices):,} instants of "
+                  f"{modes} components", hint="choose instants with INST or NUME_ORDRE",
+                  path=path)
+    columns = {}
+    for field in fields:
+        if field not in _FIELDS:
+            ctx.error("E-NOT-SUPPORTED", f"a tran_gene holds DEPL, VITE and ACCE, not "
+                      f"{field}", path=f"{path} / NOM_CHAM")
+        columns[field] = np.asarray(result.rows(field, np.asarray(indices, dtype=np.int64)))
+    lines: list[str] = []
+    for row, index in enumerate(indices):
+        lines += ["", " ======>"]
+        for field in fields:
+            lines += ["", " ------>", f" VECTEUR GENERALISE DE NOM SYMBOLIQUE  {field}",
+                      f" NUMERO D'ORDRE: {int(orders[index]):8d} INSTANT: "
+                      f"{_d12(instants[index])}"]
+            lines += _vector_lines(result.basis, columns[field][row], occurrence)
+    return lines
+
+
+def _selected_instants(instants: Any, orders: Any, occurrence: dict[str, Any],
+                       ctx: RunContext, path: str) -> list[int]:
+    """Rows of the instants an occurrence selects (all by default), in increasing order."""
+    wanted_orders = occurrence.get("NUME_ORDRE")
+    if occurrence.get("LIST_ORDRE") is not None:
+        wanted_orders = [int(v) for v in occurrence["LIST_ORDRE"].values]
+    if wanted_orders is not None:
+        rows = []
+        for order in wanted_orders:
+            found = np.flatnonzero(orders == order)
+            if found.size == 0:
+                ctx.error("E-IMPR-ORDER", f"order {order} is not among the archived orders "
+                          f"({int(orders[0])} to {int(orders[-1])})",
+                          path=f"{path} / NUME_ORDRE")
+            rows.append(int(found[0]))
+        return sorted(set(rows))
+    wanted = occurrence.get("INST")
+    if occurrence.get("LIST_INST") is not None:
+        wanted = list(occurrence["LIST_INST"].values)
+    if wanted is None:
+        return list(range(len(instants)))
+    precision = float(occurrence.get("PRECISION", 1.0e-6))
+    relative = occurrence.get("CRITERE", "RELATIF") == "RELATIF"
+    rows = []
+    for time in wanted:
+        gap = np.abs(instants - time)
+        tolerance = precision * abs(time) if relative and time != 0 else precision
+        found = np.flatnonzero(gap <= tolerance)
+        if found.size != 1:
+            ctx.error("E-IMPR-INSTANT", f"{found.size} archived instants match INST={time}",
+                      hint="adjust PRECISION/CRITERE", path=f"{path} / INST")
+        rows.append(int(found[0]))
+    return sorted(set(rows))
