@@ -54,3 +54,24 @@ FIN()""")
     result = run_deck(tmp_path / "case.comm", {20: tmp_path / "case.mail"},
                       tmp_path / "case.h5")
     assert result.status == "ok", [t for t in result.tests if not t.ok] or result.messages
+
+
+def test_a_transient_prints_the_selected_instant_and_field(tmp_path: Path) -> None:
+    # oscillator_step: one mode of unit largest component, so the generalized DEPL at an
+    # archived instant is the nodal DX that REST_GENE_PHYS gives (tested by the deck)
+    text = (DECKS / "oscillator_step.comm").read_text().replace("FIN()", """
+DEFI_FICHIER(UNITE=38, FICHIER='t.gene')
+IMPR_GENE(UNITE=38, GENE=_F(RESU_GENE=TNERKU, INST=0.5, NOM_CHAM='DEPL',
+                            INFO_CMP_GENE='NON'))
+DEFI_FICHIER(ACTION='LIBERER', UNITE=38)
+TEST_FICHIER(FICHIER='t.gene', NB_VALE=4)
+FIN()""")
+    (tmp_path / "case.comm").write_text(text)
+    shutil.copy(DECKS / "oscillator_step.mail", tmp_path / "case.mail")
+    result = run_deck(tmp_path / "case.comm", {20: tmp_path / "case.mail"},
+                      tmp_path / "case.h5")
+    assert result.status == "ok", [t for t in result.tests if not t.ok] or result.messages
+    printed = (tmp_path / "t.gene").read_text()
+    nodal = next(t.value for t in result.tests if t.extracted.get("RESULTAT") == "PNERKU")
+    assert "INSTANT:  5.00000D-01" in printed and "SYMBOLIQUE  DEPL" in printed
+    assert f"{nodal:12.5E}".replace("E", "D") in printed
