@@ -40,7 +40,8 @@ MESH_KEYWORDS = {
     "MAILLE": ("cell", "E-MESH-UNKNOWN-CELL"),
     "NOEUD": ("node", "E-MESH-UNKNOWN-NODE"),
 }
-SKIPPED_COMMANDS = frozenset({"DEFI_GROUP", "LIRE_MAILLAGE", "DETRUIRE", "CREA_MAILLAGE"})
+SKIPPED_COMMANDS = frozenset({"DEFI_GROUP", "LIRE_MAILLAGE", "DETRUIRE", "CREA_MAILLAGE",
+                              "PRE_IDEAS"})
 
 
 @dataclass
@@ -78,6 +79,7 @@ class _MeshCheck:
         self.literals: dict[str, Any] = {}
         self.diagnostics: list[Diagnostic] = []
         self.nested_defi_group = self._nested()
+        self.converted: dict[int, str] = {}  # unit → native mesh text PRE_IDEAS would write
 
     def _nested(self) -> bool:
         """A DEFI_GROUP inside a loop, a condition or a function (groups then uncertain)."""
@@ -119,6 +121,8 @@ class _MeshCheck:
             self.define_groups(args, target)
         elif name == "CREA_MAILLAGE":
             self.create_mesh(args, target)
+        elif name == "PRE_IDEAS":
+            self.convert(args)
         elif name == "AFFE_MODELE" and target is not None:
             mesh = args.get("MAILLAGE")
             if isinstance(mesh, _Concept) and mesh.name in self.meshes:
@@ -133,12 +137,33 @@ class _MeshCheck:
             if name == "AFFE_CARA_ELEM" and keyword == "CARA" and occurrence is not None:
                 self.check_cara(state, path, value_node, occurrence)
 
+    def convert(self, args: dict[str, Any]) -> None:
+        """PRE_IDEAS: its universal file converted in memory (nothing written), so that
+        the LIRE_MAILLAGE of its output unit is checked against the mesh it gives."""
+        from ressort.formats.ideas import native_text, read_universal
+        from ressort.syntax.source import read_source
+
+        source, target = args.get("UNITE_IDEAS", 19), args.get("UNITE_MAILLAGE", 20)
+        if not isinstance(source, int) or not isinstance(target, int):
+            return
+        path = self.ctx.units.get(source)
+        if path is None or not Path(path).exists():
+            return  # the run says what is missing
+        self.converted[target] = native_text(read_universal(read_source(path)))
+
     def read_mesh(self, args: dict[str, Any], target: str | None) -> None:
+        from ressort.base.diagnostics import SourceText
         from ressort.commands.mesh import lire_maillage
+        from ressort.formats.mail import parse_mesh
 
         if target is None or any(v is _UNKNOWN for v in args.values()):
             return
         unit = args.get("UNITE", 20)
+        if isinstance(unit, int) and unit in self.converted:
+            mesh = parse_mesh(SourceText(f"<PRE_IDEAS unit {unit}>", self.converted[unit]))
+            mesh.name = target
+            self.meshes[target] = _MeshState(mesh, groups_certain=not self.nested_defi_group)
+            return
         if args.get("FORMAT", "ASTER") != "ASTER" or not isinstance(unit, int) \
                 or unit not in self.ctx.units or not self.ctx.units[unit].exists():
             return  # the run says what is wrong with the unit; nothing to check against

@@ -137,3 +137,18 @@ FIN
     with pytest.raises(DeckError) as caught:
         parse_mesh(SourceText("m.mail", text.replace("NBLIGE=2", "NBLIGE=x")))
     assert any(d.code == "E-MESH-SYNTAX" and d.span.line == 6 for d in caught.value.diagnostics)
+
+
+def test_the_check_knows_the_names_of_the_mesh_pre_ideas_makes(tmp_path: Path) -> None:
+    from ressort.interpreter.pipeline import check_deck
+
+    (tmp_path / "case.unv").write_text(universal())
+    (tmp_path / "deck.comm").write_text(
+        "DEBUT()\nPRE_IDEAS(UNITE_IDEAS=19, UNITE_MAILLAGE=21)\nMESH = LIRE_MAILLAGE(UNITE=21)\n"
+        "MODEL = AFFE_MODELE(MAILLAGE=MESH, AFFE=_F(GROUP_MA='MASSEZ', PHENOMENE='MECANIQUE',"
+        " MODELISATION='DIS_T'))\nFIN()\n")
+    checked = check_deck(tmp_path / "deck.comm", units={19: tmp_path / "case.unv"})
+    [error] = [d for d in checked.diagnostics if d.is_error]
+    assert error.code == "E-MESH-UNKNOWN-GROUP" and error.span.line == 4
+    assert "MASSES" in (error.hint or "")
+    assert not (tmp_path / "fort.21").exists()  # the check writes nothing
