@@ -22,6 +22,8 @@ from typing import Any
 
 import numpy as np
 
+ndarray = np.ndarray  # the type the evaluator tests its operands against
+
 #: items of one array, at most (the cap on sequences of the rest of the language)
 MAX_ITEMS = 10_000_000
 

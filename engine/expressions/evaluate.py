@@ -18,6 +18,7 @@ from typing import Any
 
 from ressort.base.diagnostics import DeckError, Diagnostic, Span
 from ressort.expressions import arrays
+from ressort.expressions.arrays import ndarray as _ndarray
 from ressort.expressions.methods import method_of
 from ressort.expressions.modules import PRELOADED_MODULES
 from ressort.syntax import ast
@@ -304,7 +305,7 @@ class Evaluator:
     # -- operators
     def eval_UnaryOp(self, node: ast.UnaryOp) -> Any:
         value = self(node.operand)
-        if node.op == "-" and arrays.is_array(value):
+        if node.op == "-" and isinstance(value, _ndarray):
             return arrays.negative(value)
         if node.op == "-":
             return -value
@@ -321,7 +322,7 @@ class Evaluator:
         if function is None:
             raise fail("E-NOT-SUPPORTED", f"operator '{node.op}' is not supported", node.span)
         left, right = self(node.left), self(node.right)
-        if arrays.is_array(left) or arrays.is_array(right):
+        if isinstance(left, _ndarray) or isinstance(right, _ndarray):  # inline: a hot path
             return arrays.binary(node.op, function, left, right)
         _check_binary(node.op, left, right)
         if node.op == "/" and isinstance(left, int) and isinstance(right, int):
@@ -367,13 +368,15 @@ class Evaluator:
 
     def eval_Compare(self, node: ast.Compare) -> Any:
         left = self(node.left)
-        if len(node.ops) == 1 and node.ops[0] not in ("in", "not in"):
-            right = self(node.comparators[0])
-            if arrays.is_array(left) or arrays.is_array(right):  # an array of booleans
-                arrays.broadcast_size(left, right)
-                return arrays.checked(_COMPARE[node.ops[0]](left, right))
         for op, comparator in zip(node.ops, node.comparators, strict=True):
             right = self(comparator)
+            if (isinstance(left, _ndarray) or isinstance(right, _ndarray)) \
+                    and op not in ("in", "not in"):
+                if len(node.ops) > 1:
+                    raise fail("E-EVAL", "a chained comparison of arrays has no single "
+                               "truth value", node.span, hint="compare once: a >= b")
+                arrays.broadcast_size(left, right)
+                return arrays.checked(_COMPARE[op](left, right))  # an array of booleans
             if op in ("in", "not in") and isinstance(right, range) \
                     and type(left) not in (int, bool):  # range scans every item then
                 _bounded(right)
@@ -415,7 +418,7 @@ class Evaluator:
 
     def eval_Subscript(self, node: ast.Subscript) -> Any:
         base, index = self(node.value), self(node.index)
-        if arrays.is_array(base):
+        if isinstance(base, _ndarray):
             arrays.check_subscript(base, index)
             return arrays.checked(base[index])
         return base[index]

@@ -204,3 +204,20 @@ def items_named_in_results(result) -> bool:
 
     with h5py.File(result.results_path, "r") as results:
         return {"DS[0]", "DS[1]", "DS[2]"} <= set(results["concepts"])
+
+
+def test_a_comparison_evaluates_each_operand_once(tmp_path: Path) -> None:
+    # a deck function counting its calls: one comparison, one call
+    result = run_text(tmp_path, """DEBUT()
+calls = []
+def side():
+    calls.append(1)
+    return 2
+ok = 1 < side()
+assert ok and len(calls) == 1
+import numpy as NP
+b = NP.zeros(2) < side()
+assert len(calls) == 2 and b[0] and b[1]
+FIN()
+""")
+    assert result.status == "ok", errors(result)
