@@ -170,6 +170,16 @@ def _linspace_size(start: Any, stop: Any, num: Any = 50, *_: Any, **kwargs: Any)
     return _size_of(kwargs.get("num", num))
 
 
+def _diff_size(array: Any, n: Any) -> int:
+    """``diff(a, n)`` loops ``n`` times: ``n`` beyond the array's length is refused (its
+    result would be empty anyway) rather than looped a billion times."""
+    length = len(array) if isinstance(array, np.ndarray | list | tuple) else 0
+    if isinstance(n, bool) or not isinstance(n, int | np.integer) or not 0 <= n <= length:
+        raise ArrayCapExceeded(f"diff(..., n={n!r}): n must be an integer from 0 to the "
+                               f"array's length ({length})")
+    return length
+
+
 def _array(value: Any, dtype: Any = None) -> Any:
     return checked(np.array(_array_argument(value), dtype=_dtype(dtype)))
 
@@ -193,9 +203,10 @@ FUNCTIONS: dict[str, Callable[..., Any]] = {
         "arcsin", "arccos", "arctan", "arctan2", "sinh", "cosh", "tanh", "floor", "ceil",
         "round", "fabs", "hypot", "maximum", "minimum", "sum", "cumsum", "prod", "cumprod",
         "mean", "std", "max", "min", "amax", "amin", "argmax", "argmin", "nonzero", "where",
-        "dot", "transpose", "sort", "argsort", "diff", "interp", "all", "any",
+        "dot", "transpose", "sort", "argsort", "interp", "all", "any",
         "logical_and", "logical_or", "logical_not", "logical_xor", "isnan", "isfinite",
         "real", "imag", "conj", "ravel", "shape", "size", "trapezoid", "count_nonzero")},
+    "diff": _wrap(np.diff, sizes=lambda a, n=1, *_, **k: _diff_size(a, k.get("n", n))),
 }
 FUNCTIONS["trapz"] = FUNCTIONS["trapezoid"]  # the name of 2013
 FUNCTIONS["concatenate"] = _concatenate

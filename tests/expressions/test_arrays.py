@@ -56,6 +56,7 @@ def test_arrays_of_different_lengths_are_joined(tmp_path: Path) -> None:
 import numpy as NP
 j = NP.concatenate([NP.zeros(2), NP.ones(3)])
 assert len(j) == 5 and NP.sum(j) == 3. and NP.sum([1., 2.]) == 3.
+assert NP.diff(j)[1] == 1. and len(NP.diff(j, 2)) == 3
 FIN()
 """)
     assert result.status == "ok", errors(result)
@@ -128,6 +129,7 @@ def test_numpy_names_outside_the_list_are_refused_by_the_check(tmp_path: Path, l
     "x = NP.zeros(4)\nx.tofile('f')",
     "a = NP.zeros(10 ** 6)\nb = NP.concatenate([a] * 20)",  # 2e7 items joined
     "x = NP.sum([1., None])",
+    "x = NP.diff(NP.zeros(3), 10 ** 9)",  # numpy would loop a billion times
 ])
 def test_arrays_beyond_the_caps_or_of_objects_are_refused_at_their_line(
         tmp_path: Path, line: str) -> None:
