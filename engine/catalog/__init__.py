@@ -21,6 +21,8 @@ from ressort.catalog import (
     assembly,
     calculus,
     dynamics,
+    energies,
+    extraction,
     fields,
     files,
     functions,
@@ -32,9 +34,12 @@ from ressort.catalog import (
     postpro,
     projection,
     restitution,
+    results,
     session,
+    stresses,
     tables,
     testing,
+    transfer,
 )
 from ressort.catalog import bind as _bind
 from ressort.catalog import static as _static
@@ -42,7 +47,8 @@ from ressort.catalog.schema import Command
 from ressort.catalog.values import Output
 
 FAMILIES = (session, mesh, material, model, assembly, modal, fields, projection, functions,
-            dynamics, restitution, testing, output, calculus, postpro, tables, files)
+            dynamics, restitution, results, testing, output, calculus, postpro, energies,
+            extraction, transfer, stresses, tables, files)
 
 
 def _build() -> tuple[dict[str, Command], dict[str, str]]:

@@ -1,4 +1,4 @@
-"""IMPR_RESU, IMPR_FONCTION: print results for the user (IMPR_TABLE: engine/commands/tables.py).
+"""IMPR_RESU, IMPR_FONCTION, IMPR_CO: print results (IMPR_TABLE: engine/commands/tables.py).
 
 Every concept is already in the run's HDF5 file (docs/results.md), so printing never
 decides what is kept. These commands write a readable text listing to the file attached
@@ -21,10 +21,12 @@ from ressort.base.concepts import (
     Formula,
     Function,
     GeneralizedTransient,
+    IntegerList,
     ModalBasis,
     Nappe,
     NodalField,
     PhysicalTransient,
+    RealList,
 )
 from ressort.commands import implements
 from ressort.commands.context import RunContext
@@ -35,6 +37,7 @@ from ressort.commands.selection import (
     as_names,
     has_any,
     keyword_path,
+    select_nodes,
 )
 from ressort.formats import grace
 from ressort.formats import med_write as med
@@ -47,11 +50,31 @@ def impr_resu(args: dict[str, Any], ctx: RunContext) -> None:
     if args.get("FORMAT") == "MED":
         _impr_med(args, ctx)
         return
+    if args.get("FORMAT") == "GMSH":
+        from ressort.commands.gmsh_output import impr_gmsh
+
+        impr_gmsh(args, ctx, _orders)
+        return
     lines: list[str] = []
     for occurrence in args.get("RESU", []):
         for key in ("RESULTAT", "CHAM_GD", "MAILLAGE"):
             if key in occurrence:
                 lines += listing(occurrence[key])
+    write_unit(args.get("UNITE"), lines, ctx)
+
+
+@implements("IMPR_CO")
+def impr_co(args: dict[str, Any], ctx: RunContext) -> None:
+    """A readable listing of each named concept on UNITE; nothing else changes.
+
+    The reference dumped its memory manager's objects, a layout tied to its internals
+    that no test reads; the listing here gives the same information a user looks for
+    (a list's values, a result's instants, a basis's frequencies).
+    """
+    lines: list[str] = []
+    for occurrence in args.get("CONCEPT", []):
+        for concept in occurrence.get("NOM", ()):
+            lines += listing(concept)
     write_unit(args.get("UNITE"), lines, ctx)
 
 
@@ -231,10 +254,39 @@ def listing(concept: Concept) -> list[str]:
     if isinstance(concept, (PhysicalTransient, GeneralizedTransient)):
         instants = np.asarray(concept.instants)
         span = f"{instants[0]:.6g} … {instants[-1]:.6g} s" if len(instants) else "empty"
-        return [head, f"  {len(instants)} instants, {span}"]
+        lines = [head, f"  {len(instants)} instants, {span}"]
+        if isinstance(concept, PhysicalTransient):
+            lines += _field_values(concept)
+        return lines
     if isinstance(concept, NodalField):
         return [head, *(f"  dof {i:>6} {v:22.14E}" for i, v in enumerate(concept.values))]
+    if isinstance(concept, RealList):
+        return [head, f"  {len(concept.values)} values",
+                *(f"  {k:>6} {v:22.14E}" for k, v in enumerate(concept.values, start=1))]
+    if isinstance(concept, IntegerList):
+        return [head, f"  {len(concept.values)} values",
+                *(f"  {k:>6} {int(v):>12}" for k, v in enumerate(concept.values, start=1))]
     return [head]
+
+
+def _field_values(concept: PhysicalTransient) -> list[str]:
+    """Per order and field, one line per node with the values it holds (its own
+    components only: a result on part of the mesh prints its nodes alone)."""
+    names = concept.numbering.model.mesh.node_names
+    per_node: dict[int, list[tuple[str, int]]] = {}
+    for k, (node, component) in enumerate(concept.numbering.dofs):
+        per_node.setdefault(node, []).append((component, k))
+    lines = []
+    orders = concept.order_numbers
+    for row, (order, instant) in enumerate(zip(orders.tolist(),
+                                               np.asarray(concept.instants).tolist(),
+                                               strict=True)):
+        for field_name, values in concept.fields.items():
+            lines.append(f"  NUME_ORDRE {order:>6}  INST {instant:22.14E}  {field_name}")
+            for node in sorted(per_node):
+                cells = " ".join(f"{c}={values[row, k]:.14E}" for c, k in per_node[node])
+                lines.append(f"    {names[node]:<8} {cells}")
+    return lines
 
 
 def write_unit(unit: int | None, lines: list[str], ctx: RunContext) -> None:
@@ -295,14 +347,40 @@ def _collect(occurrence: dict[str, Any], content: dict, ctx: RunContext, path: s
                  "field to write in MED; skipped", path=path,
                  hint="MED output takes mode_meca, dyna_trans and cham_no")
         return
-    if has_any(occurrence, _SUBSET):
-        ctx.warn("W-IMPR-MED-SUBSET", "the fields are written on the whole mesh (node and "
-                 "cell restrictions are not applied in MED)", path=path)
     mesh = concept.numbering.model.mesh
+    chosen = _printed_nodes(mesh, occurrence, ctx, path)
     fields = _entry(content, mesh)
     for series in _series(concept, occurrence, len(mesh.node_names), ctx, path):
+        if chosen is not None:
+            series = _restricted(series, chosen, len(mesh.node_names))
+            if series is None:
+                ctx.warn("W-IMPR-MED-SUBSET", "the selected nodes carry none of the field's "
+                         "values: nothing is written for it", path=path)
+                continue
         fields[series.name] = (med.merge(fields[series.name], series)
                                if series.name in fields else series)
+
+
+def _printed_nodes(mesh: Any, occurrence: dict[str, Any], ctx: RunContext,
+                   path: str) -> np.ndarray | None:
+    """The nodes NOEUD / GROUP_NO / MAILLE / GROUP_MA (minus SANS_*) select; None: all."""
+    if not has_any(occurrence, _SUBSET):
+        return None
+    positive = has_any(occurrence, ("NOEUD", "GROUP_NO", "MAILLE", "GROUP_MA"))
+    selection = occurrence if positive else {**occurrence, "TOUT": "OUI"}
+    return np.asarray(select_nodes(mesh, selection, ctx, path).nodes, dtype=np.int64)
+
+
+def _restricted(series: med.NodalSeries, chosen: np.ndarray, n_nodes: int
+                ) -> med.NodalSeries | None:
+    """``series`` on the nodes of ``chosen`` it has (a node profile), None if none."""
+    present = series.nodes if series.nodes is not None else np.arange(n_nodes)
+    keep = np.flatnonzero(np.isin(present, chosen))
+    if keep.size == 0:
+        return None
+    steps = [med.TimeStep(step.time, step.iteration, step.values[keep])
+             for step in series.steps]
+    return med.NodalSeries(series.name, series.components, steps, present[keep])
 
 
 def _entry(content: dict, mesh: Any) -> dict:

@@ -40,6 +40,7 @@ EXPECTED_COMPARISONS = {
     "history_functions": 59,
     "steady_sliding": 14,
     "session_numpy": 6,  # all in its second command file: a skipped .com1 fails here
+    "restitution_part": 55,
 }
 
 
