@@ -210,6 +210,8 @@ class _ByCombination(ResultRule):
                 return None
             if value is ABSENT:
                 continue
+            if isinstance(value, tuple) and not value:
+                return None  # an empty list of occurrences: the catalog reports it
             first = value[0] if isinstance(value, tuple) else value
             matrix = first.get("MATR_ASSE") if isinstance(first, dict) else \
                 getattr(first, "args", {}).get("MATR_ASSE")
