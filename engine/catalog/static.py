@@ -57,7 +57,7 @@ PYTHON_BUILTINS = frozenset({
     "LookupError", "Warning", "UserWarning", "FloatingPointError", "OverflowError",
     "__name__", "__file__",
 })
-DECK_BUILTINS = frozenset({"_F", "CO", "INCLUDE"})
+DECK_BUILTINS = frozenset({"_F", "CO", "INCLUDE", "aster"})
 BUILTINS = MATH_NAMES | PYTHON_BUILTINS | DECK_BUILTINS
 #: math functions whose cost grows with their integer arguments: never folded here (the
 #: interpreter runs them with size caps)
@@ -126,14 +126,26 @@ class StopDeck(Exception):
     """FIN() reached at the top level: the reference code ignores the rest."""
 
 
+#: how the validator reads ``INCLUDE(UNITE=n)``: the unit and the call's span → the
+#: included module (None when it cannot be read) and the diagnostics of its reading
+IncludeReader = Callable[[int, Span | None], tuple[ast.Module | None, list[Diagnostic]]]
+
+#: INCLUDE inside included files, this deep at most (a file that includes itself)
+MAX_INCLUDE_DEPTH = 8
+
+
 class Validator:
-    def __init__(self, module: ast.Module, catalog: Mapping[str, Command]):
+    def __init__(self, module: ast.Module, catalog: Mapping[str, Command],
+                 names: Scope | None = None, include: IncludeReader | None = None):
         self.module = module
         self.catalog = catalog
         self.diagnostics: list[Diagnostic] = []
         self.table_columns: dict[str, dict[str, str]] = {}  # CREA_TABLE origin → columns
         self.formulas: dict[str, StaticFormula] = {}  # FORMULE name → what the text tells
-        self.scope = Scope()
+        # ``names``: what the previous command files of the session left (kept up to date)
+        self.scope = names if names is not None else Scope()
+        self.include = include
+        self._include_depth = 0
         self.module_names = bound_names(module.body, deep=True)
         self.star_import = False
         self._context: list[str] = []  # keyword path of the value being read, for messages
@@ -172,6 +184,8 @@ class Validator:
             folded = _fold_binary(node.op, current, value)
             if isinstance(node.target, ast.Name):
                 self._bind_name(node.target.id, _value_symbol(folded))
+            else:
+                self._mutated(node.target)
         elif isinstance(node, ast.If):
             self._expr(node.test)
             self._block(node.body)
@@ -229,6 +243,7 @@ class Validator:
                     self.scope.remove(target.id)
                 else:
                     self._expr(target)
+                    self._mutated(target)
         elif isinstance(node, ast.Assert):
             self._expr(node.test)
             if node.msg is not None:
@@ -292,8 +307,19 @@ class Validator:
                 self._bind_target(element, items[index].value if items else UNKNOWN)
         elif isinstance(target, ast.Starred):
             self._bind_target(target.value, UNKNOWN)
-        else:  # subscript or attribute: the base must exist
+        else:  # subscript or attribute: the base must exist, and its value changes
             self._expr(target)
+            self._mutated(target)
+
+    def _mutated(self, node: ast.Expr) -> None:
+        """The deck's list (dict, array) under ``node`` changes (an item assigned, a
+        method such as append called): its folded value is no longer known."""
+        while isinstance(node, ast.Subscript | ast.Attribute):
+            node = node.value
+        if isinstance(node, ast.Name):
+            symbol = self.scope.find(node.id)
+            if symbol is not None and symbol.kind == "value":
+                self._bind_name(node.id, Symbol("unknown"))
 
     # ------------------------------------------------------------------ commands
     def _command_name(self, call: ast.Call) -> str | None:
@@ -498,6 +524,8 @@ class Validator:
                     return self._factor(node)
                 if name == "CO":
                     return self._output(node)
+                if name == "INCLUDE":
+                    return self._include(node)
                 if name not in BUILTINS and _looks_like_command(name) and \
                         not (self.scope.function and name in self.module_names):
                     self.diagnostics.append(unknown_command(self.catalog, name, func.span))
@@ -508,6 +536,33 @@ class Validator:
                     return _fold_call(FOLDABLE_CALLS[name], values)
         self._expr(func)
         self._arguments(node)
+        if isinstance(func, ast.Attribute):  # l.append(x), l.sort(): l changes
+            self._mutated(func)
+        return UNKNOWN
+
+    def _include(self, node: ast.Call) -> Any:
+        """``INCLUDE(UNITE=n)``: the included file's statements checked here, in this
+        scope, as the run executes them (when the check knows the deck's units)."""
+        self._arguments(node)
+        unit = next((self._expr(k.value) for k in node.keywords if k.name == "UNITE"),
+                    UNKNOWN)
+        if self.include is None or isinstance(unit, bool) or not isinstance(unit, int):
+            return UNKNOWN
+        if self._include_depth >= MAX_INCLUDE_DEPTH:
+            self._report("E-INCLUDE", f"INCLUDE nested more than {MAX_INCLUDE_DEPTH} deep "
+                         "(a file that includes itself?)", node.span, "INCLUDE")
+            return UNKNOWN
+        module, diagnostics = self.include(unit, node.span)
+        self.diagnostics += diagnostics
+        if module is not None and not any(d.is_error for d in diagnostics):
+            self._include_depth += 1
+            saved = self.module_names
+            self.module_names = saved | bound_names(module.body, deep=True)
+            try:
+                self._block(module.body)
+            finally:
+                self._include_depth -= 1
+                self.module_names = saved
         return UNKNOWN
 
     def _arguments(self, node: ast.Call) -> None:
@@ -582,8 +637,11 @@ class Validator:
         self.diagnostics.append(Diagnostic(code, message, span, hint=hint, path=path))
 
 
-def validate(module: ast.Module, catalog: Mapping[str, Command]) -> list[Diagnostic]:
-    return Validator(module, catalog).run()
+def validate(module: ast.Module, catalog: Mapping[str, Command], names: Scope | None = None,
+             include: IncludeReader | None = None) -> list[Diagnostic]:
+    """The deck's diagnostics. ``names``: the scope a previous command file of the same
+    session left (updated with what this one binds); ``include`` reads INCLUDEd units."""
+    return Validator(module, catalog, names, include).run()
 
 
 # ----------------------------------------------------------------------------- helpers

@@ -17,13 +17,25 @@ from types import MappingProxyType
 from typing import Any
 
 from ressort import catalog
-from ressort.base.concepts import Concept
+from ressort.base.concepts import Concept, Function
 from ressort.base.diagnostics import DeckError, Diagnostic, Span
 from ressort.base.records import record
 from ressort.commands import implementation_of
 from ressort.commands.context import CommandCall, RunContext
-from ressort.expressions.evaluate import MATH_MODULE, MATH_NAMES, Evaluator, bind_target, fail
-from ressort.interpreter.support import import_problem
+from ressort.dialects import DialectOptions
+from ressort.expressions import arrays
+from ressort.expressions.evaluate import (
+    MATH_MODULE,
+    MATH_NAMES,
+    Evaluator,
+    bind_target,
+    delete_item,
+    fail,
+    store_item,
+)
+from ressort.expressions.modules import ASTER_MODULE, OPAQUE_MODULES, OpaqueModule
+from ressort.interpreter.include import MAX_INCLUDE_DEPTH, include_unit, read_included
+from ressort.interpreter.support import ModuleAliases, import_problem
 from ressort.syntax import ast
 
 
@@ -126,6 +138,7 @@ class DeckExecution:
         self.namespace: dict[str, Any] = {}
         self.on_command = on_command
         self.events: list[CommandEvent] = []
+        self.include_depth = 0  # INCLUDE inside included files
 
     # ------------------------------------------------------------------ statements
     def run(self, module: ast.Module) -> None:
@@ -152,7 +165,8 @@ class DeckExecution:
             current = self.evaluator()(node.target)
             combined = ast.BinOp(op=node.op, left=ast.Constant(value=current, span=node.span),
                                  right=node.value, span=node.span)
-            bind_target(node.target, self.evaluator()(combined), self.namespace)
+            bind_target(node.target, self.evaluator()(combined), self.namespace,
+                        self.evaluator())
         elif isinstance(node, ast.If):
             branch = node.body if self.evaluator()(node.test) else node.orelse
             self.execute_block(branch)
@@ -170,6 +184,8 @@ class DeckExecution:
                 raise fail("E-ASSERT", message, node.span)
         elif isinstance(node, (ast.Import, ast.ImportFrom)):
             self._import(node)
+        elif isinstance(node, ast.Delete):
+            self._delete(node)
         elif isinstance(node, ast.Pass):
             pass
         else:
@@ -179,22 +195,64 @@ class DeckExecution:
     def _assign(self, node: ast.Assign) -> None:
         value = node.value
         if isinstance(value, ast.Call) and self._command_name(value):
+            if len(node.targets) == 1 and isinstance(node.targets[0], ast.Subscript):
+                self._command_into_item(value, node.targets[0])
+                return
             if len(node.targets) != 1 or not isinstance(node.targets[0], ast.Name):
-                raise fail("E-NOT-SUPPORTED", "a command result must be assigned to one name",
-                           node.span)
+                raise fail("E-NOT-SUPPORTED", "a command result must be assigned to one name "
+                           "or one item of a list", node.span)
             self.run_command(value, target=node.targets[0].id)
             return
         result = self.evaluator()(value)
         for target in node.targets:
-            bind_target(target, result, self.namespace)
+            bind_target(target, result, self.namespace, self.evaluator())
+
+    def _command_into_item(self, call: ast.Call, target: ast.Subscript) -> None:
+        """``DS[k] = CREA_CHAMP(...)``: the concept goes into the deck's list, named after
+        the item (``DS[2]``, a name no deck variable can have) in the results."""
+        evaluator = self.evaluator()
+        container, index = evaluator(target.value), evaluator(target.index)
+        base = target.value.id if isinstance(target.value, ast.Name) else "item"
+        name = f"{base}[{index!r}]"
+        self.run_command(call, target=name)
+        concept = self.namespace.pop(name, None)
+        try:
+            store_item(container, index, concept)
+        except (TypeError, ValueError, IndexError, KeyError) as error:
+            raise fail("E-EVAL", f"cannot assign this item: {error}", target.span) from None
+
+    def _delete(self, node: ast.Delete) -> None:
+        """``del name`` forgets a Python name (concepts too: DETRUIRE's job, but the
+        reference code's decks also ``del`` their arrays); ``del l[i]`` an item."""
+        for target in node.targets:
+            parts = target.elts if isinstance(target, ast.Tuple | ast.List) else [target]
+            for part in parts:
+                if isinstance(part, ast.Name):
+                    if part.id not in self.namespace:
+                        raise fail("E-NAME-UNDEFINED", f"name '{part.id}' is not defined",
+                                   part.span)
+                    del self.namespace[part.id]
+                elif isinstance(part, ast.Subscript):
+                    evaluator = self.evaluator()
+                    container, index = evaluator(part.value), evaluator(part.index)
+                    try:
+                        delete_item(container, index)
+                    except (TypeError, IndexError, KeyError) as error:
+                        raise fail("E-EVAL", f"cannot delete this item: {error}",
+                                   part.span) from None
+                else:
+                    raise fail("E-NOT-SUPPORTED", "del takes names or items of lists and "
+                               "dicts", part.span)
 
     def _for(self, node: ast.For) -> None:
         iterable = self.evaluator()(node.iter)
+        if arrays.is_array(iterable):  # its items as the numbers a deck computes with
+            iterable = [arrays.checked(item) for item in iterable]
         for item in iterable:
             if self.ctx.should_stop():  # a stop signal or the time limit, at each iteration
                 self.ctx.statement_span = node.span
                 self.ctx.stop_if_interrupted()
-            bind_target(node.target, item, self.namespace)
+            bind_target(node.target, item, self.namespace, self.evaluator())
             self.execute_block(node.body)
         else:
             self.execute_block(node.orelse)
@@ -209,10 +267,22 @@ class DeckExecution:
             for alias in node.names:
                 if alias.name == "math":
                     self.namespace[alias.asname or "math"] = MATH_MODULE
+                elif alias.name in arrays.MODULES:
+                    # ``import numpy.linalg`` binds numpy, ``... as LA`` the linalg view
+                    view = arrays.MODULES[alias.name] if alias.asname else arrays.NUMPY
+                    self.namespace[alias.asname or "numpy"] = view
+                elif alias.name in OPAQUE_MODULES:
+                    self.namespace[alias.asname or alias.name] = OPAQUE_MODULES[alias.name]
         elif node.module == "math":
             for alias in node.names:
                 if alias.name != "*":
                     self.namespace[alias.asname or alias.name] = MATH_NAMES[alias.name]
+        elif node.module in arrays.MODULES:
+            view = arrays.MODULES[node.module]
+            for alias in node.names:
+                names = view.names if alias.name == "*" else \
+                    {alias.asname or alias.name: view.names[alias.name]}
+                self.namespace.update(names)
 
     # ------------------------------------------------------------------ expressions
     def evaluator(self, names: dict[str, Any] | None = None) -> Evaluator:
@@ -238,9 +308,9 @@ class DeckExecution:
     def _call_hook(self, node: ast.Call, evaluator: Evaluator) -> Any:
         if not isinstance(node.func, ast.Name):
             if isinstance(node.func, ast.Attribute) and \
-                    evaluator(node.func.value) is not MATH_MODULE:
-                raise fail("E-NOT-SUPPORTED", "method calls are not supported", node.span)
-            return NotImplemented
+                    evaluator(node.func.value) is ASTER_MODULE:
+                return self._aster(node, evaluator)
+            return NotImplemented  # the evaluator's allow-lists decide (methods, numpy)
         name = node.func.id
         if name in evaluator.names:
             return NotImplemented
@@ -250,6 +320,8 @@ class DeckExecution:
             values = [evaluator(arg) for arg in node.args]
             self.ctx.info_at(node.span, "I-PRINT", " ".join(str(v) for v in values))
             return None
+        if name == "INCLUDE":
+            return self._include(node, evaluator)
         if name == "CO":
             if len(node.args) != 1 or node.keywords:
                 raise fail("E-CO", "CO() takes exactly one name", node.span)
@@ -262,6 +334,67 @@ class DeckExecution:
             raise fail("E-NOT-SUPPORTED", f"{name} called inside an expression",
                        node.span, hint=f"write it as its own statement: X = {name}(...)")
         return NotImplemented
+
+    def _include(self, node: ast.Call, evaluator: Evaluator) -> None:
+        """``INCLUDE(UNITE=n)``: the unit's file run here, in the deck's namespace."""
+        if node.args:
+            raise fail("E-CATALOG-POSITIONAL", "INCLUDE takes keyword arguments only",
+                       node.args[0].span)
+        unit = include_unit(evaluator.keywords(node.keywords), node.span)
+        if self.include_depth >= MAX_INCLUDE_DEPTH:
+            raise fail("E-INCLUDE", f"INCLUDE nested more than {MAX_INCLUDE_DEPTH} deep (a "
+                       "file that includes itself?)", node.span)
+        options = self.ctx.options
+        module, source, problems = read_included(
+            unit, self.ctx.units, node.span, DialectOptions(python=options.python,
+                                                            era=options.era),
+            options.strict_dialect, self._module_aliases())
+        self.ctx.sources[source.path] = source
+        errors = [d for d in problems if d.is_error]
+        if errors:
+            raise DeckError(errors)
+        self.include_depth += 1
+        try:
+            self.execute_block(module.body)
+        finally:
+            self.include_depth -= 1
+            self.ctx.statement_span = node.span
+        return None
+
+    def _module_aliases(self) -> ModuleAliases:
+        """The names the deck gave its modules so far (an included file uses them too)."""
+        aliases = ModuleAliases()
+        for name, value in self.namespace.items():
+            if value is MATH_MODULE:
+                aliases.math.add(name)
+            elif isinstance(value, arrays.NumpyView):
+                aliases.numpy[name] = value.name
+            elif isinstance(value, OpaqueModule):
+                aliases.opaque[name] = value.name
+        return aliases
+
+    def _aster(self, node: ast.Call, evaluator: Evaluator) -> Any:
+        """``aster.getvectjev('NAME               .VALE')``: a function's values, all its
+        abscissae then all its ordinates (the reference code's internal vector); the one
+        internal object of the reference code a deck may read here."""
+        attribute = node.func.attr  # type: ignore[union-attr]
+        if attribute != "getvectjev":
+            raise fail("E-NOT-SUPPORTED", f"aster.{attribute} is not available in Ressort",
+                       node.func.span, hint="decks may read aster.getvectjev('NAME.VALE') "
+                                            "of a function only")
+        args = [evaluator(arg) for arg in node.args]
+        if len(args) != 1 or node.keywords or not isinstance(args[0], str):
+            raise fail("E-EVAL", "aster.getvectjev takes one string: the concept's name "
+                       "padded to 19 characters, then the object ('.VALE')", node.span)
+        name, suffix = args[0][:19].strip(), args[0][19:].strip()
+        concept = self.namespace.get(name)
+        if suffix != ".VALE" or not isinstance(concept, Function):
+            raise fail("E-NOT-SUPPORTED", f"aster.getvectjev('{args[0].strip()}'): only the "
+                       "'.VALE' vector of a tabulated function can be read", node.span,
+                       hint=f"'{name}' must be a function (DEFI_FONCTION, RECU_FONCTION...) "
+                            "and the object its .VALE")
+        return tuple(float(v) for v in concept.abscissae) + \
+            tuple(float(v) for v in concept.ordinates)
 
     def _factor(self, node: ast.Call, evaluator: Evaluator) -> dict[str, Any]:
         if node.args:

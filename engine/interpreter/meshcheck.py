@@ -4,8 +4,8 @@ The catalog validation knows keywords and types, not the mesh: a CHOC on a node 
 that does not exist used to pass ``check`` and stop the run only when DYNA_VIBRA came,
 after every earlier command had run. With the mesh file at hand (the ``.export``'s unit
 20, ``--mesh``, or the deck's sibling ``.mail``) this pass follows the deck's mesh
-commands — the real LIRE_MAILLAGE and DEFI_GROUP implementations, fed with the literal
-arguments of the deck — and checks every ``GROUP_MA``, ``GROUP_NO``, ``MAILLE``,
+commands — the real LIRE_MAILLAGE, DEFI_GROUP and CREA_MAILLAGE implementations, fed
+with the literal arguments of the deck — and checks every ``GROUP_MA``, ``GROUP_NO``, ``MAILLE``,
 ``NOEUD`` (and their ``_1``/``_2`` forms) that the commands name, wherever they are
 (AFFE_MODELE, AFFE_CARA_ELEM, AFFE_CHAR_MECA / DDL_IMPO, DYNA_VIBRA / CHOC, TEST_RESU…),
 and that a discrete characteristic (``K_T_D_N``…) goes on cells of its kind (``_N``: one
@@ -40,7 +40,8 @@ MESH_KEYWORDS = {
     "MAILLE": ("cell", "E-MESH-UNKNOWN-CELL"),
     "NOEUD": ("node", "E-MESH-UNKNOWN-NODE"),
 }
-SKIPPED_COMMANDS = frozenset({"DEFI_GROUP", "LIRE_MAILLAGE", "DETRUIRE"})
+SKIPPED_COMMANDS = frozenset({"DEFI_GROUP", "LIRE_MAILLAGE", "DETRUIRE", "CREA_MAILLAGE",
+                              "PRE_IDEAS"})
 
 
 @dataclass
@@ -78,6 +79,7 @@ class _MeshCheck:
         self.literals: dict[str, Any] = {}
         self.diagnostics: list[Diagnostic] = []
         self.nested_defi_group = self._nested()
+        self.converted: dict[int, str] = {}  # unit → native mesh text PRE_IDEAS would write
 
     def _nested(self) -> bool:
         """A DEFI_GROUP inside a loop, a condition or a function (groups then uncertain)."""
@@ -117,6 +119,10 @@ class _MeshCheck:
             self.read_mesh(args, target)
         elif name == "DEFI_GROUP":
             self.define_groups(args, target)
+        elif name == "CREA_MAILLAGE":
+            self.create_mesh(args, target)
+        elif name == "PRE_IDEAS":
+            self.convert(args)
         elif name == "AFFE_MODELE" and target is not None:
             mesh = args.get("MAILLAGE")
             if isinstance(mesh, _Concept) and mesh.name in self.meshes:
@@ -133,12 +139,33 @@ class _MeshCheck:
             if keyword in ("GROUP_MA", "MAILLE") and "/ CHOC[" in path:
                 self.check_choc_cells(state, path, keyword, value_node)
 
+    def convert(self, args: dict[str, Any]) -> None:
+        """PRE_IDEAS: its universal file converted in memory (nothing written), so that
+        the LIRE_MAILLAGE of its output unit is checked against the mesh it gives."""
+        from ressort.formats.ideas import native_text, read_universal
+        from ressort.syntax.source import read_source
+
+        source, target = args.get("UNITE_IDEAS", 19), args.get("UNITE_MAILLAGE", 20)
+        if not isinstance(source, int) or not isinstance(target, int):
+            return
+        path = self.ctx.units.get(source)
+        if path is None or not Path(path).exists():
+            return  # the run says what is missing
+        self.converted[target] = native_text(read_universal(read_source(path)))
+
     def read_mesh(self, args: dict[str, Any], target: str | None) -> None:
+        from ressort.base.diagnostics import SourceText
         from ressort.commands.mesh import lire_maillage
+        from ressort.formats.mail import parse_mesh
 
         if target is None or any(v is _UNKNOWN for v in args.values()):
             return
         unit = args.get("UNITE", 20)
+        if isinstance(unit, int) and unit in self.converted:
+            mesh = parse_mesh(SourceText(f"<PRE_IDEAS unit {unit}>", self.converted[unit]))
+            mesh.name = target
+            self.meshes[target] = _MeshState(mesh, groups_certain=not self.nested_defi_group)
+            return
         if args.get("FORMAT", "ASTER") != "ASTER" or not isinstance(unit, int) \
                 or unit not in self.ctx.units or not self.ctx.units[unit].exists():
             return  # the run says what is wrong with the unit; nothing to check against
@@ -166,6 +193,27 @@ class _MeshCheck:
             raise
         if target is not None and target != mesh.name:
             self.meshes[target] = state
+
+    def create_mesh(self, args: dict[str, Any], target: str | None) -> None:
+        """CREA_MAILLAGE run for real on the literal arguments: the new mesh's names
+        (its POI1 cells and their groups) are checked in the commands after it."""
+        from ressort.commands.mesh import crea_maillage
+
+        mesh = args.get("MAILLAGE")
+        state = self.meshes.get(mesh.name) if isinstance(mesh, _Concept) else None
+        if state is None or target is None:
+            return
+        if _has_unknown(args) or not state.groups_certain:
+            self.meshes[target] = _MeshState(state.mesh, groups_certain=False)
+            return
+        factors = {key: _occurrences(value) for key, value in args.items()
+                   if key == "CREA_POI1"}
+        try:
+            made = crea_maillage({**args, **factors, "MAILLAGE": state.mesh}, self.ctx)
+        except DeckError:
+            self.meshes[target] = _MeshState(state.mesh, groups_certain=False)
+            raise
+        self.meshes[target] = _MeshState(made)
 
     def mesh_for(self, args: dict[str, Any]) -> _MeshState | None:
         """The mesh a command's names refer to: its MAILLAGE, its MODELE's, or the only one."""
