@@ -9,6 +9,7 @@ A case is a ``.comm`` (with ``--mesh``/``--unit``, or the ``.mail`` beside it) o
 from __future__ import annotations
 
 import argparse
+import os
 from dataclasses import field
 from pathlib import Path
 from typing import TYPE_CHECKING
@@ -61,11 +62,25 @@ def read_case(args: argparse.Namespace, argument: Path) -> Case:
         if not number.strip().isdigit() or not file:
             raise DeckError(Diagnostic("E-CLI", f"--unit expects N=FILE, got '{item}'"))
         case.units[int(number)] = Path(file)
+        _attach_unit(case, int(number), Path(file))
     if 20 in case.units:
         case.inputs.append(case.units[20])
     if getattr(args, "time_limit", None) is not None:
         case.time_limit = args.time_limit
     return case
+
+
+def _attach_unit(case: Case, unit: int, file: Path) -> None:
+    """``--unit N=FILE`` has no direction: a file that exists is the user's, an input the
+    run never writes (a deck writing that unit is refused, E-OUTPUT-IS-INPUT); a file that
+    does not exist yet can only be written, and is a result of the run like the others
+    (checked against the inputs and the other results, locked while the run goes on)."""
+    if unit == 20:
+        return  # the mesh: an input, added with the .export's or the sibling's
+    if os.path.lexists(file):
+        case.inputs.append(file)
+    else:
+        case.results[f"file of unit {unit} (--unit)"] = (file, None)
 
 
 def _read_export(case: Case, export_path: Path) -> None:
@@ -79,9 +94,16 @@ def _read_export(case: Case, export_path: Path) -> None:
     # a DR file is read then rewritten on purpose: an input the run may write
     case.inputs += [export_path, *export.comm_files,
                     *(e.path for e in export.entries if e.data and not e.result)]
+    lines_of_unit: dict[int, int] = {}
     for entry in export.entries:
         if entry.result and not entry.directory and entry.unit > 0:
             where = Span(str(export_path), entry.line, 1, entry.line, 2)
+            if entry.unit in lines_of_unit:  # one would be silently dropped
+                raise DeckError(Diagnostic(
+                    "E-EXPORT-DUPLICATE-UNIT", f"unit {entry.unit} has a second result file "
+                    f"'{entry.path}' (the first is on line {lines_of_unit[entry.unit]})",
+                    where, hint="a unit is one file: give each result its own unit"))
+            lines_of_unit[entry.unit] = entry.line
             case.results[f"result file '{entry.kind}' of unit {entry.unit}"] = \
                 (entry.path, where)
             case.units.setdefault(entry.unit, entry.path)
@@ -98,8 +120,11 @@ def _export_time_limit(text: str | None, export: Path) -> float | None:
     try:
         value = float(text.split()[0])
     except ValueError:
+        value = float("nan")
+    if not 0 <= value < float("inf"):  # nan, negative, infinite: not "no limit"
         raise DeckError(Diagnostic("E-EXPORT-BAD-LINE", f"time_limit '{text}' is not a "
-                                   "number of seconds", Span(str(export), 1, 1, 1, 2),
+                                   "number of seconds (positive and finite; 0: no limit)",
+                                   Span(str(export), 1, 1, 1, 2),
                                    hint="P time_limit 600")) from None
     return value if value > 0 else None
 

@@ -2,9 +2,10 @@
 
 What a run writes is made safe before any file is opened, in modules of its own:
 ``ressort.host.output_paths`` (no result overwrites an input; unwritable results refused
-up front), ``ressort.host.run_lock`` (one writer per results file), ``ressort.host.stop``
-(signals and the time limit). A suite in parallel processes (``--jobs``, ``--scheduler``)
-is ``ressort.cli.suite``; it prints the same reports and exits with the same worst status.
+up front), ``ressort.host.run_lock`` (one writer per output file, locked as a file),
+``ressort.host.stop`` (signals and the time limit). A suite in parallel processes
+(``--jobs``, ``--scheduler``) is ``ressort.cli.suite``; it prints the same reports and
+exits with the same worst status.
 """
 
 from __future__ import annotations
@@ -18,7 +19,7 @@ from ressort.base.diagnostics import DeckError, Diagnostic, ExitStatus, render, 
 from ressort.cli.cases import Case, dialect_of, read_case, run_options
 from ressort.cli.options import parallel_wanted
 from ressort.host import output_paths, stop
-from ressort.host.run_lock import exclusive_writer
+from ressort.host.run_lock import exclusive_writers
 
 
 def run_command(args: argparse.Namespace, colour: bool) -> int:
@@ -30,6 +31,8 @@ def run_command(args: argparse.Namespace, colour: bool) -> int:
                                    hint="run the decks of a suite from their .export files"))
     if args.junit is not None:
         output_paths.refuse_unwritable({"JUnit report": (args.junit, None)})
+    if len(args.decks) > 1 or args.junit is not None:
+        refuse_files_shared_in_suite(args)
     if parallel_wanted(args):  # parallel processes, here or on a Dask cluster
         from ressort.cli import suite
 
@@ -61,6 +64,24 @@ def run_command(args: argparse.Namespace, colour: bool) -> int:
     return worst_status(status for status, _, _ in runs)
 
 
+def refuse_files_shared_in_suite(args: argparse.Namespace) -> None:
+    """Before any case of a suite runs (one after the other or in parallel): no case
+    writes another's file, and the JUnit report is no case's file. A case that cannot be
+    read is left to report its own error when it runs."""
+    cases = []
+    for index, deck_argument in enumerate(args.decks):
+        try:
+            case = read_case(args, deck_argument)
+        except (DeckError, OSError):
+            continue
+        folder = args.out if args.out is not None else case.deck.parent
+        results = {**case.results, "results file": (folder / (case.deck.stem + ".h5"), None)}
+        cases.append((f"{deck_argument}" if args.decks.count(deck_argument) == 1
+                      else f"{deck_argument} (#{index + 1})", case.inputs, results))
+    junit = {"JUnit report": (args.junit, None)} if args.junit is not None else {}
+    output_paths.refuse_files_shared_by_cases(cases, junit)
+
+
 def _run_record(deck: Path, result) -> dict:
     from ressort.cli import report
 
@@ -88,9 +109,11 @@ def run_one(deck_argument: Path, args: argparse.Namespace, colour: bool,
     output_paths.refuse_results_that_are_inputs(case.inputs, results)
     output_paths.refuse_unwritable(results, create_folders=[out_dir] if args.out else [])
     out_dir.mkdir(parents=True, exist_ok=True)
-    with exclusive_writer(results_path):
+    # every file the run writes, locked as a file (its inode) until the run is done
+    with exclusive_writers(path for path, _ in results.values()
+                           if path is not args.junit) as held:
         for path in case.fresh.values():  # a fresh run starts fresh result files
-            path.write_text("", encoding="utf-8")
+            held.empty(path)
         return _execute(case, results_path, args, colour)
 
 

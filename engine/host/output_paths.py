@@ -20,14 +20,23 @@ from ressort.base.diagnostics import DeckError, Diagnostic, Span
 Results = Mapping[str, tuple[Path, Span | None]]
 
 
-def same_file(a: Path, b: Path) -> bool:
-    """True when ``a`` and ``b`` name one file (same resolved path, or same inode)."""
+def identity(path: Path) -> tuple[str, tuple[int, int] | None]:
+    """What a path names, resolved once: its real path (``..``, symlinked folders and
+    links followed) and, for a file that exists, its device and inode (hard links)."""
+    real = os.path.realpath(path)
     try:
-        if a.exists() and b.exists():
-            return os.path.samefile(a, b)
-    except OSError:
-        pass
-    return a.resolve() == b.resolve()
+        status = os.stat(real)
+    except (OSError, ValueError):
+        return real, None
+    return real, (status.st_dev, status.st_ino)
+
+
+def same_file(a: Path, b: Path) -> bool:
+    """True when ``a`` and ``b`` name one file (same inode, or same real path)."""
+    (real_a, inode_a), (real_b, inode_b) = identity(a), identity(b)
+    if inode_a is not None and inode_b is not None:
+        return inode_a == inode_b
+    return real_a == real_b
 
 
 def refuse_results_that_are_inputs(inputs: Iterable[Path], results: Results) -> None:
@@ -83,10 +92,57 @@ def refuse_unwritable(results: Results, *, create_folders: Iterable[Path] = ()) 
 
 def unique_results_path(path: Path, taken: set[Path]) -> Path:
     """``path``, or ``stem.2.h5``, ``stem.3.h5``... when an earlier run of the same suite
-    already writes there (two decks named alike, results in one ``--out`` folder)."""
+    already writes there (two decks named alike in one ``--out`` folder, one deck spelled
+    ``sub/../case.comm`` and ``case.comm``, or reached through a symlinked folder)."""
     candidate, number = path, 1
-    while candidate.absolute() in taken:
+    while Path(os.path.realpath(candidate)) in taken:
         number += 1
         candidate = path.with_name(f"{path.stem}.{number}{path.suffix}")
-    taken.add(candidate.absolute())
+    taken.add(Path(os.path.realpath(candidate)))
     return candidate
+
+
+#: one case of a suite, as the suite checks it: (its name, its inputs, its results)
+SuiteCase = tuple[str, list[Path], Results]
+
+
+def refuse_files_shared_by_cases(cases: list[SuiteCase], suite_results: Results) -> None:
+    """One rule for a suite, run one case after the other or in parallel: no case writes a
+    file that another case reads or writes (``E-OUTPUT-IS-INPUT``, ``E-OUTPUT-CLASH``),
+    and no result of the suite itself (``--junit``) is a file of any case. Checked before
+    any case runs: a refused suite has touched nothing. The results files (``.h5``) are
+    left out between cases: each case gets its own (``stem.2.h5``, ``stem.N/``)."""
+    problems: list[Diagnostic] = []
+    for index, (name, _, results) in enumerate(cases):
+        for what, (path, where) in results.items():
+            for other_name, other_inputs, _ in cases[:index] + cases[index + 1:]:
+                source = next((p for p in other_inputs if same_file(path, p)), None)
+                if source is not None:
+                    problems.append(Diagnostic(
+                        "E-OUTPUT-IS-INPUT", f"the {what} '{path}' of the case '{name}' is an "
+                        f"input of the case '{other_name}' ('{source}'): writing it would "
+                        "destroy it", where, hint="give the result its own file name; "
+                        "nothing was run"))
+                    break
+            for other_name, _, other_results in cases[index + 1:]:
+                for other_what, (other, _) in other_results.items():
+                    if what == other_what == "results file":
+                        continue
+                    if same_file(path, other):
+                        problems.append(Diagnostic(
+                            "E-OUTPUT-CLASH", f"the {what} of the case '{name}' and the "
+                            f"{other_what} of the case '{other_name}' are the same file "
+                            f"'{path}': one case would overwrite the other's", where,
+                            hint="give each case its own result files; nothing was run"))
+    for what, (path, where) in suite_results.items():
+        for name, inputs, results in cases:
+            clash = next((p for p in [*inputs, *(r for r, _ in results.values())]
+                          if same_file(path, p)), None)
+            if clash is not None:
+                problems.append(Diagnostic(
+                    "E-OUTPUT-IS-INPUT", f"the {what} '{path}' is a file of the case "
+                    f"'{name}' ('{clash}'): writing it would destroy it", where,
+                    hint="give the report its own file name; nothing was run"))
+                break
+    if problems:
+        raise DeckError(problems)

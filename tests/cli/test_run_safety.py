@@ -96,10 +96,17 @@ def test_a_second_writer_of_the_same_results_file_is_refused(tmp_path: Path, cap
     with exclusive_writer(tmp_path / "case.h5"):  # another run holds the results file
         assert cli.main(["run", str(export), "--quiet"]) == 2
         assert "E-RESULTS-BUSY" in capsys.readouterr().err
-        assert not (tmp_path / "case.h5").exists()
+        assert (tmp_path / "case.h5").read_bytes() == b""  # the holder's, untouched
         assert (tmp_path / "case.resu").read_text() == "the other run's report\n"
+    assert not (tmp_path / "case.h5").exists()  # created by the holder, left empty: removed
     assert cli.main(["run", str(export), "--quiet"]) == 0  # the lock is gone with its holder
-    assert not (tmp_path / "case.h5.lock").exists()
+    assert not (tmp_path / "case.h5.lock").exists()  # no lock file: the lock is on the file
+
+
+def _empty(path: Path) -> bool:
+    """True until the run has written its results file (it is created, empty and locked,
+    before the deck is read)."""
+    return not (path.exists() and path.stat().st_size)
 
 
 @pytest.mark.slow  # three process start-ups; the lock itself is tested in-process above
@@ -111,7 +118,7 @@ def test_two_processes_running_one_deck_at_once(tmp_path: Path) -> None:
     command = [sys.executable, "-m", "ressort", "run", str(deck), "--quiet"]
     first = subprocess.Popen(command, stdout=subprocess.PIPE, stderr=subprocess.PIPE)
     deadline = time.monotonic() + 60
-    while not (tmp_path / "endless.h5").exists() and time.monotonic() < deadline:
+    while _empty(tmp_path / "endless.h5") and time.monotonic() < deadline:
         time.sleep(0.1)  # the first run is in its loop once its results file exists
     second = subprocess.run(command, capture_output=True, text=True, timeout=120)
     assert second.returncode == 2 and "E-RESULTS-BUSY" in second.stderr, second.stderr

@@ -38,7 +38,7 @@ def test_the_first_ctrl_c_stops_a_deck_loop(tmp_path: Path) -> None:
                                stdout=subprocess.PIPE, stderr=subprocess.PIPE)
     results = tmp_path / "endless.h5"
     deadline = time.monotonic() + 60
-    while not results.exists() and time.monotonic() < deadline:
+    while not (results.exists() and results.stat().st_size) and time.monotonic() < deadline:
         time.sleep(0.1)
     time.sleep(0.5)  # well inside the loop
     process.send_signal(signal.SIGINT)  # once
