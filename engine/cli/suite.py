@@ -23,11 +23,13 @@ folder, or the same deck twice) get distinct folders.
 
 from __future__ import annotations
 
+import contextlib
 import json
 import os
 import signal
 import subprocess
 import sys
+import threading
 import time
 from collections.abc import Callable, Iterator, Sequence
 from concurrent.futures import ThreadPoolExecutor, as_completed
@@ -43,6 +45,7 @@ from ressort.base.diagnostics import (
     render,
     worst_status,
 )
+from ressort.host import stop
 
 GRACE_SECONDS = 5.0  # after the soft stop of a timed-out case, before it is killed
 _STATUS_OF_EXIT = {0: "ok", 1: "nook", 2: "error", 3: "internal-error", 124: "time-limit",
@@ -83,6 +86,7 @@ def run_case(spec: CaseSpec) -> CaseOutcome:
     started = time.monotonic()
     process = subprocess.Popen(command, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
                                stdin=subprocess.DEVNULL, text=True, cwd=spec.cwd)
+    _RUNNING.add(process)
     timed_out = False
     try:
         stdout, stderr = process.communicate(timeout=spec.timeout)
@@ -94,6 +98,8 @@ def run_case(spec: CaseSpec) -> CaseOutcome:
         except subprocess.TimeoutExpired:
             process.kill()
             stdout, stderr = process.communicate()
+    finally:
+        _RUNNING.discard(process)
     seconds = time.monotonic() - started
     status = process.returncode
     record = _record_of(spec, stdout, status, seconds)
@@ -185,11 +191,62 @@ def _results_folder(case: Path, out: Path | None) -> tuple[Path, str]:
 
 
 def run_locally(specs: Sequence[CaseSpec], jobs: int) -> Iterator[CaseOutcome]:
-    """The outcomes as the cases finish, ``jobs`` processes at a time."""
-    with ThreadPoolExecutor(max_workers=max(1, jobs)) as pool:
+    """The outcomes as the cases finish, ``jobs`` processes at a time. A stop of the
+    suite (Ctrl-C, SIGTERM, SIGHUP: ``KeyboardInterrupt`` here) is passed on to the
+    running cases at once — each closes its results file and ends — and no other starts."""
+    _RUNNING.stopping = None
+    pool = ThreadPoolExecutor(max_workers=max(1, jobs))
+    try:
         futures = [pool.submit(run_case, spec) for spec in specs]
         for future in as_completed(futures):
             yield future.result()
+    except BaseException:  # the suite stops: run_suite passes the stop on to the cases
+        pool.shutdown(wait=False, cancel_futures=True)
+        raise
+    pool.shutdown(wait=True)
+
+
+class _RunningCases:
+    """The case processes running now, so that a stop of the suite reaches them all."""
+
+    def __init__(self) -> None:
+        self._processes: set[subprocess.Popen] = set()
+        self._lock = threading.Lock()
+        self.stopping: str | None = None  # the signal passed on, once the suite stops
+
+    def add(self, process: subprocess.Popen) -> None:
+        with self._lock:
+            self._processes.add(process)
+            late = self.stopping
+        if late is not None:  # started while the suite was stopping
+            _send(process, late)
+
+    def discard(self, process: subprocess.Popen) -> None:
+        with self._lock:
+            self._processes.discard(process)
+
+    def stop_all(self, reason: str) -> None:
+        """Pass the stop on (the same signal; SIGINT for a time limit), then wait for the
+        cases to close their files, killing those still running after the grace period."""
+        with self._lock:
+            self.stopping = reason if reason in stop.STOP_SIGNALS else "SIGINT"
+            processes = list(self._processes)
+        for process in processes:
+            _send(process, self.stopping)
+        deadline = time.monotonic() + GRACE_SECONDS
+        for process in processes:
+            try:
+                process.wait(timeout=max(0.0, deadline - time.monotonic()))
+            except subprocess.TimeoutExpired:
+                process.kill()
+
+
+def _send(process: subprocess.Popen, reason: str) -> None:
+    with contextlib.suppress(OSError):
+        process.send_signal(stop.STOP_SIGNALS[reason])
+
+
+_RUNNING = _RunningCases()
 
 
 def run_on_dask(specs: Sequence[CaseSpec], address: str,
@@ -278,9 +335,12 @@ def run_suite(args, colour: bool, emit: Callable[[str], None] = print) -> int:
             if not args.json:
                 emit(progress_line(outcome, len(outcomes), len(specs)))
                 _show_problems(outcome, colour, args)
-    except KeyboardInterrupt:
-        print("interrupted", file=sys.stderr)
-        return ExitStatus.INTERRUPTED
+    except KeyboardInterrupt as interrupted:  # as a serial suite: 130, 143 or 129
+        reason = getattr(interrupted, "reason", None)
+        outcomes_iter.close()  # no case starts any more
+        _RUNNING.stop_all(reason or "SIGINT")
+        print(stop.describe(reason), file=sys.stderr)
+        return stop.exit_status(reason)
     outcomes.sort(key=lambda o: o.spec.index)
     records = [o.record for o in outcomes]
     if args.json:

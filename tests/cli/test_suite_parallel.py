@@ -119,3 +119,31 @@ def test_a_worker_that_cannot_run_ressort_is_an_internal_error(tmp_path, monkeyp
     [diagnostic] = outcome.record["diagnostics"]
     assert diagnostic["code"] == "E-SUITE-WORKER" and "No module named engine" in (
         diagnostic["hint"])
+
+
+def test_sigterm_to_the_parent_stops_every_case_at_once(tmp_path):
+    """As a serial suite: the cases close their files as interrupted and the suite ends
+    with 143 — it does not wait for them to finish."""
+    import signal
+    import subprocess
+    import sys
+    import time
+
+    import h5py
+
+    decks = [_deck(tmp_path, name, LOOP) for name in ("first", "second")]
+    parent = subprocess.Popen([sys.executable, "-m", "ressort", "run", *map(str, decks),
+                               "--jobs", "2"], stdout=subprocess.PIPE, stderr=subprocess.PIPE)
+    files = [tmp_path / f"{name}.h5" for name in ("first", "second")]
+    deadline = time.monotonic() + 90
+    while not all(f.exists() and f.stat().st_size for f in files) \
+            and time.monotonic() < deadline:
+        time.sleep(0.1)  # both cases are in their loops once their files are written
+    time.sleep(0.5)
+    parent.send_signal(signal.SIGTERM)
+    _, err = parent.communicate(timeout=30)  # the loops alone would run for minutes
+    assert parent.returncode == 143, err.decode()
+    assert "stopped by SIGTERM" in err.decode()
+    for file in files:
+        with h5py.File(file, "r") as results:
+            assert results.attrs["status"] == "interrupted"
