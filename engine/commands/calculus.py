@@ -31,6 +31,7 @@ from ressort.commands.functions import tabulate
 from ressort.commands.selection import as_tuple
 from ressort.functions import operations as ops
 from ressort.functions.evaluate import FunctionDomainError, normalise_interpolation
+from ressort.host.inputs import MESH_LIMIT, read_bounded
 
 
 def _located(ctx: RunContext, path: str):
@@ -497,7 +498,7 @@ def lire_fonction(args: dict[str, Any], ctx: RunContext) -> Function:
     unit = int(args["UNITE"])
     path = ctx.unit_path(unit, "text file")
     try:
-        text = path.read_text(encoding="utf-8", errors="replace")
+        text = read_bounded(path, MESH_LIMIT).decode("utf-8", errors="replace")
     except OSError as error:
         ctx.error("E-IO", f"cannot read {path}: {error}")
     separator = args.get("SEPAR")

@@ -146,9 +146,20 @@ class MathModule:
 
 MATH_MODULE = MathModule()
 
+def _round(number: Any, ndigits: Any = None) -> Any:
+    """``round``, with the value Python gives for a huge ``ndigits`` computed without
+    the power of ten it would build (``round(1, -10**9)``: 10 to the 10⁹ first)."""
+    if isinstance(ndigits, int) and not isinstance(ndigits, bool) and \
+            isinstance(number, int | float) and abs(ndigits) > 4 * _MAX_INT_EXPONENT:
+        if ndigits > 0 or (isinstance(number, float) and not math.isfinite(number)):
+            return round(number, 400 if ndigits > 0 else -400)
+        return type(number)(0) * number if isinstance(number, float) else 0
+    return round(number, ndigits)
+
+
 BUILTIN_FUNCTIONS: dict[str, Callable[..., Any]] = {
     "abs": abs, "min": _consumer(min), "max": _consumer(max), "int": int, "float": float,
-    "len": len, "range": range, "round": round, "sum": _consumer(sum), "str": str,
+    "len": len, "range": range, "round": _round, "sum": _consumer(sum), "str": str,
     "bool": bool, "list": _consumer(list), "tuple": _consumer(tuple), "dict": _consumer(dict),
     "zip": zip, "enumerate": enumerate, "sorted": _consumer(sorted), "reversed": reversed,
     "complex": complex, "divmod": divmod, "any": _consumer(any), "all": _consumer(all),

@@ -106,3 +106,48 @@ def _handling(numbers: list[int], handler: Callable) -> Iterator[None]:
     finally:
         for number, old in previous.items():
             signal.signal(number, old)
+
+
+#: after the time limit, how long a running command has to reach its next safe point
+#: before it is interrupted wherever it is (as a second Ctrl-C does)
+GRACE_SECONDS = 0.5
+
+
+@contextlib.contextmanager
+def time_limit_watchdog(seconds: float | None, request: Callable[[str], None],
+                        may_stop: Callable[[bool], bool]) -> Iterator[None]:
+    """A time limit that holds whatever runs: at ``seconds`` from now, ``request``
+    (``'time-limit'``) asks the run to stop at its next safe point, and ``RunStopped`` is
+    raised in the main thread at once if ``may_stop(False)`` — nothing is being written
+    (the deck is read or checked, or runs between commands) —, else ``GRACE_SECONDS``
+    later if ``may_stop(True)`` (a command that reached no safe point: a long comprehension,
+    a deep recursion, a large assembly). ``may_stop`` is false while the results file
+    closes: then nothing is raised, the run ends by itself.
+
+    SIGALRM with ``setitimer`` interrupts the main thread between two bytecodes and any
+    blocking system call; outside the main thread (no signals there), only the safe
+    points see the deadline.
+    """
+    if seconds is None or not hasattr(signal, "setitimer") or \
+            threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    asked = False
+
+    def on_alarm(signum, frame) -> None:
+        nonlocal asked
+        hard = asked
+        if not asked:
+            asked = True
+            request(TIME_LIMIT)
+        if may_stop(hard):
+            raise RunStopped(TIME_LIMIT)
+        signal.setitimer(signal.ITIMER_REAL, GRACE_SECONDS)
+
+    previous = signal.signal(signal.SIGALRM, on_alarm)
+    signal.setitimer(signal.ITIMER_REAL, max(seconds, 1e-3))
+    try:
+        yield
+    finally:
+        signal.setitimer(signal.ITIMER_REAL, 0)
+        signal.signal(signal.SIGALRM, previous)

@@ -20,7 +20,13 @@ from ressort.base.outcomes import TestOutcome
 from ressort.base.records import record
 from ressort.commands.context import MeshCache, ProgressHook, RunContext, RunOptions
 from ressort.dialects import DialectOptions, parse_deck, rewrite
-from ressort.host.stop import TIME_LIMIT, describe, soft_stop
+from ressort.host.stop import (
+    TIME_LIMIT,
+    RunStopped,
+    describe,
+    soft_stop,
+    time_limit_watchdog,
+)
 from ressort.interpreter.execution import CommandEvent, DeckExecution
 from ressort.interpreter.support import unsupported_constructs
 from ressort.syntax import ast
@@ -166,17 +172,79 @@ def run_deck(path: Path, units: dict[int, Path], results_path: Path,
     stop signal does (``ressort.host.stop``). ``on_progress`` is told how far a
     transient has come, at each chunk of its time loop.
     """
-    from ressort.store.hdf5 import ResultsStore
 
     started = time.perf_counter()
     options = options if options is not None else RunOptions()
     time_limit = options.time_limit
     deadline = time.monotonic() + float(time_limit) if time_limit is not None else None
-    meshes: MeshCache = {}  # the mesh files the check reads, kept for the run
-    checked = check_deck(path, strict_dialect=options.strict_dialect,
-                         dialect=dialect_options(options), units=units, mesh_cache=meshes)
-    if not checked.ok:
-        return RunResult(checked, "error", [], [], [], None, time.perf_counter() - started)
+    run = _RunState()
+    with time_limit_watchdog(time_limit, run.request_stop, run.may_stop):
+        try:
+            meshes: MeshCache = {}  # the mesh files the check reads, kept for the run
+            checked = check_deck(path, strict_dialect=options.strict_dialect,
+                                 dialect=dialect_options(options), units=units,
+                                 mesh_cache=meshes)
+        except RunStopped as stop:
+            if stop.reason != TIME_LIMIT:
+                raise
+            return _stopped_before_running(path, results_path, time_limit, started)
+        if not checked.ok:
+            return RunResult(checked, "error", [], [], [], None, time.perf_counter() - started)
+        return _execute(checked, path, units, results_path, on_command, on_message, options,
+                        on_progress, meshes, deadline, run, started)
+
+
+class _RunState:
+    """Where the run is, for the stops: before its context exists (reading, checking),
+    in a command, or closing its results file (``finishing``: nothing interrupts that)."""
+
+    def __init__(self) -> None:
+        self.ctx: RunContext | None = None
+        self.finishing = False
+
+    def request_stop(self, reason: str) -> None:
+        if self.ctx is not None:
+            self.ctx.request_stop(reason)
+
+    def may_stop(self, hard: bool) -> bool:
+        """Whether the time limit may interrupt the run where it is now."""
+        if self.finishing:
+            return False
+        return self.ctx is None or hard or not self.ctx.in_command
+
+    def at_once(self) -> bool:
+        """Whether a stop signal interrupts the run where it is now (a second signal, or
+        between commands), rather than waiting for a safe point."""
+        return not self.finishing and self.ctx is not None and (
+            self.ctx.interrupted or not self.ctx.in_command)
+
+
+def _stopped_before_running(path: Path, results_path: Path, time_limit: float | None,
+                            started: float) -> RunResult:
+    """The time limit was reached while the deck was read or checked: a results file
+    that says so, and no command run."""
+    from ressort.store.hdf5 import ResultsStore
+
+    text = describe(TIME_LIMIT, time_limit)
+    diagnostic = Diagnostic("E-TIME-LIMIT", text + " while the deck was read and checked",
+                            Span.point(str(path), 1, 1),
+                            hint="raise the time limit, or split the deck")
+    results_path.parent.mkdir(parents=True, exist_ok=True)
+    with ResultsStore(results_path, deck_path=str(path)) as store:
+        store.add_message(diagnostic)
+        store.close("time-limit", error=text)
+    return RunResult(CheckResult(path, None, None), "time-limit", [], [diagnostic], [],
+                     results_path, time.perf_counter() - started, stopped_by=TIME_LIMIT)
+
+
+def _execute(checked: CheckResult, path: Path, units: dict[int, Path], results_path: Path,
+             on_command, on_message, options: RunOptions, on_progress,
+             meshes: MeshCache, deadline: float | None, run: _RunState,
+             started: float) -> RunResult:
+    """Execute a checked deck with its results store; every way it ends closes the file."""
+    from ressort.store.hdf5 import ResultsStore
+
+    time_limit = options.time_limit
     assert checked.module is not None and checked.source is not None
     sources: dict[str, SourceText] = {checked.source.path: checked.source}
     results_path.parent.mkdir(parents=True, exist_ok=True)
@@ -193,28 +261,25 @@ def run_deck(path: Path, units: dict[int, Path], results_path: Path,
         execution = DeckExecution(ctx, on_command=on_command)
         error_text = None
         stopped_by = None
-        finishing = False  # from the end of the deck on, a signal waits for the file's close
+        run.ctx = ctx  # from the end of the deck on, a signal waits for the file's close
 
-        def at_once() -> bool:
-            return not finishing and (ctx.interrupted or not ctx.in_command)
-
-        with soft_stop(ctx.request_stop, at_once):
+        with soft_stop(ctx.request_stop, run.at_once):
             try:
                 with deep_stack():
                     execution.run(checked.module)
-                finishing = True
+                run.finishing = True
                 status = "nook" if any(not t.ok for t in ctx.tests) else "ok"
                 if not ctx.tests:
                     _warn_no_test(ctx, str(path))
             except DeckError as error:
-                finishing = True
+                run.finishing = True
                 for diagnostic in error.diagnostics:
                     ctx.messages.append(diagnostic)
                     store.add_message(diagnostic)
                 error_text = "; ".join(d.message for d in error.diagnostics)
                 status = "error"
             except KeyboardInterrupt as stop:
-                finishing = True
+                run.finishing = True
                 stopped_by = getattr(stop, "reason", None) or ctx.stop_reason or "SIGINT"
                 status = "time-limit" if stopped_by == TIME_LIMIT else "interrupted"
                 error_text = describe(stopped_by, time_limit)
@@ -225,7 +290,7 @@ def run_deck(path: Path, units: dict[int, Path], results_path: Path,
                     hint="the results computed so far are in the results file"))
                 store.add_message(ctx.messages[-1])
             finally:
-                finishing = True
+                run.finishing = True
                 store.close(status, error=error_text)
         if stopped_by is None and ctx.interrupted and ctx.stop_reason != TIME_LIMIT:
             stopped_by = ctx.stop_reason  # a signal while the file was closed: stop a suite

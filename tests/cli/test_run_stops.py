@@ -5,6 +5,7 @@ stopped run ends with its own exit status and a valid results file."""
 from __future__ import annotations
 
 import dataclasses
+import math
 import os
 import signal
 import subprocess
@@ -207,3 +208,60 @@ def test_the_time_limit_stops_a_long_eigensolve(tmp_path: Path, capsys, monkeypa
     assert "E-TIME-LIMIT" in err and "MODE_ITER_SIMULT" in err
     with h5py.File(tmp_path / "many.h5", "r") as f:
         assert f.attrs["status"] == "time-limit" and "MODES" not in f["concepts"]
+
+
+_UNSTOPPABLE_BEFORE = {  # each runs for hours, and reaches no safe point for seconds
+    "comprehension": "X = [[i * j for i in range(999999)] for j in range(999999)]\n",
+    "recursion": "def f(n):\n    if n < 2:\n        return n\n    return f(n - 1) + f(n - 2)\n"
+                 "X = f(40)\n",
+}
+
+
+@pytest.mark.parametrize("name", sorted(_UNSTOPPABLE_BEFORE))
+def test_the_time_limit_holds_inside_a_statement(tmp_path: Path, capsys, name: str) -> None:
+    """A watchdog interrupts the main thread wherever it is: within a comprehension,
+    a deep recursion of deck functions."""
+    deck = tmp_path / f"{name}.comm"
+    deck.write_text("DEBUT()\n" + _UNSTOPPABLE_BEFORE[name] + "FIN()\n")
+    started = time.monotonic()
+    assert cli.main(["run", str(deck), "--time-limit", "1", "--quiet"]) == 124
+    assert time.monotonic() - started < 30  # hours without the watchdog
+    assert "E-TIME-LIMIT" in capsys.readouterr().err
+    with h5py.File(tmp_path / f"{name}.h5", "r") as results:
+        assert results.attrs["status"] == "time-limit"
+
+
+def test_the_time_limit_holds_while_a_huge_deck_is_read(tmp_path: Path, capsys) -> None:
+    deck = tmp_path / "huge.comm"
+    deck.write_text("DEBUT()\n" + "".join(f"A{i} = {i}.5 * 2.0 + 1.0\n"
+                                          for i in range(400_000)) + "FIN()\n")
+    assert cli.main(["run", str(deck), "--time-limit", "1", "--quiet"]) == 124
+    assert "E-TIME-LIMIT" in capsys.readouterr().err
+    with h5py.File(tmp_path / "huge.h5", "r") as results:
+        assert results.attrs["status"] == "time-limit"
+
+
+def test_round_with_huge_ndigits_is_python_s_value_at_once(tmp_path: Path) -> None:
+    from ressort.expressions.evaluate import BUILTIN_FUNCTIONS
+
+    bounded_round = BUILTIN_FUNCTIONS["round"]
+    for number, ndigits in [(1, -10**9), (2.5, -10**9), (-2.5, -10**9), (1.5, 10**9),
+                            (7, 10**9), (123, -2), (1.26, 1)]:
+        small = max(-400, min(400, ndigits))  # what Python gives, computed the slow way
+        expected = round(number, small)
+        got = bounded_round(number, ndigits)
+        assert got == expected and type(got) is type(expected)
+        assert math.copysign(1, got) == math.copysign(1, expected)
+
+
+@pytest.mark.parametrize("kind", ["fifo", "device"])
+def test_a_data_unit_that_is_not_a_file_is_refused(tmp_path: Path, capsys, kind: str) -> None:
+    deck = tmp_path / "reads.comm"
+    deck.write_text("DEBUT()\nF = LIRE_FONCTION(UNITE=31, NOM_PARA='INST')\nFIN()\n")
+    if kind == "fifo":
+        data = tmp_path / "data.fifo"
+        os.mkfifo(data)  # nobody writes: reading it would wait for ever
+    else:
+        data = Path("/dev/zero")  # reading it would never end
+    assert cli.main(["run", str(deck), "--unit", f"31={data}", "--quiet"]) == 2
+    assert "not a regular file" in capsys.readouterr().err
