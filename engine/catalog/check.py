@@ -284,7 +284,14 @@ class Checker:
             return UNKNOWN
         span = item.value_span or arg.value_span or arg.name_span
         for type_name in entry.types:
-            ok, converted = _convert(type_name, value)
+            try:
+                ok, converted = _convert(type_name, value)
+            except OverflowError:  # float(10**400): an integer beyond the reals
+                self._report("E-CATALOG-VALUE", f"{entry.name}: an integer of "
+                             f"{value.bit_length():,} bits is beyond the range of a real "
+                             "number (about 1.8e308)", span, path,
+                             hint="give a value a double can hold")
+                return UNKNOWN
             if ok:
                 break
         else:

@@ -566,6 +566,10 @@ def _orders_in_interval(args: dict[str, Any], ctx: RunContext) -> IntegerList:
 
 
 
+#: integers in a DEFI_LIST_ENTI (a list of Python ints: about 36 bytes each while built)
+MAX_LIST_ENTI = 10_000_000
+
+
 @implements("DEFI_LIST_ENTI")
 def defi_list_enti(args: dict[str, Any], ctx: RunContext) -> IntegerList:
     """A strictly increasing list of integers (VALE, or DEBUT + INTERVALLE), or the order
@@ -592,6 +596,10 @@ def defi_list_enti(args: dict[str, Any], ctx: RunContext) -> IntegerList:
                     ctx.error("E-LIST-STEP", f"NOMBRE={count} does not divide [{start}, "
                               f"{end}]", path=f"{path} / NOMBRE")
                 step = (end - start) // count
+            if len(values) + (end - start) // step > MAX_LIST_ENTI:
+                ctx.error("E-LIST-STEP", f"DEFI_LIST_ENTI would hold {(end - start) // step:,} "
+                          f"values in interval {number}; at most {MAX_LIST_ENTI:,} are allowed",
+                          hint="check PAS / NOMBRE against JUSQU_A", path=path)
             values += list(range(start + step, end + 1, step))
     else:
         ctx.error("E-LIST-EMPTY", "DEFI_LIST_ENTI needs VALE or DEBUT + INTERVALLE")

@@ -115,6 +115,10 @@ def _segments_for_step(start: float, end: float, step: float, number: int, path:
     if step == 0.0:
         ctx.error("E-LIST-STEP", "PAS must not be zero", path=path)
     ratio = (end - start) / step
+    if not math.isfinite(ratio) or ratio > MAX_POINTS:  # PAS=1e-308: beyond any count
+        ctx.error("E-LIST-STEP", f"interval {number} ([{start:.10g}, {end:.10g}]) in steps "
+                  f"of PAS={step:.10g} would hold more than {MAX_POINTS:,} values",
+                  hint="check PAS against JUSQU_A", path=path)
     if ratio <= 1.0 - STEP_TOLERANCE:
         ctx.error("E-LIST-STEP",
                   f"interval {number} goes from {start:.10g} to {end:.10g}: it does not hold "

@@ -230,6 +230,11 @@ def _matrices(args: dict[str, Any], ctx: RunContext,
         if not isinstance(matrix, AssembledMatrix):
             ctx.error("E-NOT-SUPPORTED", f"{what} must be an assembled matrix on physical "
                       "dofs (ASSE_MATRICE / ASSEMBLAGE)", path=f"{command} / {what}")
+        if matrix.sparse.nnz and not np.isfinite(matrix.sparse.data).all():
+            ctx.error("E-MATRIX-NOT-FINITE", f"{what} holds infinite or NaN terms: the "
+                      "eigenproblem has no meaning", path=f"{command} / {what}",
+                      hint="check the mesh's coordinates (a node at 1e200 makes lengths "
+                           "overflow) and the characteristics (E, RHO, section)")
         scale = abs(matrix.sparse).max() if matrix.sparse.nnz else 0.0
         asymmetry = matrix.sparse - matrix.sparse.T
         if asymmetry.nnz and abs(asymmetry).max() > 1e-12 * scale:

@@ -11,6 +11,7 @@ from __future__ import annotations
 import math
 import operator
 import re
+import reprlib
 import sys
 from collections.abc import Callable, Mapping
 from types import MappingProxyType
@@ -330,7 +331,14 @@ class Evaluator:
         _check_binary(node.op, left, right)
         if node.op == "/" and isinstance(left, int) and isinstance(right, int):
             return self._integer_division(node, left, right)
-        return function(left, right)
+        result = function(left, right)
+        if node.op == "%" and isinstance(result, str):  # '%c' % 55296: a lone surrogate
+            problem = text_problem(result)
+            if problem is not None:
+                raise fail("E-EVAL", problem, node.span,
+                           hint="build text from whole characters (%c takes 0 to 0x10FFFF, "
+                                "surrogates excluded)")
+        return result
 
     def _integer_division(self, node: ast.BinOp, left: int, right: int) -> int | float:
         floor, true = left // right, left / right
@@ -426,6 +434,7 @@ class Evaluator:
                 return
             generator = generators[level]
             iterable = inner(generator.iter)
+            iterated(iterable, "loop over", generator.iter.span)
             if isinstance(iterable, range | list | tuple | str | dict | set) \
                     and steps[0] + _length(iterable) > _MAX_STEPS:
                 raise fail("E-EVAL", f"a comprehension of more than {_MAX_STEPS:,} steps is "
@@ -459,10 +468,48 @@ class Evaluator:
         values: dict[str, Any] = {}
         for keyword in keywords:
             if keyword.name is None:
-                values.update(self(keyword.value))
+                mapping = self(keyword.value)
+                if not isinstance(mapping, Mapping) or \
+                        not all(isinstance(key, str) for key in mapping):
+                    raise fail("E-EVAL", f"** needs a dict whose keys are keyword names, "
+                               f"not {_kind(mapping)}", keyword.value.span,
+                               hint="write **{'NAME': value}")
+                values.update(mapping)
             else:
                 values[keyword.name] = self(keyword.value)
         return values
+
+
+def iterated(value: Any, what: str, span: Span | None) -> Any:
+    """``iter(value)``, or ``E-EVAL`` at ``span`` when it cannot be iterated (``for i in 5``,
+    ``a, b = 1``, a loop over a mesh)."""
+    try:
+        return iter(value)
+    except TypeError:
+        raise fail("E-EVAL", f"cannot {what} {_kind(value)}: it is not a sequence", span,
+                   hint="loop over a list, a tuple or a range") from None
+
+
+def _kind(value: Any) -> str:
+    """``an int (5)``, ``a dict ({1: 2})``, ``a Mesh``: what a value is, shortly."""
+    name = type(value).__name__
+    kind = f"a{'n' if name[:1].lower() in 'aeiou' else ''} {name}"
+    if isinstance(value, int | float | complex | str | bool | dict | list | tuple):
+        text = reprlib.repr(value)
+        return f"{kind} ({text})"
+    return kind
+
+
+def text_problem(text: str) -> str | None:
+    """Why ``text`` cannot be written anywhere (a lone surrogate: ``'%c' % 55296``)."""
+    if text.isascii():
+        return None
+    try:
+        text.encode("utf-8")
+    except UnicodeEncodeError as error:
+        return (f"the text holds {text[error.start]!r}, half of a surrogate pair, which no "
+                "file can hold")
+    return None
 
 
 def bind_target(target: ast.Expr, value: Any, scope: dict[str, Any]) -> None:
@@ -470,7 +517,7 @@ def bind_target(target: ast.Expr, value: Any, scope: dict[str, Any]) -> None:
     if isinstance(target, ast.Name):
         scope[target.id] = value
     elif isinstance(target, (ast.Tuple, ast.List)):
-        values = list(value)
+        values = list(iterated(value, "unpack", target.span))
         if len(values) != len(target.elts):
             raise fail("E-EVAL", f"cannot unpack {len(values)} values into {len(target.elts)}",
                        target.span)

@@ -22,7 +22,14 @@ from ressort.base.diagnostics import DeckError, Diagnostic, Span
 from ressort.base.records import record
 from ressort.commands import implementation_of
 from ressort.commands.context import CommandCall, RunContext
-from ressort.expressions.evaluate import MATH_MODULE, MATH_NAMES, Evaluator, bind_target, fail
+from ressort.expressions.evaluate import (
+    MATH_MODULE,
+    MATH_NAMES,
+    Evaluator,
+    bind_target,
+    fail,
+    iterated,
+)
 from ressort.interpreter.support import import_problem
 from ressort.syntax import ast
 
@@ -189,7 +196,7 @@ class DeckExecution:
             bind_target(target, result, self.namespace)
 
     def _for(self, node: ast.For) -> None:
-        iterable = self.evaluator()(node.iter)
+        iterable = iterated(self.evaluator()(node.iter), "loop over", node.iter.span)
         for item in iterable:
             if self.ctx.should_stop():  # a stop signal or the time limit, at each iteration
                 self.ctx.statement_span = node.span
