@@ -558,6 +558,8 @@ class Table(Concept):
     def to_store(self) -> Stored:
         arrays: dict[str, Any] = {"columns": list(self.columns),
                                   "types": [self.types[c] for c in self.columns]}
+        cells_of: dict[str, Any] = {}  # column name → cells; the store escapes the names
+        empty_of: dict[str, Any] = {}
         for name in self.columns:
             kind = self.types[name]
             cells = self.column(name)
@@ -572,9 +574,12 @@ class Table(Concept):
                 data = np.array([np.nan if c is None else float(c) for c in cells])
             if len(cells) == 0:
                 data = np.zeros(0, dtype=np.float64) if not kind.startswith("K") else []
-            arrays[f"cells/{name}"] = data
+            cells_of[name] = data
             if empty.any():
-                arrays[f"empty/{name}"] = empty.astype(np.int8)
+                empty_of[name] = empty.astype(np.int8)
+        arrays["cells"] = cells_of
+        if empty_of:
+            arrays["empty"] = empty_of
         return Stored(attrs={"title": self.title, "n_rows": len(self.rows)}, arrays=arrays)
 
 

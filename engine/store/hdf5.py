@@ -643,8 +643,8 @@ def _write_value(group: h5py.Group, key: str, value: Any) -> None:
         sub = parent.get(leaf)
         if sub is None:
             sub = lowlevel.new_group(parent, leaf)
-        for inner, item in value.items():
-            _write_value(sub, str(inner), item)
+        for inner, item in value.items():  # names from the deck: escaped, never refused
+            _write_value(sub, lowlevel.escape_name(str(inner)), item)
         return
     parent, leaf = _parent(group, key)
     if isinstance(value, str):

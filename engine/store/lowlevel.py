@@ -93,6 +93,33 @@ def new_group(parent: h5py.Group, name: str) -> h5py.Group:
     return h5py.Group(h5g.create(parent.id, encoded, lcpl=links, gcpl=_GROUP_CREATE))
 
 
+def escape_name(name: str) -> str:
+    """A name from the deck (a group, a table column) as one valid HDF5 link name.
+
+    HDF5 names cannot be empty, ``.``, ``..``, nor hold ``/`` or NUL: such names are
+    percent-escaped (``%2F`` for ``/``, ``%2E`` for a lone dot, ``%`` alone for the empty
+    name), and ``%`` itself becomes ``%25`` so that ``unescape_name`` gives every name
+    back. Ordinary names (``MASSES``, ``INST``) are unchanged.
+    """
+    if name == "":
+        return "%"
+    if name in (".", ".."):
+        return "%2E" * len(name)
+    if "%" in name or "/" in name or "\x00" in name:
+        return name.replace("%", "%25").replace("/", "%2F").replace("\x00", "%00")
+    return name
+
+
+def unescape_name(name: str) -> str:
+    """The deck's name of an HDF5 link name written by ``escape_name``."""
+    if "%" not in name:
+        return name
+    if name == "%":
+        return ""
+    return name.replace("%2E", ".").replace("%2F", "/").replace("%00", "\x00") \
+        .replace("%25", "%")
+
+
 def check_path(path: str) -> list[str]:
     """The components of a dataset path inside a concept (``'choc/FORCE_NORMALE'``);
     ValueError for an empty component, ``.`` or ``..``."""
