@@ -72,6 +72,9 @@ def _main(argv: list[str] | None) -> int:
         return _fail(args, [Diagnostic("E-IO", f"cannot use{where}: {error.strerror or error}",
                                        hint="check the path and its permissions")],
                      ExitStatus.USER_ERROR, colour)
+    except MemoryError:  # outside a deck's run (its run reports E-MEMORY itself)
+        return _fail(args, [Diagnostic("E-MEMORY", "out of memory", hint="raise --max-memory, "
+                                       "or give smaller inputs")], ExitStatus.USER_ERROR, colour)
     except KeyboardInterrupt as interrupt:
         reason = getattr(interrupt, "reason", None)
         print(stop.describe(reason), file=sys.stderr)

@@ -81,6 +81,10 @@ def add_run(sub: Any) -> None:
                      metavar="SIZE", help="refuse a transient whose archive would exceed "
                      f"SIZE bytes (suffixes K, M, G, T; 0: no cap; default {DEFAULT_MAX_OUTPUT})"
                      "; free disk space is always checked")
+    run.add_argument("--max-memory", type=size, default=None, metavar="SIZE",
+                     help="the memory a deck may build beyond what Ressort holds (suffixes "
+                     "K, M, G, T; default and 0: three quarters of the machine's memory); "
+                     "beyond it the run stops with E-MEMORY, its results file closed")
     run.add_argument("--interpreted", action="store_true",
                      help="run the time loop in plain Python (slow; for debugging)")
     run.add_argument("--quiet", action="store_true", help="print only the test table and errors")
@@ -205,7 +209,7 @@ _UNITS = {"": 1, "K": 10**3, "M": 10**6, "G": 10**9, "T": 10**12}
 def size(text: str) -> int:
     """``500M``, ``10G``, ``1234`` (bytes); 0 means no cap."""
     number, suffix = text.strip().upper().rstrip("B"), ""
-    if number[-1:] in _UNITS:
+    if number[-1:] and number[-1:] in _UNITS:  # '' is in _UNITS too: --max-output ''
         number, suffix = number[:-1], number[-1]
     try:
         value = float(number) * _UNITS[suffix]

@@ -19,6 +19,7 @@ from ressort.base.diagnostics import DeckError, Diagnostic, ExitStatus, render, 
 from ressort.cli.cases import Case, dialect_of, read_case, run_options
 from ressort.cli.options import parallel_wanted
 from ressort.host import output_paths, stop
+from ressort.host.memory import memory_budget
 from ressort.host.run_lock import exclusive_writers
 
 
@@ -148,9 +149,10 @@ def _execute(case: Case, results_path: Path, args: argparse.Namespace, colour: b
     options = run_options(args, dialect, time_limit=case.time_limit,
                           max_output=args.max_output or None,
                           protected_inputs=tuple(case.inputs))
-    result = run_deck(deck, case.units, results_path, on_command=on_command,
-                      on_message=on_message, options=options,
-                      on_progress=progress.update if progress is not None else None)
+    with memory_budget(getattr(args, "max_memory", None)):
+        result = run_deck(deck, case.units, results_path, on_command=on_command,
+                          on_message=on_message, options=options,
+                          on_progress=progress.update if progress is not None else None)
     if progress is not None:
         progress.clear()
     status = {"ok": ExitStatus.OK, "nook": ExitStatus.NOOK, "error": ExitStatus.USER_ERROR,

@@ -308,6 +308,8 @@ def child_options(args) -> list[str]:
         options += ["--time-limit", repr(args.time_limit)]
     if getattr(args, "max_output", None) is not None:
         options += ["--max-output", str(args.max_output)]
+    if getattr(args, "max_memory", None) is not None:
+        options += ["--max-memory", str(args.max_memory)]
     if args.mesh is not None:
         options += ["--mesh", str(args.mesh)]
     for unit in args.unit:

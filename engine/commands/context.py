@@ -145,9 +145,6 @@ class RunContext:
             )
         if not path.exists():
             self.error("E-UNIT", f"unit {unit}: file '{path}' does not exist")
-        if not path.is_file():  # a FIFO would block the run, /dev/zero would never end
-            self.error("E-UNIT", f"unit {unit}: '{path}' is not a regular file (a folder, "
-                       "a device, a FIFO or a socket)", hint=f"attach a file to unit {unit}")
         return path
 
     def output_path(self, unit: int | None) -> Path | None:

@@ -126,11 +126,27 @@ def _lanczos(k, count, m, sigma, inverse):
                                          OPinv=inverse, tol=0.0)
 
 
+def _check_lanczos_memory(size: int, count: int, ctx: RunContext, command: str) -> None:
+    """The Lanczos basis (ARPACK's ``ncv`` vectors of ``size`` doubles, and as much again
+    for the work arrays and the eigenvectors) must fit the run's memory budget: refused
+    up front, at NMAX_FREQ, rather than failing after minutes or swapping the machine."""
+    from ressort.host.memory import budget, describe
+
+    vectors = min(size, max(2 * count + 1, 20))
+    needed = 2 * 8 * size * vectors + 8 * size * count
+    if needed > budget():
+        ctx.error("E-MODES-TOO-MANY", f"{count:,} modes of a model of {size:,} free dofs "
+                  f"need about {describe(needed)} of memory; the run's budget is "
+                  f"{describe(budget())}", path=f"{command} / CALC_FREQ / NMAX_FREQ",
+                  hint="ask for fewer modes (NMAX_FREQ), a BANDE, or raise --max-memory")
+
+
 def shifted_spectrum(k: scipy.sparse.spmatrix, m: scipy.sparse.spmatrix, shift: float,
                      count: int, ctx: RunContext, command: str) -> Spectrum:
     """The ``count`` eigenpairs nearest ``shift`` (in ω²) of a large problem."""
     size = k.shape[0]
     count = min(count, size - 1)
+    _check_lanczos_memory(size, count, ctx, command)
     scale = _scale(k, m)
     if scale == 0.0:
         ctx.error("E-MODES-NO-MASS", "the mass matrix is zero on the free dofs", path=command)

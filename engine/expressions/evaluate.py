@@ -297,8 +297,9 @@ class Evaluator:
             raise fail("E-EVAL", "recursion too deep (a deck function calls itself without "
                        "end?)", node.span) from None
         except MemoryError:
-            raise fail("E-EVAL", "not enough memory to evaluate this expression",
-                       node.span) from None
+            raise fail("E-MEMORY", "not enough memory to evaluate this expression (the "
+                       "run's memory budget, --max-memory, is spent)", node.span,
+                       hint="decks build lists of values, not gigabytes") from None
         except (TypeError, ValueError, OverflowError, IndexError, KeyError,
                 AttributeError) as exc:
             raise fail("E-EVAL", f"cannot evaluate this expression: {exc}", node.span) from None
@@ -332,6 +333,9 @@ class Evaluator:
         if node.op == "/" and isinstance(left, int) and isinstance(right, int):
             return self._integer_division(node, left, right)
         result = function(left, right)
+        if node.op == "%" and isinstance(result, str | bytes) and len(result) > _MAX_SEQUENCE:
+            raise fail("E-EVAL", f"a formatted text of {len(result):,} characters is too "
+                       f"large for a deck (at most {_MAX_SEQUENCE:,})", node.span)
         if node.op == "%" and isinstance(result, str):  # '%c' % 55296: a lone surrogate
             problem = text_problem(result)
             if problem is not None:

@@ -35,9 +35,17 @@ def read_bounded(path: str | Path, limit: int) -> bytes:
                            "socket); give a file")
     descriptor = os.open(path, os.O_RDONLY | getattr(os, "O_NONBLOCK", 0))
     with os.fdopen(descriptor, "rb") as stream:
-        if not stat.S_ISREG(os.fstat(stream.fileno()).st_mode):
+        opened = os.fstat(stream.fileno())
+        if not stat.S_ISREG(opened.st_mode):
             raise InputRefused(errno.EINVAL, "it is not a regular file")
-        data = stream.read(limit + 1)
+        # read what the file holds, not a buffer of the cap (a 1 GiB buffer per mesh
+        # would spend a run's memory budget); a file that grows is read on, to the cap
+        data = stream.read(min(limit, opened.st_size) + 1)
+        while len(data) <= limit:
+            more = stream.read(min(limit + 1 - len(data), 1 << 24))
+            if not more:
+                break
+            data += more
     if len(data) > limit:
         raise InputRefused(errno.EFBIG, f"it is larger than {limit // 2 ** 20} MiB, the "
                            "most Ressort reads from such a file")

@@ -188,10 +188,24 @@ def run_deck(path: Path, units: dict[int, Path], results_path: Path,
             if stop.reason != TIME_LIMIT:
                 raise
             return _stopped_before_running(path, results_path, time_limit, started)
+        except MemoryError:
+            checked = CheckResult(path, None, None, [out_of_memory(Span.point(str(path), 1, 1),
+                                                                   None, "reading the deck")])
         if not checked.ok:
             return RunResult(checked, "error", [], [], [], None, time.perf_counter() - started)
         return _execute(checked, path, units, results_path, on_command, on_message, options,
                         on_progress, meshes, deadline, run, started)
+
+
+def out_of_memory(span: Span | None, command: str | None,
+                  doing: str = "running the deck") -> Diagnostic:
+    """E-MEMORY: an allocation failed (the run's budget, ``--max-memory``, is spent)."""
+    from ressort.host.memory import budget, describe
+
+    return Diagnostic("E-MEMORY", f"out of memory while {doing}: the run's budget of "
+                      f"{describe(budget())} is spent", span, path=command or None,
+                      hint="build smaller values (lists, tables, meshes), or raise "
+                           "--max-memory")
 
 
 class _RunState:
@@ -278,6 +292,15 @@ def _execute(checked: CheckResult, path: Path, units: dict[int, Path], results_p
                     store.add_message(diagnostic)
                 error_text = "; ".join(d.message for d in error.diagnostics)
                 status = "error"
+            except MemoryError:
+                run.finishing = True
+                status = "error"
+                diagnostic = out_of_memory(ctx.current_span if ctx.in_command
+                                           else ctx.statement_span,
+                                           ctx.current_command if ctx.in_command else None)
+                ctx.messages.append(diagnostic)
+                store.add_message(diagnostic)
+                error_text = diagnostic.message
             except KeyboardInterrupt as stop:
                 run.finishing = True
                 stopped_by = getattr(stop, "reason", None) or ctx.stop_reason or "SIGINT"
