@@ -11,7 +11,7 @@ from __future__ import annotations
 import difflib
 
 from ressort.base.diagnostics import Diagnostic
-from ressort.catalog.static import PYTHON_BUILTINS, bound_names
+from ressort.catalog.static import DECK_BUILTINS, PYTHON_BUILTINS, bound_names
 from ressort.expressions.evaluate import BUILTIN_FUNCTIONS, CONSTANT_NAMES, MATH_NAMES
 from ressort.syntax import ast
 
@@ -25,6 +25,9 @@ _PROVIDED = set(MATH_NAMES) | set(BUILTIN_FUNCTIONS) | set(CONSTANT_NAMES) | {
 #: Python builtins that the validation lets a deck name (the other ones are undefined
 #: names there) but that the interpreter does not give it
 _WITHHELD_BUILTINS = PYTHON_BUILTINS - _PROVIDED
+#: the deck language's own names that the validation knows (INCLUDE) but that the
+#: interpreter does not run yet: refused here, as the run would, so check and run agree
+_WITHHELD_DECK_NAMES = DECK_BUILTINS - _PROVIDED
 
 _STATEMENTS_NOT_SUPPORTED = {
     ast.While: "'while' loops are not supported (use 'for' over a range or a list)",
@@ -147,6 +150,11 @@ class _Walker:
         if isinstance(node, ast.Name) and node.id in _WITHHELD_BUILTINS \
                 and node.id not in self.deck_names:
             self.report(f"the Python builtin '{node.id}' is not available in a deck", node)
+            return True
+        if isinstance(node, ast.Name) and node.id in _WITHHELD_DECK_NAMES \
+                and node.id not in self.deck_names:
+            self.report(f"{node.id} is not supported by Ressort yet: the run would stop "
+                        "there", node, hint="write the included commands into the deck")
             return True
         if isinstance(node, ast.Constant) and isinstance(node.value, str) \
                 and _has_surrogate(node.value):
