@@ -241,7 +241,8 @@ class _MeshReader:
             elif keyword in GROUP_SECTIONS:
                 self._read_group(keyword, line, header)
             else:
-                self._fatal("E-MESH-UNKNOWN-SECTION", f"unknown section keyword '{keyword}'",
+                shown = keyword if len(keyword) <= 40 else keyword[:37] + "..."  # no more
+                self._fatal("E-MESH-UNKNOWN-SECTION", f"unknown section keyword '{shown}'",
                             self._token_span(line, 0, keyword), hint=self._section_hint(keyword))
         if not saw_fin:
             self._fatal("E-MESH-MISSING-FIN", "the mesh file does not end with FIN",

@@ -135,3 +135,19 @@ def test_max_output_empty_is_a_usage_error(tmp_path: Path, capsys) -> None:
         _run(tmp_path, "pass", "--max-output", "")
     assert stop.value.code == 2
     assert "expected a size" in capsys.readouterr().err
+
+
+def test_a_file_that_is_no_mesh_is_not_echoed(tmp_path: Path, capsys) -> None:
+    """The reader names at most the start of the token it stopped at: never the rest of
+    the line, nor a whole line without blanks (the file may be anything)."""
+    (tmp_path / "case.mail").write_text("user:" + "x" * 300 + ":hidden-part rest of line\n"
+                                        "second line also private\n")
+    deck = tmp_path / "case.comm"
+    deck.write_text("DEBUT()\nM = LIRE_MAILLAGE()\nFIN()\n")
+    for action in (["run", "--quiet"], ["check"], ["run", "--json"]):
+        assert cli.main([action[0], str(deck), "--mesh", str(tmp_path / "case.mail"),
+                         *action[1:]]) == 2
+        shown = "".join(capsys.readouterr())
+        assert "E-MESH-UNKNOWN-SECTION" in shown
+        assert "hidden-part" not in shown and "rest of line" not in shown
+        assert "private" not in shown and "x" * 60 not in shown
