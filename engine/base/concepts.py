@@ -254,6 +254,9 @@ class DofNumbering(Concept):
     imposed_values: np.ndarray  # float, per dof (0 where free)
     # LIAISON_DDL: Σ coefs · u[equations] = value, one (equations, coefs, value) each
     relations: list[tuple[np.ndarray, np.ndarray, float]] = field(default_factory=list)
+    # A profile of part of the mesh (REST_GENE_PHYS on NOEUD/GROUP_NO/...): the numbering it
+    # was cut from. Nothing that needs a whole numbering (matrices, energies) accepts it.
+    part_of: DofNumbering | None = None
 
     @property
     def free(self) -> np.ndarray:
@@ -704,6 +707,19 @@ class GeneralizedTransient(Concept):
 
 
 @record
+class ElnoField:
+    """A field by cell and cell node (ELNO) at each order of a result (CALC_CHAMP).
+
+    ``values[k, i, j, c]``: order k, cell ``cells[i]``, j-th node of its connectivity,
+    component ``components[c]``.
+    """
+
+    cells: np.ndarray
+    components: tuple[str, ...]
+    values: np.ndarray
+
+
+@record
 class PhysicalTransient(Concept):
     """REST_GENE_PHYS result (dyna_trans): physical fields at the restored instants."""
 
@@ -714,17 +730,34 @@ class PhysicalTransient(Concept):
     # requested instants outside the computed interval, restored from its nearest end
     # (a leniency of the reference, W-REST-INST-OUTSIDE); TEST_RESU refuses to test them
     outside: tuple[float, ...] = ()
+    # order number of the first instant: 0 when REST_GENE_PHYS picked archived instants
+    # (INTERPOL='NON') starting at the first one, as the reference numbers them; else 1
+    first_order: int = 1
+    # order numbers kept by EXTR_RESU (not renumbered); None: consecutive from first_order
+    orders: np.ndarray | None = None
+    elno: dict[str, ElnoField] = field(default_factory=dict)  # CALC_CHAMP: SIPM_ELNO...
 
     def field(self, nom_cham: str) -> np.ndarray:
         return self.fields[nom_cham]
 
     @property
     def order_numbers(self) -> np.ndarray:
-        return np.arange(1, len(self.instants) + 1, dtype=np.int64)
+        if self.orders is not None:
+            return np.asarray(self.orders, dtype=np.int64)
+        return np.arange(self.first_order, self.first_order + len(self.instants),
+                         dtype=np.int64)
 
     def to_store(self) -> Stored:
         stored = Stored(arrays={"INST": self.instants, "NUME_ORDRE": self.order_numbers,
                                 **{name: values for name, values in self.fields.items()}})
         if self.outside:
             stored.arrays["INST_OUTSIDE"] = np.asarray(self.outside, dtype=np.float64)
+        for name, cell_field in self.elno.items():
+            stored.arrays[name] = {"values": cell_field.values,
+                                   "cells": np.asarray(cell_field.cells, dtype=np.int64),
+                                   "components": list(cell_field.components)}
+        if self.numbering.part_of is not None:  # its own profile: say which dofs it holds
+            stored.arrays["dof_node"] = np.asarray([n for n, _ in self.numbering.dofs],
+                                                   dtype=np.int64)
+            stored.arrays["dof_component"] = [c for _, c in self.numbering.dofs]
         return stored
