@@ -4,7 +4,7 @@
 
 Plain SVG text, no plotting package. The distances drawn are those of the engine's
 own obstacle formulas (ressort.numerics.forces.obstacle_distance, fluid_film.md §3) and the
-axes of the last panel come from ressort.numerics.frames.local_frame, so the drawing
+axes of the last panel come from ressort.numerics.obstacle_frame.local_frame, so the drawing
 shows what the code computes, not what a comment says.
 """
 
@@ -17,7 +17,7 @@ import numpy as np
 
 from ressort.numerics import layout
 from ressort.numerics.forces import obstacle_distance
-from ressort.numerics.frames import local_frame
+from ressort.numerics.obstacle_frame import local_frame
 
 HERE = Path(__file__).resolve().parent
 PANEL = 300  # px, square panels

@@ -42,7 +42,7 @@ from ressort.commands.transient_time import (
 from ressort.numerics import layout
 from ressort.numerics.driver import ArchiveChunk, initial_distances, run_transient
 from ressort.numerics.errors import ProblemError, TransientError
-from ressort.numerics.frames import local_frame
+from ressort.numerics.obstacle_frame import local_frame
 from ressort.numerics.problem import Choc, Excitation, TransientProblem
 from ressort.numerics.schemes.driver import run_scheme
 from ressort.numerics.schemes.setup import SchemeSettings

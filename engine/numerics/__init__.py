@@ -2,7 +2,7 @@
 
 - ``problem.py``  — ``TransientProblem`` (modal matrices, excitations, chocs) and its
   packing into kernel arrays; ``layout.py`` the codes and columns they share;
-- ``frames.py``   — the obstacle frame P from NORM_OBST / ANGL_VRIL;
+- ``obstacle_frame.py`` — the obstacle frame P from NORM_OBST / ANGL_VRIL;
 - ``forces.py``   — obstacle distance and normal, fluid film, boundary layer, dry
   contact, Coulomb friction (kernel code);
 - ``euler.py`` — the EULER loop with the added-mass fixed point (kernel code, the

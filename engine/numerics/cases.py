@@ -10,7 +10,7 @@ import math
 
 import numpy as np
 
-from .frames import local_frame
+from .obstacle_frame import local_frame
 from .problem import Choc, Excitation, TransientProblem
 
 # SDND111 data (fluid_film.md §7)

@@ -46,7 +46,7 @@ class Choc:
 
     ``phi1``/``phi2`` are the modal displacements (global DX, DY, DZ × modes) at node 1
     and node 2 (``phi2`` only for the ``BI_*`` obstacles). ``frame`` is P of
-    ``frames.local_frame``. ``sign_y``/``sign_z`` default to the signs of y2 − y1 and
+    ``obstacle_frame.local_frame``. ``sign_y``/``sign_z`` default to the signs of y2 − y1 and
     z2 − z1 in the mesh configuration (fluid_film.md §3).
     """
 

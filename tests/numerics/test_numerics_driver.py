@@ -16,7 +16,7 @@ from ressort.numerics import layout as L
 from ressort.numerics.cases import seed_choc
 from ressort.numerics.driver import run_in_memory, run_transient
 from ressort.numerics.errors import ExcitationOutOfRange, NonFiniteState, ProblemError
-from ressort.numerics.frames import local_frame
+from ressort.numerics.obstacle_frame import local_frame
 from ressort.numerics.problem import Choc, Excitation, TransientProblem
 
 reference_twin = _jit.interpreted_module("euler")

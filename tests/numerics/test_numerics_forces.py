@@ -11,7 +11,7 @@ import pytest
 
 from ressort.numerics import layout as L
 from ressort.numerics._jit import interpreted_module
-from ressort.numerics.frames import local_frame
+from ressort.numerics.obstacle_frame import local_frame
 from ressort.numerics.problem import Choc, TransientProblem, pack
 
 F = interpreted_module("forces")

@@ -10,7 +10,7 @@ import pytest
 
 from ressort.numerics import layout as L
 from ressort.numerics._jit import interpreted_module
-from ressort.numerics.frames import frame_angles, local_frame
+from ressort.numerics.obstacle_frame import frame_angles, local_frame
 from ressort.numerics.problem import Choc, TransientProblem, pack
 
 forces_twin = interpreted_module("forces")
