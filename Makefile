@@ -31,7 +31,7 @@ test: $(AOT)
 	$(BIN)/python -m pytest -q
 
 bench: $(AOT)
-	$(BIN)/python bench/run_all.py
+	$(BIN)/python -m bench.run_all
 
 clean:
 	rm -rf $(VENV) build *.egg-info

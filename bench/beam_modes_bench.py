@@ -1,6 +1,6 @@
 """A large beam model through a whole deck: build, assemble and solve its first 20 modes.
 
-Run: ``python bench/beam_modes_bench.py [dofs ...]`` (default 10 000, 30 000, 100 000).
+Run: ``python -m bench.beam_modes_bench [dofs ...]`` (default 10 000, 30 000, 100 000).
 Each size is a fresh process running ``ressort run`` on a generated deck: a straight
 Timoshenko tube (POU_D_T, CERCLE) of n SEG2 cells, clamped at both ends, 6 dofs per node,
 ASSEMBLAGE (RIGI_MECA, MASS_MECA) then MODE_ITER_SIMULT (PLUS_PETITE, NMAX_FREQ=20),

@@ -1,7 +1,7 @@
 """Per-step cost follows the coupling: full (PLEIN) matrices that are in fact diagonal
 cost what diagonal storage costs, not n² per evaluation.
 
-Run: ``python bench/coupling_bench.py [modes]``. The same chain of ``modes`` modes (no
+Run: ``python -m bench.coupling_bench [modes]``. The same chain of ``modes`` modes (no
 choc, a harmonic force) three ways, timed in turns: diagonal storage; full storage of
 the same diagonal matrices (the kernel detects it: ``layout.MATRICES_FULL_DIAGONAL``);
 and the same full matrices forced through the n² path, as before that detection (per

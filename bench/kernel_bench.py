@@ -1,9 +1,9 @@
 """Time loop speed: the compiled kernel against a plain C loop and a plain-Python loop
 of the same algorithm, side by side in one process.
 
-Run: ``python bench/kernel_bench.py [--quick]``. The C baseline (``euler_reference.c``)
+Run: ``python -m bench.kernel_bench [--quick]``. The C baseline (``baselines/c/euler.c``)
 is compiled here with the system compiler (``cc``, ``-O2``, no fast-math) when there is
-one; otherwise the C column says so. The Python baseline is ``euler_plain.py`` (plain
+one; otherwise the C column says so. The Python baseline is ``baselines/euler_plain.py`` (plain
 floats and lists, *not* the interpreted twin of the kernel). Before timing, each
 baseline must reproduce the kernel's final state bit for bit — so the three really run
 the same operations. Then the three are timed in turns (interleaved, on a shared
@@ -24,28 +24,26 @@ from pathlib import Path
 
 import numpy as np
 
-sys.path.insert(0, str(Path(__file__).resolve().parent))
+from ressort.numerics.cases import chain_problem, seed_problem
+from ressort.numerics.driver import run_transient
+from ressort.numerics.kernel import compiled_available
+from ressort.numerics.problem import initial_state, pack
 
-import euler_plain  # noqa: E402
+from .baselines import euler_plain
+from .baselines.scheme_references import C_FOLDER
 
-from ressort.numerics.cases import chain_problem, seed_problem  # noqa: E402
-from ressort.numerics.driver import run_transient  # noqa: E402
-from ressort.numerics.kernel import compiled_available  # noqa: E402
-from ressort.numerics.problem import initial_state, pack  # noqa: E402
-
-HERE = Path(__file__).resolve().parent
 C_TARGET = 2.0  # kernel at most 2x the C loop (issue 12)
 CAPACITY = 4096  # rows of the archive buffers, as the driver's default chunk
 
 
 def build_c(folder: Path) -> tuple[ctypes.CDLL | None, str]:
-    """Compile ``euler_reference.c``; returns (library, how) or (None, why not)."""
+    """Compile ``baselines/c/euler.c``; returns (library, how) or (None, why not)."""
     compiler = shutil.which("cc") or shutil.which("gcc") or shutil.which("clang")
     if compiler is None:
         return None, "no C compiler on this machine: C column not measured"
-    library = folder / "euler_reference.so"
+    library = folder / "euler.so"
     command = [compiler, "-O2", "-fno-fast-math", "-ffp-contract=off", "-shared", "-fPIC",
-               str(HERE / "euler_reference.c"), "-o", str(library), "-lm"]
+               str(C_FOLDER / "euler.c"), "-o", str(library), "-lm"]
     done = subprocess.run(command, capture_output=True, text=True)
     if done.returncode != 0:
         return None, f"the C baseline did not compile: {done.stderr.strip()[:200]}"

@@ -1,7 +1,7 @@
 """Parse speed on a realistic 100 000-line deck (generated here, our own text), side by
 side with Python's own ``ast.parse`` of the same text.
 
-Run: ``python bench/parse_bench.py [lines]``. Our parser and ``ast.parse`` are timed in
+Run: ``python -m bench.parse_bench [lines]``. Our parser and ``ast.parse`` are timed in
 turns (CPU time, best of 3 each); prints both, the rate in lines per second and the
 ratio (target: at most 2x ``ast.parse``). Not a test: the figure depends on the machine.
 """

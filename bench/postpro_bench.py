@@ -1,6 +1,6 @@
 """Speed of POST_DYNA_MODA_T's statistics on a long synthetic choc history.
 
-Run: ``python bench/postpro_bench.py [samples]`` (default 10⁶ archived instants of a
+Run: ``python -m bench.postpro_bench [samples]`` (default 10⁶ archived instants of a
 force that is on 10 % of the time, 500 chocs). Prints the best of three runs of each
 algorithm (§7.2 USURE constant step, §7.3 variable step, §7.4 IMPACT). Not a test: the
 figure depends on the machine.

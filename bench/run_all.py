@@ -1,4 +1,5 @@
-"""Every benchmark in one go (``make bench``), each figure against its target.
+"""Every benchmark in one go (``make bench``: ``python -m bench.run_all``), each figure
+against its target.
 
 Prints the machine first (CPU model, cores, load average), then: the time loop against
 plain C and plain Python (``kernel_bench.py``; every scheme likewise in
@@ -21,7 +22,7 @@ import sys
 import time
 from pathlib import Path
 
-HERE = Path(__file__).resolve().parent
+ROOT = Path(__file__).resolve().parent.parent  # each benchmark runs as a module from here
 
 
 def machine() -> str:
@@ -57,7 +58,8 @@ def main(argv: list[str]) -> int:
     print(f"started {time.strftime('%Y-%m-%d %H:%M UTC', time.gmtime())}", flush=True)
     for script, arguments in runs:
         print(f"\n=== {script} {' '.join(arguments)}".rstrip(), flush=True)
-        done = subprocess.run([sys.executable, str(HERE / script), *arguments])
+        module = "bench." + script.removesuffix(".py")
+        done = subprocess.run([sys.executable, "-m", module, *arguments], cwd=ROOT)
         if done.returncode:
             print(f"{script} failed (exit status {done.returncode})")
             failures += 1

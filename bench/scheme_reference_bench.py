@@ -1,8 +1,8 @@
 """Every time scheme's compiled kernel against a plain C loop and a plain-Python loop
 of the same algorithm, side by side in one process (issue 12's kernel target: ≤ 2× C).
 
-Run: ``python bench/scheme_reference_bench.py [--quick] [--schemes EULER,DEVOGE,...]``.
-The schemes and their baselines are the registry of ``scheme_references.py``. The C
+Run: ``python -m bench.scheme_reference_bench [--quick] [--schemes EULER,DEVOGE,...]``.
+The schemes and their baselines are the registry of ``baselines/scheme_references.py``. The C
 loops are compiled here with the system compiler (``cc -O2``, no fast-math, no FMA
 contraction) when there is one; otherwise the C column says so. Cases: the seed (1
 mode, 1 choc) and chains of 10 and 100 modes × 1, 10 and 50 chocs, with fluid chocs
@@ -50,11 +50,9 @@ from pathlib import Path
 for _variable in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
     os.environ.setdefault(_variable, "1")
 
-sys.path.insert(0, str(Path(__file__).resolve().parent))
+from ressort.numerics.kernel import compiled_available  # noqa: E402 (after the BLAS setting)
 
-import scheme_references as R  # noqa: E402
-
-from ressort.numerics.kernel import compiled_available  # noqa: E402
+from .baselines import scheme_references as R  # noqa: E402
 
 C_TARGET = 2.0  # kernel at most 2× the C loop (issue 12)
 SPAN_STEPS = 200_000  # the longest run: 2 s of 1e-5 s steps, the seed deck's span

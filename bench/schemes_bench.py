@@ -1,6 +1,6 @@
 """Nanoseconds per step of every time scheme, beside EULER, in one run.
 
-Run: ``python bench/schemes_bench.py [--quick]``. Not a test: the figures depend on the
+Run: ``python -m bench.schemes_bench [--quick]``. Not a test: the figures depend on the
 machine. Compiled kernels only (numba); each figure is the best of three warm runs
 of at least a quarter of a second, less the fixed cost of a run.
 Cases: the seed (SDND111 run 1: one mode, one fluid choc), the seed without its choc

@@ -1,6 +1,6 @@
 """Wall time of the whole seed case, as a user sees it: a fresh process, start-up included.
 
-Run: ``python bench/seed_deck_bench.py [runs]``. Each run is ``ressort run
+Run: ``python -m bench.seed_deck_bench [runs]``. Each run is ``ressort run
 decks/sdnd111a.export`` in a new process (two 200 000-step transients, 18 comparisons).
 
 - warm: the usual case (after ``make``): Python's bytecode, the ahead-of-time compiled

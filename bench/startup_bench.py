@@ -1,6 +1,6 @@
 """Where the seed case's CPU goes besides the libraries it needs: our imports, our work.
 
-Run: ``python bench/startup_bench.py [runs]``. Each figure is a median of ``runs``
+Run: ``python -m bench.startup_bench [runs]``. Each figure is a median of ``runs``
 fresh processes, taken interleaved (a busy moment of the machine hits every figure):
 
 - the whole run: ``ressort run decks/sdnd111a.export`` as ``ressort.cli.main.main`` runs it,

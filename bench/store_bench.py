@@ -1,6 +1,6 @@
 """Streaming a transient to the results file, and restituting it, with bounded memory.
 
-Run: ``python bench/store_bench.py [rows [repeat]]``. Writes ``rows`` archived instants
+Run: ``python -m bench.store_bench [rows [repeat]]``. Writes ``rows`` archived instants
 of a seed-shaped transient (1 mode, 1 choc: 192 bytes a row, 16 columns) through the
 store's streaming writer exactly as DYNA_VIBRA does (the same columns, blocks of
 ``chunk_rows`` rows from the kernel's buffers, the choc columns strided slices of one

@@ -1,6 +1,6 @@
 """The results store's share of a small deck's run: the seed case, warm, in process.
 
-Run: ``python bench/store_deck_bench.py [runs]``. Runs ``ressort run
+Run: ``python -m bench.store_deck_bench [runs]``. Runs ``ressort run
 decks/sdnd111a.export`` once to warm up (imports, numba's cache), then ``runs`` times
 (default 7) in the same process, and prints the median CPU time of a whole run and of
 the time spent inside the store's entry points (writing concepts, streams, messages,

@@ -1,6 +1,6 @@
 """Cost of one test comparison (TEST_RESU, TEST_FONCTION), as a deck runs it.
 
-Run: ``python bench/test_commands_bench.py [comparisons]``. Builds a deck (our own: the
+Run: ``python -m bench.test_commands_bench [comparisons]``. Builds a deck (our own: the
 one-dof mass-spring of ``decks/mass_spring_1dof.comm`` and a function) with
 ``comparisons`` TEST_RESU and TEST_FONCTION occurrences in ``for`` loops, runs it in
 this process, and divides the commands' time — extraction, reading back from the

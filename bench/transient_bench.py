@@ -1,6 +1,6 @@
 """Peak memory of a streamed 10^6-step run, and the seed's refinement study.
 
-Run: ``python bench/transient_bench.py [--refinement]``. Not a test: the figures depend
+Run: ``python -m bench.transient_bench [--refinement]``. Not a test: the figures depend
 on the machine. Speed is measured by ``kernel_bench.py`` (against plain C and plain
 Python loops of the same algorithm, not against the kernel's interpreted twin, which
 is a debugging aid).

@@ -1,4 +1,5 @@
-"""The ADAPT_ORDRE2/1 baselines (``bench/reference/adaptive.c``, ``bench/adaptive_plain.py``)
+"""The ADAPT_ORDRE2/1 baselines (``bench/baselines/c/adaptive.c``,
+``bench/baselines/adaptive_plain.py``)
 follow the kernel's every decision, not only its last state.
 
 ``test_scheme_references.py`` checks every scheme's last archived row and accepted
@@ -18,22 +19,16 @@ from __future__ import annotations
 import ctypes
 import dataclasses
 import shutil
-import sys
-from pathlib import Path
 
 import numpy as np
 import pytest
 
-BENCH = Path(__file__).resolve().parents[2] / "bench"
-sys.path.insert(0, str(BENCH))
-
-import scheme_references as R  # noqa: E402
-
-from ressort.numerics import layout as L  # noqa: E402
-from ressort.numerics.cases import chain_problem, mixed_problem, seed_problem  # noqa: E402
-from ressort.numerics.problem import initial_state, pack  # noqa: E402
-from ressort.numerics.schemes import codes as S  # noqa: E402
-from ressort.numerics.schemes.driver import scheme_module  # noqa: E402
+from bench.baselines import scheme_references as R
+from ressort.numerics import layout as L
+from ressort.numerics.cases import chain_problem, mixed_problem, seed_problem
+from ressort.numerics.problem import initial_state, pack
+from ressort.numerics.schemes import codes as S
+from ressort.numerics.schemes.driver import scheme_module
 
 SCHEMES = ("ADAPT_ORDRE2", "ADAPT_ORDRE1")
 RING = 7  # archived records kept: several kernel calls, a wrapped C ring
@@ -87,7 +82,7 @@ def kernel_run(job: R.Job) -> Run:
 
 
 def c_run(function, job: R.Job) -> Run:
-    """The C loop with a ring of RING records (SCHEME_ARGS of reference/forces.h)."""
+    """The C loop with a ring of RING records (SCHEME_ARGS of c/forces.h)."""
     data = pack(job.problem)
     extra = [np.ascontiguousarray(x) for x in job.scheme_arrays(data)]
     n, nc = job.problem.n_modes, len(job.problem.chocs)
@@ -116,7 +111,7 @@ def c_run(function, job: R.Job) -> Run:
 
 
 def plain_run(job: R.Job) -> Run:
-    import adaptive_plain
+    from bench.baselines import adaptive_plain
 
     data = pack(job.problem)
     q0, v0 = initial_state(job.problem)

@@ -1,7 +1,7 @@
 """The benchmark's baselines compute what the kernels compute, bit for bit.
 
 ``bench/scheme_reference_bench.py`` compares each compiled scheme kernel with a plain C
-loop and a plain-Python loop of the same algorithm (``bench/scheme_references.py``'s
+loop and a plain-Python loop of the same algorithm (``bench/baselines/scheme_references.py``'s
 registry). A baseline that computes something else would make its ratio meaningless;
 these checks, on small problems that go through every obstacle type, the fluid film's
 boundary layer and dry contact, keep them honest whenever a kernel changes.
@@ -11,21 +11,15 @@ from __future__ import annotations
 
 import dataclasses
 import shutil
-import sys
-from pathlib import Path
 
 import numpy as np
 import pytest
 
-BENCH = Path(__file__).resolve().parents[2] / "bench"
-sys.path.insert(0, str(BENCH))
-
-import scheme_references as R  # noqa: E402
-
-from ressort.numerics import layout as L  # noqa: E402
-from ressort.numerics.cases import chain_problem, mixed_problem  # noqa: E402
-from ressort.numerics.driver import run_in_memory  # noqa: E402
-from ressort.numerics.schemes.driver import run_scheme_in_memory  # noqa: E402
+from bench.baselines import scheme_references as R
+from ressort.numerics import layout as L
+from ressort.numerics.cases import chain_problem, mixed_problem
+from ressort.numerics.driver import run_in_memory
+from ressort.numerics.schemes.driver import run_scheme_in_memory
 
 SCHEMES = [entry.scheme for entry in R.REFERENCES]
 WITH_CHOCS = [entry.scheme for entry in R.REFERENCES if entry.variant != R.NO_CHOC]

@@ -7,7 +7,7 @@ the operations of the kernel in its order, so that it reproduces the kernel bit 
 
 from __future__ import annotations
 
-from plain_forces import Model, Unsupported, bounded
+from .plain_forces import Model, Unsupported, bounded
 
 NEWMARK_DIAG_MODAL = 0
 

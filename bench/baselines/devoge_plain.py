@@ -8,7 +8,7 @@ kernel's operations in its order, so that it reproduces the kernel bit for bit.
 
 from __future__ import annotations
 
-from plain_forces import Model, Unsupported, bounded
+from .plain_forces import Model, Unsupported, bounded
 
 
 def run(data, q0, v0, extra):

@@ -3,14 +3,14 @@
 Benchmark baseline only (``bench/kernel_bench.py``, ``bench/scheme_reference_bench.py``):
 the algorithm of ``engine/numerics/euler.py`` written the way one writes it in
 Python without numpy in the loop, on the shared force evaluation of ``plain_forces.py``
-(lists of floats, as ``euler_reference.c`` on ``reference/forces.h``). The benchmarks check it
+(lists of floats, as ``c/euler.c`` on ``c/forces.h``). The benchmarks check it
 gives the compiled kernel's numbers bit for bit before timing it. It is *not* the
 interpreted twin of the kernel.
 """
 
 from __future__ import annotations
 
-from plain_forces import Model
+from .plain_forces import Model
 
 
 def run(data, q0, v0, extra=None):

@@ -17,7 +17,7 @@ from __future__ import annotations
 
 import math
 
-from plain_forces import Model
+from .plain_forces import Model
 
 EPS = 2.220446049250313e-16  # DBL_EPSILON
 TINY = 2.2250738585072014e-308  # smallest normal double

@@ -4,7 +4,7 @@ forces (fluid film, boundary layer, dry contact) and one evaluation of the accel
 Benchmark baselines only (``bench/kernel_bench.py``, ``bench/scheme_reference_bench.py``):
 the algorithm of ``engine/numerics/forces.py`` and ``euler.py`` (diagonal matrices,
 every obstacle, fluid film, boundary layer, dry contact, Coulomb friction, as in
-``reference/forces.h``) written the way one writes it in Python without numpy in the
+``c/forces.h``) written the way one writes it in Python without numpy in the
 loop: lists of floats, local variables, no kernel decorators, no layout indirection. It
 reads the same packed arrays (``problem.KernelData``); the benchmarks check that each
 scheme's loop built on it gives the compiled kernel's numbers bit for bit. It is *not*

@@ -2,11 +2,11 @@
 
 One ``Reference`` entry per scheme says where its plain-C loop is (a source file under
 ``bench/`` and its entry function, every one with the arguments of ``SCHEME_ARGS`` in
-``reference/forces.h``), which plain-Python loop reproduces it (``run(data, q0, v0,
+``c/forces.h``), which plain-Python loop reproduces it (``run(data, q0, v0,
 extra)``), which cases it takes (``variant``: fluid chocs, dry chocs or no choc, after
 what the scheme refuses) and its ``SCHEMA_TEMPS`` settings. Adding a scheme is adding
 one entry to ``REFERENCES``. Used by ``scheme_reference_bench.py`` (the timings) and
-``tests/test_scheme_references.py`` (the bit-for-bit checks that keep the baselines
+``tests/numerics/test_scheme_references.py`` (the bit-for-bit checks that keep the baselines
 honest).
 
 Each side returns an ``Outcome``: the last archived row (instant, q, v, a, choc
@@ -20,33 +20,26 @@ import ctypes
 import dataclasses
 import shutil
 import subprocess
-import sys
 from collections.abc import Callable, Iterator
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
-HERE = Path(__file__).resolve().parent
-if str(HERE) not in sys.path:
-    sys.path.insert(0, str(HERE))
-
-import adaptive_plain  # noqa: E402
-import devoge_plain  # noqa: E402
-import euler_plain  # noqa: E402
-import newmark_plain  # noqa: E402
-import runge_kutta_plain  # noqa: E402
-
-from ressort.numerics.cases import chain_modes, chain_problem, seed_problem  # noqa: E402
-from ressort.numerics.driver import run_transient  # noqa: E402
-from ressort.numerics.problem import TransientProblem, initial_state, pack  # noqa: E402
-from ressort.numerics.schemes.driver import run_scheme  # noqa: E402
-from ressort.numerics.schemes.setup import (  # noqa: E402
+from ressort.numerics.cases import chain_modes, chain_problem, seed_problem
+from ressort.numerics.driver import run_transient
+from ressort.numerics.problem import TransientProblem, initial_state, pack
+from ressort.numerics.schemes.driver import run_scheme
+from ressort.numerics.schemes.setup import (
     SchemeSettings,
     diagonal_terms,
     prepare,
 )
-from ressort.numerics.timestep import problem_limit_period  # noqa: E402
+from ressort.numerics.timestep import problem_limit_period
+
+from . import adaptive_plain, devoge_plain, euler_plain, newmark_plain, runge_kutta_plain
+
+C_FOLDER = Path(__file__).resolve().parent / "c"
 
 CAPACITY = 4096  # archive rows, as the drivers' default chunk
 N_COUNTS = 4  # forces.h: accepted steps, rejected attempts, evaluations, archived rows
@@ -59,8 +52,8 @@ FLUID, DRY, NO_CHOC = "fluid chocs", "dry chocs", "no choc"
 @dataclass(frozen=True)
 class Reference:
     scheme: str  # SCHEMA_TEMPS name
-    c_source: str  # under bench/
-    c_function: str  # with the SCHEME_ARGS arguments of reference/forces.h
+    c_source: str  # under c/
+    c_function: str  # with the SCHEME_ARGS arguments of c/forces.h
     plain: Callable  # run(data, q0, v0, extra) -> (q, v, a, archive rows)
     variant: str  # FLUID, DRY or NO_CHOC: the chocs its cases get
     settings: Callable[[TransientProblem], SchemeSettings] | None  # None: EULER's driver
@@ -99,18 +92,18 @@ def runge_kutta_settings(scheme: str) -> Callable[[TransientProblem], SchemeSett
 
 
 REFERENCES: list[Reference] = [
-    Reference("EULER", "euler_reference.c", "euler_scheme", euler_plain.run, FLUID, None),
-    Reference("NEWMARK", "reference/newmark.c", "newmark_reference", newmark_plain.run,
+    Reference("EULER", "euler.c", "euler_scheme", euler_plain.run, FLUID, None),
+    Reference("NEWMARK", "newmark.c", "newmark_reference", newmark_plain.run,
               NO_CHOC, lambda problem: scheme_settings("NEWMARK", problem)),
-    Reference("DEVOGE", "reference/devoge.c", "devoge_reference", devoge_plain.run, DRY,
+    Reference("DEVOGE", "devoge.c", "devoge_reference", devoge_plain.run, DRY,
               lambda problem: scheme_settings("DEVOGE", problem)),
-    Reference("RUNGE_KUTTA_54", "reference/runge_kutta.c", "runge_kutta_reference",
+    Reference("RUNGE_KUTTA_54", "runge_kutta.c", "runge_kutta_reference",
               runge_kutta_plain.run, DRY, runge_kutta_settings("RUNGE_KUTTA_54")),
-    Reference("RUNGE_KUTTA_32", "reference/runge_kutta.c", "runge_kutta_reference",
+    Reference("RUNGE_KUTTA_32", "runge_kutta.c", "runge_kutta_reference",
               runge_kutta_plain.run, DRY, runge_kutta_settings("RUNGE_KUTTA_32")),
-    Reference("ADAPT_ORDRE2", "reference/adaptive.c", "adaptive_reference",
+    Reference("ADAPT_ORDRE2", "adaptive.c", "adaptive_reference",
               adaptive_plain.run, FLUID, lambda problem: scheme_settings("ADAPT_ORDRE2", problem)),
-    Reference("ADAPT_ORDRE1", "reference/adaptive.c", "adaptive_reference",
+    Reference("ADAPT_ORDRE1", "adaptive.c", "adaptive_reference",
               adaptive_plain.run, FLUID, lambda problem: scheme_settings("ADAPT_ORDRE1", problem)),
 ]
 
@@ -298,7 +291,7 @@ class CompiledReferences:
         if self.compiler is None:
             return None
         if entry.c_source not in self.libraries:
-            source = HERE / entry.c_source
+            source = C_FOLDER / entry.c_source
             library = self.folder / (source.stem + ".so")
             command = [self.compiler, *C_FLAGS, str(source), "-o", str(library), "-lm"]
             done = subprocess.run(command, capture_output=True, text=True)

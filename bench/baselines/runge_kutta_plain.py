@@ -11,9 +11,9 @@ from __future__ import annotations
 
 import math
 
-from plain_forces import Model, Unsupported
-
 from ressort.numerics.schemes.runge_kutta import BS_A, BS_C, BS_E, DP_A, DP_C, DP_E
+
+from .plain_forces import Model, Unsupported
 
 EPS = 2.220446049250313e-16
 R_DTMAX, R_DTMIN, R_TFIN, R_TOL = 8, 9, 14, 15

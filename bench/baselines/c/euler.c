@@ -7,12 +7,12 @@
  * way a C programmer would write it, with no numba and no Python in the loop. The
  * benchmarks check that it gives the compiled kernel's numbers bit for bit before they
  * time anything. The force evaluation is shared with the other schemes' baselines
- * (reference/forces.h: diagonal matrices, every obstacle, fluid film, boundary layer,
+ * (forces.h: diagonal matrices, every obstacle, fluid film, boundary layer,
  * dry contact, Coulomb friction).
  *
  * Archived rows go to a ring of `capacity` rows, as the driver reuses its buffers.
  */
-#include "reference/forces.h"
+#include "forces.h"
 
 static int euler_run(const Problem *p, double t0, double dt, int64_t n_steps,
                      int64_t archive_every, int64_t nmax_iter, double resi_rela, double *q,
@@ -89,7 +89,7 @@ int euler_reference(int n, int nc, int ne, const double *diag, const int64_t *ex
                      &arc, NULL);
 }
 
-/* The same, with the arguments every scheme's baseline takes (reference/forces.h). */
+/* The same, with the arguments every scheme's baseline takes (forces.h). */
 int euler_scheme(SCHEME_ARGS)
 {
     Problem p = SCHEME_PROBLEM;
