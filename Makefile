@@ -14,8 +14,7 @@ $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
 	$(BIN)/python -m pip install --quiet --upgrade pip
 	$(BIN)/python -m pip install --quiet -e '.[test,cluster]'
-	$(BIN)/python -m ressort.numerics.kernel
-	$(BIN)/python -m ressort.numerics.schemes.driver
+	$(BIN)/python -m ressort.numerics.warm_up
 	touch $(STAMP)
 
 # ahead-of-time kernels after the warm-ups (says so and leaves the JIT when it cannot)

@@ -12,56 +12,62 @@ Not a test: the figures depend on the machine.
 
 from __future__ import annotations
 
+import dataclasses
 import sys
 import time
 
 import numpy as np
 
-from ressort.numerics import driver
 from ressort.numerics import layout as L
+from ressort.numerics import problem as problem_module
 from ressort.numerics.cases import chain_problem
+from ressort.numerics.driver import run_in_memory
 from ressort.numerics.problem import TransientProblem, pack
 
 
-def _problem(modes: int, steps: int, full: bool) -> TransientProblem:
+def _n2_packing(problem: TransientProblem):
+    """The problem's packing with its (diagonal) full matrices on the n² path."""
+    data = pack(problem)
+    matrices = np.stack([np.diag(d) for d in data.modal_full[:, 0, :]])
+    return data._replace(full=L.MATRICES_FULL, modal_full=matrices)
+
+
+def _problem(modes: int, steps: int, full: bool, n2: bool = False) -> TransientProblem:
+    """The chain, in diagonal or full storage; ``n2``: the full storage packed for the
+    n² path (a problem is packed when it is built: the packing is swapped meanwhile)."""
     base = chain_problem(modes, 0, n_steps=steps, archive_every=steps)
-    if full:
-        base.mass, base.stiffness, base.damping = (np.diag(m) for m in (
-            base.mass, base.stiffness, base.damping))
-    return base
-
-
-def _run(problem: TransientProblem, force_full: bool):
-    original = driver.pack
-    if force_full:
-        def full_path(p):  # the same matrices through the n² path
-            data = pack(p)
-            matrices = np.stack([np.diag(d) for d in data.modal_full[:, 0, :]])
-            return data._replace(full=L.MATRICES_FULL, modal_full=matrices)
-
-        driver.pack = full_path
+    if not full:
+        return base
+    matrices = {name: np.diag(getattr(base, name)) for name in ("mass", "stiffness", "damping")}
+    if not n2:
+        return dataclasses.replace(base, **matrices)
+    problem_module.pack = _n2_packing
     try:
-        started = time.perf_counter()
-        result = driver.run_in_memory(problem, interpreted=False)
-        return time.perf_counter() - started, result
+        return dataclasses.replace(base, **matrices)
     finally:
-        driver.pack = original
+        problem_module.pack = pack
+
+
+def _run(problem: TransientProblem):
+    started = time.perf_counter()
+    result = run_in_memory(problem, interpreted=False)
+    return time.perf_counter() - started, result
 
 
 def main(argv: list[str]) -> int:
     modes = int(argv[0]) if argv else 1000
     steps = 20_000
-    _run(_problem(modes, 10, True), True)  # compile / load
-    _run(_problem(modes, 10, True), False)
-    _, fast = _run(_problem(modes, steps, True), False)
-    _, slow = _run(_problem(modes, 200, True), True)
-    _, fast_short = _run(_problem(modes, 200, True), False)
+    _run(_problem(modes, 10, True, n2=True))  # compile / load
+    _run(_problem(modes, 10, True))
+    _, fast = _run(_problem(modes, steps, True))
+    _, slow = _run(_problem(modes, 200, True, n2=True))
+    _, fast_short = _run(_problem(modes, 200, True))
     if not all(np.array_equal(getattr(fast_short, k), getattr(slow, k)) for k in "qva"):
         raise SystemExit("the diagonal path does not reproduce the n² path")
     # per step: the driver's own clock (``RunSummary.seconds``: the time loop, without
     # the packing and the inverse of the full mass matrix), best of 3
-    def per_step(full: bool, force: bool, count: int) -> float:
-        return _run(_problem(modes, count, full), force)[1].summary.seconds / count
+    def per_step(full: bool, n2: bool, count: int) -> float:
+        return _run(_problem(modes, count, full, n2))[1].summary.seconds / count
 
     times: dict[str, list[float]] = {"diag": [], "full-diag": [], "n2": []}
     for _ in range(3):

@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import argparse
 import ctypes
+import dataclasses
 import shutil
 import statistics
 import subprocess
@@ -25,9 +26,9 @@ from pathlib import Path
 import numpy as np
 
 from ressort.numerics.cases import chain_problem, seed_problem
-from ressort.numerics.driver import run_transient
+from ressort.numerics.driver import integrate
 from ressort.numerics.kernel import compiled_available
-from ressort.numerics.problem import initial_state, pack
+from ressort.numerics.problem import initial_state
 
 from .baselines import euler_plain
 from .baselines.scheme_references import C_FOLDER
@@ -57,7 +58,7 @@ def _pointer(array: np.ndarray) -> ctypes.c_void_p:
 
 def run_c(library: ctypes.CDLL, problem) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """The whole transient in C; returns the final (q, v, a)."""
-    data = pack(problem)
+    data = problem.arrays
     q, v = initial_state(problem)
     n, nc = problem.n_modes, len(problem.chocs)
     a = np.zeros(n)
@@ -89,13 +90,13 @@ def run_kernel(problem) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         if chunk.rows:
             last["row"] = (chunk.q[-1].copy(), chunk.v[-1].copy(), chunk.a[-1].copy())
 
-    run_transient(problem, sink, chunk_rows=CAPACITY, interpreted=False)
+    integrate(problem, sink, chunk_rows=CAPACITY, interpreted=False)
     return last["row"]
 
 
 def run_python(problem) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     q0, v0 = initial_state(problem)
-    q, v, a, _ = euler_plain.run(pack(problem), q0.tolist(), v0.tolist())
+    q, v, a, _ = euler_plain.run(problem.arrays, q0.tolist(), v0.tolist())
     return np.array(q), np.array(v), np.array(a)
 
 
@@ -118,8 +119,7 @@ def cases(quick: bool):
 
 
 def _with_steps(problem, steps: int):
-    problem.n_steps = steps
-    return problem
+    return dataclasses.replace(problem, n_steps=steps)
 
 
 def timed(function, problem) -> float:

@@ -21,8 +21,7 @@ import time
 import numpy as np
 
 from ressort.numerics.cases import chain_problem, seed_problem
-from ressort.numerics.driver import run_transient
-from ressort.numerics.schemes.driver import run_scheme
+from ressort.numerics.driver import integrate
 from ressort.numerics.schemes.setup import SchemeSettings
 from ressort.numerics.timestep import problem_limit_period
 
@@ -50,11 +49,10 @@ def settings(scheme: str, problem) -> SchemeSettings:
 def run_once(scheme: str, problem, chosen: SchemeSettings | None) -> tuple[float, int, int]:
     """(seconds, accepted steps, evaluations) of one run."""
     started = time.perf_counter()
-    if scheme == "EULER":
-        summary = run_transient(problem, lambda chunk: None)
+    summary = integrate(problem, lambda chunk: None, chosen)
+    if scheme == "EULER":  # (its fixed point's iterations are not what is compared)
         return time.perf_counter() - started, summary.steps_done, summary.steps_done
-    result = run_scheme(problem, chosen, lambda chunk: None)
-    return time.perf_counter() - started, result.steps_done, result.evaluations
+    return time.perf_counter() - started, summary.steps_done, summary.evaluations
 
 
 def measure(scheme: str, problem, max_steps: int) -> tuple[float, float]:
@@ -64,7 +62,7 @@ def measure(scheme: str, problem, max_steps: int) -> tuple[float, float]:
     ``max_steps`` (the seed's fluid-film fixed point stops converging near t = 6 s, so
     its span stays within the seed deck's 2 s); a shorter run is then repeated until the
     repeats last ``MIN_SECONDS``. The figure is the best of three such timings minus the
-    fixed cost of a run (packing the problem, allocating the buffers), itself the best
+    fixed cost of a run (preparing the scheme, allocating the buffers), itself the best
     of three runs of one step.
     """
     def best(case, repeats: int = 1) -> tuple[float, int, int]:

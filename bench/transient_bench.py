@@ -9,6 +9,7 @@ is a debugging aid).
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import resource
 import sys
 import tempfile
@@ -20,7 +21,7 @@ import h5py
 import numpy as np
 
 from ressort.numerics.cases import seed_problem
-from ressort.numerics.driver import ArchiveChunk, run_transient
+from ressort.numerics.driver import ArchiveChunk, integrate
 from ressort.numerics.kernel import compiled_available
 
 
@@ -47,7 +48,7 @@ def memory_of_streamed_run(steps: int, archive_every: int) -> None:
             rss_before = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
             tracemalloc.start()
             started = time.perf_counter()
-            summary = run_transient(problem, write, chunk_rows=8192)
+            summary = integrate(problem, write, chunk_rows=8192)
             elapsed = time.perf_counter() - started
             _, peak = tracemalloc.get_traced_memory()
             tracemalloc.stop()
@@ -81,8 +82,8 @@ def refinement_study() -> None:
                           (1.0e-6, True), (5.0e-7, True)):
             problem = seed_problem(run, t_end=0.6, dt=dt, archive_every=1)
             if exact:
-                problem.excitations = [seed_excitation(fine)]
-                problem.nmax_iter, problem.resi_rela = 500, 1.0e-14
+                problem = dataclasses.replace(problem, excitations=[seed_excitation(fine)],
+                                              nmax_iter=500, resi_rela=1.0e-14)
             result = run_in_memory(problem)
             cells = []
             for instant, calc, refe in SEED_TABLE[run]:

@@ -7,7 +7,7 @@ attempt, the archive grid) written with lists of floats and local variables, no 
 in the loop, no kernel decorators. The force evaluation is the one every scheme
 baseline shares (``plain_forces``: diagonal matrices, every obstacle, fluid film,
 boundary layer, dry contact; no friction). It reads the same packed arrays
-(``problem.KernelData``) and the scheme's parameters from ``setup.prepare``; the
+(``kernel_arrays.ProblemArrays``) and the scheme's parameters from ``setup.prepare``; the
 checks make it reproduce the compiled kernel bit for bit (final state, accepted and
 rejected steps, evaluations, every archived record) before it is timed. It is *not*
 the interpreted twin of the kernel.

@@ -6,7 +6,7 @@ the algorithm of ``engine/numerics/forces.py`` and ``euler.py`` (diagonal matric
 every obstacle, fluid film, boundary layer, dry contact, Coulomb friction, as in
 ``c/forces.h``) written the way one writes it in Python without numpy in the
 loop: lists of floats, local variables, no kernel decorators, no layout indirection. It
-reads the same packed arrays (``problem.KernelData``); the benchmarks check that each
+reads the same packed arrays (``kernel_arrays.ProblemArrays``); the benchmarks check that each
 scheme's loop built on it gives the compiled kernel's numbers bit for bit. It is *not*
 the interpreted twin (that one runs the kernel source itself on numpy arrays, which is
 much slower than this).

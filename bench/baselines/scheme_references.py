@@ -27,12 +27,13 @@ from pathlib import Path
 import numpy as np
 
 from ressort.numerics.cases import chain_modes, chain_problem, seed_problem
-from ressort.numerics.driver import run_transient
-from ressort.numerics.problem import TransientProblem, initial_state, pack
-from ressort.numerics.schemes.driver import run_scheme
+from ressort.numerics.driver import integrate
+from ressort.numerics.kernel_arrays import SchemeConstants
+from ressort.numerics.problem import TransientProblem, initial_state
 from ressort.numerics.schemes.setup import (
     SchemeSettings,
     diagonal_terms,
+    euler_settings,
     prepare,
 )
 from ressort.numerics.timestep import problem_limit_period
@@ -56,7 +57,7 @@ class Reference:
     c_function: str  # with the SCHEME_ARGS arguments of c/forces.h
     plain: Callable  # run(data, q0, v0, extra) -> (q, v, a, archive rows)
     variant: str  # FLUID, DRY or NO_CHOC: the chocs its cases get
-    settings: Callable[[TransientProblem], SchemeSettings] | None  # None: EULER's driver
+    settings: Callable[[TransientProblem], SchemeSettings] | None  # None: EULER's own
     exact: bool = True  # False: agreement to 1e-12 relative only (say why in the entry)
 
 
@@ -164,8 +165,8 @@ def _chain(variant: str, modes: int, chocs: int, steps: int) -> TransientProblem
 
 
 def _seed(variant: str, steps: int) -> TransientProblem:
-    problem = seed_problem(1, t_end=2.0)  # the seed's table covers 8.1 s
-    problem.n_steps = steps
+    # the seed's table covers 8.1 s
+    problem = dataclasses.replace(seed_problem(1, t_end=2.0), n_steps=steps)
     if variant == NO_CHOC:
         return dataclasses.replace(problem, chocs=[])
     return _dry(problem) if variant == DRY else problem
@@ -226,13 +227,9 @@ class Job:
     def of(cls, entry: Reference, problem: TransientProblem) -> Job:
         return cls(entry, problem, None if entry.settings is None else entry.settings(problem))
 
-    def scheme_arrays(self, data):
+    def constants(self) -> SchemeConstants:
         """``setup.prepare``'s (coef, mats, rparams, iparams); empty ones for EULER."""
-        if self.settings is None:
-            n = self.problem.n_modes
-            return (np.zeros((0, n)), np.zeros((0, 0, 0)), np.zeros(16),
-                    np.zeros(8, dtype=np.int64))
-        return prepare(self.problem, data, self.settings)
+        return prepare(self.problem, self.settings or euler_settings(self.problem))
 
 
 def run_kernel(job: Job) -> Outcome:
@@ -244,20 +241,17 @@ def run_kernel(job: Job) -> Outcome:
             last["row"] = (float(chunk.t[-1]), chunk.q[-1].copy(), chunk.v[-1].copy(),
                            chunk.a[-1].copy(), chunk.choc[-1].copy())
 
-    if job.settings is None:
-        summary = run_transient(job.problem, sink, chunk_rows=CAPACITY, interpreted=False)
-    else:
-        summary = run_scheme(job.problem, job.settings, sink, chunk_rows=CAPACITY,
-                             interpreted=False)
+    summary = integrate(job.problem, sink, job.settings, chunk_rows=CAPACITY,
+                        interpreted=False)
     return Outcome(*last["row"], steps=summary.steps_done)
 
 
 def run_plain(job: Job) -> Outcome:
-    """The entry's plain-Python loop (packing and preparing included, as the kernel's)."""
-    data = pack(job.problem)
-    extra = job.scheme_arrays(data)
+    """The entry's plain-Python loop (preparing included, as the kernel's; both read the
+    problem's packing, made when it was built)."""
+    extra = job.constants()
     q0, v0 = initial_state(job.problem)
-    *_, archive = job.entry.plain(data, q0.tolist(), v0.tolist(), extra)
+    *_, archive = job.entry.plain(job.problem.arrays, q0.tolist(), v0.tolist(), extra)
     t, _, q, v, a, outs = archive[-1][:6]
     choc = np.array(outs, dtype=float).reshape(len(job.problem.chocs), N_OUT)
     return Outcome(float(t), np.array(q), np.array(v), np.array(a), choc, steps=-1)
@@ -310,10 +304,10 @@ def _pointer(array: np.ndarray) -> ctypes.c_void_p:
 def run_c(function, job: Job) -> Outcome:
     """The whole transient in the entry's C function (SCHEME_ARGS, forces.h)."""
     problem = job.problem
-    data = pack(problem)
+    data = problem.arrays
     if data.full:
         raise ValueError("the C baselines have diagonal matrices only")
-    extra = [np.ascontiguousarray(x) for x in job.scheme_arrays(data)]
+    extra = [np.ascontiguousarray(x) for x in job.constants()]
     q, v = initial_state(problem)
     n, nc = problem.n_modes, len(problem.chocs)
     a = np.zeros(n)

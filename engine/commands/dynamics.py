@@ -40,11 +40,10 @@ from ressort.commands.transient_time import (
     warn_archive_ignored,
 )
 from ressort.numerics import layout
-from ressort.numerics.driver import ArchiveChunk, initial_distances, run_transient
+from ressort.numerics.driver import ArchiveChunk, initial_distances, integrate
 from ressort.numerics.errors import ProblemError, TransientError
 from ressort.numerics.obstacle_frame import local_frame
 from ressort.numerics.problem import Choc, Excitation, TransientProblem
-from ressort.numerics.schemes.driver import run_scheme
 from ressort.numerics.schemes.setup import SchemeSettings
 
 SUPPORTED_SCHEMES = ("EULER", "NEWMARK", "ADAPT_ORDRE2", "ADAPT_ORDRE1", "RUNGE_KUTTA_54",
@@ -550,17 +549,14 @@ def _integrate(problem: TransientProblem, result: GeneralizedTransient, ctx: Run
     complete = False
     try:
         interpreted = bool(ctx.options.get("interpreted")) or None
-        if settings is None:
-            summary = run_transient(problem, on_chunk, chunk_rows=chunk_rows(n, nc),
-                                    steps_per_call=STEPS_PER_CALL,
-                                    evaluations_per_call=EVALUATIONS_PER_CALL,
-                                    interpreted=interpreted)
+        summary = integrate(problem, on_chunk, settings, chunk_rows=chunk_rows(n, nc),
+                            steps_per_call=STEPS_PER_CALL,
+                            evaluations_per_call=EVALUATIONS_PER_CALL, interpreted=interpreted)
+        if settings is None:  # EULER
             counts = {"steps": summary.steps_done, "rejected_steps": 0}
             if not problem.has_fluid:  # one evaluation per step (fixed point: not counted)
                 counts["acceleration_evaluations"] = summary.steps_done + 1
         else:
-            summary = run_scheme(problem, settings, on_chunk, chunk_rows=chunk_rows(n, nc),
-                                 steps_per_call=STEPS_PER_CALL, interpreted=interpreted)
             counts = {"steps": summary.steps_done, "rejected_steps": summary.rejected,
                       "acceleration_evaluations": summary.evaluations}
             if summary.forced:

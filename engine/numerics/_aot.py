@@ -2,10 +2,11 @@
 
 Importing numba and loading even a cached JIT kernel costs about a second of start-up,
 more than the seed case's whole time loop. At install time (``make``, see
-``aot_build.py``) every entry kernel that Python calls (EULER's ``advance`` and each
-scheme's) is compiled by numba's ahead-of-time compiler into one CPython extension
-module, from the very same source lines and with the JIT's signatures; at run time
-``entry_kernels`` loads it without importing numba.
+``aot_build.py``) every entry kernel that Python calls (each scheme's ``advance``, EULER's
+among them: ``schemes/registry.py``) is compiled by numba's ahead-of-time compiler into
+one CPython extension module, from the very same source lines and with the JIT's
+signatures; at run time ``entry_kernels`` loads it without importing numba. Which
+module a run uses (AOT, JIT or twin) is ``kernel.py``'s choice.
 
 Staleness is impossible by construction: the module's file name carries a digest of
 every numerics source file, the numba version and the kernel options (``_jit.py``'s
@@ -15,10 +16,12 @@ that exact name. An edited, merged or upgraded tree therefore finds no module an
 the JIT, as without AOT.
 
 A native entry point reads its arguments as the types it was compiled for, without
-checking them (numba's dispatcher does that, and it is what we avoid importing): each
-call is therefore matched against the recorded signatures (``_describe``, numba's own
-typing rules for the argument kinds the kernels take), and a call that matches none
-goes to the JIT kernel. ``RESSORT_AOT=0`` never loads the module (tests of the JIT
+checking them (numba's dispatcher does that, and it is what we avoid importing; a
+NamedTuple argument is unboxed as any tuple of its length): each call is therefore
+matched against the recorded signatures (``_describe``, numba's own typing rules for
+the argument kinds the kernels take — arrays, scalars and the NamedTuples of
+``kernel_arrays.py``, field by field), and a call that matches none goes to the JIT
+kernel. ``RESSORT_AOT=0`` never loads the module (tests of the JIT
 path); ``RESSORT_AOT=strict`` makes a call that matches no signature an error, to find
 the signatures the install-time warm-up misses.
 """
@@ -42,9 +45,6 @@ import numpy as np
 from ._jit import candidate_folders, interpreted_by_environment, sources_digest
 
 ENV_SWITCH = "RESSORT_AOT"
-# the kernel modules whose ``advance`` Python calls (relative to ressort.numerics)
-ENTRY_MODULES = ("euler", "schemes.newmark", "schemes.adaptive",
-                 "schemes.runge_kutta", "schemes.devoge")
 _NOT_LOADED = object()
 _loaded: Any = _NOT_LOADED
 
@@ -82,6 +82,8 @@ def module_name(numba_version: str, root: Path | None = None,
 
 def _describe(value: Any) -> tuple | None:
     """The numba type of one argument, as the tuple ``aot_build`` records for it."""
+    if isinstance(value, tuple) and hasattr(type(value), "_fields"):
+        return ("namedtuple", type(value).__name__, tuple(_describe(item) for item in value))
     if type(value) is np.ndarray:
         flags = value.flags
         layout = "C" if flags.c_contiguous else "F" if flags.f_contiguous else "A"
@@ -101,8 +103,14 @@ def _describe(value: Any) -> tuple | None:
 def _accepts(expected: tuple, given: tuple | None) -> bool:
     """Whether an argument of type ``given`` may be passed where ``expected`` was
     compiled: the same type, or a contiguous array where any layout is taken, or a
-    writable array where a read-only one is (numba's safe conversions)."""
-    if given is None or expected[0] != given[0] or expected[:3] != given[:3]:
+    writable array where a read-only one is (numba's safe conversions); a NamedTuple of
+    the same class whose every field is accepted."""
+    if given is None or expected[0] != given[0]:
+        return False
+    if expected[0] == "namedtuple":
+        return (expected[1] == given[1] and len(expected[2]) == len(given[2])
+                and all(map(_accepts, expected[2], given[2])))
+    if expected[:3] != given[:3]:
         return False
     if expected[0] == "scalar":
         return True
@@ -157,6 +165,11 @@ class AotKernels(types.ModuleType):
         return getattr(jit_module(self._jit_name), attribute)
 
 
+def _frozen(recorded: Any) -> Any:
+    """A recorded argument type (JSON lists) as the nested tuples ``_describe`` gives."""
+    return tuple(_frozen(item) for item in recorded) if isinstance(recorded, list) else recorded
+
+
 def _find_module() -> tuple[Path, Path] | None:
     version = installed_numba_version()
     if version is None:
@@ -186,7 +199,7 @@ def _load() -> dict[str, AotKernels] | None:
         native = importlib.util.module_from_spec(spec)
         loader.exec_module(native)
         return {name: AotKernels(name, AotEntry(name, [
-            (tuple(tuple(arg) for arg in signature), getattr(native, symbol))
+            (_frozen(signature), getattr(native, symbol))
             for symbol, signature in overloads]))
             for name, overloads in recorded["kernels"].items()}
     except (OSError, ImportError, ValueError, KeyError, AttributeError, TypeError):
@@ -194,7 +207,7 @@ def _load() -> dict[str, AotKernels] | None:
 
 
 def entry_kernels(name: str) -> AotKernels | None:
-    """The AOT stand-in for kernel module ``name`` (see ``ENTRY_MODULES``), or None when
+    """The AOT stand-in for kernel module ``name`` (``registry.ENTRY_MODULES``), or None when
     there is no up-to-date module for it, under ``RESSORT_AOT=0``, or when the
     environment asks for plain-Python kernels (``RESSORT_INTERPRETED``)."""
     global _loaded
@@ -206,4 +219,5 @@ def entry_kernels(name: str) -> AotKernels | None:
 
 
 def is_aot(function: Any) -> bool:
+    """Whether ``function`` is an entry of the ahead-of-time module."""
     return isinstance(function, AotEntry)

@@ -1,14 +1,15 @@
 """One algorithm, two executions: compiled with numba, or plain Python.
 
-The numerical kernels (``forces.py``, ``euler.py``) are written once, as ordinary
-Python functions over numpy arrays and scalars, and decorated with ``@kernel``.
+The numerical kernels (``forces.py``, ``evaluation.py``, ``schemes/*.py``) are written
+once, as ordinary Python functions over numpy arrays, scalars and NamedTuples of them
+(``kernel_arrays.py``), and decorated with ``@kernel``.
 
-- Imported normally (``ressort.numerics.euler``) they are compiled by numba
+- Imported normally (``ressort.numerics.schemes.euler``) they are compiled by numba
   (``njit(cache=True)``: compiled code is kept on disk next to the sources, so the
   compilation cost is paid once per machine, not once per run).
 - Imported a second time under the synthetic package ``ressort.numerics._interpreted``
   (see ``interpreted_module``) the very same source lines run as plain Python: that is
-  the readable "twin" used for debugging and for the compiled/interpreted benchmark.
+  the readable "twin" used for debugging and for the compiled/interpreted comparisons.
   Because the twin is a second import of the same files, its helper calls resolve to
   the interpreted helpers too (relative imports inside the synthetic package).
 - ``RESSORT_INTERPRETED=1`` in the environment makes even the normal import plain
@@ -16,6 +17,9 @@ Python functions over numpy arrays and scalars, and decorated with ``@kernel``.
 
 Import never fails because of numba: without numba, or when no cache directory is
 writable, we fall back to uncached compilation or to plain Python.
+
+Which of these a run uses is chosen in ``kernel.py`` (with the ahead-of-time build of
+``_aot.py``, compiled from the same sources); this module only compiles.
 
 Because kernels allocate nothing (work arrays come from the driver), they are compiled
 without numba's reference counting of arrays (``_nrt=False``): its atomic operations at
@@ -152,21 +156,13 @@ def kernel(function: F | None = None, *, inline: bool = True) -> Any:
     return decorate if function is None else decorate(function)
 
 
-def is_compiled(function: Any) -> bool:
-    """True when ``function`` is a numba dispatcher (has a ``py_func``) or an entry of
-    the ahead-of-time module (``_aot.AotEntry``)."""
-    from ._aot import is_aot  # _aot imports this module
-
-    return hasattr(function, "py_func") or is_aot(function)
-
-
 def interpreted_module(name: str) -> types.ModuleType:
     """Import ``ressort.numerics.<name>`` a second time, as plain Python.
 
     The synthetic package ``ressort.numerics._interpreted`` has the numerics folder as
-    its path, so ``ressort.numerics._interpreted.euler`` is ``euler.py`` again,
-    and its relative imports (``from .forces import ...``) pick the interpreted
-    ``forces.py``.
+    its path, so ``ressort.numerics._interpreted.schemes.euler`` is ``schemes/euler.py``
+    again, and its relative imports (``from ..evaluation import ...``) pick the
+    interpreted ``evaluation.py``.
     """
     package = sys.modules.get(INTERPRETED_PACKAGE)
     if package is None:

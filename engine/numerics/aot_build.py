@@ -1,12 +1,14 @@
 """Build the ahead-of-time kernel module (install time: ``python -m ressort.numerics.aot_build``).
 
-Runs the JIT warm-ups (``kernel.warm_up``, ``schemes.driver.warm_up``), so that every
-entry kernel's dispatcher holds the signatures a deck calls it with, then hands each
-of those (entry, signature) pairs to numba's ahead-of-time compiler (``numba.pycc``):
+Runs the JIT warm-ups (``warm_up.py``), so that every entry kernel's dispatcher holds the
+signatures a deck calls it with, then hands each of those (entry, signature) pairs to
+numba's ahead-of-time compiler (``numba.pycc``):
 the same Python function, typed the same way, compiled into one CPython extension
 module in the folder of the JIT cache, under the name ``_aot.module_name`` gives for
 these sources. A JSON manifest beside it records each export's argument types, which
-the loader matches calls against (``_aot.py``).
+the loader matches calls against (``_aot.py``). The arguments are the NamedTuples of
+``kernel_arrays.py``: pycc exports them as they are (its wrapper unboxes a tuple as the
+JIT's dispatcher does), so no positional shim stands between Python and the kernels.
 
 pycc compiles with its own default flags; the kernels' options of ``_jit.py`` that
 change generated code are applied here: no reference counting (``use_nrt=False``) and
@@ -32,8 +34,10 @@ from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
 
-from ._aot import ENTRY_MODULES, ENV_SWITCH, installed_numba_version, jit_module, module_name
+from ._aot import ENV_SWITCH, installed_numba_version, jit_module, module_name
 from ._jit import KERNEL_OPTIONS, _cache_folder, interpreted_by_environment
+from .schemes.registry import ENTRY_MODULES
+from .warm_up import warm_up
 
 
 def describe_type(numba_type: Any) -> list:
@@ -41,6 +45,9 @@ def describe_type(numba_type: Any) -> list:
     from numba.core import types
     from numba.np.numpy_support import as_dtype
 
+    if isinstance(numba_type, types.BaseNamedTuple):
+        return ["namedtuple", numba_type.instance_class.__name__,
+                [describe_type(field) for field in numba_type.types]]
     if isinstance(numba_type, types.Array):
         return ["array", as_dtype(numba_type.dtype).str, numba_type.ndim, numba_type.layout,
                 bool(numba_type.mutable), bool(numba_type.aligned)]
@@ -64,14 +71,6 @@ def kernel_flags(pycc_compiler: Any) -> Iterator[None]:
         yield
     finally:
         pycc_compiler.Flags = original
-
-
-def _warm_up() -> None:
-    from . import kernel
-    from .schemes import driver
-
-    kernel.warm_up()
-    driver.warm_up()
 
 
 def build(say: Any = print) -> Path | None:
@@ -101,7 +100,7 @@ def build(say: Any = print) -> Path | None:
         say("AOT kernels not built: no writable cache folder; the JIT kernels are used")
         return None
     started = time.perf_counter()
-    _warm_up()
+    warm_up()
     warmed = time.perf_counter()
     name = module_name(version)
     manifest: dict[str, list] = {}

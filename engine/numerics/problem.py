@@ -4,18 +4,24 @@
 ``DYNA_VIBRA`` call: generalized matrices, excitations, chocs, scheme parameters,
 initial state. It holds numpy arrays and numbers only, so tests can build problems
 directly. ``pack`` validates it and turns it into the flat arrays the kernels take
-(``KernelData``); the codes and column numbers are in ``layout.py``.
+(``kernel_arrays.ProblemArrays``); the codes and column numbers are in ``layout.py``.
+
+A problem is packed once, when it is built (a bad description fails there), and keeps
+its packing (``TransientProblem.arrays``): the checks before a run and the run itself
+read the same arrays. It is therefore frozen: ``dataclasses.replace`` gives a changed
+problem, packed afresh (its chocs and excitations are read when it is built: change them
+through a new problem too).
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import NamedTuple
 
 import numpy as np
 
 from . import layout as L
 from .errors import ProblemError
+from .kernel_arrays import ProblemArrays
 
 
 @dataclass
@@ -84,7 +90,7 @@ class Choc:
         return self.coulomb != 0.0
 
 
-@dataclass
+@dataclass(frozen=True)
 class TransientProblem:
     """A nonlinear modal transient integrated by the EULER scheme.
 
@@ -109,10 +115,11 @@ class TransientProblem:
     lam: float = 10.0
     nmax_iter: int = 20
     resi_rela: float = 1.0e-3
+    arrays: ProblemArrays = field(init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
-        pack(self)  # validate now: a bad description fails where it is built
-
+        # validate now (a bad description fails where it is built) and keep the packing
+        object.__setattr__(self, "arrays", pack(self))
 
     @property
     def n_modes(self) -> int:
@@ -139,31 +146,6 @@ class TransientProblem:
     def steps_between(t_init: float, t_end: float, dt: float) -> int:
         """N = round((INST_FIN − INST_INIT)/PAS), as the reference counts steps."""
         return int(round((t_end - t_init) / dt))
-
-
-class KernelData(NamedTuple):
-    """Everything the kernels read, in the order of ``euler.advance``'s arguments."""
-
-    full: int  # layout.MATRICES_*: diagonal storage, full (PLEIN), full but diagonal
-    modal_diag: np.ndarray  # (3, n): mass, stiffness, damping (diagonals)
-    modal_full: np.ndarray  # (3, n, n): inverse mass, stiffness, damping; (3, 0, 0) if diag;
-    # (3, 1, n): their diagonals when they are diagonal (MATRICES_FULL_DIAGONAL)
-    exc_table: np.ndarray  # (ne, N_EXC) int64: kind, start, stop, left, right
-    exc_coef: np.ndarray  # (ne,)
-    exc_vectors: np.ndarray  # (ne, n)
-    exc_x: np.ndarray  # all functions' abscissae, back to back
-    exc_y: np.ndarray  # and ordinates
-    choc_flags: np.ndarray  # (nc, N_FLAGS) int64
-    choc_params: np.ndarray  # (nc, N_PARAMS)
-    choc_modes: np.ndarray  # (nc, 2, 3, n): Φ at node 1, node 2 (global DX, DY, DZ)
-    choc_geometry: np.ndarray  # (nc, N_GEOMETRY, 3): frame P, X1, X2, ORIG_OBST
-    added_mass_shape: np.ndarray  # (nc, n): λ Σ_c (Φ1 − Φ2)², zero for non-fluid chocs
-    t0: float
-    dt: float
-    n_steps: int
-    archive_every: int
-    nmax_iter: int
-    resi_rela: float
 
 
 def _all_diagonal(matrices: np.ndarray) -> bool:
@@ -282,7 +264,7 @@ def _array(value, shape: tuple[int, ...], what: str) -> np.ndarray:
     return array
 
 
-def pack(problem: TransientProblem) -> KernelData:
+def pack(problem: TransientProblem) -> ProblemArrays:
     """Validate ``problem`` and lay it out as kernel arrays."""
     n = problem.n_modes
     if n <= 0:
@@ -322,7 +304,7 @@ def pack(problem: TransientProblem) -> KernelData:
         if np.any(modal_diag[L.M_MASS] <= 0.0):
             raise ProblemError("every generalized mass must be positive")
         modal_full = np.zeros((3, 0, 0))
-    return KernelData(
+    return ProblemArrays(
         int(full), np.ascontiguousarray(modal_diag), modal_full,
         *_pack_excitations(problem.excitations, n),
         *_pack_chocs(problem.chocs, n, float(problem.lam)),

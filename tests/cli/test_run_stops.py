@@ -20,7 +20,7 @@ import scipy.linalg
 from ressort.cli import main as cli
 from ressort.numerics import stoppable
 from ressort.numerics.cases import seed_problem
-from ressort.numerics.driver import run_in_memory, run_transient
+from ressort.numerics.driver import integrate, run_in_memory
 
 DECKS = Path(__file__).resolve().parents[2] / "decks"
 ENDLESS = "DEBUT()\nX = 1.\nfor i in range(10**12):\n    X = X + 1.\nFIN()\n"
@@ -126,7 +126,7 @@ def test_the_kernel_hands_control_back_inside_an_endless_fixed_point() -> None:
         calls.append(chunk.steps_done)
         return len(calls) < 4
 
-    summary = run_transient(problem, on_chunk, evaluations_per_call=10_000)
+    summary = integrate(problem, on_chunk, evaluations_per_call=10_000)
     assert len(calls) == 4 and not summary.completed
     assert summary.steps_done < problem.n_steps
 

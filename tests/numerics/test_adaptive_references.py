@@ -26,9 +26,11 @@ import pytest
 from bench.baselines import scheme_references as R
 from ressort.numerics import layout as L
 from ressort.numerics.cases import chain_problem, mixed_problem, seed_problem
-from ressort.numerics.problem import initial_state, pack
+from ressort.numerics.driver import run_in_memory
+from ressort.numerics.kernel import scheme_kernels
+from ressort.numerics.kernel_arrays import allocate
+from ressort.numerics.problem import initial_state
 from ressort.numerics.schemes import codes as S
-from ressort.numerics.schemes.driver import scheme_module
 
 SCHEMES = ("ADAPT_ORDRE2", "ADAPT_ORDRE1")
 RING = 7  # archived records kept: several kernel calls, a wrapped C ring
@@ -54,37 +56,25 @@ def same(one: Run, other: Run) -> bool:
 def kernel_run(job: R.Job) -> Run:
     """The compiled kernel called as its driver calls it, keeping the final state and
     the last RING records (the driver keeps those to itself)."""
-    module = scheme_module(job.settings.scheme, interpreted=False)
-    data = pack(job.problem)
-    extra = job.scheme_arrays(data)
-    n, nc = job.problem.n_modes, len(job.problem.chocs)
-    q, v = initial_state(job.problem)
-    a = np.zeros(n)
-    progress = np.zeros(S.N_PROGRESS, dtype=np.int64)
-    work = np.zeros((S.N_WORK, n))
-    out = (np.zeros(RING), np.zeros(RING, dtype=np.int64), np.zeros(RING),
-           np.zeros((RING, n)), np.zeros((RING, n)), np.zeros((RING, n)),
-           np.zeros((RING, nc, L.N_OUT)))
+    module = scheme_kernels(job.settings.scheme, interpreted=False)
+    constants = job.constants()
+    state, work, archive = allocate(*initial_state(job.problem), len(job.problem.chocs), RING)
     pieces: list[tuple[np.ndarray, ...]] = []
-    tstate = np.zeros(S.N_TIME)
-    arrays = (np.zeros((nc, L.N_STATE)), np.zeros((5, n)), np.zeros((5, 3)),
-              np.zeros((nc, L.N_STATE)), np.zeros((nc, L.N_OUT)), np.zeros((nc, L.N_OUT)))
-    state, scratch, kin, trial, choc_work, choc_saved = arrays
-    while progress[S.P_DONE] == 0:
-        rows, status, *_ = module.advance(
-            *data, *extra, progress, tstate, q, v, a, work, state, scratch, kin, trial,
-            choc_work, choc_saved, 2**62, *out)
+    while state.progress[S.P_DONE] == 0:
+        rows, status, *_ = module.advance(job.problem.arrays, constants, state, work, archive,
+                                          2**62, 2**62)
         assert status == L.STATUS_OK
-        pieces = pieces[-1:] + [tuple(x[:rows].copy() for x in out)]
+        pieces = pieces[-1:] + [tuple(x[:rows].copy() for x in archive)]
     records = tuple(np.concatenate([p[k] for p in pieces])[-RING:] for k in range(7))
+    progress = state.progress
     counts = tuple(int(progress[k]) for k in (S.P_STEPS, S.P_REJECTED, S.P_EVALUATIONS))
-    return Run(counts, (q, v, a), records)
+    return Run(counts, (state.q, state.v, state.a), records)
 
 
 def c_run(function, job: R.Job) -> Run:
     """The C loop with a ring of RING records (SCHEME_ARGS of c/forces.h)."""
-    data = pack(job.problem)
-    extra = [np.ascontiguousarray(x) for x in job.scheme_arrays(data)]
+    data = job.problem.arrays
+    extra = [np.ascontiguousarray(x) for x in job.constants()]
     n, nc = job.problem.n_modes, len(job.problem.chocs)
     q, v = initial_state(job.problem)
     a = np.zeros(n)
@@ -113,10 +103,9 @@ def c_run(function, job: R.Job) -> Run:
 def plain_run(job: R.Job) -> Run:
     from bench.baselines import adaptive_plain
 
-    data = pack(job.problem)
     q0, v0 = initial_state(job.problem)
-    q, v, _, a, counts, archive = adaptive_plain.run(data, q0.tolist(), v0.tolist(),
-                                                     job.scheme_arrays(data))
+    q, v, _, a, counts, archive = adaptive_plain.run(job.problem.arrays, q0.tolist(),
+                                                     v0.tolist(), job.constants())
     kept = archive[-RING:]
     nc = len(job.problem.chocs)
     records = (np.array([r[0] for r in kept]), np.array([r[1] for r in kept], dtype=np.int64),
@@ -188,10 +177,8 @@ def test_the_dry_chocs_strike_and_the_fluid_chain_iterates():
     assert fluid.counts[2] > fluid.counts[0] + fluid.counts[1] + 1
     whole = R.run_kernel(job("ADAPT_ORDRE2", "dry chocs, VITE_MIN=MAXI"))
     assert whole.steps == dry.counts[0]
-    from ressort.numerics.schemes.driver import run_scheme_in_memory
-
     chosen = job("ADAPT_ORDRE2", "dry chocs, VITE_MIN=MAXI")
-    contact = run_scheme_in_memory(chosen.problem, chosen.settings).choc[:, :, L.O_CONTACT]
+    contact = run_in_memory(chosen.problem, chosen.settings).choc[:, :, L.O_CONTACT]
     assert np.all(contact.max(axis=0) == 1.0)
 
 

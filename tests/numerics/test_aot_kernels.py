@@ -6,6 +6,7 @@ or when a call matches no export, and a seed run that does not import numba."""
 from __future__ import annotations
 
 import importlib.util
+import json
 import os
 import shutil
 import subprocess
@@ -17,17 +18,17 @@ import numpy as np
 import pytest
 
 from ressort.numerics import _aot, _jit
-from ressort.numerics import driver as euler_driver
 from ressort.numerics import problem as problem_module
 from ressort.numerics.cases import mixed_problem, seed_problem
 from ressort.numerics.driver import run_in_memory
 from ressort.numerics.errors import NonFiniteState
-from ressort.numerics.kernel import kernels
+from ressort.numerics.kernel import is_compiled, scheme_kernels
+from ressort.numerics.kernel_arrays import Workspace
 from ressort.numerics.problem import Excitation, TransientProblem
-from ressort.numerics.schemes import driver as scheme_driver
-from ressort.numerics.schemes.driver import run_scheme_in_memory, scheme_module
-from ressort.numerics.schemes.setup import SCHEMES, SchemeSettings
+from ressort.numerics.schemes.registry import SCHEMES
+from ressort.numerics.schemes.setup import SchemeSettings
 from ressort.numerics.timestep import problem_limit_period
+from ressort.numerics.warm_up import without_film
 
 ROOT = Path(__file__).resolve().parents[2]
 EULER_FIELDS = ("t", "order", "q", "v", "a", "choc")
@@ -44,7 +45,7 @@ def aot(monkeypatch):
     """The AOT module in strict mode: a call that no export takes fails the test."""
     monkeypatch.delenv("RESSORT_INTERPRETED", raising=False)
     monkeypatch.setenv(_aot.ENV_SWITCH, "strict")
-    if _aot.entry_kernels("euler") is None:
+    if _aot.entry_kernels("schemes.euler") is None:
         if not pycc_usable():
             pytest.skip("numba.pycc or a C compiler is missing: runs use the JIT kernels")
         pytest.fail("no AOT module for these sources: run `make` "
@@ -60,7 +61,8 @@ def assert_identical(first, second, fields):
 
 def scheme_case(scheme: str) -> tuple[TransientProblem, SchemeSettings]:
     """A small problem each scheme accepts: chocs (dry for RUNGE_KUTTA and DEVOGE,
-    which refuse fluid films), a one-mode oscillator for NEWMARK (no chocs)."""
+    which refuse fluid films), a one-mode oscillator for NEWMARK (no chocs); EULER's
+    settings are the problem's own."""
     if scheme == "NEWMARK":
         problem = TransientProblem(mass=np.array([2.0]), stiffness=np.array([80.0]),
                                    damping=np.array([0.3]), t0=0.0, dt=1.0e-3, n_steps=300,
@@ -69,7 +71,7 @@ def scheme_case(scheme: str) -> tuple[TransientProblem, SchemeSettings]:
     else:
         problem = mixed_problem(n_steps=300)
         if scheme.startswith(("RUNGE", "DEVOGE")):
-            problem = scheme_driver.dataclasses_replace_fluid(problem)
+            problem = without_film(problem)
     return problem, SchemeSettings(scheme=scheme, t_end=problem.n_steps * problem.dt,
                                    limit_period=problem_limit_period(problem))
 
@@ -78,7 +80,8 @@ def scheme_case(scheme: str) -> tuple[TransientProblem, SchemeSettings]:
 
 
 def test_euler_aot_equals_the_twin_bit_for_bit(aot):
-    assert _aot.is_aot(kernels(False).advance) and _jit.is_compiled(kernels(False).advance)
+    euler = scheme_kernels("EULER", False).advance
+    assert _aot.is_aot(euler) and is_compiled(euler)
     for problem in (seed_problem(1, t_end=4.0e-3), mixed_problem(n_steps=400)):
         compiled = run_in_memory(problem, interpreted=False)
         chunked = run_in_memory(problem, interpreted=False, chunk_rows=3, steps_per_call=7)
@@ -90,10 +93,10 @@ def test_euler_aot_equals_the_twin_bit_for_bit(aot):
 
 @pytest.mark.parametrize("scheme", SCHEMES)
 def test_every_scheme_aot_equals_the_twin_bit_for_bit(aot, scheme):
-    assert _aot.is_aot(scheme_module(scheme, False).advance)
+    assert _aot.is_aot(scheme_kernels(scheme, False).advance)
     problem, settings = scheme_case(scheme)
-    compiled = run_scheme_in_memory(problem, settings, interpreted=False)
-    twin = run_scheme_in_memory(problem, settings, interpreted=True)
+    compiled = run_in_memory(problem, settings, interpreted=False)
+    twin = run_in_memory(problem, settings, interpreted=True)
     assert compiled.summary.compiled and compiled.summary.steps_done > 5
     assert_identical(compiled, twin, (*EULER_FIELDS, "dt"))
     assert compiled.summary.evaluations == twin.summary.evaluations
@@ -102,18 +105,19 @@ def test_every_scheme_aot_equals_the_twin_bit_for_bit(aot, scheme):
 # --------------------------------------------------------- numpy's error model
 
 
-def zero_width_table(monkeypatch, module) -> TransientProblem:
+def zero_width_table(monkeypatch) -> TransientProblem:
     """A problem whose excitation table, once packed, has two equal abscissae: the
     first step's extrapolation divides by zero (pack itself refuses such a table, so the
-    packed arrays are edited behind it). numpy's error model gives -inf, the loop
-    reports a non-finite state; numba's default model would raise ZeroDivisionError."""
+    packed arrays are edited behind it, as the problem is built). numpy's error model
+    gives -inf, the loop reports a non-finite state; numba's default model would raise
+    ZeroDivisionError."""
     real_pack = problem_module.pack
 
     def pack_with_zero_width(problem):
         data = real_pack(problem)
         return data._replace(exc_x=np.array([0.5, 0.5]))
 
-    monkeypatch.setattr(module, "pack", pack_with_zero_width)
+    monkeypatch.setattr(problem_module, "pack", pack_with_zero_width)
     function = Excitation(np.ones(1), abscissae=np.array([0.0, 1.0]),
                           ordinates=np.array([1.0, 2.0]), left="LINEAIRE", right="LINEAIRE")
     return TransientProblem(np.ones(1), np.array([4.0]), np.zeros(1), 0.0, 1.0e-3, 20,
@@ -130,7 +134,7 @@ def outcome(run):
 
 
 def test_division_by_zero_is_a_non_finite_state_under_aot_as_in_the_twin(aot, monkeypatch):
-    problem = zero_width_table(monkeypatch, euler_driver)
+    problem = zero_width_table(monkeypatch)
     compiled = outcome(lambda: run_in_memory(problem, interpreted=False))
     assert compiled == outcome(lambda: run_in_memory(problem, interpreted=True))
     assert compiled == ("non-finite", 0.0)
@@ -139,11 +143,11 @@ def test_division_by_zero_is_a_non_finite_state_under_aot_as_in_the_twin(aot, mo
 @pytest.mark.parametrize("scheme", SCHEMES)
 def test_every_scheme_reports_the_twins_status_on_a_division_by_zero(aot, monkeypatch,
                                                                        scheme):
-    problem = zero_width_table(monkeypatch, scheme_driver)
+    problem = zero_width_table(monkeypatch)
     settings = SchemeSettings(scheme=scheme, t_end=problem.n_steps * problem.dt,
                               limit_period=problem_limit_period(problem))
-    compiled = outcome(lambda: run_scheme_in_memory(problem, settings, interpreted=False))
-    twin = outcome(lambda: run_scheme_in_memory(problem, settings, interpreted=True))
+    compiled = outcome(lambda: run_in_memory(problem, settings, interpreted=False))
+    twin = outcome(lambda: run_in_memory(problem, settings, interpreted=True))
     assert compiled == twin and compiled[0] == "non-finite"
 
 
@@ -167,9 +171,9 @@ def test_a_module_built_from_other_sources_is_not_loaded(aot, monkeypatch):
     monkeypatch.setattr(_aot, "_loaded", _aot._NOT_LOADED)
     monkeypatch.setattr(_aot, "sources_digest", lambda *args: "edited-since-the-build")
     monkeypatch.setenv(_aot.ENV_SWITCH, "")
-    assert _aot.entry_kernels("euler") is None
-    module = kernels(False)
-    assert module.__name__ == "ressort.numerics.euler" and hasattr(module.advance,
+    assert _aot.entry_kernels("schemes.euler") is None
+    module = scheme_kernels("EULER", False)
+    assert module.__name__ == "ressort.numerics.schemes.euler" and hasattr(module.advance,
                                                                       "py_func")
     assert run_in_memory(seed_problem(1, t_end=1.0e-4)).summary.compiled
 
@@ -188,18 +192,18 @@ def test_a_half_written_module_is_not_loaded(aot, monkeypatch, tmp_path):
 
 def test_the_switch_disables_aot_and_interpreted_still_means_plain_python(monkeypatch):
     monkeypatch.setenv(_aot.ENV_SWITCH, "0")
-    assert _aot.entry_kernels("euler") is None
-    assert hasattr(kernels(False).advance, "py_func")  # numba's JIT dispatcher
-    assert hasattr(scheme_module("NEWMARK", False).advance, "py_func")
+    assert _aot.entry_kernels("schemes.euler") is None
+    assert hasattr(scheme_kernels("EULER", False).advance, "py_func")  # numba's JIT dispatcher
+    assert hasattr(scheme_kernels("NEWMARK", False).advance, "py_func")
     monkeypatch.setenv(_aot.ENV_SWITCH, "")
     monkeypatch.setenv("RESSORT_INTERPRETED", "1")
-    assert _aot.entry_kernels("euler") is None
-    assert not _jit.is_compiled(kernels().advance)
+    assert _aot.entry_kernels("schemes.euler") is None
+    assert not is_compiled(scheme_kernels("EULER").advance)
 
 
 def test_a_call_no_export_takes_goes_to_the_jit_or_fails_in_strict_mode(monkeypatch):
-    bare = _aot.AotKernels("euler", _aot.AotEntry("euler", []))
-    monkeypatch.setattr(_aot, "_loaded", {"euler": bare})
+    bare = _aot.AotKernels("schemes.euler", _aot.AotEntry("schemes.euler", []))
+    monkeypatch.setattr(_aot, "_loaded", {"schemes.euler": bare})
     monkeypatch.delenv("RESSORT_INTERPRETED", raising=False)
     monkeypatch.setenv(_aot.ENV_SWITCH, "")
     problem = mixed_problem(n_steps=50)
@@ -219,9 +223,21 @@ def test_argument_descriptions_match_numba_typeof():
     readonly.flags.writeable = False
     values = [np.zeros((2, 3)), np.zeros((2, 3), order="F"), np.zeros((4, 4))[:, ::2],
               np.zeros((3, 0, 0)), np.zeros(3, dtype=np.int64), readonly, 3, 2.5, True,
-              np.int64(7), np.float64(1.5), np.int32(2)]
+              np.int64(7), np.float64(1.5), np.int32(2), mixed_problem(n_steps=2).arrays,
+              Workspace(*(np.zeros((k, 3)) for k in range(1, 7)))]
     for value in values:
-        assert list(_aot._describe(value)) == describe_type(numba.typeof(value)), value
+        recorded = json.loads(json.dumps(describe_type(numba.typeof(value))))  # as stored
+        assert _aot._describe(value) == _aot._frozen(recorded), value
+
+
+def test_a_namedtuple_export_takes_its_class_with_every_field_accepted():
+    arrays = Workspace(*(np.zeros((k, 3)) for k in range(1, 7)))
+    exported = _aot._describe(arrays)
+    assert _aot._accepts(exported, _aot._describe(arrays._replace(kin=np.zeros((5, 3)))))
+    assert not _aot._accepts(exported, _aot._describe(tuple(arrays)))  # a plain tuple
+    assert not _aot._accepts(exported, _aot._describe(arrays._replace(kin=np.zeros(3))))
+    assert not _aot._accepts(exported, _aot._describe(
+        arrays._replace(kin=np.zeros((5, 3), dtype=np.int64))))
 
 
 def test_an_any_layout_export_takes_contiguous_arrays_and_not_the_reverse():

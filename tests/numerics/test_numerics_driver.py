@@ -14,12 +14,13 @@ import pytest
 from ressort.numerics import _jit
 from ressort.numerics import layout as L
 from ressort.numerics.cases import seed_choc
-from ressort.numerics.driver import run_in_memory, run_transient
+from ressort.numerics.driver import integrate, run_in_memory
 from ressort.numerics.errors import ExcitationOutOfRange, NonFiniteState, ProblemError
+from ressort.numerics.kernel import is_compiled
 from ressort.numerics.obstacle_frame import local_frame
 from ressort.numerics.problem import Choc, Excitation, TransientProblem
 
-reference_twin = _jit.interpreted_module("euler")
+reference_twin = _jit.interpreted_module("evaluation")
 
 M_FULL = np.array([[2.0, 0.3], [0.3, 1.0]])
 K_FULL = np.array([[400.0, -100.0], [-100.0, 300.0]])
@@ -125,7 +126,7 @@ def test_exclu_outside_the_function_stops_after_delivering_the_archive():
                                archive_every=50, excitations=[Excitation(np.ones(1)), function])
     rows = []
     with pytest.raises(ExcitationOutOfRange) as raised:
-        run_transient(problem, lambda chunk: rows.extend(chunk.order))
+        integrate(problem, lambda chunk: rows.extend(chunk.order))
     assert raised.value.t == pytest.approx(101e-5)
     assert raised.value.excitation == 1
     assert rows == [0, 50, 100]
@@ -138,7 +139,7 @@ def test_exclu_at_the_start_fails_before_any_row():
                                excitations=[function])
     rows = []
     with pytest.raises(ExcitationOutOfRange) as raised:
-        run_transient(problem, lambda chunk: rows.extend(chunk.order))
+        integrate(problem, lambda chunk: rows.extend(chunk.order))
     assert raised.value.t == 0.0 and rows == []
 
 
@@ -147,7 +148,7 @@ def test_unstable_step_is_reported_as_non_finite():
                                archive_every=10, q0=np.array([1.0]))
     rows = []
     with pytest.raises(NonFiniteState) as raised:
-        run_transient(problem, lambda chunk: rows.extend(chunk.t))
+        integrate(problem, lambda chunk: rows.extend(chunk.t))
     assert 1.0 < raised.value.t < 1000.0
     assert rows and rows[0] == 0.0
 
@@ -159,7 +160,7 @@ def test_callback_errors_propagate():
         raise KeyError("disk full")
 
     with pytest.raises(KeyError, match="disk full"):
-        run_transient(problem, broken)
+        integrate(problem, broken)
 
 
 def test_interpreted_run_of_a_frame_with_vril_matches_compiled():
@@ -188,16 +189,16 @@ def test_compile_falls_back_when_no_cache_location_is_writable(monkeypatch):
         return 2.0 * x
 
     compiled = _jit._compile(twice, {"_nrt": False})
-    assert _jit.is_compiled(compiled) and compiled(4.0) == 8.0
+    assert is_compiled(compiled) and compiled(4.0) == 8.0
 
 
 def test_environment_switch_selects_the_interpreted_kernels():
-    code = ("from ressort.numerics.kernel import compiled_available, kernels; "
-            "print(compiled_available(), kernels().__name__)")
+    code = ("from ressort.numerics.kernel import compiled_available, scheme_kernels; "
+            "print(compiled_available(), scheme_kernels('EULER').__name__)")
     env = {**os.environ, "RESSORT_INTERPRETED": "1"}
     out = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True,
                          text=True, check=True).stdout.split()
-    assert out == ["False", "ressort.numerics._interpreted.euler"]
+    assert out == ["False", "ressort.numerics._interpreted.schemes.euler"]
 
 
 def test_compiled_division_by_zero_does_not_raise_like_the_twin():
@@ -229,11 +230,30 @@ def test_full_matrices_that_are_diagonal_take_the_diagonal_path():
     assert pack(_full_but_diagonal_problem()).full == L.MATRICES_FULL_DIAGONAL
     coupled = TransientProblem(M_FULL, K_FULL, C_FULL, 0.0, 1e-3, 5)
     assert pack(coupled).full == L.MATRICES_FULL
+    assert coupled.arrays.full == L.MATRICES_FULL  # the packing the problem keeps
+
+
+def test_a_problem_is_packed_once_when_built_and_runs_on_that_packing(monkeypatch):
+    from ressort.numerics import problem as problem_module
+
+    packings = []
+    real_pack = problem_module.pack
+
+    def counting(problem):
+        packings.append(problem)
+        return real_pack(problem)
+
+    monkeypatch.setattr(problem_module, "pack", counting)
+    problem = _full_but_diagonal_problem(steps=20)
+    run_in_memory(problem, interpreted=True)
+    assert packings == [problem]
+    with pytest.raises(AttributeError):
+        problem.n_steps = 5  # frozen: a changed problem is a new one, packed afresh
 
 
 @pytest.mark.parametrize("interpreted", [False, True])
 def test_the_diagonal_path_gives_the_full_path_numbers_bit_for_bit(monkeypatch, interpreted):
-    from ressort.numerics import driver
+    from ressort.numerics import problem as problem_module
     from ressort.numerics.problem import pack
 
     fast = run_in_memory(_full_but_diagonal_problem(), interpreted=interpreted)
@@ -242,7 +262,7 @@ def test_the_diagonal_path_gives_the_full_path_numbers_bit_for_bit(monkeypatch, 
         matrices = np.stack([np.diag(d) for d in data.modal_full[:, 0, :]])
         return data._replace(full=L.MATRICES_FULL, modal_full=matrices)
 
-    monkeypatch.setattr(driver, "pack", full_path)
+    monkeypatch.setattr(problem_module, "pack", full_path)  # packed as the problem is built
     slow = run_in_memory(_full_but_diagonal_problem(), interpreted=interpreted)
     assert fast.choc[:, 0, L.O_FORCE_NORMAL].max() > 0.0  # the wall is hit
     for name in ("q", "v", "a", "choc"):

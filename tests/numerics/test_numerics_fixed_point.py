@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 from ressort.numerics.cases import seed_choc
-from ressort.numerics.driver import run_in_memory, run_transient
+from ressort.numerics.driver import integrate, run_in_memory
 from ressort.numerics.errors import FixedPointDivergence
 from ressort.numerics.problem import TransientProblem
 
@@ -55,8 +55,8 @@ def test_converged_acceleration_solves_the_implicit_equation():
 def test_non_convergence_raises_after_delivering_the_archive():
     delivered = []
     with pytest.raises(FixedPointDivergence) as raised:
-        run_transient(problem(nmax_iter=2, resi_rela=1e-12, n_steps=5),
-                      lambda chunk: delivered.append(chunk.t.copy()))
+        integrate(problem(nmax_iter=2, resi_rela=1e-12, n_steps=5),
+                  lambda chunk: delivered.append(chunk.t.copy()))
     failure = raised.value
     assert failure.t == pytest.approx(DT)
     assert failure.iterations == 2

@@ -1,6 +1,7 @@
-"""The schemes other than EULER (engine/numerics/schemes): compiled kernel equals its
-plain-Python twin bit for bit, chunking changes nothing, each reaches its closed form
-with its order of accuracy, the reference's quirks are there, bad input fails cleanly."""
+"""The time schemes of the registry (engine/numerics/schemes): compiled kernel equals its
+plain-Python twin bit for bit and chunking changes nothing (EULER among them); each
+scheme other than EULER reaches its closed form with its order of accuracy, the
+reference's quirks are there, bad input fails cleanly."""
 
 from __future__ import annotations
 
@@ -11,13 +12,13 @@ import numpy as np
 import pytest
 
 from ressort.numerics import layout as L
-from ressort.numerics._jit import is_compiled
 from ressort.numerics.cases import mixed_problem, seed_problem
-from ressort.numerics.driver import run_in_memory
+from ressort.numerics.driver import integrate, run_in_memory
 from ressort.numerics.errors import ProblemError, StepTooSmall
+from ressort.numerics.kernel import is_compiled, scheme_kernels
 from ressort.numerics.problem import Excitation, TransientProblem
-from ressort.numerics.schemes.driver import run_scheme, run_scheme_in_memory, scheme_module
-from ressort.numerics.schemes.setup import SCHEMES, SchemeSettings, archive_slots
+from ressort.numerics.schemes.registry import SCHEMES
+from ressort.numerics.schemes.setup import SchemeSettings, archive_slots
 from ressort.numerics.timestep import problem_limit_period
 
 FIELDS = ("t", "order", "dt", "q", "v", "a", "choc")
@@ -71,7 +72,7 @@ def fixed_step_run(scheme: str, dt: float, xi: float):
         extra["dt_max"] = dt
     if scheme.startswith("ADAPT"):
         extra["points_per_period"] = 1  # the apparent frequency never cuts the step
-    return run_scheme_in_memory(problem, settings(scheme, problem, xi, **extra))
+    return run_in_memory(problem, settings(scheme, problem, xi, **extra))
 
 
 # ----------------------------------------------------------------------------- twins
@@ -79,7 +80,7 @@ def fixed_step_run(scheme: str, dt: float, xi: float):
 
 def test_every_scheme_has_a_compiled_kernel_and_a_plain_python_twin():
     for scheme in SCHEMES:
-        compiled, twin = scheme_module(scheme, False), scheme_module(scheme, True)
+        compiled, twin = scheme_kernels(scheme, False), scheme_kernels(scheme, True)
         assert is_compiled(compiled.advance) and not is_compiled(twin.advance)
         assert compiled.__file__ == twin.__file__  # the very same source
 
@@ -88,8 +89,8 @@ def test_every_scheme_has_a_compiled_kernel_and_a_plain_python_twin():
 def test_twin_equals_kernel_on_a_damped_oscillator(scheme):
     problem = oscillator(2.0e-3, xi=0.05, v0=0.3)
     chosen = settings(scheme, problem, 0.05, dt_max=5.0e-3, tolerance=1.0e-7)
-    assert_identical(run_scheme_in_memory(problem, chosen),
-                     run_scheme_in_memory(problem, chosen, interpreted=True))
+    assert_identical(run_in_memory(problem, chosen),
+                     run_in_memory(problem, chosen, interpreted=True))
 
 
 def dry(problem: TransientProblem) -> TransientProblem:
@@ -104,20 +105,19 @@ def test_twin_equals_kernel_with_chocs_and_friction(scheme):
     base = mixed_problem(n_steps=600)
     problem = base if scheme.startswith("ADAPT") else dry(base)
     chosen = settings(scheme, problem, dt_max=1.0e-4, tolerance=1.0e-5)
-    compiled = run_scheme_in_memory(problem, chosen)
-    assert_identical(compiled, run_scheme_in_memory(problem, chosen, interpreted=True))
+    compiled = run_in_memory(problem, chosen)
+    assert_identical(compiled, run_in_memory(problem, chosen, interpreted=True))
     assert np.all(compiled.choc[:, :, L.O_FORCE_NORMAL].max(axis=0)[1:] > 0.0)  # contacts
 
 
 @pytest.mark.parametrize("scheme", SCHEMES)
 @pytest.mark.parametrize("chunk_rows, steps_per_call", [(1, None), (7, 13), (3, 1)])
 def test_chunked_equals_single_pass(scheme, chunk_rows, steps_per_call):
-    problem = oscillator(5.0e-3, xi=0.02, v0=0.1)
-    problem.archive_every = 3
+    problem = dataclasses.replace(oscillator(5.0e-3, xi=0.02, v0=0.1), archive_every=3)
     chosen = settings(scheme, problem, 0.02, dt_max=1.0e-2, tolerance=1.0e-6, pas_arch=2)
-    assert_identical(run_scheme_in_memory(problem, chosen, chunk_rows=10_000),
-                     run_scheme_in_memory(problem, chosen, chunk_rows=chunk_rows,
-                                          steps_per_call=steps_per_call))
+    assert_identical(run_in_memory(problem, chosen, chunk_rows=10_000),
+                     run_in_memory(problem, chosen, chunk_rows=chunk_rows,
+                                   steps_per_call=steps_per_call))
 
 
 # ----------------------------------------------------------------------------- accuracy
@@ -153,7 +153,7 @@ def test_runge_kutta_meets_its_tolerance_with_fewer_steps_when_looser(scheme):
     counts = []
     for tol in (1.0e-4, 1.0e-8):
         problem = oscillator(1.0e-3, xi=0.05)
-        run = run_scheme_in_memory(problem, settings(scheme, problem, 0.05, tolerance=tol))
+        run = run_in_memory(problem, settings(scheme, problem, 0.05, tolerance=tol))
         error = np.max(np.abs(run.q[:, 0] - step_response(run.t, 0.05))) * STIFFNESS
         assert error < 200 * tol
         assert run.summary.rows == run.summary.steps_done + 1  # every accepted step stored
@@ -166,7 +166,7 @@ def test_adaptive_step_follows_the_apparent_frequency():
     """Without PAS_MAXI, ADAPT_ORDRE2 settles at NB_POIN_PERIODE points per period
     (err = nper·f·dt ≈ 1 for f = 1 Hz: dt ≈ 1/50 s) and archives every T_s/20."""
     problem = oscillator(1.0e-3, t_end=3.0)
-    run = run_scheme_in_memory(problem, settings("ADAPT_ORDRE2", problem))
+    run = run_in_memory(problem, settings("ADAPT_ORDRE2", problem))
     assert problem_limit_period(problem) == pytest.approx(1.0)
     assert run.summary.steps_done < 250  # far fewer than 3000 steps of 1 ms
     assert 0.01 < np.median(run.dt[1:]) <= 0.02 + 1e-12
@@ -185,7 +185,7 @@ def test_newmark_a5_term_lacks_the_mass_on_the_diagonal_path():
                                damping=np.zeros(1), t0=0.0, dt=h, n_steps=1,
                                excitations=[Excitation(vector=np.array([2.0]))],
                                v0=np.array([0.5]))
-    run = run_scheme_in_memory(problem, settings("NEWMARK", problem, xi, beta=beta,
+    run = run_in_memory(problem, settings("NEWMARK", problem, xi, beta=beta,
                                                  gamma=gamma))
     w2 = k / m
     c = 2.0 * xi * math.sqrt(w2)
@@ -203,15 +203,15 @@ def test_newmark_a5_term_lacks_the_mass_on_the_diagonal_path():
 def test_runge_kutta_initial_acceleration_ignores_modal_damping():
     """schemes.md §4.6: a0 = F0/m − ω² q0, without −c v0 (modal damping only)."""
     problem = oscillator(1.0e-3, t_end=0.01, xi=0.2, v0=1.0)
-    run = run_scheme_in_memory(problem, settings("RUNGE_KUTTA_54", problem, 0.2))
+    run = run_in_memory(problem, settings("RUNGE_KUTTA_54", problem, 0.2))
     assert run.a[0, 0] == pytest.approx(1.0 / MASS, rel=1e-14)
-    newmark = run_scheme_in_memory(problem, settings("NEWMARK", problem, 0.2))
+    newmark = run_in_memory(problem, settings("NEWMARK", problem, 0.2))
     assert newmark.a[0, 0] == pytest.approx(1.0 / MASS - 2 * 0.2 * OMEGA * 1.0, rel=1e-14)
 
 
 def test_devoge_accumulates_its_time_by_half_steps():
     problem = oscillator(0.1, t_end=30.0)
-    run = run_scheme_in_memory(problem, settings("DEVOGE", problem))
+    run = run_in_memory(problem, settings("DEVOGE", problem))
     accumulated = 0.0
     for _ in range(problem.n_steps):
         accumulated = accumulated + 0.05
@@ -235,7 +235,7 @@ def test_full_path_equals_diagonal_path_on_decoupled_matrices():
         runs = []
         for full in (False, True):
             p = problem(full)
-            runs.append(run_scheme_in_memory(p, settings(
+            runs.append(run_in_memory(p, settings(
                 scheme, p, 0.03, diagonal_mass=not full, dt_max=1e-3)))
         assert np.allclose(runs[0].q, runs[1].q, rtol=1e-9, atol=1e-14), scheme
 
@@ -243,15 +243,15 @@ def test_full_path_equals_diagonal_path_on_decoupled_matrices():
 def test_newmark_matr_amor_on_the_diagonal_path_equals_modal_damping():
     xi = 0.05
     problem = oscillator(1.0e-3, xi=xi)
-    modal = run_scheme_in_memory(problem, settings("NEWMARK", problem, xi))
-    matrix = run_scheme_in_memory(problem, settings(
+    modal = run_in_memory(problem, settings("NEWMARK", problem, xi))
+    matrix = run_in_memory(problem, settings(
         "NEWMARK", problem, damping_matrix=np.array([[2 * xi * OMEGA * MASS]])))
     assert np.allclose(modal.q, matrix.q, rtol=1e-10, atol=1e-16)
 
 
 def test_adapt_archives_every_slot_and_fills_the_last_with_the_final_state():
     problem = oscillator(1.0e-3, t_end=0.5)
-    run = run_scheme_in_memory(problem, settings("ADAPT_ORDRE2", problem, dt_max=1.0e-3,
+    run = run_in_memory(problem, settings("ADAPT_ORDRE2", problem, dt_max=1.0e-3,
                                                  pas_arch=10))
     assert len(run.t) == archive_slots(0.0, 0.5, 1.0e-2) == 51
     assert np.all(np.abs(run.t - np.round(run.t, 2)) <= 5.0e-4 + 1e-12)  # nearest step end
@@ -261,7 +261,7 @@ def test_adapt_archives_every_slot_and_fills_the_last_with_the_final_state():
 def test_apparent_frequency_is_the_running_maximum_from_eps():
     """adaptive.md C2: sqrt(max(eps, max_j |Δa_j| / b_j)) / 2π, b_j = max(vmin_j dt, |Δq_j|),
     b_j → eps only at or below the smallest normal number."""
-    twin = scheme_module("ADAPT_ORDRE2", True)
+    twin = scheme_kernels("ADAPT_ORDRE2", True)
     q, q2 = np.array([0.0, 1.0, 2.0]), np.array([0.0, 1.5, 2.0])
     a, a2 = np.array([0.0, 0.0, 1.0]), np.array([0.0, 2.0, 4.0])
     vmin = np.array([1.0e-320, 0.1, 1.0])
@@ -280,7 +280,7 @@ def test_apparent_frequency_is_the_running_maximum_from_eps():
 def test_newmark_beta_zero_is_refused():
     problem = oscillator(1.0e-3)
     with pytest.raises(ProblemError, match="BETA"):
-        run_scheme_in_memory(problem, settings("NEWMARK", problem, beta=0.0))
+        run_in_memory(problem, settings("NEWMARK", problem, beta=0.0))
 
 
 @pytest.mark.parametrize("scheme, extra", [
@@ -291,8 +291,8 @@ def test_step_below_pas_mini_stops_after_delivering_every_step(scheme, extra):
     problem = oscillator(1.0e-3, xi=0.01, v0=1.0)
     delivered = []
     with pytest.raises(StepTooSmall) as caught:
-        run_scheme(problem, settings(scheme, problem, 0.01, **extra),
-                   lambda chunk: delivered.append(chunk.t.copy()))
+        integrate(problem, lambda chunk: delivered.append(chunk.t.copy()),
+                  settings(scheme, problem, 0.01, **extra))
     failure = caught.value
     assert failure.step <= failure.minimum
     times = np.concatenate(delivered)
@@ -304,7 +304,7 @@ def test_seed_under_adapt_ordre2_is_close_to_euler_at_a_fine_step():
     """The fluid film under ADAPT_ORDRE2 against EULER at PAS = 1e-6 (0.3 s)."""
     reference = run_in_memory(seed_problem(1, t_end=0.3, dt=1.0e-6, archive_every=100))
     problem = seed_problem(1, t_end=0.3, dt=1.0e-5)
-    adapt = run_scheme_in_memory(problem, settings("ADAPT_ORDRE2", problem))
+    adapt = run_in_memory(problem, settings("ADAPT_ORDRE2", problem))
     ref = np.interp(adapt.t, reference.t, reference.q[:, 0])
     scale = np.max(np.abs(reference.q[:, 0]))
     assert np.max(np.abs(adapt.q[:, 0] - ref)) < 2.0e-3 * scale

@@ -7,10 +7,9 @@ import numpy as np
 import pytest
 
 from ressort.numerics import layout as L
-from ressort.numerics._jit import is_compiled
 from ressort.numerics.cases import mixed_problem, seed_problem
-from ressort.numerics.driver import run_in_memory, run_transient
-from ressort.numerics.kernel import kernels
+from ressort.numerics.driver import integrate, run_in_memory
+from ressort.numerics.kernel import is_compiled, scheme_kernels
 
 FIELDS = ("t", "order", "q", "v", "a", "choc")
 
@@ -23,11 +22,11 @@ def assert_identical(first, second):
 
 
 def test_the_twin_is_plain_python_and_the_kernel_compiled():
-    compiled, twin = kernels(False), kernels(True)
+    compiled, twin = scheme_kernels("EULER", False), scheme_kernels("EULER", True)
     assert is_compiled(compiled.advance) and is_compiled(compiled.evaluate)
     assert not is_compiled(twin.advance)
     # the twin's helpers are the interpreted ones too, not the compiled dispatchers
-    assert not is_compiled(twin.evaluate) and not is_compiled(twin.choc_contribution)
+    assert not is_compiled(twin.evaluate) and not is_compiled(twin.reset_choc_states)
     assert twin.__file__ == compiled.__file__  # the very same source file
 
 
@@ -89,7 +88,7 @@ def test_callback_chunks_are_consecutive_and_can_stop_the_run():
         seen.append((chunk.first_row, chunk.rows, chunk.steps_done))
         return len(seen) < 3
 
-    summary = run_transient(problem, stop_after_three, chunk_rows=100)
+    summary = integrate(problem, stop_after_three, chunk_rows=100)
     assert not summary.completed
     assert [s[0] for s in seen] == [0, 100, 200]
     assert all(rows == 100 for _, rows, _ in seen)

@@ -19,7 +19,6 @@ from bench.baselines import scheme_references as R
 from ressort.numerics import layout as L
 from ressort.numerics.cases import chain_problem, mixed_problem
 from ressort.numerics.driver import run_in_memory
-from ressort.numerics.schemes.driver import run_scheme_in_memory
 
 SCHEMES = [entry.scheme for entry in R.REFERENCES]
 WITH_CHOCS = [entry.scheme for entry in R.REFERENCES if entry.variant != R.NO_CHOC]
@@ -48,9 +47,7 @@ def chain(entry: R.Reference):
 
 def archive(job: R.Job) -> np.ndarray:
     """Every archived choc row of the kernel's run."""
-    if job.settings is None:
-        return run_in_memory(job.problem, interpreted=False).choc
-    return run_scheme_in_memory(job.problem, job.settings, interpreted=False).choc
+    return run_in_memory(job.problem, job.settings, interpreted=False).choc
 
 
 @pytest.fixture(scope="module")

@@ -2,7 +2,7 @@
  *
  * Benchmark baseline only (bench/kernel_bench.py and bench/scheme_reference_bench.py
  * compile it with the system compiler and load it with ctypes): the same algorithm as
- * engine/numerics/euler.py and forces.py — same data layout (problem.KernelData),
+ * engine/numerics/schemes/euler.py and forces.py — same data layout (ProblemArrays),
  * same operations in the same order, same number of evaluations per step — written the
  * way a C programmer would write it, with no numba and no Python in the loop. The
  * benchmarks check that it gives the compiled kernel's numbers bit for bit before they

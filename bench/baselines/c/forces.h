@@ -4,7 +4,7 @@
  *
  * Benchmark baselines only (bench/scheme_reference_bench.py and bench/kernel_bench.py
  * compile them with the system compiler and load them with ctypes). The same algorithm
- * as engine/numerics/forces.py and euler.py — same data layout (problem.KernelData),
+ * as engine/numerics/forces.py and evaluation.py — same data layout (ProblemArrays),
  * same operations in the same order — written the way a C programmer would write it.
  * Every function is static: each scheme's .c file includes this header and is compiled
  * into a library of its own.

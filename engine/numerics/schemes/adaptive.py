@@ -36,35 +36,35 @@ import math
 
 from .. import layout as L
 from .._jit import kernel
-from ..euler import commit, evaluate, excitation_force, sums_of_squares
+from ..evaluation import (
+    commit,
+    evaluate,
+    excitation_force,
+    has_fluid_choc,
+    store_record,
+    sums_of_squares,
+)
 from ..forces import reset_choc_states
 from . import codes as S
-from .archive import store_record
 
 EPS = 2.220446049250313e-16  # DBL_EPSILON, the reference's r8prem
 TINY = 2.2250738585072014e-308  # the reference's r8miem
 
 
 @kernel
-def fixed_point(full, modal_diag, modal_full, choc_flags, choc_params, choc_modes,
-                choc_geometry, added_mass_shape, q, v, a_start, fext, state, trial, scratch,
-                kin, choc_out, fluid, nmax_iter, resi_rela, a_out):
+def fixed_point(problem, q, v, a_start, fext, chocs, work, fluid, nmax_iter, a_out):
     """Accelerations at (q, v): one evaluation, or the added-mass fixed point from
     ``a_start`` when a choc is fluid. Returns (evaluations, status, residual)."""
     n = q.shape[0]
-    r = scratch[1]
-    mass = scratch[2]
-    work = scratch[3]
-    a_new = scratch[4]
+    a_new = work.scratch[4]
     for j in range(n):
         a_out[j] = a_start[j]
     iterations = nmax_iter if fluid else 1
     change = 0.0
     size = 0.0
     for k in range(iterations):
-        evaluate(full, modal_diag, modal_full, choc_flags, choc_params, choc_modes,
-                 choc_geometry, added_mass_shape, q, v, a_out, fext, state, trial, r, mass,
-                 kin, choc_out, work, a_new)
+        evaluate(problem, problem.modal_diag, problem.modal_full, q, v, a_out, fext, chocs,
+                 work, a_new)
         change, size = sums_of_squares(a_new, a_out)
         if not math.isfinite(size):
             return k + 1, L.STATUS_NON_FINITE, 0.0
@@ -72,7 +72,7 @@ def fixed_point(full, modal_diag, modal_full, choc_flags, choc_params, choc_mode
             a_out[j] = a_new[j]
         if not fluid:
             return 1, L.STATUS_OK, 0.0
-        if change <= resi_rela * size:
+        if change <= problem.resi_rela * size:
             return k + 1, L.STATUS_OK, 0.0
     return iterations, L.STATUS_DIVERGED, change / size if size > 0.0 else math.inf
 
@@ -92,16 +92,25 @@ def apparent_frequency(q, q2, a, a2, vmin, dt2):
 
 
 @kernel
-def advance(full, modal_diag, modal_full, exc_table, exc_coef, exc_vectors, exc_x, exc_y,
-            choc_flags, choc_params, choc_modes, choc_geometry, added_mass_shape,
-            t0, dt, n_steps, archive_every, nmax_iter, resi_rela,
-            coef, mats, rparams, iparams,
-            progress, tstate, q, v, a, work, state, scratch, kin, trial, choc_out, choc_saved,
-            max_steps, out_t, out_order, out_dt, out_q, out_v, out_a, out_choc):
-    """Advance ADAPT_ORDRE2/1; the common scheme signature (``driver.py``)."""
+def advance(problem, scheme, state, work, archive, max_steps, max_evaluations):
+    """Advance ADAPT_ORDRE2/1; the common scheme signature (``kernel_arrays.py``;
+    ``max_evaluations`` is not read: each attempt's fixed point is bounded by NMAX_ITER)."""
+    t0 = problem.t0
+    dt = problem.dt
+    nmax_iter = problem.nmax_iter
+    rparams = scheme.rparams
+    iparams = scheme.iparams
+    progress = state.progress
+    clock = state.clock
+    q = state.q
+    v = state.v
+    a = state.a
+    chocs = state.chocs
+    choc_out = work.choc_out
+    choc_saved = work.choc_saved
     n = q.shape[0]
-    nc = state.shape[0]
-    capacity = out_t.shape[0]
+    nc = chocs.shape[0]
+    capacity = archive.t.shape[0]
     dtmax = rparams[S.R_DTMAX]
     dtmin = rparams[S.R_DTMIN]
     cmp = rparams[S.R_CMP]
@@ -113,22 +122,20 @@ def advance(full, modal_diag, modal_full, exc_table, exc_coef, exc_vectors, exc_
     order1 = iparams[S.I_ORDER1] == 1
     vmin_maxi = iparams[S.I_VMIN_MAXI] == 1
     slots = iparams[S.I_SLOTS]
-    fext = scratch[0]
-    q2 = work[S.W_Q2]
-    v2 = work[S.W_V2]
-    vp2 = work[S.W_VP2]
-    a2 = work[S.W_A2]
-    vp = work[S.W_VP]
-    vmin = work[S.W_VMIN]
-    fluid = False
-    for i in range(nc):
-        if choc_flags[i, L.F_FLUID] == 1:
-            fluid = True
+    fext = work.scratch[0]
+    q2 = work.vectors[S.W_Q2]
+    v2 = work.vectors[S.W_V2]
+    vp2 = work.vectors[S.W_VP2]
+    a2 = work.vectors[S.W_A2]
+    vp = work.vectors[S.W_VP]
+    vmin = work.vectors[S.W_VMIN]
+    fluid = has_fluid_choc(problem)
     rows = 0
     if progress[S.P_STARTED] == 0:
         t = t0
-        reset_choc_states(q, v, choc_flags, choc_modes, choc_geometry, state, kin)
-        bad = excitation_force(t, exc_table, exc_coef, exc_vectors, exc_x, exc_y, fext)
+        reset_choc_states(q, v, problem.choc_flags, problem.choc_modes,
+                          problem.choc_geometry, chocs, work.kin)
+        bad = excitation_force(t, problem, fext)
         if bad >= 0:
             return rows, L.STATUS_OUT_OF_RANGE, t, bad, 0.0
         for j in range(n):
@@ -136,32 +143,29 @@ def advance(full, modal_diag, modal_full, exc_table, exc_coef, exc_vectors, exc_
             vp[j] = v[j]
             vmin[j] = 1.0e-15
         # ONE evaluation, no iteration (as EULER)
-        count, status, residual = fixed_point(
-            full, modal_diag, modal_full, choc_flags, choc_params, choc_modes, choc_geometry,
-            added_mass_shape, q, v, a, fext, state, trial, scratch, kin, choc_out, False, 1,
-            resi_rela, a2)
+        count, status, residual = fixed_point(problem, q, v, a, fext, chocs, work, False, 1,
+                                              a2)
         progress[S.P_EVALUATIONS] += count
         if status != L.STATUS_OK:
             return rows, status, t, 0, 0.0
         for j in range(n):
             a[j] = a2[j]
-        commit(trial, state)
+        commit(work.trial, chocs)
         for i in range(nc):
             for k in range(L.N_OUT):
                 choc_saved[i, k] = choc_out[i, k]
-        tstate[S.T_NOW] = t
-        tstate[S.T_DT1] = 0.0
-        tstate[S.T_DT2] = dt
-        tstate[S.T_ARCH] = t0 + dtarch
+        clock[S.T_NOW] = t
+        clock[S.T_DT1] = 0.0
+        clock[S.T_DT2] = dt
+        clock[S.T_ARCH] = t0 + dtarch
         progress[S.P_STARTED] = 1
-        store_record(rows, t, 0, dt, q, vp, a, choc_saved, out_t, out_order, out_dt, out_q,
-                     out_v, out_a, out_choc)
+        store_record(archive, rows, t, 0, dt, q, vp, a, choc_saved)
         rows += 1
         progress[S.P_SLOTS] = 1
-    t = tstate[S.T_NOW]
-    dt1 = tstate[S.T_DT1]
-    dt2 = tstate[S.T_DT2]
-    tarch = tstate[S.T_ARCH]
+    t = clock[S.T_NOW]
+    dt1 = clock[S.T_DT1]
+    dt2 = clock[S.T_DT2]
+    tarch = clock[S.T_ARCH]
     steps = 0
     while t < tfin and steps < max_steps and rows < capacity:
         err = 100.0
@@ -178,13 +182,11 @@ def advance(full, modal_diag, modal_full, exc_table, exc_coef, exc_vectors, exc_
                 q2[j] = q[j] + dt2 * v2[j]
                 vp2[j] = v2[j] if order1 else v2[j] + pas2 * a[j]
             t_new = t + dt2
-            bad = excitation_force(t_new, exc_table, exc_coef, exc_vectors, exc_x, exc_y, fext)
+            bad = excitation_force(t_new, problem, fext)
             if bad >= 0:
                 return rows, L.STATUS_OUT_OF_RANGE, t_new, bad, 0.0
-            count, status, residual = fixed_point(
-                full, modal_diag, modal_full, choc_flags, choc_params, choc_modes,
-                choc_geometry, added_mass_shape, q2, vp2, a, fext, state, trial, scratch, kin,
-                choc_out, fluid, nmax_iter, resi_rela, a2)
+            count, status, residual = fixed_point(problem, q2, vp2, a, fext, chocs, work,
+                                                  fluid, nmax_iter, a2)
             progress[S.P_EVALUATIONS] += count
             if status == L.STATUS_DIVERGED:
                 return rows, status, t_new, nmax_iter, residual
@@ -195,12 +197,12 @@ def advance(full, modal_diag, modal_full, exc_table, exc_coef, exc_vectors, exc_
                 dt2 = dt2 / cdp
                 progress[S.P_REJECTED] += 1
             if dt2 <= dtmin and abs(tfin - (t + dt2)) > EPS:
-                tstate[S.T_NOW] = t
+                clock[S.T_NOW] = t
                 return rows, S.STATUS_STEP_TOO_SMALL, t, nr + 1, dt2
             nr += 1
         if err > 1.0 and nr == nrmax:
             progress[S.P_FORCED] += 1
-        commit(trial, state)
+        commit(work.trial, chocs)
         dt1 = dt2
         t2 = t + dt2
         if err < 0.75:
@@ -215,11 +217,10 @@ def advance(full, modal_diag, modal_full, exc_table, exc_coef, exc_vectors, exc_
         step = progress[S.P_STEPS] + 1
         if t <= tarch <= t2 and progress[S.P_SLOTS] < slots:
             if t2 - tarch <= tarch - t:
-                store_record(rows, t2, step, dt1, q2, vp2, a2, choc_out, out_t, out_order,
-                             out_dt, out_q, out_v, out_a, out_choc)
+                store_record(archive, rows, t2, step, dt1, q2, vp2, a2, choc_out)
             else:
-                store_record(rows, t, step - 1, tstate[S.T_DT1], q, vp, a, choc_saved, out_t,
-                             out_order, out_dt, out_q, out_v, out_a, out_choc)
+                store_record(archive, rows, t, step - 1, clock[S.T_DT1], q, vp, a,
+                             choc_saved)
             rows += 1
             progress[S.P_SLOTS] += 1
             tarch += dtarch
@@ -244,14 +245,13 @@ def advance(full, modal_diag, modal_full, exc_table, exc_coef, exc_vectors, exc_
         t = t2
         progress[S.P_STEPS] = step
         steps += 1
-        tstate[S.T_NOW] = t
-        tstate[S.T_DT1] = dt1
-        tstate[S.T_DT2] = dt2
-        tstate[S.T_ARCH] = tarch
+        clock[S.T_NOW] = t
+        clock[S.T_DT1] = dt1
+        clock[S.T_DT2] = dt2
+        clock[S.T_ARCH] = tarch
     if t >= tfin:
         while progress[S.P_SLOTS] < slots and rows < capacity:
-            store_record(rows, t, progress[S.P_STEPS], dt1, q, vp, a, choc_saved, out_t,
-                         out_order, out_dt, out_q, out_v, out_a, out_choc)
+            store_record(archive, rows, t, progress[S.P_STEPS], dt1, q, vp, a, choc_saved)
             rows += 1
             progress[S.P_SLOTS] += 1
         if progress[S.P_SLOTS] >= slots:

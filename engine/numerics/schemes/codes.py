@@ -1,4 +1,5 @@
-"""Codes and slots shared by the scheme kernels and their driver (arrays only)."""
+"""Codes and slots shared by the scheme kernels and the driver (arrays only): the rows and
+slots of ``kernel_arrays.py``'s groups that every scheme, EULER included, reads alike."""
 
 from __future__ import annotations
 
@@ -14,9 +15,11 @@ P_DONE = 4  # 1 when INST_FIN is reached (and, for ADAPT, the archive is filled)
 P_QUIET = 5  # ADAPT: consecutive quiet steps (npas)
 P_SLOTS = 6  # ADAPT: archive slots filled so far
 P_FORCED = 7  # ADAPT: steps accepted after NMAX_ITER_PAS reductions
-N_PROGRESS = 8
+P_RESUME = 8  # EULER: 0 for a fresh step, 1 + k when a call paused after k fixed-point
+# iterations of the step (its evaluation budget spent), resumed there by the next call
+N_PROGRESS = 9
 
-# ---------------------------------------------------------------- float state
+# ---------------------------------------------------------------- float state (State.clock)
 T_NOW = 0  # current instant
 T_DT1 = 1  # previous step (ADAPT)
 T_DT2 = 2  # next step to try
@@ -67,7 +70,7 @@ I_RK54 = 5  # 1: RUNGE_KUTTA_54, 0: RUNGE_KUTTA_32
 I_CAP = 6  # RK: PAS_MAXI was given
 N_INT = 8
 
-# ---------------------------------------------------------------- work rows (work[k], (N_WORK, n))
+# ---------------------------------------------------------------- work rows (Workspace.vectors[k])
 W_Q2 = 0
 W_V2 = 1
 W_VP2 = 2

@@ -26,12 +26,11 @@ from __future__ import annotations
 
 from .. import layout as L
 from .._jit import kernel
-from ..euler import commit, excitation_force
+from ..evaluation import commit, excitation_force, store_record
 from ..forces import choc_contribution, reset_choc_states
 from . import codes as S
-from .archive import store_record
 
-# work rows of DEVOGE
+# work rows of DEVOGE (Workspace.vectors[k])
 D_Q1 = 0
 D_V1 = 1
 D_F1 = 2
@@ -51,62 +50,65 @@ D_R6 = 15  # 6/(6 + h c)
 
 
 @kernel
-def total_force(t, q, v, exc_table, exc_coef, exc_vectors, exc_x, exc_y, choc_flags,
-                choc_params, choc_modes, choc_geometry, added_mass_shape, state, trial,
-                scratch, kin, choc_out, f_out):
+def total_force(t, q, v, problem, chocs, work, f_out):
     """F(t) + F_NL(q, v) into ``f_out``; the choc history advances. Returns the index of
     an excitation out of its range, or −1."""
     n = q.shape[0]
-    bad = excitation_force(t, exc_table, exc_coef, exc_vectors, exc_x, exc_y, f_out)
+    bad = excitation_force(t, problem, f_out)
     if bad >= 0:
         return bad
-    mass = scratch[2]
+    mass = work.scratch[2]
     for j in range(n):
         mass[j] = 1.0
-    for i in range(state.shape[0]):
-        choc_contribution(i, q, v, v, choc_flags, choc_params, choc_modes, choc_geometry,
-                          added_mass_shape, state, trial, f_out, mass, kin, choc_out)
-    commit(trial, state)
+    for i in range(chocs.shape[0]):
+        choc_contribution(i, q, v, v, problem.choc_flags, problem.choc_params,
+                          problem.choc_modes, problem.choc_geometry, problem.added_mass_shape,
+                          chocs, work.trial, f_out, mass, work.kin, work.choc_out)
+    commit(work.trial, chocs)
     return -1
 
 
 @kernel
-def advance(full, modal_diag, modal_full, exc_table, exc_coef, exc_vectors, exc_x, exc_y,
-            choc_flags, choc_params, choc_modes, choc_geometry, added_mass_shape,
-            t0, dt, n_steps, archive_every, nmax_iter, resi_rela,
-            coef, mats, rparams, iparams,
-            progress, tstate, q, v, a, work, state, scratch, kin, trial, choc_out, choc_saved,
-            max_steps, out_t, out_order, out_dt, out_q, out_v, out_a, out_choc):
-    """Advance DEVOGE; the common scheme signature (``driver.py``). ``q``, ``v`` are the
-    current level (index 2 of the module docstring)."""
+def advance(problem, scheme, state, work, archive, max_steps, max_evaluations):
+    """Advance DEVOGE; the common scheme signature (``kernel_arrays.py``; two evaluations
+    per step, ``max_evaluations`` is not read). ``state.q``, ``state.v`` are the current
+    level (index 2 of the module docstring)."""
+    t0 = problem.t0
+    n_steps = problem.n_steps
+    progress = state.progress
+    clock = state.clock
+    q = state.q
+    v = state.v
+    a = state.a
+    chocs = state.chocs
     n = q.shape[0]
-    capacity = out_t.shape[0]
-    h = dt
-    q1 = work[D_Q1]
-    v1 = work[D_V1]
-    f1 = work[D_F1]
-    f2 = work[D_F2]
-    q3 = work[D_Q3]
-    v3 = work[D_V3]
-    f3 = work[D_F3]
-    q4 = work[D_Q4]
-    v4 = work[D_V4]
-    f4 = work[D_F4]
-    vstar = work[D_VSTAR]
-    g1 = work[D_G1]
-    g2 = work[D_G2]
-    g3 = work[D_G3]
-    r4 = work[D_R4]
-    r6 = work[D_R6]
-    m = coef[S.C_MASS]
-    w2 = coef[S.C_OMEGA2]
-    c = coef[S.C_DAMP]
+    capacity = archive.t.shape[0]
+    h = problem.dt
+    vectors = work.vectors
+    q1 = vectors[D_Q1]
+    v1 = vectors[D_V1]
+    f1 = vectors[D_F1]
+    f2 = vectors[D_F2]
+    q3 = vectors[D_Q3]
+    v3 = vectors[D_V3]
+    f3 = vectors[D_F3]
+    q4 = vectors[D_Q4]
+    v4 = vectors[D_V4]
+    f4 = vectors[D_F4]
+    vstar = vectors[D_VSTAR]
+    g1 = vectors[D_G1]
+    g2 = vectors[D_G2]
+    g3 = vectors[D_G3]
+    r4 = vectors[D_R4]
+    r6 = vectors[D_R6]
+    m = scheme.coef[S.C_MASS]
+    w2 = scheme.coef[S.C_OMEGA2]
+    c = scheme.coef[S.C_DAMP]
     rows = 0
     if progress[S.P_STARTED] == 0:
-        reset_choc_states(q, v, choc_flags, choc_modes, choc_geometry, state, kin)
-        bad = total_force(t0, q, v, exc_table, exc_coef, exc_vectors, exc_x, exc_y,
-                          choc_flags, choc_params, choc_modes, choc_geometry,
-                          added_mass_shape, state, trial, scratch, kin, choc_out, f2)
+        reset_choc_states(q, v, problem.choc_flags, problem.choc_modes,
+                          problem.choc_geometry, chocs, work.kin)
+        bad = total_force(t0, q, v, problem, chocs, work, f2)
         progress[S.P_EVALUATIONS] += 1
         if bad >= 0:
             return rows, L.STATUS_OUT_OF_RANGE, t0, bad, 0.0
@@ -118,14 +120,13 @@ def advance(full, modal_diag, modal_full, exc_table, exc_coef, exc_vectors, exc_
             v1[j] = ((4.0 + h * c[j]) * v[j] - h * (g1[j] + g2[j])) / (4.0 - h * c[j])
             a[j] = g2[j] - c[j] * v[j]
         progress[S.P_STARTED] = 1
-        tstate[S.T_NOW] = t0 + h / 2.0
-        store_record(rows, t0, 0, h, q, v, a, choc_out, out_t, out_order, out_dt, out_q,
-                     out_v, out_a, out_choc)
+        clock[S.T_NOW] = t0 + h / 2.0
+        store_record(archive, rows, t0, 0, h, q, v, a, work.choc_out)
         rows += 1
     for j in range(n):  # constants of the run (recomputed on resumption: same values)
         r4[j] = 4.0 / (4.0 + h * c[j])
         r6[j] = 6.0 / (6.0 + h * c[j])
-    t = tstate[S.T_NOW]
+    t = clock[S.T_NOW]
     steps = 0
     while progress[S.P_STEPS] < n_steps and steps < max_steps and rows < capacity:
         # g1 = F1/m − ω² q1 and g2 = F2/m − ω² q2 are g3 and g4 of the previous step
@@ -133,9 +134,7 @@ def advance(full, modal_diag, modal_full, exc_table, exc_coef, exc_vectors, exc_
             q3[j] = q[j] + (h / 2.0) * v[j] + (h * h / 24.0) * (
                 4.0 * g2[j] - g1[j] - c[j] * (4.0 * v[j] - v1[j]))
             vstar[j] = (q3[j] - q[j]) / (h / 2.0)
-        bad = total_force(t, q3, vstar, exc_table, exc_coef, exc_vectors, exc_x, exc_y,
-                          choc_flags, choc_params, choc_modes, choc_geometry,
-                          added_mass_shape, state, trial, scratch, kin, choc_out, f3)
+        bad = total_force(t, q3, vstar, problem, chocs, work, f3)
         progress[S.P_EVALUATIONS] += 1
         if bad >= 0:
             return rows, L.STATUS_OUT_OF_RANGE, t, bad, 0.0
@@ -146,9 +145,7 @@ def advance(full, modal_diag, modal_full, exc_table, exc_coef, exc_vectors, exc_
                 g2[j] + 2.0 * g3[j] - c[j] * (v[j] + 2.0 * v3[j]))
             vstar[j] = (q4[j] - q3[j]) / (h / 2.0)
         t = t + h / 2.0
-        bad = total_force(t, q4, vstar, exc_table, exc_coef, exc_vectors, exc_x, exc_y,
-                          choc_flags, choc_params, choc_modes, choc_geometry,
-                          added_mass_shape, state, trial, scratch, kin, choc_out, f4)
+        bad = total_force(t, q4, vstar, problem, chocs, work, f4)
         progress[S.P_EVALUATIONS] += 1
         if bad >= 0:
             return rows, L.STATUS_OUT_OF_RANGE, t, bad, 0.0
@@ -173,12 +170,11 @@ def advance(full, modal_diag, modal_full, exc_table, exc_coef, exc_vectors, exc_
         step = progress[S.P_STEPS] + 1
         progress[S.P_STEPS] = step
         steps += 1
-        if step % archive_every == 0 or step == n_steps:
-            store_record(rows, t, step, h, q, v, a, choc_out, out_t, out_order, out_dt, out_q,
-                         out_v, out_a, out_choc)
+        if step % problem.archive_every == 0 or step == n_steps:
+            store_record(archive, rows, t, step, h, q, v, a, work.choc_out)
             rows += 1
         t = t + h / 2.0
-        tstate[S.T_NOW] = t
+        clock[S.T_NOW] = t
     if progress[S.P_STEPS] >= n_steps:
         progress[S.P_DONE] = 1
     return rows, L.STATUS_OK, 0.0, 0, 0.0

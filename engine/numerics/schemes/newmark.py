@@ -26,9 +26,8 @@ from __future__ import annotations
 
 from .. import layout as L
 from .._jit import kernel
-from ..euler import excitation_force
+from ..evaluation import excitation_force, store_record
 from . import codes as S
-from .archive import store_record
 
 
 @kernel
@@ -100,44 +99,48 @@ def newmark_step(path, coef, mats, rparams, dt, fext, q, v, a, rhs, q_new):
 
 
 @kernel
-def advance(full, modal_diag, modal_full, exc_table, exc_coef, exc_vectors, exc_x, exc_y,
-            choc_flags, choc_params, choc_modes, choc_geometry, added_mass_shape,
-            t0, dt, n_steps, archive_every, nmax_iter, resi_rela,
-            coef, mats, rparams, iparams,
-            progress, tstate, q, v, a, work, state, scratch, kin, trial, choc_out, choc_saved,
-            max_steps, out_t, out_order, out_dt, out_q, out_v, out_a, out_choc):
-    """Advance NEWMARK; the common scheme signature (see ``driver.py``).
-
-    Returns (rows written, status, t, count, value) like ``euler.advance``.
+def advance(problem, scheme, state, work, archive, max_steps, max_evaluations):
+    """Advance NEWMARK; the common scheme signature (``kernel_arrays.py``; one evaluation
+    per step, so ``max_evaluations`` is not needed). Returns (rows written, status, t,
+    count, value) like EULER's ``advance``.
     """
+    t0 = problem.t0
+    dt = problem.dt
+    n_steps = problem.n_steps
+    coef = scheme.coef
+    mats = scheme.mats
+    rparams = scheme.rparams
+    progress = state.progress
+    q = state.q
+    v = state.v
+    a = state.a
     n = q.shape[0]
-    capacity = out_t.shape[0]
-    path = iparams[S.I_PATH]
+    capacity = archive.t.shape[0]
+    path = scheme.iparams[S.I_PATH]
     a6 = rparams[S.R_A0 + 6]
     a7 = rparams[S.R_A0 + 7]
     a0 = rparams[S.R_A0]
     a3 = rparams[S.R_A0 + 3]
-    fext = work[S.W_F]
-    rhs = work[S.W_T1]
-    q_new = work[S.W_Q2]
-    a_new = work[S.W_A2]
+    fext = work.vectors[S.W_F]
+    rhs = work.vectors[S.W_T1]
+    q_new = work.vectors[S.W_Q2]
+    a_new = work.vectors[S.W_A2]
     rows = 0
     if progress[S.P_STARTED] == 0:
-        bad = excitation_force(t0, exc_table, exc_coef, exc_vectors, exc_x, exc_y, fext)
+        bad = excitation_force(t0, problem, fext)
         if bad >= 0:
             return rows, L.STATUS_OUT_OF_RANGE, t0, bad, 0.0
         initial_acceleration(path, coef, mats, q, v, fext, rhs, a)
         progress[S.P_EVALUATIONS] += 1
         progress[S.P_STARTED] = 1
-        store_record(rows, t0, 0, dt, q, v, a, choc_out, out_t, out_order, out_dt, out_q,
-                     out_v, out_a, out_choc)
+        store_record(archive, rows, t0, 0, dt, q, v, a, work.choc_out)
         rows += 1
     start = t0 + dt
     steps = 0
     while progress[S.P_STEPS] < n_steps and steps < max_steps and rows < capacity:
         step = progress[S.P_STEPS]  # n: this step goes from n to n + 1
         t_load = start + step * dt
-        bad = excitation_force(t_load, exc_table, exc_coef, exc_vectors, exc_x, exc_y, fext)
+        bad = excitation_force(t_load, problem, fext)
         if bad >= 0:
             return rows, L.STATUS_OUT_OF_RANGE, t_load, bad, 0.0
         newmark_step(path, coef, mats, rparams, dt, fext, q, v, a, rhs, q_new)
@@ -155,9 +158,8 @@ def advance(full, modal_diag, modal_full, exc_table, exc_coef, exc_vectors, exc_
         progress[S.P_STEPS] = step + 1
         progress[S.P_EVALUATIONS] += 1
         steps += 1
-        if (step + 1) % archive_every == 0 or step + 1 == n_steps:
-            store_record(rows, t, step + 1, dt, q, v, a, choc_out, out_t, out_order, out_dt,
-                         out_q, out_v, out_a, out_choc)
+        if (step + 1) % problem.archive_every == 0 or step + 1 == n_steps:
+            store_record(archive, rows, t, step + 1, dt, q, v, a, work.choc_out)
             rows += 1
     if progress[S.P_STEPS] >= n_steps:
         progress[S.P_DONE] = 1

@@ -26,10 +26,9 @@ import numpy as np
 
 from .. import layout as L
 from .._jit import kernel
-from ..euler import commit, evaluate, excitation_force
+from ..evaluation import commit, evaluate, excitation_force, store_record
 from ..forces import reset_choc_states
 from . import codes as S
-from .archive import store_record
 
 EPS = 2.220446049250313e-16
 
@@ -64,37 +63,40 @@ TABLE_E = np.array([BS_E, DP_E])
 
 
 @kernel
-def stage_accelerations(full, modal_diag, modal_full, choc_flags, choc_params, choc_modes,
-                        choc_geometry, added_mass_shape, t, q, v, exc_table, exc_coef,
-                        exc_vectors, exc_x, exc_y, state, trial, scratch, kin, choc_out, a_out):
+def stage_accelerations(problem, t, q, v, chocs, work, a_out):
     """Accelerations at (t, q, v); the choc history is advanced (committed) at once, as
     the reference does at every stage, rejected attempts included. Returns the index of
     an excitation out of its range, or −1."""
-    fext = scratch[0]
-    bad = excitation_force(t, exc_table, exc_coef, exc_vectors, exc_x, exc_y, fext)
+    fext = work.scratch[0]
+    bad = excitation_force(t, problem, fext)
     if bad >= 0:
         return bad
-    evaluate(full, modal_diag, modal_full, choc_flags, choc_params, choc_modes, choc_geometry,
-             added_mass_shape, q, v, v, fext, state, trial, scratch[1], scratch[2], kin,
-             choc_out, scratch[3], a_out)
-    commit(trial, state)
+    evaluate(problem, problem.modal_diag, problem.modal_full, q, v, v, fext, chocs, work,
+             a_out)
+    commit(work.trial, chocs)
     return -1
 
 
 @kernel
-def advance(full, modal_diag, modal_full, exc_table, exc_coef, exc_vectors, exc_x, exc_y,
-            choc_flags, choc_params, choc_modes, choc_geometry, added_mass_shape,
-            t0, dt, n_steps, archive_every, nmax_iter, resi_rela,
-            coef, mats, rparams, iparams,
-            progress, tstate, q, v, a, work, state, scratch, kin, trial, choc_out, choc_saved,
-            max_steps, out_t, out_order, out_dt, out_q, out_v, out_a, out_choc):
-    """Advance RUNGE_KUTTA_54/32; the common scheme signature (``driver.py``).
+def advance(problem, scheme, state, work, archive, max_steps, max_evaluations):
+    """Advance RUNGE_KUTTA_54/32; the common scheme signature (``kernel_arrays.py``;
+    ``max_evaluations`` is not read: a step is a fixed number of stages).
 
-    ``coef`` holds, for the initial acceleration only, the damping actually used (rows of
-    ``modal_diag``/``modal_full`` layout in ``mats[0]``/``coef``): see ``setup.py``.
+    ``scheme.coef`` and ``scheme.mats`` are the matrices of the initial acceleration only
+    (``modal_diag``/``modal_full`` layout, the damping actually used): see ``setup.py``.
     """
+    t0 = problem.t0
+    rparams = scheme.rparams
+    iparams = scheme.iparams
+    progress = state.progress
+    clock = state.clock
+    q = state.q
+    v = state.v
+    a = state.a
+    chocs = state.chocs
+    vectors = work.vectors
     n = q.shape[0]
-    capacity = out_t.shape[0]
+    capacity = archive.t.shape[0]
     rk54 = iparams[S.I_RK54] == 1
     pair = 1 if rk54 else 0
     coef_a = TABLE_A[pair]
@@ -108,70 +110,66 @@ def advance(full, modal_diag, modal_full, exc_table, exc_coef, exc_vectors, exc_
     dtmin = rparams[S.R_DTMIN]
     tfin = rparams[S.R_TFIN]
     floor = 100.0 * EPS
-    qs = work[S.W_Q2]
-    vs = work[S.W_V2]
+    qs = vectors[S.W_Q2]
+    vs = vectors[S.W_V2]
     rows = 0
     if progress[S.P_STARTED] == 0:
         t = t0
-        h = dt
+        h = problem.dt
         if capped and h > dtmax:
             h = dtmax
         if h < dtmin:
             h = dtmin
-        reset_choc_states(q, v, choc_flags, choc_modes, choc_geometry, state, kin)
+        reset_choc_states(q, v, problem.choc_flags, problem.choc_modes,
+                          problem.choc_geometry, chocs, work.kin)
         # the initial acceleration uses the start damping (zero for modal damping, §4.6)
-        fext = scratch[0]
-        bad = excitation_force(t, exc_table, exc_coef, exc_vectors, exc_x, exc_y, fext)
+        fext = work.scratch[0]
+        bad = excitation_force(t, problem, fext)
         if bad >= 0:
             return rows, L.STATUS_OUT_OF_RANGE, t, bad, 0.0
-        evaluate(full, coef, mats, choc_flags, choc_params, choc_modes, choc_geometry,
-                 added_mass_shape, q, v, v, fext, state, trial, scratch[1], scratch[2], kin,
-                 choc_out, scratch[3], a)
-        commit(trial, state)
+        evaluate(problem, scheme.coef, scheme.mats, q, v, v, fext, chocs, work, a)
+        commit(work.trial, chocs)
         progress[S.P_EVALUATIONS] += 1
         progress[S.P_STARTED] = 1
-        tstate[S.T_NOW] = t
-        tstate[S.T_DT2] = h
-        store_record(rows, t, 0, h, q, v, a, choc_out, out_t, out_order, out_dt, out_q, out_v,
-                     out_a, out_choc)
+        clock[S.T_NOW] = t
+        clock[S.T_DT2] = h
+        store_record(archive, rows, t, 0, h, q, v, a, work.choc_out)
         rows += 1
-    t = tstate[S.T_NOW]
-    h = tstate[S.T_DT2]
+    t = clock[S.T_NOW]
+    h = clock[S.T_DT2]
     steps = 0
     while t < tfin and steps < max_steps and rows < capacity:
         if t + h >= tfin:
             h = tfin - t
         for j in range(n):
-            work[S.W_KQ, j] = v[j]
-            work[S.W_KV, j] = a[j]
+            vectors[S.W_KQ, j] = v[j]
+            vectors[S.W_KV, j] = a[j]
         for s in range(1, stages + 1):
             for j in range(n):
                 dq = 0.0
                 dv = 0.0
                 for k in range(s):
                     c = coef_a[s, k]
-                    dq += c * work[S.W_KQ + k, j]
-                    dv += c * work[S.W_KV + k, j]
+                    dq += c * vectors[S.W_KQ + k, j]
+                    dv += c * vectors[S.W_KV + k, j]
                 qs[j] = q[j] + h * dq
                 vs[j] = v[j] + h * dv
             t_stage = t + coef_c[s] * h
-            bad = stage_accelerations(full, modal_diag, modal_full, choc_flags, choc_params,
-                                      choc_modes, choc_geometry, added_mass_shape, t_stage, qs,
-                                      vs, exc_table, exc_coef, exc_vectors, exc_x, exc_y, state,
-                                      trial, scratch, kin, choc_out, work[S.W_KV + s])
+            bad = stage_accelerations(problem, t_stage, qs, vs, chocs, work,
+                                      vectors[S.W_KV + s])
             progress[S.P_EVALUATIONS] += 1
             if bad >= 0:
                 return rows, L.STATUS_OUT_OF_RANGE, t_stage, bad, 0.0
             for j in range(n):
-                work[S.W_KQ + s, j] = vs[j]
+                vectors[S.W_KQ + s, j] = vs[j]
         total = 0.0
         for j in range(n):
             eq = 0.0
             ev = 0.0
             for k in range(stages + 1):
                 e = coef_e[k]
-                eq += e * work[S.W_KQ + k, j]
-                ev += e * work[S.W_KV + k, j]
+                eq += e * vectors[S.W_KQ + k, j]
+                ev += e * vectors[S.W_KV + k, j]
             eq = h * eq
             ev = h * ev
             sq = tol * max(abs(qs[j]), abs(q[j]), floor)
@@ -185,11 +183,10 @@ def advance(full, modal_diag, modal_full, exc_table, exc_coef, exc_vectors, exc_
             for j in range(n):
                 q[j] = qs[j]
                 v[j] = vs[j]
-                a[j] = work[S.W_KV + stages, j]
+                a[j] = vectors[S.W_KV + stages, j]
             t = t + h
             progress[S.P_STEPS] += 1
-            store_record(rows, t, progress[S.P_STEPS], h, q, v, a, choc_out, out_t, out_order,
-                         out_dt, out_q, out_v, out_a, out_choc)
+            store_record(archive, rows, t, progress[S.P_STEPS], h, q, v, a, work.choc_out)
             rows += 1
         else:
             progress[S.P_REJECTED] += 1
@@ -201,14 +198,14 @@ def advance(full, modal_diag, modal_full, exc_table, exc_coef, exc_vectors, exc_
             h = 0.2 * h
         else:
             h = h_try
-        tstate[S.T_NOW] = t
-        tstate[S.T_DT2] = h
+        clock[S.T_NOW] = t
+        clock[S.T_DT2] = h
         if h <= dtmin and abs(tfin - (t + h)) > EPS and t < tfin:
             # (once INST_FIN is reached the run is over: no failure, our choice)
             return rows, S.STATUS_STEP_TOO_SMALL, t, 0, h
         if capped and h > dtmax:
             h = dtmax
-        tstate[S.T_DT2] = h
+        clock[S.T_DT2] = h
     if t >= tfin:
         progress[S.P_DONE] = 1
     return rows, L.STATUS_OK, 0.0, 0, 0.0

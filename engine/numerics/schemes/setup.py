@@ -4,9 +4,11 @@
 (β, γ, tolerances, step bounds, archiving) and how the damping was given: the reduced
 damping ξ (modal damping) or the dense MATR_AMOR, and whether the generalized mass is
 stored diagonal — the reference picks the diagonal or the full path from that storage
-alone (schemes.md §1.2). ``prepare`` returns ``(coef, mats, rparams, iparams)``; their
-meaning per scheme:
+alone (schemes.md §1.2). ``prepare`` returns the ``kernel_arrays.SchemeConstants``
+``(coef, mats, rparams, iparams)``; their meaning per scheme:
 
+- EULER: none (empty ``coef`` and ``mats``; ``rparams`` holds INST_FIN only): the
+  packed problem says everything it needs (step, PAS_ARCH, the fixed point's keywords).
 - NEWMARK: ``coef`` rows m, k, c = 2ξω, ω² (codes.C_*); ``mats`` Ŝ⁻¹, C or P4, P5, P6,
   M⁻¹, K, the start damping (codes.NM_*); ``rparams`` a0..a7.
 - RUNGE_KUTTA_*: ``coef`` and ``mats`` are ``modal_diag`` / ``modal_full`` of the
@@ -22,12 +24,11 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..errors import ProblemError
-from ..problem import KernelData, TransientProblem
+from ..kernel_arrays import SchemeConstants
+from ..problem import TransientProblem
 from . import codes as S
 
 EPS = 2.220446049250313e-16
-SCHEMES = ("NEWMARK", "ADAPT_ORDRE2", "ADAPT_ORDRE1", "RUNGE_KUTTA_54", "RUNGE_KUTTA_32",
-           "DEVOGE")
 
 
 @dataclass
@@ -51,6 +52,11 @@ class SchemeSettings:
     pas_arch: int = 1
     limit_period: float = math.inf  # T_s (timestep.py)
     extra: dict = field(default_factory=dict)
+
+
+def euler_settings(problem: TransientProblem) -> SchemeSettings:
+    """EULER's settings: its step, steps and archiving are the problem's own."""
+    return SchemeSettings(scheme="EULER", t_end=problem.t0 + problem.n_steps * problem.dt)
 
 
 def diagonal_terms(problem: TransientProblem) -> tuple[np.ndarray, np.ndarray]:
@@ -142,16 +148,19 @@ def archive_slots(t0: float, t_end: float, dtarch: float) -> int:
     return slots
 
 
-def prepare(problem: TransientProblem, data: KernelData, settings: SchemeSettings):
-    """The scheme's extra arrays: (coef, mats, rparams, iparams)."""
+def prepare(problem: TransientProblem, settings: SchemeSettings) -> SchemeConstants:
+    """The scheme's constants (coef, mats, rparams, iparams), from the problem's packing
+    (``problem.arrays``) and the settings."""
     n = problem.n_modes
     rparams = np.zeros(S.N_REAL)
     iparams = np.zeros(S.N_INT, dtype=np.int64)
     rparams[S.R_TFIN] = settings.t_end
     scheme = settings.scheme
+    if scheme == "EULER":
+        return SchemeConstants(np.zeros((0, n)), np.zeros((0, 0, 0)), rparams, iparams)
     if scheme == "NEWMARK":
         coef, mats = _newmark(problem, settings, rparams, iparams)
-        return coef, mats, rparams, iparams
+        return SchemeConstants(coef, mats, rparams, iparams)
     if scheme.startswith("ADAPT"):
         dtmax = settings.dt_max if settings.dt_max is not None else settings.limit_period / 20.0
         if not math.isfinite(dtmax):
@@ -167,23 +176,23 @@ def prepare(problem: TransientProblem, data: KernelData, settings: SchemeSetting
         iparams[S.I_VMIN_MAXI] = int(settings.vite_min == "MAXI")
         iparams[S.I_ORDER1] = int(scheme == "ADAPT_ORDRE1")
         iparams[S.I_SLOTS] = archive_slots(problem.t0, settings.t_end, rparams[S.R_DTARCH])
-        return np.zeros((0, n)), np.zeros((0, 0, 0)), rparams, iparams
+        return SchemeConstants(np.zeros((0, n)), np.zeros((0, 0, 0)), rparams, iparams)
     if scheme.startswith("RUNGE_KUTTA"):
         rparams[S.R_TOL] = settings.tolerance
         rparams[S.R_DTMAX] = settings.dt_max if settings.dt_max is not None else math.inf
         rparams[S.R_DTMIN] = settings.dt_min if settings.dt_min is not None else 1000.0 * EPS
         iparams[S.I_CAP] = int(settings.dt_max is not None)
         iparams[S.I_RK54] = int(scheme == "RUNGE_KUTTA_54")
-        coef = data.modal_diag.copy()
-        mats = data.modal_full.copy()
+        coef = problem.arrays.modal_diag.copy()
+        mats = problem.arrays.modal_full.copy()
         if settings.damping_matrix is None:  # modal damping: the start ignores it (§4.6)
             coef[2] = 0.0
             if mats.shape[0]:
                 mats[2] = 0.0
-        return coef, mats, rparams, iparams
+        return SchemeConstants(coef, mats, rparams, iparams)
     if scheme == "DEVOGE":
         m, k, omega2, c = modal_rates(problem, settings)
         coef = np.zeros((S.N_COEF, n))
         coef[S.C_MASS], coef[S.C_STIFF], coef[S.C_DAMP], coef[S.C_OMEGA2] = m, k, c, omega2
-        return coef, np.zeros((0, 0, 0)), rparams, iparams
+        return SchemeConstants(coef, np.zeros((0, 0, 0)), rparams, iparams)
     raise ProblemError(f"unknown scheme {scheme}")
