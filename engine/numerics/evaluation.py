@@ -119,7 +119,7 @@ def accelerations(full, modal_diag, modal_full, q, v, r, mass, work, a_out):
         a_out[j] = total
 
 
-@kernel(inline=False)
+@kernel
 def evaluate(problem, modal_diag, modal_full, q, v, a, fext, chocs, work, a_out):
     """One evaluation of the accelerations at (q, v) into ``a_out``, the fluid forces
     using ``a``; ``chocs`` are the committed choc states, the trial ones and the choc
@@ -129,17 +129,30 @@ def evaluate(problem, modal_diag, modal_full, q, v, a, fext, chocs, work, a_out)
     acceleration uses its own (the damping left out, schemes.md §4.6); every other call
     passes ``problem.modal_diag`` and ``problem.modal_full``.
     """
-    r = work.scratch[1]
-    mass = work.scratch[2]
+    scratch = work.scratch
+    evaluate_arrays(problem.full, modal_diag, modal_full, problem.choc_flags,
+                    problem.choc_params, problem.choc_modes, problem.choc_geometry,
+                    problem.added_mass_shape, q, v, a, fext, chocs, work.trial, scratch[1],
+                    scratch[2], work.kin, work.choc_out, scratch[3], a_out)
+
+
+@kernel(inline=False)
+def evaluate_arrays(full, modal_diag, modal_full, choc_flags, choc_params, choc_modes,
+                    choc_geometry, added_mass_shape, q, v, a, fext, chocs, trial, r, mass,
+                    kin, choc_out, work, a_out):
+    """``evaluate`` on the arrays it reads: a compiled function of its own, not inlined
+    into its callers (its body is large and called from several places: inlined, it
+    multiplied the compilation time, measured tenfold), and given only what it reads
+    (numba passes a NamedTuple field by field, so the whole problem and workspace would
+    add about a hundred values to every call: +2 to +7 % instructions per step)."""
     n = q.shape[0]
     for j in range(n):
         r[j] = fext[j]
         mass[j] = modal_diag[L.M_MASS, j]
     for i in range(chocs.shape[0]):
-        choc_contribution(i, q, v, a, problem.choc_flags, problem.choc_params,
-                          problem.choc_modes, problem.choc_geometry, problem.added_mass_shape,
-                          chocs, work.trial, r, mass, work.kin, work.choc_out)
-    accelerations(problem.full, modal_diag, modal_full, q, v, r, mass, work.scratch[3], a_out)
+        choc_contribution(i, q, v, a, choc_flags, choc_params, choc_modes, choc_geometry,
+                          added_mass_shape, chocs, trial, r, mass, kin, choc_out)
+    accelerations(full, modal_diag, modal_full, q, v, r, mass, work, a_out)
 
 
 @kernel
