@@ -1,7 +1,7 @@
 """The EULER time loop written as a straightforward plain-Python loop — a baseline.
 
 Benchmark baseline only (``bench/kernel_bench.py``, ``bench/scheme_reference_bench.py``):
-the algorithm of ``engine/numerics/euler.py`` written the way one writes it in
+the algorithm of ``engine/numerics/schemes/euler.py`` written the way one writes it in
 Python without numpy in the loop, on the shared force evaluation of ``plain_forces.py``
 (lists of floats, as ``c/euler.c`` on ``c/forces.h``). The benchmarks check it
 gives the compiled kernel's numbers bit for bit before timing it. It is *not* the

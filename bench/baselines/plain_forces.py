@@ -2,7 +2,7 @@
 forces (fluid film, boundary layer, dry contact) and one evaluation of the accelerations.
 
 Benchmark baselines only (``bench/kernel_bench.py``, ``bench/scheme_reference_bench.py``):
-the algorithm of ``engine/numerics/forces.py`` and ``euler.py`` (diagonal matrices,
+the algorithm of ``engine/numerics/forces.py`` and ``evaluation.py`` (diagonal matrices,
 every obstacle, fluid film, boundary layer, dry contact, Coulomb friction, as in
 ``c/forces.h``) written the way one writes it in Python without numpy in the
 loop: lists of floats, local variables, no kernel decorators, no layout indirection. It

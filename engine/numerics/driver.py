@@ -159,10 +159,11 @@ def integrate(problem: TransientProblem, on_chunk: ChunkCallback,
             raise StepTooSmall(float(t_err), float(value),
                                float(constants.rparams[S.R_DTMIN]), settings.scheme)
         if status not in (L.STATUS_OK, L.STATUS_PAUSED):
-            # a code this driver does not know: a kernel out of step with codes.py (e.g. a
-            # stale numba cache after an edit of codes.py or layout.py) — never loop on it
+            # a code this driver does not know: a kernel out of step with codes.py (a
+            # compiled kernel cached where its folder is not named after the sources, as
+            # under NUMBA_CACHE_DIR, after an edit of codes.py or layout.py): never loop
             raise RuntimeError(f"{settings.scheme} kernel returned the unknown status "
-                               f"{status}; delete engine/numerics/**/__pycache__/*.nb*")
+                               f"{status}: a compiled kernel older than these sources?")
         done = progress[S.P_DONE] == 1
         work_done = int(progress[S.P_STEPS] + progress[S.P_REJECTED]
                         + progress[S.P_EVALUATIONS])

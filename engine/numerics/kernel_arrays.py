@@ -17,9 +17,12 @@ Every scheme's entry kernel has the one signature
 - ``Archive`` — the buffers the archived records are written to, from row 0 each call.
 
 numba types a NamedTuple by its fields' types and reads ``state.q`` in compiled code
-as it reads a local array, so grouping changes no operation: the numbers are the
-positional kernels', bit for bit. ``_aot.py`` matches a call against the AOT exports
-field by field, and numba's ahead-of-time compiler unboxes the tuples as the JIT does.
+as it reads a local array, so grouping changes no operation: the numbers are those of
+the kernels that took 36 to 43 positional arguments, bit for bit. Inlined helpers take
+the tuples too; a compiled function of its own receives a NamedTuple field by field, so
+``evaluation.evaluate`` hands its body only the arrays it reads. ``_aot.py`` matches a
+call against the AOT exports field by field, and numba's ahead-of-time compiler unboxes
+the tuples as the JIT does.
 
 ``allocate`` makes the state, workspace and archive of one run (the same for every
 scheme: one allocation, whichever kernel runs).

@@ -3,7 +3,7 @@
 Kernels only see arrays: an obstacle type is a code, a choc's parameters are a row
 of a float table, its evolving state another row. Keeping every code and column here
 lets the packing code (``problem.py``) and the kernels (``forces.py``,
-``euler.py``) agree without magic numbers.
+``evaluation.py``, ``schemes/*.py``) agree without magic numbers.
 """
 
 from __future__ import annotations

@@ -92,13 +92,15 @@ class Choc:
 
 @dataclass(frozen=True)
 class TransientProblem:
-    """A nonlinear modal transient integrated by the EULER scheme.
+    """A nonlinear modal transient: what every scheme integrates (EULER needs nothing
+    else; the other schemes add their ``SchemeSettings``).
 
     ``mass``/``stiffness``/``damping`` are (n,) vectors (diagonal storage) or (n, n)
     matrices (``PLEIN``); ``damping`` is the generalized damping itself (for modal
     damping ξ: ``c_j = 2 ξ_j ω_j m_j``). ``n_steps`` = round((INST_FIN − INST_INIT)/PAS),
     ``archive_every`` = PAS_ARCH. ``lam``, ``nmax_iter``, ``resi_rela`` are the fluid
-    fixed-point parameters (LAMBDA, NMAX_ITER, RESI_RELA).
+    fixed-point parameters (LAMBDA, NMAX_ITER, RESI_RELA). ``arrays`` is its packing
+    (``pack``), made when it is built.
     """
 
     mass: np.ndarray
