@@ -170,9 +170,11 @@ def test_dialect_modern_refuses_old_syntax_that_auto_rewrites(capsys) -> None:
 def test_progress_line_is_throttled_and_erased(monkeypatch) -> None:
     import io
 
+    from ressort.cli.run import Progress
+
     screen = io.StringIO()
     monkeypatch.setattr(cli.sys, "stderr", screen)
-    progress = cli.Progress()
+    progress = Progress()
     progress.update(10, 100, 0.1, elapsed=0.1)  # too early: nothing shown
     assert screen.getvalue() == ""
     progress.update(50, 100, 0.5, elapsed=1.0)
@@ -186,7 +188,7 @@ def test_progress_line_is_throttled_and_erased(monkeypatch) -> None:
 def _broken_cases():
     """The catalog suite's mistakes, less the one that is valid older syntax: COULOMB
     without FROTTEMENT is how decks before 2011 asked for friction, and the dialect rule
-    'choc-frottement' rewrites it (tests/test_dialects_rules.py)."""
+    'choc-frottement' rewrites it (tests/dialects/test_dialects_rules.py)."""
     from catalog.test_catalog_static import CASES
 
     return [case for case in CASES if case[0] != "keyword-of-inactive-block"]

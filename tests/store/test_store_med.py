@@ -15,6 +15,7 @@ import h5py
 import medcoupling as mc
 import numpy as np
 import pytest
+from support.context import context
 
 from ressort.base.concepts import (
     DofNumbering,
@@ -172,7 +173,7 @@ def chain(folder: Path):
 
 
 def run_impr(args: dict, units: dict[int, Path], ctx: RunContext | None = None) -> RunContext:
-    ctx = ctx or RunContext(deck_path=Path("t.comm"), units=units)
+    ctx = ctx or context(units=units)
     impr_resu({"FORMAT": "MED", "UNITE": 80, **args}, ctx)
     return ctx
 
@@ -286,9 +287,22 @@ def test_warnings_no_unit_no_nodal_field_subset(tmp_path: Path) -> None:
     out = tmp_path / "w.rmed"
     ctx = run_impr({"RESU": [{"RESULTAT": gene}, {"RESULTAT": modes, "GROUP_NO": ("TIP",)}]},
                    {80: out})
-    assert [d.code for d in ctx.messages] == ["W-IMPR-MED-TYPE", "W-IMPR-MED-SUBSET",
-                                              "I-IMPR-MED"]
+    assert [d.code for d in ctx.messages] == ["W-IMPR-MED-TYPE", "I-IMPR-MED"]
     assert mc.MEDFileFields(str(out)).getFieldsNames() == ("MODES___DEPL",)
+    # GROUP_NO='TIP' (node N2) prints the modes on N2 alone: a node profile
+    med_mesh = mc.MEDFileUMesh.New(str(out))
+    series = mc.MEDFileFieldMultiTS.New(str(out), "MODES___DEPL")
+    values, profile = series[1].getFieldWithProfile(mc.ON_NODES, 0, med_mesh)
+    assert profile.toNumPyArray().tolist() == [1]
+    assert values.toNumPyArray().ravel()[0] == pytest.approx(-1 / GOLDEN, rel=1e-9)
+    # SANS_NOEUD alone: every node but N2; a selection of no node of the field: a warning
+    ctx = run_impr({"RESU": [{"RESULTAT": modes, "SANS_NOEUD": ("N2",)}]}, {80: out})
+    values, profile = mc.MEDFileFieldMultiTS.New(str(out), "MODES___DEPL")[0] \
+        .getFieldWithProfile(mc.ON_NODES, 0, med_mesh)
+    assert profile.toNumPyArray().tolist() == [0]
+    ctx = run_impr({"RESU": [{"RESULTAT": modes, "NOEUD": ("N2",), "SANS_NOEUD": ("N2",)}]},
+                   {80: tmp_path / "none.rmed"})
+    assert "W-IMPR-MED-SUBSET" in [d.code for d in ctx.messages]
 
 
 def test_deck_writes_the_modes_to_unit_80(tmp_path: Path) -> None:
@@ -310,3 +324,72 @@ def test_deck_writes_the_modes_to_unit_80(tmp_path: Path) -> None:
     assert values[1] == pytest.approx(np.array([[1, 0, 0], [-1 / GOLDEN, 0, 0]]), abs=1e-9)
     back = mc.MEDFileUMesh(str(out))
     assert back.getName() == "MESH" and set(back.getGroupsNames()) == {"MASSES", "TIP"}
+
+
+def test_a_result_on_part_of_the_mesh_is_written_with_a_node_profile(tmp_path: Path) -> None:
+    """Deck restitution_part's TIP holds node N2 only: its MED field lists N2 alone (a
+    profile), with the values RECU_FONCTION reads from the same result."""
+    base = (DECKS / "restitution_part.comm").read_text()
+    shutil.copy(DECKS / "restitution_part.mail", tmp_path / "case.mail")
+    deck = tmp_path / "case.comm"
+    deck.write_text(base.replace("\nFIN()\n", """
+IMPR_RESU(FORMAT='MED', UNITE=80, RESU=(_F(RESULTAT=TIP, NOM_CHAM='DEPL'),
+                                        _F(RESULTAT=BOTH, NOM_CHAM='DEPL')))
+T_U2 = RECU_FONCTION(RESULTAT=TIP, NOM_CHAM='DEPL', NOEUD='N2', NOM_CMP='DX')
+IMPR_FONCTION(FORMAT='TABLEAU', UNITE=29, COURBE=_F(FONCTION=T_U2))
+FIN()
+"""))
+    units = {20: tmp_path / "case.mail", 80: tmp_path / "out.med", 29: tmp_path / "u2.txt"}
+    result = run_deck(deck, units, tmp_path / "case.h5")
+    assert result.status == "ok", [d for d in result.messages if d.is_error]
+    med_mesh = mc.MEDFileUMesh.New(str(tmp_path / "out.med"))
+    printed = [float(line.split()[1]) for line in (tmp_path / "u2.txt").read_text()
+               .splitlines() if line.strip() and line.split()[0][0].isdigit()]
+    tip = mc.MEDFileFieldMultiTS.New(str(tmp_path / "out.med"), "TIP_____DEPL")
+    assert [s[0] for s in tip.getTimeSteps()] == [1, 2, 3]
+    for step, expected in enumerate(printed):
+        values, profile = tip[step].getFieldWithProfile(mc.ON_NODES, 0, med_mesh)
+        assert profile.toNumPyArray().tolist() == [1]  # N2, 0-based
+        dx = values.toNumPyArray().reshape(1, -1)[0, 0]
+        assert dx == pytest.approx(expected, rel=1e-5)
+    both = mc.MEDFileFieldMultiTS.New(str(tmp_path / "out.med"), "BOTH____DEPL")
+    values, profile = both[2].getFieldWithProfile(mc.ON_NODES, 0, med_mesh)
+    assert profile.toNumPyArray().tolist() == [0, 1]
+    assert values.toNumPyArray()[1, 0] == pytest.approx(printed[2], rel=1e-5)
+
+
+def test_lire_resu_reads_back_the_modes_imprs_resu_wrote(tmp_path: Path) -> None:
+    """Modes of deck chain_2dof written to MED and read back with LIRE_RESU: the same
+    frequencies (step times), the same shapes and generalized masses (closed forms)."""
+    base = (DECKS / "chain_2dof.comm").read_text()
+    shutil.copy(DECKS / "chain_2dof.mail", tmp_path / "case.mail")
+    deck = tmp_path / "case.comm"
+    deck.write_text(base.replace("\nFIN()", """
+IMPR_RESU(FORMAT='MED', UNITE=81, RESU=_F(MAILLAGE=MESH, RESULTAT=MODES, NOM_CHAM='DEPL'))
+BACK = LIRE_RESU(FORMAT='MED', UNITE=81, TYPE_RESU='MODE_MECA', MAILLAGE=MESH,
+                 MATR_RIGI=K, MATR_MASS=M, TOUT_ORDRE='OUI',
+                 FORMAT_MED=_F(NOM_CHAM='DEPL', NOM_CHAM_MED='MODES___DEPL'))
+SECOND = LIRE_RESU(FORMAT='MED', UNITE=81, TYPE_RESU='MODE_MECA', MATR_RIGI=K,
+                   NUME_ORDRE=2, FORMAT_MED=_F(NOM_CHAM='DEPL', NOM_CHAM_MED='MODES___DEPL'))
+TEST_RESU(RESU=(
+    _F(RESULTAT=BACK, NUME_ORDRE=2, PARA='FREQ', VALE_CALC=8.1434375812063,
+       REFERENCE='ANALYTIQUE', VALE_REFE=f2, PRECISION=1.E-9),
+    _F(RESULTAT=BACK, NUME_ORDRE=1, NOM_CHAM='DEPL', NOEUD='N1', NOM_CMP='DX',
+       VALE_CALC=0.61803398875, REFERENCE='ANALYTIQUE', VALE_REFE=1. / golden,
+       PRECISION=1.E-9),
+    _F(RESULTAT=BACK, NUME_ORDRE=1, PARA='MASS_GENE', VALE_CALC=1.38196601125,
+       REFERENCE='ANALYTIQUE', VALE_REFE=m * (1. + 1. / golden**2), PRECISION=1.E-9),
+    _F(RESULTAT=SECOND, NUME_ORDRE=1, NOM_CHAM='DEPL', NOEUD='N2', NOM_CMP='DX',
+       VALE_CALC=-0.61803398875, REFERENCE='ANALYTIQUE', VALE_REFE=-1. / golden,
+       PRECISION=1.E-9),
+))
+BAD = LIRE_RESU(FORMAT='MED', UNITE=81, TYPE_RESU='MODE_MECA', MATR_RIGI=K,
+                FORMAT_MED=_F(NOM_CHAM='DEPL', NOM_CHAM_MED='MODES___VITE'))
+FIN()"""))
+    units = {20: tmp_path / "case.mail", 81: tmp_path / "modes.med"}
+    result = run_deck(deck, units, tmp_path / "case.h5")
+    read_back_tests = [t for t in result.tests if "BACK" in str(t.extracted)
+                       or "SECOND" in str(t.extracted)]
+    assert len(read_back_tests) == 8 and all(t.ok for t in read_back_tests)
+    errors = [d for d in result.messages if d.is_error]
+    assert [d.code for d in errors] == ["E-LIRE-RESU"] and "MODES___DEPL" in errors[0].message

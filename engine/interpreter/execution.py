@@ -1,4 +1,6 @@
-"""The interpreter: executes a validated deck statement by statement.
+"""The interpreter: one execution of a validated deck, statement by statement.
+
+(Named apart from ``ressort.commands.session``, the DEBUT/FIN family of commands.)
 
 Deck values are evaluated by ``ressort.expressions.evaluate`` (never Python's eval). A call of a
 catalog command is bound through the catalog (types checked, defaults filled), run by
@@ -19,7 +21,7 @@ from ressort.base.concepts import Concept
 from ressort.base.diagnostics import DeckError, Diagnostic, Span
 from ressort.base.records import record
 from ressort.commands import implementation_of
-from ressort.commands.context import RunContext
+from ressort.commands.context import CommandCall, RunContext
 from ressort.expressions.evaluate import MATH_MODULE, MATH_NAMES, Evaluator, bind_target, fail
 from ressort.interpreter.support import import_problem
 from ressort.syntax import ast
@@ -80,12 +82,12 @@ class _Return(Exception):
 class DeckFunction:
     """A ``def`` of the deck: runs its body with the interpreter, in a local scope."""
 
-    def __init__(self, node: ast.FunctionDef, session: Session):
-        self.node, self.session = node, session
+    def __init__(self, node: ast.FunctionDef, execution: DeckExecution):
+        self.node, self.execution = node, execution
 
     def __call__(self, *args: Any, **kwargs: Any) -> Any:
         params = self.node.params.params
-        scope = dict(self.session.namespace)
+        scope = dict(self.execution.namespace)
         positional = [p for p in params if p.kind in ("normal", "posonly")]
         if len(args) > len(positional):
             raise fail("E-EVAL", f"{self.node.name}() takes {len(positional)} positional "
@@ -99,23 +101,24 @@ class DeckFunction:
                 if param.default is None:
                     raise fail("E-EVAL", f"{self.node.name}() missing argument '{param.name}'",
                                self.node.span)
-                scope[param.name] = self.session.evaluator(scope)(param.default)
+                scope[param.name] = self.execution.evaluator(scope)(param.default)
         if kwargs:
             raise fail("E-EVAL", f"{self.node.name}() got unexpected arguments {sorted(kwargs)}",
                        self.node.span)
-        saved = self.session.namespace
-        self.session.namespace = scope
+        saved = self.execution.namespace
+        self.execution.namespace = scope
         try:
-            self.session.execute_block(self.node.body)
+            self.execution.execute_block(self.node.body)
         except _Return as result:
             return result.value
         finally:
-            self.session.namespace = saved
+            self.execution.namespace = saved
         return None
 
 
-class Session:
-    """State of one deck run: the namespace (variables and concepts) and the context."""
+class DeckExecution:
+    """One execution of a deck: its namespace (variables and concepts), the run's
+    context and the commands run so far."""
 
     def __init__(self, ctx: RunContext,
                  on_command: Callable[[CommandEvent], None] | None = None):
@@ -214,18 +217,17 @@ class Session:
     # ------------------------------------------------------------------ expressions
     def evaluator(self, names: dict[str, Any] | None = None) -> Evaluator:
         return Evaluator(self.namespace if names is None else names, self._call_hook,
-                         python=int(self.ctx.options.get("python") or 2),
-                         on_division=self._division_differs)
+                         python=self.ctx.options.python, on_division=self._division_differs)
 
     def _division_differs(self, node: ast.BinOp, left: int, right: int, used: object,
                           other: object) -> None:
         """W-PY2-DIVISION once per place: int / int gives different values in Python 2 and
         3 (a division the upgrade could not prove to be between integers)."""
-        seen = self.ctx.options.setdefault("_divisions_reported", set())
+        seen = self.ctx.divisions_reported
         if node.span in seen:
             return
         seen.add(node.span)
-        language = int(self.ctx.options.get("python") or 2)
+        language = self.ctx.options.python
         self.ctx._emit(Diagnostic(
             "W-PY2-DIVISION", f"{left} / {right} is {used!r} in Python {language}, the "
             f"deck's language (Python {5 - language} gives {other!r}); {used!r} is used",
@@ -286,17 +288,15 @@ class Session:
                        node.args[0].span)
         keywords = self.evaluator().keywords(node.keywords)
         reuse = keywords.pop("reuse", None)
-        self.ctx.current_span, self.ctx.current_command = node.span, name
+        # a read-only view of the names (FORMULE copies those it uses), not a copy per command
+        self.ctx.call = CommandCall(name, node.span, target, keyword_spans(name, node),
+                                    MappingProxyType(self.namespace))
         if reuse is not None:
             same = target is not None and reuse is self.namespace.get(target)
             if not isinstance(reuse, Concept) or not same:
                 raise fail("E-REUSE", "reuse= must name the concept being assigned", node.span,
                            hint=f"write {target or 'X'} = {name}(reuse={target or 'X'}, ...)")
         arguments = catalog.bind(name, keywords, span=node.span)
-        # a read-only view (FORMULE copies the names it uses), not a copy per command
-        self.ctx.options["namespace"] = MappingProxyType(self.namespace)
-        self.ctx.keyword_spans = keyword_spans(name, node)
-        self.ctx.options["target"] = target
         if self.on_command is not None:
             self.on_command(CommandEvent(name, node.span, 0.0, target, finished=False))
         started = time.perf_counter()
@@ -304,8 +304,9 @@ class Session:
         result = implementation(arguments, self.ctx)
         seconds = time.perf_counter() - started
         produced = self._publish(name, node, target, result)
-        if self.ctx.store is not None:  # the command's concepts, messages and comparisons
-            self.ctx.store.commit()  # reach the disk before the next command starts
+        # the command's concepts, messages and comparisons reach the disk before the next
+        # command starts
+        self.ctx.store.commit()
         self.ctx.in_command = False
         event = CommandEvent(name, node.span, seconds, produced)
         self.events.append(event)
@@ -332,6 +333,6 @@ class Session:
     def _keep(self, name: str, concept: Any, command: str, span: Span) -> None:
         if isinstance(concept, Concept):
             concept.name = name
-            if self.ctx.store is not None and not getattr(concept, "streamed", False):
+            if not getattr(concept, "streamed", False):
                 self.ctx.store.put(name, concept, command=command, span=span)
         self.namespace[name] = concept
