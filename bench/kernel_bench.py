@@ -1,9 +1,9 @@
 """Time loop speed: the compiled kernel against a plain C loop and a plain-Python loop
 of the same algorithm, side by side in one process.
 
-Run: ``python bench/kernel_bench.py [--quick]``. The C baseline (``euler_reference.c``)
+Run: ``python -m bench.kernel_bench [--quick]``. The C baseline (``baselines/c/euler.c``)
 is compiled here with the system compiler (``cc``, ``-O2``, no fast-math) when there is
-one; otherwise the C column says so. The Python baseline is ``euler_plain.py`` (plain
+one; otherwise the C column says so. The Python baseline is ``baselines/euler_plain.py`` (plain
 floats and lists, *not* the interpreted twin of the kernel). Before timing, each
 baseline must reproduce the kernel's final state bit for bit — so the three really run
 the same operations. Then the three are timed in turns (interleaved, on a shared
@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import argparse
 import ctypes
+import dataclasses
 import shutil
 import statistics
 import subprocess
@@ -24,28 +25,26 @@ from pathlib import Path
 
 import numpy as np
 
-sys.path.insert(0, str(Path(__file__).resolve().parent))
+from ressort.numerics.cases import chain_problem, seed_problem
+from ressort.numerics.driver import integrate
+from ressort.numerics.kernel import compiled_available
+from ressort.numerics.problem import initial_state
 
-import euler_plain  # noqa: E402
+from .baselines import euler_plain
+from .baselines.scheme_references import C_FOLDER
 
-from ressort.numerics.cases import chain_problem, seed_problem  # noqa: E402
-from ressort.numerics.driver import run_transient  # noqa: E402
-from ressort.numerics.kernel import compiled_available  # noqa: E402
-from ressort.numerics.problem import initial_state, pack  # noqa: E402
-
-HERE = Path(__file__).resolve().parent
 C_TARGET = 2.0  # kernel at most 2x the C loop (issue 12)
 CAPACITY = 4096  # rows of the archive buffers, as the driver's default chunk
 
 
 def build_c(folder: Path) -> tuple[ctypes.CDLL | None, str]:
-    """Compile ``euler_reference.c``; returns (library, how) or (None, why not)."""
+    """Compile ``baselines/c/euler.c``; returns (library, how) or (None, why not)."""
     compiler = shutil.which("cc") or shutil.which("gcc") or shutil.which("clang")
     if compiler is None:
         return None, "no C compiler on this machine: C column not measured"
-    library = folder / "euler_reference.so"
+    library = folder / "euler.so"
     command = [compiler, "-O2", "-fno-fast-math", "-ffp-contract=off", "-shared", "-fPIC",
-               str(HERE / "euler_reference.c"), "-o", str(library), "-lm"]
+               str(C_FOLDER / "euler.c"), "-o", str(library), "-lm"]
     done = subprocess.run(command, capture_output=True, text=True)
     if done.returncode != 0:
         return None, f"the C baseline did not compile: {done.stderr.strip()[:200]}"
@@ -59,7 +58,7 @@ def _pointer(array: np.ndarray) -> ctypes.c_void_p:
 
 def run_c(library: ctypes.CDLL, problem) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """The whole transient in C; returns the final (q, v, a)."""
-    data = pack(problem)
+    data = problem.arrays
     q, v = initial_state(problem)
     n, nc = problem.n_modes, len(problem.chocs)
     a = np.zeros(n)
@@ -91,13 +90,13 @@ def run_kernel(problem) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         if chunk.rows:
             last["row"] = (chunk.q[-1].copy(), chunk.v[-1].copy(), chunk.a[-1].copy())
 
-    run_transient(problem, sink, chunk_rows=CAPACITY, interpreted=False)
+    integrate(problem, sink, chunk_rows=CAPACITY, interpreted=False)
     return last["row"]
 
 
 def run_python(problem) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     q0, v0 = initial_state(problem)
-    q, v, a, _ = euler_plain.run(pack(problem), q0.tolist(), v0.tolist())
+    q, v, a, _ = euler_plain.run(problem.arrays, q0.tolist(), v0.tolist())
     return np.array(q), np.array(v), np.array(a)
 
 
@@ -120,8 +119,7 @@ def cases(quick: bool):
 
 
 def _with_steps(problem, steps: int):
-    problem.n_steps = steps
-    return problem
+    return dataclasses.replace(problem, n_steps=steps)
 
 
 def timed(function, problem) -> float:

@@ -31,6 +31,7 @@ from ressort.commands.functions import tabulate
 from ressort.commands.selection import as_tuple
 from ressort.functions import operations as ops
 from ressort.functions.evaluate import FunctionDomainError, normalise_interpolation
+from ressort.host.inputs import MESH_LIMIT, read_bounded
 
 
 def _located(ctx: RunContext, path: str):
@@ -497,7 +498,7 @@ def lire_fonction(args: dict[str, Any], ctx: RunContext) -> Function:
     unit = int(args["UNITE"])
     path = ctx.unit_path(unit, "text file")
     try:
-        text = path.read_text(encoding="utf-8", errors="replace")
+        text = read_bounded(path, MESH_LIMIT).decode("utf-8", errors="replace")
     except OSError as error:
         ctx.error("E-IO", f"cannot read {path}: {error}")
     separator = args.get("SEPAR")
@@ -565,6 +566,10 @@ def _orders_in_interval(args: dict[str, Any], ctx: RunContext) -> IntegerList:
 
 
 
+#: integers in a DEFI_LIST_ENTI (a list of Python ints: about 36 bytes each while built)
+MAX_LIST_ENTI = 10_000_000
+
+
 @implements("DEFI_LIST_ENTI")
 def defi_list_enti(args: dict[str, Any], ctx: RunContext) -> IntegerList:
     """A strictly increasing list of integers (VALE, or DEBUT + INTERVALLE), or the order
@@ -591,6 +596,10 @@ def defi_list_enti(args: dict[str, Any], ctx: RunContext) -> IntegerList:
                     ctx.error("E-LIST-STEP", f"NOMBRE={count} does not divide [{start}, "
                               f"{end}]", path=f"{path} / NOMBRE")
                 step = (end - start) // count
+            if len(values) + (end - start) // step > MAX_LIST_ENTI:
+                ctx.error("E-LIST-STEP", f"DEFI_LIST_ENTI would hold {(end - start) // step:,} "
+                          f"values in interval {number}; at most {MAX_LIST_ENTI:,} are allowed",
+                          hint="check PAS / NOMBRE against JUSQU_A", path=path)
             values += list(range(start + step, end + 1, step))
     else:
         ctx.error("E-LIST-EMPTY", "DEFI_LIST_ENTI needs VALE or DEBUT + INTERVALLE")

@@ -31,6 +31,7 @@ from ressort.expressions.evaluate import (
     bind_target,
     delete_item,
     fail,
+    iterated,
     store_item,
 )
 from ressort.expressions.modules import ASTER_MODULE, OPAQUE_MODULES, OpaqueModule
@@ -245,9 +246,11 @@ class DeckExecution:
                                "dicts", part.span)
 
     def _for(self, node: ast.For) -> None:
-        iterable = self.evaluator()(node.iter)
-        if arrays.is_array(iterable):  # its items as the numbers a deck computes with
-            iterable = [arrays.checked(item) for item in iterable]
+        looped = self.evaluator()(node.iter)
+        if arrays.is_array(looped):  # its items as the numbers a deck computes with
+            iterable = [arrays.checked(item) for item in looped]
+        else:
+            iterable = iterated(looped, "loop over", node.iter.span)
         for item in iterable:
             if self.ctx.should_stop():  # a stop signal or the time limit, at each iteration
                 self.ctx.statement_span = node.span

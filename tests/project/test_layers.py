@@ -233,7 +233,8 @@ def test_no_import_from_a_higher_layer_or_a_peer() -> None:
      {"ressort.store.hdf5"}),
     ("from . import report\nfrom .options import size\nfrom .. import __version__\n",
      "ressort.cli.run", {"ressort.cli.report", "ressort.cli.options", "ressort"}),
-    ("from .schemes import driver\n", "ressort.numerics", {"ressort.numerics.schemes.driver"}),
+    ("from .schemes import registry\n", "ressort.numerics",
+     {"ressort.numerics.schemes.registry"}),
     ("import os\nfrom typing import TYPE_CHECKING\nif TYPE_CHECKING:\n"
      "    from ressort.dialects import DialectOptions\n", "ressort.cli.run",
      {"ressort.dialects"}),
