@@ -14,8 +14,7 @@ $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
 	$(BIN)/python -m pip install --quiet --upgrade pip
 	$(BIN)/python -m pip install --quiet -e '.[test,cluster]'
-	$(BIN)/python -m ressort.numerics.kernel
-	$(BIN)/python -m ressort.numerics.schemes.driver
+	$(BIN)/python -m ressort.numerics.warm_up
 	touch $(STAMP)
 
 # ahead-of-time kernels after the warm-ups (says so and leaves the JIT when it cannot)
@@ -31,7 +30,7 @@ test: $(AOT)
 	$(BIN)/python -m pytest -q
 
 bench: $(AOT)
-	$(BIN)/python bench/run_all.py
+	$(BIN)/python -m bench.run_all
 
 clean:
 	rm -rf $(VENV) build *.egg-info

@@ -43,11 +43,10 @@ from ressort.commands.transient_time import (
 )
 from ressort.expressions.postfix import NotKernel, Program, postfix_program
 from ressort.numerics import layout
-from ressort.numerics.driver import ArchiveChunk, initial_distances, run_transient
+from ressort.numerics.driver import ArchiveChunk, initial_distances, integrate
 from ressort.numerics.errors import ProblemError, TransientError
-from ressort.numerics.frames import local_frame
+from ressort.numerics.obstacle_frame import local_frame
 from ressort.numerics.problem import Choc, Excitation, TransientProblem
-from ressort.numerics.schemes.driver import run_scheme
 from ressort.numerics.schemes.setup import SchemeSettings
 
 SUPPORTED_SCHEMES = ("EULER", "NEWMARK", "ADAPT_ORDRE2", "ADAPT_ORDRE1", "RUNGE_KUTTA_54",
@@ -252,10 +251,8 @@ def _excitation(occurrence: dict[str, Any], index: int, n: int, ctx: RunContext)
     if function is None:
         return Excitation(vector=vector, coef=coef)
     if function.type_name == "formule":
-        formula_program(function, f"{path} / FONC_MULT", ctx)  # E-DYNA-FORMULA first
-        ctx.error("E-NOT-SUPPORTED", "FONC_MULT given a FORMULE is not evaluated by the "
-                  "time loop of this build", hint="tabulate the formula with "
-                  "CALC_FONC_INTERP first", path=f"{path} / FONC_MULT")
+        return Excitation(vector=vector, coef=coef,
+                          program=formula_program(function, f"{path} / FONC_MULT", ctx))
     if function.type_name != "fonction":
         ctx.error("E-NOT-SUPPORTED", f"FONC_MULT must be a function or a formula of INST, "
                   f"not a {function.type_name}", path=f"{path} / FONC_MULT")
@@ -644,17 +641,14 @@ def _integrate(problem: TransientProblem, result: GeneralizedTransient, ctx: Run
     complete = False
     try:
         interpreted = ctx.options.interpreted or None
-        if settings is None:
-            summary = run_transient(problem, on_chunk, chunk_rows=chunk_rows(n, nc),
-                                    steps_per_call=STEPS_PER_CALL,
-                                    evaluations_per_call=EVALUATIONS_PER_CALL,
-                                    interpreted=interpreted)
+        summary = integrate(problem, on_chunk, settings, chunk_rows=chunk_rows(n, nc),
+                            steps_per_call=STEPS_PER_CALL,
+                            evaluations_per_call=EVALUATIONS_PER_CALL, interpreted=interpreted)
+        if settings is None:  # EULER
             counts = {"steps": summary.steps_done, "rejected_steps": 0}
             if not problem.has_fluid:  # one evaluation per step (fixed point: not counted)
                 counts["acceleration_evaluations"] = summary.steps_done + 1
         else:
-            summary = run_scheme(problem, settings, on_chunk, chunk_rows=chunk_rows(n, nc),
-                                 steps_per_call=STEPS_PER_CALL, interpreted=interpreted)
             counts = {"steps": summary.steps_done, "rejected_steps": summary.rejected,
                       "acceleration_evaluations": summary.evaluations}
             if summary.forced:
