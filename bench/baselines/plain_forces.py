@@ -129,9 +129,10 @@ class Choc:
         """The relative position (node 1 − node 2, or node 1 alone)."""
         return tuple(pos1[k] - pos2[k] for k in range(3)) if self.two else tuple(pos1)
 
-    def friction_force(self, fn, rel, vel, cos_t, sin_t, stick, anchor, vt_prev):
+    def friction_force(self, fn, rel, vel, cos_t, sin_t, stick, anchor, vt_prev, preload):
         """Coulomb friction with stick and slip (forces.py ``friction_force``):
-        (ft1, ft2, new stick, new anchor, new previous tangential velocity)."""
+        (ft1, ft2, new stick, new anchor, new previous tangential velocity, new preload:
+        the last sliding force, which the stick spring starts from)."""
         vt1 = -sin_t * vel[1] + cos_t * vel[2]
         vt2 = vel[0]
         speed = math.sqrt(vt1 * vt1 + vt2 * vt2)
@@ -145,8 +146,8 @@ class Choc:
             dz = rel[2] - anchor[2]
             dt1 = -sin_t * dy + cos_t * dz
             dt2 = dx
-            ft1 = -self.kt * dt1 - self.ct * vt1
-            ft2 = -self.kt * dt2 - self.ct * vt2
+            ft1 = preload[0] - self.kt * dt1 - self.ct * vt1
+            ft2 = preload[1] - self.kt * dt2 - self.ct * vt2
             if math.sqrt(ft1 * ft1 + ft2 * ft2) <= limit:
                 stick = 1.0
             else:
@@ -157,8 +158,8 @@ class Choc:
                 ft2 = -limit * vt2 / speed
             else:
                 ft1 = ft2 = 0.0
-            stick, anchor = 0.0, rel
-        return ft1, ft2, stick, anchor, (vt1, vt2)
+            stick, anchor, preload = 0.0, rel, (ft1, ft2)
+        return ft1, ft2, stick, anchor, (vt1, vt2), preload
 
     def add_force(self, fx, fy, fz, r):
         (a0, a1, a2), (b0, b1, b2), (c0, c1, c2) = self.frame
@@ -181,7 +182,7 @@ class Choc:
                                    self.dist1, self.dist2, self.sign_y, self.sign_z)
         vn = vel[1] * cos_t + vel[2] * sin_t
         kn = self.kn
-        in_layer, layer, stick, anchor, vt_prev = state
+        in_layer, layer, stick, anchor, vt_prev, preload = state
         rel = self.relative(pos1, pos2)
         if anchor is None:  # the first evaluation, at the initial state
             anchor = rel
@@ -220,19 +221,19 @@ class Choc:
         fx, fy, fz = 0.0, f_contact * cos_t, f_contact * sin_t
         ft1 = ft2 = 0.0
         if in_contact and d <= 0.0 and self.friction:
-            ft1, ft2, stick, anchor, vt_prev = self.friction_force(
-                f_contact, rel, vel, cos_t, sin_t, stick, anchor, vt_prev)
+            ft1, ft2, stick, anchor, vt_prev, preload = self.friction_force(
+                f_contact, rel, vel, cos_t, sin_t, stick, anchor, vt_prev, preload)
             fx = ft2
             fy = fy - ft1 * sin_t
             fz = fz + ft1 * cos_t
         else:  # out of contact (or no friction): the friction state is reset
-            stick, anchor, vt_prev = 0.0, rel, (0.0, 0.0)
+            stick, anchor, vt_prev, preload = 0.0, rel, (0.0, 0.0), (0.0, 0.0)
         if in_contact:
             self.add_force(fx, fy, fz, r)
         out = (f_fluid + f_contact, d, vn, fx, f_fluid * cos_t + fy, f_fluid * sin_t + fz,
                ft1, ft2, -sin_t * vel[1] + cos_t * vel[2], vel[0], *pos1, *pos2, stick,
                1.0 if in_contact else 0.0)
-        return (in_layer, layer, stick, anchor, vt_prev), out
+        return (in_layer, layer, stick, anchor, vt_prev, preload), out
 
 
 class Model:
@@ -246,6 +247,8 @@ class Model:
         self.excitations = []
         x_all, y_all = data.exc_x.tolist(), data.exc_y.tolist()
         for e, (kind, start, stop, left, right) in enumerate(data.exc_table.tolist()):
+            if kind == 2:
+                raise Unsupported("the plain-Python baselines have no formula loads")
             table = (x_all[start:stop], y_all[start:stop], left, right) if kind == 1 else None
             self.excitations.append((float(data.exc_coef[e]), data.exc_vectors[e].tolist(),
                                      table))
@@ -311,11 +314,11 @@ class Model:
         (``None`` until then): the same numbers, as every scheme first evaluates at the
         initial state."""
         if q is None:
-            return [(False, 0.0, 0.0, None, (0.0, 0.0))] * len(self.chocs)
+            return [(False, 0.0, 0.0, None, (0.0, 0.0), (0.0, 0.0))] * len(self.chocs)
         states = []
         for choc in self.chocs:
             pos1, pos2, _, _ = choc.kinematics(q, v, v, False)
-            states.append((False, 0.0, 0.0, choc.relative(pos1, pos2), (0.0, 0.0)))
+            states.append((False, 0.0, 0.0, choc.relative(pos1, pos2), (0.0, 0.0), (0.0, 0.0)))
         return states
 
 

@@ -19,6 +19,7 @@ from __future__ import annotations
 from . import layout as L
 from ._jit import kernel
 from .forces import choc_contribution
+from .formula import run_program
 
 
 @kernel
@@ -80,6 +81,9 @@ def excitation_force(t, problem, fext):
             if not defined:
                 return e
             g = g * value
+        elif table[e, L.E_KIND] == L.EXC_FORMULA:
+            g = g * run_program(problem.exc_program, problem.exc_constants,
+                                table[e, L.E_START], table[e, L.E_STOP], t, problem.exc_stack)
         for j in range(n):
             fext[j] += g * vectors[e, j]
     return -1

@@ -18,14 +18,16 @@ normal — and t2 = local x, the obstacle axis. With vt = (v·t1, v·t2):
   ‖vt‖ > ``SLIDE_VELOCITY_MIN`` and vt does not reverse (vt · vt_prev ≥ 0);
 - otherwise the contact tries to stick: a tangential spring and dashpot act on the
   tangential displacement since the anchor (the relative position where sliding was
-  last evaluated): ``F_t = −RIGI_TAN Δx_t − AMOR_TAN vt``; it sticks as long as
-  ‖F_t‖ ≤ μ F_n, and slides again (anchor reset, sliding force) as soon as it exceeds;
+  last evaluated), preloaded by the last sliding force F_a, as the reference does
+  (longtail_nonlinear.md §6.2): ``F_t = F_a − RIGI_TAN Δx_t − AMOR_TAN vt``; it
+  sticks as long as ‖F_t‖ ≤ μ F_n, and slides again (anchor and F_a reset to the
+  position and the sliding force) as soon as it exceeds;
 - out of contact the friction state is reset (not sticking, anchor = current
-  relative position, no previous velocity).
+  relative position, no previous velocity, no preload).
 
-The reference code carries the last sliding force into the stick spring as a preload,
-and resets the stick memory at every evaluation for fluid chocs; we do neither (the
-stick spring starts unloaded and fluid and dry chocs share one friction law).
+The reference also resets the stick memory at every evaluation for fluid chocs and
+keeps the previous tangential velocity out of contact; we do not (fluid and dry chocs
+share one friction law; no deck of the 2013 suite depends on either, issue 19).
 
 State discipline: an evaluation reads the committed choc state (``state``) and writes
 the trial state (``trial``); the caller commits the trial once the time step is
@@ -169,6 +171,8 @@ def reset_friction(trial_row, rel):
         trial_row[L.S_ANCHOR + k] = rel[k]
     trial_row[L.S_VT_PREV] = 0.0
     trial_row[L.S_VT_PREV + 1] = 0.0
+    trial_row[L.S_PRELOAD] = 0.0
+    trial_row[L.S_PRELOAD + 1] = 0.0
 
 
 @kernel
@@ -189,12 +193,14 @@ def friction_force(fn, mu, kt, ct, rel, vel, cos_t, sin_t, state_row, trial_row)
         dz = rel[2] - state_row[L.S_ANCHOR + 2]
         dt1 = -sin_t * dy + cos_t * dz
         dt2 = dx
-        ft1 = -kt * dt1 - ct * vt1
-        ft2 = -kt * dt2 - ct * vt2
+        ft1 = state_row[L.S_PRELOAD] - kt * dt1 - ct * vt1
+        ft2 = state_row[L.S_PRELOAD + 1] - kt * dt2 - ct * vt2
         if math.sqrt(ft1 * ft1 + ft2 * ft2) <= limit:
             trial_row[L.S_STICK] = 1.0
             for k in range(3):
                 trial_row[L.S_ANCHOR + k] = state_row[L.S_ANCHOR + k]
+            trial_row[L.S_PRELOAD] = state_row[L.S_PRELOAD]
+            trial_row[L.S_PRELOAD + 1] = state_row[L.S_PRELOAD + 1]
         else:
             sliding = True
     if sliding:
@@ -207,6 +213,8 @@ def friction_force(fn, mu, kt, ct, rel, vel, cos_t, sin_t, state_row, trial_row)
         trial_row[L.S_STICK] = 0.0
         for k in range(3):
             trial_row[L.S_ANCHOR + k] = rel[k]
+        trial_row[L.S_PRELOAD] = ft1
+        trial_row[L.S_PRELOAD + 1] = ft2
     trial_row[L.S_VT_PREV] = vt1
     trial_row[L.S_VT_PREV + 1] = vt2
     return ft1, ft2

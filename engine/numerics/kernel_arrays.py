@@ -52,6 +52,10 @@ class ProblemArrays(NamedTuple):
     exc_vectors: np.ndarray  # (ne, n)
     exc_x: np.ndarray  # all functions' abscissae, back to back
     exc_y: np.ndarray  # and ordinates
+    exc_program: np.ndarray  # int64: all formulas' operation codes, back to back (formula.py)
+    exc_constants: np.ndarray  # and their values
+    exc_stack: np.ndarray  # the formulas' evaluation stack: the one scratch array of the
+    # problem (a program's intermediate values, written before read, at every evaluation)
     choc_flags: np.ndarray  # (nc, N_FLAGS) int64
     choc_params: np.ndarray  # (nc, N_PARAMS)
     choc_modes: np.ndarray  # (nc, 2, 3, n): Φ at node 1, node 2 (global DX, DY, DZ)

@@ -35,11 +35,12 @@ PROLONGATION_CODES = {"CONSTANT": PROL_CONSTANT, "LINEAIRE": PROL_LINEAIRE, "EXC
 # ---------------------------------------------------------------- excitation kinds
 EXC_CONSTANT = 0  # COEF_MULT
 EXC_FUNCTION = 1  # FONC_MULT (tabulated, linear interpolation) times the coefficient
+EXC_FORMULA = 2  # FONC_MULT a FORMULE of INST: a postfix program (formula.py) times it
 
 # ---------------------------------------------------------------- excitation table (int)
 E_KIND = 0
 E_START = 1  # first index of the function's points in the abscissae/ordinates arrays
-E_STOP = 2
+E_STOP = 2  # (a formula: of its operations in the program arrays)
 E_LEFT = 3  # PROL_GAUCHE code
 E_RIGHT = 4  # PROL_DROITE code
 N_EXC = 5
@@ -90,7 +91,8 @@ S_LAYER = 1  # frozen boundary-layer thickness CL (0 outside the layer)
 S_STICK = 2  # 1.0 while the tangential contact sticks
 S_ANCHOR = 3  # 3 columns: relative local position where sticking started
 S_VT_PREV = 6  # 2 columns: tangential velocity at the previous accepted evaluation
-N_STATE = 8
+S_PRELOAD = 8  # 2 columns: the last sliding force (t1, t2), the stick spring's preload
+N_STATE = 10
 
 # ---------------------------------------------------------------- choc archive (float table)
 O_FORCE_NORMAL = 0  # fluid force + contact force (normal, signed like the normal)

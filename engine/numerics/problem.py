@@ -21,6 +21,7 @@ import numpy as np
 
 from . import layout as L
 from .errors import ProblemError
+from .formula_codes import encode
 from .kernel_arrays import ProblemArrays
 
 
@@ -31,7 +32,9 @@ class Excitation:
     Without ``abscissae`` the multiplier is the constant ``coef`` (``COEF_MULT``).
     With them it is ``coef`` times the tabulated function (``FONC_MULT``), linearly
     interpolated; ``left``/``right`` are PROL_GAUCHE/PROL_DROITE
-    (``CONSTANT``, ``LINEAIRE``, ``EXCLU``).
+    (``CONSTANT``, ``LINEAIRE``, ``EXCLU``). With ``program`` (a FORMULE of INST as the
+    symbolic postfix program of ``ressort.expressions.postfix``) it is ``coef`` times
+    the formula, evaluated exactly at each instant the scheme reads the load.
     """
 
     vector: np.ndarray  # (n,) generalized force F_e
@@ -40,6 +43,7 @@ class Excitation:
     ordinates: np.ndarray | None = None
     left: str = "EXCLU"
     right: str = "EXCLU"
+    program: tuple[tuple[str, float], ...] | None = None
 
     @property
     def tabulated(self) -> bool:
@@ -185,11 +189,22 @@ def _pack_excitations(excitations: list[Excitation], n: int):
     vectors = np.zeros((ne, n))
     xs: list[np.ndarray] = []
     ys: list[np.ndarray] = []
-    position = 0
+    codes: list[np.ndarray] = []
+    constants: list[np.ndarray] = []
+    position = operations = 0
+    depth = 1
     for e, exc in enumerate(excitations):
         vectors[e] = _vector(exc.vector, n, f"excitation {e + 1} vector")
         coef[e] = float(exc.coef)
         table[e, L.E_START] = table[e, L.E_STOP] = position
+        if exc.program is not None:
+            code, values, needed = encode(exc.program)
+            operations += code.size
+            table[e] = (L.EXC_FORMULA, operations - code.size, operations, 0, 0)
+            codes.append(code)
+            constants.append(values)
+            depth = max(depth, needed)
+            continue
         if not exc.tabulated:
             table[e, L.E_KIND] = L.EXC_CONSTANT
             continue
@@ -211,7 +226,9 @@ def _pack_excitations(excitations: list[Excitation], n: int):
         ys.append(y)
     exc_x = np.concatenate(xs) if xs else np.zeros(0)
     exc_y = np.concatenate(ys) if ys else np.zeros(0)
-    return table, coef, vectors, exc_x, exc_y
+    program = np.concatenate(codes) if codes else np.zeros(0, dtype=np.int64)
+    program_constants = np.concatenate(constants) if constants else np.zeros(0)
+    return table, coef, vectors, exc_x, exc_y, program, program_constants, np.zeros(depth)
 
 
 def _pack_chocs(chocs: list[Choc], n: int, lam: float):

@@ -230,3 +230,24 @@ def test_friction_force_enters_the_local_force_of_a_dry_choc():
     assert out[0, L.O_FORCE_TANG + 1] == pytest.approx(-0.4 * fn, rel=1e-9)
     assert out[0, L.O_CONTACT] == 1.0
     assert r == pytest.approx([-fn, -0.4 * fn], rel=1e-9)  # mode 1 = DY, mode 2 = DX
+
+
+def test_the_stick_spring_starts_from_the_last_sliding_force():
+    """The preload of longtail_nonlinear.md §6.2: sliding stores its force F_a; when the
+    contact sticks next, F_t = F_a − RIGI_TAN·Δ − AMOR_TAN·v_t, and F_a is kept."""
+    vel = (0.5, -0.8 * 2.0, 0.6 * 2.0)  # vt = (2, 0.5): slides
+    (s1, s2), slid = friction(fresh_state(vt_prev=(1.0, 0.0)), (0.1, 0.2, 0.3), vel)
+    assert list(slid[L.S_PRELOAD:L.S_PRELOAD + 2]) == [s1, s2]
+    # then a reversal: the spring acts from the anchor, on top of the preload
+    rel = (0.1 + 0.0005, 0.2 + 0.8 * 0.001, 0.3 - 0.6 * 0.001)  # Δ = (−1 mm, 0.5 mm)
+    back = (0.0, -0.8 * -0.2, 0.6 * -0.2)  # vt1 = −0.2
+    (ft1, ft2), stuck = friction(slid, rel, back)
+    assert stuck[L.S_STICK] == 1.0
+    assert ft1 == pytest.approx(s1 - 1e4 * -0.001 - 5.0 * -0.2)
+    assert ft2 == pytest.approx(s2 - 1e4 * 0.0005)
+    assert abs(ft1 - (-1e4 * -0.001 - 5.0 * -0.2)) > 10.0  # the preload does count
+    assert list(stuck[L.S_PRELOAD:L.S_PRELOAD + 2]) == [s1, s2]
+    # out of contact the preload is forgotten
+    opened = slid.copy()
+    F.reset_friction(opened, np.zeros(3))
+    assert list(opened[L.S_PRELOAD:L.S_PRELOAD + 2]) == [0.0, 0.0]

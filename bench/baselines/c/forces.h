@@ -29,7 +29,7 @@ enum { E_KIND, E_START, E_STOP, E_LEFT, E_RIGHT, N_EXC };
 enum { F_TYPE, F_TWO_NODES, F_FLUID, F_FRICTION, F_NODE2_MOVES, N_FLAGS };
 enum { P_JEU, P_DIST1, P_DIST2, P_SIGN_Y, P_SIGN_Z, P_KN, P_CN, P_KT, P_CT, P_MU,
        P_ALPHA, P_BETA, P_CHI, P_DELTA, N_PARAMS };
-enum { S_IN_LAYER, S_LAYER, S_STICK, S_ANCHOR, S_VT_PREV = 6, N_STATE = 8 };
+enum { S_IN_LAYER, S_LAYER, S_STICK, S_ANCHOR, S_VT_PREV = 6, S_PRELOAD = 8, N_STATE = 10 };
 /* archive columns of a choc (layout.O_*) */
 enum { O_FORCE_NORMAL, O_DISTANCE, O_VELOCITY_NORMAL, O_FORCE_LOCAL, O_FORCE_TANG = 6,
        O_VELOCITY_TANG = 8, O_POSITION_1 = 10, O_POSITION_2 = 13, O_STICK = 16,
@@ -254,11 +254,13 @@ HELPER void friction(double fn, const double *prm, const double *rel, const doub
         double dz = rel[2] - st[S_ANCHOR + 2];
         double dt1 = -sn * dy + cs * dz;
         double dt2 = dx;
-        f1 = -prm[P_KT] * dt1 - prm[P_CT] * vt1;
-        f2 = -prm[P_KT] * dt2 - prm[P_CT] * vt2;
+        f1 = st[S_PRELOAD] - prm[P_KT] * dt1 - prm[P_CT] * vt1;
+        f2 = st[S_PRELOAD + 1] - prm[P_KT] * dt2 - prm[P_CT] * vt2;
         if (sqrt(f1 * f1 + f2 * f2) <= limit) {
             tr[S_STICK] = 1.0;
             for (int k = 0; k < 3; k++) tr[S_ANCHOR + k] = st[S_ANCHOR + k];
+            tr[S_PRELOAD] = st[S_PRELOAD];
+            tr[S_PRELOAD + 1] = st[S_PRELOAD + 1];
         } else {
             sliding = 1;
         }
@@ -273,6 +275,8 @@ HELPER void friction(double fn, const double *prm, const double *rel, const doub
         }
         tr[S_STICK] = 0.0;
         for (int k = 0; k < 3; k++) tr[S_ANCHOR + k] = rel[k];
+        tr[S_PRELOAD] = f1;
+        tr[S_PRELOAD + 1] = f2;
     }
     tr[S_VT_PREV] = vt1;
     tr[S_VT_PREV + 1] = vt2;
@@ -355,6 +359,7 @@ HELPER void choc_forces(const Problem *p, const double *q, const double *v, cons
             tr[S_STICK] = 0.0;
             for (int k = 0; k < 3; k++) tr[S_ANCHOR + k] = kin[2][k];
             tr[S_VT_PREV] = tr[S_VT_PREV + 1] = 0.0;
+            tr[S_PRELOAD] = tr[S_PRELOAD + 1] = 0.0;
         }
         if (in_contact) add_force(p, i, fx, fy, fz, r);
         double *o = out + i * N_OUT;
