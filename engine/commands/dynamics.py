@@ -22,8 +22,10 @@ from ressort.base.concepts import (
     CHOC_COLUMNS,
     COMPONENTS,
     ChocDescription,
+    Formula,
     GeneralizedMatrix,
     GeneralizedTransient,
+    Mesh,
     ModalBasis,
     Obstacle,
 )
@@ -39,6 +41,7 @@ from ressort.commands.transient_time import (
     time_grid,
     warn_archive_ignored,
 )
+from ressort.expressions.postfix import NotKernel, Program, postfix_program
 from ressort.numerics import layout
 from ressort.numerics.driver import ArchiveChunk, initial_distances, integrate
 from ressort.numerics.errors import ProblemError, TransientError
@@ -104,7 +107,9 @@ def dyna_tran_modal(args: dict[str, Any], ctx: RunContext) -> GeneralizedTransie
             chosen = None
     _check_initial_gaps(problem, ctx)
     chocs = [_description(choc, basis) for choc in problem.chocs]
-    labels = [c.label for c in chocs]
+    # one occurrence by cells gives several links of one INTITULE on purpose: count the
+    # occurrences, not the links
+    labels = [str(o.get("INTITULE", f"CHOC_{i + 1}")) for i, o in enumerate(args.get("CHOC", []))]
     for label in sorted({x for x in labels if labels.count(x) > 1}):
         ctx.warn("W-DYNA-INTITULE", f"{labels.count(label)} CHOC occurrences are named "
                  f"'{label}': their results are told apart by position only",
@@ -168,7 +173,8 @@ def build_problem(args: dict[str, Any], basis: ModalBasis, ctx: RunContext,
             excitations=[_excitation(e, i, n, ctx) for i, e in enumerate(args.get("EXCIT", []))],
             chocs=[_choc(occurrence, i, basis, ctx,
                          lambda rigi_tan: default_amor_tan(rigi_tan, args, m, k, c, ctx))
-                   for i, occurrence in enumerate(args.get("CHOC", []))],
+                   for i, occurrence in choc_occurrences(args.get("CHOC", []),
+                                                         basis.numbering.model.mesh, ctx)],
             q0=q0, v0=v0,
             lam=float(fluid["LAMBDA"]),
             nmax_iter=int(fluid["NMAX_ITER"]),
@@ -244,16 +250,110 @@ def _excitation(occurrence: dict[str, Any], index: int, n: int, ctx: RunContext)
     function = occurrence.get("FONC_MULT")
     if function is None:
         return Excitation(vector=vector, coef=coef)
+    if function.type_name == "formule":
+        return Excitation(vector=vector, coef=coef,
+                          program=formula_program(function, f"{path} / FONC_MULT", ctx))
     if function.type_name != "fonction":
-        ctx.error("E-NOT-SUPPORTED", "FONC_MULT must be a tabulated function here",
-                  hint="tabulate the formula with CALC_FONC_INTERP first",
-                  path=f"{path} / FONC_MULT")
+        ctx.error("E-NOT-SUPPORTED", f"FONC_MULT must be a function or a formula of INST, "
+                  f"not a {function.type_name}", path=f"{path} / FONC_MULT")
     if tuple(function.interpolation) != ("LIN", "LIN"):
         ctx.error("E-NOT-SUPPORTED", f"FONC_MULT interpolation {function.interpolation} "
                   "is not supported (LIN only)", path=f"{path} / FONC_MULT")
     return Excitation(vector=vector, abscissae=np.asarray(function.abscissae, dtype=float),
                       ordinates=np.asarray(function.ordinates, dtype=float),
                       left=function.left, right=function.right)
+
+
+def choc_occurrences(occurrences: list[dict[str, Any]], mesh: Mesh,
+                     ctx: RunContext) -> list[tuple[int, dict[str, Any]]]:
+    """Each CHOC occurrence as (its index, keywords) with one link per occurrence: a
+    CHOC given by GROUP_MA / MAILLE becomes one link per cell, NOEUD_1 and NOEUD_2 the
+    cell's first and second nodes, every link with the occurrence's INTITULE (the
+    reference's mdchst, 2013; longtail_nonlinear.md §2.1). The cells must be SEG2."""
+    expanded: list[tuple[int, dict[str, Any]]] = []
+    for index, occurrence in enumerate(occurrences):
+        if "GROUP_MA" not in occurrence and "MAILLE" not in occurrence:
+            expanded.append((index, occurrence))
+            continue
+        links, problem = cell_links(occurrence, mesh)
+        if problem is not None:
+            keyword, message, hint = problem
+            ctx.error("E-DYNA-CHOC-CELL", message, hint=hint,
+                      path=f"{ctx.current_command} / CHOC[{index + 1}] / {keyword}")
+        for node_1, node_2 in links:
+            link = {k: v for k, v in occurrence.items() if k not in ("GROUP_MA", "MAILLE")}
+            link.update(NOEUD_1=mesh.node_names[node_1], NOEUD_2=mesh.node_names[node_2])
+            expanded.append((index, link))
+    return expanded
+
+
+def cell_links(occurrence: dict[str, Any], mesh: Mesh
+               ) -> tuple[list[tuple[int, int]], tuple[str, str, str | None] | None]:
+    """The (node 1, node 2) of each cell a CHOC names by GROUP_MA or MAILLE, in the order
+    given (groups in order, each group's cells in its order), or the first problem as
+    (keyword, message, hint): an unknown group or cell, or a cell that is not a SEG2.
+    Shared by the run and by ``ressort check``, so both refuse the same decks."""
+    import difflib
+
+    cells: list[tuple[str, int]] = []
+    for keyword in ("GROUP_MA", "MAILLE"):
+        names = occurrence.get(keyword)
+        if names is None:
+            continue
+        for name in [names] if isinstance(names, str) else list(names):
+            if keyword == "GROUP_MA":
+                members = mesh.groups_ma.get(name)
+                if members is None:
+                    close = difflib.get_close_matches(name, list(mesh.groups_ma), n=1)
+                    return [], (keyword, f"cell group '{name}' is not in the mesh",
+                                f"did you mean '{close[0]}'?" if close else None)
+                cells.extend((keyword, int(cell)) for cell in members)
+            else:
+                try:
+                    cells.append((keyword, mesh.cell_index(name)))
+                except KeyError:
+                    close = difflib.get_close_matches(name, mesh.cell_names, n=1)
+                    return [], (keyword, f"cell '{name}' is not in the mesh",
+                                f"did you mean '{close[0]}'?" if close else None)
+    links: list[tuple[int, int]] = []
+    for keyword, cell in cells:
+        kind = mesh.cell_types[cell]
+        if kind != "SEG2":
+            return [], (keyword, f"cell '{mesh.cell_names[cell]}' is a {kind}: a CHOC "
+                        "given by cells needs SEG2 cells (node 1 and node 2 of the link)",
+                        "give the nodes with NOEUD_1 / NOEUD_2, or name SEG2 cells")
+        node_1, node_2 = mesh.cell_nodes[cell][:2]
+        links.append((int(node_1), int(node_2)))
+    return links, None
+
+
+def formula_program(formula: Formula, path: str, ctx: RunContext) -> Program:
+    """The postfix program of a FORMULE of INST that the time loop evaluates at each of
+    its instants (expressions/postfix.py), or E-DYNA-FORMULA for what it cannot run —
+    the refusal ``check`` gives when it can read the formula (catalog/kernel_formulas.py).
+    """
+    from ressort.commands.functions import FormulaEvaluator
+
+    def inline(value: Any) -> tuple[Any, tuple[str, ...], Any] | None:
+        if isinstance(value, Formula) and isinstance(value.evaluate, FormulaEvaluator):
+            return value.evaluate.expression, value.parameters, value.evaluate.bound
+        return None
+
+    hint = ("write the load with the arithmetic and math functions of INST, or tabulate "
+            "it first with CALC_FONC_INTERP")
+    if tuple(formula.parameters) != ("INST",):
+        ctx.error("E-DYNA-FORMULA", f"FONC_MULT formula of {tuple(formula.parameters)}: a "
+                  "load multiplier is a formula of INST alone", hint=hint, path=path)
+    found = inline(formula)
+    if found is None:
+        ctx.error("E-DYNA-FORMULA", "FONC_MULT: this formula has no expression the time "
+                  "loop can read", hint=hint, path=path)
+    expression, parameters, bound = found
+    try:
+        return postfix_program(expression, parameters, bound, inline)
+    except NotKernel as error:
+        ctx.error("E-DYNA-FORMULA", f"FONC_MULT formula {formula.expression!r}: {error}",
+                  hint=hint, path=path)
 
 
 def _node(occurrence: dict[str, Any], which: int, index: int, basis: ModalBasis,
@@ -353,10 +453,9 @@ def _choc(occurrence: dict[str, Any], index: int, basis: ModalBasis, ctx: RunCon
     if two_nodes and n2 is None:
         ctx.error("E-CATALOG-MISSING", f"obstacle {kind} needs a second node",
                   hint="give NOEUD_2 or GROUP_NO_2", path=path)
-    if not two_nodes and n2 is not None:
-        ctx.error("E-NOT-SUPPORTED", f"a second node with obstacle {kind} (motion relative "
-                  "to a moving node) is not supported", hint="use a BI_* obstacle, or drop "
-                  "NOEUD_2", path=f"{path} / NOEUD_2")
+    # A second node on a one-node obstacle is kept (it names the link in the results)
+    # but takes no part in the force: the reference reads node 2's motion only for BI_*
+    # obstacles (mdfcho, 2013), and sdnl32a gives NOEUD_2 = NOEUD_1 on a PLAN_Y.
     normal = np.asarray(occurrence["NORM_OBST"], dtype=np.float64)
     if not np.all(np.isfinite(normal)) or not np.any(normal):
         ctx.error("E-DYNA-NORM", f"NORM_OBST must be a finite, non-zero vector, not "
