@@ -24,6 +24,7 @@ a bug — into its message and its exit status.
 from __future__ import annotations
 
 import argparse
+import functools
 import json
 import os
 import sys
@@ -38,8 +39,10 @@ from ressort.cli.run import run_command
 from ressort.host import pipe, stop
 
 
+@functools.cache
 def build_parser() -> argparse.ArgumentParser:
-    """The parser of ``ressort`` and of each of its actions."""
+    """The parser of ``ressort`` and of each of its actions; built once per process (a
+    fork server builds it for every case it forks; parsing leaves it unchanged)."""
     parser = argparse.ArgumentParser(
         prog="ressort", description="Run Code_Aster command decks (.comm) — modal transients "
         "with CHOC and LAME_FLUIDE.", epilog=EPILOG,

@@ -93,13 +93,16 @@ def add_run(sub: Any) -> None:
 def suite_options(run: argparse.ArgumentParser) -> None:
     """The options of ``ressort run`` that make a suite parallel."""
     run.add_argument("--jobs", "-j", type=positive_int, metavar="N",
-                     help="run the cases in N processes at once (one line per finished case)")
+                     help="run the cases N at a time, each in a fresh child of one preloaded "
+                          "fork server (one line per finished case)")
     run.add_argument("--scheduler", metavar="ADDRESS",
                      help="hand the cases to a Dask distributed scheduler (tcp://host:8786), "
                           "or to a LocalCluster of --jobs workers with 'local' "
                           "(needs ressort[cluster])")
     run.add_argument("--case-timeout", type=float, metavar="SECONDS",
-                     help="with --jobs/--scheduler: stop a case that runs longer (E-SUITE-TIMEOUT)")
+                     help="stop each case that runs longer than SECONDS (E-SUITE-TIMEOUT, exit "
+                          "124, results kept), with or without --jobs; the smallest of it, "
+                          "--time-limit and 'P time_limit' applies")
 
 
 def parallel_wanted(args: argparse.Namespace) -> bool:

@@ -10,6 +10,7 @@ and JUnit keep the full values.
 from __future__ import annotations
 
 import math
+import os
 import xml.etree.ElementTree as ET
 from collections.abc import Iterable, Mapping, Sequence
 from pathlib import Path
@@ -499,3 +500,94 @@ def run_to_junit(deck: str | Path, tests: Sequence[TestOutcome],
                  diagnostics: Iterable[Diagnostic] = (), seconds: float = 0.0) -> str:
     """JUnit XML text for one deck."""
     return junit_document([junit_testsuite(deck, tests, diagnostics, seconds)])
+
+
+# ----------------------------------------------------------------------------- suites
+
+#: the order of the statuses in a suite's totals line (the worst last, as exit statuses)
+SUITE_STATUSES = ("ok", "nook", "error", "time-limit", "interrupted", "internal-error")
+
+
+def display_path(path: str | Path | None) -> str:
+    """The one way a suite report writes a path: relative to the current folder when it
+    is inside it (``decks/sdnd111a.export``), else absolute; ``-`` for none."""
+    if path is None or str(path) == "":
+        return "-"
+    absolute = Path(os.path.abspath(path))
+    try:
+        return str(absolute.relative_to(Path.cwd()))
+    except ValueError:
+        return str(absolute)
+
+
+def suite_totals(records: Sequence[Mapping[str, Any]]) -> dict[str, Any]:
+    """The cases by status and the comparisons OK/NOOK of a suite's run records."""
+    by_status: dict[str, int] = {}
+    for run in records:
+        by_status[run["status"]] = by_status.get(run["status"], 0) + 1
+    ok = sum(int(run["summary"]["ok"]) for run in records)
+    nook = sum(int(run["summary"]["nook"]) for run in records)
+    return {"cases": len(records), "by_status": by_status,
+            "tests": {"comparisons": ok + nook, "ok": ok, "nook": nook}}
+
+
+def format_suite_totals(totals: Mapping[str, Any], seconds: float | None = None) -> str:
+    """``suite: 24 cases: 23 OK, 1 ERROR; tests: 510 OK, 0 NOOK; 3.2 s``."""
+    known = [s for s in SUITE_STATUSES if s in totals["by_status"]]
+    others = sorted(set(totals["by_status"]) - set(SUITE_STATUSES))
+    statuses = ", ".join(f"{totals['by_status'][s]} {s.upper()}" for s in known + others)
+    tests = totals["tests"]
+    cases = f"{totals['cases']} case{'s' if totals['cases'] != 1 else ''}"
+    took = f"; {format_duration(seconds)}" if seconds is not None else ""
+    return (f"suite: {cases}: {statuses or 'none'}; tests: {tests['ok']} OK, "
+            f"{tests['nook']} NOOK{took}")
+
+
+def suite_row_cells(run: Mapping[str, Any]) -> list[str]:
+    """STATUS, TESTS, TIME, CASE, RESULTS of one case. A case that stopped before
+    testing anything shows ``-`` for its tests, never ``0/0 OK``; one that stopped part
+    way shows how far it came (``3/3 OK before it stopped``)."""
+    summary = run["summary"]
+    if summary["comparisons"] == 0:
+        tests = "-" if run["status"] not in ("ok", "nook") else "none"
+    else:
+        tests = f"{summary['ok']}/{summary['comparisons']} OK"
+        if run["status"] not in ("ok", "nook"):
+            tests += " so far"
+    seconds = run.get("seconds")
+    took = format_duration(float(seconds)) if isinstance(seconds, (int, float)) else "-"
+    return [run["status"].upper(), tests, took, display_path(run.get("case") or run["deck"]),
+            display_path(run.get("results_file"))]
+
+
+_SUITE_COLUMNS = ("STATUS", "TESTS", "TIME", "CASE", "RESULTS")
+
+
+def format_suite_table(records: Sequence[Mapping[str, Any]], seconds: float | None = None,
+                       colour: bool = False) -> str:
+    """The suite report: the totals line, then one labelled row per case, in the order
+    the cases were given."""
+    rows = [suite_row_cells(run) for run in records]
+    widths = [max(len(title), *(len(row[i]) for row in rows)) if rows else len(title)
+              for i, title in enumerate(_SUITE_COLUMNS)]
+
+    def line(cells: Sequence[str], header: bool = False) -> str:
+        padded = [cells[0].ljust(widths[0]), cells[1].rjust(widths[1]),
+                  cells[2].rjust(widths[2]), cells[3].ljust(widths[3]), cells[4]]
+        if not header and colour:
+            padded[0] = _paint(padded[0], _GREEN if cells[0] == "OK" else _BOLD + _RED, True)
+        return "  " + "  ".join(padded).rstrip()
+
+    totals = format_suite_totals(suite_totals(records), seconds)
+    return "\n".join([totals, line(_SUITE_COLUMNS, header=True),
+                      *(line(row) for row in rows)])
+
+
+def suite_to_json(records: Sequence[Mapping[str, Any]], exit_status: int,
+                  seconds: float | None = None) -> dict[str, Any]:
+    """The ``ressort-suite`` record: every run record, the suite's exit status and its
+    totals (cases by status, comparisons OK/NOOK)."""
+    return {"format": "ressort-suite", "version": JSON_FORMAT_VERSION,
+            "exit_status": int(exit_status), "totals": suite_totals(records),
+            "seconds": _json_number(seconds) if seconds is not None else None,
+            "runs": list(records), "status": {r["deck"]: r["status"] for r in records}}

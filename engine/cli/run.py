@@ -10,8 +10,11 @@ is ``ressort.cli.suite``; it prints the same reports and exits with the same wor
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import json
+import os
 import sys
+import time
 from pathlib import Path
 
 from ressort.base.diagnostics import DeckError, Diagnostic, ExitStatus, render, worst_status
@@ -28,46 +31,52 @@ def run_command(args: argparse.Namespace, colour: bool) -> int:
     if len(args.decks) > 1 and (args.mesh is not None or args.unit):
         raise DeckError(Diagnostic("E-CLI", "--mesh and --unit apply to a single deck",
                                    hint="run the decks of a suite from their .export files"))
+    case_timeout = getattr(args, "case_timeout", None)
+    if case_timeout is not None and not 0 < case_timeout < float("inf"):
+        raise DeckError(Diagnostic("E-CLI", f"--case-timeout must be a positive number of "
+                                   f"seconds, got {case_timeout:g}"))
     if args.junit is not None:
         output_paths.refuse_unwritable({"JUnit report": (args.junit, None)})
     if parallel_wanted(args):  # parallel processes, here or on a Dask cluster
         from ressort.cli import suite
 
         return suite.run_suite(args, colour)
+    started = time.monotonic()
     runs = []
     taken: set[Path] = set()  # results files of the suite so far: each run gets its own
     for deck_argument in args.decks:
         status, deck, result = run_one(deck_argument, args, colour, taken)
-        runs.append((status, deck, result))
+        runs.append((status, deck_argument, result))
         if result.stopped_by in stop.STOP_SIGNALS:  # a signal stops the suite
             break
+    exit_status = worst_status(status for status, _, _ in runs)
+    records = [_run_record(case, result) for _, case, result in runs]
     if args.json:
-        records = [_run_record(deck, result) for _, deck, result in runs]
         if len(args.decks) == 1:
             print(json.dumps(records[0], indent=2))
         else:
-            print(json.dumps({"format": "ressort-suite", "runs": records,
-                              "status": {r["deck"]: r["status"] for r in records}}, indent=2))
+            print(json.dumps(report.suite_to_json(records, exit_status,
+                                                  time.monotonic() - started), indent=2))
     elif len(runs) > 1:
-        print("\nsuite:")
-        for _, deck, result in runs:
-            counts = f"{sum(t.ok for t in result.tests)}/{len(result.tests)} OK"
-            print(f"  {result.status.upper():<12} {counts:>10}  {deck}")
+        print("\n" + report.format_suite_table(records, time.monotonic() - started, colour))
     if args.junit is not None:
-        suites = [report.junit_testsuite(deck, result.tests,
+        suites = [report.junit_testsuite(result.check.path, result.tests,
                                          result.check.diagnostics + result.messages,
-                                         result.seconds) for _, deck, result in runs]
+                                         result.seconds) for _, _, result in runs]
         args.junit.write_text(report.junit_document(suites), encoding="utf-8")
-    return worst_status(status for status, _, _ in runs)
+    return exit_status
 
 
-def _run_record(deck: Path, result) -> dict:
+def _run_record(case: Path, result) -> dict:
+    """The JSON record of one run: ``case`` as given, its results file absolute."""
     from ressort.cli import report
 
-    record = report.run_to_json(deck, result.status, result.events, result.tests,
+    record = report.run_to_json(result.check.path, result.status, result.events, result.tests,
                                 result.check.diagnostics + result.messages,
                                 seconds=result.seconds)
-    record["results_file"] = str(result.results_path) if result.results_path else None
+    record["case"] = str(case)
+    record["results_file"] = (os.path.abspath(result.results_path) if result.results_path
+                              else None)
     return record
 
 
@@ -122,7 +131,9 @@ def _execute(case: Case, results_path: Path, args: argparse.Namespace, colour: b
             print(render(diagnostic, colour=colour), file=sys.stderr, flush=True)
 
     dialect = dialect_of(args, case)
-    options = run_options(args, dialect, time_limit=case.time_limit,
+    time_limit, by_case_timeout = _time_limit(case.time_limit, getattr(args, "case_timeout",
+                                                                         None))
+    options = run_options(args, dialect, time_limit=time_limit,
                           max_output=args.max_output or None,
                           protected_inputs=tuple(case.inputs))
     result = run_deck(deck, case.units, results_path, on_command=on_command,
@@ -130,6 +141,8 @@ def _execute(case: Case, results_path: Path, args: argparse.Namespace, colour: b
                       on_progress=progress.update if progress is not None else None)
     if progress is not None:
         progress.clear()
+    if by_case_timeout and result.status == "time-limit":
+        result.messages[:] = [_case_timeout_diagnostic(d, time_limit) for d in result.messages]
     status = {"ok": ExitStatus.OK, "nook": ExitStatus.NOOK, "error": ExitStatus.USER_ERROR,
               }.get(result.status, stop.exit_status(result.stopped_by))
     if not args.json:
@@ -150,6 +163,25 @@ def _execute(case: Case, results_path: Path, args: argparse.Namespace, colour: b
               f"{where}")
     _write_output_units(case.outputs, result, deck)
     return status, deck, result
+
+
+def _time_limit(own: float | None, case_timeout: float | None) -> tuple[float | None, bool]:
+    """The time limit a case runs with — the smaller of its own (``--time-limit``, the
+    .export's) and ``--case-timeout`` — and whether it is the case timeout."""
+    if case_timeout is None or (own is not None and own < case_timeout):
+        return own, False
+    return case_timeout, True
+
+
+def _case_timeout_diagnostic(diagnostic: Diagnostic, limit: float | None) -> Diagnostic:
+    """A stop at the time limit that ``--case-timeout`` set says so (E-SUITE-TIMEOUT)."""
+    if diagnostic.code != "E-TIME-LIMIT":
+        return diagnostic
+    return dataclasses.replace(
+        diagnostic, code="E-SUITE-TIMEOUT",
+        message=f"the case ran longer than --case-timeout {limit:g} s and was stopped",
+        hint="raise --case-timeout, or make the case shorter; the results computed so far "
+             "are in the results file")
 
 
 def _write_output_units(outputs: dict[int, Path], result, deck: Path) -> None:

@@ -1,24 +1,28 @@
 """``ressort run --jobs N`` and ``--scheduler ADDRESS``: a suite of cases in parallel.
 
-Each case runs in a process of its own — ``python -m ressort run CASE --json`` — so the
-cases share nothing (no interpreter state, no numba or HDF5 handles), a case that hangs
-can be stopped alone, and what comes back is the very JSON record a single run prints:
-the suite's reports (the summary, ``--json``, ``--junit``) are built from it exactly as
-for a suite run one case after the other, and the exit status is the worst case's.
+Each case runs in a process of its own, a child forked from a *fork server* that has
+imported Ressort and loaded the grammar and the kernels once (``ressort.cli.forkserver``):
+a case starts in milliseconds instead of a second, and still shares nothing with the
+other cases (no interpreter state, no numba or HDF5 handles) — a case that hangs can be
+stopped alone, one that crashes takes only itself down. What comes back is the very
+JSON record ``ressort run CASE --json`` prints: the suite's reports (the table, ``--json``,
+``--junit``) are built from it exactly as for a suite run one case after the other, and
+the exit status is the worst case's.
 
 Where the processes run: ``--jobs N`` keeps N of them going on this machine (threads
 only wait for them); ``--scheduler ADDRESS`` hands the same function, one task per
-case, to a Dask distributed cluster (``local`` starts a LocalCluster here). The cluster's
-workers need Ressort installed and the cases' files at the same paths (a shared file
-system), as a batch system would.
+case, to a Dask distributed cluster (``local`` starts a LocalCluster here), each worker
+with a fork server of its own (``ressort.cli.dask_plugin``). The cluster's workers need
+Ressort installed and the cases' files at the same paths (a shared file system), as a
+batch system would.
 
-A per-case time limit (``--case-timeout SECONDS``) stops a case that runs too long:
-first softly, as Ctrl-C does, so that its results file is closed with everything
-computed so far, then for good after a grace period; the case is reported as timed out
-(E-SUITE-TIMEOUT, exit status 124 as for the time limit of a run). Each case's own time
-limit (the .export's ``P time_limit``, ``--time-limit``) applies inside its process too.
-Two cases whose results files would be the same (same deck name in one ``--out``
-folder, or the same deck twice) get distinct folders.
+A per-case time limit (``--case-timeout SECONDS``) is passed on to each case, which stops
+itself at it as at ``--time-limit`` (its results file closed with everything computed so
+far) and says so (E-SUITE-TIMEOUT, exit status 124); a case that has not ended
+``GRACE_SECONDS`` later is killed. Each case's own time limit (the .export's
+``P time_limit``, ``--time-limit``) applies inside its process too. Two cases whose
+results files would be the same (same deck name in one ``--out`` folder, or the same
+deck twice) get distinct folders.
 """
 
 from __future__ import annotations
@@ -43,8 +47,10 @@ from ressort.base.diagnostics import (
     render,
     worst_status,
 )
+from ressort.cli.forkserver import CaseProcess, ForkServer, ForkServerError
+from ressort.host import stop
 
-GRACE_SECONDS = 5.0  # after the soft stop of a timed-out case, before it is killed
+GRACE_SECONDS = 5.0  # after a case's --case-timeout, before a case still running is killed
 _STATUS_OF_EXIT = {0: "ok", 1: "nook", 2: "error", 3: "internal-error", 124: "time-limit",
                    129: "interrupted", 130: "interrupted", 143: "interrupted"}
 
@@ -75,45 +81,86 @@ class CaseOutcome:
 # ----------------------------------------------------------------------------- one case
 
 
-def run_case(spec: CaseSpec) -> CaseOutcome:
-    """Run one case in a fresh ``python -m ressort`` process; never raises for the case's
-    own failures (they are in the outcome). Runs wherever it is called: in a thread of
-    ``--jobs`` or on a Dask worker."""
-    command = [sys.executable, "-m", "ressort", *spec.argv]
+def run_case(spec: CaseSpec, server: ForkServer | None = None) -> CaseOutcome:
+    """Run one case in a child of the fork server (with none: in a fresh ``python -P -m
+    ressort`` process); never raises for the case's own failures (they are in the
+    outcome). Runs wherever it is called: in a thread of ``--jobs`` or on a Dask worker.
+
+    The case stops itself at its ``--case-timeout`` (passed on in its arguments, a time
+    limit like ``--time-limit``, with its results file closed); one that has not ended
+    ``GRACE_SECONDS`` later is killed."""
     started = time.monotonic()
-    process = subprocess.Popen(command, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
-                               stdin=subprocess.DEVNULL, text=True, cwd=spec.cwd)
-    timed_out = False
-    try:
-        stdout, stderr = process.communicate(timeout=spec.timeout)
-    except subprocess.TimeoutExpired:
-        timed_out = True
-        process.send_signal(signal.SIGINT)  # soft stop: the results file is closed cleanly
-        try:
-            stdout, stderr = process.communicate(timeout=GRACE_SECONDS)
-        except subprocess.TimeoutExpired:
-            process.kill()
-            stdout, stderr = process.communicate()
+    backstop = None if spec.timeout is None else spec.timeout + GRACE_SECONDS
+    if server is not None:
+        status, stdout, stderr, killed = _run_forked(spec, server, backstop)
+    else:
+        status, stdout, stderr, killed = _run_fresh(spec, backstop)
     seconds = time.monotonic() - started
-    status = process.returncode
     record = _record_of(spec, stdout, status, seconds)
-    if timed_out:
+    if killed:
         status = ExitStatus.TIME_LIMIT
         record["status"] = "time-limit"
         record["diagnostics"].insert(0, Diagnostic(  # first: why the case stopped
-            "E-SUITE-TIMEOUT", f"the case ran longer than its time limit of {spec.timeout:g} s "
-            "and was stopped", hint="raise --case-timeout, or make the case shorter").to_json())
+            "E-SUITE-TIMEOUT", f"the case ran longer than --case-timeout {spec.timeout:g} s, "
+            f"did not stop at it and was killed {GRACE_SECONDS:g} s later",
+            hint="raise --case-timeout, or make the case shorter; its results file holds "
+            "what was written before").to_json())
     elif status < 0 or status not in _STATUS_OF_EXIT or (
             status in (0, 1) and record.get("commands") is None):
         # killed by a signal, crashed, or never ran Ressort (no run record printed: a
         # worker whose Python lacks Ressort, say)
         record["status"] = "internal-error"
         record["commands"] = record.get("commands") or []
+        ended = f"was killed by signal {-status}" if status < 0 else f"ended with status {status}"
         record["diagnostics"].append(Diagnostic(
-            "E-SUITE-WORKER", f"the process running the case ended with status {status}",
+            "E-SUITE-WORKER", f"the process running the case {ended}",
             hint=(stderr.strip().splitlines() or ["no message"])[-1]).to_json())
         status = ExitStatus.INTERNAL_ERROR
-    return CaseOutcome(spec, int(status), record, seconds, timed_out, stderr)
+    return CaseOutcome(spec, int(status), record, seconds, killed, stderr)
+
+
+def _run_forked(spec: CaseSpec, server: ForkServer,
+                backstop: float | None) -> tuple[int, str, str, bool]:
+    """The case in a child of ``server``: (exit status, stdout, stderr, killed)."""
+    out, err = server.output_files()
+    try:
+        process = CaseProcess(server.address, list(spec.argv), spec.cwd or os.getcwd(),
+                              out, err)
+    except (OSError, ForkServerError) as error:
+        return -1, "", f"the fork server did not run the case: {error}", False
+    server.running.add(process)
+    try:
+        status = process.wait(backstop)
+        killed = status is None
+        if killed:
+            process.signal(signal.SIGKILL)
+            status = process.wait()
+    finally:
+        server.running.discard(process)
+    texts = []
+    for path in (out, err):
+        try:
+            texts.append(path.read_text(encoding="utf-8", errors="replace"))
+            path.unlink()
+        except OSError:
+            texts.append("")
+    return int(status if status is not None else -signal.SIGKILL), texts[0], texts[1], killed
+
+
+def _run_fresh(spec: CaseSpec, backstop: float | None) -> tuple[int, str, str, bool]:
+    """The case in a fresh process (no fork server): (exit status, stdout, stderr, killed).
+    ``-P``: the current folder (a decoy ``ressort/`` there) stays off ``sys.path``."""
+    command = [sys.executable, "-P", "-m", "ressort", *spec.argv]
+    process = subprocess.Popen(command, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                               stdin=subprocess.DEVNULL, text=True, cwd=spec.cwd)
+    killed = False
+    try:
+        stdout, stderr = process.communicate(timeout=backstop)
+    except subprocess.TimeoutExpired:
+        killed = True
+        process.kill()
+        stdout, stderr = process.communicate()
+    return process.returncode, stdout, stderr, killed
 
 
 def _record_of(spec: CaseSpec, stdout: str, status: int, seconds: float) -> dict[str, Any]:
@@ -167,6 +214,8 @@ def case_specs(cases: Sequence[Path], child_options: Sequence[str], out: Path | 
         if seen[key] > 1:  # the same results file as an earlier case: a folder of its own
             folder = folder / f"{stem}.{index}"
         argv = ["run", str(case), "--json", "--out", str(folder), *child_options]
+        if timeout is not None:  # the case stops itself at it, its results file closed
+            argv += ["--case-timeout", repr(timeout)]
         specs.append(CaseSpec(index, str(case), tuple(argv), timeout, os.getcwd()))
     return specs
 
@@ -185,35 +234,67 @@ def _results_folder(case: Path, out: Path | None) -> tuple[Path, str]:
 
 
 def run_locally(specs: Sequence[CaseSpec], jobs: int) -> Iterator[CaseOutcome]:
-    """The outcomes as the cases finish, ``jobs`` processes at a time."""
-    with ThreadPoolExecutor(max_workers=max(1, jobs)) as pool:
-        futures = [pool.submit(run_case, spec) for spec in specs]
-        for future in as_completed(futures):
-            yield future.result()
+    """The outcomes as the cases finish, ``jobs`` children of one fork server at a time
+    (threads here only wait for them). Where no server can start, a fresh process per
+    case."""
+    try:
+        server: ForkServer | None = ForkServer().start()
+    except (OSError, ForkServerError):
+        server = None
+    try:
+        with ThreadPoolExecutor(max_workers=max(1, jobs)) as pool:
+            futures = [pool.submit(run_case, spec, server) for spec in specs]
+            try:
+                for future in as_completed(futures):
+                    yield future.result()
+            except BaseException:  # Ctrl-C, SIGTERM: the running cases stop as this does
+                for future in futures:
+                    future.cancel()
+                if server is not None:
+                    _stop_running(server)
+                raise
+    finally:
+        if server is not None:
+            server.close()
+
+
+def _stop_running(server: ForkServer) -> None:
+    """Ask every running case to stop (as Ctrl-C does: results files closed), and give
+    them ``GRACE_SECONDS`` before the server kills what is left."""
+    for process in list(server.running):
+        process.signal(signal.SIGINT)
+    deadline = time.monotonic() + GRACE_SECONDS
+    while server.running and time.monotonic() < deadline:
+        time.sleep(0.05)
 
 
 def run_on_dask(specs: Sequence[CaseSpec], address: str,
                 jobs: int | None) -> Iterator[CaseOutcome]:
     """The outcomes as the cases finish on a Dask cluster (``local``: a LocalCluster on
-    this machine running ``jobs`` cases at a time)."""
+    this machine running ``jobs`` cases at a time). Each worker gets a fork server of its
+    own (``ressort.cli.dask_plugin``), preloaded once, that forks a child per case."""
     try:
         from distributed import Client, LocalCluster
         from distributed import as_completed as dask_completed
+
+        from ressort.cli.dask_plugin import PLUGIN_NAME, ForkServerPlugin, run_case_on_worker
     except ImportError:
         raise DeckError(Diagnostic(
             "E-CLI", "--scheduler needs Dask distributed, which is not installed",
             hint="pip install 'ressort[cluster]'")) from None
     cluster = None
     if address == "local":
-        # each task starts a process of its own: the workers need only be threads
+        # each case runs in a child of the worker's fork server: threads suffice here
         cluster = LocalCluster(n_workers=1, threads_per_worker=max(1, jobs or 2),
                                processes=False, dashboard_address=None)
         client = Client(cluster)
     else:
         client = Client(address)
     try:
-        futures = [client.submit(run_case, spec, pure=False, key=f"ressort-case-{spec.index}-"
-                                 f"{time.time_ns()}") for spec in specs]
+        client.register_plugin(ForkServerPlugin(), name=PLUGIN_NAME)
+        futures = [client.submit(run_case_on_worker, spec, pure=False,
+                                 key=f"ressort-case-{spec.index}-{time.time_ns()}")
+                   for spec in specs]
         for future in dask_completed(futures):
             yield future.result()
     finally:
@@ -226,14 +307,13 @@ def run_on_dask(specs: Sequence[CaseSpec], address: str,
 
 
 def progress_line(outcome: CaseOutcome, done: int, total: int) -> str:
-    """``[ 3/10] OK          18/18 OK    1.25 s  decks/sdnd111a.export``."""
+    """``[ 3/10] OK          18/18 OK    1.25 s  decks/sdnd111a.export``: the cells of
+    the suite table's row, as each case finishes."""
     from ressort.cli import report
 
-    summary = outcome.record.get("summary", {})
-    counts = f"{summary.get('ok', 0)}/{summary.get('comparisons', 0)} OK"
+    status, tests, took, case, _ = report.suite_row_cells(outcome.record)
     width = len(str(total))
-    return (f"[{done:>{width}}/{total}] {outcome.record['status'].upper():<14} {counts:>10} "
-            f"{report.format_duration(outcome.seconds):>10}  {outcome.spec.case}")
+    return f"[{done:>{width}}/{total}] {status:<14} {tests:>10} {took:>10}  {case}"
 
 
 def child_options(args) -> list[str]:
@@ -263,9 +343,7 @@ def run_suite(args, colour: bool, emit: Callable[[str], None] = print) -> int:
     and test table when it is not OK), then the reports of a sequential suite."""
     from ressort.cli import report
 
-    if args.case_timeout is not None and not args.case_timeout > 0:
-        raise DeckError(Diagnostic("E-CLI", f"--case-timeout must be positive, got "
-                                   f"{args.case_timeout}"))
+    started = time.monotonic()
     specs = case_specs(args.decks, child_options(args), args.out, args.case_timeout)
     if args.scheduler:
         outcomes_iter = run_on_dask(specs, args.scheduler, args.jobs)
@@ -278,27 +356,27 @@ def run_suite(args, colour: bool, emit: Callable[[str], None] = print) -> int:
             if not args.json:
                 emit(progress_line(outcome, len(outcomes), len(specs)))
                 _show_problems(outcome, colour, args)
-    except KeyboardInterrupt:
-        print("interrupted", file=sys.stderr)
-        return ExitStatus.INTERRUPTED
+    except KeyboardInterrupt as interrupt:
+        reason = getattr(interrupt, "reason", None)
+        print(stop.describe(reason), file=sys.stderr)
+        return stop.exit_status(reason)
     outcomes.sort(key=lambda o: o.spec.index)
     records = [o.record for o in outcomes]
+    for outcome in outcomes:
+        outcome.record["case"] = outcome.spec.case
+    exit_status = worst_status(o.exit_status for o in outcomes)
+    seconds = time.monotonic() - started
     if args.json:
-        emit(json.dumps({"format": "ressort-suite", "runs": records,
-                         "status": {r["deck"]: r["status"] for r in records}}, indent=2))
+        emit(json.dumps(report.suite_to_json(records, exit_status, seconds), indent=2))
     else:
-        emit("\nsuite:")
-        for record in records:
-            summary = record["summary"]
-            counts = f"{summary['ok']}/{summary['comparisons']} OK"
-            emit(f"  {record['status'].upper():<12} {counts:>10}  {record['deck']}")
+        emit("\n" + report.format_suite_table(records, seconds, colour))
     if args.junit is not None:
         suites = [report.junit_testsuite(
             o.record["deck"], [report.outcome_from_json(t) for t in o.record["tests"]],
             [diagnostic_from_json(d) for d in o.record["diagnostics"]],
             float(o.record.get("seconds") or o.seconds)) for o in outcomes]
         args.junit.write_text(report.junit_document(suites), encoding="utf-8")
-    return worst_status(o.exit_status for o in outcomes)
+    return exit_status
 
 
 def _show_problems(outcome: CaseOutcome, colour: bool, args) -> None:

@@ -57,3 +57,22 @@ def test_a_parallel_suite_beside_a_decoy_engine_package_is_ressorts(tmp_path: Pa
     assert [run["status"] for run in record["runs"]] == ["ok", "ok"]
     assert all(run["summary"]["comparisons"] > 0 for run in record["runs"])
     assert "decoy" not in done.stderr
+
+
+def test_a_parallel_suite_beside_a_decoy_ressort_package_is_ressorts(tmp_path: Path) -> None:
+    """The ``ressort`` command keeps the current folder off ``sys.path``; so must the fork
+    server it starts for ``--jobs`` (``python -P``), or a ``ressort/`` folder where the
+    suite runs would be imported in its place in every case."""
+    folder = _folder_with_a_decoy(tmp_path)
+    (folder / "ressort").mkdir()
+    for name in ("__init__.py", "__main__.py"):
+        (folder / "ressort" / name).write_text(DECOY, encoding="utf-8")
+    command = Path(sys.executable).with_name("ressort")
+    cases = [str(DECKS / f"{name}.export") for name in ("mass_spring_1dof", "chain_2dof")]
+    done = subprocess.run([str(command), "run", *cases, "--jobs", "2", "--json", "--out",
+                           str(tmp_path / "out")], cwd=folder, capture_output=True, text=True,
+                          timeout=600)
+    assert done.returncode == 0, done.stderr
+    record = json.loads(done.stdout)
+    assert [run["status"] for run in record["runs"]] == ["ok", "ok"]
+    assert "decoy" not in done.stderr

@@ -1,0 +1,106 @@
+"""A suite in parallel against the same suite run one case after the other.
+
+``ressort run decks/*.export --jobs 2`` runs each case in a child of one fork server
+(``ressort.cli.forkserver``) that paid Ressort's start-up once; the same suite run
+serially runs every case in one process. Both are timed as whole commands, fresh
+processes, interleaved, best of N (the machine is shared: the best run is the one least
+disturbed), CPU counted over every process of the run (the server and its children
+included: each is waited for). Targets (issue 22): the CPU of ``--jobs 2`` at most 1.2×
+the serial run's, its wall time at most 0.6× on two idle cores, and the overhead a
+suite adds per case (fork, files, report) under 20 ms, measured on a suite of tiny
+cases run with ``--jobs 1`` against the same cases serially.
+
+    python bench/suite_bench.py [REPEATS]
+"""
+
+from __future__ import annotations
+
+import os
+import resource
+import shutil
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+RESSORT = Path(sys.executable).with_name("ressort")
+TINY = """DEBUT()
+LINE = DEFI_FONCTION(NOM_PARA='X', VALE=(0., 1., 10., 21.))
+TEST_FONCTION(VALEUR=_F(FONCTION=LINE, VALE_PARA={x}, VALE_CALC={calc}))
+FIN()
+"""
+TINY_CASES = 40
+
+
+def timed(command: list[str], cwd: Path) -> tuple[float, float]:
+    """(wall, CPU) seconds of one command, CPU of it and every process it waited for."""
+    before = resource.getrusage(resource.RUSAGE_CHILDREN)
+    started = time.perf_counter()
+    done = subprocess.run(command, cwd=cwd, stdout=subprocess.DEVNULL,
+                          stderr=subprocess.PIPE, text=True)
+    wall = time.perf_counter() - started
+    after = resource.getrusage(resource.RUSAGE_CHILDREN)
+    if done.returncode != 0:
+        raise SystemExit(f"{' '.join(command)} failed ({done.returncode}): {done.stderr}")
+    cpu = (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
+    return wall, cpu
+
+
+def best_of(repeats: int, commands: dict[str, list[str]], cwd: Path,
+            out: Path) -> dict[str, tuple[float, float]]:
+    """Each command ``repeats`` times, interleaved; the best wall and best CPU of each."""
+    best: dict[str, tuple[float, float]] = {}
+    for _ in range(repeats):
+        for name, command in commands.items():
+            shutil.rmtree(out, ignore_errors=True)
+            wall, cpu = timed(command, cwd)
+            old = best.get(name, (float("inf"), float("inf")))
+            best[name] = (min(old[0], wall), min(old[1], cpu))
+    return best
+
+
+def main(argv: list[str]) -> int:
+    repeats = int(argv[0]) if argv else 3
+    load = os.getloadavg()[0] if hasattr(os, "getloadavg") else float("nan")
+    cases = sorted(str(p) for p in (ROOT / "decks").glob("*.export"))
+    failures = 0
+    with tempfile.TemporaryDirectory(prefix="ressort-suite-bench-") as scratch:
+        folder = Path(scratch)
+        out = folder / "out"
+        base = [str(RESSORT), "run", "--quiet", "--out", str(out)]
+        # -- the decks of decks/, serially and with --jobs 2
+        best = best_of(repeats, {"serial": [*base, *cases],
+                                 "jobs 2": [*base, *cases, "--jobs", "2"]}, folder, out)
+        (serial_wall, serial_cpu), (jobs_wall, jobs_cpu) = best["serial"], best["jobs 2"]
+        print(f"suite of {len(cases)} cases (decks/*.export), best of {repeats}, "
+              f"load average {load:.1f} at the start:")
+        print(f"  {'':<10} {'wall':>8} {'CPU':>8}")
+        for name, (wall, cpu) in best.items():
+            print(f"  {name:<10} {wall:>6.2f} s {cpu:>6.2f} s")
+        cpu_ratio, wall_ratio = jobs_cpu / serial_cpu, jobs_wall / serial_wall
+        print(f"  --jobs 2 / serial: CPU {cpu_ratio:.2f}× (target ≤ 1.2), wall "
+              f"{wall_ratio:.2f}× (target ≤ 0.6 on two idle cores)")
+        failures += cpu_ratio > 1.2
+        # -- per-case overhead: tiny cases, --jobs 1 against serial
+        tiny = folder / "tiny"
+        tiny.mkdir()
+        decks = []
+        for index in range(TINY_CASES):
+            deck = tiny / f"tiny{index:02d}.comm"
+            deck.write_text(TINY.format(x=float(index % 10), calc=1. + 2. * (index % 10)))
+            decks.append(str(deck))
+        best = best_of(repeats, {"serial": [*base, *decks],
+                                 "jobs 1": [*base, *decks, "--jobs", "1"]}, folder, out)
+        overhead_wall = (best["jobs 1"][0] - best["serial"][0]) / TINY_CASES
+        overhead_cpu = (best["jobs 1"][1] - best["serial"][1]) / TINY_CASES
+        print(f"{TINY_CASES} tiny cases: serial {best['serial'][0]:.2f} s wall, --jobs 1 "
+              f"{best['jobs 1'][0]:.2f} s wall: overhead per case {overhead_wall * 1e3:.1f} ms "
+              f"wall, {overhead_cpu * 1e3:.1f} ms CPU (target < 20 ms)")
+        failures += overhead_wall > 0.020
+    return 1 if failures else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv[1:]))
