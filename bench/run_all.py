@@ -8,7 +8,8 @@ test comparison (``test_commands_bench.py``),
 per-step cost of full-but-diagonal matrices (``coupling_bench.py``), HDF5 streaming and
 restitution memory (``store_bench.py``), the store's share of the seed case
 (``store_deck_bench.py``), parsing against ``ast.parse``
-(``parse_bench.py``), then the choc statistics (``postpro_bench.py``) and the modes of
+(``parse_bench.py``), then the choc statistics (``postpro_bench.py``), a suite with ``--jobs 2`` against
+the same suite run serially (``suite_bench.py``) and the modes of
 a large beam model (``beam_modes_bench.py``). ``--quick`` runs shorter versions.
 """
 
@@ -51,6 +52,7 @@ def main(argv: list[str]) -> int:
             ("schemes_bench.py", []),
             ("scheme_reference_bench.py", ["--quick"] if quick else []),
             ("postpro_bench.py", []),
+            ("suite_bench.py", ["1"] if quick else ["3"]),
             ("beam_modes_bench.py", [])]
     failures = 0
     print(f"machine: {machine()}")
