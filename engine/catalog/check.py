@@ -147,6 +147,7 @@ class Checker:
                 only_when.setdefault(entry.name, block.condition.describe())
 
         bound: dict[str, Any] = {}
+        unknown: list[tuple[str, Arg]] = []
         for name, arg in args.items():
             if arg.value is None or name in active:
                 continue
@@ -158,7 +159,8 @@ class Checker:
             elif opened:
                 bound[name] = arg.value
             else:
-                self._unknown_keyword(name, arg, path, declared, only_when, where)
+                unknown.append((name, arg))
+        missing: list[Simple | Factor] = []
 
         for name, entry in active.items():
             arg = args.get(name)
@@ -169,7 +171,7 @@ class Checker:
                 elif entry.default is not MISSING:
                     bound[name] = self._default(entry, path + [name], where)
                 elif entry.mandatory and not partial:
-                    self._missing(entry.name, path, where, entry)
+                    missing.append(entry)
             else:
                 if given:
                     bound[name] = self._factor(entry, arg, path, lookup)
@@ -177,16 +179,26 @@ class Checker:
                     bound[name] = [self._level(entry.entries, entry.rules, {}, path + [name],
                                                lookup, entry.open, False, where)]
                 elif entry.status == "o" and not partial:
-                    self._missing(entry.name, path, where, entry)
+                    missing.append(entry)
                     bound[name] = []
                 else:
                     bound[name] = []
 
+        # a misspelt keyword is one diagnostic: its did-you-mean names the keyword it was
+        # meant to be (a missing mandatory one first, never one already given), and that
+        # keyword is not also reported missing, nor a rule it would have satisfied
+        present = [name for name, arg in args.items() if arg.value is not None]
+        meant: set[str] = set()
+        for name, arg in unknown:
+            meant |= self._unknown_keyword(name, arg, path, declared - set(present),
+                                           only_when, where, [e.name for e in missing])
+        for entry in missing:
+            if entry.name not in meant:
+                self._missing(entry.name, path, where, entry)
         if not partial:
-            present = [name for name, arg in args.items() if arg.value is not None]
             for rule in active_rules:
                 found = rule.violation(present)
-                if found is None:
+                if found is None or (not found[1] and meant & set(rule.keywords)):
                     continue
                 message, offenders = found
                 span = where
@@ -364,15 +376,20 @@ class Checker:
                      path + [name], hint=hint)
 
     def _unknown_keyword(self, name: str, arg: Arg, path: list[str], declared: set[str],
-                         only_when: dict[str, str], where: Span | None) -> None:
+                         only_when: dict[str, str], where: Span | None,
+                         missing: list[str] = ()) -> set[str]:
+        """Report a keyword the level does not declare; return the keyword its
+        did-you-mean names when it names only one. ``declared``: the level's keywords not already given;
+        ``missing``: the mandatory ones absent, which a misspelling most likely meant."""
         span = arg.name_span or arg.value_span or where
         if name in only_when:
             self._report("E-CATALOG-UNKNOWN-KEYWORD",
                          f"keyword {name} is not allowed here", span, path + [name],
                          hint=f"{name} is only allowed when {only_when[name]}")
-            return
+            return set()
         where_text = path[-1] if len(path) > 1 else path[0]
-        close = difflib.get_close_matches(name, sorted(declared), n=3, cutoff=0.6)
+        close = difflib.get_close_matches(name, sorted(missing), n=1, cutoff=0.6) or \
+            difflib.get_close_matches(name, sorted(declared), n=3, cutoff=0.6)
         if close:
             hint = "did you mean " + " or ".join(close) + "?"
         else:
@@ -381,6 +398,7 @@ class Checker:
             hint = f"keywords of {where_text}: {shown}" if names else None
         self._report("E-CATALOG-UNKNOWN-KEYWORD", f"unknown keyword {name} in {where_text}",
                      span, path + [name], hint=hint)
+        return set(close) if len(close) == 1 else set()  # only a single, sure match
 
     def _wrong_type(self, entry: Simple, value: Any, span: Span | None,
                     path: list[str]) -> None:
@@ -570,12 +588,13 @@ def _unsupported_hint(reason: str, entry: Simple) -> str:
 
 
 def _example(entry: Simple) -> str:
+    """A value of the keyword's type, as many of them as it takes at least (NORM_OBST
+    takes three reals: ``(1.0, 1.0, 1.0)``)."""
     if entry.into:
-        return repr(entry.into[0])
-    first = entry.types[0]
-    examples = {INT: "1", REAL: "1.0", COMPLEX: "1+0j", CO: 'CO("NAME")'}
-    if first in examples:
-        return examples[first]
-    if first in TEXT_TYPES:
-        return "'...'"
-    return f"<{first}>"
+        one = repr(entry.into[0])
+    else:
+        first = entry.types[0]
+        examples = {INT: "1", REAL: "1.0", COMPLEX: "1+0j", CO: 'CO("NAME")'}
+        one = examples.get(first) or ("'...'" if first in TEXT_TYPES else f"<{first}>")
+    count = getattr(entry, "min", 1) or 1
+    return one if count <= 1 else "(" + ", ".join([one] * count) + ")"

@@ -20,7 +20,7 @@ its mesh uncertain, and unknown group names are then no longer reported.
 
 from __future__ import annotations
 
-from collections.abc import Iterator
+from collections.abc import Iterable, Iterator
 from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING, Any, NoReturn, cast
@@ -50,10 +50,15 @@ class _MeshState:
 
 
 def check_with_mesh(module: ast.Module, units: dict[int, Path],
-                    mesh_cache: MeshCache | None = None) -> list[Diagnostic]:
-    """The mesh diagnostics of a (modern, validated) deck; [] when no mesh can be read.
-    ``mesh_cache``: where the meshes read are kept for the run that follows."""
-    return _MeshCheck(module, units, mesh_cache).run()
+                    mesh_cache: MeshCache | None = None,
+                    faulty: Iterable[Diagnostic] = ()) -> list[Diagnostic]:
+    """The mesh diagnostics of a (modern) deck: names the mesh does not have, and a
+    LIRE_MAILLAGE whose unit has no file attached or names a file that does not exist
+    (E-UNIT, as the run would say). ``mesh_cache``: where the meshes read are kept for
+    the run that follows. ``faulty``: the errors the catalog found — a command call
+    holding one is left unchecked (its arguments are not what its implementation
+    expects), so that mesh errors elsewhere are reported in the same pass."""
+    return _MeshCheck(module, units, mesh_cache, faulty).run()
 
 
 class _NoResults:
@@ -68,8 +73,9 @@ class _NoResults:
 
 class _MeshCheck:
     def __init__(self, module: ast.Module, units: dict[int, Path],
-                 mesh_cache: MeshCache | None = None):
+                 mesh_cache: MeshCache | None = None, faulty: Iterable[Diagnostic] = ()):
         self.module = module
+        self.faulty = [d.span for d in faulty if d.is_error and d.span is not None]
         self.ctx = RunContext(deck_path=Path(module.span.file if module.span else "<deck>"),
                               store=cast("ResultsStore", _NoResults()), units=dict(units),
                               mesh_cache={} if mesh_cache is None else mesh_cache)
@@ -101,26 +107,39 @@ class _MeshCheck:
             if name == "FIN":
                 break
             try:
-                self.command(name, call, target)
+                self.command(name, call, target, faulty=self._holds_an_error(call))
             except DeckError as error:
                 self.diagnostics.extend(error.diagnostics)
         return self.diagnostics
 
+    def _holds_an_error(self, call: ast.Call) -> bool:
+        span = call.span
+        if span is None:
+            return False
+        start, end = (span.line, span.col), (span.end_line, span.end_col)
+        return any(start <= (e.line, e.col) < end and e.file == span.file
+                   for e in self.faulty)
+
     # ------------------------------------------------------------------ commands
 
-    def command(self, name: str, call: ast.Call, target: str | None) -> None:
+    def command(self, name: str, call: ast.Call, target: str | None,
+                faulty: bool = False) -> None:
+        """Check one command call; of a ``faulty`` one (the catalog found an error in
+        it) only which mesh a model is on is noted: nothing of it is run or checked."""
         from ressort.interpreter.execution import keyword_spans
 
         self.ctx.call = CommandCall(name, call.span, target, keyword_spans(name, call))
         args = {k.name: self.literal(k.value) for k in call.keywords if k.name}
+        if faulty:
+            if name == "AFFE_MODELE":
+                self._note_model(args, target)
+            return
         if name == "LIRE_MAILLAGE":
             self.read_mesh(args, target)
         elif name == "DEFI_GROUP":
             self.define_groups(args, target)
-        elif name == "AFFE_MODELE" and target is not None:
-            mesh = args.get("MAILLAGE")
-            if isinstance(mesh, _Concept) and mesh.name in self.meshes:
-                self.models[target] = mesh.name
+        elif name == "AFFE_MODELE":
+            self._note_model(args, target)
         if name in SKIPPED_COMMANDS:
             return
         state = self.mesh_for(args)
@@ -131,15 +150,21 @@ class _MeshCheck:
             if name == "AFFE_CARA_ELEM" and keyword == "CARA" and occurrence is not None:
                 self.check_cara(state, path, value_node, occurrence)
 
+    def _note_model(self, args: dict[str, Any], target: str | None) -> None:
+        mesh = args.get("MAILLAGE")
+        if target is not None and isinstance(mesh, _Concept) and mesh.name in self.meshes:
+            self.models[target] = mesh.name
+
     def read_mesh(self, args: dict[str, Any], target: str | None) -> None:
         from ressort.commands.mesh import lire_maillage
 
+        unit = args.get("UNITE", 20)
+        if isinstance(unit, int) and not isinstance(unit, bool):
+            self.ctx.unit_path(unit, "mesh file")  # E-UNIT: no file attached, or none there
         if target is None or any(v is _UNKNOWN for v in args.values()):
             return
-        unit = args.get("UNITE", 20)
-        if args.get("FORMAT", "ASTER") != "ASTER" or not isinstance(unit, int) \
-                or unit not in self.ctx.units or not self.ctx.units[unit].exists():
-            return  # the run says what is wrong with the unit; nothing to check against
+        if args.get("FORMAT", "ASTER") != "ASTER" or not isinstance(unit, int):
+            return  # a MED mesh is read by the run; nothing to check names against
         self.meshes[target] = _MeshState(lire_maillage(args, self.ctx),
                                          groups_certain=not self.nested_defi_group)
 

@@ -65,8 +65,10 @@ def check_deck(path: Path, syntax_only: bool = False, strict_dialect: bool = Fal
 
     ``strict_dialect`` refuses older syntax instead of rewriting it (``--dialect modern``);
     ``dialect`` says which Python the deck is read as and, optionally, its era.
-    With ``units`` (the files attached to logical units), the names of groups, cells and
-    nodes are also checked against the mesh the deck reads (ressort.interpreter.meshcheck);
+    With ``units`` (the files attached to logical units, maybe none), the names of
+    groups, cells and nodes are also checked against the mesh the deck reads, and a mesh
+    read from a unit with no file (or a file that does not exist) is an error
+    (ressort.interpreter.meshcheck);
     the meshes read are kept in ``mesh_cache`` (for the run: each file is read once).
     """
     with deep_stack():
@@ -95,10 +97,10 @@ def _check_deck(path: Path, syntax_only: bool, strict_dialect: bool,
     diagnostics += unsupported_constructs(module)
     diagnostics += catalog.validate(module)
     diagnostics += _deck_start(module, str(path))
-    if units and not any(d.is_error for d in diagnostics):
+    if units is not None:  # with the mesh, in the same pass as the catalog's errors
         from ressort.interpreter.meshcheck import check_with_mesh
 
-        diagnostics += check_with_mesh(module, units, mesh_cache)
+        diagnostics += check_with_mesh(module, units, mesh_cache, faulty=diagnostics)
     diagnostics.sort(key=lambda d: (d.span.line, d.span.col) if d.span else (0, 0))
     return CheckResult(path, source, module, diagnostics)
 
