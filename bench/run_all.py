@@ -8,8 +8,8 @@ test comparison (``test_commands_bench.py``),
 per-step cost of full-but-diagonal matrices (``coupling_bench.py``), HDF5 streaming and
 restitution memory (``store_bench.py``), the store's share of the seed case
 (``store_deck_bench.py``), parsing against ``ast.parse``
-(``parse_bench.py``), then the choc statistics (``postpro_bench.py``), a suite with ``--jobs 2`` against
-the same suite run serially (``suite_bench.py``) and the modes of
+(``parse_bench.py``), then the choc statistics (``postpro_bench.py``), a suite with
+``--jobs 2`` against the same suite run serially (``suite_bench.py``) and the modes of
 a large beam model (``beam_modes_bench.py``). ``--quick`` runs shorter versions.
 """
 

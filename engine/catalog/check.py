@@ -379,8 +379,9 @@ class Checker:
                          only_when: dict[str, str], where: Span | None,
                          missing: list[str] = ()) -> set[str]:
         """Report a keyword the level does not declare; return the keyword its
-        did-you-mean names when it names only one. ``declared``: the level's keywords not already given;
-        ``missing``: the mandatory ones absent, which a misspelling most likely meant."""
+        did-you-mean names when it names only one. ``declared``: the level's keywords
+        not already given; ``missing``: the mandatory ones absent, which a misspelling
+        most likely meant."""
         span = arg.name_span or arg.value_span or where
         if name in only_when:
             self._report("E-CATALOG-UNKNOWN-KEYWORD",

@@ -34,7 +34,7 @@ from ressort import __version__
 from ressort.base.diagnostics import DeckError, Diagnostic, ExitStatus, render
 from ressort.cli import options
 from ressort.cli.check import check_command
-from ressort.cli.options import EPILOG
+from ressort.cli.options import TOP_EPILOG
 from ressort.cli.run import run_command
 from ressort.host import pipe, stop
 
@@ -45,10 +45,10 @@ def build_parser() -> argparse.ArgumentParser:
     fork server builds it for every case it forks; parsing leaves it unchanged)."""
     parser = argparse.ArgumentParser(
         prog="ressort", description="Run Code_Aster command decks (.comm) — modal transients "
-        "with CHOC and LAME_FLUIDE.", epilog=EPILOG,
+        "with CHOC and LAME_FLUIDE.", epilog=TOP_EPILOG,
         formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--version", action="version", version=f"ressort {__version__}")
-    parser.add_argument("--no-color", action="store_true", help="never colour the output")
+    options.colour_option(parser, top=True)
     sub = parser.add_subparsers(dest="action", required=True, metavar="ACTION")
     options.add_check(sub)
     options.add_run(sub)

@@ -16,7 +16,7 @@ from typing import Any
 DEFAULT_MAX_OUTPUT = "10G"
 
 EPILOG = """exit status:
-  0  ran and every test OK (check: every file fine)
+  0  ran and every test OK
   1  ran and at least one test NOOK
   2  error in the user's input (syntax, catalog, runtime error of the case)
   3  internal error (a bug in Ressort: please report it)
@@ -24,6 +24,31 @@ EPILOG = """exit status:
   129 stopped by SIGHUP (results computed so far are on disk)
   130 interrupted by the user, SIGINT (results computed so far are on disk)
   143 stopped by SIGTERM (results computed so far are on disk)
+"""
+
+CHECK_EPILOG = """exit status:
+  0  every file fine
+  2  an error in some file (syntax, catalog, mesh): each one is reported
+  3  internal error (a bug in Ressort: please report it)
+  130 interrupted by the user
+"""
+
+UPGRADE_EPILOG = """exit status:
+  0  the modern deck written (--check: the deck is already modern)
+  1  --check only: the deck uses older syntax
+  2  error in the user's input (the deck cannot be read)
+  3  internal error (a bug in Ressort: please report it)
+"""
+
+PLOT_EPILOG = """exit status:
+  0  the picture written (or, with no NAME, what can be drawn listed)
+  2  not a results file, no such concept, choc or dof, or matplotlib not installed
+  3  internal error (a bug in Ressort: please report it)
+"""
+
+TOP_EPILOG = """each action's exit statuses: ressort ACTION --help
+  (run: 0 every test OK, 1 a test NOOK, 2 error in the input, 3 internal error,
+  124 time limit, 129/130/143 stopped by SIGHUP/SIGINT/SIGTERM)
 """
 
 BLESS_EPILOG = """exit status:
@@ -43,7 +68,8 @@ _FORMATTER = argparse.RawDescriptionHelpFormatter
 def add_check(sub: Any) -> None:
     """``ressort check``: parse and validate, run nothing."""
     check = sub.add_parser("check", help="parse and validate decks without running them",
-                           epilog=EPILOG, formatter_class=_FORMATTER)
+                           epilog=CHECK_EPILOG, formatter_class=_FORMATTER)
+    colour_option(check)
     check.add_argument("decks", nargs="+", type=Path, metavar="DECK")
     check.add_argument("--syntax-only", action="store_true", help="parse only, no catalog check")
     check.add_argument("--json", action="store_true",
@@ -61,6 +87,7 @@ def add_run(sub: Any) -> None:
     """``ressort run``: one deck, or a suite (one after the other, or in parallel)."""
     run = sub.add_parser("run", help="run a deck (.comm) or a case (.export)",
                          epilog=EPILOG, formatter_class=_FORMATTER)
+    colour_option(run)
     run.add_argument("decks", type=Path, nargs="+", metavar="DECK.comm|CASE.export",
                      help="one deck, or several run one after the other (a suite): the "
                           "exit status is the worst of the runs")
@@ -114,6 +141,7 @@ def add_bless(sub: Any) -> None:
     """``ressort bless``, with its own exit statuses."""
     bless = sub.add_parser("bless", help="run cases and write the computed values into their "
                            "VALE_CALC", epilog=BLESS_EPILOG, formatter_class=_FORMATTER)
+    colour_option(bless)
     bless.add_argument("decks", type=Path, nargs="+", metavar="DECK.comm|CASE.export")
     bless.add_argument("--force", action="store_true",
                        help="bless even when a comparison with VALE_REFE fails")
@@ -130,7 +158,9 @@ def add_bless(sub: Any) -> None:
 def add_upgrade(sub: Any) -> None:
     """``ressort upgrade``: an older deck in the modern syntax."""
     upgrade = sub.add_parser("upgrade", help="rewrite a deck of an older syntax (1990s-2012) in "
-                             "the modern one", epilog=EPILOG, formatter_class=_FORMATTER)
+                             "the modern one", epilog=UPGRADE_EPILOG,
+                             formatter_class=_FORMATTER)
+    colour_option(upgrade)
     upgrade.add_argument("deck", type=Path, metavar="DECK")
     upgrade.add_argument("-o", "--output", type=Path, metavar="OUT",
                          help="write the modern deck to OUT (default: standard output)")
@@ -144,20 +174,45 @@ def add_upgrade(sub: Any) -> None:
 def add_plot(sub: Any) -> None:
     """``ressort plot``: curves of a results file (matplotlib only when it draws)."""
     plot = sub.add_parser("plot", help="draw stored functions, histories and choc quantities "
-                          "of a results file to PNG (needs matplotlib: ressort[plot])")
-    plot.add_argument("results", type=Path, metavar="RESULTS.h5")
+                          "of a results file to PNG (needs matplotlib: ressort[plot])",
+                          description="Draw concepts of a results file (RESULTS.h5, written "
+                          "by ressort run) to one PNG: a function (fonction, nappe), the "
+                          "modal coordinates of a transient (tran_gene) or one of its chocs, "
+                          "a dof of a physical transient (dyna_trans). Every curve is "
+                          "labelled; the axes carry the field and its unit.",
+                          epilog=PLOT_EPILOG, formatter_class=_FORMATTER)
+    colour_option(plot)
+    plot.add_argument("results", type=Path, metavar="RESULTS.h5",
+                      help="a results file written by ressort run")
     plot.add_argument("names", nargs="*", metavar="NAME",
                       help="concepts to draw on one figure (none: list what can be drawn)")
     plot.add_argument("-o", "--output", type=Path, metavar="FILE.png",
                       help="the picture (default: RESULTS_NAME.png next to the results)")
-    plot.add_argument("--choc", metavar="LABEL", help="a choc of the transient (its INTITULE)")
-    plot.add_argument("--kind", choices=("history", "force-gap", "phase"), default="history")
-    plot.add_argument("--field", choices=("DEPL", "VITE", "ACCE"), default="DEPL")
-    plot.add_argument("--dof", type=int, default=0, help="dof index of a dyna_trans")
-    plot.add_argument("--title", default="")
+    plot.add_argument("--choc", metavar="LABEL",
+                      help="of a tran_gene: draw this choc (its INTITULE, or its number "
+                           "from 1) instead of the modal coordinates")
+    plot.add_argument("--kind", choices=("history", "force-gap", "phase"), default="history",
+                      help="history: against time (default); force-gap: a choc's normal "
+                           "force against its normal distance; phase: velocity against "
+                           "displacement (of each mode, a choc, or a dof)")
+    plot.add_argument("--field", choices=("DEPL", "VITE", "ACCE"), default="DEPL",
+                      help="the field drawn against time (default DEPL)")
+    plot.add_argument("--dof", type=int, default=0, metavar="INDEX",
+                      help="of a dyna_trans: the dof drawn, from 0 (default 0)")
+    plot.add_argument("--title", default="", help="the picture's title (default: the "
+                      "concepts drawn and the results file)")
 
 
 # ----------------------------------------------------------------------------- shared
+
+
+def colour_option(parser: argparse.ArgumentParser, top: bool = False) -> None:
+    """``--no-color``, before the action (``ressort --no-color run``) or after it
+    (``ressort run --no-color``): an action's own copy leaves the value alone unless
+    given (SUPPRESS), so that the one before the action still counts."""
+    parser.add_argument("--no-color", action="store_true",
+                        default=False if top else argparse.SUPPRESS,
+                        help="never colour the output (as NO_COLOR=1 does)")
 
 
 def dialect_options(parser: argparse.ArgumentParser) -> None:

@@ -49,7 +49,7 @@ def reduced_damping(args: dict[str, Any], n: int, ctx: RunContext | None) -> np.
     if len(ratios) < n:
         if ctx is not None:
             ctx.info(f"{len(ratios)} damping ratios for {n} modes: the last one, "
-                     f"{ratios[-1]!r}, is used for the remaining modes")
+                     f"{float(ratios[-1])!r}, is used for the remaining modes")
         ratios = np.concatenate([ratios, np.full(n - len(ratios), ratios[-1])])
     elif len(ratios) > n:
         if ctx is not None:

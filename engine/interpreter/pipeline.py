@@ -14,6 +14,8 @@ from contextlib import contextmanager
 from dataclasses import field
 from pathlib import Path
 
+import numpy as np
+
 from ressort import catalog
 from ressort.base.diagnostics import DeckError, Diagnostic, SourceText, Span
 from ressort.base.outcomes import TestOutcome
@@ -26,6 +28,10 @@ from ressort.interpreter.support import unsupported_constructs
 from ressort.syntax import ast
 from ressort.syntax.depth import MAX_DEPTH, nesting_problem
 from ressort.syntax.source import read_source
+
+# A number a message shows reads as a number: numpy 2 writes repr(np.float64(0.01)) as
+# ``np.float64(0.01)``, and every f"{value!r}" of a command's message would show that.
+np.set_printoptions(legacy="1.25")
 
 
 @record

@@ -154,7 +154,8 @@ def test_help_documents_exit_statuses(argv: list[str], capsys) -> None:
         cli.main(argv)
     assert stop.value.code == 0
     out = capsys.readouterr().out
-    assert "exit status" in out and "NOOK" in out
+    assert "exit status" in out
+    assert ("NOOK" in out) == (argv[0] != "check")  # check runs no test: no NOOK
 
 
 def test_dialect_modern_refuses_old_syntax_that_auto_rewrites(capsys) -> None:
