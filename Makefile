@@ -1,36 +1,58 @@
 # The two commands of the README: `make run` (the seed case) and `make test` (the suite).
+#
+# Each step says what it does and how long it took. `make run` installs only what the
+# seed case needs, runs it (its kernels compiled just in time, a few tens of seconds the
+# first time), and only then builds what makes later runs start faster: the JIT warm-ups
+# and the ahead-of-time kernels. `make test` adds the test tools.
 PYTHON ?= python3
 VENV   := .venv
 BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.installed
+TOOLS  := $(VENV)/.test-tools
+EXTRAS := .[test,cluster]
 # the AOT kernel module is rebuilt whenever a numerics source changes (its name carries
 # a digest of them: a stale one is never loaded, the JIT is used meanwhile)
 AOT      := $(VENV)/.aot-kernels
 NUMERICS := $(shell find engine/numerics -name '*.py' -not -path '*/__pycache__/*')
 
+# $(call step,WHAT,COMMAND): say WHAT, run COMMAND, say how long it took
+define step
+	@printf '==> %s\n' $(1)
+	@start=$$(date +%s%N); $(2) || exit $$?; \
+	  end=$$(date +%s%N); ms=$$(( (end - start) / 1000000 )); \
+	  printf '    done in %d.%01d s\n' $$((ms / 1000)) $$((ms % 1000 / 100))
+endef
+
 .PHONY: run test bench lint clean
 
 $(STAMP): pyproject.toml
-	$(PYTHON) -m venv $(VENV)
-	$(BIN)/python -m pip install --quiet --upgrade pip
-	$(BIN)/python -m pip install --quiet -e '.[test,cluster]'
-	$(BIN)/python -m ressort.numerics.kernel
-	$(BIN)/python -m ressort.numerics.schemes.driver
-	touch $(STAMP)
+	$(call step,"creating the virtual environment $(VENV)",$(PYTHON) -m venv $(VENV))
+	$(call step,"upgrading pip",$(BIN)/python -m pip install --quiet --upgrade pip)
+	$(call step,"installing Ressort and its dependencies (numpy scipy h5py numba lark medcoupling) with pip: the longest step",$(BIN)/python -m pip install --quiet -e .)
+	@touch $(STAMP)
 
-# ahead-of-time kernels after the warm-ups (says so and leaves the JIT when it cannot)
+# what `make test` and `make bench` need beyond a run: pytest, ruff, matplotlib, dask
+$(TOOLS): $(STAMP)
+	$(call step,"installing the test tools (pytest hypothesis ruff matplotlib distributed)",$(BIN)/python -m pip install --quiet -e '$(EXTRAS)')
+	@touch $(TOOLS)
+
+# JIT warm-ups, then ahead-of-time kernels (says so and leaves the JIT when it cannot)
 $(AOT): $(STAMP) $(NUMERICS)
-	$(BIN)/python -m ressort.numerics.aot_build
-	touch $(AOT)
+	$(call step,"compiling the time loop (numba JIT warm-up; cached for every run)",$(BIN)/python -m ressort.numerics.kernel)
+	$(call step,"compiling the other time schemes (numba JIT warm-up)",$(BIN)/python -m ressort.numerics.schemes.driver)
+	$(call step,"building the ahead-of-time kernels (runs then start without numba; about 80 s)",$(BIN)/python -m ressort.numerics.aot_build)
+	@touch $(AOT)
 
-run: $(AOT)
-	$(BIN)/ressort run decks/sdnd111a.export
+# the seed case first; what only makes later runs faster is built after it
+run: $(STAMP)
+	$(call step,"running the seed case decks/sdnd111a.export",$(BIN)/ressort run decks/sdnd111a.export)
+	@$(MAKE) --no-print-directory $(AOT)
 
-test: $(AOT)
-	$(BIN)/ruff check engine tests bench docs
-	$(BIN)/python -m pytest -q
+test: $(TOOLS) $(AOT)
+	$(call step,"ruff",$(BIN)/ruff check engine tests bench docs)
+	$(call step,"the test suite (pytest in two workers)",$(BIN)/python -m pytest -q)
 
-bench: $(AOT)
+bench: $(TOOLS) $(AOT)
 	$(BIN)/python bench/run_all.py
 
 clean:
