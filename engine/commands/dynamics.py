@@ -429,8 +429,9 @@ def _check_initial_gaps(problem: TransientProblem, ctx: RunContext) -> None:
                       "the film needs a positive gap at the start", path=path)
         if d <= 0:
             ctx.warn("W-DYNA-GAP-CLOSED", message + "; the dry contact acts from the first "
-                     "step", hint=f"intended? check {quantity}, ORIG_OBST and ETAT_INIT",
-                     path=path)
+                     "step", hint="expected when the deck starts in contact on purpose (a "
+                     "preload: the static penetration F/RIGI_NOR, say); if not, check "
+                     f"{quantity}, ORIG_OBST and ETAT_INIT", path=path)
 
 
 def archive_bytes(problem: TransientProblem, chosen: np.ndarray | None) -> int:
@@ -557,10 +558,13 @@ def _integrate(problem: TransientProblem, result: GeneralizedTransient, ctx: Run
             counts = {"steps": summary.steps_done, "rejected_steps": summary.rejected,
                       "acceleration_evaluations": summary.evaluations}
             if summary.forced:
-                ctx.warn("W-DYNA-NMAX-ITER-PAS", f"{summary.forced} steps were accepted after "
-                         f"NMAX_ITER_PAS = {settings.max_reductions} step reductions without "
-                         "meeting the apparent-frequency criterion",
-                         hint="raise NMAX_ITER_PAS or lower PAS",
+                steps = "1 step was" if summary.forced == 1 else f"{summary.forced} steps were"
+                ctx.warn("W-DYNA-NMAX-ITER-PAS", f"{steps} accepted after NMAX_ITER_PAS = "
+                         f"{settings.max_reductions} step reductions without meeting the "
+                         "apparent-frequency criterion, as the reference code accepts them",
+                         hint="expected once at a start from rest under a load rising from 0 "
+                         "(no displacement yet: the apparent frequency is huge); more often: "
+                         "raise NMAX_ITER_PAS or lower PAS",
                          path=f"{ctx.current_command} / INCREMENT")
             result.n_steps = summary.steps_done
         complete = summary.completed

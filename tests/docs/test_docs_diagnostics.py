@@ -122,7 +122,7 @@ def test_the_exit_statuses_are_explained():
 
 def test_every_exit_status_is_in_the_readme_the_docs_and_the_help():
     from ressort.base.diagnostics import ExitStatus
-    from ressort.cli.main import EPILOG
+    from ressort.cli.options import EPILOG  # ressort run --help: every status
 
     readme = (DOC.parent.parent / "README.md").read_text(encoding="utf-8")
     for status in ExitStatus:
