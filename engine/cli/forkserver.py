@@ -242,17 +242,27 @@ class ForkServer:
 
     def start(self) -> ForkServer:
         """Start the server and wait until it has preloaded (raises ForkServerError)."""
+        return self.spawn().wait_ready()
+
+    def spawn(self) -> ForkServer:
+        """Start the server's process without waiting for it: it preloads while the
+        caller prepares the cases (``wait_ready`` then waits for it)."""
         command = [sys.executable, "-P", "-c",
                    f"from ressort.cli.forkserver import serve; serve({self.address!r})"]
-        errors = self.folder / "server.err"
-        with errors.open("w") as stderr:
+        with (self.folder / "server.err").open("w") as stderr:
             self.process = subprocess.Popen(command, stdin=subprocess.PIPE,
                                             stdout=subprocess.PIPE, stderr=stderr,
                                             cwd=self.folder)
-        assert self.process.stdout is not None
+        return self
+
+    def wait_ready(self) -> ForkServer:
+        """Wait until the spawned server has preloaded (raises ForkServerError)."""
+        if self.process is None or self.process.stdout is None:
+            raise ForkServerError("the fork server was not started")
         line = self.process.stdout.readline().decode(errors="replace").strip()
         if line != READY:
             self.process.wait()
+            errors = self.folder / "server.err"
             message = errors.read_text(errors="replace").strip() if errors.exists() else ""
             self.close()
             raise ForkServerError((message.splitlines() or [line or "no message"])[-1])

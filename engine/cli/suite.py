@@ -233,12 +233,13 @@ def _results_folder(case: Path, out: Path | None) -> tuple[Path, str]:
     return (out if out is not None else deck.parent), deck.stem
 
 
-def run_locally(specs: Sequence[CaseSpec], jobs: int) -> Iterator[CaseOutcome]:
+def run_locally(specs: Sequence[CaseSpec], jobs: int,
+                spawned: ForkServer | None = None) -> Iterator[CaseOutcome]:
     """The outcomes as the cases finish, ``jobs`` children of one fork server at a time
-    (threads here only wait for them). Where no server can start, a fresh process per
-    case."""
+    (threads here only wait for them); ``spawned``: a server already starting. Where no
+    server can start, a fresh process per case."""
     try:
-        server: ForkServer | None = ForkServer().start()
+        server: ForkServer | None = (spawned or ForkServer().spawn()).wait_ready()
     except (OSError, ForkServerError):
         server = None
     try:
@@ -344,11 +345,22 @@ def run_suite(args, colour: bool, emit: Callable[[str], None] = print) -> int:
     from ressort.cli import report
 
     started = time.monotonic()
-    specs = case_specs(args.decks, child_options(args), args.out, args.case_timeout)
+    spawned = None
+    if not args.scheduler:  # the server preloads while the cases are read
+        try:
+            spawned = ForkServer().spawn()
+        except OSError:
+            spawned = None
+    try:
+        specs = case_specs(args.decks, child_options(args), args.out, args.case_timeout)
+    except BaseException:
+        if spawned is not None:
+            spawned.close()
+        raise
     if args.scheduler:
         outcomes_iter = run_on_dask(specs, args.scheduler, args.jobs)
     else:
-        outcomes_iter = run_locally(specs, args.jobs or os.cpu_count() or 1)
+        outcomes_iter = run_locally(specs, args.jobs or os.cpu_count() or 1, spawned)
     outcomes: list[CaseOutcome] = []
     try:
         for outcome in outcomes_iter:
