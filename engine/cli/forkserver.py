@@ -205,7 +205,8 @@ def _child(request: dict[str, Any], sockets: list[socket.socket], selector) -> N
             os.dup2(target, fd)
             os.close(target)
         os.chdir(request["cwd"])
-        gc.unfreeze()
+        # the server's heap stays frozen: a full collection here would walk (and so copy)
+        # every page of it, and nothing of it is garbage
         from ressort.cli.main import main
 
         sys.argv = ["ressort", *request["argv"]]
