@@ -1,4 +1,4 @@
-"""Modal analysis: MODE_ITER_SIMULT, MODE_ITER_INV, NORM_MODE, EXTR_MODE.
+"""Modal analysis: MODE_ITER_SIMULT, MODE_ITER_INV, NORM_MODE, EXTR_MODE, INFO_MODE.
 
 Facts from the reference code's version 11 stable catalog (2013, ``cataSTA11``): the
 matrices are MATR_RIGI / MATR_MASS (the ≤ 2012 names MATR_A / MATR_B are a dialect rule);
@@ -59,7 +59,8 @@ MODE_ITER_SIMULT = Command(
            unsupported={"MODE_FLAMB": "buckling modes are not supported",
                         "GENERAL": "general eigenproblems are not supported"}),
     Simple("OPTION", TEXT, default="SANS", into=("MODE_RIGIDE", "SANS"),
-           unsupported={"MODE_RIGIDE": "rigid-body mode search is not supported"}),
+           doc="MODE_RIGIDE (METHODE='TRI_DIAG' only): the reference seeds its Lanczos "
+               "basis with the rigid-body modes; Ressort's solver finds the same modes"),
     Block(
         Eq("TYPE_RESU", "DYNAMIQUE"),
         Simple("MATR_RIGI", ("matr_asse_depl_r", "matr_asse_depl_c", "matr_asse_gene_r",
@@ -91,9 +92,13 @@ MODE_ITER_SIMULT = Command(
             Simple("DIM_SOUS_ESPACE", INT, doc=_NO_EFFECT),
             Simple("COEF_DIM_ESPACE", INT, doc=_NO_EFFECT),
             Simple("NMAX_ITER_SHIFT", INT, default=3, val_min=0,
-                   doc=_NO_EFFECT + " (default 5 before 2013)"),
-            Simple("PREC_SHIFT", REAL, default=5.0e-2, val_min=0.0, doc=_NO_EFFECT),
-            Simple("SEUIL_FREQ", REAL, default=1.0e-2, val_min=0.0, doc=_NO_EFFECT),
+                   doc="BANDE: moves of a bound whose K − σM is singular (default 5 before "
+                       "2013)"),
+            Simple("PREC_SHIFT", REAL, default=5.0e-2, val_min=0.0,
+                   doc="BANDE: relative move of a singular bound, doubled at each retry"),
+            Simple("SEUIL_FREQ", REAL, default=1.0e-2, val_min=0.0,
+                   doc="BANDE: a singular bound below this frequency (Hz) becomes ∓SEUIL_FREQ "
+                       "(so rigid-body modes are counted)"),
             Simple("NPREC_SOLVEUR", INT, val_min=0, doc="version 10 keyword; " + _NO_EFFECT),
             status="d", rules=(EXCLUS("DIM_SOUS_ESPACE", "COEF_DIM_ESPACE"),),
             doc="which eigenfrequencies")),
@@ -103,7 +108,9 @@ MODE_ITER_SIMULT = Command(
            yes_no("STOP_ERREUR", "OUI"), Simple("PREC_SHIFT", REAL, default=5.0e-3, val_min=0.0),
            Simple("SEUIL", REAL, default=1.0e-6, val_min=0.0,
                   doc="accepted a-posteriori error of the modes"),
-           yes_no("STURM", "OUI"), status="d", doc="checks of the computed modes"),
+           yes_no("STURM", "OUI", doc="Sturm count check of the range of the modes found, "
+                  "widened by PREC_SHIFT"),
+           status="d", doc="checks of the computed modes"),
     yes_no("STOP_BANDE_VIDE", "OUI", doc="error when no mode lies in the band"),
     yes_no("STOP_FREQ_VIDE", doc="version 10 name of STOP_BANDE_VIDE"),
     info(),
@@ -263,4 +270,41 @@ MODE_STATIQUE = Command(
     doc="Static modes: imposed unit displacements of blocked dofs (MODE_STAT), unit forces "
         "(FORCE_NODALE), unit accelerations (PSEUDO_MODE).")
 
-COMMANDS = (MODE_ITER_SIMULT, MODE_ITER_INV, NORM_MODE, EXTR_MODE, MODE_STATIQUE)
+INFO_MODE = Command(
+    "INFO_MODE",
+    Simple("TYPE_MODE", TEXT, default="DYNAMIQUE",
+           into=("DYNAMIQUE", "MODE_COMPLEXE", "MODE_FLAMB", "GENERAL"),
+           unsupported={"MODE_COMPLEXE": "counting complex modes is not supported",
+                        "MODE_FLAMB": "counting buckling modes is not supported",
+                        "GENERAL": "counting general eigenproblems is not supported"}),
+    Simple("MATR_RIGI", ("matr_asse_depl_r", "matr_asse_gene_r", "matr_asse_pres_r",
+                         "matr_asse_depl_c", "matr_asse_gene_c"), mandatory=True,
+           doc="stiffness matrix K"),
+    Simple("MATR_MASS", ("matr_asse_depl_r", "matr_asse_gene_r", "matr_asse_pres_r"),
+           mandatory=True, doc="mass matrix M"),
+    Block(Eq("TYPE_MODE", "DYNAMIQUE"),
+          Simple("FREQ", REAL, mandatory=True, min=2, max=MANY,
+                 doc="increasing frequencies (Hz): one count per interval")),
+    Block(In("TYPE_MODE", ("MODE_COMPLEXE", "MODE_FLAMB", "GENERAL")), open=True),
+    Factor("COMPTAGE",
+           Simple("METHODE", TEXT, default="AUTO", into=("AUTO", "STURM", "APM"),
+                  unsupported={"APM": "argument-principle counting is not supported"},
+                  doc="AUTO: a Sturm count for real symmetric matrices"),
+           Simple("SEUIL_FREQ", REAL, default=1.0e-2, val_min=0.0,
+                  doc="a singular bound below this frequency (Hz) becomes ∓SEUIL_FREQ"),
+           Simple("PREC_SHIFT", REAL, default=5.0e-2, val_min=0.0,
+                  doc="relative move of a singular bound, doubled at each retry"),
+           Simple("NMAX_ITER_SHIFT", INT, default=3, val_min=0,
+                  doc="moves of a singular bound"),
+           status="d", open=True, doc="how the modes are counted"),
+    solver(methods=("MULT_FRONT", "LDLT", "MUMPS")),
+    Simple("NIVEAU_PARALLELISME", TEXT, default="COMPLET", into=("PARTIEL", "COMPLET"),
+           doc=_NO_EFFECT),
+    Factor("PARALLELISME_MACRO", open=True, doc=_NO_EFFECT),
+    info(),
+    title(),
+    result="table",
+    doc="How many eigenfrequencies each interval of FREQ holds (Sturm count of K − σM, "
+        "bounds moved as the reference moves a singular shift); a table with NB_MODE.")
+
+COMMANDS = (MODE_ITER_SIMULT, MODE_ITER_INV, NORM_MODE, EXTR_MODE, MODE_STATIQUE, INFO_MODE)
