@@ -2,7 +2,8 @@
 
 A worker plugin starts, on each worker, one fork server (``ressort.cli.forkserver``)
 that has imported Ressort and loaded the grammar and kernels once; each case's task
-then runs in a child of it, as ``--jobs`` runs cases on this machine. A worker whose
+then runs in a child of it (``ressort.cli.suite.run_case_on_worker``), as ``--jobs``
+runs cases on this machine. A worker whose
 server cannot start (no Ressort in its Python) runs each case in a fresh process, which
 reports why it cannot run. Imported only with ``--scheduler`` (it needs distributed).
 """
@@ -11,7 +12,7 @@ from __future__ import annotations
 
 import asyncio
 
-from distributed import WorkerPlugin, get_worker
+from distributed import WorkerPlugin
 
 from ressort.cli.forkserver import ForkServer, ForkServerError
 
@@ -35,11 +36,3 @@ class ForkServerPlugin(WorkerPlugin):
         if self.server is not None:
             self.server.close()
             self.server = None
-
-
-def run_case_on_worker(spec):
-    """A Dask task: one case, in a child of this worker's fork server."""
-    from ressort.cli.suite import run_case
-
-    plugin = get_worker().plugins.get(PLUGIN_NAME)
-    return run_case(spec, getattr(plugin, "server", None))

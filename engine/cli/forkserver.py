@@ -16,15 +16,16 @@ that killed it). The client may signal the child by its pid (it runs on the same
 a client that disconnects early has its child killed. The server ends when its standard
 input closes (its parent went away).
 
-The server is started as ``python -P -c ...``: ``-P`` keeps the current folder off
-``sys.path``, so that an ``engine/`` or ``ressort/`` folder where the suite runs is never
-imported in its place; a child moves to the suite's folder only to run its case.
+What the server preloads, and the entry a child runs, are ``ressort.cli.preload``'s
+(this module knows nothing of a run). The server is started as ``python -P -c ...``:
+``-P`` keeps the current folder off ``sys.path``, so that an ``engine/`` or ``ressort/``
+folder where the suite runs is never imported in its place; a child moves to the
+suite's folder only to run its case.
 """
 
 from __future__ import annotations
 
 import contextlib
-import gc
 import itertools
 import json
 import os
@@ -36,74 +37,20 @@ import subprocess
 import sys
 import tempfile
 import time
+from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
 READY = "ressort-forkserver ready"
-START_SECONDS = 120.0  # the longest a server may take to preload before it is given up
-
-
-WARM_UP_DECK = """DEBUT()
-LINE = DEFI_FONCTION(NOM_PARA='X', VALE=(0., 1., 10., 21.))
-TEST_FONCTION(VALEUR=_F(FONCTION=LINE, VALE_PARA=5., VALE_CALC=11.))
-FIN()
-"""
-
-
-def preload(scratch: Path | None = None) -> None:
-    """Import and load, once, everything a case needs before its deck runs: the run's
-    own modules, every command family (and the libraries they import), the grammar, the
-    compiled kernels, the MED reader and the command line's parser; with ``scratch`` (a
-    folder), run a small deck of our own there, so that what a first run initialises
-    lazily (numpy's and h5py's caches...) is done here, the same for every child. Then
-    freeze the heap so that the children's garbage collections do not copy the server's
-    pages."""
-    import ressort.cli.cases  # noqa: F401
-    import ressort.cli.main  # noqa: F401
-    import ressort.cli.report  # noqa: F401
-    import ressort.cli.run  # noqa: F401
-    import ressort.interpreter.pipeline  # noqa: F401
-    import ressort.store.hdf5  # noqa: F401
-    from ressort.commands import load_all
-    from ressort.numerics._aot import ENTRY_MODULES
-    from ressort.numerics.kernel import kernel_module
-    from ressort.syntax import parser
-
-    load_all()
-    parser._get_machinery()  # the Lark tables, for decks the fast parser gives up on
-    for name in ENTRY_MODULES:
-        kernel_module(name)
-    with contextlib.suppress(ImportError):  # MED meshes only; optional for the server
-        import medcoupling  # noqa: F401
-    ressort.cli.main.build_parser()
-    if scratch is not None:
-        _warm_up(scratch)
-    gc.collect()
-    gc.freeze()
-
-
-def _warm_up(scratch: Path) -> None:
-    """Run ``WARM_UP_DECK`` in ``scratch``, quietly; a failure only leaves it cold."""
-    import io
-
-    from ressort.cli.main import main
-
-    deck = scratch / "warm_up.comm"
-    deck.write_text(WARM_UP_DECK, encoding="utf-8")
-    with contextlib.suppress(Exception), contextlib.redirect_stdout(io.StringIO()), \
-            contextlib.redirect_stderr(io.StringIO()):
-        main(["run", str(deck), "--json", "--out", str(scratch)])
 
 
 # ----------------------------------------------------------------------------- server
 
 
-def serve(address: str) -> None:
-    """The server's loop (run in a process of its own by ``ForkServer``)."""
+def serve(address: str, entry: Callable[[list[str]], int]) -> None:
+    """The server's loop, once preloaded (``ressort.cli.preload.serve``): a child per
+    request runs ``entry(argv)`` (``ressort.cli.main.main``) and exits with its status."""
     signal.signal(signal.SIGINT, signal.SIG_IGN)  # Ctrl-C stops the cases, not the server
-    scratch = Path(address).parent / "warm-up"
-    scratch.mkdir(exist_ok=True)
-    preload(scratch)
     listener = socket.socket(socket.AF_UNIX, socket.SOCK_STREAM)
     listener.bind(address)
     listener.listen(64)
@@ -126,7 +73,7 @@ def serve(address: str) -> None:
                 pending[connection] = b""
                 selector.register(connection, selectors.EVENT_READ, ("request", None))
             elif kind == "request":
-                _read_request(key.fileobj, pending, selector, children, listener)
+                _read_request(key.fileobj, pending, selector, children, listener, entry)
             elif kind == "running":  # the client of a running case went away: kill it
                 with contextlib.suppress(OSError):
                     if not key.fileobj.recv(1):
@@ -140,7 +87,7 @@ def serve(address: str) -> None:
 
 
 def _read_request(connection: socket.socket, pending: dict, selector, children: dict,
-                  listener: socket.socket) -> None:
+                  listener: socket.socket, entry: Callable[[list[str]], int]) -> None:
     chunk = connection.recv(65536)
     if not chunk:
         selector.unregister(connection)
@@ -156,7 +103,8 @@ def _read_request(connection: socket.socket, pending: dict, selector, children: 
     sys.stderr.flush()
     pid = os.fork()
     if pid == 0:
-        _child(request, [listener, connection, *(c for c, _ in children.values())], selector)
+        _child(request, [listener, connection, *(c for c, _ in children.values())], selector,
+               entry)
     pidfd = os.pidfd_open(pid) if hasattr(os, "pidfd_open") else None
     children[pid] = (connection, pidfd)
     if pidfd is not None:
@@ -190,7 +138,8 @@ def _stop_children(children: dict) -> None:
             os.waitpid(pid, 0)
 
 
-def _child(request: dict[str, Any], sockets: list[socket.socket], selector) -> None:
+def _child(request: dict[str, Any], sockets: list[socket.socket], selector,
+           entry: Callable[[list[str]], int]) -> None:
     """In the forked child: run the case as ``ressort ARGV`` and exit with its status."""
     status = 3
     try:
@@ -207,10 +156,8 @@ def _child(request: dict[str, Any], sockets: list[socket.socket], selector) -> N
         os.chdir(request["cwd"])
         # the server's heap stays frozen: a full collection here would walk (and so copy)
         # every page of it, and nothing of it is garbage
-        from ressort.cli.main import main
-
         sys.argv = ["ressort", *request["argv"]]
-        status = main(list(request["argv"]))
+        status = entry(list(request["argv"]))
     except SystemExit as exit_:  # argparse refusing an option
         status = exit_.code if isinstance(exit_.code, int) else 2
     except BaseException as error:  # noqa: BLE001 — whatever happens, only this child ends
@@ -249,7 +196,7 @@ class ForkServer:
         """Start the server's process without waiting for it: it preloads while the
         caller prepares the cases (``wait_ready`` then waits for it)."""
         command = [sys.executable, "-P", "-c",
-                   f"from ressort.cli.forkserver import serve; serve({self.address!r})"]
+                   f"from ressort.cli.preload import serve; serve({self.address!r})"]
         with (self.folder / "server.err").open("w") as stderr:
             self.process = subprocess.Popen(command, stdin=subprocess.PIPE,
                                             stdout=subprocess.PIPE, stderr=stderr,

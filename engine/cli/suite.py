@@ -278,7 +278,7 @@ def run_on_dask(specs: Sequence[CaseSpec], address: str,
         from distributed import Client, LocalCluster
         from distributed import as_completed as dask_completed
 
-        from ressort.cli.dask_plugin import PLUGIN_NAME, ForkServerPlugin, run_case_on_worker
+        from ressort.cli.dask_plugin import PLUGIN_NAME, ForkServerPlugin
     except ImportError:
         raise DeckError(Diagnostic(
             "E-CLI", "--scheduler needs Dask distributed, which is not installed",
@@ -302,6 +302,17 @@ def run_on_dask(specs: Sequence[CaseSpec], address: str,
         client.close()
         if cluster is not None:
             cluster.close()
+
+
+def run_case_on_worker(spec: CaseSpec) -> CaseOutcome:
+    """A Dask task: one case, in a child of this worker's fork server (the worker
+    plugin's; none: a fresh process)."""
+    from distributed import get_worker
+
+    from ressort.cli.dask_plugin import PLUGIN_NAME
+
+    plugin = get_worker().plugins.get(PLUGIN_NAME)
+    return run_case(spec, getattr(plugin, "server", None))
 
 
 # ----------------------------------------------------------------------------- reports
