@@ -82,7 +82,7 @@ def run_case(spec: CaseSpec) -> CaseOutcome:
     """Run one case in a fresh ``python -m ressort`` process; never raises for the case's
     own failures (they are in the outcome). Runs wherever it is called: in a thread of
     ``--jobs`` or on a Dask worker."""
-    command = [sys.executable, "-m", "ressort", *spec.argv]
+    command = [sys.executable, "-P", "-m", "ressort", *spec.argv]  # -P: never the cwd first
     started = time.monotonic()
     process = subprocess.Popen(command, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
                                stdin=subprocess.DEVNULL, text=True, cwd=spec.cwd)
@@ -173,6 +173,8 @@ def case_specs(cases: Sequence[Path], child_options: Sequence[str], out: Path | 
         if seen[key] > 1:  # the same results file as an earlier case: a folder of its own
             folder = folder / f"{stem}.{index}"
         argv = ["run", str(case), "--json", "--out", str(folder), *child_options]
+        if timeout is not None:  # the case stops itself at it, its results file closed
+            argv += ["--case-timeout", repr(timeout)]
         specs.append(CaseSpec(index, str(case), tuple(argv), timeout, os.getcwd()))
     return specs
 
@@ -283,14 +285,13 @@ def run_on_dask(specs: Sequence[CaseSpec], address: str,
 
 
 def progress_line(outcome: CaseOutcome, done: int, total: int) -> str:
-    """``[ 3/10] OK          18/18 OK    1.25 s  decks/sdnd111a.export``."""
+    """``[ 3/10] OK          18/18 OK    1.25 s  decks/sdnd111a.export``: the cells of
+    the suite table's row, as each case finishes."""
     from ressort.cli import report
 
-    summary = outcome.record.get("summary", {})
-    counts = f"{summary.get('ok', 0)}/{summary.get('comparisons', 0)} OK"
+    status, tests, took, case, _ = report.suite_row_cells(outcome.record)
     width = len(str(total))
-    return (f"[{done:>{width}}/{total}] {outcome.record['status'].upper():<14} {counts:>10} "
-            f"{report.format_duration(outcome.seconds):>10}  {outcome.spec.case}")
+    return f"[{done:>{width}}/{total}] {status:<14} {tests:>10} {took:>10}  {case}"
 
 
 def child_options(args) -> list[str]:
@@ -322,6 +323,7 @@ def run_suite(args, colour: bool, emit: Callable[[str], None] = print) -> int:
     and test table when it is not OK), then the reports of a sequential suite."""
     from ressort.cli import report
 
+    started = time.monotonic()
     if args.case_timeout is not None and not args.case_timeout > 0:
         raise DeckError(Diagnostic("E-CLI", f"--case-timeout must be positive, got "
                                    f"{args.case_timeout}"))
@@ -345,22 +347,21 @@ def run_suite(args, colour: bool, emit: Callable[[str], None] = print) -> int:
         return stop.exit_status(reason)
     outcomes.sort(key=lambda o: o.spec.index)
     records = [o.record for o in outcomes]
+    for outcome in outcomes:
+        outcome.record["case"] = outcome.spec.case
+    exit_status = worst_status(o.exit_status for o in outcomes)
+    seconds = time.monotonic() - started
     if args.json:
-        emit(json.dumps({"format": "ressort-suite", "runs": records,
-                         "status": {r["deck"]: r["status"] for r in records}}, indent=2))
+        emit(json.dumps(report.suite_to_json(records, exit_status, seconds), indent=2))
     else:
-        emit("\nsuite:")
-        for record in records:
-            summary = record["summary"]
-            counts = f"{summary['ok']}/{summary['comparisons']} OK"
-            emit(f"  {record['status'].upper():<12} {counts:>10}  {record['deck']}")
+        emit("\n" + report.format_suite_table(records, seconds, colour))
     if args.junit is not None:
         suites = [report.junit_testsuite(
             o.record["deck"], [report.outcome_from_json(t) for t in o.record["tests"]],
             [diagnostic_from_json(d) for d in o.record["diagnostics"]],
             float(o.record.get("seconds") or o.seconds)) for o in outcomes]
         args.junit.write_text(report.junit_document(suites), encoding="utf-8")
-    return worst_status(o.exit_status for o in outcomes)
+    return exit_status
 
 
 def _show_problems(outcome: CaseOutcome, colour: bool, args) -> None:

@@ -14,6 +14,8 @@ from contextlib import contextmanager
 from dataclasses import field
 from pathlib import Path
 
+import numpy as np
+
 from ressort import catalog
 from ressort.base.diagnostics import DeckError, Diagnostic, SourceText, Span
 from ressort.base.outcomes import TestOutcome
@@ -34,6 +36,10 @@ from ressort.interpreter.support import ModuleAliases, unsupported_constructs
 from ressort.syntax import ast
 from ressort.syntax.depth import MAX_DEPTH, nesting_problem
 from ressort.syntax.source import read_source
+
+# A number a message shows reads as a number: numpy 2 writes repr(np.float64(0.01)) as
+# ``np.float64(0.01)``, and every f"{value!r}" of a command's message would show that.
+np.set_printoptions(legacy="1.25")
 
 
 @record
@@ -92,8 +98,10 @@ def check_deck(path: Path | Sequence[Path], syntax_only: bool = False,
 
     ``strict_dialect`` refuses older syntax instead of rewriting it (``--dialect modern``);
     ``dialect`` says which Python the deck is read as and, optionally, its era.
-    With ``units`` (the files attached to logical units), the names of groups, cells and
-    nodes are also checked against the mesh the deck reads (ressort.interpreter.meshcheck);
+    With ``units`` (the files attached to logical units, maybe none), the names of
+    groups, cells and nodes are also checked against the mesh the deck reads, and a mesh
+    read from a unit with no file (or a file that does not exist) is an error
+    (ressort.interpreter.meshcheck);
     the meshes read are kept in ``mesh_cache`` (for the run: each file is read once).
     """
     paths = [path] if isinstance(path, Path | str) else list(path)
@@ -148,10 +156,10 @@ def _check_deck(path: Path, syntax_only: bool, strict_dialect: bool,
     # without units (a bare .comm checked alone) an INCLUDE is not read: the run says
     diagnostics += catalog.validate(module, names, include if units is not None else None)
     diagnostics += _deck_start(module, str(path), continued)
-    if units and not any(d.is_error for d in diagnostics):
+    if units is not None:  # with the mesh, in the same pass as the catalog's errors
         from ressort.interpreter.meshcheck import check_with_mesh
 
-        diagnostics += check_with_mesh(module, units, mesh_cache)
+        diagnostics += check_with_mesh(module, units, mesh_cache, faulty=diagnostics)
     diagnostics.sort(key=lambda d: (d.span.file != str(path), d.span.file, d.span.line,
                                     d.span.col) if d.span else (False, "", 0, 0))
     return CheckResult(path, source, module, diagnostics, included=included)

@@ -41,7 +41,7 @@ def test_jobs_runs_a_suite_with_the_reports_of_a_sequential_one(tmp_path, capsys
     assert len(progress) == 3 and {line[:5] for line in progress} == {"[1/3]", "[2/3]", "[3/3]"}
     assert any("NOOK" in line and "0/1 OK" in line and "nook.comm" in line for line in progress)
     assert "12" in out and "11" in out  # the NOOK case's test table, under its line
-    summary = out.split("suite:")[1].splitlines()[1:]
+    summary = out.split("suite:")[1].splitlines()[2:]  # after the totals and the header
     assert [line.split()[0] for line in summary] == ["OK", "NOOK", "ERROR"]  # suite order
     assert "broken.comm:2" in err  # the error, located, as a single run shows it
     document = ET.parse(junit).getroot()
@@ -100,7 +100,7 @@ def test_a_suite_on_a_dask_local_cluster(tmp_path, capsys):
     out, _ = capsys.readouterr()
     assert status == 1
     assert len([line for line in out.splitlines() if line.startswith("[")]) == 3
-    assert [line.split()[0] for line in out.split("suite:")[1].splitlines()[1:]] == [
+    assert [line.split()[0] for line in out.split("suite:")[1].splitlines()[2:]] == [
         "OK", "OK", "NOOK"]
     assert ET.parse(junit).getroot().get("failures") == "1"
 
