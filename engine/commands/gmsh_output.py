@@ -17,7 +17,7 @@ import numpy as np
 
 from ressort.base.concepts import COMPONENTS, ModalBasis, NodalField, PhysicalTransient
 from ressort.commands.context import RunContext
-from ressort.commands.selection import as_names, keyword_path
+from ressort.commands.selection import as_names, keyword_path, stored_fields
 from ressort.formats import gmsh
 
 CMD = "IMPR_RESU"
@@ -93,16 +93,8 @@ def _views(concept: Any, occurrence: dict[str, Any], ctx: RunContext, path: str,
     if isinstance(concept, NodalField):
         steps = [(concept.name or "CHAMP", 0.0, 0, np.asarray(concept.values))]
     else:
-        if isinstance(concept, ModalBasis):
-            times, available = concept.frequencies, {"DEPL": concept.shapes.T}
-            orders = np.arange(1, concept.n_modes + 1)
-        else:
-            times, available, orders = concept.instants, concept.fields, concept.order_numbers
-        names = as_names(occurrence.get("NOM_CHAM")) or tuple(available)
-        for name in names:
-            if name not in available:
-                ctx.error("E-IMPR-GMSH-FIELD", f"{concept.name} holds no field {name}",
-                          hint=f"fields: {', '.join(available)}", path=f"{path} / NOM_CHAM")
+        names, times, orders, available = stored_fields(concept, occurrence, ctx, path,
+                                                        "E-IMPR-GMSH-FIELD")
         rows = orders_of(occurrence, np.asarray(times), orders, ctx, path)
         steps = [(f"{concept.name}_{name}", float(times[r]), int(orders[r]),
                   np.asarray(available[name][r])) for name in names for r in rows]

@@ -38,6 +38,7 @@ from ressort.commands.selection import (
     has_any,
     keyword_path,
     select_nodes,
+    stored_fields,
 )
 from ressort.formats import grace
 from ressort.formats import med_write as med
@@ -403,16 +404,8 @@ def _series(concept: Concept, occurrence: dict[str, Any], n_nodes: int, ctx: Run
         names = as_names(occurrence.get("NOM_CHAM_MED")) or (concept.name or "CHAMP",)
         return [med.dof_series(names[0], concept.numbering, n_nodes,
                                [(0.0, med.NO_STEP, concept.values)], components)]
-    if isinstance(concept, ModalBasis):
-        times, available = concept.frequencies, {"DEPL": concept.shapes.T}
-        orders = np.arange(1, concept.n_modes + 1)
-    else:
-        times, available, orders = concept.instants, concept.fields, concept.order_numbers
-    wanted = as_names(occurrence.get("NOM_CHAM")) or tuple(available)
-    for nom_cham in wanted:
-        if nom_cham not in available:
-            ctx.error("E-IMPR-MED-FIELD", f"{concept.name} holds no field {nom_cham}",
-                      path=f"{path} / NOM_CHAM", hint=f"fields: {', '.join(available)}")
+    wanted, times, orders, available = stored_fields(concept, occurrence, ctx, path,
+                                                     "E-IMPR-MED-FIELD")
     rows = _orders(occurrence, np.asarray(times), orders, ctx, path)
     label = occurrence.get("NOM_RESU_MED") or concept.name or "RESU"
     med_names = as_names(occurrence.get("NOM_CHAM_MED"))

@@ -245,3 +245,25 @@ def select_nodes(mesh: Mesh, occurrence: dict[str, Any], ctx: RunContext,
 
 def has_any(occurrence: dict[str, Any], keywords: Iterable[str]) -> bool:
     return any(occurrence.get(k) not in (None, (), [], "") for k in keywords)
+
+
+def stored_fields(concept: Any, occurrence: dict[str, Any], ctx: Any, path: str,
+                  code: str) -> tuple[tuple[str, ...], Any, Any, dict[str, Any]]:
+    """What IMPR_RESU prints of a mode basis or a physical result: the fields asked
+    (NOM_CHAM, else all it holds; one it does not hold is ``code``), with the result's
+    instants (frequencies), order numbers and arrays per field."""
+    import numpy as np
+
+    from ressort.base.concepts import ModalBasis
+
+    if isinstance(concept, ModalBasis):
+        times, available = concept.frequencies, {"DEPL": concept.shapes.T}
+        orders = np.arange(1, concept.n_modes + 1)
+    else:
+        times, available, orders = concept.instants, concept.fields, concept.order_numbers
+    names = as_names(occurrence.get("NOM_CHAM")) or tuple(available)
+    for name in names:
+        if name not in available:
+            ctx.error(code, f"{concept.name} holds no field {name}",
+                      hint=f"fields: {', '.join(available)}", path=f"{path} / NOM_CHAM")
+    return names, times, orders, available
