@@ -41,8 +41,8 @@ from ressort.host import pipe, stop
 
 @functools.cache
 def build_parser() -> argparse.ArgumentParser:
-    """The parser of ``ressort`` and of each of its actions; built once per process (a
-    fork server builds it for every case it forks; parsing leaves it unchanged)."""
+    """The parser of ``ressort`` and of each of its actions; built once per process
+    (parsing leaves it unchanged, so a process that runs several cases reuses it)."""
     parser = argparse.ArgumentParser(
         prog="ressort", description="Run Code_Aster command decks (.comm) — modal transients "
         "with CHOC and LAME_FLUIDE.", epilog=TOP_EPILOG,
