@@ -220,6 +220,26 @@ def test_devoge_accumulates_its_time_by_half_steps():
     assert run.summary.evaluations == 2 * problem.n_steps + 1
 
 
+def test_euler_accumulates_its_time_step_by_step():
+    problem = oscillator(0.1, t_end=30.0)
+    run = run_in_memory(problem, settings("EULER", problem))
+    accumulated, expected = 0.0, [0.0]
+    for _ in range(problem.n_steps):
+        accumulated = accumulated + 0.1
+        expected.append(accumulated)
+    assert np.array_equal(run.t, np.array(expected))
+    computed = np.arange(problem.n_steps + 1) * 0.1  # t0 + i·dt, which the reference does not use
+    assert np.count_nonzero(run.t != computed) > 0
+
+
+def test_euler_time_does_not_depend_on_where_a_paused_run_resumes():
+    problem = oscillator(0.1, t_end=30.0)
+    whole = run_in_memory(problem, settings("EULER", problem))
+    pieces = run_in_memory(problem, settings("EULER", problem), chunk_rows=7, steps_per_call=3,
+                           evaluations_per_call=2)
+    assert np.array_equal(whole.t, pieces.t)
+
+
 def test_full_path_equals_diagonal_path_on_decoupled_matrices():
     omega2 = np.array([40.0, 900.0])
     masses = np.array([2.0, 0.5])

@@ -12,12 +12,18 @@ archive order 0
 for i = 1 .. N:
     v = v + dt·a
     q = q + dt·v                      (the new v)
-    t = t0 + i·dt
+    t = t + dt                        (accumulated, as the reference does)
     f_ext = Σ_e g_e(t) F_e            (the excitation at the new instant)
     a = fixed point of the evaluation, starting from the previous a
         (a single evaluation when no choc is fluid)
     archive when i is a multiple of PAS_ARCH, and at i = N
 ```
+
+Time is accumulated step by step (``t = t + dt``, held in ``state.clock``), not computed
+as ``t0 + i·dt``: the reference's EULER loop adds the step to its running instant, and
+both the load and the archived instants use that sum. The two differ by round-off only,
+yet decks see it: a CALC_TABLE or INTERPOL='NON' lookup at the stored instants matches
+only the accumulated ones, and an energy balance over 10⁶ steps (sdnd121a) moves by 4e-4.
 
 Fixed-point stopping test on sums of squares: ``Σ (a_new − a_old)² ≤ RESI_RELA ·
 Σ a_new²``; the new iterate is kept.
@@ -87,6 +93,7 @@ def advance(problem, scheme, state, work, archive, max_steps, max_evaluations):
 
     if progress[S.P_STARTED] == 0:
         t = t0
+        state.clock[S.T_NOW] = t0
         reset_choc_states(q, v, problem.choc_flags, problem.choc_modes,
                           problem.choc_geometry, chocs, work.kin)
         bad = excitation_force(t, problem, fext)
@@ -120,7 +127,8 @@ def advance(problem, scheme, state, work, archive, max_steps, max_evaluations):
             for j in range(n):
                 v[j] = v[j] + dt * a[j]
                 q[j] = q[j] + dt * v[j]
-        t = t0 + step * dt
+            state.clock[S.T_NOW] = state.clock[S.T_NOW] + dt  # a resumed step has its own
+        t = state.clock[S.T_NOW]
         bad = excitation_force(t, problem, fext)
         if bad >= 0:
             return rows, L.STATUS_OUT_OF_RANGE, t, bad, 0.0
