@@ -529,7 +529,7 @@ class Validator:
                 if name not in BUILTINS and _looks_like_command(name) and \
                         not (self.scope.function and name in self.module_names):
                     self.diagnostics.append(unknown_command(self.catalog, name, func.span))
-                    self._arguments(node)
+                    self._unknown_command_outputs(name, node)
                     return UNKNOWN
                 if name in FOLDABLE_CALLS and not node.keywords:
                     values = [self._expr(arg) for arg in node.args]
@@ -564,6 +564,16 @@ class Validator:
                 self._include_depth -= 1
                 self.module_names = saved
         return UNKNOWN
+
+    def _unknown_command_outputs(self, name: str, node: ast.Call) -> None:
+        """Check an unknown command's arguments as expressions, and bind the concepts it
+        would create with ``CO("NAME")`` (their type unknown): the one wall is reported
+        once, at the command, not again at every later use of its outputs."""
+        values = [self._expr(arg) for arg in node.args]
+        values += [self._expr(keyword.value) for keyword in node.keywords]
+        origin = f"{name} at line {node.span.line}" if node.span else name
+        for output in _outputs_in(values):
+            self._bind_name(output, Symbol("concept", type_name=None, origin=origin))
 
     def _arguments(self, node: ast.Call) -> None:
         for arg in node.args:
@@ -645,6 +655,22 @@ def validate(module: ast.Module, catalog: Mapping[str, Command], names: Scope | 
 
 
 # ----------------------------------------------------------------------------- helpers
+
+
+def _outputs_in(values: list[Any]) -> list[str]:
+    """The names of the ``CO("NAME")`` outputs in checked argument values, at any depth
+    of lists and ``_F`` occurrences."""
+    found: list[str] = []
+    pending = list(values)
+    while pending:
+        value = pending.pop()
+        if isinstance(value, Output):
+            found.append(value.name)
+        elif isinstance(value, StaticSeq):
+            pending += [item.value for item in value.items]
+        elif isinstance(value, StaticFactor):
+            pending += [arg.value for arg in value.args.values()]
+    return found
 
 
 def _looks_like_command(name: str) -> bool:

@@ -86,6 +86,9 @@ class _MeshCheck:
         self.diagnostics: list[Diagnostic] = []
         self.nested_defi_group = self._nested()
         self.converted: dict[int, str] = {}  # unit → native mesh text PRE_IDEAS would write
+        # concepts on a mesh this pass cannot know: made by a command Ressort does not have
+        # (a skeleton, a restitution on it), or by a command that takes one of them
+        self.elsewhere: set[str] = set()
         self.produced: set[int] = set()  # units an earlier command writes (PRE_IDEAS)
 
     def _nested(self) -> bool:
@@ -109,11 +112,27 @@ class _MeshCheck:
             name = _name(call.func)
             if name == "FIN":
                 break
+            if self._on_unknown_mesh(name, call, target):
+                continue
             try:
                 self.command(name, call, target, faulty=self._holds_an_error(call))
             except DeckError as error:
                 self.diagnostics.extend(error.diagnostics)
         return self.diagnostics
+
+    def _on_unknown_mesh(self, name: str, call: ast.Call, target: str | None) -> bool:
+        """Whether a command's names refer to a mesh this pass does not know: a command
+        the catalog does not have (its outputs, the assigned one and its ``CO("NAME")``
+        ones, go on a mesh of its own, such as DEFI_SQUELETTE's), or one that takes a
+        concept made so. Its outputs are then on that unknown mesh too, and its names
+        are not checked: the unknown command is the one diagnostic, not every node name
+        of the results restored on its skeleton."""
+        from ressort import catalog
+
+        if name in catalog.CATALOG and not (_concepts_in(call) & self.elsewhere):
+            return False
+        self.elsewhere |= _outputs_of(call) | ({target} if target else set())
+        return True
 
     def _holds_an_error(self, call: ast.Call) -> bool:
         span = call.span
@@ -388,6 +407,19 @@ def _keywords(command: str, call: ast.Call,
                 yield path, keyword.name, keyword.value, occurrence
 
     yield from visit(command, call.keywords, None)
+
+
+def _concepts_in(call: ast.Call) -> set[str]:
+    """The names a call's keywords pass (concepts or variables), at any depth."""
+    return {node.id for keyword in call.keywords for node in ast.walk(keyword.value)
+            if isinstance(node, ast.Name)}
+
+
+def _outputs_of(call: ast.Call) -> set[str]:
+    """The ``CO("NAME")`` outputs written in a call."""
+    return {node.args[0].value for node in ast.walk(call)
+            if isinstance(node, ast.Call) and _name(node.func) == "CO" and len(node.args) == 1
+            and isinstance(node.args[0], ast.Constant) and isinstance(node.args[0].value, str)}
 
 
 def _stem(keyword: str) -> str | None:

@@ -389,3 +389,16 @@ def test_non_finite_reals_are_refused_at_run_time():
         bind("DEFI_LIST_REEL", {"VALE": (0.0, float("nan"))})
     assert error.value.diagnostics[0].code == "E-CATALOG-VALUE"
     assert "finite" in error.value.diagnostics[0].message
+
+
+def test_outputs_of_an_unknown_command_are_one_wall_not_a_cascade():
+    """CO() outputs of a command Ressort does not have are bound: their later uses are
+    not reported as undefined names, and what else is wrong there still is."""
+    text = SEED.replace("FIN()", """\
+BUILD_GENE(NUME_DDL_GENE=CO('NUMGEN'), MATRICES=_F(RIGI=CO('RIGGEN')))
+AGAIN = PROJ_MATR_BASE(BASE=MODES, NUME_DDL_GENE=NUMGEN, MATR_ASSE=RIGGEN)
+LATER = PROJ_MATR_BASE(BASE=MODES, NUME_DDL_GENE=NUMGEN, MATR_ASSE=NOWHERE)
+FIN()""")
+    found = [(d.code, d.message) for d in check(text)]
+    assert found == [("E-CATALOG-UNKNOWN-COMMAND", "unknown command BUILD_GENE"),
+                     ("E-NAME-UNDEFINED", "name NOWHERE is not defined")], describe(check(text))

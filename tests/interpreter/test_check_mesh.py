@@ -136,3 +136,24 @@ def test_computed_group_names_are_not_guessed(tmp_path):
     assert _codes(_case(tmp_path, deck)) == []  # TIP is made at run time: not reported
     deck = deck.replace("_F(NOEUD='N1', DZ=0.)", "_F(NOEUD='N9', DZ=0.)")
     assert [c for c, _, _ in _codes(_case(tmp_path, deck))] == ["E-MESH-UNKNOWN-NODE"]
+
+
+def test_names_on_the_mesh_of_an_unknown_command_are_not_reported(tmp_path):
+    """A result restored on a skeleton (a command Ressort does not have) lives on another
+    mesh: its node names are not the deck's mesh's. The unknown command is the one
+    error; a wrong name on the deck's own mesh is still found in the same pass."""
+    deck = DECK.replace("FIN()\n", """\
+SKEL = DEFI_SQUELETTE(MODELE_GENE=MODEL)
+MAKE_PARTS(SQUELETTE=SKEL, RESULTAT=CO('PART'))
+TEST_RESU(RESU=_F(RESULTAT=SKEL, NOEUD='S17', NOM_CHAM='DEPL', NOM_CMP='DX',
+                  NUME_ORDRE=1, VALE_CALC=0.))
+TEST_RESU(RESU=_F(RESULTAT=PART, NOEUD='S18', NOM_CHAM='DEPL', NOM_CMP='DX',
+                  NUME_ORDRE=1, VALE_CALC=0.))
+ALSO = AFFE_CHAR_MECA(MODELE=MODEL, DDL_IMPO=_F(NOEUD='N8', DX=0.))
+FIN()
+""")
+    found = _codes(_case(tmp_path, deck))
+    assert [(c, n) for c, n, _ in found] == [
+        ("E-CATALOG-UNKNOWN-COMMAND", 15), ("E-CATALOG-UNKNOWN-COMMAND", 16),
+        ("E-MESH-UNKNOWN-NODE", 21)]
+    assert "node 'N8'" in found[2][2]
