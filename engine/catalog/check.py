@@ -77,6 +77,7 @@ class Checker:
                             parent=None, is_open=False, partial=partial, where=self.span)
         for check in command.checks:  # rules across levels (e.g. a scheme against CHOC)
             check(bound, self._cross_report(args))
+        self.diagnostics = one_per_wall(self.diagnostics)
         return bound
 
     def _cross_report(self, args: Mapping[str, Arg]):
@@ -436,6 +437,34 @@ class Checker:
 
 
 # ----------------------------------------------------------------------------- helpers
+
+
+_REFUSED = " is not supported by Ressort"
+
+
+def one_per_wall(diagnostics: list[Diagnostic]) -> list[Diagnostic]:
+    """Keywords of one occurrence refused for one reason are one wall (ACCE, VITE, DEPL
+    and MULT_APPUI of a multi-support EXCIT): one diagnostic, where the first is, that
+    names them all. Refusals for different reasons stay apart."""
+    groups: dict[tuple[str, str | None], list[Diagnostic]] = {}
+    for diagnostic in diagnostics:
+        path = diagnostic.path or ""
+        if diagnostic.code == "E-NOT-SUPPORTED" and " / " in path \
+                and diagnostic.message.endswith(_REFUSED):
+            groups.setdefault((path.rsplit(" / ", 1)[0], diagnostic.hint), []).append(diagnostic)
+    merged: dict[int, Diagnostic] = {}
+    dropped: set[int] = set()
+    for group in groups.values():
+        names = list(dict.fromkeys(d.message[:-len(_REFUSED)] for d in group))
+        if len(names) < 2:
+            continue
+        first = group[0]
+        merged[id(first)] = Diagnostic(
+            first.code, f"{', '.join(names[:-1])} and {names[-1]} are not supported by Ressort",
+            first.span, hint=first.hint, severity=first.severity, path=first.path,
+            notes=first.notes)
+        dropped |= {id(d) for d in group[1:]}
+    return [merged.get(id(d), d) for d in diagnostics if id(d) not in dropped]
 
 
 def _declared(entries: tuple) -> set[str]:
