@@ -334,6 +334,32 @@ class NodalField(Concept):
         return Stored(attrs={"quantity": self.quantity}, arrays={"values": self.values})
 
 
+@record
+class LoadCases(Concept):
+    """A MULT_ELAS result (CREA_RESU): one nodal field per order, orders 1, 2, ... in
+    the order they were given, each with its load case name (NOM_CAS, '' when none).
+    The fields keep their own numbering: two orders may lie on different dofs."""
+
+    type_name: ClassVar[str] = "mult_elas"
+    field_name: str
+    fields: list[NodalField] = field(default_factory=list)
+    cases: list[str] = field(default_factory=list)
+
+    @property
+    def n_orders(self) -> int:
+        return len(self.fields)
+
+    def to_store(self) -> Stored:
+        arrays: dict[str, Any] = {
+            "NUME_ORDRE": np.arange(1, self.n_orders + 1, dtype=np.int64),
+            "NOM_CAS": list(self.cases),
+        }
+        for order, nodal in enumerate(self.fields, start=1):
+            arrays[f"{self.field_name}_{order}"] = nodal.values
+        return Stored(attrs={"field": self.field_name, "n_orders": self.n_orders},
+                      arrays=arrays)
+
+
 # ----------------------------------------------------------------------------- modes & projection
 
 

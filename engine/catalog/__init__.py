@@ -26,6 +26,7 @@ from ressort.catalog import (
     fields,
     files,
     functions,
+    load_cases,
     material,
     mesh,
     modal,
@@ -48,7 +49,7 @@ from ressort.catalog.values import Output
 
 FAMILIES = (session, mesh, material, model, assembly, modal, fields, projection, functions,
             dynamics, restitution, results, testing, output, calculus, postpro, energies,
-            extraction, transfer, stresses, tables, files)
+            extraction, transfer, stresses, tables, files, load_cases)
 
 
 def _build() -> tuple[dict[str, Command], dict[str, str]]:

@@ -69,6 +69,8 @@ class CommandCall:
     keyword_spans: Mapping[str, Span] = field(default_factory=lambda: MappingProxyType({}))
     # a read-only view of the deck's names (FORMULE copies those it uses)
     namespace: Mapping[str, Any] = field(default_factory=lambda: MappingProxyType({}))
+    # the concept named by reuse= (X = CMD(reuse=X, ...)): the one the command adds to
+    reused: Any = None
 
 
 NO_CALL = CommandCall("", None)

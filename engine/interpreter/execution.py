@@ -426,7 +426,7 @@ class DeckExecution:
         reuse = keywords.pop("reuse", None)
         # a read-only view of the names (FORMULE copies those it uses), not a copy per command
         self.ctx.call = CommandCall(name, node.span, target, keyword_spans(name, node),
-                                    MappingProxyType(self.namespace))
+                                    MappingProxyType(self.namespace), reused=reuse)
         if reuse is not None:
             same = target is not None and reuse is self.namespace.get(target)
             if not isinstance(reuse, Concept) or not same:

@@ -724,7 +724,7 @@ def _links(concept: Concept) -> dict[str, Any]:
         if isinstance(value, Concept) and value.name:
             links[f"link_{item.name}"] = value.name
         elif (isinstance(value, list | tuple) and value
-              and all(isinstance(v, Concept) for v in value)):
+              and all(isinstance(v, Concept) and v.name for v in value)):  # unnamed: copies
             links[f"link_{item.name}"] = [v.name for v in value]
     return links
 
