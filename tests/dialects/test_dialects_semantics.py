@@ -128,8 +128,12 @@ def test_macro_proj_base_keeps_its_diagonal_storage(old_run):
 def test_rest_base_phys_keeps_its_precision_and_field_defaults(old_run):
     with h5py.File(old_run.results_path, "r") as store:
         matched = store["concepts/PHYS"]
-        # 0.05002 is 4e-4 away from the archived 0.05: inside the old 1e-3
-        assert list(matched["INST"][()]) == [0.05]
+        # 0.05002 is 4e-4 away from the archived 0.05: inside the old 1e-3 (EULER stores
+        # its accumulated time: 500 steps of 1e-4 added one by one, not 500 × 1e-4)
+        archived = 0.0
+        for _ in range(500):
+            archived += 1.0e-4
+        assert list(matched["INST"][()]) == [archived] and archived == pytest.approx(0.05)
         assert matched["ACCE"][0, 0] == pytest.approx(acceleration(0.05), rel=1e-2)
         every = store["concepts/EVERY"]
         assert {"ACCE"} == set(every) - {"INST", "NUME_ORDRE"}  # NOM_CHAM='ACCE' by default
