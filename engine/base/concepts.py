@@ -131,6 +131,7 @@ class DiscreteCharacteristic:
     cara: str  # 'K_T_D_N', 'M_T_D_N', ...
     values: tuple[float, ...]
     repere: str = "GLOBAL"
+    hysteretic: float = 0.0  # AMOR_HYST η of a K_* occurrence (RIGI_MECA_HYST: (1 + iη)K)
 
 
 @record
@@ -232,6 +233,13 @@ class ElementaryMatrices(Concept):
     def to_store(self) -> Stored:
         return Stored(attrs={"option": self.option},
                       arrays={"n_elements": np.asarray(len(self.element_matrices))})
+
+
+class ComplexElementaryMatrices(ElementaryMatrices):
+    """CALC_MATR_ELEM RIGI_MECA_HYST: complex element matrices (1 + iη)K_e, a distinct
+    type so that the catalog refuses them where only real ones are allowed."""
+
+    type_name: ClassVar[str] = "matr_elem_depl_c"
 
 
 @record

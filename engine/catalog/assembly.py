@@ -40,8 +40,10 @@ MATRIX_OPTIONS = ("RIGI_MECA", "MASS_MECA", "RIGI_GEOM", "AMOR_MECA", "RIGI_THER
                   "ONDE_FLUI", "AMOR_MECA_ABSO", "MASS_FLUI_STRU", "RIGI_FLUI_STRU",
                   "RIGI_ROTA", "MECA_GYRO", "RIGI_GYRO", "MASS_MECA_DIAG", "RIGI_ACOU",
                   "MASS_ACOU", "AMOR_ACOU", "RIGI_MECA_HYST")
-SUPPORTED_MATRIX_OPTIONS = ("RIGI_MECA", "MASS_MECA", "AMOR_MECA", "MASS_MECA_DIAG")
-_MATRIX_REASON = "Ressort computes RIGI_MECA, MASS_MECA, MASS_MECA_DIAG and AMOR_MECA only"
+SUPPORTED_MATRIX_OPTIONS = ("RIGI_MECA", "MASS_MECA", "AMOR_MECA", "MASS_MECA_DIAG",
+                            "MECA_GYRO", "RIGI_GYRO", "RIGI_MECA_HYST")
+_MATRIX_REASON = ("Ressort computes RIGI_MECA, MASS_MECA, MASS_MECA_DIAG, AMOR_MECA, "
+                  "RIGI_MECA_HYST, MECA_GYRO and RIGI_GYRO only")
 
 ELEMENTARY_TYPE = ByValue("OPTION", {
     **{option: "matr_elem_depl_r" for option in MATRIX_OPTIONS},
@@ -79,9 +81,16 @@ CALC_MATR_ELEM = Command(
           _loads(),
           rules=(AU_MOINS_UN("CARA_ELEM", "RIGI_MECA"),
                  ENSEMBLE("RIGI_MECA", "MASS_MECA", "CHAM_MATER"))),
+    Block(In("OPTION", ("MECA_GYRO", "RIGI_GYRO")),
+          Simple("CHAM_MATER", "cham_mater"), Simple("CARA_ELEM", "cara_elem"), _loads()),
+    Block(Eq("OPTION", "RIGI_MECA_HYST"),
+          Simple("RIGI_MECA", "matr_elem_depl_r", mandatory=True,
+                 doc="the elementary stiffness the hysteretic one derives from"),
+          Simple("CHAM_MATER", "cham_mater"), Simple("CARA_ELEM", "cara_elem"), _loads()),
     Block(In("OPTION", tuple(o for o in MATRIX_OPTIONS
                              if o not in ("RIGI_MECA", "MASS_MECA", "MASS_MECA_DIAG",
-                                          "AMOR_MECA"))), open=True),
+                                          "AMOR_MECA", "MECA_GYRO", "RIGI_GYRO",
+                                          "RIGI_MECA_HYST"))), open=True),
     result=ELEMENTARY_TYPE,
     doc="Elementary matrices (stiffness, mass or damping) of every element.")
 

@@ -189,7 +189,8 @@ AFFE_CARA_ELEM = Command(
         "DISCRET",
         Simple("REPERE", TEXT, into=("LOCAL", "GLOBAL"),
                doc="frame of the values; LOCAL on a 2-node cell is the element axis frame"),
-        Simple("AMOR_HYST", REAL, unsupported="hysteretic damping is not supported"),
+        Simple("AMOR_HYST", REAL, doc="hysteretic loss factor η of the K_* kinds of this "
+               "occurrence (RIGI_MECA_HYST: (1 + iη)K); no effect on M_* and A_*"),
         Simple("SYME", TEXT, default="OUI", into=("OUI", "NON"),
                doc="NON: the whole matrix is given, column by column (it must still be "
                    "symmetric for the modes)"),

@@ -32,6 +32,7 @@ from ressort.base.concepts import (
     CaraElem,
     CharMeca,
     ComplexAssembledMatrix,
+    ComplexElementaryMatrices,
     ComplexGeneralizedMatrix,
     DofNumbering,
     ElementaryMatrices,
@@ -42,6 +43,7 @@ from ressort.base.concepts import (
     NodalField,
 )
 from ressort.commands import implements, structure
+from ressort.commands import special_matrices as special
 from ressort.commands.context import RunContext
 from ressort.commands.model import MODELISATIONS, element_matrix, element_nodes
 from ressort.commands.selection import (
@@ -52,7 +54,8 @@ from ressort.commands.selection import (
     store_output,
 )
 
-MATRIX_OPTIONS = {"RIGI_MECA": "K", "MASS_MECA": "M", "AMOR_MECA": "A", "MASS_MECA_DIAG": "MD"}
+MATRIX_OPTIONS = {"RIGI_MECA": "K", "MASS_MECA": "M", "AMOR_MECA": "A", "MASS_MECA_DIAG": "MD",
+                  "MECA_GYRO": "G", "RIGI_GYRO": "KG", "RIGI_MECA_HYST": "KH"}
 
 
 def _same_model(ctx: RunContext, model: Model, other: Model, what: str, path: str) -> None:
@@ -85,14 +88,24 @@ def elementary_matrices(option: str, model: Model, cara: CaraElem | None,
         ctx.error("E-MODEL-MISMATCH", "CHAM_MATER is defined on another mesh",
                   path=keyword_path(command, "CHAM_MATER"))
     per_element: dict[int, np.ndarray] = {}
-    discrete_family = "M" if family == "MD" else family
-    for item in (cara.discrets if cara is not None else []):
+    discrete_family = {"MD": "M", "KH": "K"}.get(family, family)
+    if family in special.ROTOR_FAMILIES:
+        per_element.update(special.discrete_rotor_matrices(model, cara, family))
+    for item in (cara.discrets if cara is not None and family not in special.ROTOR_FAMILIES
+                 else []):
         if item.cara[0] == discrete_family:
             per_element[item.element] = element_matrix(model, item, cara.angles)
+            if family == "KH":
+                per_element[item.element] = (1.0 + 1j * item.hysteretic) * \
+                    per_element[item.element]
     structural = [i for i, (_, m) in enumerate(model.elements) if m not in structure.DISCRETES]
-    per_element.update(structure.structural_matrices(model, structural, family, cara,
-                                                     materials, ctx, command,
-                                                     rayleigh_stiffness))
+    structural_family = "K" if family == "KH" else family
+    matrices = structure.structural_matrices(model, structural, structural_family, cara,
+                                             materials, ctx, command, rayleigh_stiffness)
+    if family == "KH":
+        eta = special.hysteretic_factors(model, list(matrices), materials)
+        matrices = {e: (1.0 + 1j * eta[e]) * m for e, m in matrices.items()}
+    per_element.update(matrices)
     dofs, matrices = [], []
     for index, (_, modelisation) in enumerate(model.elements):
         components = MODELISATIONS[modelisation]
@@ -100,7 +113,12 @@ def elementary_matrices(option: str, model: Model, cara: CaraElem | None,
         size = len(element_dofs)
         dofs.append(element_dofs)
         matrices.append(per_element.get(index, np.zeros((size, size))))
-    if not per_element:
+    if family == "KH":
+        matrices = [np.asarray(m, dtype=np.complex128) for m in matrices]
+        return ComplexElementaryMatrices(option=option, model=model, cara=cara,
+                                         loads=list(loads), element_dofs=dofs,
+                                         element_matrices=matrices)
+    if not per_element and family not in special.ROTOR_FAMILIES:
         ctx.warn("W-MATR-ELEM-ZERO", f"no element has a {option} characteristic: the "
                  "elementary matrices are all zero", path=command,
                  hint="AFFE_CARA_ELEM / DISCRET gives them (K_* stiffness, M_* mass, "
@@ -111,8 +129,14 @@ def elementary_matrices(option: str, model: Model, cara: CaraElem | None,
 
 @implements("CALC_MATR_ELEM")
 def calc_matr_elem(args: dict[str, Any], ctx: RunContext) -> ElementaryMatrices:
-    return elementary_matrices(args["OPTION"], args["MODELE"], args.get("CARA_ELEM"),
-                               as_list(args.get("CHARGE")), ctx, "CALC_MATR_ELEM",
+    cara, loads = args.get("CARA_ELEM"), as_list(args.get("CHARGE"))
+    if args["OPTION"] == "RIGI_MECA_HYST":  # derived from the given RIGI_MECA's elements
+        stiffness: ElementaryMatrices = args["RIGI_MECA"]
+        _same_model(ctx, args["MODELE"], stiffness.model, "RIGI_MECA",
+                    keyword_path("CALC_MATR_ELEM", keyword="RIGI_MECA"))
+        cara, loads = cara or stiffness.cara, loads or stiffness.loads
+    return elementary_matrices(args["OPTION"], args["MODELE"], cara,
+                               loads, ctx, "CALC_MATR_ELEM",
                                args.get("CHAM_MATER"),
                                rayleigh_stiffness=args.get("RIGI_MECA") is not None)
 
@@ -187,6 +211,8 @@ def nume_ddl(args: dict[str, Any], ctx: RunContext) -> DofNumbering:
 def assemble_matrix(elementary: list[ElementaryMatrices], dofs: DofNumbering,
                     ctx: RunContext, command: str) -> AssembledMatrix:
     lookup = {d: i for i, d in enumerate(dofs.dofs)}
+    kind = np.complex128 if any(isinstance(item, ComplexElementaryMatrices)
+                                for item in elementary) else np.float64
     by_size: dict[int, tuple[list, list]] = {}
     for item in elementary:
         _same_model(ctx, dofs.model, item.model, "MATR_ELEM",
@@ -201,12 +227,13 @@ def assemble_matrix(elementary: list[ElementaryMatrices], dofs: DofNumbering,
         index = np.asarray(indices, dtype=np.int64).reshape(len(indices), size)
         rows.append(np.repeat(index, size, axis=1).ravel())
         columns.append(np.tile(index, (1, size)).ravel())
-        entries.append(np.asarray(matrices, dtype=np.float64).ravel())
+        entries.append(np.asarray(matrices, dtype=kind).ravel())
     size = len(dofs.dofs)
-    matrix = scipy.sparse.coo_matrix((np.concatenate(entries), (np.concatenate(rows),
-                                                                np.concatenate(columns))),
+    matrix = scipy.sparse.coo_matrix((np.concatenate(entries).astype(kind),
+                                      (np.concatenate(rows), np.concatenate(columns))),
                                      shape=(size, size)).tocsr()  # duplicates are summed
-    return AssembledMatrix(numbering=dofs, sparse=matrix, option=elementary[0].option)
+    assembled = ComplexAssembledMatrix if kind is np.complex128 else AssembledMatrix
+    return assembled(numbering=dofs, sparse=matrix, option=elementary[0].option)
 
 
 @implements("ASSE_MATRICE")
@@ -255,6 +282,7 @@ def assemblage(args: dict[str, Any], ctx: RunContext) -> dict[str, Any]:
     else:
         dofs = numbering(model, loads, ctx, "ASSEMBLAGE")
         produced[output_name(given, ctx, "ASSEMBLAGE / NUME_DDL")] = dofs
+    special.require_stiffness_first(args.get("MATR_ASSE", []), ctx, "ASSEMBLAGE")
     for i, occ in enumerate(args.get("MATR_ASSE", [])):
         where = keyword_path("ASSEMBLAGE", "MATR_ASSE", i)
         elementary = elementary_matrices(occ["OPTION"], model, cara, loads, ctx, where,

@@ -15,7 +15,8 @@ code fills its maps):
   previous occurrence (GLOBAL for the first): the reference reads REPERE only when given.
 - REPERE='LOCAL' on a 2-node element is the element's axis frame (discrete.py); on a point
   element it is the global frame (ORIENTATION, which would turn it, is not supported).
-  AMOR_HYST only matters for hysteretic stiffness (RIGI_MECA_HYST) and is ignored.
+  AMOR_HYST (η) is kept only by an occurrence's stiffness kinds (K_*): given with M_* or A_*
+  it has no effect, and a later K_* occurrence without it sets η = 0 (RIGI_MECA_HYST).
 - AFFE_CHAR_MECA: a later occurrence overrides an earlier one on the same dof. A
   component the model lacks on a node is an error when the node was named by NOEUD,
   and is skipped when the node came from TOUT / GROUP_NO / GROUP_MA / MAILLE (a
@@ -208,6 +209,7 @@ def affe_cara_elem(args: dict[str, Any], ctx: RunContext) -> CaraElem:
         symmetric = require_choice(ctx, occ.get("SYME", "OUI"), ("OUI", "NON"),
                                    f"{where} / SYME", "SYME") == "OUI"
         values = as_floats(occ.get("VALE"))
+        hysteresis = float(occ.get("AMOR_HYST") or 0.0)  # kept by K_* kinds only (§8.1)
         elements = _targets(model, occ, ctx, where)
         start = 0
         for name in as_names(occ.get("CARA")):
@@ -231,7 +233,8 @@ def affe_cara_elem(args: dict[str, Any], ctx: RunContext) -> CaraElem:
             for element in elements:
                 _check_element(model, element, cara, repere, ctx, where)
                 assigned[(element, cara.family)] = DiscreteCharacteristic(
-                    element, name, own, repere)
+                    element, name, own, repere,
+                    hysteresis if cara.family == "K" else 0.0)
         if start != len(values):
             ctx.error("E-CARA-VALUES", f"VALE gives {len(values)} values, CARA uses {start}",
                       path=f"{where} / VALE")

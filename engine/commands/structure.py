@@ -315,6 +315,14 @@ def _local(modelisation: str, item: SectionCharacteristic, family: str,
     from ressort.elements import beam, sections  # beams and bars only
 
     young, poisson = elas["E"], elas["NU"]
+    if modelisation in BEAMS and family in ("G", "KG"):  # MECA_GYRO, RIGI_GYRO
+        from ressort.elements import gyroscopic
+
+        build = gyroscopic.beam_gyroscopic if family == "G" else gyroscopic.beam_rigi_gyro
+        return build(section_of(modelisation, item), elas["RHO"], poisson, size,
+                     modelisation == "POU_D_T")
+    if family in ("G", "KG"):  # a bar spins nothing
+        return np.zeros((len(size), 6, 6))
     if modelisation in BEAMS:
         section = section_of(modelisation, item)
         if family == "K":
