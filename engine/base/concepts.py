@@ -400,6 +400,13 @@ class ModalBasis(Concept):
         )
 
 
+class ComplexModalBasis(ModalBasis):
+    """MODE_ITER_SIMULT with MATR_AMOR (or a complex K): damped modes, complex shapes;
+    FREQ = |Im λ|/2π, and AMOR_REDUIT = −Re λ/|λ| among the parameters (``extra``)."""
+
+    type_name: ClassVar[str] = "mode_meca_c"
+
+
 @record
 class GeneralizedNumbering(Concept):
     type_name: ClassVar[str] = "nume_ddl_gene"

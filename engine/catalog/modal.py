@@ -69,7 +69,7 @@ MODE_ITER_SIMULT = Command(
         Simple("MATR_MASS", ("matr_asse_depl_r", "matr_asse_gene_r", "matr_asse_pres_r"),
                mandatory=True, doc="mass matrix M (MATR_B before 2013)"),
         Simple("MATR_AMOR", ("matr_asse_depl_r", "matr_asse_gene_r"),
-               unsupported="quadratic (damped) eigenproblems are not supported"),
+               doc="damping C: the quadratic problem (λ²M + λC + K)φ = 0, complex modes"),
         Factor(
             "CALC_FREQ",
             Simple("OPTION", TEXT, default="PLUS_PETITE",

@@ -44,7 +44,7 @@ from typing import Any
 import numpy as np
 
 from ressort.base.concepts import AssembledMatrix, ComplexAssembledMatrix, ModalBasis
-from ressort.commands import eigen, implements, static_modes, sturm
+from ressort.commands import eigen, implements, quadratic_modes, static_modes, sturm
 from ressort.commands import info_mode as _info_mode  # noqa: F401  (registers INFO_MODE)
 from ressort.commands.context import RunContext
 from ressort.commands.free_dofs import free_matrices
@@ -65,6 +65,8 @@ BAND = 1e-10
 
 @implements("MODE_ITER_SIMULT")
 def mode_iter_simult(args: dict[str, Any], ctx: RunContext) -> ModalBasis:
+    if quadratic_modes.is_quadratic(args):  # MATR_AMOR or a complex K: damped modes
+        return quadratic_modes.damped_modes(args, ctx)
     stiffness, mass = _matrices(args, ctx, CMD)
     method = require_choice(ctx, args.get("METHODE", "SORENSEN"), ("SORENSEN", "JACOBI",
                             "TRI_DIAG", "QZ"), f"{CMD} / METHODE", "METHODE")
