@@ -182,7 +182,7 @@ def _transient_keywords(schemes: tuple[str, ...], increments: int | None) -> tup
         Simple("MATR_RIGI", "matr_asse_gene_r", mandatory=True, doc="generalized stiffness"),
         Simple("MATR_AMOR", "matr_asse_gene_r", doc="generalized damping matrix"),
         Simple("VITESSE_VARIABLE", TEXT, default="NON", into=("OUI", "NON"),
-               unsupported={"OUI": _ROTOR}),
+               doc="OUI: gyroscopic terms Ω(t)·MATR_GYRO, Ω̇(t)·MATR_RIGY (NEWMARK, MATR_AMOR)"),
         Block(Eq("VITESSE_VARIABLE", "OUI"),
               Simple("MATR_GYRO", "matr_asse_gene_r", mandatory=True),
               Simple("VITE_ROTA", ("fonction", "formule"), mandatory=True),

@@ -17,9 +17,12 @@ the spin speed (tests/elements/test_gyroscopic.py checks it on a Campbell diagra
 
 RIGI_GYRO: the reference writes entry (i, j) of its intended matrix at position 6·j + i of a
 12×12 column-major array, which sends the intended columns 6, 8, 12 to columns 4, 5, 7
-(column 2 stays). The misplaced matrix is what it assembles and what the 2013 printed values
-need: it is reproduced here, deliberately (docs/rotors_damping.md). The disc has the single
-entry K_G(θy, θz) = +Ixx.
+(column 2 stays). What it assembles is the **transpose** of that misplaced matrix (nonzero in
+rows {2, 4, 5, 7} × columns {3, 5, 9, 11}), and the disc's single entry is
+K_G(θz, θy) = +Ixx. seismic_phys_harm.md §4.2 derives "no transposition" from reading the
+storage; sdll144a settles it the other way: with the transposed matrices (and the speeds of
+the step's start, rotor.py) its printed value is reproduced to 1e-10, as derived it is 0.13 %
+off, and without the column slip 9e-7 off. Both quirks are kept (docs/rotors_damping.md).
 """
 
 from __future__ import annotations
@@ -36,7 +39,8 @@ _UPPER = {
     (6, 11): ("s3", -1.0), (8, 11): ("s1", -1.0), (9, 12): ("s1", -1.0), (11, 12): ("s2", -1.0),
 }
 
-# RIGI_GYRO intended entries per column j: (row i, factor, sign).
+# RIGI_GYRO intended entries per column j: (row i, factor, sign), before the slip and the
+# transposition.
 _RIGY_COLUMNS = {
     2: ((3, "36", -1.0), (5, "s1", 1.0), (9, "36", 1.0), (11, "s1", 1.0)),
     6: ((3, "s1", -1.0), (5, "s2", 1.0), (9, "s1", 1.0), (11, "s3", -1.0)),
@@ -82,7 +86,7 @@ def beam_rigi_gyro(section: Section, density: float, poisson: float,
     for column, entries in _RIGY_COLUMNS.items():
         placed = RIGY_MISPLACED_COLUMN[column]
         for row, name, sign in entries:
-            k[:, row - 1, placed - 1] += sign * f[name]
+            k[:, placed - 1, row - 1] += sign * f[name]  # transposed (module doc)
     return k
 
 
@@ -95,7 +99,7 @@ def disc_gyroscopic(polar_inertia: float) -> np.ndarray:
 
 
 def disc_rigi_gyro(polar_inertia: float) -> np.ndarray:
-    """Local 6×6 K_G of a DIS_TR point disc: the single term K_G(θy, θz) = +Ixx."""
+    """Local 6×6 K_G of a DIS_TR point disc: the single term K_G(θz, θy) = +Ixx."""
     k = np.zeros((6, 6))
-    k[4, 5] = polar_inertia
+    k[5, 4] = polar_inertia
     return k

@@ -30,6 +30,7 @@ N_TIME = 4
 NEWMARK_DIAG_MODAL = 0
 NEWMARK_DIAG_MATRIX = 1
 NEWMARK_FULL = 2
+NEWMARK_FULL_ROTOR = 3  # full path with C̃(t) = C + Ω(t)G, K̃(t) = K + Ω̇(t)K_G (rotor.py)
 
 # ---------------------------------------------------------------- NEWMARK matrices (mats[k])
 NM_S_INV = 0  # inverse of the effective matrix Ŝ
@@ -40,6 +41,11 @@ NM_M_INV = 4  # full path: M⁻¹ (initial acceleration)
 NM_K = 5
 NM_C0 = 6  # damping of the initial acceleration: D·M (modal) or C
 N_NM_MATS = 7
+NM_MASS = 7  # rotor path: M, C, G, K_G (Ŝ is rebuilt each step in NM_S_INV)
+NM_DAMP = 8
+NM_GYRO = 9
+NM_RIGY = 10
+N_NM_ROTOR_MATS = 11
 
 # ---------------------------------------------------------------- coefficient rows coef[k]
 C_MASS = 0  # m_i (diagonals)
@@ -59,6 +65,7 @@ R_DTARCH = 13
 R_TFIN = 14
 R_TOL = 15  # RUNGE_KUTTA TOLERANCE
 N_REAL = 16
+R_SPEEDS = N_REAL  # rotor path: (Ω, Ω̇) at t0 then at each step's end, appended here
 
 # ---------------------------------------------------------------- integer parameters (iparams)
 I_PATH = 0  # NEWMARK path

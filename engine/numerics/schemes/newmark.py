@@ -18,6 +18,7 @@ step n → n+1: F = F(T + n·h) with T = fl(t0 + h)   (the load at the END of th
   archive at t0 + (n+1) h (computed, not accumulated) every PAS_ARCH steps and the last
 ```
 
+With a rotor of variable speed (VITESSE_VARIABLE) the full path is ``rotor.py``'s.
 Ŝ⁻¹, P4, P5, P6 are computed once by ``setup.py`` (the reference factorizes Ŝ; an
 inverse computed in double precision agrees to round-off).
 """
@@ -28,6 +29,7 @@ from .. import layout as L
 from .._jit import kernel
 from ..evaluation import excitation_force, store_record
 from . import codes as S
+from .rotor import rotor_step
 
 
 @kernel
@@ -143,7 +145,10 @@ def advance(problem, scheme, state, work, archive, max_steps, max_evaluations):
         bad = excitation_force(t_load, problem, fext)
         if bad >= 0:
             return rows, L.STATUS_OUT_OF_RANGE, t_load, bad, 0.0
-        newmark_step(path, coef, mats, rparams, dt, fext, q, v, a, rhs, q_new)
+        if path == S.NEWMARK_FULL_ROTOR:
+            rotor_step(mats, rparams, step, fext, q, v, a, rhs, q_new)
+        else:
+            newmark_step(path, coef, mats, rparams, dt, fext, q, v, a, rhs, q_new)
         finite = True
         for i in range(n):
             a_new[i] = a0 * (q_new[i] - q[i] - dt * v[i]) - a3 * a[i]

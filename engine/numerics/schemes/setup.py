@@ -136,7 +136,29 @@ def _newmark(problem: TransientProblem, settings: SchemeSettings, rparams: np.nd
     mats[S.NM_M_INV] = np.linalg.inv(mass)
     mats[S.NM_K] = stiffness
     mats[S.NM_C0] = start
+    rotor = settings.extra.get("rotor")
+    if rotor is not None and damping is not None:  # VITESSE_VARIABLE: full C only (§4.3)
+        iparams[S.I_PATH] = S.NEWMARK_FULL_ROTOR
+        mats = np.concatenate([mats, np.stack([mass, damping, rotor.gyro, rotor.rigy])])
     return coef, mats
+
+
+@dataclass(frozen=True)
+class RotorSpeeds:
+    """VITESSE_VARIABLE='OUI' for NEWMARK: the generalized G and K_G, and (Ω, Ω̇) at t0 then
+    at the end of each step, shape (n_steps + 1, 2)."""
+
+    gyro: np.ndarray
+    rigy: np.ndarray
+    speeds: np.ndarray
+
+
+def rotor_parameters(rparams: np.ndarray, settings: SchemeSettings) -> np.ndarray:
+    """``rparams`` with the rotor speeds appended at R_SPEEDS (codes.py), when there are."""
+    rotor = settings.extra.get("rotor")
+    if rotor is None:
+        return rparams
+    return np.concatenate([rparams[:S.R_SPEEDS], np.ascontiguousarray(rotor.speeds).ravel()])
 
 
 def archive_slots(t0: float, t_end: float, dtarch: float) -> int:
@@ -160,6 +182,8 @@ def prepare(problem: TransientProblem, settings: SchemeSettings) -> SchemeConsta
         return SchemeConstants(np.zeros((0, n)), np.zeros((0, 0, 0)), rparams, iparams)
     if scheme == "NEWMARK":
         coef, mats = _newmark(problem, settings, rparams, iparams)
+        if iparams[S.I_PATH] == S.NEWMARK_FULL_ROTOR:
+            rparams = rotor_parameters(rparams, settings)
         return SchemeConstants(coef, mats, rparams, iparams)
     if scheme.startswith("ADAPT"):
         dtmax = settings.dt_max if settings.dt_max is not None else settings.limit_period / 20.0
