@@ -70,9 +70,10 @@ def test_complex_matrices_are_refused_where_only_real_ones_compute():
     code, _, _ = error_of(lambda: run("COMB_MATR_ASSE", ctx, COMB_R=[
         {"MATR_ASSE": stiffness, "COEF_R": 1.0, "PARTIE": "REEL"}]))
     assert code == "E-COMB-PARTIE"
+    # a complex K has damped modes (quadratic_modes.py), by SORENSEN or QZ only
     code, message, _ = error_of(lambda: run("MODE_ITER_SIMULT", ctx, MATR_RIGI=complex_k,
-                                            MATR_MASS=mass, CALC_FREQ=[]))
-    assert code == "E-NOT-SUPPORTED" and "complex" in message
+                                            MATR_MASS=mass, METHODE="TRI_DIAG", CALC_FREQ=[]))
+    assert code == "E-QUAD-METHOD" and "complex" in message
     code, message, _ = error_of(lambda: run("INFO_MODE", ctx, MATR_RIGI=complex_k,
                                             MATR_MASS=mass, FREQ=(0.0, 1.0)))
     assert code == "E-NOT-SUPPORTED" and "complex" in message
