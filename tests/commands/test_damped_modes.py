@@ -154,3 +154,26 @@ def test_more_modes_than_the_problem_has_warns_and_keeps_all(count):
                 MATR_AMOR=damping, CALC_FREQ=[{"OPTION": "PLUS_PETITE", "NMAX_FREQ": count}])
     assert modes.n_modes == 2
     assert "W-MODES-NMAX" in [m.code for m in ctx.messages]
+
+
+def test_the_hysteretic_stiffness_function_gives_the_assembled_complex_matrix():
+    """special_matrices.hysteretic_stiffness, the entry point harmonic solvers call: the
+    matrix ASSEMBLAGE OPTION='RIGI_MECA_HYST' gives, (1 + iη)K on the ground spring."""
+    from ressort.commands.special_matrices import hysteretic_stiffness
+
+    ctx = context()
+    model, _, load = chain_structure(ctx)
+    cara = run("AFFE_CARA_ELEM", ctx, MODELE=model, DISCRET=[
+        {"MAILLE": ("P1",), "CARA": "K_T_D_N", "VALE": (3.0, 1.0, 1.0), "AMOR_HYST": 0.05},
+        {"MAILLE": ("S1",), "CARA": "K_T_D_L", "VALE": (1.0, 0.0, 0.0)}])
+    made = run("ASSEMBLAGE", ctx, MODELE=model, CARA_ELEM=cara, CHARGE=(load,),
+               NUME_DDL=Output("NUM"), MATR_ASSE=[
+                   {"MATRICE": Output("K"), "OPTION": "RIGI_MECA"},
+                   {"MATRICE": Output("KH"), "OPTION": "RIGI_MECA_HYST"}])
+    direct = hysteretic_stiffness(model, cara, None, [load], made["NUM"], ctx, "test")
+    assert isinstance(direct, ComplexAssembledMatrix) and direct.numbering is made["NUM"]
+    np.testing.assert_array_equal(direct.values, made["KH"].values)
+    dofs = direct.numbering.dofs
+    n1, n2 = dofs.index((0, "DX")), dofs.index((1, "DX"))
+    assert abs(direct.values[n1, n1] - (3.0 * (1 + 0.05j) + 1.0)) < 1e-15
+    assert direct.values[n1, n2] == -1.0  # the link has no AMOR_HYST: real
