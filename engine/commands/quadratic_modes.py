@@ -69,8 +69,8 @@ def damped_modes(args: dict[str, Any], ctx: RunContext) -> ComplexModalBasis:
     shapes[free] = vectors
     shapes = _normalise(shapes)
     frequencies = np.abs(roots.imag) / (2.0 * math.pi)
-    reduced = np.where(np.abs(roots) > 0.0, -roots.real / np.where(roots == 0, 1.0,
-                                                                   np.abs(roots)), 0.0)
+    moduli = np.abs(roots)
+    reduced = -roots.real / np.where(moduli > 0.0, moduli, 1.0)  # a zero root: 0
     ctx.info(f"{CMD}: {len(roots)} damped mode(s)" + (
         f", from {frequencies.min():.6g} to {frequencies.max():.6g} Hz" if len(roots) else ""),
         code="I-MODES")

@@ -22,7 +22,6 @@ from typing import Any
 import numpy as np
 
 from ressort.base.concepts import (
-    AssembledMatrix,
     CaraElem,
     CharMeca,
     ComplexAssembledMatrix,
@@ -93,7 +92,3 @@ def hysteretic_stiffness(model: Model, cara: CaraElem | None, materials: Materia
     matrix = assemble_matrix([elementary], dofs, ctx, where)
     assert isinstance(matrix, ComplexAssembledMatrix)
     return matrix
-
-
-def is_complex(matrix: AssembledMatrix) -> bool:
-    return isinstance(matrix, ComplexAssembledMatrix)
