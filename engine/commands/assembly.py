@@ -236,6 +236,17 @@ def assemble_matrix(elementary: list[ElementaryMatrices], dofs: DofNumbering,
     return assembled(numbering=dofs, sparse=matrix, option=elementary[0].option)
 
 
+def hysteretic_stiffness(model: Model, cara: CaraElem | None, materials: MaterialField | None,
+                         loads: list[CharMeca], dofs: DofNumbering, ctx: RunContext,
+                         where: str) -> ComplexAssembledMatrix:
+    """The assembled complex stiffness K_h = Σ (1 + iη_e) K_e over ``dofs``: what ASSEMBLAGE
+    OPTION='RIGI_MECA_HYST' gives (special_matrices.py), for the harmonic solvers."""
+    matrix = assemble_matrix([elementary_matrices("RIGI_MECA_HYST", model, cara, loads, ctx,
+                                                  where, materials)], dofs, ctx, where)
+    assert isinstance(matrix, ComplexAssembledMatrix)
+    return matrix
+
+
 @implements("ASSE_MATRICE")
 def asse_matrice(args: dict[str, Any], ctx: RunContext) -> AssembledMatrix:
     if args.get("CHAR_CINE") is not None:

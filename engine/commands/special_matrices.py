@@ -13,6 +13,8 @@ its correction C8):
 - ASSEMBLAGE builds RIGI_MECA_HYST only when the same call also asks for RIGI_MECA (the
   reference computes RIGI_MECA first and derives the hysteretic matrix from it; without it,
   it stops): ``E-HYST-NO-RIGI``.
+
+The assembled complex stiffness for a harmonic solver: ``assembly.hysteretic_stiffness``.
 """
 
 from __future__ import annotations
@@ -21,14 +23,7 @@ from typing import Any
 
 import numpy as np
 
-from ressort.base.concepts import (
-    CaraElem,
-    CharMeca,
-    ComplexAssembledMatrix,
-    DofNumbering,
-    MaterialField,
-    Model,
-)
+from ressort.base.concepts import CaraElem, MaterialField, Model
 from ressort.commands import discrete as dis
 from ressort.commands import structure
 from ressort.commands.context import RunContext
@@ -78,17 +73,3 @@ def require_stiffness_first(occurrences: list[dict[str, Any]], ctx: RunContext,
         ctx.error("E-HYST-NO-RIGI", "RIGI_MECA_HYST is derived from RIGI_MECA, which this "
                   "ASSEMBLAGE does not compute", path=f"{where} / MATR_ASSE[{index + 1}]",
                   hint="add _F(MATRICE=CO('...'), OPTION='RIGI_MECA') to the same MATR_ASSE")
-
-
-def hysteretic_stiffness(model: Model, cara: CaraElem | None, materials: MaterialField | None,
-                         loads: list[CharMeca], dofs: DofNumbering, ctx: RunContext,
-                         where: str) -> ComplexAssembledMatrix:
-    """The assembled complex stiffness K_h = Σ (1 + iη_e) K_e over ``dofs`` (the matrix
-    ASSEMBLAGE OPTION='RIGI_MECA_HYST' gives; for harmonic solvers)."""
-    from ressort.commands.assembly import assemble_matrix, elementary_matrices
-
-    elementary = elementary_matrices("RIGI_MECA_HYST", model, cara, loads, ctx, where,
-                                     materials)
-    matrix = assemble_matrix([elementary], dofs, ctx, where)
-    assert isinstance(matrix, ComplexAssembledMatrix)
-    return matrix

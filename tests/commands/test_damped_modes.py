@@ -157,9 +157,9 @@ def test_more_modes_than_the_problem_has_warns_and_keeps_all(count):
 
 
 def test_the_hysteretic_stiffness_function_gives_the_assembled_complex_matrix():
-    """special_matrices.hysteretic_stiffness, the entry point harmonic solvers call: the
+    """assembly.hysteretic_stiffness, the entry point harmonic solvers call: the
     matrix ASSEMBLAGE OPTION='RIGI_MECA_HYST' gives, (1 + iη)K on the ground spring."""
-    from ressort.commands.special_matrices import hysteretic_stiffness
+    from ressort.commands.assembly import hysteretic_stiffness
 
     ctx = context()
     model, _, load = chain_structure(ctx)
