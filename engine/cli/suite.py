@@ -35,7 +35,7 @@ from collections.abc import Callable, Iterator, Sequence
 from concurrent.futures import ThreadPoolExecutor, as_completed
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import Any, Protocol
 
 from ressort.base.diagnostics import (
     DeckError,
@@ -45,6 +45,7 @@ from ressort.base.diagnostics import (
     render,
     worst_status,
 )
+from ressort.cli.forkserver import CaseProcess, ForkServer, ForkServerError
 from ressort.host import stop
 
 GRACE_SECONDS = 5.0  # after the soft stop of a timed-out case, before it is killed
@@ -73,53 +74,124 @@ class CaseOutcome:
     seconds: float
     timed_out: bool = False
     stderr: str = ""
+    forked: bool = False  # run in a child of a preloaded fork server (else afresh)
 
 
 # ----------------------------------------------------------------------------- one case
 
 
-def run_case(spec: CaseSpec) -> CaseOutcome:
-    """Run one case in a fresh ``python -m ressort`` process; never raises for the case's
-    own failures (they are in the outcome). Runs wherever it is called: in a thread of
-    ``--jobs`` or on a Dask worker."""
-    command = [sys.executable, "-P", "-m", "ressort", *spec.argv]  # -P: never the cwd first
+def run_case(spec: CaseSpec, server: ForkServer | None = None) -> CaseOutcome:
+    """Run one case in a child of the preloaded fork server ``server`` (with none, or
+    when it cannot take the case: in a fresh ``python -P -m ressort`` process); never
+    raises for the case's own failures (they are in the outcome). Runs wherever it is
+    called: in a thread of ``--jobs`` or on a Dask worker.
+
+    At ``spec.timeout`` the case stops itself (its results file closed with what was
+    computed); one that does not is killed ``GRACE_SECONDS`` later."""
     started = time.monotonic()
-    process = subprocess.Popen(command, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
-                               stdin=subprocess.DEVNULL, text=True, cwd=spec.cwd)
-    _RUNNING.add(process)
-    timed_out = False
-    try:
-        stdout, stderr = process.communicate(timeout=spec.timeout)
-    except subprocess.TimeoutExpired:
-        timed_out = True
-        process.send_signal(signal.SIGINT)  # soft stop: the results file is closed cleanly
+    process: _CaseHandle | None = None
+    if server is not None:
         try:
-            stdout, stderr = process.communicate(timeout=GRACE_SECONDS)
-        except subprocess.TimeoutExpired:
-            process.kill()
-            stdout, stderr = process.communicate()
+            process = CaseProcess(server.address, list(spec.argv), spec.cwd or os.getcwd(),
+                                  *server.output_files())
+        except (OSError, ForkServerError):
+            process = None  # the server is gone: a process of the case's own
+    if process is None:
+        process = FreshCase(spec)
+    _RUNNING.add(process)
+    try:
+        status, killed = _wait_for(process, spec.timeout)
     finally:
         _RUNNING.discard(process)
+    stdout, stderr = process.outputs()
     seconds = time.monotonic() - started
-    status = process.returncode
     record = _record_of(spec, stdout, status, seconds)
-    if timed_out:
+    timed_out = killed or (status == ExitStatus.TIME_LIMIT and any(
+        d.get("code") == "E-SUITE-TIMEOUT" for d in record["diagnostics"]))
+    if killed:
         status = ExitStatus.TIME_LIMIT
         record["status"] = "time-limit"
         record["diagnostics"].insert(0, Diagnostic(  # first: why the case stopped
-            "E-SUITE-TIMEOUT", f"the case ran longer than its time limit of {spec.timeout:g} s "
-            "and was stopped", hint="raise --case-timeout, or make the case shorter").to_json())
+            "E-SUITE-TIMEOUT", f"the case ran longer than --case-timeout {spec.timeout:g} s, "
+            f"did not stop at it and was killed {GRACE_SECONDS:g} s later",
+            hint="raise --case-timeout, or make the case shorter; its results file holds "
+            "what was written before").to_json())
     elif status < 0 or status not in _STATUS_OF_EXIT or (
             status in (0, 1) and record.get("commands") is None):
         # killed by a signal, crashed, or never ran Ressort (no run record printed: a
         # worker whose Python lacks Ressort, say)
         record["status"] = "internal-error"
         record["commands"] = record.get("commands") or []
+        ended = (f"was killed by signal {-status}" if status < 0
+                 else f"ended with status {status}")
         record["diagnostics"].append(Diagnostic(
-            "E-SUITE-WORKER", f"the process running the case ended with status {status}",
+            "E-SUITE-WORKER", f"the process running the case {ended}",
             hint=(stderr.strip().splitlines() or ["no message"])[-1]).to_json())
         status = ExitStatus.INTERNAL_ERROR
-    return CaseOutcome(spec, int(status), record, seconds, timed_out, stderr)
+    return CaseOutcome(spec, int(status), record, seconds, timed_out, stderr,
+                       isinstance(process, CaseProcess))
+
+
+class _CaseHandle(Protocol):
+    """A running case, forked (``CaseProcess``) or started afresh (``FreshCase``)."""
+
+    ended: threading.Event
+
+    def wait(self, timeout: float | None = None) -> int | None: ...
+
+    def outputs(self) -> tuple[str, str]: ...
+
+    def send_signal(self, number: int) -> None: ...
+
+    def kill(self) -> None: ...
+
+
+class FreshCase:
+    """A case in a fresh ``python -P -m ressort`` process (``-P``: a decoy ``ressort/``
+    in the current folder is never imported), with ``CaseProcess``'s interface."""
+
+    def __init__(self, spec: CaseSpec) -> None:
+        command = [sys.executable, "-P", "-m", "ressort", *spec.argv]
+        self.process = subprocess.Popen(command, stdout=subprocess.PIPE,
+                                        stderr=subprocess.PIPE, stdin=subprocess.DEVNULL,
+                                        text=True, cwd=spec.cwd)
+        self.ended = threading.Event()
+        self._texts = ("", "")
+
+    def wait(self, timeout: float | None = None) -> int | None:
+        """The exit status (minus a signal's), None while running after ``timeout``;
+        the outputs are read meanwhile (a full pipe would block the case)."""
+        try:
+            stdout, stderr = self.process.communicate(timeout=timeout)
+        except subprocess.TimeoutExpired:
+            return None
+        self._texts = (stdout or "", stderr or "")
+        self.ended.set()
+        return self.process.returncode
+
+    def outputs(self) -> tuple[str, str]:
+        return self._texts
+
+    def send_signal(self, number: int) -> None:
+        with contextlib.suppress(OSError):
+            self.process.send_signal(number)
+
+    def kill(self) -> None:
+        with contextlib.suppress(OSError):
+            self.process.kill()
+
+
+def _wait_for(process: _CaseHandle, timeout: float | None) -> tuple[int, bool]:
+    """Wait for the case to end: (its exit status, whether it had to be killed). The case
+    stops itself at its ``--case-timeout`` (in its arguments: a time limit like
+    ``--time-limit``, which closes its results file and says E-SUITE-TIMEOUT); one still
+    running ``GRACE_SECONDS`` later is killed."""
+    status = process.wait(None if timeout is None else timeout + GRACE_SECONDS)
+    if status is not None:
+        return status, False
+    process.kill()
+    status = process.wait()
+    return int(status if status is not None else -signal.SIGKILL), True
 
 
 def _record_of(spec: CaseSpec, stdout: str, status: int, seconds: float) -> dict[str, Any]:
@@ -192,14 +264,17 @@ def _results_folder(case: Path, out: Path | None) -> tuple[Path, str]:
     return (out if out is not None else deck.parent), deck.stem
 
 
-def run_locally(specs: Sequence[CaseSpec], jobs: int) -> Iterator[CaseOutcome]:
-    """The outcomes as the cases finish, ``jobs`` processes at a time. A stop of the
-    suite (Ctrl-C, SIGTERM, SIGHUP: ``KeyboardInterrupt`` here) is passed on to the
-    running cases at once — each closes its results file and ends — and no other starts."""
+def run_locally(specs: Sequence[CaseSpec], jobs: int,
+                server: ForkServer | None = None) -> Iterator[CaseOutcome]:
+    """The outcomes as the cases finish, ``jobs`` children of the fork server ``server``
+    at a time (threads here only wait for them; no server: a fresh process per case). A
+    stop of the suite (Ctrl-C, SIGTERM, SIGHUP: ``KeyboardInterrupt`` here) is passed on
+    to the running cases at once by ``run_suite`` — each closes its results file and
+    ends — and no other starts. The server is the caller's to close, after that stop."""
     _RUNNING.stopping = None
     pool = ThreadPoolExecutor(max_workers=max(1, jobs))
     try:
-        futures = [pool.submit(run_case, spec) for spec in specs]
+        futures = [pool.submit(run_case, spec, server) for spec in specs]
         for future in as_completed(futures):
             yield future.result()
     except BaseException:  # the suite stops: run_suite passes the stop on to the cases
@@ -208,22 +283,41 @@ def run_locally(specs: Sequence[CaseSpec], jobs: int) -> Iterator[CaseOutcome]:
     pool.shutdown(wait=True)
 
 
+def start_server() -> ForkServer | None:
+    """A fork server preloading (it does while the caller reads the cases; ``ready``
+    waits for it), or None where none can start (the cases then run afresh)."""
+    try:
+        return ForkServer().spawn()
+    except OSError:
+        return None
+
+
+def ready(server: ForkServer | None) -> ForkServer | None:
+    """``server`` once preloaded; None when it failed (its folder removed)."""
+    if server is None:
+        return None
+    try:
+        return server.wait_ready()
+    except (OSError, ForkServerError):
+        return None
+
+
 class _RunningCases:
     """The case processes running now, so that a stop of the suite reaches them all."""
 
     def __init__(self) -> None:
-        self._processes: set[subprocess.Popen] = set()
+        self._processes: set[_CaseHandle] = set()
         self._lock = threading.Lock()
         self.stopping: str | None = None  # the signal passed on, once the suite stops
 
-    def add(self, process: subprocess.Popen) -> None:
+    def add(self, process: _CaseHandle) -> None:
         with self._lock:
             self._processes.add(process)
             late = self.stopping
         if late is not None:  # started while the suite was stopping
             _send(process, late)
 
-    def discard(self, process: subprocess.Popen) -> None:
+    def discard(self, process: _CaseHandle) -> None:
         with self._lock:
             self._processes.discard(process)
 
@@ -236,16 +330,13 @@ class _RunningCases:
         for process in processes:
             _send(process, self.stopping)
         deadline = time.monotonic() + GRACE_SECONDS
-        for process in processes:
-            try:
-                process.wait(timeout=max(0.0, deadline - time.monotonic()))
-            except subprocess.TimeoutExpired:
+        for process in processes:  # each is waited for by its own thread, which sets ended
+            if not process.ended.wait(max(0.0, deadline - time.monotonic())):
                 process.kill()
 
 
-def _send(process: subprocess.Popen, reason: str) -> None:
-    with contextlib.suppress(OSError):
-        process.send_signal(stop.STOP_SIGNALS[reason])
+def _send(process: _CaseHandle, reason: str) -> None:
+    process.send_signal(stop.STOP_SIGNALS[reason])
 
 
 _RUNNING = _RunningCases()
@@ -258,27 +349,42 @@ def run_on_dask(specs: Sequence[CaseSpec], address: str,
     try:
         from distributed import Client, LocalCluster
         from distributed import as_completed as dask_completed
+
+        from ressort.cli.dask_plugin import PLUGIN_NAME, ForkServerPlugin
     except ImportError:
         raise DeckError(Diagnostic(
             "E-CLI", "--scheduler needs Dask distributed, which is not installed",
             hint="pip install 'ressort[cluster]'")) from None
     cluster = None
     if address == "local":
-        # each task starts a process of its own: the workers need only be threads
+        # each case runs in a child of the worker's fork server: threads suffice here
         cluster = LocalCluster(n_workers=1, threads_per_worker=max(1, jobs or 2),
                                processes=False, dashboard_address=None)
         client = Client(cluster)
     else:
         client = Client(address)
     try:
-        futures = [client.submit(run_case, spec, pure=False, key=f"ressort-case-{spec.index}-"
-                                 f"{time.time_ns()}") for spec in specs]
+        client.register_plugin(ForkServerPlugin(), name=PLUGIN_NAME)
+        futures = [client.submit(run_case_on_worker, spec, pure=False,
+                                 key=f"ressort-case-{spec.index}-{time.time_ns()}")
+                   for spec in specs]
         for future in dask_completed(futures):
             yield future.result()
     finally:
         client.close()
         if cluster is not None:
             cluster.close()
+
+
+def run_case_on_worker(spec: CaseSpec) -> CaseOutcome:
+    """A Dask task: one case, in a child of this worker's fork server (the worker
+    plugin's, ``ressort.cli.dask_plugin``; none: a fresh process)."""
+    from distributed import get_worker
+
+    from ressort.cli.dask_plugin import PLUGIN_NAME
+
+    plugin = get_worker().plugins.get(PLUGIN_NAME)
+    return run_case(spec, getattr(plugin, "server", None))
 
 
 # ----------------------------------------------------------------------------- reports
@@ -327,24 +433,29 @@ def run_suite(args, colour: bool, emit: Callable[[str], None] = print) -> int:
     if args.case_timeout is not None and not args.case_timeout > 0:
         raise DeckError(Diagnostic("E-CLI", f"--case-timeout must be positive, got "
                                    f"{args.case_timeout}"))
-    specs = case_specs(args.decks, child_options(args), args.out, args.case_timeout)
-    if args.scheduler:
-        outcomes_iter = run_on_dask(specs, args.scheduler, args.jobs)
-    else:
-        outcomes_iter = run_locally(specs, args.jobs or os.cpu_count() or 1)
-    outcomes: list[CaseOutcome] = []
+    server = None if args.scheduler else start_server()  # preloads while cases are read
     try:
-        for outcome in outcomes_iter:
-            outcomes.append(outcome)
-            if not args.json:
-                emit(progress_line(outcome, len(outcomes), len(specs)))
-                _show_problems(outcome, colour, args)
-    except KeyboardInterrupt as interrupted:  # as a serial suite: 130, 143 or 129
-        reason = getattr(interrupted, "reason", None)
-        outcomes_iter.close()  # no case starts any more
-        _RUNNING.stop_all(reason or "SIGINT")
-        print(stop.describe(reason), file=sys.stderr)
-        return stop.exit_status(reason)
+        specs = case_specs(args.decks, child_options(args), args.out, args.case_timeout)
+        if args.scheduler:
+            outcomes_iter = run_on_dask(specs, args.scheduler, args.jobs)
+        else:
+            outcomes_iter = run_locally(specs, args.jobs or os.cpu_count() or 1, ready(server))
+        outcomes: list[CaseOutcome] = []
+        try:
+            for outcome in outcomes_iter:
+                outcomes.append(outcome)
+                if not args.json:
+                    emit(progress_line(outcome, len(outcomes), len(specs)))
+                    _show_problems(outcome, colour, args)
+        except KeyboardInterrupt as interrupted:  # as a serial suite: 130, 143 or 129
+            reason = getattr(interrupted, "reason", None)
+            outcomes_iter.close()  # no case starts any more
+            _RUNNING.stop_all(reason or "SIGINT")
+            print(stop.describe(reason), file=sys.stderr)
+            return stop.exit_status(reason)
+    finally:  # after the stop: the server would kill the cases still closing their files
+        if server is not None:
+            server.close()
     outcomes.sort(key=lambda o: o.spec.index)
     records = [o.record for o in outcomes]
     for outcome in outcomes:

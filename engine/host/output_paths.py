@@ -31,12 +31,24 @@ def identity(path: Path) -> tuple[str, tuple[int, int] | None]:
     return real, (status.st_dev, status.st_ino)
 
 
-def same_file(a: Path, b: Path) -> bool:
-    """True when ``a`` and ``b`` name one file (same inode, or same real path)."""
-    (real_a, inode_a), (real_b, inode_b) = identity(a), identity(b)
+def same_file(a: Path, b: Path, known: dict[str, tuple] | None = None) -> bool:
+    """True when ``a`` and ``b`` name one file (same inode, or same real path).
+    ``known``: identities already resolved (a suite compares every pair of its files:
+    each is resolved once, not once per pair)."""
+    if known is None:
+        (real_a, inode_a), (real_b, inode_b) = identity(a), identity(b)
+    else:
+        (real_a, inode_a), (real_b, inode_b) = _known(a, known), _known(b, known)
     if inode_a is not None and inode_b is not None:
         return inode_a == inode_b
     return real_a == real_b
+
+
+def _known(path: Path, known: dict[str, tuple]) -> tuple:
+    key = os.fspath(path)
+    if key not in known:
+        known[key] = identity(path)
+    return known[key]
 
 
 def refuse_results_that_are_inputs(inputs: Iterable[Path], results: Results) -> None:
@@ -113,10 +125,11 @@ def refuse_files_shared_by_cases(cases: list[SuiteCase], suite_results: Results)
     any case runs: a refused suite has touched nothing. The results files (``.h5``) are
     left out between cases: each case gets its own (``stem.2.h5``, ``stem.N/``)."""
     problems: list[Diagnostic] = []
+    known: dict[str, tuple] = {}  # no file changes while this runs: resolved once each
     for index, (name, _, results) in enumerate(cases):
         for what, (path, where) in results.items():
             for other_name, other_inputs, _ in cases[:index] + cases[index + 1:]:
-                source = next((p for p in other_inputs if same_file(path, p)), None)
+                source = next((p for p in other_inputs if same_file(path, p, known)), None)
                 if source is not None:
                     problems.append(Diagnostic(
                         "E-OUTPUT-IS-INPUT", f"the {what} '{path}' of the case '{name}' is an "
@@ -128,7 +141,7 @@ def refuse_files_shared_by_cases(cases: list[SuiteCase], suite_results: Results)
                 for other_what, (other, _) in other_results.items():
                     if what == other_what == "results file":
                         continue
-                    if same_file(path, other):
+                    if same_file(path, other, known):
                         problems.append(Diagnostic(
                             "E-OUTPUT-CLASH", f"the {what} of the case '{name}' and the "
                             f"{other_what} of the case '{other_name}' are the same file "
@@ -137,7 +150,7 @@ def refuse_files_shared_by_cases(cases: list[SuiteCase], suite_results: Results)
     for what, (path, where) in suite_results.items():
         for name, inputs, results in cases:
             clash = next((p for p in [*inputs, *(r for r, _ in results.values())]
-                          if same_file(path, p)), None)
+                          if same_file(path, p, known)), None)
             if clash is not None:
                 problems.append(Diagnostic(
                     "E-OUTPUT-IS-INPUT", f"the {what} '{path}' is a file of the case "

@@ -2,11 +2,18 @@
 
 from __future__ import annotations
 
+import contextlib
 import importlib.util
 import json
+import os
+import signal
+import subprocess
+import sys
+import time
 import xml.etree.ElementTree as ET
 from pathlib import Path
 
+import h5py
 import pytest
 
 from ressort.cli import suite
@@ -105,6 +112,17 @@ def test_a_suite_on_a_dask_local_cluster(tmp_path, capsys):
     assert ET.parse(junit).getroot().get("failures") == "1"
 
 
+@pytest.mark.skipif(importlib.util.find_spec("distributed") is None,
+                    reason="the optional extra ressort[cluster] (dask.distributed) is not "
+                           "installed")
+def test_dask_workers_run_each_case_in_a_child_of_their_preloaded_server(tmp_path):
+    decks = [_deck(tmp_path, f"x{i}", LINE.format(x=float(i), calc=1. + 2. * i))
+             for i in range(3)]
+    outcomes = list(suite.run_on_dask(suite.case_specs(decks, [], None, None), "local", 2))
+    assert all(o.forked and o.exit_status == 0 for o in outcomes)
+    assert sorted(o.record["tests"][0]["value"] for o in outcomes) == [1.0, 3.0, 5.0]
+
+
 def test_a_worker_that_cannot_run_ressort_is_an_internal_error(tmp_path, monkeypatch):
     """A Python without Ressort (a badly set up cluster worker) prints no run record:
     the case is not a NOOK but a failure of the worker, status 3."""
@@ -121,29 +139,91 @@ def test_a_worker_that_cannot_run_ressort_is_an_internal_error(tmp_path, monkeyp
         diagnostic["hint"])
 
 
-def test_sigterm_to_the_parent_stops_every_case_at_once(tmp_path):
-    """As a serial suite: the cases close their files as interrupted and the suite ends
-    with 143 — it does not wait for them to finish."""
-    import signal
-    import subprocess
-    import sys
-    import time
-
-    import h5py
-
+@pytest.mark.parametrize(("number", "status", "said"), [
+    (signal.SIGTERM, 143, "stopped by SIGTERM"), (signal.SIGINT, 130, "interrupted by the user")])
+def test_a_stop_signal_to_the_parent_stops_every_case_at_once(tmp_path, number, status, said):
+    """As a serial suite: the cases (children of the fork server) close their files as
+    interrupted and the suite ends with 143 (SIGTERM) or 130 (Ctrl-C) — it does not wait
+    for them to finish."""
     decks = [_deck(tmp_path, name, LOOP) for name in ("first", "second")]
     parent = subprocess.Popen([sys.executable, "-m", "ressort", "run", *map(str, decks),
                                "--jobs", "2"], stdout=subprocess.PIPE, stderr=subprocess.PIPE)
     files = [tmp_path / f"{name}.h5" for name in ("first", "second")]
-    deadline = time.monotonic() + 90
-    while not all(f.exists() and f.stat().st_size for f in files) \
-            and time.monotonic() < deadline:
-        time.sleep(0.1)  # both cases are in their loops once their files are written
-    time.sleep(0.5)
-    parent.send_signal(signal.SIGTERM)
+    _wait_until(lambda: all(f.exists() and f.stat().st_size for f in files))
+    time.sleep(0.5)  # both cases are in their loops once their files are written
+    parent.send_signal(number)
     _, err = parent.communicate(timeout=30)  # the loops alone would run for minutes
-    assert parent.returncode == 143, err.decode()
-    assert "stopped by SIGTERM" in err.decode()
+    assert parent.returncode == status, err.decode()
+    assert said in err.decode()
     for file in files:
         with h5py.File(file, "r") as results:
             assert results.attrs["status"] == "interrupted"
+    assert not _children(parent.pid)  # no case, no server left behind
+
+
+def test_a_killed_case_takes_only_itself_down(tmp_path):
+    """A case's process killed from outside (the OOM killer, a user): that case is an
+    internal error of its worker, the others run to their end, and the suite says 3."""
+    loop = _deck(tmp_path, "loop", LOOP)
+    oks = [_deck(tmp_path, f"ok{i}", LINE.format(x=float(i), calc=1. + 2. * i))
+           for i in range(3)]
+    parent = subprocess.Popen([sys.executable, "-m", "ressort", "run", str(loop),
+                               *map(str, oks), "--jobs", "2"],
+                              stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    results = tmp_path / "loop.h5"
+    _wait_until(lambda: results.exists() and results.stat().st_size)
+    [server] = _children(parent.pid)
+    [case] = [pid for pid in _children(server)
+              if str(results) in _open_files(pid)]  # the case that writes loop.h5
+    os.kill(case, signal.SIGKILL)
+    out, err = parent.communicate(timeout=60)
+    assert parent.returncode == 3, err
+    rows = out.split("suite:")[1].splitlines()[2:]
+    assert [row.split()[0] for row in rows] == ["INTERNAL-ERROR", "OK", "OK", "OK"]
+    assert "E-SUITE-WORKER" in err and "killed by signal 9" in err
+
+
+def test_cases_run_in_children_of_the_preloaded_server(tmp_path):
+    decks = [_deck(tmp_path, f"x{i}", LINE.format(x=float(i), calc=1. + 2. * i))
+             for i in range(3)]
+    specs = suite.case_specs(decks, [], None, None)
+    server = suite.ready(suite.start_server())
+    assert server is not None
+    try:
+        outcomes = list(suite.run_locally(specs, 2, server))
+    finally:
+        server.close()
+    assert all(o.forked and o.exit_status == 0 for o in outcomes)
+    assert sorted(o.record["tests"][0]["value"] for o in outcomes) == [1.0, 3.0, 5.0]
+
+
+def _wait_until(condition, seconds: float = 90) -> None:
+    deadline = time.monotonic() + seconds
+    while not condition():
+        assert time.monotonic() < deadline, "timed out"
+        time.sleep(0.1)
+
+
+def _children(pid: int) -> list[int]:
+    """The live processes whose parent is ``pid`` (Linux's /proc)."""
+    found = []
+    for entry in Path("/proc").iterdir():
+        if entry.name.isdigit():
+            try:
+                stat = (entry / "stat").read_text()
+            except OSError:
+                continue
+            fields = stat.rsplit(")", 1)[1].split()
+            if int(fields[1]) == pid and fields[0] != "Z":
+                found.append(int(entry.name))
+    return found
+
+
+def _open_files(pid: int) -> str:
+    """The paths of the files process ``pid`` holds open."""
+    names = []
+    with contextlib.suppress(OSError):
+        for fd in Path(f"/proc/{pid}/fd").iterdir():
+            with contextlib.suppress(OSError):
+                names.append(os.readlink(fd))
+    return "\n".join(names)
