@@ -124,8 +124,8 @@ def add_run(sub: Any) -> None:
 def suite_options(run: argparse.ArgumentParser) -> None:
     """The options of ``ressort run`` that make a suite parallel."""
     run.add_argument("--jobs", "-j", type=positive_int, metavar="N",
-                     help="run the cases N at a time, each in a process of its own (one "
-                          "line per finished case)")
+                     help="run the cases N at a time, each in a fresh child of one preloaded "
+                          "fork server (one line per finished case)")
     run.add_argument("--scheduler", metavar="ADDRESS",
                      help="hand the cases to a Dask distributed scheduler (tcp://host:8786), "
                           "or to a LocalCluster of --jobs workers with 'local' "

@@ -5,16 +5,33 @@ ressort.cli.preload import serve; serve(ADDRESS)"``): it imports and warms up
 everything a case needs (``preload``), then hands ``ressort.cli.main.main`` to the
 fork server's loop (``ressort.cli.forkserver.serve``) as what each child runs. Apart
 from the loop, so that the fork server itself imports nothing of the command line.
+
+What a child would otherwise redo for every case, measured on the shipped decks: the
+imports a run makes lazily (the .export reader, the beam sections, the plain-Python
+twin of the contact kernels), the first run's set-up of numpy, h5py and HDF5, and the
+pages of memory a run grows into (a page the child is the first to touch costs about
+twice a page it copies from the server: see ``_keep_heap``).
 """
 
 from __future__ import annotations
 
 import contextlib
+import ctypes
+import ctypes.util
 import gc
+import importlib
+import io
 from pathlib import Path
 
 from ressort.cli import forkserver
 from ressort.cli.main import build_parser, main
+
+#: modules a run imports only when it needs them: imported by the server, once
+LAZY_MODULES = ("encodings.utf_8_sig", "ressort.formats.export", "ressort.elements.beam",
+                "ressort.elements.sections", "ressort.cli.cases", "ressort.cli.report",
+                "ressort.cli.run", "ressort.interpreter.pipeline", "ressort.store.hdf5")
+#: the heap the server grows into and keeps, for its children to write into (bytes)
+HEAP_RESERVE = 48 << 20
 
 
 def serve(address: str) -> None:
@@ -25,35 +42,79 @@ def serve(address: str) -> None:
     forkserver.serve(address, main)
 
 
+# A case of our own that goes through what most decks do: an .export, a mesh, a modal
+# basis, a transient with a choc, a restitution, tests. Values do not matter (a NOOK
+# would do); that each step has run once does.
+WARM_UP_EXPORT = """P time_limit 60
+F comm warm_up.comm D 1
+F mail warm_up.mail D 20
+"""
+WARM_UP_MESH = """COOR_3D
+N1  0.0  0.0  0.0
+FINSF
+POI1
+P1  N1
+FINSF
+FIN
+"""
 WARM_UP_DECK = """DEBUT()
+MESH = LIRE_MAILLAGE()
+MODEL = AFFE_MODELE(MAILLAGE=MESH,
+                    AFFE=_F(TOUT='OUI', PHENOMENE='MECANIQUE', MODELISATION='DIS_T'))
+CARA = AFFE_CARA_ELEM(MODELE=MODEL,
+                      DISCRET=(_F(MAILLE='P1', CARA='K_T_D_N', VALE=(400., 0., 0.)),
+                               _F(MAILLE='P1', CARA='M_T_D_N', VALE=4.)))
+FIXED = AFFE_CHAR_MECA(MODELE=MODEL, DDL_IMPO=_F(NOEUD='N1', DY=0., DZ=0.))
+ASSEMBLAGE(MODELE=MODEL, CARA_ELEM=CARA, CHARGE=FIXED, NUME_DDL=CO('NUM'),
+           MATR_ASSE=(_F(MATRICE=CO('K'), OPTION='RIGI_MECA'),
+                      _F(MATRICE=CO('M'), OPTION='MASS_MECA')))
+MODES = MODE_ITER_SIMULT(MATR_RIGI=K, MATR_MASS=M,
+                         CALC_FREQ=_F(OPTION='PLUS_PETITE', NMAX_FREQ=1))
+START = CREA_CHAMP(OPERATION='AFFE', TYPE_CHAM='NOEU_DEPL_R', MAILLAGE=MESH,
+                   NUME_DDL=NUM, AFFE=_F(NOEUD='N1', NOM_CMP='DX', VALE=2.))
+PROJ_BASE(BASE=MODES, STOCKAGE='DIAG',
+          MATR_ASSE_GENE=(_F(MATRICE=CO('MGEN'), MATR_ASSE=M),
+                          _F(MATRICE=CO('KGEN'), MATR_ASSE=K)),
+          VECT_ASSE_GENE=_F(VECTEUR=CO('VGEN'), VECT_ASSE=START, TYPE_VECT='VITE'))
+WALL = DEFI_OBSTACLE(TYPE='PLAN_Z')
+TRAN = DYNA_TRAN_MODAL(SCHEMA_TEMPS=_F(SCHEMA='EULER'), MATR_MASS=MGEN, MATR_RIGI=KGEN,
+                       ETAT_INIT=_F(VITE=VGEN),
+                       INCREMENT=_F(INST_INIT=0., INST_FIN=0.02, PAS=1.E-5),
+                       ARCHIVAGE=_F(PAS_ARCH=10),
+                       CHOC=_F(INTITULE='WALL', NOEUD_1='N1', OBSTACLE=WALL,
+                               NORM_OBST=(0., 0., 1.), ORIG_OBST=(0., 0., 0.), JEU=0.01,
+                               RIGI_NOR=1.E5, AMOR_NOR=0.))
+TIMES = DEFI_LIST_REEL(VALE=(0.0, 0.01))
+PHYS = REST_GENE_PHYS(RESU_GENE=TRAN, NOM_CHAM=('DEPL', 'VITE'), LIST_INST=TIMES)
 LINE = DEFI_FONCTION(NOM_PARA='X', VALE=(0., 1., 10., 21.))
 TEST_FONCTION(VALEUR=_F(FONCTION=LINE, VALE_PARA=5., VALE_CALC=11.))
+TEST_RESU(RESU=_F(RESULTAT=PHYS, INST=0.0, NOM_CHAM='DEPL', NOEUD='N1', NOM_CMP='DX',
+                  VALE_CALC=0.0, CRITERE='ABSOLU'))
 FIN()
 """
 
 
 def preload(scratch: Path | None = None) -> None:
     """Import and load, once, everything a case needs before its deck runs: the run's
-    own modules, every command family (and the libraries they import), the grammar, the
-    compiled kernels, the MED reader and the command line's parser; with ``scratch`` (a
-    folder), run a small deck of our own there, so that what a first run initialises
-    lazily (numpy's and h5py's caches...) is done here, the same for every child. Then
-    freeze the heap so that the children's garbage collections do not copy the server's
-    pages."""
-    import ressort.cli.cases  # noqa: F401
-    import ressort.cli.report  # noqa: F401
-    import ressort.cli.run  # noqa: F401
-    import ressort.interpreter.pipeline  # noqa: F401
-    import ressort.store.hdf5  # noqa: F401
+    own modules and those it imports lazily, every command family (and the libraries
+    they import), the grammar, the compiled kernels, the MED reader and the command
+    line's parser; with ``scratch`` (a folder), run a small case of our own there, so
+    that what a first run initialises lazily (numpy's and h5py's caches...) is done
+    here, the same for every child. Then freeze the heap so that the children's garbage
+    collections do not walk (and so copy) the server's pages."""
     from ressort.commands import load_all
+    from ressort.numerics._jit import interpreted_module
     from ressort.numerics.kernel import kernel_module
     from ressort.numerics.schemes.registry import ENTRY_MODULES
     from ressort.syntax import parser
 
+    for name in LAZY_MODULES:
+        importlib.import_module(name)
     load_all()
     parser._get_machinery()  # the Lark tables, for decks the fast parser gives up on
     for name in ENTRY_MODULES:
         kernel_module(name)
+    interpreted_module("forces")  # the contact checks made before a transient starts
     with contextlib.suppress(ImportError):  # MED meshes only; optional for the server
         import medcoupling  # noqa: F401
     build_parser()
@@ -61,14 +122,48 @@ def preload(scratch: Path | None = None) -> None:
         _warm_up(scratch)
     gc.collect()
     gc.freeze()
+    _keep_heap(HEAP_RESERVE)
 
 
 def _warm_up(scratch: Path) -> None:
-    """Run ``WARM_UP_DECK`` in ``scratch``, quietly; a failure only leaves it cold."""
-    import io
-
-    deck = scratch / "warm_up.comm"
-    deck.write_text(WARM_UP_DECK, encoding="utf-8")
+    """Run the warm-up case in ``scratch``, quietly; a failure only leaves it cold."""
+    for name, text in (("warm_up.export", WARM_UP_EXPORT), ("warm_up.mail", WARM_UP_MESH),
+                       ("warm_up.comm", WARM_UP_DECK)):
+        (scratch / name).write_text(text, encoding="utf-8")
     with contextlib.suppress(Exception), contextlib.redirect_stdout(io.StringIO()), \
             contextlib.redirect_stderr(io.StringIO()):
-        main(["run", str(deck), "--json", "--out", str(scratch)])
+        main(["run", str(scratch / "warm_up.export"), "--json", "--out", str(scratch)])
+
+
+def _keep_heap(size: int) -> None:
+    """Grow the C heap by ``size`` bytes, touched, and keep it when freed (glibc only;
+    elsewhere nothing is done).
+
+    A child writes to pages of memory it allocates: to a page it shares with the server
+    the kernel copies it (about 4 µs here), while a page beyond the server's heap is
+    a fresh page, zeroed, about twice as slow — and a case grows its heap by 10 MB or
+    more (HDF5's buffers, the arrays of a transient). Grown and kept here, that memory
+    is copied, not created, in each child. glibc would give a large free block back
+    to the system at once (trim) or serve a large request by a mapping of its own: both
+    are raised first, the latter to its usual ceiling (32 MB), as glibc itself does for
+    a process that frees large blocks."""
+    name = ctypes.util.find_library("c")
+    try:
+        libc = ctypes.CDLL(name)
+        mallopt, malloc, free = libc.mallopt, libc.malloc, libc.free
+    except (OSError, AttributeError, TypeError):
+        return
+    m_trim_threshold, m_mmap_threshold = -1, -3
+    mallopt.argtypes = [ctypes.c_int, ctypes.c_int]
+    malloc.restype, malloc.argtypes = ctypes.c_void_p, [ctypes.c_size_t]
+    free.argtypes = [ctypes.c_void_p]
+    if not (mallopt(m_trim_threshold, 2 * size) and mallopt(m_mmap_threshold, 32 << 20)):
+        return
+    piece = 8 << 20  # blocks below the mapping threshold: they come from the heap
+    blocks = [malloc(piece) for _ in range(max(1, size // piece))]
+    for block in blocks:
+        if block:
+            ctypes.memset(block, 0, piece)
+    for block in reversed(blocks):  # merged into one free block at the top, kept
+        if block:
+            free(block)

@@ -1,21 +1,27 @@
 """``ressort run --jobs N`` and ``--scheduler ADDRESS``: a suite of cases in parallel.
 
-Each case runs in a process of its own — ``python -m ressort run CASE --json`` — so the
-cases share nothing (no interpreter state, no numba or HDF5 handles), a case that hangs
-can be stopped alone, and what comes back is the very JSON record a single run prints:
-the suite's reports (the summary, ``--json``, ``--junit``) are built from it exactly as
-for a suite run one case after the other, and the exit status is the worst case's.
+Each case runs in a process of its own, a fresh child forked from a *fork server* that
+has imported Ressort and loaded the grammar and the kernels once
+(``ressort.cli.forkserver``, ``ressort.cli.preload``): a case starts in milliseconds
+instead of a second, and still shares nothing with the other cases (no interpreter
+state, no numba or HDF5 handles) — a case that hangs can be stopped alone, one that
+crashes takes only itself down. Where no server can start, a case runs in a fresh
+``python -P -m ressort`` process. What comes back is the very JSON record ``ressort run
+CASE --json`` prints: the suite's reports (the summary, ``--json``, ``--junit``) are
+built from it exactly as for a suite run one case after the other, and the exit status
+is the worst case's.
 
 Where the processes run: ``--jobs N`` keeps N of them going on this machine (threads
 only wait for them); ``--scheduler ADDRESS`` hands the same function, one task per
-case, to a Dask distributed cluster (``local`` starts a LocalCluster here). The cluster's
+case, to a Dask distributed cluster (``local`` starts a LocalCluster here), each worker
+with a fork server of its own (``ressort.cli.dask_plugin``). The cluster's
 workers need Ressort installed and the cases' files at the same paths (a shared file
 system), as a batch system would.
 
-A per-case time limit (``--case-timeout SECONDS``) stops a case that runs too long:
-first softly, as Ctrl-C does, so that its results file is closed with everything
-computed so far, then for good after a grace period; the case is reported as timed out
-(E-SUITE-TIMEOUT, exit status 124 as for the time limit of a run). Each case's own time
+A per-case time limit (``--case-timeout SECONDS``) is passed on to each case, which
+stops itself at it as at ``--time-limit`` (its results file closed with everything
+computed so far) and says so (E-SUITE-TIMEOUT, exit status 124); a case still running
+``GRACE_SECONDS`` later is killed, alone, and reported the same way. Each case's own time
 limit (the .export's ``P time_limit``, ``--time-limit``) applies inside its process too.
 Two cases whose results files would be the same (same deck name in one ``--out``
 folder, or the same deck twice) get distinct folders.

@@ -82,8 +82,25 @@ def test_a_case_over_its_time_limit_is_stopped_and_reported(tmp_path, capsys, mo
     out, err = capsys.readouterr()
     assert status == 124  # as for the time limit of a run
     assert "TIME-LIMIT" in out and "E-SUITE-TIMEOUT" in err and "3 s" in err
+    assert "E-INTERRUPTED" not in err and "interrupted by the user" not in err
     errors = ET.parse(junit).getroot().findall(".//error")
     assert [e.get("type") for e in errors] == ["E-SUITE-TIMEOUT"]  # the first reason given
+
+
+def test_case_timeout_without_jobs_stops_the_case_and_says_so(tmp_path, capsys):
+    """Serially too, --case-timeout is applied (never ignored): the slow case stops at
+    it, as a time limit and not as an interruption, and the suite goes on."""
+    slow = _deck(tmp_path, "slow", LOOP)
+    ok = _deck(tmp_path, "ok", LINE.format(x=5., calc=11.))
+    status = main(["run", str(slow), str(ok), "--case-timeout", "2"])
+    out, err = capsys.readouterr()
+    assert status == 124
+    assert "E-SUITE-TIMEOUT" in err and "--case-timeout 2 s" in err
+    assert "E-INTERRUPTED" not in err and "interrupted by the user" not in err
+    rows = out.split("suite:")[1].splitlines()[2:]
+    assert [row.split()[0] for row in rows] == ["TIME-LIMIT", "OK"]
+    with h5py.File(tmp_path / "slow.h5", "r") as results:
+        assert results.attrs["status"] == "time-limit"
 
 
 def test_bad_suite_options_are_refused(tmp_path, capsys):
