@@ -52,106 +52,166 @@ _STOP_SIGNALS = tuple(getattr(signal, name) for name in ("SIGINT", "SIGTERM", "S
 # ----------------------------------------------------------------------------- server
 
 
-def serve(address: str, entry: Callable[[list[str]], int]) -> None:
+def serve(address: str, entry: Callable[[list[str]], int],
+          prepare: Callable[[], None] | None = None) -> None:
     """The server's loop, once preloaded (``ressort.cli.preload.serve``): a child per
-    request runs ``entry(argv)`` (``ressort.cli.main.main``) and exits with its status."""
+    request runs ``entry(argv)`` (``ressort.cli.main.main``) and exits with its status.
+
+    One child is forked ahead, a *spare*, that runs ``prepare()`` (work every case does
+    the same way: copying the server's pages that it writes to) and waits for its case:
+    a case then starts without waiting for the fork or for that work, which are done
+    while the previous case runs. The spare runs nothing of a user's before its case."""
     for number in _STOP_SIGNALS:  # the suite stops its cases itself, then closes our input
         signal.signal(number, signal.SIG_IGN)
     listener = socket.socket(socket.AF_UNIX, socket.SOCK_STREAM)
     listener.bind(address)
     listener.listen(64)
-    selector = selectors.DefaultSelector()
-    selector.register(listener, selectors.EVENT_READ, ("accept", None))
-    selector.register(sys.stdin, selectors.EVENT_READ, ("parent", None))
-    children: dict[int, tuple[socket.socket, Any]] = {}  # pid → (connection, pidfd)
-    pending: dict[socket.socket, bytes] = {}
+    server = _Server(listener, entry, prepare)
     print(READY, flush=True)
-    while True:
-        timeout = None if hasattr(os, "pidfd_open") or not children else 0.01
-        for key, _ in selector.select(timeout):
-            kind, data = key.data
-            if kind == "parent":
-                if not sys.stdin.buffer.read1(4096):  # the parent closed our input: done
-                    _stop_children(children)
-                    return
-            elif kind == "accept":
-                connection, _ = listener.accept()
-                pending[connection] = b""
-                selector.register(connection, selectors.EVENT_READ, ("request", None))
-            elif kind == "request":
-                _read_request(key.fileobj, pending, selector, children, listener, entry)
-            elif kind == "running":  # the client of a running case went away: kill it
-                with contextlib.suppress(OSError):
-                    if not key.fileobj.recv(1):
-                        os.kill(data, signal.SIGKILL)
-                selector.unregister(key.fileobj)
-            elif kind == "exited":
-                _reap(data, children, selector)
-        if not hasattr(os, "pidfd_open"):
-            for pid in list(children):
-                _reap(pid, children, selector, block=False)
+    server.loop()
 
 
-def _read_request(connection: socket.socket, pending: dict, selector, children: dict,
-                  listener: socket.socket, entry: Callable[[list[str]], int]) -> None:
-    chunk = connection.recv(65536)
-    if not chunk:
-        selector.unregister(connection)
+class _Server:
+    """The loop's state: the running children, the spare, the connections."""
+
+    def __init__(self, listener: socket.socket, entry: Callable[[list[str]], int],
+                 prepare: Callable[[], None] | None) -> None:
+        self.listener, self.entry, self.prepare = listener, entry, prepare
+        self.selector = selectors.DefaultSelector()
+        self.selector.register(listener, selectors.EVENT_READ, ("accept", None))
+        self.selector.register(sys.stdin, selectors.EVENT_READ, ("parent", None))
+        self.children: dict[int, tuple[socket.socket | None, Any]] = {}  # pid → (client, pidfd)
+        self.pending: dict[socket.socket, bytes] = {}
+        self.spare: tuple[int, int] | None = None  # (pid, the pipe its request goes down)
+        self._fork_spare()
+
+    def loop(self) -> None:
+        while True:
+            timeout = None if hasattr(os, "pidfd_open") else 0.01
+            for key, _ in self.selector.select(timeout):
+                kind, data = key.data
+                if kind == "parent":
+                    if not sys.stdin.buffer.read1(4096):  # our input closed: done
+                        self._stop_children()
+                        return
+                elif kind == "accept":
+                    connection, _ = self.listener.accept()
+                    self.pending[connection] = b""
+                    self.selector.register(connection, selectors.EVENT_READ, ("request", None))
+                elif kind == "request":
+                    self._read_request(key.fileobj)
+                elif kind == "running":  # the client of a running case went away: kill it
+                    with contextlib.suppress(OSError):
+                        if not key.fileobj.recv(1):
+                            os.kill(data, signal.SIGKILL)
+                    self.selector.unregister(key.fileobj)
+                elif kind == "exited":
+                    self._reap(data)
+            if not hasattr(os, "pidfd_open"):
+                for pid in list(self.children):
+                    self._reap(pid, block=False)
+            if self.spare is None:  # after a case was handed over, off its critical path
+                self._fork_spare()
+
+    def _fork_spare(self) -> None:
+        sys.stdout.flush()
+        sys.stderr.flush()
+        read_end, write_end = os.pipe()
+        pid = os.fork()
+        if pid == 0:
+            os.close(write_end)
+            self._spare(read_end)
+        os.close(read_end)
+        self._watch(pid, None)
+        self.spare = (pid, write_end)
+
+    def _spare(self, requests: int) -> None:
+        """In the spare child: prepare, wait for the case, run it (never returns)."""
+        try:
+            self.selector.close()
+            self.listener.close()
+            for connection, pidfd in self.children.values():
+                if connection is not None:
+                    connection.close()
+                if pidfd is not None:
+                    os.close(pidfd)
+            for connection in self.pending:
+                connection.close()
+            if self.prepare is not None:
+                with contextlib.suppress(Exception):
+                    self.prepare()
+            data = b""
+            while chunk := os.read(requests, 65536):
+                data += chunk
+        except BaseException:  # noqa: BLE001 — a spare that cannot start just ends
+            os._exit(3)
+        if not data:  # the server closed the pipe without a case: nothing to do
+            os._exit(0)
+        _child(json.loads(data), self.entry)
+
+    def _watch(self, pid: int, connection: socket.socket | None) -> None:
+        pidfd = os.pidfd_open(pid) if hasattr(os, "pidfd_open") else None
+        self.children[pid] = (connection, pidfd)
+        if pidfd is not None:
+            self.selector.register(pidfd, selectors.EVENT_READ, ("exited", pid))
+
+    def _read_request(self, connection: socket.socket) -> None:
+        chunk = connection.recv(65536)
+        if not chunk:
+            self.selector.unregister(connection)
+            connection.close()
+            self.pending.pop(connection, None)
+            return
+        self.pending[connection] += chunk
+        if b"\n" not in self.pending[connection]:
+            return
+        request = self.pending.pop(connection).split(b"\n", 1)[0]
+        self.selector.unregister(connection)
+        if self.spare is None:
+            self._fork_spare()
+        assert self.spare is not None
+        pid, requests = self.spare
+        self.spare = None
+        with contextlib.suppress(OSError):  # a spare that died is reaped as a case that did
+            os.write(requests, request)
+        os.close(requests)
+        self.children[pid] = (connection, self.children[pid][1])
+        self.selector.register(connection, selectors.EVENT_READ, ("running", pid))
+        connection.sendall(json.dumps({"pid": pid}).encode() + b"\n")
+
+    def _reap(self, pid: int, block: bool = True) -> None:
+        done, wait_status = os.waitpid(pid, 0 if block else os.WNOHANG)
+        if done == 0:
+            return
+        connection, pidfd = self.children.pop(pid)
+        if pidfd is not None:
+            self.selector.unregister(pidfd)
+            os.close(pidfd)
+        if self.spare is not None and self.spare[0] == pid:  # the spare died unused
+            os.close(self.spare[1])
+            self.spare = None
+        if connection is None:
+            return
+        with contextlib.suppress(KeyError, ValueError):
+            self.selector.unregister(connection)
+        with contextlib.suppress(OSError):
+            connection.sendall(json.dumps({"status": os.waitstatus_to_exitcode(wait_status)})
+                               .encode() + b"\n")
         connection.close()
-        pending.pop(connection, None)
-        return
-    pending[connection] += chunk
-    if b"\n" not in pending[connection]:
-        return
-    request = json.loads(pending.pop(connection).split(b"\n", 1)[0])
-    selector.unregister(connection)
-    sys.stdout.flush()
-    sys.stderr.flush()
-    pid = os.fork()
-    if pid == 0:
-        _child(request, [listener, connection, *(c for c, _ in children.values())], selector,
-               entry)
-    pidfd = os.pidfd_open(pid) if hasattr(os, "pidfd_open") else None
-    children[pid] = (connection, pidfd)
-    if pidfd is not None:
-        selector.register(pidfd, selectors.EVENT_READ, ("exited", pid))
-    selector.register(connection, selectors.EVENT_READ, ("running", pid))
-    connection.sendall(json.dumps({"pid": pid}).encode() + b"\n")
+
+    def _stop_children(self) -> None:
+        for pid in self.children:
+            with contextlib.suppress(OSError):
+                os.kill(pid, signal.SIGKILL)
+        for pid in self.children:
+            with contextlib.suppress(OSError):
+                os.waitpid(pid, 0)
 
 
-def _reap(pid: int, children: dict, selector, block: bool = True) -> None:
-    done, wait_status = os.waitpid(pid, 0 if block else os.WNOHANG)
-    if done == 0:
-        return
-    connection, pidfd = children.pop(pid)
-    if pidfd is not None:
-        selector.unregister(pidfd)
-        os.close(pidfd)
-    with contextlib.suppress(KeyError, ValueError):
-        selector.unregister(connection)
-    with contextlib.suppress(OSError):
-        connection.sendall(json.dumps({"status": os.waitstatus_to_exitcode(wait_status)})
-                           .encode() + b"\n")
-    connection.close()
-
-
-def _stop_children(children: dict) -> None:
-    for pid in children:
-        with contextlib.suppress(OSError):
-            os.kill(pid, signal.SIGKILL)
-    for pid in children:
-        with contextlib.suppress(OSError):
-            os.waitpid(pid, 0)
-
-
-def _child(request: dict[str, Any], sockets: list[socket.socket], selector,
-           entry: Callable[[list[str]], int]) -> None:
+def _child(request: dict[str, Any], entry: Callable[[list[str]], int]) -> None:
     """In the forked child: run the case as ``ressort ARGV`` and exit with its status."""
     status = 3
     try:
-        selector.close()
-        for item in sockets:
-            item.close()
         signal.signal(signal.SIGINT, signal.default_int_handler)  # as a fresh process's
         for number in _STOP_SIGNALS[1:]:
             signal.signal(number, signal.SIG_DFL)
@@ -162,8 +222,6 @@ def _child(request: dict[str, Any], sockets: list[socket.socket], selector,
             os.dup2(target, fd)
             os.close(target)
         os.chdir(request["cwd"])
-        # the server's heap stays frozen: a full collection here would walk (and so copy)
-        # every page of it, and nothing of it is garbage
         sys.argv = ["ressort", *request["argv"]]
         status = entry(list(request["argv"]))
     except SystemExit as exit_:  # argparse refusing an option

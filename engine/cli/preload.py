@@ -8,19 +8,20 @@ from the loop, so that the fork server itself imports nothing of the command lin
 
 What a child would otherwise redo for every case, measured on the shipped decks: the
 imports a run makes lazily (the .export reader, the beam sections, the plain-Python
-twin of the contact kernels), the first run's set-up of numpy, h5py and HDF5, and the
-pages of memory a run grows into (a page the child is the first to touch costs about
-twice a page it copies from the server: see ``_keep_heap``).
+twin of the contact kernels), the first run's set-up of numpy, h5py and HDF5. What is
+left is the copy of each page of the server's memory a child writes to (the objects it
+uses, whose reference counts change; the heap it allocates from): about 5 000 to 11 000
+pages for the shipped decks, some 4 µs each on the project's machine. Growing the C
+heap in the server for the children to copy instead of creating was measured slower.
 """
 
 from __future__ import annotations
 
 import contextlib
-import ctypes
-import ctypes.util
 import gc
 import importlib
 import io
+import os
 from pathlib import Path
 
 from ressort.cli import forkserver
@@ -30,8 +31,6 @@ from ressort.cli.main import build_parser, main
 LAZY_MODULES = ("encodings.utf_8_sig", "ressort.formats.export", "ressort.elements.beam",
                 "ressort.elements.sections", "ressort.cli.cases", "ressort.cli.report",
                 "ressort.cli.run", "ressort.interpreter.pipeline", "ressort.store.hdf5")
-#: the heap the server grows into and keeps, for its children to write into (bytes)
-HEAP_RESERVE = 48 << 20
 
 
 def serve(address: str) -> None:
@@ -39,7 +38,7 @@ def serve(address: str) -> None:
     scratch = Path(address).parent / "warm-up"
     scratch.mkdir(exist_ok=True)
     preload(scratch)
-    forkserver.serve(address, main)
+    forkserver.serve(address, main, prepare=lambda: prepare_child(scratch))
 
 
 # A case of our own that goes through what most decks do: an .export, a mesh, a modal
@@ -122,7 +121,25 @@ def preload(scratch: Path | None = None) -> None:
         _warm_up(scratch)
     gc.collect()
     gc.freeze()
-    _keep_heap(HEAP_RESERVE)
+
+
+def prepare_child(scratch: Path) -> None:
+    """What the fork server's spare child does before its case is known: the steps every
+    run takes the same way — parsing a command line, creating a results file (HDF5's
+    caches and free lists: some 2 000 pages a child would copy first thing) — so that
+    the copies are made while the previous case runs. Nothing of it outlives the step:
+    the file is removed, the parse thrown away."""
+    from ressort.store.hdf5 import ResultsStore
+
+    build_parser().parse_args(["run", str(scratch / "case.comm"), "--json"])
+    path = scratch / f"spare-{os.getpid()}.h5"
+    try:
+        with contextlib.redirect_stdout(io.StringIO()), \
+                contextlib.redirect_stderr(io.StringIO()), \
+                ResultsStore(path, deck_path=str(path)):
+            pass
+    finally:
+        path.unlink(missing_ok=True)
 
 
 def _warm_up(scratch: Path) -> None:
@@ -133,37 +150,3 @@ def _warm_up(scratch: Path) -> None:
     with contextlib.suppress(Exception), contextlib.redirect_stdout(io.StringIO()), \
             contextlib.redirect_stderr(io.StringIO()):
         main(["run", str(scratch / "warm_up.export"), "--json", "--out", str(scratch)])
-
-
-def _keep_heap(size: int) -> None:
-    """Grow the C heap by ``size`` bytes, touched, and keep it when freed (glibc only;
-    elsewhere nothing is done).
-
-    A child writes to pages of memory it allocates: to a page it shares with the server
-    the kernel copies it (about 4 µs here), while a page beyond the server's heap is
-    a fresh page, zeroed, about twice as slow — and a case grows its heap by 10 MB or
-    more (HDF5's buffers, the arrays of a transient). Grown and kept here, that memory
-    is copied, not created, in each child. glibc would give a large free block back
-    to the system at once (trim) or serve a large request by a mapping of its own: both
-    are raised first, the latter to its usual ceiling (32 MB), as glibc itself does for
-    a process that frees large blocks."""
-    name = ctypes.util.find_library("c")
-    try:
-        libc = ctypes.CDLL(name)
-        mallopt, malloc, free = libc.mallopt, libc.malloc, libc.free
-    except (OSError, AttributeError, TypeError):
-        return
-    m_trim_threshold, m_mmap_threshold = -1, -3
-    mallopt.argtypes = [ctypes.c_int, ctypes.c_int]
-    malloc.restype, malloc.argtypes = ctypes.c_void_p, [ctypes.c_size_t]
-    free.argtypes = [ctypes.c_void_p]
-    if not (mallopt(m_trim_threshold, 2 * size) and mallopt(m_mmap_threshold, 32 << 20)):
-        return
-    piece = 8 << 20  # blocks below the mapping threshold: they come from the heap
-    blocks = [malloc(piece) for _ in range(max(1, size // piece))]
-    for block in blocks:
-        if block:
-            ctypes.memset(block, 0, piece)
-    for block in reversed(blocks):  # merged into one free block at the top, kept
-        if block:
-            free(block)
