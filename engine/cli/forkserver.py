@@ -8,6 +8,8 @@ child per case: the child starts with everything loaded, runs the case as ``ress
 run CASE --json`` would (the very same ``main``), writes its record to a file and exits.
 A child is a copy of a server that never ran a deck, so no deck can change anything a
 later deck sees, and a case that crashes or is killed takes only its own process down.
+The next child is forked ahead (the *spare*) and prepares what every case does the same
+way while the current one runs, so that a case starts at once.
 
 The protocol, on a Unix socket, one connection per case (lines of JSON):
 ``{"argv": [...], "cwd": ..., "stdout": FILE, "stderr": FILE}`` → ``{"pid": N}`` when the

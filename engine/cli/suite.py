@@ -95,6 +95,9 @@ def run_case(spec: CaseSpec, server: ForkServer | None = None) -> CaseOutcome:
     At ``spec.timeout`` the case stops itself (its results file closed with what was
     computed); one that does not is killed ``GRACE_SECONDS`` later."""
     started = time.monotonic()
+    if _RUNNING.stopping is not None:  # the suite is stopping: this case is not started
+        return CaseOutcome(spec, int(stop.exit_status(_RUNNING.stopping)),
+                           _record_of(spec, "", stop.exit_status(_RUNNING.stopping), 0.0), 0.0)
     process: _CaseHandle | None = None
     if server is not None:
         try:
@@ -352,6 +355,7 @@ def run_on_dask(specs: Sequence[CaseSpec], address: str,
                 jobs: int | None) -> Iterator[CaseOutcome]:
     """The outcomes as the cases finish on a Dask cluster (``local``: a LocalCluster on
     this machine running ``jobs`` cases at a time)."""
+    _RUNNING.stopping = None
     try:
         from distributed import Client, LocalCluster
         from distributed import as_completed as dask_completed
@@ -376,6 +380,11 @@ def run_on_dask(specs: Sequence[CaseSpec], address: str,
                    for spec in specs]
         for future in dask_completed(futures):
             yield future.result()
+    except KeyboardInterrupt as interrupted:  # raised here, where the suite waits: the
+        # cases stop (their files closed) before the cluster closes and its workers'
+        # fork servers kill what is left
+        _RUNNING.stop_all(getattr(interrupted, "reason", None) or "SIGINT")
+        raise
     finally:
         client.close()
         if cluster is not None:
@@ -455,8 +464,10 @@ def run_suite(args, colour: bool, emit: Callable[[str], None] = print) -> int:
                     _show_problems(outcome, colour, args)
         except KeyboardInterrupt as interrupted:  # as a serial suite: 130, 143 or 129
             reason = getattr(interrupted, "reason", None)
-            outcomes_iter.close()  # no case starts any more
+            # the running cases first (a case starting meanwhile is not run), then the
+            # cases not started are dropped
             _RUNNING.stop_all(reason or "SIGINT")
+            outcomes_iter.close()
             print(stop.describe(reason), file=sys.stderr)
             return stop.exit_status(reason)
     finally:  # after the stop: the server would kill the cases still closing their files

@@ -156,15 +156,24 @@ def test_a_worker_that_cannot_run_ressort_is_an_internal_error(tmp_path, monkeyp
         diagnostic["hint"])
 
 
-@pytest.mark.parametrize(("number", "status", "said"), [
-    (signal.SIGTERM, 143, "stopped by SIGTERM"), (signal.SIGINT, 130, "interrupted by the user")])
-def test_a_stop_signal_to_the_parent_stops_every_case_at_once(tmp_path, number, status, said):
-    """As a serial suite: the cases (children of the fork server) close their files as
-    interrupted and the suite ends with 143 (SIGTERM) or 130 (Ctrl-C) — it does not wait
-    for them to finish."""
+_DASK = pytest.mark.skipif(importlib.util.find_spec("distributed") is None,
+                           reason="the optional extra ressort[cluster] (dask.distributed) "
+                                  "is not installed")
+
+
+@pytest.mark.parametrize(("number", "status", "said", "where"), [
+    (signal.SIGTERM, 143, "stopped by SIGTERM", ["--jobs", "2"]),
+    (signal.SIGINT, 130, "interrupted by the user", ["--jobs", "2"]),
+    pytest.param(signal.SIGTERM, 143, "stopped by SIGTERM", ["--scheduler", "local"],
+                 marks=_DASK)])
+def test_a_stop_signal_to_the_parent_stops_every_case_at_once(tmp_path, number, status, said,
+                                                               where):
+    """As a serial suite: the cases (children of a fork server, here or on a Dask
+    worker) close their files as interrupted and the suite ends with 143 (SIGTERM) or
+    130 (Ctrl-C) — it does not wait for them to finish."""
     decks = [_deck(tmp_path, name, LOOP) for name in ("first", "second")]
     parent = subprocess.Popen([sys.executable, "-m", "ressort", "run", *map(str, decks),
-                               "--jobs", "2"], stdout=subprocess.PIPE, stderr=subprocess.PIPE)
+                               *where], stdout=subprocess.PIPE, stderr=subprocess.PIPE)
     files = [tmp_path / f"{name}.h5" for name in ("first", "second")]
     _wait_until(lambda: all(f.exists() and f.stat().st_size for f in files))
     time.sleep(0.5)  # both cases are in their loops once their files are written
