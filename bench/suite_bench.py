@@ -1,7 +1,8 @@
 """A suite in parallel against the same suite run one case after the other.
 
-``ressort run decks/*.export --jobs 2`` runs each case in a process of its own; the
-same suite run serially runs every case in one process. Both are timed as whole commands, fresh
+``ressort run decks/*.export --jobs 2`` runs each case in a fresh child of one fork
+server (``ressort.cli.forkserver``) that paid Ressort's start-up once; the same suite
+run serially runs every case in one process. Both are timed as whole commands, fresh
 processes, interleaved, best of N (the machine is shared: the best run is the one least
 disturbed), CPU counted over every process of the run (the server and its children
 included: each is waited for). Targets (issue 22): the CPU of ``--jobs 2`` at most 1.2×
@@ -98,6 +99,8 @@ def main(argv: list[str]) -> int:
               f"{best['jobs 1'][0]:.2f} s wall: overhead per case {overhead_wall * 1e3:.1f} ms "
               f"wall, {overhead_cpu * 1e3:.1f} ms CPU (target < 20 ms)")
         failures += overhead_wall > 0.020
+    if hasattr(os, "getloadavg"):
+        print(f"load average {os.getloadavg()[0]:.1f} at the end (two cores)")
     return 1 if failures else 0
 
 

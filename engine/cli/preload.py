@@ -21,7 +21,6 @@ import contextlib
 import gc
 import importlib
 import io
-import os
 from pathlib import Path
 
 from ressort.cli import forkserver
@@ -124,22 +123,12 @@ def preload(scratch: Path | None = None) -> None:
 
 
 def prepare_child(scratch: Path) -> None:
-    """What the fork server's spare child does before its case is known: the steps every
-    run takes the same way — parsing a command line, creating a results file (HDF5's
-    caches and free lists: some 2 000 pages a child would copy first thing) — so that
-    the copies are made while the previous case runs. Nothing of it outlives the step:
-    the file is removed, the parse thrown away."""
-    from ressort.store.hdf5 import ResultsStore
-
+    """What the fork server's spare child does before its case is known, while the
+    previous case runs: parse a command line as every case does (the copies of the
+    parser's pages are then made). Creating a results file here too would take some
+    2 000 page copies off a case's start, but costs 6 ms of CPU each time, which a
+    suite pays in full: measured, not kept."""
     build_parser().parse_args(["run", str(scratch / "case.comm"), "--json"])
-    path = scratch / f"spare-{os.getpid()}.h5"
-    try:
-        with contextlib.redirect_stdout(io.StringIO()), \
-                contextlib.redirect_stderr(io.StringIO()), \
-                ResultsStore(path, deck_path=str(path)):
-            pass
-    finally:
-        path.unlink(missing_ok=True)
 
 
 def _warm_up(scratch: Path) -> None:
