@@ -683,6 +683,9 @@ class GeneralizedTransient(Concept):
     columns: dict[str, np.ndarray] | None = None
     reader: Any = None  # ressort.store StoredConcept of this result, when streamed
     streamed: bool = False
+    # EXCIT occurrences with MULT_APPUI='OUI' (commands/seismic.SupportMotion): the static
+    # vector and motion functions that restitution adds back (absolute motion)
+    support_motion: list[Any] = field(default_factory=list)
 
     @property
     def instants(self) -> np.ndarray:

@@ -35,6 +35,7 @@ from ressort.catalog import (
     projection,
     restitution,
     results,
+    seismic,
     session,
     stresses,
     tables,
@@ -47,7 +48,7 @@ from ressort.catalog.schema import Command
 from ressort.catalog.values import Output
 
 FAMILIES = (session, mesh, material, model, assembly, modal, fields, projection, functions,
-            dynamics, restitution, results, testing, output, calculus, postpro, energies,
+            dynamics, seismic, restitution, results, testing, output, calculus, postpro, energies,
             extraction, transfer, stresses, tables, files)
 
 

@@ -79,7 +79,6 @@ _NOT_YET = {"ITMI": "ITMI needs a fluid-elastic modal basis (CALC_FLUI_STRU), wh
                       "the reference; use NEWMARK",
             "DIFF_CENTRE": "DIFF_CENTRE is refused on a generalized basis "
                            "(BASE_CALCUL='GENE'), as by the reference; use EULER"}
-_SUPPORT_MOTION = "imposed support motion (multi-support excitation) is not supported"
 _STATIC_CORRECTION = "static correction modes are not supported"
 _ROTOR = "rotor dynamics (gyroscopic coupling, cracked rotors, EDYOS bearings) is not " \
          "supported"
@@ -246,12 +245,15 @@ def _transient_keywords(schemes: tuple[str, ...], increments: int | None) -> tup
                                                      "supported"),
                Simple("FONC_MULT", FUNCTION_TYPES, doc="time function g_e(t)"),
                Simple("COEF_MULT", REAL, doc="constant factor"),
-               Simple("ACCE", FUNCTION_TYPES, unsupported=_SUPPORT_MOTION),
-               Simple("VITE", FUNCTION_TYPES, unsupported=_SUPPORT_MOTION),
-               Simple("DEPL", FUNCTION_TYPES, unsupported=_SUPPORT_MOTION),
-               Simple("MULT_APPUI", TEXT, into=("OUI",), unsupported=_SUPPORT_MOTION),
+               Simple("ACCE", FUNCTION_TYPES,
+                      doc="support acceleration: the load's multiplier (as FONC_MULT)"),
+               Simple("VITE", FUNCTION_TYPES, doc="support velocity (absolute motion)"),
+               Simple("DEPL", FUNCTION_TYPES, doc="support displacement (absolute motion)"),
+               Simple("MULT_APPUI", TEXT, into=("OUI",),
+                      doc="one support of a multi-support excitation (seismic.md)"),
                Block(Eq("MULT_APPUI", "OUI"),
-                     Simple("DIRECTION", REAL, max=MANY),
+                     Simple("DIRECTION", REAL, max=MANY,
+                            doc="direction of this support's motion (3 or 6 values; needed)"),
                      Simple("NOEUD", NODE, max=MANY), Simple("GROUP_NO", NODE_GROUP, max=MANY),
                      rules=(EXCLUS("NOEUD", "GROUP_NO"),)),
                Simple("CORR_STAT", TEXT, into=("OUI",), unsupported=_STATIC_CORRECTION),
@@ -265,7 +267,8 @@ def _transient_keywords(schemes: tuple[str, ...], increments: int | None) -> tup
                       EXCLUS("MULT_APPUI", "CORR_STAT"),
                       PRESENT_PRESENT("MULT_APPUI", "ACCE")),
                doc="external forces g_e(t)·F_e"),
-        Simple("MODE_STAT", "mode_meca", unsupported=_STATIC_CORRECTION),
+        Simple("MODE_STAT", "mode_meca",
+               doc="static modes of the supports (MODE_STATIQUE), for MULT_APPUI"),
         Simple("MODE_CORR", ("mult_elas", "mode_meca"), unsupported=_STATIC_CORRECTION),
         Factor("EXCIT_RESU",
                Simple("RESULTAT", "tran_gene", mandatory=True),

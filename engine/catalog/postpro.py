@@ -36,7 +36,7 @@ from ressort.catalog.schema import (
 )
 
 CHOC_PARAMETERS = ("INST", "FN", "FT1", "FT2", "VN", "VT1", "VT2", "DXLOC", "DYLOC", "DZLOC")
-_MULTI = "multi-support excitations are not supported by Ressort"
+_MULTI = "static correction (CORR_STAT) is not supported by Ressort"
 
 
 def _table_filter() -> Factor:
@@ -101,8 +101,10 @@ RECU_FONCTION = Command(
           Simple("NOEUD", NODE, doc="node of the physical projection"),
           Simple("GROUP_NO", NODE_GROUP, doc="node group (its first node)"),
           Simple("NOM_CMP", TEXT, doc="component of the physical projection"),
-          yes_no("MULT_APPUI", unsupported=_MULTI), yes_no("CORR_STAT", unsupported=_MULTI),
-          Simple("ACCE_MONO_APPUI", ("fonction", "formule"), unsupported=_MULTI),
+          yes_no("MULT_APPUI", doc="add the support motion back (absolute motion)"),
+          yes_no("CORR_STAT", unsupported=_MULTI),
+          Simple("ACCE_MONO_APPUI", ("fonction", "formule"),
+                 doc="ground acceleration added as is to NOM_CHAM='ACCE'"),
           *_orders()),
     Block(Present("RESULTAT"),
           Simple("NOM_CHAM", TEXT, mandatory=True, doc="field (DEPL, VITE, ACCE...)"),

@@ -26,8 +26,7 @@ from ressort.catalog.schema import (
     Simple,
 )
 
-_FIELDS = "Ressort restores DEPL, VITE and ACCE"
-_SUPPORT = "imposed support motion is not supported"
+_FIELDS = "Ressort restores DEPL, VITE, ACCE and ACCE_ABSOLU"
 _FREQ = "harmonic results are not supported"
 
 
@@ -54,19 +53,21 @@ REST_GENE_PHYS = Command(
     *criterion(),
     Simple("INTERPOL", TEXT, default="NON", into=("NON", "LIN"),
            doc="LIN: interpolate between archived instants; NON: pick archived instants"),
-    Simple("MULT_APPUI", TEXT, into=("OUI",), unsupported=_SUPPORT),
+    Simple("MULT_APPUI", TEXT, into=("OUI",),
+           doc="add the support motion back: absolute DEPL, VITE, ACCE (seismic.md)"),
     Simple("CORR_STAT", TEXT, into=("OUI",), unsupported="static correction is not supported"),
     Simple("TOUT_CHAM", TEXT, into=("OUI",), doc="every field"),
     Block(Absent("TOUT_CHAM"),
           Simple("NOM_CHAM", TEXT, max=8, default="ACCE",
                  into=("DEPL", "VITE", "ACCE", "ACCE_ABSOLU", "EFGE_ELNO", "SIPO_ELNO",
                        "SIGM_ELNO", "FORC_NODA"),
-                 unsupported={f: _FIELDS for f in ("ACCE_ABSOLU", "EFGE_ELNO", "SIPO_ELNO",
+                 unsupported={f: _FIELDS for f in ("EFGE_ELNO", "SIPO_ELNO",
                                                    "SIGM_ELNO", "FORC_NODA")},
                  doc="fields to restore (default ACCE)")),
     *nodes(),
     *cells(),
-    Simple("ACCE_MONO_APPUI", FUNCTION_TYPES, unsupported=_SUPPORT),
+    Simple("ACCE_MONO_APPUI", FUNCTION_TYPES,
+           doc="ground acceleration of a mono-support run, for ACCE_ABSOLU"),
     Simple("DIRECTION", REAL, min=3, max=3),
     title(),
     result=ByType("RESU_GENE", {"tran_gene": "dyna_trans", "mode_gene": "mode_meca",

@@ -29,7 +29,7 @@ from ressort.base.concepts import (
     ModalBasis,
     Obstacle,
 )
-from ressort.commands import implements
+from ressort.commands import implements, seismic
 from ressort.commands.context import RunContext
 from ressort.commands.transient_time import (
     as_storage,
@@ -95,7 +95,8 @@ def dyna_tran_modal(args: dict[str, Any], ctx: RunContext) -> GeneralizedTransie
                   path=f"{ctx.current_command} / SCHEMA_TEMPS / SCHEMA")
     mass: GeneralizedMatrix = args["MATR_MASS"]
     basis = mass.basis
-    problem, chosen = build_problem(args, basis, ctx, scheme)
+    support = seismic.support_motions(args, basis, ctx)
+    problem, chosen = build_problem(args, basis, ctx, scheme, support)
     settings = None
     if scheme == "EULER":
         check_time_step(problem, args, ctx)
@@ -115,7 +116,7 @@ def dyna_tran_modal(args: dict[str, Any], ctx: RunContext) -> GeneralizedTransie
                  f"'{label}': their results are told apart by position only",
                  hint="give each CHOC its own INTITULE")
     result = GeneralizedTransient(basis=basis, chocs=chocs, scheme=scheme, step=problem.dt,
-                                  n_steps=problem.n_steps)
+                                  n_steps=problem.n_steps, support_motion=support)
     _check_output_size(problem, chosen, ctx)
     _integrate(problem, result, ctx, chosen, settings)
     return result
@@ -125,7 +126,8 @@ def dyna_tran_modal(args: dict[str, Any], ctx: RunContext) -> GeneralizedTransie
 
 
 def build_problem(args: dict[str, Any], basis: ModalBasis, ctx: RunContext,
-                  scheme: str = "EULER") -> tuple[TransientProblem, np.ndarray | None]:
+                  scheme: str = "EULER", support: list | None = None
+                  ) -> tuple[TransientProblem, np.ndarray | None]:
     """Validated keywords → arrays of the transient (generalized matrices, loads, chocs),
     and the steps to archive when ARCHIVAGE names instants (None: every PAS_ARCH steps)."""
     command = ctx.current_command
@@ -163,6 +165,11 @@ def build_problem(args: dict[str, Any], basis: ModalBasis, ctx: RunContext,
                else int(math.floor((t_end - t0) / dt + 0.5)))  # NINT, halves away from 0
     chosen = _archived_steps(archive, t0, dt, n_steps, ctx)
     fluid = first(args, "PARA_LAME_FLUI")
+    chocs = [_choc(occurrence, i, basis, ctx,
+                   lambda rigi_tan: default_amor_tan(rigi_tan, args, m, k, c, ctx))
+             for i, occurrence in choc_occurrences(args.get("CHOC", []),
+                                                   basis.numbering.model.mesh, ctx)]
+    drives = seismic.drives(support or [], chocs, basis, ctx)
     q0 = _initial(state, "DEPL", n, ctx) if previous is None else previous[1]
     v0 = _initial(state, "VITE", n, ctx) if previous is None else previous[2]
     try:
@@ -171,10 +178,7 @@ def build_problem(args: dict[str, Any], basis: ModalBasis, ctx: RunContext,
             n_steps=n_steps,
             archive_every=1 if chosen is not None else int(archive.get("PAS_ARCH", 1)),
             excitations=[_excitation(e, i, n, ctx) for i, e in enumerate(args.get("EXCIT", []))],
-            chocs=[_choc(occurrence, i, basis, ctx,
-                         lambda rigi_tan: default_amor_tan(rigi_tan, args, m, k, c, ctx))
-                   for i, occurrence in choc_occurrences(args.get("CHOC", []),
-                                                         basis.numbering.model.mesh, ctx)],
+            chocs=chocs, drives=drives,
             q0=q0, v0=v0,
             lam=float(fluid["LAMBDA"]),
             nmax_iter=int(fluid["NMAX_ITER"]),
@@ -247,19 +251,30 @@ def _excitation(occurrence: dict[str, Any], index: int, n: int, ctx: RunContext)
         ctx.error("E-DYNA-SHAPE", f"the excitation vector has {vector.size} components, "
                   f"the basis {n} modes", path=path)
     coef = float(occurrence.get("COEF_MULT", 1.0))
-    function = occurrence.get("FONC_MULT")
+    # ACCE (support motion) plays the role of FONC_MULT (seismic_phys_harm.md §1.5)
+    keyword = "FONC_MULT" if "FONC_MULT" in occurrence else "ACCE"
+    function = occurrence.get(keyword)
     if function is None:
         return Excitation(vector=vector, coef=coef)
+    return multiplier(function, vector, coef, f"{path} / {keyword}", ctx)
+
+
+def multiplier(function: Any, vector: np.ndarray, coef: float, path: str,
+               ctx: RunContext) -> Excitation:
+    """``coef · function(t) · vector`` as the time loop evaluates it: a tabulated
+    function (linear interpolation) or a FORMULE of INST."""
+    keyword = path.rsplit(" / ", 1)[-1]
     if function.type_name == "formule":
         return Excitation(vector=vector, coef=coef,
-                          program=formula_program(function, f"{path} / FONC_MULT", ctx))
+                          program=formula_program(function, path, ctx))
     if function.type_name != "fonction":
-        ctx.error("E-NOT-SUPPORTED", f"FONC_MULT must be a function or a formula of INST, "
-                  f"not a {function.type_name}", path=f"{path} / FONC_MULT")
+        ctx.error("E-NOT-SUPPORTED", f"{keyword} must be a function or a formula of INST, "
+                  f"not a {function.type_name}", path=path)
     if tuple(function.interpolation) != ("LIN", "LIN"):
-        ctx.error("E-NOT-SUPPORTED", f"FONC_MULT interpolation {function.interpolation} "
-                  "is not supported (LIN only)", path=f"{path} / FONC_MULT")
-    return Excitation(vector=vector, abscissae=np.asarray(function.abscissae, dtype=float),
+        ctx.error("E-NOT-SUPPORTED", f"{keyword} interpolation {function.interpolation} "
+                  "is not supported (LIN only)", path=path)
+    return Excitation(vector=vector, coef=coef,
+                      abscissae=np.asarray(function.abscissae, dtype=float),
                       ordinates=np.asarray(function.ordinates, dtype=float),
                       left=function.left, right=function.right)
 

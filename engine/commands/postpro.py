@@ -35,7 +35,7 @@ from ressort.base.concepts import (
     PhysicalTransient,
     Table,
 )
-from ressort.commands import implements
+from ressort.commands import implements, seismic
 from ressort.commands.context import RunContext
 from ressort.commands.functions import did_you_mean
 from ressort.commands.selection import as_tuple
@@ -274,7 +274,10 @@ def _from_generalized(args: dict[str, Any], ctx: RunContext) -> Function:
                              float(args.get("PRECISION", 1e-6)), ctx, path)
     else:
         x, y = instants[rows], series[rows]
-    return Function(parameter="INST", result=field[:4], abscissae=np.asarray(x, dtype=float),
+    y, label = seismic.extracted_support_motion(args, result, field, np.asarray(x, dtype=float),
+                                                np.asarray(y, dtype=float), ctx)
+    return Function(parameter="INST", result=label or field[:4],
+                    abscissae=np.asarray(x, dtype=float),
                     ordinates=np.asarray(y, dtype=float), interpolation=("NON", "NON"))
 
 

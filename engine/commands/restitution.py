@@ -32,7 +32,7 @@ from ressort.base.concepts import (
     ModalBasis,
     PhysicalTransient,
 )
-from ressort.commands import implements
+from ressort.commands import implements, seismic
 from ressort.commands.context import RunContext
 from ressort.commands.selection import has_any, select_nodes
 
@@ -48,6 +48,12 @@ def rest_gene_phys(args: dict[str, Any], ctx: RunContext) -> PhysicalTransient:
                   f"{result.basis.n_modes}", path=f"{ctx.current_command} / MODE_MECA")
     fields = args.get("NOM_CHAM", ("DEPL", "VITE", "ACCE"))  # absent with TOUT_CHAM='OUI'
     fields = (fields,) if isinstance(fields, str) else tuple(fields)
+    if "NOM_CHAM" not in args and args.get("ACCE_MONO_APPUI") is not None:
+        fields += ("ACCE_ABSOLU",)  # TOUT_CHAM with a ground acceleration
+    if "ACCE_ABSOLU" in fields and args.get("ACCE_MONO_APPUI") is None:
+        ctx.error("E-REST-ACCE-ABSOLU", "NOM_CHAM='ACCE_ABSOLU' needs the ground acceleration "
+                  "ACCE_MONO_APPUI (with DIRECTION)", path=f"{ctx.current_command} / NOM_CHAM",
+                  hint="give ACCE_MONO_APPUI=the accelerogram and DIRECTION=(...)")
     archived = SortedColumn(result, "INST")
     if len(archived) == 0:
         ctx.error("E-REST-EMPTY", f"the transient {result.name} holds no archived instant")
@@ -60,12 +66,17 @@ def rest_gene_phys(args: dict[str, Any], ctx: RunContext) -> PhysicalTransient:
         shapes = shapes[rows]
     restored: dict[str, np.ndarray] = {}
     for name in fields:
-        rows = result.rows(name, needed)
+        rows = result.rows("ACCE" if name == "ACCE_ABSOLU" else name, needed)
         position = {int(index): k for k, index in enumerate(needed)}
         below = rows[[position[int(i)] for i in lower]]
         above = rows[[position[int(min(i + 1, len(archived) - 1))] for i in lower]]
         generalized = below + weight[:, None] * (above - below)
         restored[name] = generalized @ shapes.T
+        if args.get("MULT_APPUI") == "OUI":
+            restored[name] += seismic.support_part(result, name, instants,
+                                                               numbering, ctx)
+        if name == "ACCE_ABSOLU":
+            restored[name] += seismic.ground_part(args, instants, numbering, ctx)
     picked = "NUME_ORDRE" in args or args.get("INTERPOL", "NON") == "NON"
     first_order = 0 if picked and len(lower) and int(lower[0]) == 0 else 1
     return PhysicalTransient(numbering=numbering, instants=instants, fields=restored,

@@ -65,12 +65,23 @@ def interpolate(x, y, left, right, t):
 @kernel
 def excitation_force(t, problem, fext):
     """f_ext(t) = Σ_e g_e(t) F_e into ``fext``; returns the index of an excitation
-    evaluated outside its range (prolongation EXCLU), or −1."""
+    evaluated outside its range (prolongation EXCLU), or −1.
+
+    With support motion (MULT_APPUI) the same multipliers also give the motion of the
+    supports at the choc nodes, Σ_e w_e g_e(t), written into the choc geometry's drive
+    rows for the evaluations at this instant: one evaluation of the user's functions per
+    instant, for the load and for the choc kinematics alike (seismic.md)."""
     table = problem.exc_table
     vectors = problem.exc_vectors
     n = fext.shape[0]
     for j in range(n):
         fext[j] = 0.0
+    drive = problem.choc_drive
+    if drive.shape[4] > 0:  # support motion at the choc nodes (MULT_APPUI), this instant
+        for i in range(drive.shape[0]):
+            for row in range(6):
+                for c in range(3):
+                    problem.choc_geometry[i, L.G_DRIVE + row, c] = 0.0
     for e in range(vectors.shape[0]):
         g = problem.exc_coef[e]
         if table[e, L.E_KIND] == L.EXC_FUNCTION:
@@ -86,6 +97,13 @@ def excitation_force(t, problem, fext):
                                 table[e, L.E_START], table[e, L.E_STOP], t, problem.exc_stack)
         for j in range(n):
             fext[j] += g * vectors[e, j]
+        if drive.shape[4] > 0:
+            for i in range(drive.shape[0]):
+                for k in range(2):
+                    for kind in range(3):
+                        for c in range(3):
+                            problem.choc_geometry[i, L.G_DRIVE + 3 * k + kind, c] += (
+                                drive[i, k, kind, c, e] * g)
     return -1
 
 

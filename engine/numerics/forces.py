@@ -82,6 +82,13 @@ def local_kinematics(i, q, v, a, with_acceleration, flags, modes, geometry, kin)
         b2 = 0.0
         if node2_moves:
             u2, w2, b2 = node_motion(i, 1, c, q, v, a, with_acceleration, modes)
+        # + the support motion at the nodes (zero without MULT_APPUI): absolute motion
+        u1 += geometry[i, L.G_DRIVE, c]
+        w1 += geometry[i, L.G_DRIVE + 1, c]
+        b1 += geometry[i, L.G_DRIVE + 2, c]
+        u2 += geometry[i, L.G_DRIVE + 3, c]
+        w2 += geometry[i, L.G_DRIVE + 4, c]
+        b2 += geometry[i, L.G_DRIVE + 5, c]
         kin[0, c] = (geometry[i, L.G_X1, c] + u1) - geometry[i, L.G_ORIGIN, c]
         if two_nodes:
             kin[1, c] = (geometry[i, L.G_X2, c] + u2) - geometry[i, L.G_ORIGIN, c]

@@ -59,7 +59,8 @@ class ProblemArrays(NamedTuple):
     choc_flags: np.ndarray  # (nc, N_FLAGS) int64
     choc_params: np.ndarray  # (nc, N_PARAMS)
     choc_modes: np.ndarray  # (nc, 2, 3, n): Φ at node 1, node 2 (global DX, DY, DZ)
-    choc_geometry: np.ndarray  # (nc, N_GEOMETRY, 3): frame P, X1, X2, ORIG_OBST
+    choc_geometry: np.ndarray  # (nc, N_GEOMETRY, 3): frame P, X1, X2, ORIG_OBST, and the
+    # support motion at the nodes, rewritten by each load evaluation (layout.G_DRIVE)
     added_mass_shape: np.ndarray  # (nc, n): λ Σ_c (Φ1 − Φ2)², zero for non-fluid chocs
     t0: float
     dt: float
@@ -67,6 +68,10 @@ class ProblemArrays(NamedTuple):
     archive_every: int
     nmax_iter: int
     resi_rela: float
+    # (nc, 2, 3, 3, ne): weight of excitation e's multiplier in the support motion of choc
+    # i, node k, kind (displacement, velocity, acceleration), global component c;
+    # last dimension 0 without support motion (MULT_APPUI)
+    choc_drive: np.ndarray = np.zeros((0, 2, 3, 3, 0))
 
 
 class SchemeConstants(NamedTuple):

@@ -58,7 +58,11 @@ G_FRAME = 0  # rows 0..2: the frame P (rows = local axes in global axes)
 G_X1 = 3  # mesh coordinates of node 1
 G_X2 = 4  # mesh coordinates of node 2
 G_ORIGIN = 5  # ORIG_OBST
-N_GEOMETRY = 6
+# rows 6..11: the support motion at the choc's nodes (MULT_APPUI, seismic.md): node 1's
+# displacement, velocity, acceleration, then node 2's, in global axes; written by the
+# load evaluation at its instant (zero without support motion)
+G_DRIVE = 6
+N_GEOMETRY = 12
 
 # ---------------------------------------------------------------- choc flags (int table)
 F_TYPE = 0

@@ -15,7 +15,7 @@ through a new problem too).
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
@@ -48,6 +48,18 @@ class Excitation:
     @property
     def tabulated(self) -> bool:
         return self.abscissae is not None
+
+
+@dataclass
+class SupportDrive:
+    """The imposed motion of one support excitation (EXCIT with MULT_APPUI='OUI'): its
+    displacement, velocity and acceleration as functions of time (the ``vector`` of
+    each is not read). The chocs see the absolute motion: Φ q plus, at each node,
+    ``Choc.drive1``/``drive2`` times these functions (seismic_phys_harm.md §1.6)."""
+
+    depl: Excitation
+    vite: Excitation
+    acce: Excitation
 
 
 @dataclass
@@ -84,6 +96,10 @@ class Choc:
     sign_z: float | None = None
     name: str = ""
     nodes: tuple[int, int | None] = (0, None)  # mesh node indices, for reports only
+    # (3, n_drives): global DX, DY, DZ of each support drive's static vector at node 1 /
+    # node 2 (MULT_APPUI); None: the node does not move with the supports
+    drive1: np.ndarray | None = None
+    drive2: np.ndarray | None = None
 
     @property
     def two_nodes(self) -> bool:
@@ -116,6 +132,7 @@ class TransientProblem:
     archive_every: int = 1
     excitations: list[Excitation] = field(default_factory=list)
     chocs: list[Choc] = field(default_factory=list)
+    drives: list[SupportDrive] = field(default_factory=list)
     q0: np.ndarray | None = None
     v0: np.ndarray | None = None
     lam: float = 10.0
@@ -323,13 +340,37 @@ def pack(problem: TransientProblem) -> ProblemArrays:
         if np.any(modal_diag[L.M_MASS] <= 0.0):
             raise ProblemError("every generalized mass must be positive")
         modal_full = np.zeros((3, 0, 0))
+    excitations = list(problem.excitations)
+    for drive in problem.drives:  # their multipliers only: zero generalized vectors
+        excitations += [replace(f, vector=np.zeros(n)) for f in (drive.depl, drive.vite,
+                                                                 drive.acce)]
     return ProblemArrays(
         int(full), np.ascontiguousarray(modal_diag), modal_full,
-        *_pack_excitations(problem.excitations, n),
+        *_pack_excitations(excitations, n),
         *_pack_chocs(problem.chocs, n, float(problem.lam)),
         float(problem.t0), float(problem.dt), int(problem.n_steps),
         int(problem.archive_every), int(problem.nmax_iter), float(problem.resi_rela),
+        _pack_drives(problem, len(excitations)),
     )
+
+
+def _pack_drives(problem: TransientProblem, n_excitations: int) -> np.ndarray:
+    """``ProblemArrays.choc_drive``: the weight of each drive function (excitations
+    after the EXCIT ones, three per drive) in the motion of each choc node."""
+    drives = len(problem.drives)
+    if drives == 0:
+        return np.zeros((0, 2, 3, 3, 0))
+    first = len(problem.excitations)
+    weights = np.zeros((len(problem.chocs), 2, 3, 3, n_excitations))
+    for i, choc in enumerate(problem.chocs):
+        for k, at_node in enumerate((choc.drive1, choc.drive2 if choc.two_nodes else None)):
+            if at_node is None:
+                continue
+            values = _array(at_node, (3, drives), f"{choc.name or i + 1}: drive{k + 1}")
+            for d in range(drives):
+                for kind in range(3):
+                    weights[i, k, kind, :, first + 3 * d + kind] = values[:, d]
+    return weights
 
 
 def initial_state(problem: TransientProblem) -> tuple[np.ndarray, np.ndarray]:
