@@ -46,7 +46,7 @@ from ressort.numerics import layout
 from ressort.numerics.driver import ArchiveChunk, initial_distances, integrate
 from ressort.numerics.errors import ProblemError, TransientError
 from ressort.numerics.obstacle_frame import local_frame
-from ressort.numerics.problem import Choc, Excitation, TransientProblem
+from ressort.numerics.problem import Choc, Excitation, SupportDrive, TransientProblem
 from ressort.numerics.schemes.setup import SchemeSettings
 
 SUPPORTED_SCHEMES = ("EULER", "NEWMARK", "ADAPT_ORDRE2", "ADAPT_ORDRE1", "RUNGE_KUTTA_54",
@@ -169,7 +169,10 @@ def build_problem(args: dict[str, Any], basis: ModalBasis, ctx: RunContext,
                    lambda rigi_tan: default_amor_tan(rigi_tan, args, m, k, c, ctx))
              for i, occurrence in choc_occurrences(args.get("CHOC", []),
                                                    basis.numbering.model.mesh, ctx)]
-    drives = seismic.drives(support or [], chocs, basis, ctx)
+    zero = np.zeros(n)
+    drives = [SupportDrive(*(multiplier(f, zero, 1.0, f"{command} / EXCIT[{i + 1}] / {key}",
+                                        ctx) for key, f in functions))
+              for i, functions in seismic.drive_functions(support or [], chocs)]
     q0 = _initial(state, "DEPL", n, ctx) if previous is None else previous[1]
     v0 = _initial(state, "VITE", n, ctx) if previous is None else previous[2]
     try:

@@ -274,8 +274,12 @@ def _from_generalized(args: dict[str, Any], ctx: RunContext) -> Function:
                              float(args.get("PRECISION", 1e-6)), ctx, path)
     else:
         x, y = instants[rows], series[rows]
+    node = None
+    if ("MULT_APPUI" in args or "ACCE_MONO_APPUI" in args) and (
+            "NOEUD" in args or "GROUP_NO" in args):
+        node = _node_index(result.basis.numbering.model.mesh, args, ctx, path)
     y, label = seismic.extracted_support_motion(args, result, field, np.asarray(x, dtype=float),
-                                                np.asarray(y, dtype=float), ctx)
+                                                np.asarray(y, dtype=float), node, ctx)
     return Function(parameter="INST", result=label or field[:4],
                     abscissae=np.asarray(x, dtype=float),
                     ordinates=np.asarray(y, dtype=float), interpolation=("NON", "NON"))

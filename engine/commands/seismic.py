@@ -27,7 +27,7 @@ from ressort.base.concepts import (
 from ressort.commands import implements
 from ressort.commands.context import RunContext
 from ressort.commands.selection import as_names, node_groups, nodes_named
-from ressort.numerics.problem import Choc, SupportDrive
+from ressort.numerics.problem import Choc
 
 # the components of DIRECTION's entries 1…6
 DIRECTION_COMPONENTS = ("DX", "DY", "DZ", "DRX", "DRY", "DRZ")
@@ -180,14 +180,13 @@ def support_motions(args: dict[str, Any], basis: ModalBasis, ctx: RunContext
     return motions
 
 
-def drives(motions: list[SupportMotion], chocs: list[Choc], basis: ModalBasis,
-           ctx: RunContext) -> list[SupportDrive]:
+def drive_functions(motions: list[SupportMotion], chocs: list[Choc]
+                    ) -> list[tuple[int, tuple[tuple[str, Any], ...]]]:
     """The support motion at the choc nodes: sets each choc's ``drive1`` / ``drive2``
-    (DX, DY, DZ of every P_i at its nodes) and returns the drive functions, so that the
-    chocs see the absolute motion (§1.6). None without chocs: the integration itself
-    does not need the support motion."""
-    from ressort.commands.dynamics import multiplier
-
+    (DX, DY, DZ of every P_i at its nodes) and returns, per drive, its EXCIT index and
+    its (keyword, function) DEPL, VITE, ACCE — which the transient turns into the
+    multipliers of its load evaluation, so that the chocs see the absolute motion
+    (§1.6). Nothing without chocs: the integration itself does not need the motion."""
     if not motions or not chocs:
         return []
     for choc in chocs:
@@ -204,15 +203,8 @@ def drives(motions: list[SupportMotion], chocs: list[Choc], basis: ModalBasis,
                 choc.drive1 = values
             else:
                 choc.drive2 = values
-    command = ctx.current_command
-    out = []
-    for motion in motions:
-        path = f"{command} / EXCIT[{motion.occurrence + 1}]"
-        zero = np.zeros(basis.n_modes)
-        out.append(SupportDrive(*(multiplier(f, zero, 1.0, f"{path} / {name}", ctx)
-                                  for name, f in (("DEPL", motion.depl), ("VITE", motion.vite),
-                                                  ("ACCE", motion.acce)))))
-    return out
+    return [(m.occurrence, (("DEPL", m.depl), ("VITE", m.vite), ("ACCE", m.acce)))
+            for m in motions]
 
 
 def drive_values(motions: list[SupportMotion], field: str, instants: np.ndarray,
@@ -267,14 +259,15 @@ def ground_part(args: dict[str, Any], instants: np.ndarray, numbering: DofNumber
 
 
 def extracted_support_motion(args: dict[str, Any], result: Any, field: str, x: np.ndarray,
-                             y: np.ndarray, ctx: RunContext) -> tuple[np.ndarray, str | None]:
+                             y: np.ndarray, node: int | None, ctx: RunContext
+                             ) -> tuple[np.ndarray, str | None]:
     """RECU_FONCTION on a tran_gene at a node: + Σ_i P_i(dof) F_i(t) with MULT_APPUI, and
     + a_mono(t) with ACCE_MONO_APPUI — added as is, without any direction factor (the
     reference's quirk, §1.8: the user asks for the component along the excitation).
-    Returns the ordinates and the function's result name ('ACCE_ABS' with a ground
-    acceleration, else None)."""
+    ``node``: the mesh node extracted (None: a generalized coordinate). Returns the
+    ordinates and the function's result name ('ACCE_ABS' with a ground acceleration,
+    else None)."""
     from ressort.commands.functions import tabulate
-    from ressort.commands.postpro import _node_index
 
     path = ctx.current_command
     label = None
@@ -282,7 +275,7 @@ def extracted_support_motion(args: dict[str, Any], result: Any, field: str, x: n
     ground = args.get("ACCE_MONO_APPUI")
     if not wants_motion and ground is None:
         return y, label
-    if field not in ("DEPL", "VITE", "ACCE") or "NOM_CMP" not in args:
+    if field not in ("DEPL", "VITE", "ACCE") or "NOM_CMP" not in args or node is None:
         ctx.error("E-RECU-SUPPORT", "MULT_APPUI / ACCE_MONO_APPUI act on NOM_CHAM DEPL, VITE "
                   "or ACCE at a node (NOEUD or GROUP_NO with NOM_CMP)", path=path)
     if wants_motion:
@@ -291,7 +284,6 @@ def extracted_support_motion(args: dict[str, Any], result: Any, field: str, x: n
             ctx.warn("W-SEISME-MONO", f"{result.name} has no MULT_APPUI excitation: the "
                      "motion is extracted relative (a mono-support load)",
                      path=f"{path} / MULT_APPUI")
-        node = _node_index(result.basis.numbering.model.mesh, args, ctx, path)
         component = str(args["NOM_CMP"])
         for motion, values in drive_values(motions, field, x, ctx):
             dof = motion.numbering.index(node, component)

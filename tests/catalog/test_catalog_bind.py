@@ -305,9 +305,9 @@ def test_unsupported_features_of_the_transient():
                                                  FLAMBAGE={"NOEUD_1": "N1",
                                                            "OBSTACLE": concept("table_fonction"),
                                                            "NORM_OBST": (1, 0, 0)},
-                                                 MODE_STAT=concept("mode_meca")))
+                                                 MODE_CORR=concept("mode_meca")))
     assert sorted(found) == [("E-NOT-SUPPORTED", "DYNA_TRAN_MODAL / FLAMBAGE"),
-                             ("E-NOT-SUPPORTED", "DYNA_TRAN_MODAL / MODE_STAT"),
+                             ("E-NOT-SUPPORTED", "DYNA_TRAN_MODAL / MODE_CORR"),
                              ("E-NOT-SUPPORTED", "DYNA_TRAN_MODAL / RELA_EFFO_DEPL")]
 
 
