@@ -79,7 +79,6 @@ _NOT_YET = {"ITMI": "ITMI needs a fluid-elastic modal basis (CALC_FLUI_STRU), wh
                       "the reference; use NEWMARK",
             "DIFF_CENTRE": "DIFF_CENTRE is refused on a generalized basis "
                            "(BASE_CALCUL='GENE'), as by the reference; use EULER"}
-_STATIC_CORRECTION = "static correction modes are not supported"
 _ROTOR = "rotor dynamics (gyroscopic coupling, cracked rotors, EDYOS bearings) is not " \
          "supported"
 _RELATIONS = "nonlinear force relations are not supported"
@@ -256,7 +255,8 @@ def _transient_keywords(schemes: tuple[str, ...], increments: int | None) -> tup
                             doc="direction of this support's motion (3 or 6 values; needed)"),
                      Simple("NOEUD", NODE, max=MANY), Simple("GROUP_NO", NODE_GROUP, max=MANY),
                      rules=(EXCLUS("NOEUD", "GROUP_NO"),)),
-               Simple("CORR_STAT", TEXT, into=("OUI",), unsupported=_STATIC_CORRECTION),
+               Simple("CORR_STAT", TEXT, into=("OUI",),
+                      doc="add the residual static correction of this load (MODE_CORR)"),
                Block(Eq("CORR_STAT", "OUI"),
                      Simple("D_FONC_DT", FUNCTION_TYPES, mandatory=True),
                      Simple("D_FONC_DT2", FUNCTION_TYPES, mandatory=True)),
@@ -269,7 +269,8 @@ def _transient_keywords(schemes: tuple[str, ...], increments: int | None) -> tup
                doc="external forces g_e(t)·F_e"),
         Simple("MODE_STAT", "mode_meca",
                doc="static modes of the supports (MODE_STATIQUE), for MULT_APPUI"),
-        Simple("MODE_CORR", ("mult_elas", "mode_meca"), unsupported=_STATIC_CORRECTION),
+        Simple("MODE_CORR", ("mult_elas", "mode_meca"),
+               doc="static response to each EXCIT's load, in EXCIT order (CORR_STAT)"),
         Factor("EXCIT_RESU",
                Simple("RESULTAT", "tran_gene", mandatory=True),
                Simple("COEF_MULT", REAL, default=1.0),

@@ -36,7 +36,6 @@ from ressort.catalog.schema import (
 )
 
 CHOC_PARAMETERS = ("INST", "FN", "FT1", "FT2", "VN", "VT1", "VT2", "DXLOC", "DYLOC", "DZLOC")
-_MULTI = "static correction (CORR_STAT) is not supported by Ressort"
 
 
 def _table_filter() -> Factor:
@@ -102,7 +101,7 @@ RECU_FONCTION = Command(
           Simple("GROUP_NO", NODE_GROUP, doc="node group (its first node)"),
           Simple("NOM_CMP", TEXT, doc="component of the physical projection"),
           yes_no("MULT_APPUI", doc="add the support motion back (absolute motion)"),
-          yes_no("CORR_STAT", unsupported=_MULTI),
+          yes_no("CORR_STAT", doc="add the residual static correction (CORR_STAT loads)"),
           Simple("ACCE_MONO_APPUI", ("fonction", "formule"),
                  doc="ground acceleration added as is to NOM_CHAM='ACCE'"),
           *_orders()),

@@ -275,7 +275,7 @@ def _from_generalized(args: dict[str, Any], ctx: RunContext) -> Function:
     else:
         x, y = instants[rows], series[rows]
     node = None
-    if ("MULT_APPUI" in args or "ACCE_MONO_APPUI" in args) and (
+    if ("MULT_APPUI" in args or "CORR_STAT" in args or "ACCE_MONO_APPUI" in args) and (
             "NOEUD" in args or "GROUP_NO" in args):
         node = _node_index(result.basis.numbering.model.mesh, args, ctx, path)
     y, label = seismic.extracted_support_motion(args, result, field, np.asarray(x, dtype=float),

@@ -72,7 +72,7 @@ def rest_gene_phys(args: dict[str, Any], ctx: RunContext) -> PhysicalTransient:
         above = rows[[position[int(min(i + 1, len(archived) - 1))] for i in lower]]
         generalized = below + weight[:, None] * (above - below)
         restored[name] = generalized @ shapes.T
-        if args.get("MULT_APPUI") == "OUI":
+        if "OUI" in (args.get("MULT_APPUI"), args.get("CORR_STAT")):
             restored[name] += seismic.support_part(result, name, instants,
                                                                numbering, ctx)
         if name == "ACCE_ABSOLU":

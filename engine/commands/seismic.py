@@ -136,8 +136,9 @@ def calc_char_seisme(args: dict[str, Any], ctx: RunContext) -> NodalField:
 
 @dataclass
 class SupportMotion:
-    """One EXCIT occurrence with MULT_APPUI='OUI': its static vector P (on the static
-    modes' numbering) and its DEPL / VITE / ACCE functions of time."""
+    """One EXCIT occurrence with MULT_APPUI='OUI' (or CORR_STAT='OUI'): its vector P (on
+    the static modes' numbering) and its DEPL / VITE / ACCE functions of time (for
+    CORR_STAT: FONC_MULT, D_FONC_DT, D_FONC_DT2)."""
 
     occurrence: int  # 0-based EXCIT index
     vector: np.ndarray
@@ -161,6 +162,9 @@ def support_motions(args: dict[str, Any], basis: ModalBasis, ctx: RunContext
     command = ctx.current_command
     motions: list[SupportMotion] = []
     for i, occurrence in enumerate(args.get("EXCIT", [])):
+        if occurrence.get("CORR_STAT") == "OUI":
+            motions.append(static_correction(args, i, occurrence, basis, ctx))
+            continue
         if occurrence.get("MULT_APPUI") != "OUI":
             continue
         path = f"{command} / EXCIT[{i + 1}]"
@@ -178,6 +182,36 @@ def support_motions(args: dict[str, Any], basis: ModalBasis, ctx: RunContext
                                      depl=occurrence.get("DEPL"), vite=occurrence.get("VITE"),
                                      acce=occurrence.get("ACCE")))
     return motions
+
+
+def static_correction(args: dict[str, Any], index: int, occurrence: dict[str, Any],
+                      basis: ModalBasis, ctx: RunContext) -> SupportMotion:
+    """CORR_STAT='OUI' (§1.5): P = U − Σ_m (v(m)/k_m) φ_m, the static response U (order
+    number = the occurrence's rank in MODE_CORR) minus its modal part: the residual
+    static correction, with FONC_MULT, D_FONC_DT, D_FONC_DT2 as its functions."""
+    path = f"{ctx.current_command} / EXCIT[{index + 1}]"
+    correction = args.get("MODE_CORR")
+    if correction is None:
+        ctx.error("E-SEISME-MODE-CORR", "CORR_STAT='OUI' needs the static responses: give "
+                  "MODE_CORR", path=f"{path} / CORR_STAT",
+                  hint="MODE_CORR=the static response to each EXCIT's load, in EXCIT order")
+    if index >= correction.n_modes:
+        ctx.error("E-SEISME-MODE-CORR", f"MODE_CORR has {correction.n_modes} field(s): EXCIT "
+                  f"occurrence {index + 1} reads its order number {index + 1}",
+                  path=f"{path} / CORR_STAT",
+                  hint="MODE_CORR holds one static response per EXCIT occurrence, in order")
+    if "FONC_MULT" not in occurrence or "VECT_ASSE_GENE" not in occurrence:
+        ctx.error("E-SEISME-MODE-CORR", "CORR_STAT='OUI' needs VECT_ASSE_GENE and FONC_MULT "
+                  "(the load whose static correction is added)", path=path)
+    static = on_numbering(np.asarray(correction.shapes[:, index], dtype=np.float64),
+                          correction.numbering, basis.numbering)
+    loads = np.asarray(occurrence["VECT_ASSE_GENE"].values, dtype=np.float64)
+    stiffness = np.asarray(args["MATR_RIGI"].values, dtype=np.float64)
+    k = np.diag(stiffness) if stiffness.ndim == 2 else stiffness
+    vector = static - basis.shapes @ (loads / k)
+    return SupportMotion(occurrence=index, vector=vector, numbering=basis.numbering,
+                         depl=occurrence["FONC_MULT"], vite=occurrence["D_FONC_DT"],
+                         acce=occurrence["D_FONC_DT2"])
 
 
 def drive_functions(motions: list[SupportMotion], chocs: list[Choc]
@@ -226,9 +260,9 @@ def support_part(result: Any, field: str, instants: np.ndarray, numbering: DofNu
     motions = getattr(result, "support_motion", [])
     total = np.zeros((len(instants), len(numbering.dofs)))
     if not motions:
-        ctx.warn("W-SEISME-MONO", f"{result.name} has no MULT_APPUI excitation: the motion "
-                 "is restored relative (a mono-support load)",
-                 path=f"{ctx.current_command} / MULT_APPUI")
+        ctx.warn("W-SEISME-MONO", f"{result.name} has no MULT_APPUI / CORR_STAT "
+                 "excitation: the motion is restored without it (a mono-support load)",
+                 path=ctx.current_command)
         return total
     whole = numbering.part_of or numbering
     for motion, values in drive_values(motions, field, instants, ctx):
@@ -271,7 +305,7 @@ def extracted_support_motion(args: dict[str, Any], result: Any, field: str, x: n
 
     path = ctx.current_command
     label = None
-    wants_motion = args.get("MULT_APPUI") == "OUI"
+    wants_motion = "OUI" in (args.get("MULT_APPUI"), args.get("CORR_STAT"))
     ground = args.get("ACCE_MONO_APPUI")
     if not wants_motion and ground is None:
         return y, label
@@ -281,9 +315,9 @@ def extracted_support_motion(args: dict[str, Any], result: Any, field: str, x: n
     if wants_motion:
         motions = getattr(result, "support_motion", [])
         if not motions:
-            ctx.warn("W-SEISME-MONO", f"{result.name} has no MULT_APPUI excitation: the "
-                     "motion is extracted relative (a mono-support load)",
-                     path=f"{path} / MULT_APPUI")
+            ctx.warn("W-SEISME-MONO", f"{result.name} has no MULT_APPUI / CORR_STAT "
+                     "excitation: the motion is extracted without it (a mono-support load)",
+                     path=path)
         component = str(args["NOM_CMP"])
         for motion, values in drive_values(motions, field, x, ctx):
             dof = motion.numbering.index(node, component)

@@ -304,10 +304,8 @@ def test_unsupported_features_of_the_transient():
     found = codes("DYNA_TRAN_MODAL", **transient(RELA_EFFO_DEPL=relation,
                                                  FLAMBAGE={"NOEUD_1": "N1",
                                                            "OBSTACLE": concept("table_fonction"),
-                                                           "NORM_OBST": (1, 0, 0)},
-                                                 MODE_CORR=concept("mode_meca")))
+                                                           "NORM_OBST": (1, 0, 0)}))
     assert sorted(found) == [("E-NOT-SUPPORTED", "DYNA_TRAN_MODAL / FLAMBAGE"),
-                             ("E-NOT-SUPPORTED", "DYNA_TRAN_MODAL / MODE_CORR"),
                              ("E-NOT-SUPPORTED", "DYNA_TRAN_MODAL / RELA_EFFO_DEPL")]
 
 

@@ -147,3 +147,81 @@ REL = REST_GENE_PHYS(RESU_GENE=TRAN, NOM_CHAM='DEPL', TOUT_INST='OUI')
                                np.column_stack([np.sin(t), np.sin(t)]), rtol=0, atol=1e-15)
     assert np.all(absolute[:, [i for i, c in enumerate(components) if c != "DX"]]
                   == relative[:, [i for i, c in enumerate(components) if c != "DX"]])
+
+
+CHAIN = (Path(__file__).resolve().parents[2] / "decks" / "seismic_two_supports.mail").read_text()
+
+CORRECTION = """DEBUT()
+k = 400.
+MESH = LIRE_MAILLAGE(UNITE=20, FORMAT='ASTER')
+MODEL = AFFE_MODELE(MAILLAGE=MESH,
+                    AFFE=_F(TOUT='OUI', PHENOMENE='MECANIQUE', MODELISATION='DIS_T'))
+CARA = AFFE_CARA_ELEM(MODELE=MODEL,
+                      DISCRET=(_F(MAILLE=('S1', 'S2', 'S3'), CARA='K_T_D_L', VALE=(k, 0., 0.)),
+                               _F(MAILLE=('M1', 'M2'), CARA='M_T_D_N', VALE=1.)))
+BLOCK = AFFE_CHAR_MECA(MODELE=MODEL, DDL_IMPO=(_F(NOEUD=('A', 'B'), DX=0., DY=0., DZ=0.),
+                                               _F(NOEUD=('P1', 'P2'), DY=0., DZ=0.)))
+PUSH = AFFE_CHAR_MECA(MODELE=MODEL, FORCE_NODALE=_F(NOEUD='P2', FX=1.))
+ASSEMBLAGE(MODELE=MODEL, CARA_ELEM=CARA, CHARGE=BLOCK, NUME_DDL=CO('NUM'),
+           MATR_ASSE=(_F(MATRICE=CO('K'), OPTION='RIGI_MECA'),
+                      _F(MATRICE=CO('M'), OPTION='MASS_MECA')))
+F_EL = CALC_VECT_ELEM(OPTION='CHAR_MECA', CHARGE=PUSH)
+F_AS = ASSE_VECTEUR(VECT_ELEM=F_EL, NUME_DDL=NUM)
+FIRST = MODE_ITER_SIMULT(MATR_RIGI=K, MATR_MASS=M, CALC_FREQ=_F(OPTION='PLUS_PETITE',
+                                                                NMAX_FREQ=1))
+STATIC = MODE_STATIQUE(MATR_RIGI=K, FORCE_NODALE=_F(NOEUD='P2', AVEC_CMP='DX'))
+PROJ_BASE(BASE=FIRST, STOCKAGE='DIAG',
+          MATR_ASSE_GENE=(_F(MATRICE=CO('MGEN'), MATR_ASSE=M),
+                          _F(MATRICE=CO('KGEN'), MATR_ASSE=K)),
+          VECT_ASSE_GENE=_F(VECTEUR=CO('FGEN'), VECT_ASSE=F_AS))
+RAMP = FORMULE(NOM_PARA='INST', VALE='3. * INST')
+SLOPE = FORMULE(NOM_PARA='INST', VALE='3. + 0. * INST')
+NONE = FORMULE(NOM_PARA='INST', VALE='0. * INST')
+TRAN = DYNA_VIBRA(TYPE_CALCUL='TRAN', BASE_CALCUL='GENE', SCHEMA_TEMPS=_F(SCHEMA='NEWMARK'),
+                  MATR_MASS=MGEN, MATR_RIGI=KGEN, @CORR@
+                  EXCIT=_F(VECT_ASSE_GENE=FGEN, FONC_MULT=RAMP, CORR_STAT='OUI',
+                           D_FONC_DT=SLOPE, D_FONC_DT2=NONE),
+                  INCREMENT=_F(INST_FIN=0.5, PAS=1.E-3))
+PLAIN = REST_GENE_PHYS(RESU_GENE=TRAN, NOM_CHAM=('DEPL', 'VITE'), INST=(0.25, 0.5))
+FIXED = REST_GENE_PHYS(RESU_GENE=TRAN, NOM_CHAM=('DEPL', 'VITE'), INST=(0.25, 0.5),
+                       CORR_STAT='OUI')
+U_P2 = RECU_FONCTION(RESU_GENE=TRAN, NOM_CHAM='DEPL', NOEUD='P2', NOM_CMP='DX',
+                     INST=(0.25, 0.5), CORR_STAT='OUI')
+FIN()
+"""
+
+
+def test_static_correction_adds_the_missing_modes_static_response(tmp_path: Path) -> None:
+    """One mode of A–k–P1–k–P2–k–B kept, a force 3t on P2: the correction is the static
+    response K⁻¹F minus its part on mode 1 — the second mode's, (−1, 1)/(6k) per unit
+    force, whatever the normalisation; its velocity takes D_FONC_DT."""
+    (tmp_path / "case.mail").write_text(CHAIN)
+    deck = tmp_path / "case.comm"
+    deck.write_text(CORRECTION.replace("@CORR@", "MODE_CORR=STATIC,"))
+    result = run_deck(deck, {20: tmp_path / "case.mail"}, tmp_path / "case.h5")
+    assert result.status == "ok", errors(result)
+    with h5py.File(result.results_path, "r") as f:
+        names = [n.decode() for n in f["concepts/MESH/node_names"][:]]
+        keys = [(names[n], c.decode()) for n, c in zip(f["concepts/NUM/dof_node"][:],
+                                                      f["concepts/NUM/dof_component"][:],
+                                                      strict=True)]
+        columns = [keys.index(("P1", "DX")), keys.index(("P2", "DX"))]
+        t = f["concepts/FIXED/INST"][:]
+        plain = {c: f[f"concepts/PLAIN/{c}"][:][:, columns] for c in ("DEPL", "VITE")}
+        fixed = {c: f[f"concepts/FIXED/{c}"][:][:, columns] for c in ("DEPL", "VITE")}
+        extracted = f["concepts/U_P2/ordinates"][:]
+    k = 400.0
+    shape = np.array([-1.0, 1.0]) / (6.0 * k)
+    np.testing.assert_allclose(fixed["DEPL"] - plain["DEPL"], np.outer(3.0 * t, shape),
+                               rtol=1e-12, atol=1e-18)
+    np.testing.assert_allclose(fixed["VITE"] - plain["VITE"], np.outer(np.full(2, 3.0), shape),
+                               rtol=1e-12, atol=1e-18)
+    np.testing.assert_allclose(extracted, fixed["DEPL"][:, 1], rtol=1e-12)
+
+
+def test_corr_stat_needs_mode_corr(tmp_path: Path) -> None:
+    (tmp_path / "case.mail").write_text(CHAIN)
+    deck = tmp_path / "case.comm"
+    deck.write_text(CORRECTION.replace("@CORR@", ""))
+    result = run_deck(deck, {20: tmp_path / "case.mail"}, tmp_path / "case.h5")
+    assert "E-SEISME-MODE-CORR" in errors(result)
