@@ -691,7 +691,9 @@ def _integrate(problem: TransientProblem, result: GeneralizedTransient, ctx: Run
                  f"({'compiled' if summary.compiled else 'interpreted'} time loop)",
                  code="I-DYNA-STEPS")
     except TransientError as failure:
-        ctx.error(FAILURE_CODES.get(type(failure).__name__, "E-DYNA-FAILURE"), str(failure),
+        message = seismic.out_of_range_message(failure, len(problem.excitations),
+                                               result.support_motion)
+        ctx.error(FAILURE_CODES.get(type(failure).__name__, "E-DYNA-FAILURE"), message,
                   hint="the instants archived before this one are saved in the results file")
     finally:
         writer.close(complete=complete)

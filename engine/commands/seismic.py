@@ -241,6 +241,22 @@ def drive_functions(motions: list[SupportMotion], chocs: list[Choc]
             for m in motions]
 
 
+def out_of_range_message(failure: Exception, n_excitations: int,
+                         motions: list[SupportMotion]) -> str:
+    """The failure's message, naming the support-motion function when the function
+    evaluated out of its range is one of the drives (packed after the EXCIT loads)."""
+    index = getattr(failure, "excitation", None)
+    if index is None or index < n_excitations or not motions:
+        return str(failure)
+    drive, kind = divmod(index - n_excitations, 3)
+    if drive >= len(motions):
+        return str(failure)
+    keyword = ("DEPL", "VITE", "ACCE")[kind]
+    return (f"the support motion function {keyword} of EXCIT[{motions[drive].occurrence + 1}] "
+            f"is evaluated at t = {failure.t:.12g}, outside its definition range "
+            "(prolongation EXCLU)")
+
+
 def drive_values(motions: list[SupportMotion], field: str, instants: np.ndarray,
                  ctx: RunContext) -> list[tuple[SupportMotion, np.ndarray]]:
     """Each motion with its function of ``field`` (DEPL, VITE, ACCE) at ``instants``."""

@@ -225,3 +225,18 @@ def test_corr_stat_needs_mode_corr(tmp_path: Path) -> None:
     deck.write_text(CORRECTION.replace("@CORR@", ""))
     result = run_deck(deck, {20: tmp_path / "case.mail"}, tmp_path / "case.h5")
     assert "E-SEISME-MODE-CORR" in errors(result)
+
+
+def test_a_support_motion_out_of_its_range_is_named(tmp_path: Path) -> None:
+    """The chocs read DEPL at every step: a tabulated DEPL that ends before the transient
+    stops it with the EXCIT and the function named, not an internal index."""
+    body = TRANSIENT.replace("@MODE_STAT@", "MODE_STAT=STATIC,").replace(
+        "DEPL=ACC,", "DEPL=SHORT,").replace(
+        "INCREMENT=_F(INST_FIN=0.01, PAS=1.E-3))",
+        "CHOC=_F(NOEUD_1='N1', OBSTACLE=WALL, NORM_OBST=(0., 0., 1.), JEU=1., "
+        "RIGI_NOR=1.E3),\n                  INCREMENT=_F(INST_FIN=0.01, PAS=1.E-3))")
+    short = ("WALL = DEFI_OBSTACLE(TYPE='PLAN_Z')\n"
+             "SHORT = DEFI_FONCTION(NOM_PARA='INST', VALE=(0., 0., 0.005, 0.))\n")
+    result = run(tmp_path, short + body)
+    problems = [d for d in result.messages if d.code == "E-DYNA-EXCIT-RANGE"]
+    assert problems and "DEPL of EXCIT[1]" in problems[0].message
