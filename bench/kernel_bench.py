@@ -66,7 +66,8 @@ def run_c(library: ctypes.CDLL, problem) -> tuple[np.ndarray, np.ndarray, np.nda
            np.zeros((CAPACITY, n)), np.zeros((CAPACITY, n)), np.zeros((CAPACITY, nc, 18)))
     arrays = [np.ascontiguousarray(x) for x in (
         data.modal_diag, data.exc_table, data.exc_coef, data.exc_vectors, data.exc_x,
-        data.exc_y, data.choc_flags, data.choc_params, data.choc_modes, data.choc_geometry,
+        data.exc_y, data.choc_flags, data.choc_params, data.choc_modes,
+        data.choc_geometry[:, :6],  # the C loops know no support motion (rows 6-11)
         data.added_mass_shape)]
     function = library.euler_reference
     function.restype = ctypes.c_int

@@ -317,7 +317,8 @@ def run_c(function, job: Job) -> Outcome:
     counts = np.zeros(N_COUNTS, dtype=np.int64)
     arrays = [np.ascontiguousarray(x) for x in (
         data.modal_diag, data.exc_table, data.exc_coef, data.exc_vectors, data.exc_x,
-        data.exc_y, data.choc_flags, data.choc_params, data.choc_modes, data.choc_geometry,
+        data.exc_y, data.choc_flags, data.choc_params, data.choc_modes,
+        data.choc_geometry[:, :6],  # the C loops know no support motion (rows 6-11)
         data.added_mass_shape)]
     status = function(
         ctypes.c_int(n), ctypes.c_int(nc), ctypes.c_int(data.exc_table.shape[0]),

@@ -84,7 +84,8 @@ def c_run(function, job: R.Job) -> Run:
     counts = np.zeros(R.N_COUNTS, dtype=np.int64)
     arrays = [np.ascontiguousarray(x) for x in (
         data.modal_diag, data.exc_table, data.exc_coef, data.exc_vectors, data.exc_x,
-        data.exc_y, data.choc_flags, data.choc_params, data.choc_modes, data.choc_geometry,
+        data.exc_y, data.choc_flags, data.choc_params, data.choc_modes,
+        data.choc_geometry[:, :6],  # the C loops know no support motion (rows 6-11)
         data.added_mass_shape)]
     pointer = R._pointer
     status = function(
