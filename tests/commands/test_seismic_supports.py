@@ -106,7 +106,7 @@ def test_absolute_motion_matches_the_direct_solution(results) -> None:
     t = results["t"]
     expected = absolute_undamped(t)
     scale = np.abs(expected).max()
-    assert np.abs(results["ABS"][:, :2] - expected).max() < 1e-4 * scale
+    assert np.abs(results["ABS"][:, :2] - expected).max() < 1e-5 * scale
     # the supports move exactly as their functions say
     d = np.array([support(tau)[0] for tau in t])
     assert np.allclose(results["ABS"][:, 2:], d, rtol=0, atol=1e-9 * DB)
@@ -116,7 +116,7 @@ def test_relative_motion_is_the_absolute_minus_the_drive(results) -> None:
     t = results["t"]
     d = np.array([support(tau)[0] for tau in t])
     expected = absolute_undamped(t) - d @ PSI.T
-    assert np.abs(results["REL"][:, :2] - expected).max() < 1e-4 * np.abs(expected).max()
+    assert np.abs(results["REL"][:, :2] - expected).max() < 1e-5 * np.abs(expected).max()
     assert np.all(results["REL"][:, 2:] == 0.0)  # the supports do not move relatively
 
 
@@ -131,10 +131,10 @@ def test_wall_fixed_in_the_absolute_frame(results) -> None:
     t = results["t"]
     expected = wall_relative(t)
     scale = np.abs(expected).max()
-    assert np.abs(results["WREL"][:, :2] - expected).max() < 3e-3 * scale
+    assert np.abs(results["WREL"][:, :2] - expected).max() < 3e-4 * scale
     d = np.array([support(tau)[0] for tau in t])
     absolute = expected + d @ PSI.T
-    assert np.abs(results["WABS"][:, :2] - absolute).max() < 3e-3 * np.abs(absolute).max()
+    assert np.abs(results["WABS"][:, :2] - absolute).max() < 3e-4 * np.abs(absolute).max()
     assert np.abs(results["P2_ABS"] - results["WABS"][:, 1]).max() < 1e-12
     assert np.abs(absolute[:, 1]).max() > JEU and results["FORCE"].max() > 0.0  # it hits
     wrong = wall_relative(t, wall_sees_absolute=False)
