@@ -43,6 +43,8 @@ EXPECTED_COMPARISONS = {
     "restitution_part": 55,
     "damped_modes": 12,
     "rotor_spin_up": 12,
+    "seismic_oscillator": 34,
+    "seismic_two_supports": 12,
 }
 
 
