@@ -25,11 +25,12 @@ def run(data, q0, v0, extra=None):
     a, states, outs = model.evaluate(q, v, [0.0] * n, model.forces(t0),
                                      model.initial_states(q, v))
     archive = [(t0, 0, list(q), list(v), list(a), outs)]
+    t = t0
     for step in range(1, n_steps + 1):
         for j in range(n):
             v[j] = v[j] + dt * a[j]
             q[j] = q[j] + dt * v[j]
-        t = t0 + step * dt
+        t = t + dt  # accumulated, as the reference's loop does
         fext = model.forces(t)
         a, states, outs, _ = model.settle(q, v, a, fext, states, fluid, data.nmax_iter,
                                           data.resi_rela)

@@ -56,7 +56,10 @@ def test_seed_archive_layout(seed_runs):
     assert result.t.shape == (20_001,)
     assert result.order[0] == 0 and result.order[-1] == 200_000
     assert np.all(np.diff(result.order) == 10)
-    assert result.t[-1] == pytest.approx(2.0, abs=1e-12)
+    accumulated = 0.0  # EULER adds its step to its time, 200 000 times
+    for _ in range(200_000):
+        accumulated += 1.0e-5
+    assert result.t[-1] == accumulated and accumulated == pytest.approx(2.0, abs=1e-10)
     # the wall is 5 mm away and the film never lets the mass touch it
     assert result.choc[:, 0, 1].min() > 0.0
     assert result.choc[0, 0, 1] == pytest.approx(0.005, rel=1e-12)

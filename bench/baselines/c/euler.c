@@ -34,12 +34,13 @@ static int euler_run(const Problem *p, double t0, double dt, int64_t n_steps,
     memcpy(a, a_new, n * sizeof(double));
     memcpy(state, trial, nc * N_STATE * sizeof(double));
     archive_row(arc, p, t0, 0, dt, q, v, a, out);
+    double t = t0;
     for (step = 1; step <= n_steps; step++) {
         for (int j = 0; j < n; j++) {
             v[j] = v[j] + dt * a[j];
             q[j] = q[j] + dt * v[j];
         }
-        double t = t0 + step * dt;
+        t = t + dt; /* accumulated, as the reference's loop does */
         if (excitation(p, t, fext) >= 0) { status = STATUS_OUT_OF_RANGE; break; }
         int64_t iterations = fluid ? nmax_iter : 1;
         int converged = !fluid;
