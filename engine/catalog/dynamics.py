@@ -388,13 +388,29 @@ def scheme_checks(bound: dict, report) -> None:
                    "give PAS <= PAS_MAXI, or use NEWMARK, whose step is fixed")
 
 
+def rotor_checks(bound: dict, report) -> None:
+    """VITESSE_VARIABLE='OUI' with MATR_AMOR (where it acts, commands/rotor_transient.py):
+    NEWMARK only, and NEWMARK needs ACCE_ROTA — said by ``check`` before anything runs."""
+    if bound.get("VITESSE_VARIABLE") != "OUI" or bound.get("MATR_AMOR") is None:
+        return
+    schema = _occurrences(bound.get("SCHEMA_TEMPS"))
+    scheme = schema[0].get("SCHEMA") if schema else None
+    if isinstance(scheme, str) and scheme != "NEWMARK":
+        report("E-ROTOR-SCHEME", f"VITESSE_VARIABLE='OUI' is integrated by NEWMARK only, not "
+               f"{scheme}", ("SCHEMA_TEMPS", "SCHEMA"), "SCHEMA_TEMPS=_F(SCHEMA='NEWMARK')")
+    elif scheme == "NEWMARK" and "ACCE_ROTA" not in bound:
+        report("E-ROTOR-ACCE", "VITESSE_VARIABLE='OUI' with NEWMARK needs ACCE_ROTA (the "
+               "reference evaluates it at every step)", ("ACCE_ROTA",),
+               "give ACCE_ROTA, the derivative of VITE_ROTA (a FORMULE of INST)")
+
+
 DYNA_TRAN_MODAL = Command(
     "DYNA_TRAN_MODAL",
     *_transient_keywords(TRAN_MODAL_SCHEMES, MANY),
     result="tran_gene",
     reuse="optional",
     rules=_TRANSIENT_RULES,
-    checks=(scheme_checks,),
+    checks=(scheme_checks, rotor_checks),
     doc="Transient response in generalized (modal) coordinates, with localised "
         "nonlinearities (CHOC, LAME_FLUIDE).")
 
@@ -414,7 +430,7 @@ DYNA_VIBRA = Command(
     Block(AnyOf(Not(Eq("TYPE_CALCUL", "TRAN")), Not(Eq("BASE_CALCUL", "GENE"))), open=True,
           doc="other branches: not supported, their keywords are not checked"),
     kind="macro",
-    checks=(scheme_checks,),
+    checks=(scheme_checks, rotor_checks),
     result=ByCondition((
         (All(Eq("BASE_CALCUL", "PHYS"), Eq("TYPE_CALCUL", "TRAN")), "dyna_trans"),
         (All(Eq("BASE_CALCUL", "PHYS"), Eq("TYPE_CALCUL", "HARM")), "dyna_harmo"),

@@ -161,3 +161,19 @@ def test_vitesse_variable_refusals_and_warnings():
     run("DYNA_VIBRA", ctx, **_spin_up_args(ctx, MATR_AMOR=None,
                                            AMOR_MODAL=[{"AMOR_REDUIT": (0.01,)}]))
     assert "W-ROTOR-IGNORED" in [m.code for m in ctx.messages]
+
+
+def test_check_reports_the_rotor_refusals_before_anything_runs(tmp_path: Path, capsys) -> None:
+    """``ressort check``: VITESSE_VARIABLE with EULER, and with NEWMARK but no ACCE_ROTA."""
+    from ressort.cli.main import main
+
+    text = (DECKS / "rotor_spin_up.comm").read_text(encoding="utf-8")
+    (tmp_path / "mesh.mail").write_text((DECKS / "rotor_spin_up.mail").read_text())
+    for name, deck, code in (
+            ("euler", text.replace("SCHEMA='NEWMARK'),", "SCHEMA='EULER'),"), "E-ROTOR-SCHEME"),
+            ("no_acce", text.replace("ACCE_ROTA=SPINUP,", ""), "E-ROTOR-ACCE")):
+        path = tmp_path / f"{name}.comm"
+        path.write_text(deck, encoding="utf-8")
+        assert main(["check", str(path), "--mesh", str(tmp_path / "mesh.mail")]) != 0
+        captured = capsys.readouterr()
+        assert f"error[{code}]" in captured.out + captured.err
