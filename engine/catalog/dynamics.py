@@ -338,6 +338,22 @@ def _number(value: Any) -> float | None:
         else None
 
 
+def rotor_checks(bound: dict, report) -> None:
+    """VITESSE_VARIABLE='OUI' with MATR_AMOR (where it acts, commands/rotor_transient.py):
+    NEWMARK only, and NEWMARK needs ACCE_ROTA — said by ``check`` before anything runs."""
+    if bound.get("VITESSE_VARIABLE") != "OUI" or bound.get("MATR_AMOR") is None:
+        return
+    schema = _occurrences(bound.get("SCHEMA_TEMPS"))
+    scheme = schema[0].get("SCHEMA") if schema else None
+    if isinstance(scheme, str) and scheme != "NEWMARK":
+        report("E-ROTOR-SCHEME", f"VITESSE_VARIABLE='OUI' is integrated by NEWMARK only, not "
+               f"{scheme}", ("SCHEMA_TEMPS", "SCHEMA"), "SCHEMA_TEMPS=_F(SCHEMA='NEWMARK')")
+    elif scheme == "NEWMARK" and "ACCE_ROTA" not in bound:
+        report("E-ROTOR-ACCE", "VITESSE_VARIABLE='OUI' with NEWMARK needs ACCE_ROTA (the "
+               "reference evaluates it at every step)", ("ACCE_ROTA",),
+               "give ACCE_ROTA, the derivative of VITE_ROTA (a FORMULE of INST)")
+
+
 def scheme_checks(bound: dict, report) -> None:
     """What the 2013 reference refuses per scheme (schemes.md §7.2, §7.3, §7.5).
 
@@ -386,22 +402,6 @@ def scheme_checks(bound: dict, report) -> None:
             report("E-DYNA-PAS-MAXI", f"PAS_MAXI = {maxi:g} is smaller than PAS = {step:g} "
                    "(the reference: DYNAMIQUE_15)", ("INCREMENT", "PAS_MAXI"),
                    "give PAS <= PAS_MAXI, or use NEWMARK, whose step is fixed")
-
-
-def rotor_checks(bound: dict, report) -> None:
-    """VITESSE_VARIABLE='OUI' with MATR_AMOR (where it acts, commands/rotor_transient.py):
-    NEWMARK only, and NEWMARK needs ACCE_ROTA — said by ``check`` before anything runs."""
-    if bound.get("VITESSE_VARIABLE") != "OUI" or bound.get("MATR_AMOR") is None:
-        return
-    schema = _occurrences(bound.get("SCHEMA_TEMPS"))
-    scheme = schema[0].get("SCHEMA") if schema else None
-    if isinstance(scheme, str) and scheme != "NEWMARK":
-        report("E-ROTOR-SCHEME", f"VITESSE_VARIABLE='OUI' is integrated by NEWMARK only, not "
-               f"{scheme}", ("SCHEMA_TEMPS", "SCHEMA"), "SCHEMA_TEMPS=_F(SCHEMA='NEWMARK')")
-    elif scheme == "NEWMARK" and "ACCE_ROTA" not in bound:
-        report("E-ROTOR-ACCE", "VITESSE_VARIABLE='OUI' with NEWMARK needs ACCE_ROTA (the "
-               "reference evaluates it at every step)", ("ACCE_ROTA",),
-               "give ACCE_ROTA, the derivative of VITE_ROTA (a FORMULE of INST)")
 
 
 DYNA_TRAN_MODAL = Command(
