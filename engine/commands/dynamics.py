@@ -29,7 +29,7 @@ from ressort.base.concepts import (
     ModalBasis,
     Obstacle,
 )
-from ressort.commands import implements, rotor_transient
+from ressort.commands import implements
 from ressort.commands.context import RunContext
 from ressort.commands.transient_time import (
     as_storage,
@@ -105,7 +105,9 @@ def dyna_tran_modal(args: dict[str, Any], ctx: RunContext) -> GeneralizedTransie
                                                 chosen is not None):
             warn_archive_ignored(scheme, args, ctx)
             chosen = None
-    rotor_transient.attach(args, problem, settings, scheme, ctx)  # VITESSE_VARIABLE
+    from ressort.commands import rotor_transient  # VITESSE_VARIABLE's gyroscopic terms
+
+    rotor_transient.attach(args, problem, settings, scheme, ctx)
     _check_initial_gaps(problem, ctx)
     chocs = [_description(choc, basis) for choc in problem.chocs]
     # one occurrence by cells gives several links of one INTITULE on purpose: count the

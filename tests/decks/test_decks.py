@@ -23,6 +23,8 @@ EXPECTED_COMPARISONS = {
     "sdnd111_2012": 27,
     "mass_spring_1dof": 8,
     "chain_2dof": 18,
+    "damped_modes": 12,  # (cases of the rotors and damping work, apart from the others')
+    "rotor_spin_up": 12,
     "choc_bounce": 8,
     "two_masses_choc": 10,
     "free_vibration_film": 8,
@@ -41,8 +43,6 @@ EXPECTED_COMPARISONS = {
     "steady_sliding": 14,
     "session_numpy": 6,  # all in its second command file: a skipped .com1 fails here
     "restitution_part": 55,
-    "damped_modes": 12,
-    "rotor_spin_up": 12,
 }
 
 
