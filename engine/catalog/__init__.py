@@ -37,6 +37,7 @@ from ressort.catalog import (
     results,
     session,
     stresses,
+    substructuring,
     tables,
     testing,
     transfer,
@@ -48,7 +49,7 @@ from ressort.catalog.values import Output
 
 FAMILIES = (session, mesh, material, model, assembly, modal, fields, projection, functions,
             dynamics, restitution, results, testing, output, calculus, postpro, energies,
-            extraction, transfer, stresses, tables, files)
+            extraction, transfer, stresses, tables, files, substructuring)
 
 
 def _build() -> tuple[dict[str, Command], dict[str, str]]:

@@ -30,7 +30,6 @@ from ressort.catalog.schema import (
 
 BASES = ("mode_meca", "mode_gene")
 VECTOR_KINDS = ("FORC", "DEPL", "VITE", "ACCE")
-_GENE_INPUT = "projecting generalized objects again is not supported"
 
 
 def _vector_kind() -> Simple:
@@ -50,7 +49,8 @@ PROJ_BASE = Command(
            Simple("MATRICE", CO, mandatory=True, produces="matr_asse_gene_r",
                   doc='CO("NAME") of Φᵀ A Φ'),
            Simple("MATR_ASSE", "matr_asse_depl_r"),
-           Simple("MATR_ASSE_GENE", "matr_asse_gene_r", unsupported=_GENE_INPUT),
+           Simple("MATR_ASSE_GENE", "matr_asse_gene_r",
+                  doc="a generalized model's matrix, projected on its modes"),
            max=MANY, rules=(UN_PARMI("MATR_ASSE", "MATR_ASSE_GENE"),),
            doc="matrices to project"),
     Factor("VECT_ASSE_GENE",
@@ -58,7 +58,8 @@ PROJ_BASE = Command(
                   doc='CO("NAME") of the projected vector'),
            _vector_kind(),
            Simple("VECT_ASSE", "cham_no"),
-           Simple("VECT_ASSE_GENE", "vect_asse_gene", unsupported=_GENE_INPUT),
+           Simple("VECT_ASSE_GENE", "vect_asse_gene",
+                  doc="a generalized model's vector, projected on its modes"),
            max=MANY, rules=(UN_PARMI("VECT_ASSE", "VECT_ASSE_GENE"),),
            doc="vectors to project"),
     Factor("RESU_GENE",
@@ -73,8 +74,7 @@ PROJ_BASE = Command(
 
 NUME_DDL_GENE = Command(
     "NUME_DDL_GENE",
-    Simple("MODELE_GENE", "modele_gene",
-           unsupported="dynamic substructuring (generalized models) is not supported"),
+    Simple("MODELE_GENE", "modele_gene", doc="a generalized model (substructuring.md §6)"),
     Block(Present("MODELE_GENE"),
           Simple("STOCKAGE", TEXT, default="LIGN_CIEL", into=("LIGN_CIEL", "PLEIN")),
           Simple("METHODE", TEXT, default="CLASSIQUE", into=("INITIAL", "CLASSIQUE", "ELIMINE"))),
@@ -92,7 +92,8 @@ PROJ_MATR_BASE = Command(
     Simple("BASE", BASES, mandatory=True),
     Simple("NUME_DDL_GENE", "nume_ddl_gene", mandatory=True),
     Simple("MATR_ASSE", ("matr_asse_depl_r", "matr_asse_depl_c")),
-    Simple("MATR_ASSE_GENE", ("matr_asse_gene_r", "matr_asse_gene_c"), unsupported=_GENE_INPUT),
+    Simple("MATR_ASSE_GENE", ("matr_asse_gene_r", "matr_asse_gene_c"),
+           doc="a generalized model's matrix, projected on its modes"),
     result=ByCondition((
         (TypeIs("MATR_ASSE", ("matr_asse_depl_r",)), "matr_asse_gene_r"),
         (TypeIs("MATR_ASSE_GENE", ("matr_asse_gene_r",)), "matr_asse_gene_r"),
@@ -108,7 +109,7 @@ PROJ_VECT_BASE = Command(
     Simple("NUME_DDL_GENE", "nume_ddl_gene", mandatory=True),
     _vector_kind(),
     Simple("VECT_ASSE", "cham_no"),
-    Simple("VECT_ASSE_GENE", "vect_asse_gene", unsupported=_GENE_INPUT),
+    Simple("VECT_ASSE_GENE", "vect_asse_gene"),
     result="vect_asse_gene",
     rules=(UN_PARMI("VECT_ASSE", "VECT_ASSE_GENE"),),
     doc="Projection of one assembled vector.")

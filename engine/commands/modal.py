@@ -65,6 +65,10 @@ BAND = 1e-10
 
 @implements("MODE_ITER_SIMULT")
 def mode_iter_simult(args: dict[str, Any], ctx: RunContext) -> ModalBasis:
+    if _on_generalized_model(args):
+        from ressort.commands.substructuring.gene_modes import generalized_modes
+
+        return generalized_modes(args, ctx)
     stiffness, mass = _matrices(args, ctx, CMD)
     method = require_choice(ctx, args.get("METHODE", "SORENSEN"), ("SORENSEN", "JACOBI",
                             "TRI_DIAG", "QZ"), f"{CMD} / METHODE", "METHODE")
@@ -92,6 +96,13 @@ def mode_iter_simult(args: dict[str, Any], ctx: RunContext) -> ModalBasis:
         np.arange(1, len(chosen) + 1)
     return build_basis(stiffness, mass, free, spectrum.omega2[chosen],
                        _expand(transform, spectrum.vectors[:, chosen]), ranks, ctx, CMD)
+
+
+def _on_generalized_model(args: dict[str, Any]) -> bool:
+    """MATR_RIGI assembled on a generalized model (ASSE_MATR_GENE): its own solver."""
+    from ressort.base.substructures import SubstructuredMatrix
+
+    return isinstance(args.get("MATR_RIGI"), SubstructuredMatrix)
 
 
 def start_dual(mass: AssembledMatrix, free: np.ndarray,

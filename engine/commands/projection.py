@@ -135,15 +135,29 @@ def project_vector(field: Any, kind: str, numbering: GeneralizedNumbering, ctx: 
     return GeneralizedVector(basis=basis, values=coordinates, kind=kind)
 
 
-def _refuse_generalized_input(given: Any, what: str, ctx: RunContext, path: str) -> None:
-    """Stop on a generalized input (MATR_ASSE_GENE / VECT_ASSE_GENE) to be projected again.
+def _model_matrix(given: Any, numbering: GeneralizedNumbering, ctx: RunContext,
+                  path: str) -> GeneralizedMatrix:
+    """MATR_ASSE_GENE: a generalized model's matrix projected on its modes (mode_gene);
+    any other generalized matrix is not projected again."""
+    from ressort.base.substructures import SubstructuredMatrix
+    from ressort.commands.substructuring.gene_modes import project_model_matrix
 
-    Every projection command offers that keyword beside the physical one; projecting
-    generalized objects is not implemented, and each place refuses it with these words.
-    """
-    if given is not None:
-        ctx.error("E-NOT-SUPPORTED", f"projecting a generalized {what} is not supported",
-                  path=path)
+    if not isinstance(given, SubstructuredMatrix):
+        ctx.error("E-NOT-SUPPORTED", "projecting a generalized matrix is supported only for "
+                  "a generalized model's (ASSE_MATR_GENE)", path=path)
+    return project_model_matrix(given, numbering, ctx, path)
+
+
+def _model_vector(given: Any, numbering: GeneralizedNumbering, ctx: RunContext,
+                  path: str) -> GeneralizedVector:
+    """VECT_ASSE_GENE: a generalized model's vector projected on its modes."""
+    from ressort.base.substructures import SubstructuredVector
+    from ressort.commands.substructuring.gene_modes import project_model_vector
+
+    if not isinstance(given, SubstructuredVector):
+        ctx.error("E-NOT-SUPPORTED", "projecting a generalized vector is supported only for "
+                  "a generalized model's (ASSE_VECT_GENE)", path=path)
+    return project_model_vector(given, numbering, ctx, path)
 
 
 def _check_base(base: Any, numbering: GeneralizedNumbering, ctx: RunContext,
@@ -160,7 +174,11 @@ def _check_base(base: Any, numbering: GeneralizedNumbering, ctx: RunContext,
 
 
 @implements("NUME_DDL_GENE")
-def nume_ddl_gene(args: dict[str, Any], ctx: RunContext) -> GeneralizedNumbering:
+def nume_ddl_gene(args: dict[str, Any], ctx: RunContext) -> Any:
+    if args.get("MODELE_GENE") is not None:
+        from ressort.commands.substructuring.generalized_model import nume_ddl_gene_on_model
+
+        return nume_ddl_gene_on_model(args, ctx)
     basis = _basis(args.get("BASE"), ctx, "NUME_DDL_GENE / BASE")
     return generalized_numbering(basis, args.get("STOCKAGE", "PLEIN"), args.get("NB_VECT"),
                                  ctx, "NUME_DDL_GENE")
@@ -170,8 +188,9 @@ def nume_ddl_gene(args: dict[str, Any], ctx: RunContext) -> GeneralizedNumbering
 def proj_matr_base(args: dict[str, Any], ctx: RunContext) -> GeneralizedMatrix:
     numbering: GeneralizedNumbering = args["NUME_DDL_GENE"]
     _check_base(args.get("BASE"), numbering, ctx, "PROJ_MATR_BASE / BASE")
-    _refuse_generalized_input(args.get("MATR_ASSE_GENE"), "matrix", ctx,
-                              "PROJ_MATR_BASE / MATR_ASSE_GENE")
+    if args.get("MATR_ASSE_GENE") is not None:
+        return _model_matrix(args["MATR_ASSE_GENE"], numbering, ctx,
+                             "PROJ_MATR_BASE / MATR_ASSE_GENE")
     return project_matrix(args.get("MATR_ASSE"), numbering, ctx, "PROJ_MATR_BASE / MATR_ASSE")
 
 
@@ -179,8 +198,9 @@ def proj_matr_base(args: dict[str, Any], ctx: RunContext) -> GeneralizedMatrix:
 def proj_vect_base(args: dict[str, Any], ctx: RunContext) -> GeneralizedVector:
     numbering: GeneralizedNumbering = args["NUME_DDL_GENE"]
     _check_base(args.get("BASE"), numbering, ctx, "PROJ_VECT_BASE / BASE")
-    _refuse_generalized_input(args.get("VECT_ASSE_GENE"), "vector", ctx,
-                              "PROJ_VECT_BASE / VECT_ASSE_GENE")
+    if args.get("VECT_ASSE_GENE") is not None:
+        return _model_vector(args["VECT_ASSE_GENE"], numbering, ctx,
+                             "PROJ_VECT_BASE / VECT_ASSE_GENE")
     return project_vector(args.get("VECT_ASSE"), args.get("TYPE_VECT", "FORC"), numbering,
                           ctx, "PROJ_VECT_BASE / VECT_ASSE")
 
@@ -205,17 +225,22 @@ def proj_base(args: dict[str, Any], ctx: RunContext) -> dict[str, Any]:
             produced[output_name(given, ctx, f"{command} / NUME_DDL_GENE")] = numbering
     for i, occ in enumerate(args.get("MATR_ASSE_GENE", [])):
         where = keyword_path(command, "MATR_ASSE_GENE", i)
-        _refuse_generalized_input(occ.get("MATR_ASSE_GENE"), "matrix", ctx,
-                                  f"{where} / MATR_ASSE_GENE")
+        if occ.get("MATR_ASSE_GENE") is not None:
+            matrix = _model_matrix(occ["MATR_ASSE_GENE"], numbering, ctx,
+                                   f"{where} / MATR_ASSE_GENE")
+        else:
+            matrix = project_matrix(occ.get("MATR_ASSE"), numbering, ctx,
+                                    f"{where} / MATR_ASSE")
         store_output(produced, output_name(occ["MATRICE"], ctx, f"{where} / MATRICE"),
-                     project_matrix(occ.get("MATR_ASSE"), numbering, ctx,
-                                    f"{where} / MATR_ASSE"), ctx, where)
+                     matrix, ctx, where)
     for i, occ in enumerate(args.get("VECT_ASSE_GENE", [])):
         where = keyword_path(command, "VECT_ASSE_GENE", i)
-        _refuse_generalized_input(occ.get("VECT_ASSE_GENE"), "vector", ctx,
-                                  f"{where} / VECT_ASSE_GENE")
-        vector = project_vector(occ.get("VECT_ASSE"), occ.get("TYPE_VECT", "FORC"), numbering,
-                                ctx, f"{where} / VECT_ASSE")
+        if occ.get("VECT_ASSE_GENE") is not None:
+            vector = _model_vector(occ["VECT_ASSE_GENE"], numbering, ctx,
+                                   f"{where} / VECT_ASSE_GENE")
+        else:
+            vector = project_vector(occ.get("VECT_ASSE"), occ.get("TYPE_VECT", "FORC"),
+                                    numbering, ctx, f"{where} / VECT_ASSE")
         store_output(produced, output_name(occ["VECTEUR"], ctx, f"{where} / VECTEUR"), vector,
                      ctx, where)
     return produced

@@ -85,6 +85,9 @@ class _MeshCheck:
         self.literals: dict[str, Any] = {}
         self.diagnostics: list[Diagnostic] = []
         self.nested_defi_group = self._nested()
+        self.skeletons = any(isinstance(node, ast.Call) and _name(node.func) in
+                             ("DEFI_SQUELETTE", "CREA_ELEM_SSD")
+                             for node in ast.walk(module))
         self.converted: dict[int, str] = {}  # unit → native mesh text PRE_IDEAS would write
         self.produced: set[int] = set()  # units an earlier command writes (PRE_IDEAS)
 
@@ -251,6 +254,8 @@ class _MeshCheck:
                 name = self.models.get(value.name, value.name)
                 return self.meshes.get(name)
         states = {id(s): s for s in self.meshes.values()}
+        if self.skeletons:  # results on a skeleton (DEFI_SQUELETTE) name its own nodes
+            return None
         return next(iter(states.values())) if len(states) == 1 else None
 
     # ------------------------------------------------------------------ checks

@@ -1,0 +1,153 @@
+"""Eigenmodes of an assembled generalized model (mode_gene) and the projection of its
+matrices and vectors on them (substructuring.md §9).
+
+The reference solves the N×N problem with its Lagrange rows; its finite eigenpairs are
+those of K̂, M̂ restricted to ker C (C q = 0 the liaison conditions), which is what is
+solved here (dense: the generalized problems are small). Each mode is then completed
+with its Lagrange multipliers (λ_a = λ_b, from the modal rows by least squares) and
+normalised to +1 on its component of largest magnitude over the modal equations (§9.1).
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+import scipy.linalg
+
+from ressort.base.concepts import GeneralizedMatrix, GeneralizedNumbering, GeneralizedVector
+from ressort.base.substructures import (
+    GeneralizedModes,
+    SubstructuredMatrix,
+    SubstructuredVector,
+    SubstructureNumbering,
+)
+from ressort.commands import eigen
+from ressort.commands.context import RunContext
+
+CMD = "MODE_ITER_SIMULT"
+
+
+def constraint_rows(numbering: SubstructureNumbering) -> np.ndarray:
+    """C over the modal equations (in their numbering order): one row per liaison row."""
+    modal = np.flatnonzero(numbering.modal)
+    column = {int(e): j for j, e in enumerate(modal)}
+    model = numbering.model
+    rows = []
+    for li in model.liaisons:
+        block = np.zeros((li.rows, modal.size))
+        for s, matrix in ((li.first, li.l1), (li.second, li.l2)):
+            start = numbering.first[s]
+            for j in range(matrix.shape[1]):
+                block[:, column[start + j]] += matrix[:, j]
+        rows.append(block)
+    return np.vstack(rows) if rows else np.zeros((0, modal.size))
+
+
+def generalized_modes(args: dict[str, Any], ctx: RunContext) -> GeneralizedModes:
+    """MODE_ITER_SIMULT (and MODE_ITER_INV) on ASSE_MATR_GENE matrices."""
+    from ressort.commands.modal import _select, largest_components
+
+    stiffness, mass = args["MATR_RIGI"], args["MATR_MASS"]
+    if not isinstance(mass, SubstructuredMatrix) or mass.numbering is not stiffness.numbering:
+        ctx.error("E-MODES-NUMBERING", "MATR_RIGI and MATR_MASS must be assembled on the "
+                  "same generalized numbering", path=f"{CMD} / MATR_MASS")
+    if args.get("MATR_AMOR") is not None:
+        ctx.error("E-NOT-SUPPORTED", "quadratic (damped) modes are not supported",
+                  path=f"{CMD} / MATR_AMOR")
+    numbering: SubstructureNumbering = stiffness.numbering
+    modal = np.flatnonzero(numbering.modal)
+    k = stiffness.values[np.ix_(modal, modal)]
+    m = mass.values[np.ix_(modal, modal)]
+    if numbering.method == "ELIMINE":
+        t = np.eye(modal.size)
+    else:
+        t = scipy.linalg.null_space(constraint_rows(numbering))
+    kr, mr = t.T @ k @ t, t.T @ m @ t
+    kr, mr = 0.5 * (kr + kr.T), 0.5 * (mr + mr.T)
+    settings = (args.get("CALC_FREQ") or [{}])[0]
+    if settings.get("OPTION", "PLUS_PETITE") not in ("PLUS_PETITE", "BANDE", "CENTRE", "TOUT",
+                                                    "PLUS_GRANDE"):
+        ctx.error("E-NOT-SUPPORTED", "this CALC_FREQ option is not supported on a "
+                  "generalized model", path=f"{CMD} / CALC_FREQ / OPTION")
+    spectrum = eigen.dense_spectrum(kr, mr, ctx, CMD)
+    chosen = _select(spectrum.omega2, settings, args, ctx, spectrum.available)
+    omega2 = spectrum.omega2[chosen]
+    coordinates = t @ spectrum.vectors[:, chosen]
+    pivots = largest_components(coordinates)
+    coordinates = coordinates / np.where(pivots == 0.0, 1.0, pivots)
+    shapes = np.zeros((numbering.size, len(chosen)))
+    shapes[modal] = coordinates
+    _multipliers(stiffness.values, mass.values, shapes, omega2, numbering)
+    frequencies = np.sign(omega2) * np.sqrt(np.abs(omega2)) / (2.0 * np.pi)
+    if len(omega2):
+        ctx.info(f"{CMD}: {len(omega2)} mode(s) of the generalized model, from "
+                 f"{frequencies.min():.6g} to {frequencies.max():.6g} Hz", code="I-MODES")
+    return GeneralizedModes(
+        numbering=numbering, frequencies=frequencies, omega2=omega2, shapes=shapes,
+        mass_gene=np.einsum("ij,ij->j", shapes, mass.values @ shapes),
+        stiffness_gene=np.einsum("ij,ij->j", shapes, stiffness.values @ shapes),
+        normalisation="SANS_CMP: LAGR",
+        extra={"NUME_MODE": (np.asarray(chosen) + 1).astype(np.float64)})
+
+
+def _multipliers(k: np.ndarray, m: np.ndarray, shapes: np.ndarray, omega2: np.ndarray,
+                 numbering: SubstructureNumbering) -> None:
+    """Fill the Lagrange entries: both blocks of a liaison hold the same λ, which makes
+    the modal rows hold, K_mm q + K_ml λ = ω² M_mm q (least squares)."""
+    if not numbering.blocks:
+        return
+    modal = np.flatnonzero(numbering.modal)
+    by_liaison: dict[int, list[int]] = {}
+    for li, _which, first in numbering.blocks:
+        by_liaison.setdefault(li, []).append(first)
+    columns, targets = [], []
+    for li, firsts in sorted(by_liaison.items()):
+        rows = numbering.model.liaisons[li].rows
+        coupling = sum(k[np.ix_(modal, np.arange(f, f + rows))] for f in firsts)
+        columns.append(coupling)
+        targets.append([np.arange(f, f + rows) for f in firsts])
+    a = np.hstack(columns)
+    for j in range(shapes.shape[1]):
+        q = shapes[modal, j]
+        residual = omega2[j] * (m[np.ix_(modal, modal)] @ q) - k[np.ix_(modal, modal)] @ q
+        lam, *_ = np.linalg.lstsq(a, residual, rcond=None)
+        offset = 0
+        for equations in targets:
+            size = len(equations[0])
+            for eq in equations:
+                shapes[eq, j] = lam[offset:offset + size]
+            offset += size
+
+
+def zero_lagrange(modes: Any) -> np.ndarray:
+    """Ψ with its Lagrange entries set to 0 (§9.2)."""
+    shapes = np.array(modes.shapes, dtype=np.float64)
+    numbering = modes.numbering
+    if isinstance(numbering, SubstructureNumbering):
+        shapes[~numbering.modal] = 0.0
+    return shapes
+
+
+def project_model_matrix(matrix: SubstructuredMatrix, numbering: GeneralizedNumbering,
+                         ctx: RunContext, path: str) -> GeneralizedMatrix:
+    """P = Ψᵀ A Ψ over the modal equations (PROJ_MATR_BASE MATR_ASSE_GENE)."""
+    basis = numbering.basis
+    if basis.numbering is not matrix.numbering:
+        ctx.error("E-PROJ-NUMBERING", "the matrix is not on the numbering of the modes",
+                  path=path, hint="project on the modes of this generalized model")
+    psi = zero_lagrange(basis)
+    full = psi.T @ matrix.values @ psi
+    values = np.diag(np.diag(full)) if numbering.storage == "DIAG" else full
+    return GeneralizedMatrix(basis=basis, values=values, storage=numbering.storage)
+
+
+def project_model_vector(vector: SubstructuredVector, numbering: GeneralizedNumbering,
+                         ctx: RunContext, path: str) -> GeneralizedVector:
+    """P = Ψᵀ F (PROJ_VECT_BASE VECT_ASSE_GENE)."""
+    basis = numbering.basis
+    if basis.numbering is not vector.numbering:
+        ctx.error("E-PROJ-NUMBERING", "the vector is not on the numbering of the modes",
+                  path=path, hint="project on the modes of this generalized model")
+    return GeneralizedVector(basis=basis, values=zero_lagrange(basis).T @ vector.values,
+                             kind=vector.kind)
