@@ -223,7 +223,10 @@ def impr_gene(args: dict[str, Any], ctx: RunContext) -> None:
         name = getattr(concept, "name", "") or ""
         lines += ["", " " + "-" * 80,
                   f" CONCEPT  {name:<19}  DE TYPE  {concept.type_name.upper()}"]
-        if isinstance(concept, GeneralizedVector):
+        on_model = _on_generalized_model(concept, occurrence)
+        if on_model is not None:
+            lines += on_model
+        elif isinstance(concept, GeneralizedVector):
             lines += _vector_lines(concept.basis, concept.values, occurrence)
         elif isinstance(concept, GeneralizedTransient):
             lines += _transient_lines(concept, occurrence, ctx, path)
@@ -232,6 +235,20 @@ def impr_gene(args: dict[str, Any], ctx: RunContext) -> None:
                       "supported (vect_asse_gene and tran_gene are)",
                       path=f"{path} / RESU_GENE")
     write_unit(args.get("UNITE", 8), lines, ctx)
+
+
+def _on_generalized_model(concept: Any, occurrence: dict[str, Any]) -> list[str] | None:
+    """The lines of a vector or modes on a generalized model's numbering (None: other)."""
+    from ressort.base.substructures import SubstructureNumbering
+
+    numbering = getattr(concept, "numbering", None)
+    if not isinstance(numbering, SubstructureNumbering):
+        return None
+    from ressort.commands.substructuring import printing
+
+    if concept.type_name == "mode_gene":
+        return printing.modes_lines(concept, occurrence)
+    return printing.vector_lines(numbering, concept.values, occurrence)
 
 
 def _vector_lines(basis: Any, values: Any, occurrence: dict[str, Any]) -> list[str]:

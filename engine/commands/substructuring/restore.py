@@ -214,6 +214,9 @@ def rest_sous_struc(args: dict[str, Any], ctx: RunContext) -> Any:
 
 def _fields(args: dict[str, Any]) -> dict[str, Any]:
     """Only the first NOM_CHAM is restored by the transient branches (§12)."""
+    if args.get("TOUT_CHAM") == "OUI":
+        args.pop("NOM_CHAM", None)
+        return args
     names = args.get("NOM_CHAM")
     if names is not None and not isinstance(names, str):
         args["NOM_CHAM"] = (tuple(names)[0],)
