@@ -84,7 +84,6 @@ _STATIC_CORRECTION = "static correction modes are not supported"
 _ROTOR = "rotor dynamics (gyroscopic coupling, cracked rotors, EDYOS bearings) is not " \
          "supported"
 _RELATIONS = "nonlinear force relations are not supported"
-_SUBSTRUCTURES = "dynamic substructuring is not supported"
 
 TRAN_MODAL_SCHEMES = ("NEWMARK", "EULER", "DEVOGE", "ADAPT_ORDRE1", "ADAPT_ORDRE2", "ITMI",
                       "RUNGE_KUTTA_54", "RUNGE_KUTTA_32")
@@ -135,8 +134,9 @@ def _choc() -> Factor:
         Simple("JEU", REAL, default=1.0, doc="gap (single-node obstacles)"),
         Simple("DIST_1", REAL, val_min=0.0, doc="half-thickness on the side of node 1"),
         Simple("DIST_2", REAL, val_min=0.0, doc="half-thickness on the side of node 2"),
-        Simple("SOUS_STRUC_1", TEXT, unsupported=_SUBSTRUCTURES),
-        Simple("SOUS_STRUC_2", TEXT, unsupported=_SUBSTRUCTURES),
+        Simple("SOUS_STRUC_1", TEXT, doc="sub-structure of node 1 (modes of a generalized "
+               "model)"),
+        Simple("SOUS_STRUC_2", TEXT, doc="sub-structure of node 2"),
         Simple("REPERE", TEXT, default="GLOBAL"),
         Simple("RIGI_NOR", REAL, doc="normal contact stiffness"),
         Simple("AMOR_NOR", REAL, default=0.0, doc="normal contact damping"),

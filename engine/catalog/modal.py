@@ -168,7 +168,10 @@ MODE_ITER_INV = Command(
            status="d", doc="checks of the computed modes"),
     info(),
     title(),
-    result="mode_meca",
+    result=ByCondition((
+        (TypeIs("MATR_RIGI", ("matr_asse_gene_r",)), "mode_gene"),
+        (Present("MATR_RIGI"), "mode_meca"),
+    )),
     doc="Eigenmodes by inverse iteration: all modes in a band (AJUSTE, SEPARE) or the mode "
         "nearest each given frequency (PROCHE).")
 
@@ -205,7 +208,7 @@ NORM_MODE = Command(
 EXTR_MODE = Command(
     "EXTR_MODE",
     Factor("FILTRE_MODE",
-           Simple("MODE", "mode_meca", mandatory=True),
+           Simple("MODE", ("mode_meca", "mode_gene"), mandatory=True),
            Simple("TOUT_ORDRE", TEXT, into=("OUI", "NON")),
            Simple("NUME_ORDRE", INT, max=MANY), Simple("NUME_MODE", INT, max=MANY),
            Simple("NUME_MODE_EXCLU", INT, max=MANY),

@@ -114,7 +114,9 @@ def dyna_tran_modal(args: dict[str, Any], ctx: RunContext) -> GeneralizedTransie
             warn_archive_ignored(scheme, args, ctx)
             chosen = None
     _check_initial_gaps(problem, ctx)
-    chocs = [_description(choc, basis) for choc in problem.chocs]
+    chocs = [_description(choc, basis, occurrence, ctx) for choc, (_, occurrence) in
+             zip(problem.chocs, choc_occurrences(args.get("CHOC", []),
+                                                 basis.numbering.model.mesh, ctx), strict=True)]
     # one occurrence by cells gives several links of one INTITULE on purpose: count the
     # occurrences, not the links
     labels = [str(o.get("INTITULE", f"CHOC_{i + 1}")) for i, o in enumerate(args.get("CHOC", []))]
@@ -410,12 +412,18 @@ def _modal_displacements(basis: ModalBasis, node: int) -> np.ndarray:
     return rows
 
 
-def _description(choc: Choc, basis: ModalBasis) -> ChocDescription:
+def _description(choc: Choc, basis: ModalBasis, occurrence: dict[str, Any],
+                 ctx: RunContext) -> ChocDescription:
     """What the result keeps of a choc: its label, node names, obstacle, fluid or not."""
-    names = basis.numbering.model.mesh.node_names
     node_1, node_2 = choc.nodes
-    return ChocDescription(label=choc.name, node_1=names[node_1],
-                           node_2="" if node_2 is None else names[node_2],
+    if basis.numbering.model.mesh is None:  # nodes on the sub-structures' meshes
+        from ressort.commands.substructuring import gene_chocs
+
+        name_1, name_2 = gene_chocs.locate(occurrence, 0, basis, False, ctx).names
+    else:
+        names = basis.numbering.model.mesh.node_names
+        name_1, name_2 = names[node_1], "" if node_2 is None else names[node_2]
+    return ChocDescription(label=choc.name, node_1=name_1, node_2=name_2,
                            obstacle=choc.obstacle, fluid=choc.fluid, friction=choc.friction)
 
 
@@ -455,16 +463,18 @@ def _choc(occurrence: dict[str, Any], index: int, basis: ModalBasis, ctx: RunCon
     if kind not in layout.OBSTACLE_CODES:
         ctx.error("E-NOT-SUPPORTED", f"obstacle type {kind} is not supported",
                   hint=f"supported: {', '.join(layout.OBSTACLE_CODES)}", path=f"{path} / OBSTACLE")
-    n1 = _node(occurrence, 1, index, basis, ctx)
-    n2 = _node(occurrence, 2, index, basis, ctx)
     two_nodes = kind in layout.TWO_NODE_OBSTACLES
+    located = _on_substructures(occurrence, index, basis, two_nodes, ctx)
+    n1, n2 = located.nodes if located is not None else (
+        _node(occurrence, 1, index, basis, ctx), _node(occurrence, 2, index, basis, ctx))
     if two_nodes and n2 is None:
         ctx.error("E-CATALOG-MISSING", f"obstacle {kind} needs a second node",
                   hint="give NOEUD_2 or GROUP_NO_2", path=path)
     # A second node on a one-node obstacle is kept (it names the link in the results)
     # but takes no part in the force: the reference reads node 2's motion only for BI_*
     # obstacles (mdfcho, 2013), and sdnl32a gives NOEUD_2 = NOEUD_1 on a PLAN_Y.
-    normal = np.asarray(occurrence["NORM_OBST"], dtype=np.float64)
+    normal = np.asarray(occurrence["NORM_OBST"], dtype=np.float64) if located is None \
+        else located.normal
     if not np.all(np.isfinite(normal)) or not np.any(normal):
         ctx.error("E-DYNA-NORM", f"NORM_OBST must be a finite, non-zero vector, not "
                   f"{tuple(float(c) for c in normal)}", hint="give the obstacle's axis, "
@@ -473,12 +483,15 @@ def _choc(occurrence: dict[str, Any], index: int, basis: ModalBasis, ctx: RunCon
     friction = occurrence.get("FROTTEMENT", "NON") == "COULOMB"
     return Choc(
         obstacle=kind,
-        phi1=_modal_displacements(basis, n1),
-        phi2=_modal_displacements(basis, n2) if two_nodes else None,
-        frame=local_frame(occurrence["NORM_OBST"], float(occurrence.get("ANGL_VRIL", 0.0))),
-        x1=mesh.coords[n1].astype(np.float64),
-        x2=mesh.coords[n2].astype(np.float64) if two_nodes else None,
-        origin=np.asarray(occurrence.get("ORIG_OBST", (0.0, 0.0, 0.0)), dtype=np.float64),
+        phi1=_modal_displacements(basis, n1) if located is None else located.phi1,
+        phi2=(_modal_displacements(basis, n2) if located is None else located.phi2)
+        if two_nodes else None,
+        frame=local_frame(tuple(normal), float(occurrence.get("ANGL_VRIL", 0.0))),
+        x1=mesh.coords[n1].astype(np.float64) if located is None else located.x1,
+        x2=(mesh.coords[n2].astype(np.float64) if located is None else located.x2)
+        if two_nodes else None,
+        origin=np.asarray(occurrence.get("ORIG_OBST", (0.0, 0.0, 0.0)), dtype=np.float64)
+        if located is None else located.origin,
         jeu=float(occurrence.get("JEU", 1.0)),
         dist_1=float(occurrence.get("DIST_1", 0.0)),
         dist_2=float(occurrence.get("DIST_2", 0.0)),
@@ -495,6 +508,20 @@ def _choc(occurrence: dict[str, Any], index: int, basis: ModalBasis, ctx: RunCon
         name=str(occurrence.get("INTITULE", f"CHOC_{index + 1}")),
         nodes=(n1, n2),
     )
+
+
+def _on_substructures(occurrence: dict[str, Any], index: int, basis: ModalBasis,
+                      two_nodes: bool, ctx: RunContext) -> Any:
+    """A CHOC on the modes of a generalized model: its nodes are on sub-structures
+    (substructuring.md §11); None on an ordinary modal basis."""
+    from ressort.commands.substructuring import gene_chocs
+
+    if not gene_chocs.on_generalized_model(basis):
+        if occurrence.get("SOUS_STRUC_1") is not None:
+            ctx.error("E-DYNA-SOUS-STRUC", "SOUS_STRUC_1 needs the modes of a generalized "
+                      "model", path=f"{ctx.current_command} / CHOC[{index + 1}]")
+        return None
+    return gene_chocs.locate(occurrence, index, basis, two_nodes, ctx)
 
 
 def _amor_tan(occurrence: dict[str, Any], path: str,

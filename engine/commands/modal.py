@@ -379,6 +379,10 @@ def mode_iter_inv(args: dict[str, Any], ctx: RunContext) -> ModalBasis:
     The modes are the exact eigenpairs of the solver (the reference's inverse iterations
     converge to them: its frequencies are Rayleigh quotients accurate far below 1e-6).
     """
+    if _on_generalized_model(args):
+        from ressort.commands.substructuring.gene_modes import generalized_modes
+
+        return generalized_modes(args, ctx, command=INV)
     stiffness, mass = _matrices(args, ctx, INV)
     require_choice(ctx, args.get("TYPE_RESU", "DYNAMIQUE"), ("DYNAMIQUE",),
                    f"{INV} / TYPE_RESU", "TYPE_RESU")
@@ -535,7 +539,8 @@ def extr_mode(args: dict[str, Any], ctx: RunContext) -> ModalBasis:
     for i, occ in enumerate(args.get("FILTRE_MODE", [])):
         where = f"EXTR_MODE / FILTRE_MODE[{i + 1}]"
         basis: ModalBasis = occ["MODE"]
-        if picked and basis.numbering.dofs != picked[0][0].numbering.dofs:
+        if picked and basis.numbering is not picked[0][0].numbering and \
+                basis.numbering.dofs != picked[0][0].numbering.dofs:
             ctx.error("E-MODES-NUMBERING", "the modes come from different numberings",
                       path=f"{where} / MODE")
         picked += [(basis, j) for j in _filtered(basis, occ, ctx, where)]
@@ -547,7 +552,8 @@ def extr_mode(args: dict[str, Any], ctx: RunContext) -> ModalBasis:
                  path="EXTR_MODE")
     first = picked[0][0]
     keys = [k for k in first.extra if all(k in b.extra for b, _ in picked)]
-    return ModalBasis(
+    kind = type(first) if type(first).type_name == "mode_gene" else ModalBasis
+    return kind(
         numbering=first.numbering,
         frequencies=np.array([b.frequencies[j] for b, j in picked]),
         omega2=np.array([b.omega2[j] for b, j in picked]),

@@ -44,7 +44,8 @@ def constraint_rows(numbering: SubstructureNumbering) -> np.ndarray:
     return np.vstack(rows) if rows else np.zeros((0, modal.size))
 
 
-def generalized_modes(args: dict[str, Any], ctx: RunContext) -> GeneralizedModes:
+def generalized_modes(args: dict[str, Any], ctx: RunContext,
+                      command: str = CMD) -> GeneralizedModes:
     """MODE_ITER_SIMULT (and MODE_ITER_INV) on ASSE_MATR_GENE matrices."""
     from ressort.commands.modal import _select, largest_components
 
@@ -66,12 +67,11 @@ def generalized_modes(args: dict[str, Any], ctx: RunContext) -> GeneralizedModes
     kr, mr = t.T @ k @ t, t.T @ m @ t
     kr, mr = 0.5 * (kr + kr.T), 0.5 * (mr + mr.T)
     settings = (args.get("CALC_FREQ") or [{}])[0]
-    if settings.get("OPTION", "PLUS_PETITE") not in ("PLUS_PETITE", "BANDE", "CENTRE", "TOUT",
-                                                    "PLUS_GRANDE"):
-        ctx.error("E-NOT-SUPPORTED", "this CALC_FREQ option is not supported on a "
-                  "generalized model", path=f"{CMD} / CALC_FREQ / OPTION")
-    spectrum = eigen.dense_spectrum(kr, mr, ctx, CMD)
-    chosen = _select(spectrum.omega2, settings, args, ctx, spectrum.available)
+    spectrum = eigen.dense_spectrum(kr, mr, ctx, command)
+    if command == CMD:
+        chosen = _select(spectrum.omega2, settings, args, ctx, spectrum.available)
+    else:
+        chosen = _inverse_iteration_choice(spectrum.omega2, settings, ctx, command)
     omega2 = spectrum.omega2[chosen]
     coordinates = t @ spectrum.vectors[:, chosen]
     pivots = largest_components(coordinates)
@@ -81,7 +81,7 @@ def generalized_modes(args: dict[str, Any], ctx: RunContext) -> GeneralizedModes
     _multipliers(stiffness.values, mass.values, shapes, omega2, numbering)
     frequencies = np.sign(omega2) * np.sqrt(np.abs(omega2)) / (2.0 * np.pi)
     if len(omega2):
-        ctx.info(f"{CMD}: {len(omega2)} mode(s) of the generalized model, from "
+        ctx.info(f"{command}: {len(omega2)} mode(s) of the generalized model, from "
                  f"{frequencies.min():.6g} to {frequencies.max():.6g} Hz", code="I-MODES")
     return GeneralizedModes(
         numbering=numbering, frequencies=frequencies, omega2=omega2, shapes=shapes,
@@ -89,6 +89,21 @@ def generalized_modes(args: dict[str, Any], ctx: RunContext) -> GeneralizedModes
         stiffness_gene=np.einsum("ij,ij->j", shapes, stiffness.values @ shapes),
         normalisation="SANS_CMP: LAGR",
         extra={"NUME_MODE": (np.asarray(chosen) + 1).astype(np.float64)})
+
+
+def _inverse_iteration_choice(omega2: np.ndarray, settings: dict[str, Any], ctx: RunContext,
+                              command: str) -> np.ndarray:
+    """MODE_ITER_INV: the mode nearest each FREQ (PROCHE), or every mode between the
+    lowest and the highest FREQ (AJUSTE, SEPARE)."""
+    wanted = np.atleast_1d(np.asarray(settings.get("FREQ", ()), dtype=np.float64))
+    if wanted.size == 0:
+        ctx.error("E-MODES-FREQ", "MODE_ITER_INV needs CALC_FREQ / FREQ",
+                  path=f"{command} / CALC_FREQ / FREQ")
+    frequency = np.sign(omega2) * np.sqrt(np.abs(omega2)) / (2.0 * np.pi)
+    if settings.get("OPTION", "AJUSTE") == "PROCHE":
+        return np.asarray(sorted({int(np.argmin(np.abs(frequency - f))) for f in wanted}))
+    low, high = wanted.min(), wanted.max()
+    return np.flatnonzero((frequency >= low * (1 - 1e-10)) & (frequency <= high * (1 + 1e-10)))
 
 
 def _multipliers(k: np.ndarray, m: np.ndarray, shapes: np.ndarray, omega2: np.ndarray,

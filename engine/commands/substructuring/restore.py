@@ -190,7 +190,8 @@ def rest_sous_struc(args: dict[str, Any], ctx: RunContext) -> Any:
     from ressort.commands.restitution import rest_gene_phys
 
     numbering = result.basis.numbering
-    if isinstance(numbering, SubstructureNumbering):
+    if isinstance(numbering, SubstructureNumbering) and \
+            not isinstance(result.basis, GeneralizedModes):  # on the model's own numbering
         if args.get("MODE_MECA") is not None:
             ctx.error("E-REST-MODE-MECA", "MODE_MECA is for a transient on the modes of a "
                       "generalized model", path=f"{command} / MODE_MECA")
