@@ -87,6 +87,13 @@ def _matrices(args: dict[str, Any], ctx: RunContext) -> tuple[Any, Any]:
                       "numberings", path=CMD, hint="assemble both with the same NUME_DDL")
         k, m, _, _ = free_matrices(stiffness, mass, ctx, CMD)
         return k, m
+    from ressort.base.substructures import SubstructuredMatrix
+
+    if isinstance(stiffness, SubstructuredMatrix) and isinstance(mass, SubstructuredMatrix):
+        from ressort.commands.substructuring.gene_modes import reduced_pencil
+
+        k_r, m_r, _ = reduced_pencil(stiffness, mass)  # the liaisons eliminated
+        return scipy.sparse.csr_matrix(k_r), scipy.sparse.csr_matrix(m_r)
     if isinstance(stiffness, GeneralizedMatrix) and isinstance(mass, GeneralizedMatrix):
         if stiffness.values.shape != mass.values.shape:
             ctx.error("E-MODES-NUMBERING", "MATR_RIGI and MATR_MASS have different sizes",

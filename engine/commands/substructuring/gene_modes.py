@@ -44,6 +44,22 @@ def constraint_rows(numbering: SubstructureNumbering) -> np.ndarray:
     return np.vstack(rows) if rows else np.zeros((0, modal.size))
 
 
+def reduced_pencil(stiffness: SubstructuredMatrix, mass: SubstructuredMatrix
+                   ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(Tᵀ K̂ T, Tᵀ M̂ T, T) with T an orthonormal basis of ker C over the modal
+    equations: the constrained problem whose eigenpairs are the model's (§9.1)."""
+    numbering = stiffness.numbering
+    modal = np.flatnonzero(numbering.modal)
+    k = stiffness.values[np.ix_(modal, modal)]
+    m = mass.values[np.ix_(modal, modal)]
+    if numbering.method == "ELIMINE":
+        t = np.eye(modal.size)
+    else:
+        t = scipy.linalg.null_space(constraint_rows(numbering))
+    kr, mr = t.T @ k @ t, t.T @ m @ t
+    return 0.5 * (kr + kr.T), 0.5 * (mr + mr.T), t
+
+
 def generalized_modes(args: dict[str, Any], ctx: RunContext,
                       command: str = CMD) -> GeneralizedModes:
     """MODE_ITER_SIMULT (and MODE_ITER_INV) on ASSE_MATR_GENE matrices."""
@@ -58,14 +74,7 @@ def generalized_modes(args: dict[str, Any], ctx: RunContext,
                   path=f"{CMD} / MATR_AMOR")
     numbering: SubstructureNumbering = stiffness.numbering
     modal = np.flatnonzero(numbering.modal)
-    k = stiffness.values[np.ix_(modal, modal)]
-    m = mass.values[np.ix_(modal, modal)]
-    if numbering.method == "ELIMINE":
-        t = np.eye(modal.size)
-    else:
-        t = scipy.linalg.null_space(constraint_rows(numbering))
-    kr, mr = t.T @ k @ t, t.T @ m @ t
-    kr, mr = 0.5 * (kr + kr.T), 0.5 * (mr + mr.T)
+    kr, mr, t = reduced_pencil(stiffness, mass)
     settings = (args.get("CALC_FREQ") or [{}])[0]
     spectrum = eigen.dense_spectrum(kr, mr, ctx, command)
     if command == CMD:
