@@ -93,7 +93,8 @@ RECU_FONCTION = Command(
                  doc="ordinate: a choc quantity"),
           Simple("LIST_PARA", "listr8", doc="instants at which to interpolate"),
           Simple("INTITULE", TEXT, doc="the choc's INTITULE"),
-          Simple("SOUS_STRUC", TEXT, unsupported="sub-structuring is not supported")),
+          Simple("SOUS_STRUC", TEXT, doc="sub-structure of NOEUD_CHOC (generalized model); "
+                 "the choc is found by its node name and INTITULE")),
     Block(Present("RESU_GENE"),
           Simple("NOM_CHAM", TEXT, into=("DEPL", "VITE", "ACCE", "PTEM"),
                  doc="generalized field"),
