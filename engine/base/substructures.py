@@ -260,17 +260,16 @@ class GeneralizedModes(ModalBasis):
 
 
 @record
-class Skeleton(Concept):
-    """DEFI_SQUELETTE (squelette): a mesh of copies of sub-structure cells and nodes in
-    the global frame. ``origin[k]`` = (sub-structure index, original node index) of
-    skeleton node k."""
+class Skeleton(Mesh):
+    """DEFI_SQUELETTE (squelette, a mesh): copies of sub-structure cells and nodes in the
+    global frame. ``origin[k]`` = (sub-structure index, original node index) of skeleton
+    node k."""
 
     type_name: ClassVar[str] = "squelette"
-    mesh: Mesh
-    model: GeneralizedModel
-    origin: list[tuple[int, int]]
+    model: GeneralizedModel | None = None
+    origin: list[tuple[int, int]] = field(default_factory=list)
 
     def to_store(self) -> Stored:
-        stored = self.mesh.to_store()
+        stored = super().to_store()
         stored.arrays["origin"] = np.asarray(self.origin, dtype=np.int64).reshape(-1, 2)
         return stored

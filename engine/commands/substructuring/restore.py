@@ -15,7 +15,7 @@ from typing import Any
 
 import numpy as np
 
-from ressort.base.concepts import DofNumbering, GeneralizedTransient, Mesh, ModalBasis, Model
+from ressort.base.concepts import DofNumbering, GeneralizedTransient, ModalBasis, Model
 from ressort.base.substructures import (
     GeneralizedModel,
     GeneralizedModes,
@@ -88,11 +88,11 @@ def defi_squelette(args: dict[str, Any], ctx: RunContext) -> Skeleton:
             cell_types.append(mesh.cell_types[c])
             cell_nodes.append(tuple(renumber[n] for n in mesh.cell_nodes[c]))
         groups_ma[sub.name] = members
-    skeleton_mesh = Mesh(node_names=node_names, coords=np.asarray(coords).reshape(-1, 3),
-                         cell_names=cell_names, cell_types=cell_types, cell_nodes=cell_nodes,
-                         groups_no={}, groups_ma=groups_ma,
-                         title="skeleton mesh, classical sub-structuring")
-    return Skeleton(mesh=skeleton_mesh, model=model, origin=origin)
+    return Skeleton(node_names=node_names, coords=np.asarray(coords).reshape(-1, 3),
+                    cell_names=cell_names, cell_types=cell_types, cell_nodes=cell_nodes,
+                    groups_no={}, groups_ma=groups_ma,
+                    title="skeleton mesh, classical sub-structuring", model=model,
+                    origin=origin)
 
 
 # ----------------------------------------------------------------------------- operators
@@ -128,7 +128,7 @@ def skeleton_numbering(skeleton: Skeleton) -> DofNumbering:
         own = tuple(c for c in _SIX if numbering.index(p, c) is not None)
         components[k] = own
         dofs += [(k, c) for c in own]
-    model = Model(mesh=skeleton.mesh, elements=[], node_components=components)
+    model = Model(mesh=skeleton, elements=[], node_components=components)
     return DofNumbering(model=model, dofs=dofs, blocked=np.zeros(len(dofs), dtype=bool),
                         imposed_values=np.zeros(len(dofs)))
 
