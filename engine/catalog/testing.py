@@ -107,7 +107,7 @@ TEST_RESU = Command(
     Factor("CHAM_ELEM", max=MANY, open=True, unsupported="element fields are not produced "
                                                          "by Ressort"),
     Factor("RESU",
-           Simple("RESULTAT", RESULT_TYPES, mandatory=True, doc="the result"),
+           Simple("RESULTAT", (*RESULT_TYPES, "mode_gene"), mandatory=True, doc="the result"),
            Simple("NUME_ORDRE", INT, doc="order number (1-based)"),
            Simple("INST", REAL, doc="instant (matched within TOLE_MACHINE)"),
            Simple("FREQ", REAL), Simple("NUME_MODE", INT),
