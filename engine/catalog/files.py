@@ -112,6 +112,7 @@ IMPR_GENE = Command(
         min=1, max=MANY, status="o"),
     kind="procedure",
     doc="Print generalized vectors and transients in the reference's layout "
-        "(longtail_commands.md §8.4); a mode_gene (sub-structuring) is not supported.")
+        "(longtail_commands.md §8.4); on a generalized model's numbering, the modal "
+        "coordinates only, with their sub-structure's basis as history.")
 
 COMMANDS = (DEFI_FICHIER, TEST_FICHIER, PRE_IDEAS, IMPR_GENE)

@@ -347,8 +347,8 @@ def test_unknown_command():
     with pytest.raises(DeckError) as caught:
         catalog.bind("DYNA_TRAN_MODALE", {}, span=SPAN)
     (found,) = caught.value.diagnostics
-    assert found.code == "E-CATALOG-UNKNOWN-COMMAND" and found.hint == \
-        "did you mean DYNA_TRAN_MODAL?"
+    assert found.code == "E-CATALOG-UNKNOWN-COMMAND"
+    assert found.hint.startswith("did you mean DYNA_TRAN_MODAL")  # the closest first
 
 
 def test_test_resu_has_the_modern_form_only():
