@@ -10,6 +10,7 @@ from __future__ import annotations
 
 from ressort.catalog.common import cells, criterion, everything, info, nodes, title
 from ressort.catalog.schema import (
+    CO,
     EXCLUS,
     INT,
     MANY,
@@ -203,6 +204,73 @@ REST_SOUS_STRUC = Command(
            EXCLUS("TOUT_CHAM", "NOM_CHAM")),
     doc="A generalized result restored on one sub-structure or on the skeleton (§12).")
 
-COMMANDS = (DEFI_INTERF_DYNA, DEFI_BASE_MODALE, MACR_ELEM_DYNA, IMPR_MACR_ELEM,
-            DEFI_MODELE_GENE, ASSE_MATR_GENE, ASSE_VECT_GENE, DEFI_SQUELETTE,
-            REST_SOUS_STRUC)
+CREA_ELEM_SSD = Command(
+    "CREA_ELEM_SSD",
+    Simple("MODELE", "modele", mandatory=True),
+    Simple("CHAM_MATER", "cham_mater"),
+    Simple("CARA_ELEM", "cara_elem"),
+    Simple("CHARGE", "char_meca", max=MANY, doc="the blocked dofs (the interfaces' too)"),
+    Simple("NUME_DDL", CO, produces="nume_ddl", doc='CO("NAME") of the numbering made'),
+    Factor("INTERFACE",
+           Simple("NOM", TEXT, mandatory=True),
+           Simple("TYPE", TEXT, mandatory=True, into=_KINDS),
+           *nodes(),
+           Simple("FREQ", REAL, default=1.0),
+           min=1, max=MANY, status="o", rules=(UN_PARMI("NOEUD", "GROUP_NO"),)),
+    Factor("BASE_MODALE",
+           Simple("TYPE", TEXT, default="CLASSIQUE", into=("CLASSIQUE", "RITZ"),
+                  unsupported={"RITZ": "CREA_ELEM_SSD with a RITZ basis is not supported"}),
+           status="d"),
+    Factor("CALC_FREQ",
+           Simple("OPTION", TEXT, default="PLUS_PETITE", into=("PLUS_PETITE", "BANDE"),
+                  unsupported={"BANDE": "CREA_ELEM_SSD by frequency bands is not supported"}),
+           Simple("NMAX_FREQ", INT, default=10),
+           Simple("FREQ", REAL, max=MANY),
+           Simple("DIM_SOUS_ESPACE", INT),
+           Simple("NMAX_ITER_SHIFT", INT),
+           Simple("PREC_SHIFT", REAL),
+           Simple("SEUIL_FREQ", REAL),
+           Simple("STOP_ERREUR", TEXT, default="OUI", into=("OUI", "NON")),
+           status="d", open=True),
+    Factor("SOLVEUR", status="d", open=True),
+    info(),
+    kind="macro",
+    result="macr_elem_dyna",
+    doc="A macro-element in one call: matrices, numbering, modes, interfaces, a CLASSIQUE "
+        "basis (no MASQUE) and MACR_ELEM_DYNA (§15).")
+
+ASSE_ELEM_SSD = Command(
+    "ASSE_ELEM_SSD",
+    Factor("RESU_ASSE_SSD",
+           Simple("MODELE", CO, mandatory=True, produces="modele_gene"),
+           Simple("NUME_DDL_GENE", CO, mandatory=True, produces="nume_ddl_gene"),
+           Simple("RIGI_GENE", CO, mandatory=True, produces="matr_asse_gene_r"),
+           Simple("MASS_GENE", CO, mandatory=True, produces="matr_asse_gene_r"),
+           status="o"),
+    Factor("SOUS_STRUC",
+           Simple("NOM", TEXT, mandatory=True),
+           Simple("MACR_ELEM_DYNA", "macr_elem_dyna", mandatory=True),
+           Simple("ANGL_NAUT", REAL, min=3, max=3, default=(0.0, 0.0, 0.0)),
+           Simple("TRANS", REAL, min=3, max=3, default=(0.0, 0.0, 0.0)),
+           min=2, max=MANY, status="o"),
+    Factor("LIAISON",
+           Simple("SOUS_STRUC_1", TEXT, mandatory=True),
+           Simple("INTERFACE_1", TEXT, mandatory=True),
+           Simple("SOUS_STRUC_2", TEXT, mandatory=True),
+           Simple("INTERFACE_2", TEXT, mandatory=True),
+           min=1, max=MANY, status="o"),
+    Factor("VERIF",
+           Simple("STOP_ERREUR", TEXT, default="OUI", into=("OUI", "NON")),
+           Simple("PRECISION", REAL, default=1.0e-3),
+           Simple("CRITERE", TEXT, default="RELATIF", into=("RELATIF", "ABSOLU")),
+           status="d"),
+    Simple("METHODE", TEXT, default="CLASSIQUE", into=("CLASSIQUE", "ELIMINE")),
+    Simple("STOCKAGE", TEXT, default="LIGN_CIEL", into=("LIGN_CIEL", "PLEIN")),
+    info(),
+    kind="macro",
+    doc="DEFI_MODELE_GENE + NUME_DDL_GENE + ASSE_MATR_GENE RIGI_GENE and MASS_GENE in one "
+        "call (§15).")
+
+COMMANDS = (CREA_ELEM_SSD, ASSE_ELEM_SSD, DEFI_INTERF_DYNA, DEFI_BASE_MODALE,
+            MACR_ELEM_DYNA, IMPR_MACR_ELEM, DEFI_MODELE_GENE, ASSE_MATR_GENE,
+            ASSE_VECT_GENE, DEFI_SQUELETTE, REST_SOUS_STRUC)
