@@ -24,7 +24,13 @@ from ressort.base.substructures import (
 )
 from ressort.commands import implements
 from ressort.commands.context import RunContext
-from ressort.commands.selection import as_names, keyword_path, node_groups, nodes_named
+from ressort.commands.selection import (
+    as_list,
+    as_names,
+    keyword_path,
+    node_groups,
+    nodes_named,
+)
 
 CATALOG_ORDER = {c: i for i, c in enumerate(COMPONENTS)}
 _KIND_ORDER = ("MNEAL", "CRAIGB", "CB_HARMO", "AUCUN")
@@ -142,7 +148,7 @@ def defi_base_modale(args: dict[str, Any], ctx: RunContext) -> ModalBasis:
 def _classical(occurrence: dict[str, Any], ctx: RunContext) -> ReducedBasis:
     where = "DEFI_BASE_MODALE / CLASSIQUE"
     definition: InterfaceDefinition = occurrence["INTERF_DYNA"]
-    sources: list[ModalBasis] = list(np.atleast_1d(occurrence["MODE_MECA"]))
+    sources: list[ModalBasis] = as_list(occurrence["MODE_MECA"])
     counts = [int(c) for c in np.atleast_1d(occurrence.get("NMAX_MODE", 10))]
     if len(counts) == 1:
         counts = counts * len(sources)

@@ -11,6 +11,7 @@ import numpy as np
 from ressort.base.concepts import ModalBasis
 from ressort.base.substructures import ReducedBasis
 from ressort.commands.context import RunContext
+from ressort.commands.selection import as_list
 
 
 def ritz_basis(args: dict[str, Any], ctx: RunContext) -> ReducedBasis:
@@ -26,7 +27,7 @@ def ritz_basis(args: dict[str, Any], ctx: RunContext) -> ReducedBasis:
             pieces.append((base, base.n_modes, "KEEP"))
             continue
         sources = occurrence.get("MODE_MECA") or occurrence.get("MODE_INTF")
-        sources = list(np.atleast_1d(sources)) if sources is not None else []
+        sources = as_list(sources) if sources is not None else []
         counts = occurrence.get("NMAX_MODE")
         counts = [int(c) for c in np.atleast_1d(counts)] if counts is not None else \
             [s.n_modes for s in sources]
