@@ -232,3 +232,23 @@ def test_bad_input_is_reported():
     assert code == "E-GENE-SCHEME" and "EULER" in hint
     code, _, _ = error_of(lambda: prepare({**args, "CHOC": [{}]}, ctx, "EULER"))
     assert code == "E-GENE-KEYWORD"
+
+
+def test_ritz_basis_concatenates_and_types_the_second_occurrence_static():
+    ctx = context()
+    _, stiffness, mass, _, _ = _substructure(ctx, blocked=("N1",))
+    modes = run("MODE_ITER_SIMULT", ctx, MATR_RIGI=stiffness, MATR_MASS=mass,
+                CALC_FREQ=[{"OPTION": "PLUS_PETITE", "NMAX_FREQ": 2}])
+    code, _, _ = error_of(lambda: run("DEFI_BASE_MODALE", ctx, RITZ=[
+        {"MODE_MECA": (modes,), "NMAX_MODE": 1}, {"MODE_INTF": modes, "NMAX_MODE": 1}]))
+    assert code == "E-BASE-NUME-REF"
+    ritz = run("DEFI_BASE_MODALE", ctx, NUME_REF=modes.numbering, RITZ=[
+        {"MODE_MECA": (modes,), "NMAX_MODE": 1}, {"MODE_INTF": modes, "NMAX_MODE": 2}])
+    assert ritz.n_modes == 3 and ritz.mode_types == ("MODE_DYN", "MODE_STA", "MODE_STA")
+    np.testing.assert_allclose(ritz.shapes[:, 0], modes.shapes[:, 0])
+    np.testing.assert_allclose(ritz.shapes[:, 1:], modes.shapes[:, :2])
+    assert ritz.frequencies[0] == modes.frequencies[0] and ritz.frequencies[1] == 0.0
+    # reuse: a whole base, then one more vector
+    grown = run("DEFI_BASE_MODALE", ctx, NUME_REF=modes.numbering, RITZ=[
+        {"BASE_MODALE": ritz}, {"MODE_INTF": modes, "NMAX_MODE": 1}])
+    assert grown.n_modes == 4 and grown.mode_types[:3] == ritz.mode_types
