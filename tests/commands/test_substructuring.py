@@ -20,7 +20,7 @@ from support.structure import assembled, context, dis_t, mesh, run
 
 import ressort.commands.substructuring  # noqa: F401  (registers the commands)
 from ressort.base.substructures import SubstructuredMatrix
-from ressort.commands.substructuring.gene_transient import augmented, prepare
+from ressort.commands.substructuring.gene_transient import augmented, prepare, pulsations
 
 TWO_PI = 2.0 * np.pi
 
@@ -180,6 +180,13 @@ def test_augmented_mass_reproduces_the_scaled_lagrange_acceleration():
     r = rng.normal(size=6)
     np.testing.assert_allclose(np.linalg.solve(m_eff, r), d * np.linalg.solve(m_tmp, d * r),
                                rtol=1e-12)
+    # with a damping: C + (cmax/kmax) K_lag, the modal block untouched
+    c = np.diag([0.1, 0.0, 0.0, 0.3, 0.0, 0.0])
+    _, c_tmp = augmented(m, k, c, lagrange)
+    np.testing.assert_allclose(c_tmp, c + (0.3 / kmax) * np.where(touched, k, 0.0))
+    # the step is limited by the dynamic modes only: ω = √2 on equations 0 and 3
+    np.testing.assert_allclose(pulsations(m, k, built["gene"]),
+                               [np.sqrt(2.0), 0, 0, np.sqrt(2.0), 0, 0])
     # a constraint violation g = L1 q1 + L2 q2 obeys g'' = -kmax g (§10.5)
     q = np.zeros(6)
     q[1], q[4] = 1e-3, 0.0
