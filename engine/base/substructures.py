@@ -237,6 +237,13 @@ class SubstructuredMatrix(Concept):
                       arrays={"values": self.values})
 
 
+class ComplexSubstructuredMatrix(SubstructuredMatrix):
+    """ASSE_MATR_GENE OPTION='RIGI_GENE_C' (matr_asse_gene_c): complex macro-element
+    stiffnesses (a hysteretic MATR_RIGI) assembled like RIGI_GENE."""
+
+    type_name: ClassVar[str] = "matr_asse_gene_c"
+
+
 @record
 class SubstructuredVector(Concept):
     """ASSE_VECT_GENE (vect_asse_gene) over a generalized model's numbering."""

@@ -18,6 +18,7 @@ from ressort.catalog.schema import (
     TEXT,
     UN_PARMI,
     ByType,
+    ByValue,
     Command,
     Factor,
     Simple,
@@ -76,7 +77,8 @@ DEFI_BASE_MODALE = Command(
 MACR_ELEM_DYNA = Command(
     "MACR_ELEM_DYNA",
     Simple("BASE_MODALE", "mode_meca", mandatory=True),
-    Simple("MATR_RIGI", "matr_asse_depl_r"),
+    Simple("MATR_RIGI", ("matr_asse_depl_r", "matr_asse_depl_c"),
+           doc="a complex (hysteretic) stiffness gives a complex K̂, for RIGI_GENE_C"),
     Simple("MATR_MASS", "matr_asse_depl_r"),
     Simple("MATR_AMOR", "matr_asse_depl_r"),
     Simple("AMOR_REDUIT", REAL, max=MANY, doc="c_i = 2 ξ_i ω_i m_i on the dynamic modes"),
@@ -141,9 +143,9 @@ ASSE_MATR_GENE = Command(
     Simple("METHODE", TEXT, default="CLASSIQUE", into=("CLASSIQUE", "INITIAL"),
            unsupported={"INITIAL": "cyclic assembly is not supported"}),
     Simple("OPTION", TEXT, mandatory=True,
-           into=("RIGI_GENE", "RIGI_GENE_C", "MASS_GENE", "AMOR_GENE"),
-           unsupported={"RIGI_GENE_C": "complex generalized stiffness is not supported"}),
-    result="matr_asse_gene_r",
+           into=("RIGI_GENE", "RIGI_GENE_C", "MASS_GENE", "AMOR_GENE")),
+    result=ByValue("OPTION", {"RIGI_GENE_C": "matr_asse_gene_c"},
+                   otherwise="matr_asse_gene_r"),
     doc="A generalized model's matrix, Lagrange terms included (§7).")
 
 ASSE_VECT_GENE = Command(

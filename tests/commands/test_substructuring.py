@@ -259,3 +259,32 @@ def test_ritz_basis_concatenates_and_types_the_second_occurrence_static():
     grown = run("DEFI_BASE_MODALE", ctx, NUME_REF=modes.numbering, RITZ=[
         {"BASE_MODALE": ritz}, {"MODE_INTF": modes, "NMAX_MODE": 1}])
     assert grown.n_modes == 4 and grown.mode_types[:3] == ritz.mode_types
+
+
+def test_complex_stiffness_assembles_with_rigi_gene_c_only():
+    """A hysteretic K(1 + iη): K̂ is (1 + iη) times the real one, α = |1 + iη| · 2."""
+    from ressort.base.concepts import ComplexAssembledMatrix
+
+    ctx = context()
+    built = _model(ctx)
+    eta = 0.1
+    lossy = ComplexAssembledMatrix(built["numbering"], sparse=built["stiffness"].sparse
+                                   * (1.0 + 1j * eta))
+    left = run("MACR_ELEM_DYNA", ctx, BASE_MODALE=built["left"].basis, MATR_RIGI=lossy)
+    np.testing.assert_allclose(left.stiffness, (1.0 + 1j * eta) * np.diag([2.0, 0.5]),
+                               atol=1e-14)
+    model = run("DEFI_MODELE_GENE", ctx, SOUS_STRUC=[
+        {"NOM": "S1", "MACR_ELEM_DYNA": left},
+        {"NOM": "S2", "MACR_ELEM_DYNA": built["right"], "TRANS": (0.2, 0.0, 0.0)}],
+        LIAISON=[{"SOUS_STRUC_1": "S1", "INTERFACE_1": "RIGHT", "SOUS_STRUC_2": "S2",
+                  "INTERFACE_2": "LEFT"}], VERIF=[{}])
+    gene = run("NUME_DDL_GENE", ctx, MODELE_GENE=model, METHODE="CLASSIQUE")
+    k = run("ASSE_MATR_GENE", ctx, NUME_DDL_GENE=gene, OPTION="RIGI_GENE_C")
+    assert k.type_name == "matr_asse_gene_c"
+    alpha = abs(1.0 + 1j * eta) * 2.0
+    assert k.conditioning == pytest.approx(alpha)
+    assert k.values[0, 0] == pytest.approx(2.0 * (1.0 + 1j * eta))
+    assert k.values[1, 2] == pytest.approx(alpha) and k.values[2, 2] == pytest.approx(-alpha)
+    code, _, hint = error_of(lambda: run("ASSE_MATR_GENE", ctx, NUME_DDL_GENE=gene,
+                                         OPTION="RIGI_GENE"))
+    assert code == "E-GENE-COMPLEX" and "RIGI_GENE_C" in hint

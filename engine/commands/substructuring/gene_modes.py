@@ -72,6 +72,9 @@ def generalized_modes(args: dict[str, Any], ctx: RunContext,
     if args.get("MATR_AMOR") is not None:
         ctx.error("E-NOT-SUPPORTED", "quadratic (damped) modes are not supported",
                   path=f"{CMD} / MATR_AMOR")
+    if np.iscomplexobj(stiffness.values):
+        ctx.error("E-NOT-SUPPORTED", "complex modes of a generalized model (RIGI_GENE_C) are "
+                  "not supported", path=f"{command} / MATR_RIGI")
     numbering: SubstructureNumbering = stiffness.numbering
     modal = np.flatnonzero(numbering.modal)
     kr, mr, t = reduced_pencil(stiffness, mass)

@@ -84,6 +84,9 @@ def prepare(args: dict[str, Any], ctx: RunContext,
                       "numbering", path=f"{command} / {keyword}",
                       hint="project on the model's modes (MODE_ITER_SIMULT + PROJ_BASE)")
     numbering = mass.numbering
+    if np.iscomplexobj(stiffness.values):
+        ctx.error("E-NOT-SUPPORTED", "a complex generalized stiffness (RIGI_GENE_C) has no "
+                  "transient", path=f"{command} / MATR_RIGI")
     for keyword in ("MATR_RIGI", "MATR_AMOR"):
         other = args.get(keyword)
         if other is not None and (not isinstance(other, SubstructuredMatrix)

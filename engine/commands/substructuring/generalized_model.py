@@ -11,6 +11,7 @@ import scipy.linalg
 
 from ressort.base.concepts import NodalField
 from ressort.base.substructures import (
+    ComplexSubstructuredMatrix,
     GeneralizedModel,
     Liaison,
     MacroElement,
@@ -274,7 +275,13 @@ def nume_ddl_gene_on_model(args: dict[str, Any], ctx: RunContext) -> Substructur
 
 
 def _macro_matrix(macro: MacroElement, option: str, name: str, ctx: RunContext) -> np.ndarray:
+    if option == "RIGI_GENE_C":
+        return macro.stiffness.astype(np.complex128)
     if option == "RIGI_GENE":
+        if np.iscomplexobj(macro.stiffness):
+            ctx.error("E-GENE-COMPLEX", f"the macro-element of '{name}' has a complex "
+                      "stiffness", path="ASSE_MATR_GENE / OPTION",
+                      hint="OPTION='RIGI_GENE_C' assembles it")
         return macro.stiffness
     if option == "MASS_GENE":
         return macro.mass
@@ -305,15 +312,16 @@ def asse_matr_gene(args: dict[str, Any], ctx: RunContext) -> SubstructuredMatrix
     model = numbering.model
     if numbering.method == "ELIMINE":
         values = _eliminated_matrix(numbering, option, ctx)
-        return SubstructuredMatrix(numbering=numbering, values=values, option=option)
+        kind = ComplexSubstructuredMatrix if option == "RIGI_GENE_C" else SubstructuredMatrix
+        return kind(numbering=numbering, values=values, option=option)
     n = numbering.size
-    values = np.zeros((n, n))
+    values = np.zeros((n, n), dtype=np.complex128 if option == "RIGI_GENE_C" else np.float64)
     for s, sub in enumerate(model.substructures):
         block = _macro_matrix(sub.macro, option, sub.name, ctx)
         start = numbering.first[s]
         values[start:start + sub.macro.size, start:start + sub.macro.size] = block
     alpha = 1.0
-    if option == "RIGI_GENE":
+    if option in ("RIGI_GENE", "RIGI_GENE_C"):
         alpha = conditioning(model)
         ctx.info(f"ASSE_MATR_GENE: Lagrange conditioning α = {alpha:.6g}", code="I-GENE-ALPHA")
         starts = {(li, which): first for li, which, first in numbering.blocks}
@@ -330,8 +338,8 @@ def asse_matr_gene(args: dict[str, Any], ctx: RunContext) -> SubstructuredMatrix
                 values[start:start + rows, start:start + rows] -= alpha * np.eye(rows)
             values[a:a + rows, b:b + rows] += alpha * np.eye(rows)
             values[b:b + rows, a:a + rows] += alpha * np.eye(rows)
-    return SubstructuredMatrix(numbering=numbering, values=values, option=option,
-                               conditioning=alpha)
+    kind = ComplexSubstructuredMatrix if option == "RIGI_GENE_C" else SubstructuredMatrix
+    return kind(numbering=numbering, values=values, option=option, conditioning=alpha)
 
 
 def _eliminated_matrix(numbering: SubstructureNumbering, option: str,
@@ -339,7 +347,8 @@ def _eliminated_matrix(numbering: SubstructureNumbering, option: str,
     """§7.2: Σ_s T_sᵀ Â_s T_s."""
     t = numbering.elimination
     model = numbering.model
-    out = np.zeros((t.shape[1], t.shape[1]))
+    out = np.zeros((t.shape[1], t.shape[1]),
+                   dtype=np.complex128 if option == "RIGI_GENE_C" else np.float64)
     row = 0
     for s in numbering.stacking:
         sub = model.substructures[s]
