@@ -288,3 +288,20 @@ def test_complex_stiffness_assembles_with_rigi_gene_c_only():
     code, _, hint = error_of(lambda: run("ASSE_MATR_GENE", ctx, NUME_DDL_GENE=gene,
                                          OPTION="RIGI_GENE"))
     assert code == "E-GENE-COMPLEX" and "RIGI_GENE_C" in hint
+
+
+def test_ritz_copies_a_source_on_another_numbering_dof_by_dof():
+    from ressort.base.concepts import DofNumbering
+
+    ctx = context()
+    _, stiffness, mass, _, _ = _substructure(ctx, blocked=("N1",))
+    modes = run("MODE_ITER_SIMULT", ctx, MATR_RIGI=stiffness, MATR_MASS=mass,
+                CALC_FREQ=[{"OPTION": "PLUS_PETITE", "NMAX_FREQ": 1}])
+    own = modes.numbering
+    reversed_order = DofNumbering(model=own.model, dofs=own.dofs[::-1],
+                                  blocked=own.blocked[::-1].copy(),
+                                  imposed_values=own.imposed_values[::-1].copy())
+    ritz = run("DEFI_BASE_MODALE", ctx, NUME_REF=reversed_order,
+               RITZ=[{"MODE_MECA": (modes,)}, {"MODE_INTF": modes, "NMAX_MODE": 0}])
+    assert ritz.numbering is reversed_order and ritz.n_modes == 1
+    np.testing.assert_allclose(ritz.shapes[::-1, 0], modes.shapes[:, 0])

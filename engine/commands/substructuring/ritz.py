@@ -44,10 +44,7 @@ def ritz_basis(args: dict[str, Any], ctx: RunContext) -> ReducedBasis:
     numbering = args.get("NUME_REF") or pieces[0][0].numbering
     columns, freq, omega2, mgen, kgen, types = [], [], [], [], [], []
     for base, count, kind in pieces:
-        if base.numbering is not numbering and base.numbering.dofs != numbering.dofs:
-            ctx.error("E-BASE-NUMBERING", f"{base.name} is not on the reference numbering",
-                      path=where, hint="Ressort needs every source on NUME_REF's numbering")
-        columns.append(base.shapes[:, :count])
+        columns.append(_on_numbering(base, count, numbering, ctx, where))
         static = kind == "MODE_STA"
         own = getattr(base, "mode_types", ()) or ("MODE_DYN",) * base.n_modes
         types += list(own[:count]) if kind == "KEEP" else [kind] * count
@@ -64,3 +61,21 @@ def ritz_basis(args: dict[str, Any], ctx: RunContext) -> ReducedBasis:
         extra={"NUME_MODE": np.arange(1, total + 1, dtype=np.float64)},
         interface=args.get("INTERF_DYNA"), mode_types=tuple(types),
         deformations=tuple("PROPRE" if t == "MODE_DYN" else "STATIQUE" for t in types))
+
+
+def _on_numbering(base: ModalBasis, count: int, numbering: Any, ctx: RunContext,
+                  where: str) -> np.ndarray:
+    """The first ``count`` vectors of ``base`` on ``numbering``, copied dof by dof
+    (node, component) when the numberings differ on the same mesh (§3.2: the vectors
+    keep their values; a dof the reference numbering lacks is dropped)."""
+    if base.numbering is numbering or base.numbering.dofs == numbering.dofs:
+        return base.shapes[:, :count]
+    if base.numbering.model.mesh is not numbering.model.mesh:
+        ctx.error("E-BASE-NUMBERING", f"{base.name} is on another mesh than NUME_REF",
+                  path=where)
+    out = np.zeros((len(numbering.dofs), count))
+    for row, dof in enumerate(base.numbering.dofs):
+        target = numbering.index(*dof)
+        if target is not None:
+            out[target] = base.shapes[row, :count]
+    return out
