@@ -9,7 +9,6 @@ reference catalogs of 2011–2013: see engine/catalog/dynamics.py.
 from __future__ import annotations
 
 import contextlib
-import dataclasses
 import math
 import shutil
 import time
@@ -94,16 +93,13 @@ def dyna_tran_modal(args: dict[str, Any], ctx: RunContext) -> GeneralizedTransie
         ctx.error("E-NOT-SUPPORTED", f"time scheme {scheme} is not supported yet",
                   hint="use SCHEMA_TEMPS=_F(SCHEMA='EULER')",
                   path=f"{ctx.current_command} / SCHEMA_TEMPS / SCHEMA")
-    pulsations = None
     if not isinstance(args["MATR_MASS"], GeneralizedMatrix):  # a generalized model's
         from ressort.commands.substructuring.gene_transient import prepare
 
-        args, pulsations = prepare(args, ctx, scheme)
+        args = prepare(args, ctx, scheme)
     mass: GeneralizedMatrix = args["MATR_MASS"]
     basis = mass.basis
     problem, chosen = build_problem(args, basis, ctx, scheme)
-    if pulsations is not None:
-        problem = dataclasses.replace(problem, pulsations=pulsations)
     settings = None
     if scheme == "EULER":
         check_time_step(problem, args, ctx)

@@ -15,7 +15,11 @@ from ressort.base.concepts import GeneralizedMatrix
 from ressort.commands.context import RunContext
 from ressort.numerics.problem import TransientProblem
 from ressort.numerics.schemes.setup import SchemeSettings
-from ressort.numerics.timestep import admissible_step, problem_limit_period
+from ressort.numerics.timestep import (
+    STEP_FRACTION,
+    admissible_step,
+    limit_period,
+)
 
 ADAPTIVE_SCHEMES = ("ADAPT_ORDRE2", "ADAPT_ORDRE1", "RUNGE_KUTTA_54", "RUNGE_KUTTA_32")
 MAX_STEPS = 1e12  # far beyond any real run; keeps step counts exact integers
@@ -139,12 +143,29 @@ def restart(state: dict[str, Any], n: int,
             np.asarray(previous.rows("VITE", rows), float)[0].copy())
 
 
+# the keyword a generalized model's transient adds to its arguments: the pulsations of
+# the sub-structures' dynamic modes, the only ones that limit its step (substructuring.md
+# §10.3); absent, the step is limited by diag(K)/diag(M) and the chocs
+GENERALIZED_PULSATIONS = "_PULSATIONS"
+
+
+def _step_limit(problem: TransientProblem, args: dict[str, Any],
+                scheme: str) -> tuple[float, float]:
+    """(T_s, admissible step) of the problem, or of a generalized model's pulsations."""
+    pulsations = args.get(GENERALIZED_PULSATIONS)
+    if pulsations is None:
+        return admissible_step(problem, scheme=scheme)
+    omega = np.asarray(pulsations, dtype=np.float64)
+    period = limit_period(omega ** 2, np.ones_like(omega), [])
+    return period, period / STEP_FRACTION.get(scheme.upper(), 20.0)
+
+
 def check_time_step(problem: TransientProblem, args: dict[str, Any], ctx: RunContext,
                      scheme: str = "EULER") -> None:
     """VERI_PAS (fluid_film.md §6b, schemes.md §1.4): PAS above T_s/20 (EULER) or T_s/10
     (DEVOGE, NEWMARK) is an error, or a warning with 'NON'; NEWMARK and the adaptive
     schemes only warn, whatever VERI_PAS says."""
-    limit_period, admissible = admissible_step(problem, scheme=scheme)
+    limit_period, admissible = _step_limit(problem, args, scheme)
     if not math.isfinite(admissible) or problem.dt <= admissible:
         return
     increment = first(args, "INCREMENT")
@@ -175,7 +196,7 @@ def scheme_settings(scheme: str, problem: TransientProblem, args: dict[str, Any]
         ctx.error("E-SCHEME-PAS", f"{scheme} needs INCREMENT / PAS (its initial step)",
                   hint="give PAS and INST_FIN, or use NEWMARK / EULER with LIST_INST",
                   path=f"{command} / INCREMENT")
-    period = problem_limit_period(problem)
+    period = _step_limit(problem, args, scheme)[0]
     limit20 = period / 20.0
     dt_max = increment.get("PAS_MAXI")
     path_maxi = f"{command} / INCREMENT / PAS_MAXI"

@@ -121,9 +121,6 @@ class TransientProblem:
     lam: float = 10.0
     nmax_iter: int = 20
     resi_rela: float = 1.0e-3
-    # the pulsations that limit the time step when they are not diag(K)/diag(M): those of
-    # a generalized model's dynamic modes (substructuring.md §10.3); None: from the matrices
-    pulsations: np.ndarray | None = None
     arrays: ProblemArrays = field(init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:

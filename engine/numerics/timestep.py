@@ -71,8 +71,6 @@ def problem_limit_period(problem: TransientProblem) -> float:
     if stiffness.ndim == 2:
         stiffness = np.diag(stiffness)
     omega2 = stiffness / mass
-    if problem.pulsations is not None:
-        omega2 = np.asarray(problem.pulsations, dtype=np.float64) ** 2
     nodes: list[tuple[np.ndarray, float]] = []
     for choc in problem.chocs:
         shapes = [choc.phi1] + ([choc.phi2] if choc.two_nodes and choc.phi2 is not None else [])

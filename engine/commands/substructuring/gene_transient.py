@@ -18,6 +18,7 @@ import numpy as np
 from ressort.base.concepts import GeneralizedMatrix, ModalBasis
 from ressort.base.substructures import SubstructuredMatrix, SubstructureNumbering
 from ressort.commands.context import RunContext
+from ressort.commands.transient_time import GENERALIZED_PULSATIONS
 
 SCHEMES = ("EULER", "ADAPT_ORDRE1", "ADAPT_ORDRE2", "RUNGE_KUTTA_54", "RUNGE_KUTTA_32")
 REFUSED = ("ETAT_INIT", "CHOC", "RELA_EFFO_DEPL", "RELA_EFFO_VITE", "AMOR_MODAL",
@@ -66,10 +67,9 @@ def pulsations(mass: np.ndarray, stiffness: np.ndarray,
     return omega
 
 
-def prepare(args: dict[str, Any], ctx: RunContext,
-            scheme: str) -> tuple[dict[str, Any], np.ndarray]:
+def prepare(args: dict[str, Any], ctx: RunContext, scheme: str) -> dict[str, Any]:
     """The transient's keywords with the matrices the ordinary path integrates, and the
-    pulsations that limit its step."""
+    pulsations that limit its step (under ``GENERALIZED_PULSATIONS``)."""
     command = ctx.current_command
     mass: SubstructuredMatrix = args["MATR_MASS"]
     stiffness = args["MATR_RIGI"]
@@ -112,4 +112,5 @@ def prepare(args: dict[str, Any], ctx: RunContext,
                                               storage="PLEIN")
     if c_tmp is not None:
         prepared["MATR_AMOR"] = GeneralizedMatrix(basis=basis, values=c_tmp, storage="PLEIN")
-    return prepared, pulsations(mass.values, stiffness.values, numbering)
+    prepared[GENERALIZED_PULSATIONS] = pulsations(mass.values, stiffness.values, numbering)
+    return prepared

@@ -73,6 +73,10 @@ def defi_modele_gene(args: dict[str, Any], ctx: RunContext) -> GeneralizedModel:
             ctx.error("E-GENE-NAME", f"sub-structure '{name}' is defined twice",
                       path=f"{where} / NOM")
         angles = tuple(np.radians(as_floats(occurrence.get("ANGL_NAUT", (0.0, 0.0, 0.0)))))
+        placement = angles + as_floats(occurrence.get("TRANS", (0.0, 0.0, 0.0)))
+        if not np.isfinite(placement).all():
+            ctx.error("E-GENE-PLACEMENT", f"ANGL_NAUT / TRANS of '{name}' must be finite",
+                      path=where)
         macro: MacroElement = occurrence["MACR_ELEM_DYNA"]
         if getattr(macro.basis, "interface", None) is None:
             ctx.error("E-GENE-BASIS", f"the macro-element of '{name}' has no interfaces "

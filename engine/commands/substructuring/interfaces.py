@@ -273,6 +273,11 @@ def macr_elem_dyna(args: dict[str, Any], ctx: RunContext) -> MacroElement:
     if args.get("AMOR_REDUIT") is not None:
         c_hat = _reduced_damping(basis, np.atleast_1d(np.asarray(args["AMOR_REDUIT"],
                                                                  dtype=np.float64)), ctx, where)
+    for label, matrix in (("stiffness", k_hat), ("mass", m_hat), ("damping", c_hat)):
+        if matrix is not None and not np.isfinite(matrix).all():
+            ctx.error("E-MACR-NOT-FINITE", f"the projected {label} holds infinite or NaN "
+                      "terms", path=where, hint="check the sub-structure's matrices and "
+                      "characteristics (a value of 1e308 overflows)")
     return MacroElement(basis=basis, stiffness=_symmetric(k_hat), mass=_symmetric(m_hat),
                         damping=None if c_hat is None else _symmetric(c_hat))
 
