@@ -141,20 +141,25 @@ def _paired(sub1: Substructure, nodes1: list[int], sub2: Substructure, nodes2: l
             verif: dict[str, Any], ctx: RunContext, where: str) -> list[int]:
     """§5.3: interface 2 reordered so that its i-th node faces the i-th of interface 1."""
     x1, x2 = global_positions(sub1, nodes1), global_positions(sub2, nodes2)
-    distances = np.linalg.norm(x1[:, None, :] - x2[None, :, :], axis=2)
+    with np.errstate(over="ignore", invalid="ignore"):
+        distances = np.linalg.norm(x1[:, None, :] - x2[None, :, :], axis=2)
     nearest = np.argmin(distances, axis=1)
     if len(set(nearest.tolist())) != len(nearest):
         ctx.error("E-GENE-PAIRING", "two nodes of the first interface face the same node of "
                   "the second", path=where, hint="check TRANS / ANGL_NAUT")
     gap = float(distances[np.arange(len(nodes1)), nearest].max(initial=0.0))
     if verif.get("CRITERE", "RELATIF") == "RELATIF":
-        scale = max(float(np.max(np.maximum(np.linalg.norm(x1, axis=1),
-                                            np.linalg.norm(x2, axis=1)), initial=0.0)), 0.0)
+        with np.errstate(over="ignore", invalid="ignore"):
+            scale = float(np.max(np.maximum(np.linalg.norm(x1, axis=1),
+                                            np.linalg.norm(x2, axis=1)), initial=0.0))
         if scale == 0.0:
             ctx.error("E-GENE-PAIRING", "the interface nodes are all at the origin: a relative "
                       "check has no scale", path=where, hint="VERIF=_F(CRITERE='ABSOLU')")
         gap /= scale
     precision = float(verif.get("PRECISION", 1.0e-3))
+    if not np.isfinite(gap):
+        ctx.error("E-GENE-PAIRING", "the interface nodes' positions overflow: their gap "
+                  "cannot be measured", path=where, hint="check TRANS and the coordinates")
     if gap > precision:
         ctx.error("E-GENE-PAIRING", f"the interfaces do not face each other: gap {gap:.3g} > "
                   f"PRECISION {precision:g}", path=where,
