@@ -510,13 +510,13 @@ def _on_substructures(occurrence: dict[str, Any], index: int, basis: ModalBasis,
                       two_nodes: bool, ctx: RunContext) -> Any:
     """A CHOC on the modes of a generalized model: its nodes are on sub-structures
     (substructuring.md §11); None on an ordinary modal basis."""
-    from ressort.commands.substructuring import gene_chocs
-
-    if not gene_chocs.on_generalized_model(basis):
+    if basis.numbering.model.mesh is not None:  # an ordinary basis, on a mesh
         if occurrence.get("SOUS_STRUC_1") is not None:
             ctx.error("E-DYNA-SOUS-STRUC", "SOUS_STRUC_1 needs the modes of a generalized "
                       "model", path=f"{ctx.current_command} / CHOC[{index + 1}]")
         return None
+    from ressort.commands.substructuring import gene_chocs
+
     return gene_chocs.locate(occurrence, index, basis, two_nodes, ctx)
 
 

@@ -33,10 +33,6 @@ class LocatedChoc:
     normal: np.ndarray
 
 
-def on_generalized_model(basis: ModalBasis) -> bool:
-    return isinstance(basis.numbering, SubstructureNumbering)
-
-
 def _substructure(numbering: SubstructureNumbering, name: Any, path: str,
                   ctx: RunContext) -> tuple[int, Substructure]:
     model = numbering.model
