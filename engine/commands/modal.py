@@ -68,7 +68,7 @@ def mode_iter_simult(args: dict[str, Any], ctx: RunContext) -> ModalBasis:
     if _on_generalized_model(args):
         from ressort.commands.substructuring.gene_modes import generalized_modes
 
-        return generalized_modes(args, ctx)
+        return generalized_modes(args, ctx, select=_select, pivots=largest_components)
     stiffness, mass = _matrices(args, ctx, CMD)
     method = require_choice(ctx, args.get("METHODE", "SORENSEN"), ("SORENSEN", "JACOBI",
                             "TRI_DIAG", "QZ"), f"{CMD} / METHODE", "METHODE")
@@ -382,7 +382,8 @@ def mode_iter_inv(args: dict[str, Any], ctx: RunContext) -> ModalBasis:
     if _on_generalized_model(args):
         from ressort.commands.substructuring.gene_modes import generalized_modes
 
-        return generalized_modes(args, ctx, command=INV)
+        return generalized_modes(args, ctx, command=INV, select=_select,
+                                 pivots=largest_components)
     stiffness, mass = _matrices(args, ctx, INV)
     require_choice(ctx, args.get("TYPE_RESU", "DYNAMIQUE"), ("DYNAMIQUE",),
                    f"{INV} / TYPE_RESU", "TYPE_RESU")

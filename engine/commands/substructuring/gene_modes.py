@@ -10,6 +10,7 @@ normalised to +1 on its component of largest magnitude over the modal equations 
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from typing import Any
 
 import numpy as np
@@ -60,10 +61,12 @@ def reduced_pencil(stiffness: SubstructuredMatrix, mass: SubstructuredMatrix
     return 0.5 * (kr + kr.T), 0.5 * (mr + mr.T), t
 
 
-def generalized_modes(args: dict[str, Any], ctx: RunContext,
+def generalized_modes(args: dict[str, Any], ctx: RunContext, *, select: Callable[..., Any],
+                      pivots: Callable[[np.ndarray], np.ndarray],
                       command: str = CMD) -> GeneralizedModes:
-    """MODE_ITER_SIMULT (and MODE_ITER_INV) on ASSE_MATR_GENE matrices."""
-    from ressort.commands.modal import _select, largest_components
+    """MODE_ITER_SIMULT (and MODE_ITER_INV) on ASSE_MATR_GENE matrices. ``select`` and
+    ``pivots`` are the modal family's mode selection (CALC_FREQ) and normalisation
+    pivots, handed over by MODE_ITER_SIMULT so that both paths choose alike."""
 
     stiffness, mass = args["MATR_RIGI"], args["MATR_MASS"]
     if not isinstance(mass, SubstructuredMatrix) or mass.numbering is not stiffness.numbering:
@@ -81,13 +84,13 @@ def generalized_modes(args: dict[str, Any], ctx: RunContext,
     settings = (args.get("CALC_FREQ") or [{}])[0]
     spectrum = eigen.dense_spectrum(kr, mr, ctx, command)
     if command == CMD:
-        chosen = _select(spectrum.omega2, settings, args, ctx, spectrum.available)
+        chosen = select(spectrum.omega2, settings, args, ctx, spectrum.available)
     else:
         chosen = _inverse_iteration_choice(spectrum.omega2, settings, ctx, command)
     omega2 = spectrum.omega2[chosen]
     coordinates = t @ spectrum.vectors[:, chosen]
-    pivots = largest_components(coordinates)
-    coordinates = coordinates / np.where(pivots == 0.0, 1.0, pivots)
+    largest = pivots(coordinates)
+    coordinates = coordinates / np.where(largest == 0.0, 1.0, largest)
     shapes = np.zeros((numbering.size, len(chosen)))
     shapes[modal] = coordinates
     _multipliers(stiffness.values, mass.values, shapes, omega2, numbering)
