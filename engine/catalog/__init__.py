@@ -39,6 +39,7 @@ from ressort.catalog import (
     seismic,
     session,
     stresses,
+    substructuring,
     tables,
     testing,
     transfer,
@@ -50,7 +51,7 @@ from ressort.catalog.values import Output
 
 FAMILIES = (session, mesh, material, model, assembly, modal, fields, projection, functions,
             dynamics, seismic, restitution, results, testing, output, calculus, postpro, energies,
-            extraction, transfer, stresses, tables, files, load_cases)
+            extraction, transfer, stresses, tables, files, load_cases, substructuring)
 
 
 def _build() -> tuple[dict[str, Command], dict[str, str]]:

@@ -45,6 +45,7 @@ EXPECTED_COMPARISONS = {
     "restitution_part": 55,
     "seismic_oscillator": 34,
     "seismic_two_supports": 12,
+    "substructured_chain": 31,
 }
 
 
