@@ -139,11 +139,11 @@ def test_computed_group_names_are_not_guessed(tmp_path):
 
 
 def test_names_on_the_mesh_of_an_unknown_command_are_not_reported(tmp_path):
-    """A result restored on a skeleton (a command Ressort does not have) lives on another
+    """A result restored on a skeleton (made by commands Ressort does not have) lives on another
     mesh: its node names are not the deck's mesh's. The unknown command is the one
     error; a wrong name on the deck's own mesh is still found in the same pass."""
     deck = DECK.replace("FIN()\n", """\
-SKEL = DEFI_SQUELETTE(MODELE_GENE=MODEL)
+SKEL = MAKE_SKELETON(MODELE_GENE=MODEL)
 MAKE_PARTS(SQUELETTE=SKEL, RESULTAT=CO('PART'))
 TEST_RESU(RESU=_F(RESULTAT=SKEL, NOEUD='S17', NOM_CHAM='DEPL', NOM_CMP='DX',
                   NUME_ORDRE=1, VALE_CALC=0.))
