@@ -750,6 +750,8 @@ class PhysicalTransient(Concept):
     # order numbers kept by EXTR_RESU (not renumbered); None: consecutive from first_order
     orders: np.ndarray | None = None
     elno: dict[str, ElnoField] = field(default_factory=dict)  # CALC_CHAMP: SIPM_ELNO...
+    # tables attached to the result (DYNA_VIBRA PHYS ENERGIE: PARA_CALC), for RECU_TABLE
+    tables: dict[str, Table] = field(default_factory=dict)
 
     def field(self, nom_cham: str) -> np.ndarray:
         return self.fields[nom_cham]

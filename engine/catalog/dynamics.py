@@ -29,6 +29,11 @@ from __future__ import annotations
 from typing import Any
 
 from ressort.catalog.common import criterion, info, title, yes_no
+from ressort.catalog.physical_dynamics import (
+    HARMONIC_RULES,
+    harmonic_keywords,
+    physical_transient_keywords,
+)
 from ressort.catalog.schema import (
     ENSEMBLE,
     EXCLUS,
@@ -43,14 +48,12 @@ from ressort.catalog.schema import (
     TEXT,
     UN_PARMI,
     All,
-    AnyOf,
     Block,
     ByCondition,
     Command,
     Eq,
     Factor,
     In,
-    Not,
     Present,
     Simple,
 )
@@ -403,16 +406,16 @@ _GENE_TRAN = All(Eq("TYPE_CALCUL", "TRAN"), Eq("BASE_CALCUL", "GENE"))
 DYNA_VIBRA = Command(
     "DYNA_VIBRA",
     Simple("BASE_CALCUL", TEXT, mandatory=True, into=("PHYS", "GENE"),
-           unsupported={"PHYS": "physical-basis dynamics is not supported; project on a "
-                                "modal basis and use BASE_CALCUL='GENE'"},
            doc="GENE: modal coordinates; PHYS: physical dofs"),
     Simple("TYPE_CALCUL", TEXT, mandatory=True, into=("HARM", "TRAN"),
-           unsupported={"HARM": "harmonic analysis is not supported"},
            doc="TRAN: transient; HARM: harmonic"),
     Block(_GENE_TRAN, *_transient_keywords(VIBRA_SCHEMES, 1), rules=_TRANSIENT_RULES,
           doc="the DYNA_TRAN_MODAL keywords"),
-    Block(AnyOf(Not(Eq("TYPE_CALCUL", "TRAN")), Not(Eq("BASE_CALCUL", "GENE"))), open=True,
-          doc="other branches: not supported, their keywords are not checked"),
+    Block(All(Eq("TYPE_CALCUL", "TRAN"), Eq("BASE_CALCUL", "PHYS")),
+          *physical_transient_keywords(), rules=(EXCLUS("AMOR_MODAL", "MATR_AMOR"),),
+          doc="the DYNA_LINE_TRAN keywords (ressort.catalog.physical_dynamics)"),
+    Block(Eq("TYPE_CALCUL", "HARM"), *harmonic_keywords(), rules=HARMONIC_RULES,
+          doc="the DYNA_LINE_HARM keywords (ressort.catalog.physical_dynamics)"),
     kind="macro",
     checks=(scheme_checks,),
     result=ByCondition((

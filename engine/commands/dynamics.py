@@ -79,10 +79,15 @@ def defi_obstacle(args: dict[str, Any], ctx: RunContext) -> Obstacle:
 
 
 @implements("DYNA_VIBRA")
-def dyna_vibra(args: dict[str, Any], ctx: RunContext) -> GeneralizedTransient:
-    if args.get("TYPE_CALCUL") != "TRAN" or args.get("BASE_CALCUL") != "GENE":
-        ctx.error("E-NOT-SUPPORTED", "DYNA_VIBRA runs only TYPE_CALCUL='TRAN' with "
-                  "BASE_CALCUL='GENE' in Ressort")
+def dyna_vibra(args: dict[str, Any], ctx: RunContext) -> Any:
+    if args.get("TYPE_CALCUL") == "HARM":
+        from ressort.commands.harmonic import harmonic_response
+
+        return harmonic_response(args, ctx)
+    if args.get("BASE_CALCUL") == "PHYS":
+        from ressort.commands.physical_transient import physical_transient
+
+        return physical_transient(args, ctx)
     return dyna_tran_modal(args, ctx)
 
 
