@@ -777,3 +777,53 @@ class PhysicalTransient(Concept):
                                                    dtype=np.int64)
             stored.arrays["dof_component"] = [c for _, c in self.numbering.dofs]
         return stored
+
+
+# ----------------------------------------------------------------------------- harmonic
+
+
+def _complex_arrays(fields: dict[str, np.ndarray]) -> dict[str, Any]:
+    """Complex fields as real and imaginary parts (what every reader of the store
+    understands)."""
+    return {name: {"real": np.ascontiguousarray(np.real(v)),
+                   "imag": np.ascontiguousarray(np.imag(v))} for name, v in fields.items()}
+
+
+@record
+class PhysicalHarmonic(Concept):
+    """DYNA_VIBRA PHYS HARM / REST_GENE_PHYS of a harm_gene (dyna_harmo): complex fields
+    per frequency, order numbers 1…N (seismic_phys_harm.md §3.4)."""
+
+    type_name: ClassVar[str] = "dyna_harmo"
+    numbering: DofNumbering
+    frequencies: np.ndarray
+    fields: dict[str, np.ndarray]  # 'DEPL' → complex (n_freq, ndof)
+
+    @property
+    def order_numbers(self) -> np.ndarray:
+        return np.arange(1, len(self.frequencies) + 1, dtype=np.int64)
+
+    def to_store(self) -> Stored:
+        return Stored(arrays={"FREQ": np.asarray(self.frequencies, dtype=np.float64),
+                              "NUME_ORDRE": self.order_numbers,
+                              **_complex_arrays(self.fields)})
+
+
+@record
+class GeneralizedHarmonic(Concept):
+    """DYNA_VIBRA GENE HARM (harm_gene): complex generalized fields per frequency, order
+    numbers 0…N−1 (seismic_phys_harm.md §3.4)."""
+
+    type_name: ClassVar[str] = "harm_gene"
+    basis: ModalBasis
+    frequencies: np.ndarray
+    fields: dict[str, np.ndarray]  # 'DEPL' → complex (n_freq, n_modes)
+
+    @property
+    def order_numbers(self) -> np.ndarray:
+        return np.arange(len(self.frequencies), dtype=np.int64)
+
+    def to_store(self) -> Stored:
+        return Stored(arrays={"FREQ": np.asarray(self.frequencies, dtype=np.float64),
+                              "NUME_ORDRE": self.order_numbers,
+                              **_complex_arrays(self.fields)})

@@ -28,7 +28,6 @@ from ressort.catalog.schema import (
 
 _FIELDS = "Ressort restores DEPL, VITE and ACCE"
 _SUPPORT = "imposed support motion is not supported"
-_FREQ = "harmonic results are not supported"
 
 
 def _instants() -> tuple:
@@ -49,8 +48,8 @@ REST_GENE_PHYS = Command(
     Simple("NUME_DDL", "nume_ddl"),
     *_instants(),
     Simple("NUME_MODE", INT, max=MANY, unsupported="generalized modes are not supported"),
-    Simple("FREQ", REAL, max=MANY, unsupported=_FREQ),
-    Simple("LIST_FREQ", "listr8", unsupported=_FREQ),
+    Simple("FREQ", REAL, max=MANY, doc="frequencies of a harm_gene to restore"),
+    Simple("LIST_FREQ", "listr8", doc="frequencies of a harm_gene, as a list"),
     *criterion(),
     Simple("INTERPOL", TEXT, default="NON", into=("NON", "LIN"),
            doc="LIN: interpolate between archived instants; NON: pick archived instants"),

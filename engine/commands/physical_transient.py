@@ -1,14 +1,14 @@
 """DYNA_VIBRA(BASE_CALCUL='PHYS', TYPE_CALCUL='TRAN'): the direct linear transient on the
 physical dofs (the reference's DYNA_LINE_TRAN; seismic_phys_harm.md §2).
 
-What is read here and what the schemes (``ressort.numerics.physical_schemes``) do:
+What is read here and what the schemes (``ressort.numerics.linear.transient``) do:
 matrices and damping (§2.2), loads (§2.3), the time grid (§2.4), the initial state
 (§2.5), archiving (§2.7) and the energy balance (§2.8). The result is a ``dyna_trans``
 (``PhysicalTransient``) numbered from 0 (the initial state).
 
 Decisions where the spec is silent or Ressort differs:
 
-- Blocked dofs are eliminated, not dualised (see ``ressort.numerics.physical_linear``):
+- Blocked dofs are eliminated, not dualised (see ``ressort.numerics.linear.constrained``):
   the solution is the same; an EXCIT by CHARGE moves its imposed values with its
   FONC_MULT. With VECT_ASSE only, the numbering's imposed values hold at every instant
   times the first occurrence's multiplier (the reference's assembled vector carries them
@@ -39,8 +39,8 @@ from ressort.commands.assembly import assemble_vector
 from ressort.commands.context import RunContext
 from ressort.commands.functions import tabulate
 from ressort.commands.selection import as_list
-from ressort.numerics.physical_linear import ConstrainedSolver, Constraints, SingularSystem
-from ressort.numerics.physical_schemes import (
+from ressort.numerics.linear.constrained import ConstrainedSolver, Constraints, SingularSystem
+from ressort.numerics.linear.transient import (
     AdaptSettings,
     Group,
     PhysicalSystem,

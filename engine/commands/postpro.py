@@ -169,6 +169,11 @@ def interpolate_rows(instants: np.ndarray, values: np.ndarray, wanted: np.ndarra
 @implements("RECU_FONCTION")
 def recu_fonction(args: dict[str, Any], ctx: RunContext) -> Function:
     """A function of time (or of a choc quantity) from a result or a table."""
+    source = args.get("RESU_GENE", args.get("RESULTAT"))
+    if getattr(source, "type_name", "") in ("harm_gene", "dyna_harmo"):
+        from ressort.commands.harmonic_results import recu_harmonic
+
+        return _finish(recu_harmonic(args, ctx), args, ctx)
     if "NOEUD_CHOC" in args or "GROUP_NO_CHOC" in args:
         function = _from_chocs(args, ctx)
     elif "RESU_GENE" in args:
@@ -402,7 +407,13 @@ def _from_physical(args: dict[str, Any], ctx: RunContext) -> Function:
     dof = _component_dof(result.numbering, args, ctx, path)
     instants = np.asarray(result.instants, dtype=np.float64)
     series = np.asarray(result.field(field))[:, dof]
-    rows, wanted = select_rows(instants, result.order_numbers, args, ctx, path)
+    written = ~np.isnan(series)  # CHAM_EXCLU: a field absent at some ranks
+    if not written.all():
+        instants, series = instants[written], series[written]
+        orders = result.order_numbers[written]
+    else:
+        orders = result.order_numbers
+    rows, wanted = select_rows(instants, orders, args, ctx, path)
     if wanted is not None:
         order = np.argsort(instants, kind="stable")
         x = wanted
@@ -463,6 +474,10 @@ def _from_table(args: dict[str, Any], ctx: RunContext) -> Function:
 def recu_gene(args: dict[str, Any], ctx: RunContext) -> GeneralizedVector:
     """The generalized vector of NOM_CHAM at INST (interpolated with INTERPOL='LIN')."""
     result = args["RESU_GENE"]
+    if getattr(result, "type_name", "") == "harm_gene":
+        from ressort.commands.harmonic_results import recu_gene_harmonic
+
+        return recu_gene_harmonic(args, ctx)
     if getattr(result, "type_name", "") != "tran_gene":
         ctx.error("E-NOT-SUPPORTED", "RECU_GENE reads tran_gene results in Ressort",
                   path="RECU_GENE / RESU_GENE")

@@ -42,6 +42,10 @@ _PART = ("NOEUD", "GROUP_NO", "MAILLE", "GROUP_MA")
 @implements("REST_GENE_PHYS")
 def rest_gene_phys(args: dict[str, Any], ctx: RunContext) -> PhysicalTransient:
     result: GeneralizedTransient = args["RESU_GENE"]
+    if getattr(result, "type_name", "") == "harm_gene":
+        from ressort.commands.harmonic_results import rest_harmonic
+
+        return rest_harmonic(args, ctx)
     basis: ModalBasis = args.get("MODE_MECA") or result.basis
     if basis.n_modes != result.basis.n_modes:
         ctx.error("E-REST-BASIS", f"MODE_MECA has {basis.n_modes} modes, the transient "

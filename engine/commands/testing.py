@@ -307,6 +307,8 @@ def extract_resu(occurrence: dict[str, Any], ctx: RunContext, path: str,
     type_name = getattr(result, "type_name", type(result).__name__)
     if isinstance(result, ModalBasis) or type_name == "mode_meca":
         return extract_modes(result, occurrence, ctx, path, matching)
+    if type_name == "dyna_harmo":
+        return _harmonic(result, occurrence, ctx, path, "RESULTAT")
     if type_name == "tran_gene":
         ctx.error("E-TEST-RESULT", "a tran_gene is tested with GENE=_F(RESU_GENE=...)",
                   path=f"{path} / RESULTAT")
@@ -314,6 +316,15 @@ def extract_resu(occurrence: dict[str, Any], ctx: RunContext, path: str,
         return extract_transient(result, occurrence, ctx, path, matching)
     ctx.error("E-TEST-RESULT", f"TEST_RESU cannot read a result of type {type_name}",
               hint="RESU tests mode_meca and dyna_trans results", path=f"{path} / RESULTAT")
+
+
+def _harmonic(result: Any, occurrence: dict[str, Any], ctx: RunContext, path: str,
+              keyword: str) -> Extracted:
+    """A dyna_harmo or harm_gene: a complex value at a frequency."""
+    from ressort.commands.harmonic_results import harmonic_value
+
+    value, where = harmonic_value(result, occurrence, ctx, path)
+    return Extracted(value, {keyword: _name(result), **where})
 
 
 def extract_modes(basis: ModalBasis, occurrence: dict[str, Any], ctx: RunContext, path: str,
@@ -535,6 +546,8 @@ def extract_gene(occurrence: dict[str, Any], ctx: RunContext, path: str,
     type_name = getattr(source, "type_name", type(source).__name__)
     if isinstance(source, GeneralizedVector) or type_name == "vect_asse_gene":
         return extract_generalized_vector(source, occurrence, ctx, path)
+    if type_name == "harm_gene":
+        return _harmonic(source, occurrence, ctx, path, "RESU_GENE")
     if type_name == "tran_gene" or hasattr(source, "generalized"):
         return extract_generalized_transient(source, occurrence, ctx, path, matching)
     ctx.error("E-TEST-RESULT", f"TEST_RESU / GENE cannot read a {type_name}",

@@ -66,12 +66,19 @@ KERNEL_OPTIONS = {"_nrt": False, "error_model": "numpy", "inline": "always"}
 _cache_configured = False
 
 
+#: numerics folders without any compiled kernel (the sparse linear solvers): not part of
+#: the digest, so that editing them keeps the compiled kernels valid
+KERNEL_FREE_FOLDERS = ("linear",)
+
+
 def sources_digest(numba_version: str, root: Path | None = None) -> str:
     """A digest of every numerics source file (under ``root``, default this folder), the
     numba version and the kernel options: what a compiled kernel depends on."""
     digest = hashlib.sha256(f"{numba_version}|{sorted(KERNEL_OPTIONS.items())}".encode())
     here = root or Path(__file__).resolve().parent
     for source in sorted(here.rglob("*.py")):
+        if source.relative_to(here).parts[0] in KERNEL_FREE_FOLDERS:
+            continue
         digest.update(str(source.relative_to(here)).encode())
         digest.update(source.read_bytes())
     return digest.hexdigest()[:20]

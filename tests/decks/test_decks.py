@@ -41,6 +41,7 @@ EXPECTED_COMPARISONS = {
     "steady_sliding": 14,
     "session_numpy": 6,  # all in its second command file: a skipped .com1 fails here
     "restitution_part": 55,
+    "beam_phys_newmark": 8,
 }
 
 

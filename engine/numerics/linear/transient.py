@@ -24,7 +24,7 @@ from dataclasses import dataclass, field
 import numpy as np
 import scipy.sparse
 
-from ressort.numerics.physical_linear import ConstrainedSolver, Constraints
+from ressort.numerics.linear.constrained import ConstrainedSolver, Constraints
 
 EPS = 2.220446049250313e-16  # the reference's r8prem
 TINY = 2.2250738585072014e-308  # smallest normal double
@@ -329,7 +329,7 @@ def adapt_ordre2(system: PhysicalSystem, start: State, settings: AdaptSettings,
         at_end = abs(t_new - t_end) <= tol_end
         if t_new >= target - 1e-12 * max(1.0, abs(target)) or at_end:
             chosen = new if abs(t_new - target) <= abs(t - target) else old
-            sink(min(target, t_new) if at_end else target, chosen)
+            sink(chosen.t, chosen)
             j += 1
         dt_prev = dt
         u, v, a, v_half, t = u_new, v_new, a_new, v_h, t_new
