@@ -46,6 +46,9 @@ from ressort.numerics.linear.constrained import ConstrainedSolver, Constraints, 
 
 FIELDS = ("DEPL", "VITE", "ACCE")
 TWO_PI = 2.0 * math.pi
+#: Z(f) is refused as singular when its smallest LU pivot is below this fraction of the
+#: largest: exactly at an undamped resonance the matrix is singular up to rounding only
+PIVOT_RATIO = 1e-14
 
 
 def _path(ctx: RunContext, *parts: str) -> str:
@@ -208,7 +211,7 @@ def _physical(args: dict[str, Any], ctx: RunContext) -> PhysicalHarmonic:
         fixed = imposed @ mu if imposed.any() else None
         try:
             depl = ConstrainedSolver(scipy.sparse.csr_matrix(z, dtype=np.complex128),
-                                     constraints).solve(rhs, fixed,
+                                     constraints, PIVOT_RATIO).solve(rhs, fixed,
                                                         complex(mu[0]) if mu.size else 1.0)
         except SingularSystem:
             ctx.error("E-HARM-SINGULAR", f"the dynamic matrix K − ω²M + iωC is singular at "
@@ -275,7 +278,10 @@ def _generalized(args: dict[str, Any], ctx: RunContext) -> GeneralizedHarmonic:
         mu = np.asarray([multiplier(o, f, ctx) for o in occurrences], dtype=np.complex128)
         rhs = vectors @ mu if occurrences else np.zeros(size, dtype=np.complex128)
         try:
-            depl = np.linalg.solve(np.asarray(z, dtype=np.complex128), rhs)
+            z = np.asarray(z, dtype=np.complex128)
+            if np.linalg.cond(z) * PIVOT_RATIO > 1.0:
+                raise np.linalg.LinAlgError("ill-conditioned")
+            depl = np.linalg.solve(z, rhs)
         except np.linalg.LinAlgError:
             ctx.error("E-HARM-SINGULAR", f"the generalized dynamic matrix is singular at "
                       f"FREQ = {f:.10g}", hint="add damping, or leave out that frequency",

@@ -62,7 +62,11 @@ class ConstrainedSolver:
     """``A u = r`` with the blocked entries of ``u`` imposed and the relations honoured,
     factorised once."""
 
-    def __init__(self, matrix: scipy.sparse.spmatrix, constraints: Constraints):
+    def __init__(self, matrix: scipy.sparse.spmatrix, constraints: Constraints,
+                 pivot_ratio: float = 0.0):
+        """``pivot_ratio``: refuse the matrix as singular when its smallest LU pivot is
+        below that fraction of the largest (a harmonic response exactly at an undamped
+        resonance is singular only up to rounding)."""
         self.constraints = constraints
         free, blocked = constraints.free, constraints.blocked_indices
         csr = scipy.sparse.csr_matrix(matrix)
@@ -85,6 +89,11 @@ class ConstrainedSolver:
             self.lu = scipy.sparse.linalg.splu(scipy.sparse.csc_matrix(system, dtype=dtype))
         except RuntimeError as error:  # "Factor is exactly singular"
             raise SingularSystem(str(error)) from None
+        if pivot_ratio > 0.0:
+            pivots = np.abs(self.lu.U.diagonal())
+            if pivots.size and pivots.min() <= pivot_ratio * pivots.max():
+                raise SingularSystem(f"smallest pivot {pivots.min():.3g}, largest "
+                                     f"{pivots.max():.3g}")
 
     def solve(self, rhs: np.ndarray, imposed: np.ndarray | None = None,
               relation_scale: float = 1.0) -> np.ndarray:
