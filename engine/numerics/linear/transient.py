@@ -265,7 +265,9 @@ def adapt_ordre2(system: PhysicalSystem, start: State, settings: AdaptSettings,
                  stop: Callable[[], None] | None = None) -> AdaptOutcome:
     """Adaptive second-order explicit scheme (§2.6, one deck: sdld22b).
 
-    ``sink(target_instant, state)`` stores an archived state at its target instant.
+    ``sink(instant, state)`` stores an archived state: when a step reaches the next
+    target instant (t0 + j·PAS·PAS_ARCH), the end of the step closer to it (t' on a tie),
+    with that end's own instant (what sdld22b's printed values need).
     """
     d = inverse_diagonal(system)
     active = d != 0.0
