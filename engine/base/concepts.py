@@ -827,3 +827,13 @@ class GeneralizedHarmonic(Concept):
         return Stored(arrays={"FREQ": np.asarray(self.frequencies, dtype=np.float64),
                               "NUME_ORDRE": self.order_numbers,
                               **_complex_arrays(self.fields)})
+
+
+class BucklingModes(ModalBasis):
+    """MODE_ITER_SIMULT(TYPE_RESU='GENERAL') result (mode_flamb): the eigenpairs of
+    A x = λ B x, λ stored as the parameter CHAR_CRIT."""
+
+    type_name: ClassVar[str] = "mode_flamb"
+
+    def parameter_names(self) -> tuple[str, ...]:
+        return ("CHAR_CRIT",)

@@ -65,6 +65,10 @@ BAND = 1e-10
 
 @implements("MODE_ITER_SIMULT")
 def mode_iter_simult(args: dict[str, Any], ctx: RunContext) -> ModalBasis:
+    if args.get("TYPE_RESU") == "GENERAL":
+        from ressort.commands.general_modes import general_modes
+
+        return general_modes(args, ctx)
     stiffness, mass = _matrices(args, ctx, CMD)
     method = require_choice(ctx, args.get("METHODE", "SORENSEN"), ("SORENSEN", "JACOBI",
                             "TRI_DIAG", "QZ"), f"{CMD} / METHODE", "METHODE")
