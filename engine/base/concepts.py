@@ -200,6 +200,8 @@ class CharMeca(Concept):
     # LIAISON_DDL: ((node, component, coefficient), ...) and the imposed value
     relations: list[tuple[tuple[tuple[int, str, float], ...], float]] = field(
         default_factory=list)
+    # PESANTEUR: the acceleration vector g·d (ressort.commands.gravity), None without it
+    gravity: tuple[float, float, float] | None = None
 
     def to_store(self) -> Stored:
         return Stored(
@@ -240,6 +242,9 @@ class ElementaryVectors(Concept):
     option: str
     loads: list[CharMeca]
     model: Model | None = None
+    # what a PESANTEUR load needs to become nodal forces (CALC_VECT_ELEM's keywords)
+    materials: MaterialField | None = None
+    cara: CaraElem | None = None
 
     def to_store(self) -> Stored:
         return Stored(attrs={"option": self.option})

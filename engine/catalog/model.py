@@ -231,7 +231,7 @@ _ONLY_DDL_FORCE = "only DDL_IMPO, LIAISON_DDL and FORCE_NODALE loads are support
 _OTHER_DOFS = ("GRX", "PRES", "PHI", "TEMP", "PRE1", "PRE2", "GONF", "H1X", "H1Y", "H1Z",
                "E1X", "E1Y", "E1Z", "LAGS_C", "GLIS")
 _MECHANICAL_DOFS = ("DX", "DY", "DZ", "DRX", "DRY", "DRZ")
-_OTHER_LOADS = ("PESANTEUR", "ROTATION", "DDL_POUTRE", "FACE_IMPO", "CHAMNO_IMPO",
+_OTHER_LOADS = ("ROTATION", "DDL_POUTRE", "FACE_IMPO", "CHAMNO_IMPO",
                 "ARETE_IMPO", "LIAISON_OBLIQUE", "LIAISON_GROUP",
                 "LIAISON_MAIL", "LIAISON_CYCL", "LIAISON_SOLIDE", "LIAISON_ELEM",
                 "LIAISON_UNIF", "LIAISON_CHAMNO", "LIAISON_RBE3", "LIAISON_INTERF",
@@ -281,11 +281,21 @@ AFFE_CHAR_MECA = Command(
         Simple("COEF_IMPO", REAL, mandatory=True, doc="the right-hand side"),
         max=MANY, rules=(UN_PARMI("GROUP_NO", "NOEUD"),),
         doc="linear relations Σ COEF_MULT · u(NOEUD, DDL) = COEF_IMPO"),
+    Factor("PESANTEUR",
+           Simple("GRAVITE", REAL, mandatory=True, doc="the acceleration of gravity g"),
+           Simple("DIRECTION", REAL, mandatory=True, min=3, max=3,
+                  doc="its direction (normalised)"),
+           Simple("TOUT", TEXT, into=("OUI",)),
+           Simple("GROUP_MA", "grma", max=MANY, unsupported="PESANTEUR on part of the "
+                                                            "model is not supported"),
+           Simple("MAILLE", "ma", max=MANY, unsupported="PESANTEUR on part of the model is "
+                                                        "not supported"),
+           doc="gravity: the load M · (g d) on the translations"),
     *(Factor(name, max=MANY, open=True, unsupported=_ONLY_DDL_FORCE) for name in _OTHER_LOADS),
     info(),
     result="char_meca",
     rules=(AU_MOINS_UN("EVOL_CHAR", "DDL_IMPO", "FORCE_NODALE", "VECT_ASSE", "LIAISON_DDL",
-                       *_OTHER_LOADS),),
+                       "PESANTEUR", *_OTHER_LOADS),),
     doc="Mechanical loads and boundary conditions: imposed dofs and nodal forces.")
 
 COMMANDS = (AFFE_MODELE, AFFE_CARA_ELEM, AFFE_CHAR_MECA)

@@ -118,7 +118,8 @@ def calc_matr_elem(args: dict[str, Any], ctx: RunContext) -> ElementaryMatrices:
 
 
 def elementary_vectors(loads: list[CharMeca], model: Model | None, ctx: RunContext,
-                       command: str) -> ElementaryVectors:
+                       command: str, materials: MaterialField | None = None,
+                       cara: CaraElem | None = None) -> ElementaryVectors:
     if not loads:
         ctx.error("E-VECT-NO-LOAD", "CHAR_MECA needs at least one load (CHARGE)",
                   path=keyword_path(command, "CHARGE"))
@@ -126,7 +127,8 @@ def elementary_vectors(loads: list[CharMeca], model: Model | None, ctx: RunConte
     for load in loads:
         _same_model(ctx, model, load.model, f"load {load.name or ''}".strip(),
                     keyword_path(command, "CHARGE"))
-    return ElementaryVectors(option="CHAR_MECA", loads=list(loads), model=model)
+    return ElementaryVectors(option="CHAR_MECA", loads=list(loads), model=model,
+                             materials=materials, cara=cara)
 
 
 @implements("CALC_VECT_ELEM")
@@ -134,7 +136,7 @@ def calc_vect_elem(args: dict[str, Any], ctx: RunContext) -> ElementaryVectors:
     require_choice(ctx, args.get("OPTION", "CHAR_MECA"), ("CHAR_MECA",),
                    keyword_path("CALC_VECT_ELEM", keyword="OPTION"), "OPTION")
     return elementary_vectors(as_list(args.get("CHARGE")), args.get("MODELE"), ctx,
-                              "CALC_VECT_ELEM")
+                              "CALC_VECT_ELEM", args.get("CHAM_MATER"), args.get("CARA_ELEM"))
 
 
 # ----------------------------------------------------------------------------- numbering
@@ -219,8 +221,11 @@ def asse_matrice(args: dict[str, Any], ctx: RunContext) -> AssembledMatrix:
 
 
 def assemble_vector(loads: list[CharMeca], dofs: DofNumbering, ctx: RunContext,
-                    command: str) -> NodalField:
-    values = np.zeros(len(dofs.dofs))
+                    command: str, materials: MaterialField | None = None,
+                    cara: CaraElem | None = None) -> NodalField:
+    from ressort.commands.gravity import gravity_vector
+
+    values = gravity_vector(loads, dofs, ctx, command, materials, cara)
     for load in loads:
         _same_model(ctx, dofs.model, load.model, "the load", keyword_path(command))
         for (node, component), force in load.nodal_forces.items():
@@ -235,8 +240,11 @@ def assemble_vector(loads: list[CharMeca], dofs: DofNumbering, ctx: RunContext,
 
 @implements("ASSE_VECTEUR")
 def asse_vecteur(args: dict[str, Any], ctx: RunContext) -> NodalField:
-    loads = [load for vectors in as_list(args["VECT_ELEM"]) for load in vectors.loads]
-    return assemble_vector(loads, args["NUME_DDL"], ctx, "ASSE_VECTEUR")
+    elementary = as_list(args["VECT_ELEM"])
+    loads = [load for vectors in elementary for load in vectors.loads]
+    materials = next((v.materials for v in elementary if v.materials is not None), None)
+    cara = next((v.cara for v in elementary if v.cara is not None), None)
+    return assemble_vector(loads, args["NUME_DDL"], ctx, "ASSE_VECTEUR", materials, cara)
 
 
 @implements("ASSEMBLAGE")
@@ -268,7 +276,8 @@ def assemblage(args: dict[str, Any], ctx: RunContext) -> dict[str, Any]:
         own = as_list(occ.get("CHARGE")) or loads
         elementary_vectors(own, model, ctx, where)
         store_output(produced, output_name(occ["VECTEUR"], ctx, f"{where} / VECTEUR"),
-                     assemble_vector(own, dofs, ctx, where), ctx, where)
+                     assemble_vector(own, dofs, ctx, where, args.get("CHAM_MATER"), cara),
+                     ctx, where)
     return produced
 
 

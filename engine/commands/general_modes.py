@@ -1,11 +1,12 @@
 """MODE_ITER_SIMULT(TYPE_RESU='GENERAL'): the generalized eigenproblem A x = λ B x of two
 real assembled matrices on the free dofs (a mode_flamb; λ is the parameter CHAR_CRIT).
 
-The 2013 catalog names the matrices MATR_A and MATR_B (the ≤ 2012 dialect rule renames
-them MATR_RIGI / MATR_MASS; both spellings are read). CALC_CHAR_CRIT selects: TOUT (all),
-PLUS_PETITE (NMAX_CHAR_CRIT smallest |λ|), CENTRE (nearest CHAR_CRIT), BANDE (λ within
-the two CHAR_CRIT). Solved densely (QZ): the models that use it are small. The sign is
-that of A x = λ B x — with A = K and B = M, CHAR_CRIT = ω² (what sdld34a prints).
+The 2013 catalog names the matrices MATR_A and MATR_B; the mode-iter-matrices dialect
+rule renames them MATR_RIGI / MATR_MASS before the catalog sees them. CALC_CHAR_CRIT
+selects: TOUT (all), PLUS_PETITE (NMAX_CHAR_CRIT smallest |λ|), CENTRE (nearest
+CHAR_CRIT), BANDE (λ within the two CHAR_CRIT). Solved densely (QZ): the models that
+use it are small. The sign is that of A x = λ B x — with A = K and B = M,
+CHAR_CRIT = ω² (what sdld34a prints).
 """
 
 from __future__ import annotations
@@ -24,15 +25,12 @@ CMD = "MODE_ITER_SIMULT"
 
 
 def general_modes(args: dict[str, Any], ctx: RunContext) -> BucklingModes:
-    a: AssembledMatrix = args.get("MATR_A") or args.get("MATR_RIGI")
-    b: AssembledMatrix = args.get("MATR_B") or args.get("MATR_MASS")
-    if a is None or b is None:
-        ctx.error("E-MODES-GENERAL", "TYPE_RESU='GENERAL' needs MATR_A and MATR_B",
-                  path=f"{CMD} / MATR_A")
+    a: AssembledMatrix = args["MATR_RIGI"]
+    b: AssembledMatrix = args["MATR_MASS"]
     if not isinstance(a, AssembledMatrix) or not isinstance(b, AssembledMatrix) or \
             np.iscomplexobj(a.sparse.data) or np.iscomplexobj(b.sparse.data):
         ctx.error("E-NOT-SUPPORTED", "TYPE_RESU='GENERAL' is supported on real assembled "
-                  "matrices only", path=f"{CMD} / MATR_A")
+                  "matrices only", path=f"{CMD} / MATR_RIGI")
     a_free, b_free, free, transform = free_matrices(a, b, ctx, CMD)
     if free.size > eigen.DENSE_LIMIT:
         ctx.error("E-NOT-SUPPORTED", f"TYPE_RESU='GENERAL' on {free.size} free dofs (above "

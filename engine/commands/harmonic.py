@@ -187,7 +187,7 @@ def _physical(args: dict[str, Any], ctx: RunContext) -> PhysicalHarmonic:
                 ctx.error("E-DYNA-MODELE", "an EXCIT by CHARGE needs MODELE",
                           path=_path(ctx, where, "CHARGE"), hint="give MODELE=...")
             vectors[:, i], imposed[:, i] = charge_vector(as_list(occ["CHARGE"]), numbering,
-                                                         ctx)
+                                                         ctx, args)
         else:
             field: NodalField = occ["VECT_ASSE"]
             check_numbering(ctx, numbering, field.numbering, f"{where} / VECT_ASSE")

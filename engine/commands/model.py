@@ -328,9 +328,11 @@ def _affect(model: Model, occ: dict[str, Any], components: dict[str, float],
 @implements("AFFE_CHAR_MECA")
 def affe_char_meca(args: dict[str, Any], ctx: RunContext) -> CharMeca:
     model: Model = args["MODELE"]
-    reject_unsupported_factors(args, ("DDL_IMPO", "FORCE_NODALE", "LIAISON_DDL"), ctx,
-                               "AFFE_CHAR_MECA")
-    load = CharMeca(model=model)
+    reject_unsupported_factors(args, ("DDL_IMPO", "FORCE_NODALE", "LIAISON_DDL",
+                                      "PESANTEUR"), ctx, "AFFE_CHAR_MECA")
+    from ressort.commands.gravity import read_gravity
+
+    load = CharMeca(model=model, gravity=read_gravity(args, ctx))
     for i, occ in enumerate(args.get("DDL_IMPO", [])):
         where = keyword_path("AFFE_CHAR_MECA", "DDL_IMPO", i)
         _only_components(occ, COMPONENTS, ctx, where)

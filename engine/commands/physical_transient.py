@@ -104,10 +104,12 @@ class PhysicalLoad:
         return self.imposed @ c, float(c[0])
 
 
-def charge_vector(loads: list[CharMeca], numbering: DofNumbering,
-                  ctx: RunContext) -> tuple[np.ndarray, np.ndarray]:
-    """A CHARGE's Neumann vector (its nodal forces) and its imposed values."""
-    field = assemble_vector(loads, numbering, ctx, ctx.current_command) if loads else None
+def charge_vector(loads: list[CharMeca], numbering: DofNumbering, ctx: RunContext,
+                  args: dict[str, Any]) -> tuple[np.ndarray, np.ndarray]:
+    """A CHARGE's Neumann vector (nodal forces, gravity with the command's CHAM_MATER and
+    CARA_ELEM) and its imposed values."""
+    field = assemble_vector(loads, numbering, ctx, ctx.current_command,
+                            args.get("CHAM_MATER"), args.get("CARA_ELEM")) if loads else None
     vector = np.zeros(len(numbering.dofs)) if field is None else field.values.copy()
     imposed = np.zeros(len(numbering.dofs))
     for load in loads:
@@ -147,7 +149,7 @@ def physical_load(args: dict[str, Any], numbering: DofNumbering, ctx: RunContext
                 ctx.error("E-DYNA-MODELE", "an EXCIT by CHARGE needs MODELE",
                           path=_path(ctx, where, "CHARGE"), hint="give MODELE=...")
             vectors[:, i], imposed[:, i] = charge_vector(as_list(occ["CHARGE"]), numbering,
-                                                         ctx)
+                                                         ctx, args)
             if scheme != "NEWMARK" and np.any(np.abs(imposed[:, i]) > 2.220446049250313e-16):
                 ctx.error("E-DYNA-IMPOSED", f"{scheme} does not take nonzero imposed "
                           "displacements (the reference accepts them with NEWMARK only)",

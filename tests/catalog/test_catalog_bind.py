@@ -315,11 +315,18 @@ def test_dyna_vibra_branches():
     gene = dict(TYPE_CALCUL="TRAN", BASE_CALCUL="GENE", **transient())
     bound = catalog.bind("DYNA_VIBRA", gene)
     assert bound["MATR_MASS"].name == "MG" and bound["PARA_LAME_FLUI"][0]["LAMBDA"] == 10.0
+    # the harmonic and physical-transient branches check their own keywords
     found = errors("DYNA_VIBRA", TYPE_CALCUL="HARM", BASE_CALCUL="PHYS",
-                   MATR_MASS=concept("matr_asse_depl_r"), FREQ=(1.0, 2.0))
+                   MATR_MASS=concept("matr_asse_depl_r"), FREQ=(1.0, 2.0),
+                   SCHEMA_TEMPS={"SCHEMA": "NEWMARK"})
     assert sorted((d.code, d.path) for d in found) == [
-        ("E-NOT-SUPPORTED", "DYNA_VIBRA / BASE_CALCUL"),
-        ("E-NOT-SUPPORTED", "DYNA_VIBRA / TYPE_CALCUL")]
+        ("E-CATALOG-MISSING", "DYNA_VIBRA / MATR_RIGI"),
+        ("E-CATALOG-UNKNOWN-KEYWORD", "DYNA_VIBRA / SCHEMA_TEMPS")]
+    found = errors("DYNA_VIBRA", TYPE_CALCUL="TRAN", BASE_CALCUL="PHYS",
+                   MATR_MASS=concept("matr_asse_depl_r"), MATR_RIGI=concept("matr_asse_depl_r"),
+                   SCHEMA_TEMPS={"SCHEMA": "EULER"}, INCREMENT={"PAS": 0.1, "INST_FIN": 1.0})
+    assert [(d.code, d.path) for d in found] == [
+        ("E-CATALOG-VALUE", "DYNA_VIBRA / SCHEMA_TEMPS / SCHEMA")]
 
 
 # ----------------------------------------------------------------------------- all at once

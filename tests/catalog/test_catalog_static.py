@@ -241,8 +241,6 @@ CASES = [
     ("default-scheme-refuses-choc", "SCHEMA_TEMPS=_F(SCHEMA='EULER'),\n                   "
      "        MATR", "MATR", "E-SCHEME-CHOC", "CHOC", "TRAN_GE1 = ",
      "DYNA_TRAN_MODAL / CHOC", "DEVOGE"),
-    ("analysis-type-not-supported", "TYPE_CALCUL='TRAN'", "TYPE_CALCUL='HARM'",
-     "E-NOT-SUPPORTED", "'HARM'", None, "DYNA_VIBRA / TYPE_CALCUL", "TRAN"),
     ("feature-not-supported", "PARA_LAME_FLUI=_F(NMAX_ITER=30, RESI_RELA=1.2E-2),",
      "PARA_LAME_FLUI=_F(NMAX_ITER=30, RESI_RELA=1.2E-2),\n                           "
      "ANTI_SISM=_F(NOEUD_1='NO1', NOEUD_2='NO2'),", "E-NOT-SUPPORTED", "ANTI_SISM", None,
@@ -286,7 +284,7 @@ def test_every_mistake_of_a_deck_is_reported_in_one_pass():
     deck, applied = SEED, []
     for case in CASES:
         old, new = case[1], case[2]
-        if case[0] in ("unknown-command", "analysis-type-not-supported"):
+        if case[0] == "unknown-command":
             continue  # the whole call (or branch) would no longer be checked
         if old in deck and not any(old in other[2] or other[2] in old for other in applied):
             deck = deck.replace(old, new, 1)

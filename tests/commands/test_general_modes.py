@@ -22,7 +22,7 @@ def _chain():
 
 def test_all_eigenvalues_are_the_squared_pulsations():
     ctx, stiffness, mass = _chain()
-    modes = run("MODE_ITER_SIMULT", ctx, TYPE_RESU="GENERAL", MATR_A=stiffness, MATR_B=mass,
+    modes = run("MODE_ITER_SIMULT", ctx, TYPE_RESU="GENERAL", MATR_RIGI=stiffness, MATR_MASS=mass,
                 METHODE="QZ", CALC_CHAR_CRIT=[{"OPTION": "TOUT"}])
     assert modes.type_name == "mode_flamb"
     expected = [(3 - math.sqrt(3)) / 2, (3 + math.sqrt(3)) / 2]
@@ -42,6 +42,6 @@ def test_selections_and_refusal():
                                                   "NMAX_CHAR_CRIT": 1}])
     np.testing.assert_allclose(centre.extra["CHAR_CRIT"], [(3 + math.sqrt(3)) / 2])
     code, _, _ = error_of(lambda: run(
-        "MODE_ITER_SIMULT", ctx, TYPE_RESU="GENERAL", MATR_A=stiffness, MATR_B=mass,
+        "MODE_ITER_SIMULT", ctx, TYPE_RESU="GENERAL", MATR_RIGI=stiffness, MATR_MASS=mass,
         CALC_CHAR_CRIT=[{"OPTION": "BANDE", "CHAR_CRIT": (5.0, 6.0)}]))
     assert code == "E-MODES-EMPTY"
