@@ -36,6 +36,7 @@ from ressort.catalog import (
     restitution,
     results,
     session,
+    spectral,
     stresses,
     tables,
     testing,
@@ -48,7 +49,7 @@ from ressort.catalog.values import Output
 
 FAMILIES = (session, mesh, material, model, assembly, modal, fields, projection, functions,
             dynamics, restitution, results, testing, output, calculus, postpro, energies,
-            extraction, transfer, stresses, tables, files)
+            extraction, transfer, stresses, tables, files, spectral)
 
 
 def _build() -> tuple[dict[str, Command], dict[str, str]]:

@@ -154,10 +154,19 @@ def recu_gene_harmonic(args: dict[str, Any], ctx: RunContext) -> GeneralizedVect
 
 
 def harmonic_value(result: Any, occurrence: dict[str, Any], ctx: RunContext,
-                   path: str) -> tuple[complex, dict[str, Any]]:
+                   path: str) -> tuple[complex | float, dict[str, Any]]:
     """TEST_RESU on a dyna_harmo (RESU: NOM_CHAM + NOEUD + NOM_CMP at FREQ / NUME_ORDRE)
     or a harm_gene (GENE: NOM_CHAM + NUME_CMP_GENE): the complex value and where it is."""
     where: dict[str, Any] = {}
+    if "PARA" in occurrence:  # a parameter of an order: FREQ (NUME_ORDRE) only
+        parameter = str(occurrence["PARA"])
+        if parameter != "FREQ":
+            ctx.error("E-TEST-PARA", f"a harmonic result has no parameter '{parameter}'",
+                      hint="it has FREQ", path=f"{path} / PARA")
+        rows = _frequency_rows(np.asarray(result.frequencies), occurrence, ctx, path,
+                               result.order_numbers)
+        where["PARA"] = parameter
+        return float(result.frequencies[int(rows[0])]), where
     field = str(occurrence.get("NOM_CHAM", "DEPL"))
     if field not in result.fields:
         ctx.error("E-TEST-FIELD", f"{result.name} holds no field '{field}'",
