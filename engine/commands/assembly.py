@@ -223,9 +223,16 @@ def asse_matrice(args: dict[str, Any], ctx: RunContext) -> AssembledMatrix:
 def assemble_vector(loads: list[CharMeca], dofs: DofNumbering, ctx: RunContext,
                     command: str, materials: MaterialField | None = None,
                     cara: CaraElem | None = None) -> NodalField:
-    from ressort.commands.gravity import gravity_vector
+    from ressort.commands.gravity import gravity_vector, missing_mass
 
-    values = gravity_vector(loads, dofs, ctx, command, materials, cara)
+    def mass() -> Any:
+        if materials is None and cara is None:
+            missing_mass(ctx, command)
+        elementary = elementary_matrices("MASS_MECA", dofs.model, cara, [], ctx, command,
+                                         materials)
+        return assemble_matrix([elementary], dofs, ctx, command).sparse
+
+    values = gravity_vector(loads, dofs, ctx, command, mass)
     for load in loads:
         _same_model(ctx, dofs.model, load.model, "the load", keyword_path(command))
         for (node, component), force in load.nodal_forces.items():

@@ -13,11 +13,12 @@ DIRECTION is normalised (a zero vector is refused). PESANTEUR on part of the mod
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from typing import Any
 
 import numpy as np
 
-from ressort.base.concepts import CaraElem, CharMeca, DofNumbering, MaterialField
+from ressort.base.concepts import CharMeca, DofNumbering
 from ressort.commands.context import RunContext
 from ressort.commands.selection import keyword_path
 
@@ -47,26 +48,25 @@ def read_gravity(args: dict[str, Any], ctx: RunContext) -> tuple[float, float, f
 
 
 def gravity_vector(loads: list[CharMeca], dofs: DofNumbering, ctx: RunContext, command: str,
-                   materials: MaterialField | None, cara: CaraElem | None) -> np.ndarray:
-    """Σ over the loads with PESANTEUR of M · (g d on the translations)."""
+                   mass: Callable[[], Any]) -> np.ndarray:
+    """Σ over the loads with PESANTEUR of M · (g d on the translations); ``mass()`` gives
+    the assembled consistent mass (called only when a load has PESANTEUR)."""
     out = np.zeros(len(dofs.dofs))
     with_gravity = [load for load in loads if getattr(load, "gravity", None) is not None]
     if not with_gravity:
         return out
-    if materials is None and cara is None:
-        ctx.error("E-PESANTEUR-MASS", "a PESANTEUR load needs the masses of the model: "
-                  "give CHAM_MATER (and CARA_ELEM) where the load vector is built",
-                  path=command, hint="CALC_VECT_ELEM(..., CHAM_MATER=..., CARA_ELEM=...)")
-    from ressort.commands.assembly import assemble_matrix, elementary_matrices
-
-    elementary = elementary_matrices("MASS_MECA", dofs.model, cara, [], ctx, command,
-                                     materials)
-    mass = assemble_matrix([elementary], dofs, ctx, command).sparse
+    matrix = mass()
     components = [c for _, c in dofs.dofs]
     for load in with_gravity:
         field = np.zeros(len(dofs.dofs))
         for axis, component in enumerate(TRANSLATIONS):
             field[[i for i, c in enumerate(components) if c == component]] = \
                 load.gravity[axis]
-        out += mass @ field
+        out += matrix @ field
     return out
+
+
+def missing_mass(ctx: RunContext, command: str) -> None:
+    ctx.error("E-PESANTEUR-MASS", "a PESANTEUR load needs the masses of the model: give "
+              "CHAM_MATER (and CARA_ELEM) where the load vector is built", path=command,
+              hint="CALC_VECT_ELEM(..., CHAM_MATER=..., CARA_ELEM=...)")

@@ -6,6 +6,7 @@ input is harmonic, so the transient paths stay as they are.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from typing import Any
 
 import numpy as np
@@ -17,7 +18,7 @@ from ressort.base.concepts import (
     PhysicalHarmonic,
 )
 from ressort.commands.context import RunContext
-from ressort.commands.selection import as_list
+from ressort.commands.selection import as_list, has_any
 
 FIELDS = ("DEPL", "VITE", "ACCE")
 
@@ -55,10 +56,10 @@ def _frequency_rows(stored: np.ndarray, args: dict[str, Any], ctx: RunContext,
     return np.asarray(rows, dtype=np.int64)
 
 
-def rest_harmonic(args: dict[str, Any], ctx: RunContext) -> PhysicalHarmonic:
-    """REST_GENE_PHYS of a harm_gene: Φ X(f) at the chosen frequencies (INTERPOL='NON')."""
-    from ressort.commands.restitution import _PART, has_any, part_of_numbering
-
+def rest_harmonic(args: dict[str, Any], ctx: RunContext,
+                  part_of_numbering: Callable[..., Any]) -> PhysicalHarmonic:
+    """REST_GENE_PHYS of a harm_gene: Φ X(f) at the chosen frequencies (INTERPOL='NON');
+    ``part_of_numbering`` (restitution's) cuts the profile of NOEUD / GROUP_NO / ..."""
     result: GeneralizedHarmonic = args["RESU_GENE"]
     path = ctx.current_command
     if args.get("INTERPOL", "NON") != "NON":
@@ -73,7 +74,7 @@ def rest_harmonic(args: dict[str, Any], ctx: RunContext) -> PhysicalHarmonic:
     rows = _frequency_rows(np.asarray(result.frequencies), args, ctx, path,
                            result.order_numbers)
     numbering, shapes = basis.numbering, np.asarray(basis.shapes)
-    if has_any(args, _PART):
+    if has_any(args, ("NOEUD", "GROUP_NO", "MAILLE", "GROUP_MA")):
         numbering, kept = part_of_numbering(basis.numbering, args, ctx)
         shapes = shapes[kept]
     fields = {}
@@ -87,15 +88,30 @@ def rest_harmonic(args: dict[str, Any], ctx: RunContext) -> PhysicalHarmonic:
 
 
 def _node_dof(numbering: Any, args: dict[str, Any], ctx: RunContext, path: str) -> int:
-    from ressort.commands.postpro import _component_dof
-
-    if "NOEUD" not in args and "GROUP_NO" not in args:
+    """The dof of NOEUD (or the first node of GROUP_NO) and NOM_CMP."""
+    mesh = numbering.model.mesh
+    if "NOEUD" in args:
+        name = str(as_list(args["NOEUD"])[0])
+        if name not in mesh.node_names:
+            ctx.error("E-RECU-NODE", f"node '{name}' is not in the mesh", path=f"{path} / NOEUD")
+        node = mesh.node_index(name)
+    elif "GROUP_NO" in args:
+        group = str(as_list(args["GROUP_NO"])[0])
+        members = mesh.groups_no.get(group)
+        if not members:
+            ctx.error("E-RECU-NODE", f"node group '{group}' is not in the mesh (or is empty)",
+                      path=f"{path} / GROUP_NO")
+        node = int(members[0])
+    else:
         ctx.error("E-RECU-NODE", "give NOEUD or GROUP_NO with NOM_CMP", path=path)
     if "NOM_CMP" not in args:
         ctx.error("E-RECU-CMP", "give NOM_CMP with the node", path=path)
-    picked = {k: as_list(args[k])[0] for k in ("NOEUD", "GROUP_NO") if k in args}
-    return _component_dof(numbering, {**picked, "NOM_CMP": as_list(args["NOM_CMP"])[0]},
-                          ctx, path)
+    component = str(as_list(args["NOM_CMP"])[0])
+    index = numbering.index(node, component)
+    if index is None:
+        ctx.error("E-RECU-CMP", f"component '{component}' does not exist at node "
+                  f"{mesh.node_names[node]}", path=f"{path} / NOM_CMP")
+    return index
 
 
 def _function(x: np.ndarray, y: np.ndarray, args: dict[str, Any], result: str

@@ -45,7 +45,7 @@ def rest_gene_phys(args: dict[str, Any], ctx: RunContext) -> PhysicalTransient:
     if getattr(result, "type_name", "") == "harm_gene":
         from ressort.commands.harmonic_results import rest_harmonic
 
-        return rest_harmonic(args, ctx)
+        return rest_harmonic(args, ctx, part_of_numbering)
     basis: ModalBasis = args.get("MODE_MECA") or result.basis
     if basis.n_modes != result.basis.n_modes:
         ctx.error("E-REST-BASIS", f"MODE_MECA has {basis.n_modes} modes, the transient "

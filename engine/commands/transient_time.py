@@ -154,7 +154,12 @@ def check_time_step(problem: TransientProblem, args: dict[str, Any], ctx: RunCon
     path = f"{ctx.current_command} / INCREMENT / PAS"
     if scheme.startswith("RUNGE_KUTTA"):
         return  # RUNGE_KUTTA starts from PAS whatever the limit (schemes.md §1.4.4)
-    if scheme == "NEWMARK" or scheme in ADAPTIVE_SCHEMES:
+    if scheme == "NEWMARK":  # unconditionally stable: only the fastest modes lose precision
+        ctx.warn("W-DYNA-PAS", message + "; NEWMARK keeps it (precision at risk on the "
+                 "fastest modes; expected on a complete basis with stiff modes, which "
+                 "NEWMARK integrates stably)", path=path)
+        return
+    if scheme in ADAPTIVE_SCHEMES:
         ctx.warn("W-DYNA-PAS", message + f"; {scheme} keeps it (precision at risk)",
                  path=path)
         return

@@ -216,7 +216,7 @@ def test_forces_override_per_dof_and_encastre_blocks_everything():
     assert load.nodal_forces == {(0, "DX"): 1.0, (0, "DRZ"): 2.0, (1, "DX"): 3.0,
                                  (1, "DRZ"): 2.0}
     unsupported = _error(lambda: run("AFFE_CHAR_MECA", ctx, MODELE=model,
-                                     PESANTEUR=[{"GRAVITE": 9.81}]))
+                                     ROTATION=[{"VITESSE": 9.81}]))
     assert unsupported.code == "E-NOT-SUPPORTED"
 
 
