@@ -226,3 +226,38 @@ def test_refusals():
         ctx, k, md, SCHEMA_TEMPS=[{"SCHEMA": "ADAPT_ORDRE2"}],
         INCREMENT=[{"LIST_INST": run("DEFI_LIST_REEL", ctx, VALE=(0.0, 0.1))}]))
     assert code == "E-SCHEME-PAS"
+
+
+def test_reuse_continues_the_same_result_after_the_restart_order():
+    """R = DYNA_VIBRA(reuse=R, ETAT_INIT=_F(RESULTAT=R, NUME_ORDRE=5)): the orders up to 5
+    are kept, the new ones follow as 6, 7, …"""
+    ctx, k, m, numbering, dof, *_ = oscillator()
+    first = phys(ctx, k, m, ETAT_INIT=[{"DEPL": field(numbering, {dof: 0.01})}],
+                 INCREMENT=[{"PAS": 0.001, "INST_FIN": 0.01}])
+    first.name = "R"
+    ctx.call = type(ctx.call)("DYNA_VIBRA", None, "R")
+    again = phys(ctx, k, m, ETAT_INIT=[{"RESULTAT": first, "NUME_ORDRE": 5}],
+                 INCREMENT=[{"PAS": 0.001, "INST_FIN": 0.008}])
+    assert again.order_numbers.tolist() == list(range(9))
+    np.testing.assert_allclose(again.instants, 0.001 * np.arange(9), atol=1e-12)
+    np.testing.assert_allclose(again.fields["DEPL"][:, dof], first.fields["DEPL"][:9, dof],
+                               atol=1e-15)
+
+
+def test_modal_damping_is_twice_xi_omega_m_lagged_one_step():
+    """AMOR_MODAL on the one-dof oscillator: f = 2ξ/(m_g ω³) (Kφ)(Kφ)ᵀ v = 2 ξ ω m v,
+    applied with the previous step's velocity; the free decay follows e^{−ξωt}."""
+    ctx, k, m, numbering, dof, *_ = oscillator()
+    basis = run("MODE_ITER_SIMULT", ctx, MATR_RIGI=k, MATR_MASS=m,
+                CALC_FREQ=[{"OPTION": "PLUS_PETITE", "NMAX_FREQ": 1}])
+    xi, u0, dt = 0.05, 0.01, 2e-4
+    result = phys(ctx, k, m, AMOR_MODAL=[{"MODE_MECA": basis, "AMOR_REDUIT": (xi,)}],
+                  ETAT_INIT=[{"DEPL": field(numbering, {dof: u0})}],
+                  INCREMENT=[{"PAS": dt, "INST_FIN": 0.4}])
+    t = result.instants
+    wd = OMEGA * math.sqrt(1 - xi ** 2)
+    exact = u0 * np.exp(-xi * OMEGA * t) * (np.cos(wd * t) + xi / math.sqrt(1 - xi ** 2)
+                                             * np.sin(wd * t))
+    np.testing.assert_allclose(result.fields["DEPL"][:, dof], exact, atol=2e-3 * u0)
+    undamped = u0 * np.cos(OMEGA * t)
+    assert np.max(np.abs(result.fields["DEPL"][:, dof] - undamped)) > 0.2 * u0
