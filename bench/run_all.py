@@ -11,7 +11,9 @@ restitution memory (``store_bench.py``), the store's share of the seed case
 (``store_deck_bench.py``), parsing against ``ast.parse``
 (``parse_bench.py``), then the choc statistics (``postpro_bench.py``), a suite with
 ``--jobs 2`` against the same suite run serially (``suite_bench.py``) and the modes of
-a large beam model (``beam_modes_bench.py``). ``--quick`` runs shorter versions.
+a large beam model (``beam_modes_bench.py``) and the cost per step of its direct
+transient against its dofs (``physical_transient_bench.py``). ``--quick`` runs shorter
+versions.
 """
 
 from __future__ import annotations
@@ -54,7 +56,8 @@ def main(argv: list[str]) -> int:
             ("scheme_reference_bench.py", ["--quick"] if quick else []),
             ("postpro_bench.py", []),
             ("suite_bench.py", ["1"] if quick else ["3"]),
-            ("beam_modes_bench.py", [])]
+            ("beam_modes_bench.py", []),
+            ("physical_transient_bench.py", ["1000", "10000"] if quick else [])]
     failures = 0
     print(f"machine: {machine()}")
     print(f"started {time.strftime('%Y-%m-%d %H:%M UTC', time.gmtime())}", flush=True)
