@@ -201,6 +201,8 @@ class CharMeca(Concept):
     # LIAISON_DDL: ((node, component, coefficient), ...) and the imposed value
     relations: list[tuple[tuple[tuple[int, str, float], ...], float]] = field(
         default_factory=list)
+    # PESANTEUR: the acceleration vector g·d (ressort.commands.gravity), None without it
+    gravity: tuple[float, float, float] | None = None
 
     def to_store(self) -> Stored:
         return Stored(
@@ -248,6 +250,9 @@ class ElementaryVectors(Concept):
     option: str
     loads: list[CharMeca]
     model: Model | None = None
+    # what a PESANTEUR load needs to become nodal forces (CALC_VECT_ELEM's keywords)
+    materials: MaterialField | None = None
+    cara: CaraElem | None = None
 
     def to_store(self) -> Stored:
         return Stored(attrs={"option": self.option})
@@ -794,6 +799,8 @@ class PhysicalTransient(Concept):
     # order numbers kept by EXTR_RESU (not renumbered); None: consecutive from first_order
     orders: np.ndarray | None = None
     elno: dict[str, ElnoField] = field(default_factory=dict)  # CALC_CHAMP: SIPM_ELNO...
+    # tables attached to the result (DYNA_VIBRA PHYS ENERGIE: PARA_CALC), for RECU_TABLE
+    tables: dict[str, Table] = field(default_factory=dict)
 
     def field(self, nom_cham: str) -> np.ndarray:
         return self.fields[nom_cham]
@@ -819,3 +826,63 @@ class PhysicalTransient(Concept):
                                                    dtype=np.int64)
             stored.arrays["dof_component"] = [c for _, c in self.numbering.dofs]
         return stored
+
+
+# ----------------------------------------------------------------------------- harmonic
+
+
+def _complex_arrays(fields: dict[str, np.ndarray]) -> dict[str, Any]:
+    """Complex fields as real and imaginary parts (what every reader of the store
+    understands)."""
+    return {name: {"real": np.ascontiguousarray(np.real(v)),
+                   "imag": np.ascontiguousarray(np.imag(v))} for name, v in fields.items()}
+
+
+@record
+class PhysicalHarmonic(Concept):
+    """DYNA_VIBRA PHYS HARM / REST_GENE_PHYS of a harm_gene (dyna_harmo): complex fields
+    per frequency, order numbers 1…N (seismic_phys_harm.md §3.4)."""
+
+    type_name: ClassVar[str] = "dyna_harmo"
+    numbering: DofNumbering
+    frequencies: np.ndarray
+    fields: dict[str, np.ndarray]  # 'DEPL' → complex (n_freq, ndof)
+
+    @property
+    def order_numbers(self) -> np.ndarray:
+        return np.arange(1, len(self.frequencies) + 1, dtype=np.int64)
+
+    def to_store(self) -> Stored:
+        return Stored(arrays={"FREQ": np.asarray(self.frequencies, dtype=np.float64),
+                              "NUME_ORDRE": self.order_numbers,
+                              **_complex_arrays(self.fields)})
+
+
+@record
+class GeneralizedHarmonic(Concept):
+    """DYNA_VIBRA GENE HARM (harm_gene): complex generalized fields per frequency, order
+    numbers 0…N−1 (seismic_phys_harm.md §3.4)."""
+
+    type_name: ClassVar[str] = "harm_gene"
+    basis: ModalBasis
+    frequencies: np.ndarray
+    fields: dict[str, np.ndarray]  # 'DEPL' → complex (n_freq, n_modes)
+
+    @property
+    def order_numbers(self) -> np.ndarray:
+        return np.arange(len(self.frequencies), dtype=np.int64)
+
+    def to_store(self) -> Stored:
+        return Stored(arrays={"FREQ": np.asarray(self.frequencies, dtype=np.float64),
+                              "NUME_ORDRE": self.order_numbers,
+                              **_complex_arrays(self.fields)})
+
+
+class BucklingModes(ModalBasis):
+    """MODE_ITER_SIMULT(TYPE_RESU='GENERAL') result (mode_flamb): the eigenpairs of
+    A x = λ B x, λ stored as the parameter CHAR_CRIT."""
+
+    type_name: ClassVar[str] = "mode_flamb"
+
+    def parameter_names(self) -> tuple[str, ...]:
+        return ("CHAR_CRIT",)

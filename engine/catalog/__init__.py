@@ -38,6 +38,7 @@ from ressort.catalog import (
     results,
     seismic,
     session,
+    spectral,
     stresses,
     substructuring,
     tables,
@@ -51,7 +52,7 @@ from ressort.catalog.values import Output
 
 FAMILIES = (session, mesh, material, model, assembly, modal, fields, projection, functions,
             dynamics, seismic, restitution, results, testing, output, calculus, postpro, energies,
-            extraction, transfer, stresses, tables, files, load_cases, substructuring)
+            extraction, transfer, stresses, tables, files, load_cases, substructuring, spectral)
 
 
 def _build() -> tuple[dict[str, Command], dict[str, str]]:

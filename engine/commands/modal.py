@@ -65,6 +65,10 @@ BAND = 1e-10
 
 @implements("MODE_ITER_SIMULT")
 def mode_iter_simult(args: dict[str, Any], ctx: RunContext) -> ModalBasis:
+    if args.get("TYPE_RESU") == "GENERAL":
+        from ressort.commands.general_modes import general_modes
+
+        return general_modes(args, ctx)
     if _on_generalized_model(args):
         from ressort.commands.substructuring.gene_modes import generalized_modes
 

@@ -46,6 +46,7 @@ EXPECTED_COMPARISONS = {
     "seismic_oscillator": 34,
     "seismic_two_supports": 12,
     "substructured_chain": 31,
+    "beam_phys_newmark": 8,
 }
 
 
