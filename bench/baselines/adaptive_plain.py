@@ -17,7 +17,7 @@ from __future__ import annotations
 
 import math
 
-from .plain_forces import Model
+from .plain_forces import Model, copy_saved
 
 EPS = 2.220446049250313e-16  # DBL_EPSILON
 TINY = 2.2250738585072014e-308  # smallest normal double
@@ -117,7 +117,7 @@ def run(data, q0, v0, extra):
                 norm += v2[j] * v2[j]
             vmin = [0.01 * math.sqrt(norm)] * n
         archive_dt = dt1  # the step that led to the state now current
-        q, v, vp, a, t, saved = q2, v2, vp2, a2, t2, outs
+        q, v, vp, a, t, saved = q2, v2, vp2, a2, t2, copy_saved(outs, saved)
     while len(archive) < slots:
         archive.append((t, steps, list(q), list(vp), list(a), saved, dt1))
     return q, v, vp, a, (steps, rejected, evaluations, forced), archive

@@ -83,10 +83,12 @@ class Choc:
 
     def __init__(self, data, i):
         flags = data.choc_flags[i].tolist()
-        self.kind, self.two, self.fluid, self.friction, self.moves2 = flags
+        self.kind, self.two, self.fluid, self.friction, self.moves2, law = flags
+        if law != 0:
+            raise Unsupported("the plain-Python baselines have CHOC links only")
         (self.jeu, self.dist1, self.dist2, self.sign_y, self.sign_z, self.kn, self.cn,
          self.kt, self.ct, self.mu, self.alpha, self.beta, self.chi,
-         self.delta) = data.choc_params[i].tolist()
+         self.delta) = data.choc_params[i].tolist()[:14]
         self.phi1 = data.choc_modes[i, 0].tolist()  # 3 lists of n
         self.phi2 = data.choc_modes[i, 1].tolist()
         geometry = data.choc_geometry[i].tolist()
@@ -176,7 +178,7 @@ class Choc:
 
     def evaluate(self, q, v, a, state, r, mass):
         """Adds the choc's forces to r (and added mass to mass); returns the new state
-        and the archive row (the 18 columns of layout.O_*)."""
+        and the archive row (the 19 columns of layout.O_*; a CHOC has no crush)."""
         pos1, pos2, vel, acc = self.kinematics(q, v, a, self.fluid)
         d, cos_t, sin_t = distance(self.kind, pos1[1], pos1[2], pos2[1], pos2[2], self.jeu,
                                    self.dist1, self.dist2, self.sign_y, self.sign_z)
@@ -232,7 +234,7 @@ class Choc:
             self.add_force(fx, fy, fz, r)
         out = (f_fluid + f_contact, d, vn, fx, f_fluid * cos_t + fy, f_fluid * sin_t + fz,
                ft1, ft2, -sin_t * vel[1] + cos_t * vel[2], vel[0], *pos1, *pos2, stick,
-               1.0 if in_contact else 0.0)
+               1.0 if in_contact else 0.0, 0.0)
         return (in_layer, layer, stick, anchor, vt_prev, preload), out
 
 
@@ -325,3 +327,17 @@ class Model:
 def bounded(values) -> bool:
     """The scheme kernels' finite test (|x| < 1e300)."""
     return all(abs(x) < 1.0e300 for x in values)
+
+
+# slot of the reference's 14-real save array per archive column (links/save_slots.py;
+# -1: a column Ressort derives itself)
+SAVE_SLOTS = (0, -1, 6, -1, -1, -1, 1, 2, 7, 8, 3, 4, 5, 9, 10, 11, 12, -1, 13)
+
+
+def copy_saved(outs, saved):
+    """ADAPT's acceptance: only the first 14 reals of the trial save arrays, stored slot
+    by slot over the links, reach the accepted ones."""
+    links = len(outs)
+    return [tuple(out[k] if SAVE_SLOTS[k] < 0 or SAVE_SLOTS[k] * links + i < 14
+                  else saved[i][k] for k in range(len(out)))
+            for i, out in enumerate(outs)]

@@ -44,7 +44,7 @@ C_FOLDER = Path(__file__).resolve().parent / "c"
 
 CAPACITY = 4096  # archive rows, as the drivers' default chunk
 N_COUNTS = 4  # forces.h: accepted steps, rejected attempts, evaluations, archived rows
-N_OUT = 18  # choc archive columns (layout.N_OUT)
+N_OUT = 19  # choc archive columns (layout.N_OUT)
 C_FLAGS = ["-O2", "-fno-fast-math", "-ffp-contract=off", "-shared", "-fPIC"]
 
 FLUID, DRY, NO_CHOC = "fluid chocs", "dry chocs", "no choc"

@@ -653,13 +653,14 @@ class ChocDescription:
     obstacle: str  # PLAN_Y, BI_PLAN_Z, ...
     fluid: bool
     friction: bool = False  # FROTTEMENT='COULOMB' with a non-zero COULOMB
+    law: str = "CHOC"  # or FLAMBAGE, ANTI_SISM (the link's law)
 
 
 # Per-instant columns of a modal transient, then per-choc columns (shape (nchoc,) or (nchoc, 3)).
 TRANSIENT_COLUMNS = ("INST", "ORDRE", "DEPL", "VITE", "ACCE")
 CHOC_COLUMNS = ("FORCE_NORMALE", "DISTANCE", "VITESSE_NORMALE", "FORCE_LOCALE",
                 "FORCE_TANGENTIELLE", "VITESSE_TANGENTIELLE", "POSITION_1", "POSITION_2",
-                "ADHERENCE", "CONTACT")
+                "ADHERENCE", "CONTACT", "DEFPLA")
 # Row shape of each per-choc column beyond (nchoc,): vectors of the local frame.
 CHOC_COLUMN_WIDTH = {"FORCE_LOCALE": 3, "FORCE_TANGENTIELLE": 2, "VITESSE_TANGENTIELLE": 2,
                      "POSITION_1": 3, "POSITION_2": 3}

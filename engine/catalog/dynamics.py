@@ -143,8 +143,8 @@ def _choc() -> Factor:
         Simple("RIGI_TAN", REAL, default=0.0, doc="tangential stiffness (friction)"),
         Simple("AMOR_TAN", REAL, doc="tangential damping (friction)"),
         Simple("FROTTEMENT", TEXT, default="NON", into=("NON", "COULOMB", "COULOMB_STAT_DYNA"),
-               unsupported={"COULOMB_STAT_DYNA": "distinct static and dynamic friction "
-                                                 "coefficients are not supported"}),
+               doc="COULOMB: one coefficient; COULOMB_STAT_DYNA: the stick threshold "
+                   "COULOMB_STAT and the sliding force COULOMB_DYNA"),
         Block(Eq("FROTTEMENT", "COULOMB"),
               Simple("COULOMB", REAL, mandatory=True, doc="friction coefficient")),
         Block(Eq("FROTTEMENT", "COULOMB_STAT_DYNA"),
@@ -170,7 +170,9 @@ def _relation(name: str) -> Factor:
                   Simple("NOEUD", NODE, mandatory=True), Simple("SOUS_STRUC", TEXT),
                   Simple("NOM_CMP", TEXT),
                   Simple("RELATION", FUNCTION_TYPES, mandatory=True),
-                  max=MANY, unsupported=_RELATIONS)
+                  max=MANY, **({"unsupported": _RELATIONS} if name == "RELA_TRANSIS" else {}),
+                  doc="a force law of one nodal dof, of its displacement (RELA_EFFO_DEPL) or "
+                      "velocity (RELA_EFFO_VITE); NOM_CMP is needed")
 
 
 def _transient_keywords(schemes: tuple[str, ...], increments: int | None) -> tuple:
@@ -294,7 +296,7 @@ def _transient_keywords(schemes: tuple[str, ...], increments: int | None) -> tup
                Simple("RIGI_NOR_POST_FL", REAL),
                max=MANY, rules=(UN_PARMI("NOEUD_1", "GROUP_NO_1"),
                                 EXCLUS("NOEUD_2", "GROUP_NO_2")),
-               unsupported="buckling chocs (FLAMBAGE) are not supported"),
+               doc="a contact that buckles at FNOR_CRIT and keeps its crush"),
         Factor("ANTI_SISM",
                Simple("NOEUD_1", NODE), Simple("NOEUD_2", NODE),
                Simple("GROUP_NO_1", NODE_GROUP), Simple("GROUP_NO_2", NODE_GROUP),
@@ -303,7 +305,7 @@ def _transient_keywords(schemes: tuple[str, ...], increments: int | None) -> tup
                Simple("PUIS_ALPHA", REAL, default=0.0), Simple("DX_MAX", REAL, default=1.0),
                max=MANY, rules=(UN_PARMI("NOEUD_1", "GROUP_NO_1"),
                                 UN_PARMI("NOEUD_2", "GROUP_NO_2")),
-               unsupported="anti-seismic devices (ANTI_SISM) are not supported"),
+               doc="an anti-seismic device between two nodes, in its own frame"),
         _relation("RELA_EFFO_DEPL"),
         _relation("RELA_TRANSIS"),
         _relation("RELA_EFFO_VITE"),
@@ -354,6 +356,18 @@ def scheme_checks(bound: dict, report) -> None:
         report("E-SCHEME-CHOC", "NEWMARK does not take CHOC (the reference refuses it: "
                "ALGORITH5_75)", ("CHOC",),
                "use DEVOGE, EULER, ADAPT_ORDRE2 or RUNGE_KUTTA_54, which accept CHOC")
+    for keyword, code, what in (("FLAMBAGE", "E-SCHEME-FLAMBAGE", "FLAMBAGE"),
+                                ("ANTI_SISM", "E-SCHEME-ANTI-SISM", "ANTI_SISM"),
+                                ("RELA_EFFO_DEPL", "E-SCHEME-RELA-EFFO", "RELA_EFFO_DEPL"),
+                                ("RELA_EFFO_VITE", "E-SCHEME-RELA-EFFO", "RELA_EFFO_VITE")):
+        if scheme == "NEWMARK" and _occurrences(bound.get(keyword)):
+            report(code, f"NEWMARK does not take {what} (the reference ignores or refuses "
+                   "it: no link data reach its NEWMARK, ALGORITH5_75)", (keyword,),
+                   "use EULER, DEVOGE, ADAPT_ORDRE2 or RUNGE_KUTTA_54, which evaluate it")
+    if scheme != "EULER" and _occurrences(bound.get("ROTOR_FISS")):
+        report("E-SCHEME-ROTOR-FISS", f"{scheme} does not take ROTOR_FISS (the reference: "
+               "ALGORITH5_80)", ("ROTOR_FISS",), "use SCHEMA='EULER', the only scheme that "
+               "evaluates a cracked rotor")
     if scheme in ("RUNGE_KUTTA_54", "RUNGE_KUTTA_32", "DEVOGE") and any(
             c.get("LAME_FLUIDE") == "OUI" for c in chocs):
         report("E-SCHEME-FLUID", f"{scheme} does not take a fluid film (CHOC / "

@@ -31,6 +31,8 @@ from ressort.base.concepts import (
 )
 from ressort.commands import implements
 from ressort.commands.context import RunContext
+from ressort.commands.links import device_links, relations
+from ressort.commands.transient_reuse import kept_records
 from ressort.commands.transient_time import (
     as_storage,
     check_time_step,
@@ -117,7 +119,10 @@ def dyna_tran_modal(args: dict[str, Any], ctx: RunContext) -> GeneralizedTransie
     result = GeneralizedTransient(basis=basis, chocs=chocs, scheme=scheme, step=problem.dt,
                                   n_steps=problem.n_steps)
     _check_output_size(problem, chosen, ctx)
-    _integrate(problem, result, ctx, chosen, settings)
+    kept = kept_records(first(args, "ETAT_INIT").get("RESULTAT"),
+                        ctx.call.namespace.get(ctx.call.target) if ctx.call.target else None,
+                        problem.t0, len(problem.chocs))
+    _integrate(problem, result, ctx, chosen, settings, kept)
     return result
 
 
@@ -165,16 +170,18 @@ def build_problem(args: dict[str, Any], basis: ModalBasis, ctx: RunContext,
     fluid = first(args, "PARA_LAME_FLUI")
     q0 = _initial(state, "DEPL", n, ctx) if previous is None else previous[1]
     v0 = _initial(state, "VITE", n, ctx) if previous is None else previous[2]
+    cell_chocs = choc_occurrences(args.get("CHOC", []), basis.numbering.model.mesh, ctx)
+    chocs = [_choc(occurrence, i, basis, ctx,
+                   lambda rigi_tan: default_amor_tan(rigi_tan, args, m, k, c, ctx))
+             for i, occurrence in cell_chocs]
+    chocs += device_links(args, basis, ctx, len(chocs), state.get("RESULTAT"), t0)
     try:
         problem = TransientProblem(
             mass=m, stiffness=k, damping=c, t0=t0, dt=dt,
             n_steps=n_steps,
             archive_every=1 if chosen is not None else int(archive.get("PAS_ARCH", 1)),
             excitations=[_excitation(e, i, n, ctx) for i, e in enumerate(args.get("EXCIT", []))],
-            chocs=[_choc(occurrence, i, basis, ctx,
-                         lambda rigi_tan: default_amor_tan(rigi_tan, args, m, k, c, ctx))
-                   for i, occurrence in choc_occurrences(args.get("CHOC", []),
-                                                         basis.numbering.model.mesh, ctx)],
+            chocs=chocs, relations=relations(args, basis, ctx),
             q0=q0, v0=v0,
             lam=float(fluid["LAMBDA"]),
             nmax_iter=int(fluid["NMAX_ITER"]),
@@ -408,7 +415,8 @@ def _description(choc: Choc, basis: ModalBasis) -> ChocDescription:
     node_1, node_2 = choc.nodes
     return ChocDescription(label=choc.name, node_1=names[node_1],
                            node_2="" if node_2 is None else names[node_2],
-                           obstacle=choc.obstacle, fluid=choc.fluid, friction=choc.friction)
+                           obstacle=choc.obstacle, fluid=choc.fluid, friction=choc.friction,
+                           law=choc.law)
 
 
 def default_amor_tan(rigi_tan: float, args: dict[str, Any], m: np.ndarray, k: np.ndarray,
@@ -462,7 +470,13 @@ def _choc(occurrence: dict[str, Any], index: int, basis: ModalBasis, ctx: RunCon
                   f"{tuple(float(c) for c in normal)}", hint="give the obstacle's axis, "
                   "e.g. NORM_OBST=(0., 0., 1.)", path=f"{path} / NORM_OBST")
     fluid = occurrence.get("LAME_FLUIDE", "NON") == "OUI"
-    friction = occurrence.get("FROTTEMENT", "NON") == "COULOMB"
+    friction = occurrence.get("FROTTEMENT", "NON")
+    # COULOMB_STAT_DYNA: the stick threshold μ_s, the sliding force μ_d (§6.1)
+    coulomb, coulomb_stat = {
+        "COULOMB": (float(occurrence.get("COULOMB", 0.0)),) * 2,
+        "COULOMB_STAT_DYNA": (float(occurrence.get("COULOMB_DYNA", 0.0)),
+                              float(occurrence.get("COULOMB_STAT", 0.0))),
+    }.get(friction, (0.0, 0.0))
     return Choc(
         obstacle=kind,
         phi1=_modal_displacements(basis, n1),
@@ -478,7 +492,7 @@ def _choc(occurrence: dict[str, Any], index: int, basis: ModalBasis, ctx: RunCon
         amor_nor=float(occurrence.get("AMOR_NOR", 0.0)),
         rigi_tan=float(occurrence.get("RIGI_TAN", 0.0)),
         amor_tan=_amor_tan(occurrence, path, computed_amor_tan, ctx),
-        coulomb=float(occurrence.get("COULOMB", 0.0)) if friction else 0.0,
+        coulomb=coulomb, coulomb_stat=coulomb_stat,
         fluid=fluid,
         alpha=float(occurrence.get("ALPHA", 0.0)),
         beta=float(occurrence.get("BETA", 0.0)),
@@ -516,6 +530,8 @@ def _check_initial_gaps(problem: TransientProblem, ctx: RunContext) -> None:
     except ProblemError:
         return  # reported with its own code when the integration starts
     for index, (choc, d) in enumerate(zip(problem.chocs, distances, strict=True), start=1):
+        if choc.law != "CHOC":  # a device acts at any distance; a FLAMBAGE may start loaded
+            continue
         path = f"{ctx.current_command} / CHOC[{index}]"
         quantity = ("DIST_1 + DIST_2" if choc.obstacle.startswith("BI_") else "JEU")
         state = "closed (zero gap)" if d == 0 else f"already closed (interpenetration {-d:.6g})"
@@ -595,6 +611,7 @@ _CHOC_OUTPUTS = {
     "VITESSE_TANGENTIELLE": (layout.O_VELOCITY_TANG, 2),
     "POSITION_1": (layout.O_POSITION_1, 3), "POSITION_2": (layout.O_POSITION_2, 3),
     "ADHERENCE": (layout.O_STICK, 1), "CONTACT": (layout.O_CONTACT, 1),
+    "DEFPLA": (layout.O_CRUSH, 1),
 }
 
 
@@ -612,11 +629,14 @@ def _chunk_columns(chunk: ArchiveChunk, dt: float) -> dict[str, np.ndarray]:
 
 def _integrate(problem: TransientProblem, result: GeneralizedTransient, ctx: RunContext,
                chosen: np.ndarray | None = None,
-               settings: SchemeSettings | None = None) -> None:
+               settings: SchemeSettings | None = None,
+               kept: dict[str, np.ndarray] | None = None) -> None:
     """Run the kernel, streaming each chunk to the store.
 
     ``chosen``: the only steps to keep (ARCHIVAGE by instants; the kernel then archives
-    every step and the rows are filtered here, chunk by chunk).
+    every step and the rows are filtered here, chunk by chunk). ``kept``: the records of
+    the result this run continues (``transient_reuse.py``), written first; the run's
+    first record (their last one again) is then left out and its order numbers follow.
     """
     name = ctx.call.target or "TRAN_GENE"
     n, nc = problem.n_modes, len(problem.chocs)
@@ -624,15 +644,24 @@ def _integrate(problem: TransientProblem, result: GeneralizedTransient, ctx: Run
     writer = ctx.store.open_stream(name, result.type_name, result.to_store().attrs,
                                    _columns(n, nc), command=ctx.current_command,
                                    span=ctx.current_span,
-                                   expected_rows=problem.n_archives if chosen is None
-                                   else len(chosen))
+                                   expected_rows=(problem.n_archives if chosen is None
+                                                  else len(chosen))
+                                   + (0 if kept is None else len(kept["INST"]) - 1))
     started = time.perf_counter()
+    offset = 0
+    if kept is not None:
+        writer.append(kept)
+        offset = int(kept["ORDRE"][-1])
 
     def on_chunk(chunk: ArchiveChunk) -> bool:
         columns = _chunk_columns(chunk, problem.dt)
         if chosen is not None:
             keep = np.isin(chunk.order, chosen)
             columns = {key: value[keep] for key, value in columns.items()}
+        if kept is not None:
+            if chunk.first_row == 0:
+                columns = {key: value[1:] for key, value in columns.items()}
+            columns["ORDRE"] = columns["ORDRE"] + offset
         writer.append(columns)
         if progress is not None:
             reached = float(chunk.t[-1]) if chunk.rows else problem.t0

@@ -37,6 +37,7 @@ from ressort.base.concepts import (
 )
 from ressort.commands import implements
 from ressort.commands.context import RunContext
+from ressort.commands.flambage_table import flambage_rows
 from ressort.commands.functions import did_you_mean
 from ressort.commands.selection import as_tuple
 from ressort.commands.tables import apply_filters
@@ -548,6 +549,10 @@ def post_dyna_moda_t(args: dict[str, Any], ctx: RunContext) -> Table:
                       hint="widen INST_INIT / INST_FIN, archive more often, or lower NB_BLOC",
                       path=f"{path} / NB_BLOC")
         rows += [dict(head, **row) for row in found]
+        if option == "IMPACT" and choc.law == "FLAMBAGE":
+            rows += flambage_rows(instants, np.asarray(result.column("choc/DEFPLA"),
+                                                       dtype=np.float64)[:, c],
+                                  choc, c, start, stop)
     if option == "IMPACT":
         types = dict(IMPACT_COLUMNS)
     else:

@@ -20,46 +20,8 @@ from . import layout as L
 from ._jit import kernel
 from .forces import choc_contribution
 from .formula import run_program
-
-
-@kernel
-def interpolate(x, y, left, right, t):
-    """Linear interpolation in a tabulated function; returns (value, defined).
-
-    With EXCLU, an instant beyond an end by no more than rounding (1e-10 of the table's
-    span, e.g. t = 7000 × 1e-4 = 0.7000000000000001 for a table ending at 0.7) takes the
-    end value: refusing it would fail a run on its last step for no reason.
-    """
-    m = x.shape[0]
-    last = m - 1
-    slack = 1.0e-10 * max(abs(x[last] - x[0]), abs(x[last]), abs(x[0]))
-    if t < x[0]:
-        if left == L.PROL_EXCLU:
-            if x[0] - t <= slack:
-                return y[0], True
-            return 0.0, False
-        if left == L.PROL_CONSTANT or m == 1:
-            return y[0], True
-        return y[0] + (t - x[0]) * (y[1] - y[0]) / (x[1] - x[0]), True
-    if t > x[last]:
-        if right == L.PROL_EXCLU:
-            if t - x[last] <= slack:
-                return y[last], True
-            return 0.0, False
-        if right == L.PROL_CONSTANT or m == 1:
-            return y[last], True
-        return y[last] + (t - x[last]) * (y[last] - y[last - 1]) / (x[last] - x[last - 1]), True
-    if m == 1:
-        return y[0], True
-    lo = 0
-    hi = last
-    while hi - lo > 1:  # largest lo with x[lo] <= t
-        mid = (lo + hi) // 2
-        if x[mid] <= t:
-            lo = mid
-        else:
-            hi = mid
-    return y[lo] + (t - x[lo]) * (y[lo + 1] - y[lo]) / (x[lo + 1] - x[lo]), True
+from .interpolation import interpolate
+from .links.relations import relation_forces
 
 
 @kernel
@@ -136,13 +98,33 @@ def evaluate(problem, modal_diag, modal_full, q, v, a, fext, chocs, work, a_out)
     scratch = work.scratch
     evaluate_arrays(problem.full, modal_diag, modal_full, problem.choc_flags,
                     problem.choc_params, problem.choc_modes, problem.choc_geometry,
-                    problem.added_mass_shape, q, v, a, fext, chocs, work.trial, scratch[1],
+                    problem.added_mass_shape, problem.rel_table, problem.rel_shapes,
+                    problem.rel_x, problem.rel_y, problem.rel_program, problem.rel_constants,
+                    problem.exc_stack, q, v, a, fext, chocs, work.trial, scratch[1],
                     scratch[2], work.kin, work.choc_out, scratch[3], a_out)
+
+
+@kernel
+def nonlinear_forces(q, v, a, choc_flags, choc_params, choc_modes, choc_geometry,
+                     added_mass_shape, rel_table, rel_shapes, rel_x, rel_y, rel_program,
+                     rel_constants, stack, chocs, trial, r, mass, kin, choc_out):
+    """Add the nonlinear forces to ``r`` (and a fluid film's added mass to ``mass``) in
+    the reference's order (longtail_nonlinear.md §2.3): the links (CHOC, ANTI_SISM,
+    FLAMBAGE) one by one, every RELA_EFFO_DEPL, then every RELA_EFFO_VITE."""
+    for i in range(chocs.shape[0]):
+        choc_contribution(i, q, v, a, choc_flags, choc_params, choc_modes, choc_geometry,
+                          added_mass_shape, chocs, trial, r, mass, kin, choc_out)
+    if rel_table.shape[0]:
+        relation_forces(L.REL_DEPL, q, v, rel_table, rel_shapes, rel_x, rel_y, rel_program,
+                        rel_constants, stack, r)
+        relation_forces(L.REL_VITE, q, v, rel_table, rel_shapes, rel_x, rel_y, rel_program,
+                        rel_constants, stack, r)
 
 
 @kernel(inline=False)
 def evaluate_arrays(full, modal_diag, modal_full, choc_flags, choc_params, choc_modes,
-                    choc_geometry, added_mass_shape, q, v, a, fext, chocs, trial, r, mass,
+                    choc_geometry, added_mass_shape, rel_table, rel_shapes, rel_x, rel_y,
+                    rel_program, rel_constants, stack, q, v, a, fext, chocs, trial, r, mass,
                     kin, choc_out, work, a_out):
     """``evaluate`` on the arrays it reads: a compiled function of its own, not inlined
     into its callers (its body is large and called from several places: inlined, it
@@ -153,9 +135,9 @@ def evaluate_arrays(full, modal_diag, modal_full, choc_flags, choc_params, choc_
     for j in range(n):
         r[j] = fext[j]
         mass[j] = modal_diag[L.M_MASS, j]
-    for i in range(chocs.shape[0]):
-        choc_contribution(i, q, v, a, choc_flags, choc_params, choc_modes, choc_geometry,
-                          added_mass_shape, chocs, trial, r, mass, kin, choc_out)
+    nonlinear_forces(q, v, a, choc_flags, choc_params, choc_modes, choc_geometry,
+                     added_mass_shape, rel_table, rel_shapes, rel_x, rel_y, rel_program,
+                     rel_constants, stack, chocs, trial, r, mass, kin, choc_out)
     accelerations(full, modal_diag, modal_full, q, v, r, mass, work, a_out)
 
 

@@ -40,6 +40,8 @@ import math
 
 from . import layout as L
 from ._jit import kernel
+from .links.anti_sism import anti_sism_force
+from .links.flambage import flambage_force
 
 
 @kernel
@@ -176,8 +178,10 @@ def reset_friction(trial_row, rel):
 
 
 @kernel
-def friction_force(fn, mu, kt, ct, rel, vel, cos_t, sin_t, state_row, trial_row):
-    """Coulomb friction with stick/slip; returns (F_t1, F_t2) along (t1, t2)."""
+def friction_force(fn, mu, mu_stat, kt, ct, rel, vel, cos_t, sin_t, state_row, trial_row):
+    """Coulomb friction with stick/slip; returns (F_t1, F_t2) along (t1, t2): ``mu``
+    is the sliding (dynamic) coefficient, ``mu_stat`` the stick threshold's (static;
+    both the same for FROTTEMENT='COULOMB', longtail_nonlinear.md §6)."""
     vt1 = -sin_t * vel[1] + cos_t * vel[2]
     vt2 = vel[0]
     speed = math.sqrt(vt1 * vt1 + vt2 * vt2)
@@ -195,7 +199,7 @@ def friction_force(fn, mu, kt, ct, rel, vel, cos_t, sin_t, state_row, trial_row)
         dt2 = dx
         ft1 = state_row[L.S_PRELOAD] - kt * dt1 - ct * vt1
         ft2 = state_row[L.S_PRELOAD + 1] - kt * dt2 - ct * vt2
-        if math.sqrt(ft1 * ft1 + ft2 * ft2) <= limit:
+        if math.sqrt(ft1 * ft1 + ft2 * ft2) <= mu_stat * fn:
             trial_row[L.S_STICK] = 1.0
             for k in range(3):
                 trial_row[L.S_ANCHOR + k] = state_row[L.S_ANCHOR + k]
@@ -254,6 +258,11 @@ def choc_contribution(i, q, v, a, flags, params, modes, geometry, added_mass_sha
     kn = params[i, L.P_KN]
     for s in range(L.N_STATE):
         trial[i, s] = state[i, s]
+    out[i, L.O_CRUSH] = 0.0
+    if flags[i, L.F_LAW] != L.LAW_CHOC:
+        link_contribution(i, d, vn, cos_t, sin_t, flags, params, modes, geometry, state,
+                          trial, r, kin, out)
+        return
     f_fluid = 0.0
     f_contact = 0.0
     in_contact = False
@@ -297,7 +306,8 @@ def choc_contribution(i, q, v, a, flags, params, modes, geometry, added_mass_sha
     ft1 = 0.0
     ft2 = 0.0
     if in_contact and d <= 0.0 and flags[i, L.F_FRICTION] == 1:
-        ft1, ft2 = friction_force(f_contact, params[i, L.P_MU], params[i, L.P_KT],
+        ft1, ft2 = friction_force(f_contact, params[i, L.P_MU], params[i, L.P_MU_STAT],
+                                  params[i, L.P_KT],
                                   params[i, L.P_CT], kin[2], kin[3], cos_t, sin_t,
                                   state[i], trial[i])
         fx = ft2
@@ -325,12 +335,56 @@ def choc_contribution(i, q, v, a, flags, params, modes, geometry, added_mass_sha
 
 
 @kernel
-def reset_choc_states(q, v, flags, modes, geometry, state, kin):
+def link_contribution(i, d, vn, cos_t, sin_t, flags, params, modes, geometry, state, trial,
+                      r, kin, out):
+    """Link ``i`` under the FLAMBAGE or ANTI_SISM law (links/): its normal force into
+    ``r``, its archive row into ``out[i]``. The crush of FLAMBAGE is written to the state
+    the scheme passes as well as to the trial state: it is never rolled back (§2.4)."""
+    fn = 0.0
+    in_contact = True
+    if flags[i, L.F_LAW] == L.LAW_FLAMBAGE:
+        crush = state[i, L.S_CRUSH]
+        if d > 0.0:
+            in_contact = False
+            vn = 0.0
+        else:
+            fn, crush = flambage_force(-d, vn, params[i, L.P_KN], params[i, L.P_FNOR_CRIT],
+                                       params[i, L.P_FNOR_POST], params[i, L.P_KN_POST], crush)
+        state[i, L.S_CRUSH] = crush
+        trial[i, L.S_CRUSH] = crush
+        out[i, L.O_CRUSH] = crush
+    else:
+        fn = anti_sism_force(d, vn, params[i, L.P_K1], params[i, L.P_K2], params[i, L.P_FY],
+                             params[i, L.P_C], params[i, L.P_EXPONENT], params[i, L.P_XMAX])
+    reset_friction(trial[i], kin[2])  # anchor := current position, no friction memory
+    fy = fn * cos_t
+    fz = fn * sin_t
+    if in_contact:
+        add_generalized_force(i, 0.0, fy, fz, flags, modes, geometry, r)
+    out[i, L.O_FORCE_NORMAL] = fn
+    out[i, L.O_DISTANCE] = d
+    out[i, L.O_VELOCITY_NORMAL] = vn
+    out[i, L.O_FORCE_LOCAL] = 0.0
+    out[i, L.O_FORCE_LOCAL + 1] = fy
+    out[i, L.O_FORCE_LOCAL + 2] = fz
+    for k in range(2):
+        out[i, L.O_FORCE_TANG + k] = 0.0
+        out[i, L.O_VELOCITY_TANG + k] = 0.0
+    for k in range(3):
+        out[i, L.O_POSITION_1 + k] = kin[0, k]
+        out[i, L.O_POSITION_2 + k] = kin[1, k]
+    out[i, L.O_STICK] = trial[i, L.S_STICK]
+    out[i, L.O_CONTACT] = 1.0 if in_contact else 0.0
+
+
+@kernel
+def reset_choc_states(q, v, flags, params, modes, geometry, state, kin):
     """Initial choc state: outside the boundary layer, not sticking, anchors at the
-    initial relative positions."""
+    initial relative positions; the FLAMBAGE crush of the initial state (ETAT_INIT)."""
     for i in range(state.shape[0]):
         local_kinematics(i, q, v, v, False, flags, modes, geometry, kin)
         for s in range(L.N_STATE):
             state[i, s] = 0.0
         for k in range(3):
             state[i, L.S_ANCHOR + k] = kin[2, k]
+        state[i, L.S_CRUSH] = params[i, L.P_CRUSH_INIT]

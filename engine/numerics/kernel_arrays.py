@@ -61,6 +61,12 @@ class ProblemArrays(NamedTuple):
     choc_modes: np.ndarray  # (nc, 2, 3, n): Φ at node 1, node 2 (global DX, DY, DZ)
     choc_geometry: np.ndarray  # (nc, N_GEOMETRY, 3): frame P, X1, X2, ORIG_OBST
     added_mass_shape: np.ndarray  # (nc, n): λ Σ_c (Φ1 − Φ2)², zero for non-fluid chocs
+    rel_table: np.ndarray  # (nr, N_REL) int64: RELA_EFFO_DEPL/VITE (links/relations.py)
+    rel_shapes: np.ndarray  # (nr, n): ψ_j, mode j at the relation's dof
+    rel_x: np.ndarray  # the relations' tabulated functions: abscissae, back to back
+    rel_y: np.ndarray  # and ordinates
+    rel_program: np.ndarray  # int64: the relations' formulas (formula.py), back to back
+    rel_constants: np.ndarray  # and their values (they share exc_stack)
     t0: float
     dt: float
     n_steps: int

@@ -66,7 +66,13 @@ F_TWO_NODES = 1
 F_FLUID = 2
 F_FRICTION = 3
 F_NODE2_MOVES = 4  # node 2 has a non-zero modal displacement (else its terms are skipped)
-N_FLAGS = 5
+F_LAW = 5  # the link's law (LAW_*): CHOC, FLAMBAGE or ANTI_SISM (links/__init__.py)
+N_FLAGS = 6
+
+# ---------------------------------------------------------------- link laws (flag F_LAW)
+LAW_CHOC = 0
+LAW_FLAMBAGE = 1
+LAW_ANTI_SISM = 2
 
 # ---------------------------------------------------------------- choc parameters (float table)
 P_JEU = 0
@@ -83,7 +89,18 @@ P_ALPHA = 10
 P_BETA = 11
 P_CHI = 12
 P_DELTA = 13
-N_PARAMS = 14
+P_MU_STAT = 14  # static Coulomb coefficient (the stick threshold; = P_MU for COULOMB)
+P_CRUSH_INIT = 15  # FLAMBAGE: the crush DEFPLA of the initial state (ETAT_INIT / RESULTAT)
+P_FNOR_CRIT = 16  # FLAMBAGE: buckling force F_c (RIGI_NOR is P_KN)
+P_FNOR_POST = 17  # FLAMBAGE: post-buckling plateau force F_p
+P_KN_POST = 18  # FLAMBAGE: post-buckling stiffness k_p
+P_K1 = 19  # ANTI_SISM: RIGI_K1, RIGI_K2, SEUIL_FX, C, PUIS_ALPHA, DX_MAX
+P_K2 = 20
+P_FY = 21
+P_C = 22
+P_EXPONENT = 23
+P_XMAX = 24
+N_PARAMS = 25
 
 # ---------------------------------------------------------------- choc state (float table)
 S_IN_LAYER = 0  # 1.0 while the choc is inside its boundary layer
@@ -92,7 +109,8 @@ S_STICK = 2  # 1.0 while the tangential contact sticks
 S_ANCHOR = 3  # 3 columns: relative local position where sticking started
 S_VT_PREV = 6  # 2 columns: tangential velocity at the previous accepted evaluation
 S_PRELOAD = 8  # 2 columns: the last sliding force (t1, t2), the stick spring's preload
-N_STATE = 10
+S_CRUSH = 10  # FLAMBAGE: cumulative crush DEFPLA of the save array the scheme passes
+N_STATE = 11
 
 # ---------------------------------------------------------------- choc archive (float table)
 O_FORCE_NORMAL = 0  # fluid force + contact force (normal, signed like the normal)
@@ -105,7 +123,22 @@ O_POSITION_1 = 10  # 3 columns: node 1 in the obstacle frame, from the obstacle 
 O_POSITION_2 = 13  # 3 columns: node 2 likewise (0 for a single-node obstacle)
 O_STICK = 16  # 1.0 while the tangential contact sticks (adherence)
 O_CONTACT = 17  # 1.0 while in contact (dry contact, or inside the fluid boundary layer)
-N_OUT = 18
+O_CRUSH = 18  # FLAMBAGE crush DEFPLA (the reference's VINT; 0 for the other laws)
+N_OUT = 19
+
+# ---------------------------------------------------------------- relations (RELA_EFFO_*)
+REL_DEPL = 0  # RELA_EFFO_DEPL: the law of the displacement
+REL_VITE = 1  # RELA_EFFO_VITE: the law of the velocity
+R_KIND = 0  # relation table (int): REL_*, then an EXC_* function kind, start, stop, left, right
+R_FUNCTION = 1
+R_START = 2
+R_STOP = 3
+R_LEFT = 4
+R_RIGHT = 5
+N_REL = 6
+RO_VALUE = 0  # relation archive: the argument x (REDD / REVV), the nonlinear flag (REDC / REVC)
+RO_FLAG = 1
+N_REL_OUT = 2
 
 # ---------------------------------------------------------------- kernel status
 STATUS_OK = 0

@@ -84,6 +84,18 @@ class Choc:
     sign_z: float | None = None
     name: str = ""
     nodes: tuple[int, int | None] = (0, None)  # mesh node indices, for reports only
+    law: str = "CHOC"  # or FLAMBAGE, ANTI_SISM (links/__init__.py)
+    coulomb_stat: float | None = None  # COULOMB_STAT_DYNA's static coefficient (None: = coulomb)
+    crush_init: float = 0.0  # FLAMBAGE: DEFPLA of the initial state (ETAT_INIT / RESULTAT)
+    fnor_crit: float = 0.0  # FLAMBAGE: F_c, F_p, k_p
+    fnor_post: float = 0.0
+    rigi_nor_post: float = 0.0
+    rigi_k1: float = 0.0  # ANTI_SISM: k1, k2, F_y, c, α, x_max
+    rigi_k2: float = 0.0
+    seuil_fx: float = 0.0
+    c: float = 0.0
+    puis_alpha: float = 0.0
+    dx_max: float = 1.0
 
     @property
     def two_nodes(self) -> bool:
@@ -91,7 +103,26 @@ class Choc:
 
     @property
     def friction(self) -> bool:
-        return self.coulomb != 0.0
+        return self.coulomb != 0.0 or bool(self.coulomb_stat)
+
+
+@dataclass
+class Relation:
+    """One RELA_EFFO_DEPL (``kind`` 'DEPL') or RELA_EFFO_VITE ('VITE') occurrence:
+    ``shape`` is ψ (mode j at the dof), the RELATION is tabulated (``abscissae``,
+    ``ordinates``, prolongations) or a formula of one parameter (``program``)."""
+
+    kind: str
+    shape: np.ndarray  # (n,)
+    abscissae: np.ndarray | None = None
+    ordinates: np.ndarray | None = None
+    left: str = "EXCLU"
+    right: str = "EXCLU"
+    program: tuple[tuple[str, float], ...] | None = None
+    name: str = ""
+
+
+LAW_CODES = {"CHOC": L.LAW_CHOC, "FLAMBAGE": L.LAW_FLAMBAGE, "ANTI_SISM": L.LAW_ANTI_SISM}
 
 
 @dataclass(frozen=True)
@@ -116,6 +147,7 @@ class TransientProblem:
     archive_every: int = 1
     excitations: list[Excitation] = field(default_factory=list)
     chocs: list[Choc] = field(default_factory=list)
+    relations: list[Relation] = field(default_factory=list)
     q0: np.ndarray | None = None
     v0: np.ndarray | None = None
     lam: float = 10.0
@@ -261,10 +293,20 @@ def _pack_chocs(chocs: list[Choc], n: int, lam: float):
         gap = frame @ (geometry[i, L.G_X2] - origin) - frame @ (geometry[i, L.G_X1] - origin)
         sign_y = _sign(gap[1]) if choc.sign_y is None else float(choc.sign_y)
         sign_z = _sign(gap[2]) if choc.sign_z is None else float(choc.sign_z)
+        if choc.law not in LAW_CODES:
+            raise ProblemError(f"{label}: unknown link law {choc.law!r}")
+        flags[i, L.F_LAW] = LAW_CODES[choc.law]
+        if choc.law == "FLAMBAGE" and not (choc.rigi_nor > 0.0 and choc.rigi_nor_post > 0.0):
+            raise ProblemError(f"{label}: FLAMBAGE needs RIGI_NOR > 0 and RIGI_NOR_POST_FL > 0")
+        if choc.law == "ANTI_SISM" and choc.seuil_fx == 0.0:
+            raise ProblemError(f"{label}: ANTI_SISM needs SEUIL_FX ≠ 0 (its law divides by it)")
         params[i] = (
             choc.jeu, choc.dist_1, choc.dist_2, sign_y, sign_z,
             choc.rigi_nor, choc.amor_nor, choc.rigi_tan, choc.amor_tan, choc.coulomb,
             choc.alpha, choc.beta, choc.chi, choc.delta,
+            choc.coulomb if choc.coulomb_stat is None else choc.coulomb_stat,
+            choc.crush_init, choc.fnor_crit, choc.fnor_post, choc.rigi_nor_post,
+            choc.rigi_k1, choc.rigi_k2, choc.seuil_fx, choc.c, choc.puis_alpha, choc.dx_max,
         )
         if choc.fluid:
             relative = modes[i, 0] - modes[i, 1]
@@ -274,6 +316,56 @@ def _pack_chocs(chocs: list[Choc], n: int, lam: float):
                     total += lam * (relative[c, j] * relative[c, j])
                 shape[i, j] = total
     return flags, params, modes, geometry, shape
+
+
+def _pack_relations(relations: list[Relation], n: int):
+    """The relation table, shapes, function pools and the formulas' stack depth."""
+    nr = len(relations)
+    table = np.zeros((nr, L.N_REL), dtype=np.int64)
+    shapes = np.zeros((nr, n))
+    xs: list[np.ndarray] = []
+    ys: list[np.ndarray] = []
+    codes: list[np.ndarray] = []
+    constants: list[np.ndarray] = []
+    position = operations = 0
+    depth = 1
+    for e, relation in enumerate(relations):
+        label = relation.name or f"relation {e + 1}"
+        if relation.kind not in ("DEPL", "VITE"):
+            raise ProblemError(f"{label}: unknown relation kind {relation.kind!r}")
+        kind = L.REL_DEPL if relation.kind == "DEPL" else L.REL_VITE
+        shapes[e] = _vector(relation.shape, n, f"{label}: shape")
+        if relation.program is not None:
+            code, values, needed = encode(relation.program)
+            operations += code.size
+            table[e] = (kind, L.EXC_FORMULA, operations - code.size, operations, 0, 0)
+            codes.append(code)
+            constants.append(values)
+            depth = max(depth, needed)
+            continue
+        if relation.abscissae is None or relation.ordinates is None:
+            raise ProblemError(f"{label}: a relation needs a function or a formula")
+        x = np.ascontiguousarray(relation.abscissae, dtype=np.float64)
+        y = np.ascontiguousarray(relation.ordinates, dtype=np.float64)
+        if x.ndim != 1 or x.shape != y.shape or x.size == 0:
+            raise ProblemError(f"{label}: abscissae and ordinates must be non-empty 1-D "
+                               "arrays of the same length")
+        if np.any(np.diff(x) <= 0.0):
+            raise ProblemError(f"{label}: abscissae must increase strictly")
+        try:
+            left = L.PROLONGATION_CODES[relation.left]
+            right = L.PROLONGATION_CODES[relation.right]
+        except KeyError as missing:
+            raise ProblemError(f"{label}: unknown prolongation {missing}") from None
+        position += x.size
+        table[e] = (kind, L.EXC_FUNCTION, position - x.size, position, left, right)
+        xs.append(x)
+        ys.append(y)
+    rel_x = np.concatenate(xs) if xs else np.zeros(0)
+    rel_y = np.concatenate(ys) if ys else np.zeros(0)
+    program = np.concatenate(codes) if codes else np.zeros(0, dtype=np.int64)
+    program_constants = np.concatenate(constants) if constants else np.zeros(0)
+    return table, shapes, rel_x, rel_y, program, program_constants, depth
 
 
 def _array(value, shape: tuple[int, ...], what: str) -> np.ndarray:
@@ -323,10 +415,15 @@ def pack(problem: TransientProblem) -> ProblemArrays:
         if np.any(modal_diag[L.M_MASS] <= 0.0):
             raise ProblemError("every generalized mass must be positive")
         modal_full = np.zeros((3, 0, 0))
+    *excitations, stack = _pack_excitations(problem.excitations, n)
+    *relations, depth = _pack_relations(problem.relations, n)
+    if depth > stack.size:
+        stack = np.zeros(depth)
     return ProblemArrays(
         int(full), np.ascontiguousarray(modal_diag), modal_full,
-        *_pack_excitations(problem.excitations, n),
+        *excitations, stack,
         *_pack_chocs(problem.chocs, n, float(problem.lam)),
+        *relations,
         float(problem.t0), float(problem.dt), int(problem.n_steps),
         int(problem.archive_every), int(problem.nmax_iter), float(problem.resi_rela),
     )

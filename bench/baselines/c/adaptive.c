@@ -20,7 +20,7 @@
  * from a_start. Returns STATUS_OK, STATUS_DIVERGED or STATUS_NON_FINITE. */
 static int fixed_point(const Problem *p, const double *diag, const double *q,
                        const double *v, const double *a_start, const double *fext,
-                       const double *state, double *trial, double *r, double *mass,
+                       double *state, double *trial, double *r, double *mass,
                        double *out, double *a_new, int iterate, int64_t nmax_iter,
                        double resi_rela, double *a_out, int64_t *evaluations)
 {
@@ -89,6 +89,8 @@ int adaptive_reference(SCHEME_ARGS)
     memcpy(a, a2, n * sizeof(double));
     memcpy(state, trial, nc * N_STATE * sizeof(double));
     memcpy(saved, out, nc * N_OUT * sizeof(double));
+    /* the trial save array starts at zero in every run: no crush (links/__init__.py) */
+    for (int i = 0; i < nc; i++) state[i * N_STATE + S_CRUSH] = 0.0;
     archive_row(&arc, &p, t, 0, dt, q, vp, a, saved);
     double dt1 = 0.0, dt2 = dt, tarch = t0 + dtarch, dt_current = 0.0;
     while (t < tfin) {
@@ -152,7 +154,7 @@ int adaptive_reference(SCHEME_ARGS)
         memcpy(v, v2, n * sizeof(double));
         memcpy(vp, vp2, n * sizeof(double));
         memcpy(a, a2, n * sizeof(double));
-        memcpy(saved, out, nc * N_OUT * sizeof(double));
+        copy_saved_slots(nc, out, saved);  /* the reference's 14-real copy */
         dt_current = dt1;  /* the step that led to the current state */
         t = t2;
     }

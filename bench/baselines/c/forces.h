@@ -10,7 +10,8 @@
  * into a library of its own.
  *
  * Diagonal generalized matrices; every obstacle type; fluid film, boundary layer, dry
- * contact and Coulomb friction (stick and slip).
+ * contact and Coulomb friction (stick and slip, static and dynamic coefficients); the
+ * FLAMBAGE and ANTI_SISM links (engine/numerics/links/).
  */
 #ifndef RESSORT_REFERENCE_FORCES_H
 #define RESSORT_REFERENCE_FORCES_H
@@ -26,14 +27,17 @@
 enum { PLAN_Y, PLAN_Z, CERCLE, BI_PLAN_Y, BI_PLAN_Z, BI_CERCLE };
 enum { PROL_CONSTANT, PROL_LINEAIRE, PROL_EXCLU };
 enum { E_KIND, E_START, E_STOP, E_LEFT, E_RIGHT, N_EXC };
-enum { F_TYPE, F_TWO_NODES, F_FLUID, F_FRICTION, F_NODE2_MOVES, N_FLAGS };
+enum { F_TYPE, F_TWO_NODES, F_FLUID, F_FRICTION, F_NODE2_MOVES, F_LAW, N_FLAGS };
+enum { LAW_CHOC, LAW_FLAMBAGE, LAW_ANTI_SISM };
 enum { P_JEU, P_DIST1, P_DIST2, P_SIGN_Y, P_SIGN_Z, P_KN, P_CN, P_KT, P_CT, P_MU,
-       P_ALPHA, P_BETA, P_CHI, P_DELTA, N_PARAMS };
-enum { S_IN_LAYER, S_LAYER, S_STICK, S_ANCHOR, S_VT_PREV = 6, S_PRELOAD = 8, N_STATE = 10 };
+       P_ALPHA, P_BETA, P_CHI, P_DELTA, P_MU_STAT, P_CRUSH_INIT, P_FNOR_CRIT, P_FNOR_POST,
+       P_KN_POST, P_K1, P_K2, P_FY, P_C, P_EXPONENT, P_XMAX, N_PARAMS };
+enum { S_IN_LAYER, S_LAYER, S_STICK, S_ANCHOR, S_VT_PREV = 6, S_PRELOAD = 8, S_CRUSH = 10,
+       N_STATE = 11 };
 /* archive columns of a choc (layout.O_*) */
 enum { O_FORCE_NORMAL, O_DISTANCE, O_VELOCITY_NORMAL, O_FORCE_LOCAL, O_FORCE_TANG = 6,
        O_VELOCITY_TANG = 8, O_POSITION_1 = 10, O_POSITION_2 = 13, O_STICK = 16,
-       O_CONTACT = 17, N_OUT = 18 };
+       O_CONTACT = 17, O_CRUSH = 18, N_OUT = 19 };
 #define SLIDE_VELOCITY_MIN 1.0e-6  /* layout.SLIDE_VELOCITY_MIN */
 
 enum { STATUS_OK, STATUS_DIVERGED, STATUS_OUT_OF_RANGE, STATUS_NON_FINITE,
@@ -244,7 +248,7 @@ HELPER void friction(double fn, const double *prm, const double *rel, const doub
     double vt2 = vel[0];
     double speed = sqrt(vt1 * vt1 + vt2 * vt2);
     int reversal = vt1 * st[S_VT_PREV] + vt2 * st[S_VT_PREV + 1] < 0.0;
-    double limit = prm[P_MU] * fn;
+    double limit = prm[P_MU] * fn;  /* the sliding force; the stick threshold: P_MU_STAT */
     int sticking = st[S_STICK] == 1.0;
     int sliding = !sticking && speed > SLIDE_VELOCITY_MIN && !reversal;
     double f1 = 0.0, f2 = 0.0;
@@ -256,7 +260,7 @@ HELPER void friction(double fn, const double *prm, const double *rel, const doub
         double dt2 = dx;
         f1 = st[S_PRELOAD] - prm[P_KT] * dt1 - prm[P_CT] * vt1;
         f2 = st[S_PRELOAD + 1] - prm[P_KT] * dt2 - prm[P_CT] * vt2;
-        if (sqrt(f1 * f1 + f2 * f2) <= limit) {
+        if (sqrt(f1 * f1 + f2 * f2) <= prm[P_MU_STAT] * fn) {
             tr[S_STICK] = 1.0;
             for (int k = 0; k < 3; k++) tr[S_ANCHOR + k] = st[S_ANCHOR + k];
             tr[S_PRELOAD] = st[S_PRELOAD];
@@ -292,19 +296,102 @@ HELPER void reset_states(const Problem *p, const double *q, const double *v, dou
         kinematics(p, i, q, v, v, 0, kin);
         for (int s = 0; s < N_STATE; s++) state[i * N_STATE + s] = 0.0;
         for (int k = 0; k < 3; k++) state[i * N_STATE + S_ANCHOR + k] = kin[2][k];
+        state[i * N_STATE + S_CRUSH] = p->params[i * N_PARAMS + P_CRUSH_INIT];
     }
+}
+
+/* FLAMBAGE (links/flambage.py): the normal force for the penetration pen >= 0; the crush
+ * updated in place. */
+HELPER double flambage(double pen, double vn, const double *prm, double *crush)
+{
+    double k = prm[P_KN], fc = prm[P_FNOR_CRIT], fp = prm[P_FNOR_POST], kp = prm[P_KN_POST];
+    if (*crush <= 0.0) {
+        if (pen < 0.0) return 0.0;
+        if (pen < fc / k) return k * pen;
+        *crush = fc / k - fp / kp;
+        if (*crush <= 0.0) *crush = 1.0e-20;
+        return fc;
+    }
+    if (pen < *crush) return 0.0;
+    if (vn > 0.0 || pen <= fp / kp + *crush) {
+        double f = kp * (pen - *crush);
+        return f > 0.0 ? f : 0.0;
+    }
+    *crush = pen - fp / kp;
+    return fp;
+}
+
+/* ANTI_SISM (links/anti_sism.py): the device force at elongation d, rate vn. */
+HELPER double anti_sism(double d, double vn, const double *prm)
+{
+    double ratio = prm[P_K1] * d / prm[P_FY];
+    double f = -prm[P_K2] * d - (prm[P_K1] - prm[P_K2]) * d / sqrt(1.0 + ratio * ratio);
+    if (vn != 0.0)
+        f -= prm[P_C] * (vn > 0.0 ? 1.0 : -1.0) * pow(fabs(vn * d / prm[P_XMAX]), prm[P_EXPONENT]);
+    return f;
+}
+
+/* A FLAMBAGE or ANTI_SISM link (forces.py link_contribution): force into r, archive row. */
+HELPER void device_link(const Problem *p, int i, double d, double vn, double cs, double sn,
+                        double kin[5][3], double *st, double *tr, double *r, double *o)
+{
+    const double *prm = p->params + i * N_PARAMS;
+    double fn = 0.0;
+    int in_contact = 1;
+    o[O_CRUSH] = 0.0;
+    if (p->flags[i * N_FLAGS + F_LAW] == LAW_FLAMBAGE) {
+        double crush = st[S_CRUSH];
+        if (d > 0.0) { in_contact = 0; vn = 0.0; }
+        else fn = flambage(-d, vn, prm, &crush);
+        st[S_CRUSH] = crush;  /* never rolled back */
+        tr[S_CRUSH] = crush;
+        o[O_CRUSH] = crush;
+    } else {
+        fn = anti_sism(d, vn, prm);
+    }
+    tr[S_STICK] = 0.0;
+    for (int k = 0; k < 3; k++) tr[S_ANCHOR + k] = kin[2][k];
+    tr[S_VT_PREV] = tr[S_VT_PREV + 1] = 0.0;
+    tr[S_PRELOAD] = tr[S_PRELOAD + 1] = 0.0;
+    double fy = fn * cs, fz = fn * sn;
+    if (in_contact) add_force(p, i, 0.0, fy, fz, r);
+    o[O_FORCE_NORMAL] = fn;
+    o[O_DISTANCE] = d;
+    o[O_VELOCITY_NORMAL] = vn;
+    o[O_FORCE_LOCAL] = 0.0;
+    o[O_FORCE_LOCAL + 1] = fy;
+    o[O_FORCE_LOCAL + 2] = fz;
+    for (int k = 0; k < 2; k++) { o[O_FORCE_TANG + k] = 0.0; o[O_VELOCITY_TANG + k] = 0.0; }
+    for (int k = 0; k < 3; k++) {
+        o[O_POSITION_1 + k] = kin[0][k];
+        o[O_POSITION_2 + k] = kin[1][k];
+    }
+    o[O_STICK] = tr[S_STICK];
+    o[O_CONTACT] = in_contact ? 1.0 : 0.0;
+}
+
+/* ADAPT's acceptance (links/save_slots.py): the reference's save array has 14 slots per
+ * link stored slot by slot, and only its first 14 reals reach the accepted state. */
+static const int SAVE_SLOT[N_OUT] = {0, -1, 6, -1, -1, -1, 1, 2, 7, 8, 3, 4, 5, 9, 10, 11,
+                                     12, -1, 13};
+HELPER void copy_saved_slots(int nc, const double *out, double *saved)
+{
+    for (int i = 0; i < nc; i++)
+        for (int k = 0; k < N_OUT; k++)
+            if (SAVE_SLOT[k] < 0 || SAVE_SLOT[k] * nc + i < 14)
+                saved[i * N_OUT + k] = out[i * N_OUT + k];
 }
 
 /* Every choc's generalized force into r (and, for a fluid choc, its added mass into
  * mass and r; fluid forces from a); trial state and archive rows written. */
 HELPER void choc_forces(const Problem *p, const double *q, const double *v, const double *a,
-                        const double *state, double *trial, double *r, double *mass,
+                        double *state, double *trial, double *r, double *mass,
                         double *out)
 {
     int n = p->n;
     for (int i = 0; i < p->nc; i++) {
         const double *prm = p->params + i * N_PARAMS;
-        const double *st = state + i * N_STATE;
+        double *st = state + i * N_STATE;
         double *tr = trial + i * N_STATE;
         int fluid = p->flags[i * N_FLAGS + F_FLUID] == 1;
         double kin[5][3], cs, sn, f_fluid = 0.0, f_contact = 0.0;
@@ -315,6 +402,10 @@ HELPER void choc_forces(const Problem *p, const double *q, const double *v, cons
         double vn = kin[3][1] * cs + kin[3][2] * sn;
         double kn = prm[P_KN];
         memcpy(tr, st, N_STATE * sizeof(double));
+        if (p->flags[i * N_FLAGS + F_LAW] != LAW_CHOC) {
+            device_link(p, i, d, vn, cs, sn, kin, st, tr, r, out + i * N_OUT);
+            continue;
+        }
         if (fluid) {
             double an = kin[4][1] * cs + kin[4][2] * sn;
             int in_layer = st[S_IN_LAYER] == 1.0;
@@ -379,13 +470,14 @@ HELPER void choc_forces(const Problem *p, const double *q, const double *v, cons
         }
         o[O_STICK] = tr[S_STICK];
         o[O_CONTACT] = in_contact ? 1.0 : 0.0;
+        o[O_CRUSH] = 0.0;
     }
 }
 
 /* One evaluation of the accelerations at (q, v), fluid forces from a, with the diagonal
  * matrices diag (3, n): r and mass are work rows of n. */
 HELPER void evaluate(const Problem *p, const double *diag, const double *q, const double *v,
-                     const double *a, const double *fext, const double *state, double *trial,
+                     const double *a, const double *fext, double *state, double *trial,
                      double *r, double *mass, double *out, double *a_new)
 {
     int n = p->n;

@@ -27,7 +27,10 @@ slots still empty at the end get the final state (time = final t)
 The archived velocity is the predicted one (vp). The order number of a record is the
 number of accepted steps that led to its state (our choice: the reference numbers its
 slots, and a slot's state is one of the two ends of a step). Choc states are committed
-once per accepted step (rejected attempts all start from the same committed state).
+once per accepted step (rejected attempts all start from the same committed state),
+except the FLAMBAGE crush, which every evaluation mutates, and which the trial state
+restarts at zero in every run; the accepted state's archive columns take only the
+reference's 14-real copy of the trial ones (``links/save_slots.py``).
 """
 
 from __future__ import annotations
@@ -45,6 +48,7 @@ from ..evaluation import (
     sums_of_squares,
 )
 from ..forces import reset_choc_states
+from ..links.save_slots import copy_saved_slots
 from . import codes as S
 
 EPS = 2.220446049250313e-16  # DBL_EPSILON, the reference's r8prem
@@ -133,7 +137,7 @@ def advance(problem, scheme, state, work, archive, max_steps, max_evaluations):
     rows = 0
     if progress[S.P_STARTED] == 0:
         t = t0
-        reset_choc_states(q, v, problem.choc_flags, problem.choc_modes,
+        reset_choc_states(q, v, problem.choc_flags, problem.choc_params, problem.choc_modes,
                           problem.choc_geometry, chocs, work.kin)
         bad = excitation_force(t, problem, fext)
         if bad >= 0:
@@ -154,6 +158,9 @@ def advance(problem, scheme, state, work, archive, max_steps, max_evaluations):
         for i in range(nc):
             for k in range(L.N_OUT):
                 choc_saved[i, k] = choc_out[i, k]
+            # the trial save array starts at zero in every run: a restarted buckled
+            # FLAMBAGE loses its crush for one evaluation (longtail_nonlinear.md §2.4)
+            chocs[i, L.S_CRUSH] = 0.0
         clock[S.T_NOW] = t
         clock[S.T_DT1] = 0.0
         clock[S.T_DT2] = dt
@@ -239,9 +246,7 @@ def advance(problem, scheme, state, work, archive, max_steps, max_evaluations):
             v[j] = v2[j]
             vp[j] = vp2[j]
             a[j] = a2[j]
-        for i in range(nc):
-            for k in range(L.N_OUT):
-                choc_saved[i, k] = choc_out[i, k]
+        copy_saved_slots(choc_out, choc_saved)  # the reference's 14-real copy (§2.4)
         t = t2
         progress[S.P_STEPS] = step
         steps += 1

@@ -26,8 +26,8 @@ from __future__ import annotations
 
 from .. import layout as L
 from .._jit import kernel
-from ..evaluation import commit, excitation_force, store_record
-from ..forces import choc_contribution, reset_choc_states
+from ..evaluation import commit, excitation_force, nonlinear_forces, store_record
+from ..forces import reset_choc_states
 from . import codes as S
 
 # work rows of DEVOGE (Workspace.vectors[k])
@@ -60,10 +60,11 @@ def total_force(t, q, v, problem, chocs, work, f_out):
     mass = work.scratch[2]
     for j in range(n):
         mass[j] = 1.0
-    for i in range(chocs.shape[0]):
-        choc_contribution(i, q, v, v, problem.choc_flags, problem.choc_params,
-                          problem.choc_modes, problem.choc_geometry, problem.added_mass_shape,
-                          chocs, work.trial, f_out, mass, work.kin, work.choc_out)
+    nonlinear_forces(q, v, v, problem.choc_flags, problem.choc_params, problem.choc_modes,
+                     problem.choc_geometry, problem.added_mass_shape, problem.rel_table,
+                     problem.rel_shapes, problem.rel_x, problem.rel_y, problem.rel_program,
+                     problem.rel_constants, problem.exc_stack, chocs, work.trial, f_out, mass,
+                     work.kin, work.choc_out)
     commit(work.trial, chocs)
     return -1
 
@@ -106,7 +107,7 @@ def advance(problem, scheme, state, work, archive, max_steps, max_evaluations):
     c = scheme.coef[S.C_DAMP]
     rows = 0
     if progress[S.P_STARTED] == 0:
-        reset_choc_states(q, v, problem.choc_flags, problem.choc_modes,
+        reset_choc_states(q, v, problem.choc_flags, problem.choc_params, problem.choc_modes,
                           problem.choc_geometry, chocs, work.kin)
         bad = total_force(t0, q, v, problem, chocs, work, f2)
         progress[S.P_EVALUATIONS] += 1

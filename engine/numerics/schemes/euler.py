@@ -87,7 +87,7 @@ def advance(problem, scheme, state, work, archive, max_steps, max_evaluations):
 
     if progress[S.P_STARTED] == 0:
         t = t0
-        reset_choc_states(q, v, problem.choc_flags, problem.choc_modes,
+        reset_choc_states(q, v, problem.choc_flags, problem.choc_params, problem.choc_modes,
                           problem.choc_geometry, chocs, work.kin)
         bad = excitation_force(t, problem, fext)
         if bad >= 0:

@@ -120,7 +120,7 @@ def advance(problem, scheme, state, work, archive, max_steps, max_evaluations):
             h = dtmax
         if h < dtmin:
             h = dtmin
-        reset_choc_states(q, v, problem.choc_flags, problem.choc_modes,
+        reset_choc_states(q, v, problem.choc_flags, problem.choc_params, problem.choc_modes,
                           problem.choc_geometry, chocs, work.kin)
         # the initial acceleration uses the start damping (zero for modal damping, §4.6)
         fext = work.scratch[0]
