@@ -364,10 +364,6 @@ def scheme_checks(bound: dict, report) -> None:
             report(code, f"NEWMARK does not take {what} (the reference ignores or refuses "
                    "it: no link data reach its NEWMARK, ALGORITH5_75)", (keyword,),
                    "use EULER, DEVOGE, ADAPT_ORDRE2 or RUNGE_KUTTA_54, which evaluate it")
-    if scheme != "EULER" and _occurrences(bound.get("ROTOR_FISS")):
-        report("E-SCHEME-ROTOR-FISS", f"{scheme} does not take ROTOR_FISS (the reference: "
-               "ALGORITH5_80)", ("ROTOR_FISS",), "use SCHEMA='EULER', the only scheme that "
-               "evaluates a cracked rotor")
     if scheme in ("RUNGE_KUTTA_54", "RUNGE_KUTTA_32", "DEVOGE") and any(
             c.get("LAME_FLUIDE") == "OUI" for c in chocs):
         report("E-SCHEME-FLUID", f"{scheme} does not take a fluid film (CHOC / "

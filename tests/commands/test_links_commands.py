@@ -1,0 +1,92 @@
+"""FLAMBAGE, ANTI_SISM, RELA_EFFO_DEPL / RELA_EFFO_VITE and COULOMB_STAT_DYNA at the
+command level: the schemes that refuse them (each with its own code, before anything
+runs) and the bad inputs the reference refuses (longtail_nonlinear.md §3.3, §4.2, §5.2)."""
+
+from __future__ import annotations
+
+import shutil
+from pathlib import Path
+
+import pytest
+
+from ressort import catalog
+from ressort.interpreter.pipeline import run_deck
+from ressort.syntax.parser import parse
+
+DECKS = Path(__file__).resolve().parents[2] / "decks"
+FLAMBAGE = (DECKS / "flambage_stop.comm").read_text()
+RELATIONS = (DECKS / "relation_laws.comm").read_text()
+FIRST_RUN = "SCHEMA_TEMPS=_F(SCHEMA='EULER'),\n                  MATR_MASS=MGEN, MATR_RIGI=KGEN, ETAT_INIT=_F(VITE=VGEN)"
+
+
+def check(text: str) -> list:
+    return [d for d in catalog.validate(parse(text, "case.comm")) if d.severity == "error"]
+
+
+def run(tmp_path: Path, text: str, mesh: str):
+    path = tmp_path / "case.comm"
+    path.write_text(text)
+    shutil.copy(DECKS / f"{mesh}.mail", tmp_path / "case.mail")
+    result = run_deck(path, {20: tmp_path / "case.mail"}, tmp_path / "case.h5")
+    return [d for d in result.check.diagnostics + result.messages if d.is_error]
+
+
+def test_the_decks_pass_the_static_check() -> None:
+    assert check(FLAMBAGE) == [] and check(RELATIONS) == []
+
+
+@pytest.mark.parametrize("scheme", ["NEWMARK", None])
+def test_newmark_refuses_flambage(scheme) -> None:
+    schema = f"SCHEMA_TEMPS=_F(SCHEMA='{scheme}')," if scheme else ""
+    text = FLAMBAGE.replace("SCHEMA_TEMPS=_F(SCHEMA='EULER'),", schema, 1)
+    (error,) = check(text)
+    assert error.code == "E-SCHEME-FLAMBAGE" and "EULER" in error.hint
+    assert error.path.endswith("/ FLAMBAGE")
+
+
+@pytest.mark.parametrize("keyword", ["RELA_EFFO_VITE", "RELA_EFFO_DEPL"])
+def test_newmark_refuses_the_relations(keyword) -> None:
+    text = RELATIONS.replace("SCHEMA_TEMPS=_F(SCHEMA='DEVOGE')", "SCHEMA_TEMPS=_F(SCHEMA='NEWMARK')")
+    text = text.replace("SCHEMA_TEMPS=_F(SCHEMA='RUNGE_KUTTA_54', TOLERANCE=1.E-8)",
+                        "SCHEMA_TEMPS=_F(SCHEMA='NEWMARK')")
+    codes = [(e.code, e.path.rsplit("/ ", 1)[-1]) for e in check(text)]
+    assert ("E-SCHEME-RELA-EFFO", keyword) in codes
+
+
+def test_newmark_refuses_anti_sism() -> None:
+    device = ("ANTI_SISM=_F(NOEUD_1='N1', NOEUD_2='N2', RIGI_K1=1., SEUIL_FX=1.),")
+    text = FLAMBAGE.replace("SCHEMA_TEMPS=_F(SCHEMA='EULER'),",
+                            "SCHEMA_TEMPS=_F(SCHEMA='NEWMARK')," + device, 1)
+    assert "E-SCHEME-ANTI-SISM" in [e.code for e in check(text)]
+
+
+@pytest.mark.parametrize("change, code", [
+    ("RIGI_NOR_POST_FL=0.)", "E-DYNA-FLAMBAGE-RIGI"),
+    ("RIGI_NOR_POST_FL=1.)", "E-DYNA-FLAMBAGE-CRUSH"),
+])
+def test_bad_buckling_data_are_refused(tmp_path, change, code) -> None:
+    text = FLAMBAGE.replace("RIGI_NOR_POST_FL=k_p)", change)
+    errors = run(tmp_path, text, "flambage_stop")
+    assert [e.code for e in errors] == [code]
+    assert "FLAMBAGE" in errors[0].path
+
+
+def test_a_relation_needs_its_component(tmp_path) -> None:
+    text = RELATIONS.replace("RELA_EFFO_VITE=_F(NOEUD='N1', NOM_CMP='DX', RELATION=DASHPOT),",
+                             "RELA_EFFO_VITE=_F(NOEUD='N1', RELATION=DASHPOT),", 1)
+    errors = run(tmp_path, text, "relation_laws")
+    assert [e.code for e in errors] == ["E-DYNA-RELATION-CMP"]
+
+
+def test_a_relation_formula_takes_the_component_name(tmp_path) -> None:
+    text = RELATIONS.replace("DASHPOT = FORMULE(NOM_PARA='DX', VALE='-c*DX')",
+                             "DASHPOT = FORMULE(NOM_PARA='V', VALE='-c*V')")
+    errors = run(tmp_path, text, "relation_laws")
+    assert [e.code for e in errors] == ["E-DYNA-RELATION"] and "NOM_PARA='DX'" in errors[0].hint
+
+
+def test_a_relation_on_a_missing_dof(tmp_path) -> None:
+    text = RELATIONS.replace("RELA_EFFO_VITE=_F(NOEUD='N1', NOM_CMP='DX', RELATION=DASHPOT),",
+                             "RELA_EFFO_VITE=_F(NOEUD='N1', NOM_CMP='DRZ', RELATION=DASHPOT),", 1)
+    errors = run(tmp_path, text, "relation_laws")
+    assert [e.code for e in errors] in (["E-DYNA-RELATION-DOF"], ["E-DYNA-RELATION"])
