@@ -16,7 +16,6 @@ from ressort.syntax.parser import parse
 DECKS = Path(__file__).resolve().parents[2] / "decks"
 FLAMBAGE = (DECKS / "flambage_stop.comm").read_text()
 RELATIONS = (DECKS / "relation_laws.comm").read_text()
-FIRST_RUN = "SCHEMA_TEMPS=_F(SCHEMA='EULER'),\n                  MATR_MASS=MGEN, MATR_RIGI=KGEN, ETAT_INIT=_F(VITE=VGEN)"
 
 
 def check(text: str) -> list:
@@ -46,7 +45,8 @@ def test_newmark_refuses_flambage(scheme) -> None:
 
 @pytest.mark.parametrize("keyword", ["RELA_EFFO_VITE", "RELA_EFFO_DEPL"])
 def test_newmark_refuses_the_relations(keyword) -> None:
-    text = RELATIONS.replace("SCHEMA_TEMPS=_F(SCHEMA='DEVOGE')", "SCHEMA_TEMPS=_F(SCHEMA='NEWMARK')")
+    text = RELATIONS.replace("SCHEMA_TEMPS=_F(SCHEMA='DEVOGE')",
+                             "SCHEMA_TEMPS=_F(SCHEMA='NEWMARK')")
     text = text.replace("SCHEMA_TEMPS=_F(SCHEMA='RUNGE_KUTTA_54', TOLERANCE=1.E-8)",
                         "SCHEMA_TEMPS=_F(SCHEMA='NEWMARK')")
     codes = [(e.code, e.path.rsplit("/ ", 1)[-1]) for e in check(text)]
