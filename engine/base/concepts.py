@@ -684,6 +684,8 @@ class GeneralizedTransient(Concept):
     columns: dict[str, np.ndarray] | None = None
     reader: Any = None  # ressort.store StoredConcept of this result, when streamed
     streamed: bool = False
+    # RELA_EFFO_DEPL / _VITE of the run: kind, node, component, function, shape ψ
+    relations: list[dict[str, Any]] = field(default_factory=list)
 
     @property
     def instants(self) -> np.ndarray:

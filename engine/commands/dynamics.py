@@ -31,7 +31,7 @@ from ressort.base.concepts import (
 )
 from ressort.commands import implements
 from ressort.commands.context import RunContext
-from ressort.commands.links import device_links, relations
+from ressort.commands.links import device_links, relation_descriptions, relations
 from ressort.commands.transient_reuse import kept_records
 from ressort.commands.transient_time import (
     as_storage,
@@ -117,7 +117,8 @@ def dyna_tran_modal(args: dict[str, Any], ctx: RunContext) -> GeneralizedTransie
                  f"'{label}': their results are told apart by position only",
                  hint="give each CHOC its own INTITULE")
     result = GeneralizedTransient(basis=basis, chocs=chocs, scheme=scheme, step=problem.dt,
-                                  n_steps=problem.n_steps)
+                                  n_steps=problem.n_steps,
+                                  relations=relation_descriptions(args, problem.relations))
     _check_output_size(problem, chosen, ctx)
     kept = kept_records(first(args, "ETAT_INIT").get("RESULTAT"),
                         ctx.call.namespace.get(ctx.call.target) if ctx.call.target else None,

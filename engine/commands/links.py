@@ -284,3 +284,17 @@ def relations(args: dict[str, Any], basis: ModalBasis, ctx: RunContext) -> list[
                                   left=function.left, right=function.right))
     return found
 
+
+
+def relation_descriptions(args: dict[str, Any], built: list[Relation]) -> list[dict[str, Any]]:
+    """What the result keeps of each relation (for POST_DYNA_MODA_T RELA_EFFO_DEPL), in
+    the order of ``relations``: kind, node, component, the RELATION, ψ."""
+    found: list[dict[str, Any]] = []
+    for keyword, kind in (("RELA_EFFO_DEPL", "DEPL"), ("RELA_EFFO_VITE", "VITE")):
+        for occurrence in args.get(keyword, []) or []:
+            node = occurrence["NOEUD"]
+            found.append({"kind": kind, "node": node if isinstance(node, str) else node[0],
+                          "component": occurrence.get("NOM_CMP"),
+                          "function": occurrence["RELATION"],
+                          "shape": built[len(found)].shape})
+    return found

@@ -39,6 +39,7 @@ from ressort.commands import implements
 from ressort.commands.context import RunContext
 from ressort.commands.flambage_table import flambage_rows
 from ressort.commands.functions import did_you_mean
+from ressort.commands.relation_table import relation_table
 from ressort.commands.selection import as_tuple
 from ressort.commands.tables import apply_filters
 from ressort.functions.evaluate import normalise_interpolation
@@ -497,6 +498,10 @@ def post_dyna_moda_t(args: dict[str, Any], ctx: RunContext) -> Table:
     """Wear (USURE) or impact (IMPACT) statistics of every choc of the transient (§7)."""
     result = args["RESU_GENE"]
     occurrences = args.get("CHOC") or []
+    if not occurrences and args.get("RELA_EFFO_DEPL"):
+        relation = args["RELA_EFFO_DEPL"]
+        return relation_table(result, relation[-1] if isinstance(relation, list | tuple)
+                              else relation, ctx)
     if not occurrences:
         ctx.error("E-NOT-SUPPORTED", "POST_DYNA_MODA_T computes CHOC statistics only",
                   path="POST_DYNA_MODA_T")
