@@ -3,7 +3,8 @@ against its target.
 
 Prints the machine first (CPU model, cores, load average), then: the time loop against
 plain C and plain Python (``kernel_bench.py``; every scheme likewise in
-``scheme_reference_bench.py``), the whole seed case warm and cold
+``scheme_reference_bench.py``; the link laws in ``links_bench.py``), the whole seed case
+warm and cold
 (``seed_deck_bench.py``) and where its CPU goes (``startup_bench.py``), the cost of a
 test comparison (``test_commands_bench.py``),
 per-step cost of full-but-diagonal matrices (``coupling_bench.py``), HDF5 streaming and
@@ -43,6 +44,7 @@ def machine() -> str:
 def main(argv: list[str]) -> int:
     quick = "--quick" in argv
     runs = [("kernel_bench.py", ["--quick"] if quick else []),
+            ("links_bench.py", ["--quick"] if quick else []),
             ("seed_deck_bench.py", ["3"] if quick else ["5"]),
             ("startup_bench.py", ["1"] if quick else ["3"]),
             ("test_commands_bench.py", ["120"] if quick else []),
