@@ -157,7 +157,7 @@ COS, SIN = 0.6, 0.8  # a generic normal: t1 = (0, −0.8, 0.6), t2 = local x
 
 def friction(state, rel, vel, fn=100.0, mu=0.3, kt=1e4, ct=5.0):
     trial = state.copy()
-    ft = F.friction_force(fn, mu, kt, ct, np.asarray(rel, float), np.asarray(vel, float),
+    ft = F.friction_force(fn, mu, mu, kt, ct, np.asarray(rel, float), np.asarray(vel, float),
                           COS, SIN, state, trial)
     return ft, trial
 
