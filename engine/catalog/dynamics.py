@@ -200,7 +200,22 @@ def _transient_keywords(schemes: tuple[str, ...], increments: int | None) -> tup
                       doc="reduced damping per mode (the last one repeats)"),
                Simple("LIST_AMOR", "listr8", doc="reduced damping per mode, as a list"),
                rules=(EXCLUS("AMOR_REDUIT", "LIST_AMOR"),), doc="modal damping"),
-        Factor("ROTOR_FISS", max=MANY, open=True, unsupported=_ROTOR),
+        Factor("ROTOR_FISS",
+               Simple("NOEUD_D", NODE), Simple("GROUP_NO_D", NODE_GROUP),
+               Simple("NOEUD_G", NODE), Simple("GROUP_NO_G", NODE_GROUP),
+               Simple("ANGL_INIT", REAL, default=0.0, doc="crack angle at t = 0, degrees"),
+               Simple("ANGL_ROTA", ("fonction", "formule"),
+                      unsupported="a variable rotor angle (ANGL_ROTA) is not supported; "
+                                  "give ANGL_INIT and VITE_ROTA"),
+               Simple("K_PHI", ("fonction", "formule"), mandatory=True,
+                      doc="bending stiffness of the crack against its opening angle"),
+               Simple("DK_DPHI", ("fonction", "formule"), mandatory=True,
+                      doc="its derivative"),
+               max=MANY,
+               rules=(UN_PARMI("NOEUD_D", "GROUP_NO_D"), EXCLUS("NOEUD_G", "GROUP_NO_G"),
+                      PRESENT_PRESENT("NOEUD_D", "NOEUD_G"),
+                      PRESENT_PRESENT("GROUP_NO_D", "GROUP_NO_G")),
+               doc="a breathing crack between two lip nodes of a rotor (EULER only)"),
         Factor("PALIER_EDYOS", max=MANY, open=True, unsupported=_ROTOR),
         Factor("ETAT_INIT",
                Simple("RESULTAT", "tran_gene",
@@ -364,6 +379,15 @@ def scheme_checks(bound: dict, report) -> None:
             report(code, f"NEWMARK does not take {what} (the reference ignores or refuses "
                    "it: no link data reach its NEWMARK, ALGORITH5_75)", (keyword,),
                    "use EULER, DEVOGE, ADAPT_ORDRE2 or RUNGE_KUTTA_54, which evaluate it")
+    if scheme != "EULER" and _occurrences(bound.get("ROTOR_FISS")):
+        report("E-SCHEME-ROTOR-FISS", f"{scheme} does not take ROTOR_FISS (the reference: "
+               "ALGORITH5_80)", ("ROTOR_FISS",), "use SCHEMA='EULER', the only scheme that "
+               "evaluates a cracked rotor")
+    if _occurrences(bound.get("ROTOR_FISS")) and any(
+            _occurrences(bound.get(k)) for k in ("CHOC", "ANTI_SISM", "FLAMBAGE")):
+        report("E-DYNA-ROTOR-LINKS", "ROTOR_FISS with CHOC, ANTI_SISM or FLAMBAGE: the "
+               "reference then computes none of those links' forces", ("ROTOR_FISS",),
+               "run the cracked rotor and the links in separate transients")
     if scheme in ("RUNGE_KUTTA_54", "RUNGE_KUTTA_32", "DEVOGE") and any(
             c.get("LAME_FLUIDE") == "OUI" for c in chocs):
         report("E-SCHEME-FLUID", f"{scheme} does not take a fluid film (CHOC / "

@@ -31,7 +31,7 @@ from ressort.base.concepts import (
 )
 from ressort.commands import implements
 from ressort.commands.context import RunContext
-from ressort.commands.links import device_links, relation_descriptions, relations
+from ressort.commands.links import cracks, device_links, relation_descriptions, relations
 from ressort.commands.transient_reuse import kept_records
 from ressort.commands.transient_time import (
     as_storage,
@@ -182,7 +182,7 @@ def build_problem(args: dict[str, Any], basis: ModalBasis, ctx: RunContext,
             n_steps=n_steps,
             archive_every=1 if chosen is not None else int(archive.get("PAS_ARCH", 1)),
             excitations=[_excitation(e, i, n, ctx) for i, e in enumerate(args.get("EXCIT", []))],
-            chocs=chocs, relations=relations(args, basis, ctx),
+            chocs=chocs, relations=relations(args, basis, ctx), cracks=cracks(args, basis, ctx),
             q0=q0, v0=v0,
             lam=float(fluid["LAMBDA"]),
             nmax_iter=int(fluid["NMAX_ITER"]),

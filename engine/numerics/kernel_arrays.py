@@ -67,6 +67,9 @@ class ProblemArrays(NamedTuple):
     rel_y: np.ndarray  # and ordinates
     rel_program: np.ndarray  # int64: the relations' formulas (formula.py), back to back
     rel_constants: np.ndarray  # and their values (they share exc_stack)
+    rotor_table: np.ndarray  # (nk, 2) int64: rel_table rows of each crack's K_PHI, DK_DPHI
+    rotor_params: np.ndarray  # (nk, N_ROTOR_PARAMS): α, β, θ(0), Ω (links/rotor_fiss.py)
+    rotor_modes: np.ndarray  # (nk, 2, 3, n): rotations DRX..DRZ at NOEUD_D, NOEUD_G
     t0: float
     dt: float
     n_steps: int

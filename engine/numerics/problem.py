@@ -122,6 +122,23 @@ class Relation:
     name: str = ""
 
 
+@dataclass
+class Crack:
+    """One ROTOR_FISS occurrence: the lips' modal rotations (DRX, DRY, DRZ × modes), the
+    rotor axis's angles, θ(0) in radians, Ω in rad/s, and K_PHI / DK_DPHI as the keywords
+    of a ``Relation`` (abscissae/ordinates/left/right, or program)."""
+
+    rotations_d: np.ndarray  # (3, n)
+    rotations_g: np.ndarray  # (3, n)
+    alpha: float
+    beta: float
+    angle0: float
+    speed: float
+    stiffness: dict
+    derivative: dict
+    name: str = ""
+
+
 LAW_CODES = {"CHOC": L.LAW_CHOC, "FLAMBAGE": L.LAW_FLAMBAGE, "ANTI_SISM": L.LAW_ANTI_SISM}
 
 
@@ -148,6 +165,7 @@ class TransientProblem:
     excitations: list[Excitation] = field(default_factory=list)
     chocs: list[Choc] = field(default_factory=list)
     relations: list[Relation] = field(default_factory=list)
+    cracks: list[Crack] = field(default_factory=list)
     q0: np.ndarray | None = None
     v0: np.ndarray | None = None
     lam: float = 10.0
@@ -331,9 +349,10 @@ def _pack_relations(relations: list[Relation], n: int):
     depth = 1
     for e, relation in enumerate(relations):
         label = relation.name or f"relation {e + 1}"
-        if relation.kind not in ("DEPL", "VITE"):
+        kinds = {"DEPL": L.REL_DEPL, "VITE": L.REL_VITE, "ROTOR": L.REL_ROTOR}
+        if relation.kind not in kinds:
             raise ProblemError(f"{label}: unknown relation kind {relation.kind!r}")
-        kind = L.REL_DEPL if relation.kind == "DEPL" else L.REL_VITE
+        kind = kinds[relation.kind]
         shapes[e] = _vector(relation.shape, n, f"{label}: shape")
         if relation.program is not None:
             code, values, needed = encode(relation.program)
@@ -416,14 +435,30 @@ def pack(problem: TransientProblem) -> ProblemArrays:
             raise ProblemError("every generalized mass must be positive")
         modal_full = np.zeros((3, 0, 0))
     *excitations, stack = _pack_excitations(problem.excitations, n)
-    *relations, depth = _pack_relations(problem.relations, n)
+    if problem.cracks and problem.chocs:
+        raise ProblemError("ROTOR_FISS switches off every CHOC, ANTI_SISM and FLAMBAGE "
+                           "force in the reference: give them in separate transients")
+    functions = list(problem.relations)
+    for crack in problem.cracks:
+        for what in (crack.stiffness, crack.derivative):
+            functions.append(Relation("ROTOR", np.zeros(n), name=crack.name, **what))
+    *relations, depth = _pack_relations(functions, n)
+    rotor_table = np.zeros((len(problem.cracks), 2), dtype=np.int64)
+    rotor_params = np.zeros((len(problem.cracks), L.N_ROTOR_PARAMS))
+    rotor_modes = np.zeros((len(problem.cracks), 2, 3, n))
+    for c, crack in enumerate(problem.cracks):
+        first = len(problem.relations) + 2 * c
+        rotor_table[c] = (first, first + 1)
+        rotor_params[c] = (crack.alpha, crack.beta, crack.angle0, crack.speed)
+        rotor_modes[c, 0] = _array(crack.rotations_d, (3, n), f"{crack.name}: rotations")
+        rotor_modes[c, 1] = _array(crack.rotations_g, (3, n), f"{crack.name}: rotations")
     if depth > stack.size:
         stack = np.zeros(depth)
     return ProblemArrays(
         int(full), np.ascontiguousarray(modal_diag), modal_full,
         *excitations, stack,
         *_pack_chocs(problem.chocs, n, float(problem.lam)),
-        *relations,
+        *relations, rotor_table, rotor_params, rotor_modes,
         float(problem.t0), float(problem.dt), int(problem.n_steps),
         int(problem.archive_every), int(problem.nmax_iter), float(problem.resi_rela),
     )

@@ -90,3 +90,14 @@ def test_a_relation_on_a_missing_dof(tmp_path) -> None:
                              "RELA_EFFO_VITE=_F(NOEUD='N1', NOM_CMP='DRZ', RELATION=DASHPOT),", 1)
     errors = run(tmp_path, text, "relation_laws")
     assert [e.code for e in errors] in (["E-DYNA-RELATION-DOF"], ["E-DYNA-RELATION"])
+
+
+def test_rotor_fiss_is_euler_only_and_alone() -> None:
+    crack = ("ROTOR_FISS=_F(NOEUD_D='N1', NOEUD_G='N1', K_PHI=SPRING, DK_DPHI=SPRING),")
+    text = RELATIONS.replace("SCHEMA_TEMPS=_F(SCHEMA='DEVOGE'),",
+                             "SCHEMA_TEMPS=_F(SCHEMA='DEVOGE')," + crack, 1)
+    assert [e.code for e in check(text)] == ["E-SCHEME-ROTOR-FISS"]
+    text = FLAMBAGE.replace("SCHEMA_TEMPS=_F(SCHEMA='EULER'),",
+                            "SCHEMA_TEMPS=_F(SCHEMA='EULER'), ROTOR_FISS=_F(NOEUD_D='N1', "
+                            "NOEUD_G='N1', K_PHI=PLANE, DK_DPHI=PLANE),", 1)
+    assert "E-DYNA-ROTOR-LINKS" in [e.code for e in check(text)]

@@ -239,3 +239,55 @@ def test_static_and_dynamic_coefficients() -> None:
                                    1.0, 0.0, state, trial)
     assert ft1 == pytest.approx(-20.0) and trial[L.S_STICK] == 0.0  # slides: μ_d F_n
     assert trial[L.S_PRELOAD] == pytest.approx(-20.0)  # the next stick starts from it
+
+
+# ------------------------------------------------------------------------------ ROTOR_FISS
+
+
+def crack_problem(steps: int, dt: float) -> TransientProblem:
+    """Two lips of a rotor along X, each with unit rotational inertias about Y and Z
+    (modes: DRY and DRZ of NOEUD_D, then of NOEUD_G), coupled by a breathing crack
+    K(φ) = 100 + 40 cos φ turning at Ω = 10 rad/s."""
+    from ressort.numerics.problem import Crack
+
+    d = np.zeros((3, 4))
+    d[1, 0] = d[2, 1] = 1.0
+    g = np.zeros((3, 4))
+    g[1, 2] = g[2, 3] = 1.0
+    stiffness = {"program": (("const", 100.0), ("const", 40.0), ("param", 0.0), ("cos", 0.0),
+                             ("mul", 0.0), ("add", 0.0))}
+    derivative = {"program": (("const", -40.0), ("param", 0.0), ("sin", 0.0), ("mul", 0.0))}
+    crack = Crack(rotations_d=d, rotations_g=g, alpha=0.0, beta=0.0, angle0=0.3, speed=10.0,
+                  stiffness=stiffness, derivative=derivative)
+    return TransientProblem(mass=np.ones(4), stiffness=np.zeros(4), damping=np.zeros(4),
+                            t0=0.0, dt=dt, n_steps=steps, cracks=[crack],
+                            q0=np.array([0.01, 0.004, 0.0, 0.0]))
+
+
+def crack_rhs(t: float, y: np.ndarray) -> list[float]:
+    """The spec's moments (§7.3) for ``crack_problem``, written out."""
+    theta = 0.3 + 10.0 * t
+    cg, sg = math.cos(theta), math.sin(theta)
+    frame = np.array([[1.0, 0.0, 0.0], [0.0, cg, sg], [0.0, -sg, cg]])
+    rho = frame @ (np.array([0.0, y[2], y[3]]) - np.array([0.0, y[0], y[1]]))
+    phi = math.atan2(rho[1], rho[2]) % (2.0 * math.pi)
+    k, dk = 100.0 + 40.0 * math.cos(phi), -40.0 * math.sin(phi)
+    moment = frame.T @ np.array([0.0, k * rho[1] + 0.5 * dk * rho[2],
+                                 k * rho[2] - 0.5 * dk * rho[1]])
+    return [*y[4:], moment[1], moment[2], -moment[1], -moment[2]]
+
+
+def test_a_breathing_crack_against_scipy() -> None:
+    records = run(crack_problem(20000, 2.0e-5))
+    exact = solve_ivp(crack_rhs, (0.0, 0.4), [0.01, 0.004, 0.0, 0.0, 0, 0, 0, 0],
+                      t_eval=records["t"], rtol=1e-10, atol=1e-13, method="DOP853")
+    assert records["q"] == pytest.approx(exact.y[:4].T, abs=2.0e-5)  # EULER: first order
+    # the crack only couples the lips: the total angular momentum stays zero
+    assert records["v"].sum(axis=1)[-1] == pytest.approx(0.0, abs=1e-12)
+
+
+def test_only_euler_takes_a_crack() -> None:
+    from ressort.numerics.errors import ProblemError
+
+    with pytest.raises(ProblemError):
+        run(crack_problem(10, 1.0e-4), "DEVOGE")

@@ -47,7 +47,19 @@ from ..evaluation import (
     sums_of_squares,
 )
 from ..forces import reset_choc_states
+from ..links.rotor_fiss import rotor_forces
 from . import codes as S
+
+
+@kernel
+def crack_moments(t, q, problem, work, fext):
+    """The ROTOR_FISS moments at (t, q), added to the load of the step: EULER evaluates
+    once per step (a crack excludes every choc, hence any fixed point), so the load is
+    where they belong (longtail_nonlinear.md §7; the kin rows serve as the crack frame)."""
+    if problem.rotor_table.shape[0]:
+        rotor_forces(t, q, problem.rotor_table, problem.rotor_params, problem.rotor_modes,
+                     problem.rel_table, problem.rel_x, problem.rel_y, problem.rel_program,
+                     problem.rel_constants, problem.exc_stack, work.kin, fext)
 
 
 @kernel
@@ -92,6 +104,7 @@ def advance(problem, scheme, state, work, archive, max_steps, max_evaluations):
         bad = excitation_force(t, problem, fext)
         if bad >= 0:
             return rows, L.STATUS_OUT_OF_RANGE, t, bad, 0.0
+        crack_moments(t, q, problem, work, fext)
         for j in range(n):
             a[j] = 0.0
         evaluate(problem, modal_diag, modal_full, q, v, a, fext, chocs, work, a_new)
@@ -124,6 +137,7 @@ def advance(problem, scheme, state, work, archive, max_steps, max_evaluations):
         bad = excitation_force(t, problem, fext)
         if bad >= 0:
             return rows, L.STATUS_OUT_OF_RANGE, t, bad, 0.0
+        crack_moments(t, q, problem, work, fext)
         iterations = nmax_iter if fluid else 1
         converged = not fluid
         change = 0.0

@@ -156,6 +156,8 @@ def prepare(problem: TransientProblem, settings: SchemeSettings) -> SchemeConsta
     iparams = np.zeros(S.N_INT, dtype=np.int64)
     rparams[S.R_TFIN] = settings.t_end
     scheme = settings.scheme
+    if problem.cracks and scheme != "EULER":
+        raise ProblemError(f"{scheme} does not take ROTOR_FISS: EULER only")
     if scheme == "EULER":
         return SchemeConstants(np.zeros((0, n)), np.zeros((0, 0, 0)), rparams, iparams)
     if scheme == "NEWMARK":
