@@ -31,7 +31,13 @@ from ressort.base.concepts import (
 )
 from ressort.commands import implements
 from ressort.commands.context import RunContext
-from ressort.commands.links import cracks, device_links, relation_descriptions, relations
+from ressort.commands.links import (
+    cracks,
+    device_links,
+    relation_descriptions,
+    relations,
+    yield_to_flambage,
+)
 from ressort.commands.transient_reuse import kept_records
 from ressort.commands.transient_time import (
     as_storage,
@@ -175,7 +181,8 @@ def build_problem(args: dict[str, Any], basis: ModalBasis, ctx: RunContext,
     chocs = [_choc(occurrence, i, basis, ctx,
                    lambda rigi_tan: default_amor_tan(rigi_tan, args, m, k, c, ctx))
              for i, occurrence in cell_chocs]
-    chocs += device_links(args, basis, ctx, len(chocs), state.get("RESULTAT"), t0)
+    chocs = yield_to_flambage(
+        chocs + device_links(args, basis, ctx, len(chocs), state.get("RESULTAT"), t0), ctx)
     try:
         problem = TransientProblem(
             mass=m, stiffness=k, damping=c, t0=t0, dt=dt,

@@ -10,6 +10,7 @@ same number; nothing else of a link's state is restored (§2.4).
 
 from __future__ import annotations
 
+import dataclasses
 import difflib
 import math
 from typing import Any
@@ -356,3 +357,23 @@ def cracks(args: dict[str, Any], basis: ModalBasis, ctx: RunContext) -> list[Any
             derivative=_crack_function(occurrence["DK_DPHI"], f"{path} / DK_DPHI", ctx),
             name=mesh.node_names[right]))
     return found
+
+
+def yield_to_flambage(chocs: list[Choc], ctx: RunContext) -> list[Choc]:
+    """A CHOC on the (NOEUD_1, NOEUD_2) pair of a FLAMBAGE loses its RIGI_NOR and RIGI_TAN
+    (the FLAMBAGE takes over), with a warning, as the reference does (ALGORITH5_38, §2.1)."""
+    def pair(choc: Choc) -> tuple[int, int]:  # NOEUD_2 defaults to NOEUD_1
+        first, second = choc.nodes
+        return first, first if second is None else second
+
+    pairs = {pair(c) for c in chocs if c.law == "FLAMBAGE"}
+    changed = []
+    for choc in chocs:
+        if choc.law == "CHOC" and pair(choc) in pairs:
+            ctx.warn("W-DYNA-CHOC-FLAMBAGE", f"CHOC {choc.name} links the nodes of a "
+                     "FLAMBAGE: its RIGI_NOR and RIGI_TAN are set to 0, the FLAMBAGE takes "
+                     "over (the reference: ALGORITH5_38)",
+                     hint="remove the CHOC, or give the FLAMBAGE another pair of nodes")
+            choc = dataclasses.replace(choc, rigi_nor=0.0, rigi_tan=0.0)
+        changed.append(choc)
+    return changed

@@ -7,6 +7,7 @@ from __future__ import annotations
 import shutil
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 from ressort import catalog
@@ -101,3 +102,21 @@ def test_rotor_fiss_is_euler_only_and_alone() -> None:
                             "SCHEMA_TEMPS=_F(SCHEMA='EULER'), ROTOR_FISS=_F(NOEUD_D='N1', "
                             "NOEUD_G='N1', K_PHI=PLANE, DK_DPHI=PLANE),", 1)
     assert "E-DYNA-ROTOR-LINKS" in [e.code for e in check(text)]
+
+
+def test_a_choc_on_the_nodes_of_a_flambage_yields_to_it() -> None:
+    from support.context import context
+
+    from ressort.commands.links import yield_to_flambage
+    from ressort.numerics.problem import Choc
+
+    def link(law: str, nodes) -> Choc:
+        return Choc(obstacle="PLAN_Y", phi1=np.zeros((3, 1)), frame=np.eye(3),
+                    x1=np.zeros(3), rigi_nor=5.0, rigi_tan=2.0, law=law, nodes=nodes,
+                    name=law)
+
+    ctx = context("deck.comm", command="DYNA_VIBRA")
+    done = yield_to_flambage([link("CHOC", (3, 3)), link("CHOC", (4, None)),
+                              link("FLAMBAGE", (3, None))], ctx)
+    assert [(c.rigi_nor, c.rigi_tan) for c in done] == [(0.0, 0.0), (5.0, 2.0), (5.0, 2.0)]
+    assert [d.code for d in ctx.messages] == ["W-DYNA-CHOC-FLAMBAGE"]
