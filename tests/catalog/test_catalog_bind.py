@@ -301,14 +301,15 @@ def test_unsupported_values_given_or_by_default():
 
 def test_unsupported_features_of_the_transient():
     relation = {"NOEUD": "N1", "RELATION": concept("fonction")}
+    # FLAMBAGE and RELA_EFFO_DEPL are supported (issue 20); RELA_TRANSIS is not
     found = codes("DYNA_TRAN_MODAL", **transient(RELA_EFFO_DEPL=relation,
+                                                 RELA_TRANSIS=relation,
                                                  FLAMBAGE={"NOEUD_1": "N1",
                                                            "OBSTACLE": concept("table_fonction"),
                                                            "NORM_OBST": (1, 0, 0)},
                                                  MODE_STAT=concept("mode_meca")))
-    assert sorted(found) == [("E-NOT-SUPPORTED", "DYNA_TRAN_MODAL / FLAMBAGE"),
-                             ("E-NOT-SUPPORTED", "DYNA_TRAN_MODAL / MODE_STAT"),
-                             ("E-NOT-SUPPORTED", "DYNA_TRAN_MODAL / RELA_EFFO_DEPL")]
+    assert sorted(found) == [("E-NOT-SUPPORTED", "DYNA_TRAN_MODAL / MODE_STAT"),
+                             ("E-NOT-SUPPORTED", "DYNA_TRAN_MODAL / RELA_TRANSIS")]
 
 
 def test_dyna_vibra_branches():

@@ -245,8 +245,8 @@ CASES = [
      "E-NOT-SUPPORTED", "'HARM'", None, "DYNA_VIBRA / TYPE_CALCUL", "TRAN"),
     ("feature-not-supported", "PARA_LAME_FLUI=_F(NMAX_ITER=30, RESI_RELA=1.2E-2),",
      "PARA_LAME_FLUI=_F(NMAX_ITER=30, RESI_RELA=1.2E-2),\n                           "
-     "ANTI_SISM=_F(NOEUD_1='NO1', NOEUD_2='NO2'),", "E-NOT-SUPPORTED", "ANTI_SISM", None,
-     "DYNA_TRAN_MODAL / ANTI_SISM", "not supported"),
+     "PALIER_EDYOS=_F(UNITE=1),", "E-NOT-SUPPORTED", "PALIER_EDYOS", None,
+     "DYNA_TRAN_MODAL / PALIER_EDYOS", "not supported"),
     ("co-output-where-not-allowed", "_F(MATRICE=CO('RIGIDGEN'), MATR_ASSE=RIGIDITE)",
      "_F(MATRICE=CO('RIGIDGEN'), MATR_ASSE=CO('K'))", "E-CATALOG-TYPE", "CO('K')", None,
      "PROJ_BASE / MATR_ASSE_GENE[2] / MATR_ASSE", "matr_asse_depl_r"),
