@@ -32,12 +32,12 @@ from ressort.base.concepts import (
 from ressort.commands import implements
 from ressort.commands.context import RunContext
 from ressort.commands.links import (
-    cracks,
     device_links,
     relation_descriptions,
     relations,
     yield_to_flambage,
 )
+from ressort.commands.rotor_cracks import cracks
 from ressort.commands.transient_reuse import kept_records
 from ressort.commands.transient_time import (
     as_storage,

@@ -21,11 +21,11 @@ from ressort.base.concepts import COMPONENTS, Formula, GeneralizedTransient, Mod
 from ressort.commands.context import RunContext
 from ressort.expressions.postfix import NotKernel, Program, postfix_program
 from ressort.numerics import layout
-from ressort.numerics.obstacle_frame import frame_angles, local_frame
+from ressort.numerics.obstacle_frame import local_frame
 from ressort.numerics.problem import Choc, Relation
 
 
-def _node(occurrence: dict[str, Any], which: str, basis: ModalBasis, path: str,
+def link_node(occurrence: dict[str, Any], which: str, basis: ModalBasis, path: str,
           ctx: RunContext) -> int | None:
     """The node of NOEUD_<which> / GROUP_NO_<which> (a group's first node, as the
     reference takes it), or None when neither is given."""
@@ -132,8 +132,8 @@ def device_links(args: dict[str, Any], basis: ModalBasis, ctx: RunContext, first
     links: list[Choc] = []
     for index, occurrence in enumerate(args.get("ANTI_SISM", []) or []):
         path = f"{command} / ANTI_SISM[{index + 1}]"
-        n1 = _node(occurrence, "1", basis, path, ctx)
-        n2 = _node(occurrence, "2", basis, path, ctx)
+        n1 = link_node(occurrence, "1", basis, path, ctx)
+        n2 = link_node(occurrence, "2", basis, path, ctx)
         x1 = mesh.coords[n1].astype(np.float64)
         x2 = mesh.coords[n2].astype(np.float64)
         if not np.linalg.norm(x2 - x1) > 0.0:
@@ -186,8 +186,8 @@ def _flambage(occurrence: dict[str, Any], index: int, basis: ModalBasis, ctx: Ru
                   "post-buckling branch would start before the crush at buckling (the "
                   "reference: ALGORITH5_41)",
                   hint="lower FNOR_POST_FL or raise RIGI_NOR_POST_FL", path=path)
-    n1 = _node(occurrence, "1", basis, path, ctx)
-    n2 = _node(occurrence, "2", basis, path, ctx)
+    n1 = link_node(occurrence, "1", basis, path, ctx)
+    n2 = link_node(occurrence, "2", basis, path, ctx)
     two_nodes = kind in layout.TWO_NODE_OBSTACLES
     if n2 is None:
         n2 = n1
@@ -298,64 +298,6 @@ def relation_descriptions(args: dict[str, Any], built: list[Relation]) -> list[d
                           "component": occurrence.get("NOM_CMP"),
                           "function": occurrence["RELATION"],
                           "shape": built[len(found)].shape})
-    return found
-
-
-def _lip_neighbour(mesh: Any, lip: int, other: int) -> int | None:
-    """The other node of the last cell of 2 or 3 nodes holding ``lip`` but not ``other``
-    (§7.2: it gives the rotor axis)."""
-    found = None
-    for nodes in mesh.cell_nodes:
-        if len(nodes) in (2, 3) and lip in nodes and other not in nodes:
-            found = next(int(n) for n in nodes if n != lip)
-    return found
-
-
-def _crack_function(function: Any, path: str, ctx: RunContext) -> dict[str, Any]:
-    """K_PHI / DK_DPHI as the keywords of a ``Relation``: a function, or a formula of one
-    parameter (the opening angle, ABSC)."""
-    if function.type_name == "formule":
-        if len(tuple(function.parameters)) != 1:
-            ctx.error("E-DYNA-ROTOR-FUNCTION", f"{path}: a formula of one parameter (ABSC) "
-                      f"is needed, not of {tuple(function.parameters)}", path=path)
-        return {"program": relation_program(function, tuple(function.parameters)[0], path,
-                                            ctx)}
-    if tuple(function.interpolation) != ("LIN", "LIN"):
-        ctx.error("E-NOT-SUPPORTED", f"{path}: interpolation {function.interpolation} is not "
-                  "supported (LIN only)", path=path)
-    return {"abscissae": np.asarray(function.abscissae, dtype=float),
-            "ordinates": np.asarray(function.ordinates, dtype=float),
-            "left": function.left, "right": function.right}
-
-
-def cracks(args: dict[str, Any], basis: ModalBasis, ctx: RunContext) -> list[Any]:
-    """Every ROTOR_FISS occurrence as a ``numerics.problem.Crack`` (§7)."""
-    from ressort.numerics.problem import Crack
-
-    mesh = basis.numbering.model.mesh
-    speed = float(args.get("VITE_ROTA", 0.0) or 0.0)
-    found = []
-    for index, occurrence in enumerate(args.get("ROTOR_FISS", []) or []):
-        path = f"{ctx.current_command} / ROTOR_FISS[{index + 1}]"
-        right = _node(occurrence, "D", basis, path, ctx)
-        left = _node(occurrence, "G", basis, path, ctx)
-        if left is None:
-            ctx.error("E-CATALOG-MISSING", "ROTOR_FISS needs NOEUD_G or GROUP_NO_G", path=path)
-        b_right, b_left = _lip_neighbour(mesh, right, left), _lip_neighbour(mesh, left, right)
-        if b_right is None or b_left is None:
-            ctx.error("E-DYNA-ROTOR-AXIS", "ROTOR_FISS: each lip node needs a cell of 2 or 3 "
-                      "nodes without the other lip, which gives the rotor axis",
-                      hint="mesh the rotor on both sides of the crack", path=path)
-        axis = (mesh.coords[b_right] - mesh.coords[b_left]).astype(np.float64)
-        alpha, beta = frame_angles(axis)
-        found.append(Crack(
-            rotations_d=modal_rows(basis, right, COMPONENTS[3:6]),
-            rotations_g=modal_rows(basis, left, COMPONENTS[3:6]),
-            alpha=alpha, beta=beta,
-            angle0=math.radians(float(occurrence.get("ANGL_INIT", 0.0))), speed=speed,
-            stiffness=_crack_function(occurrence["K_PHI"], f"{path} / K_PHI", ctx),
-            derivative=_crack_function(occurrence["DK_DPHI"], f"{path} / DK_DPHI", ctx),
-            name=mesh.node_names[right]))
     return found
 
 
