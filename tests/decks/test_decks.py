@@ -45,6 +45,7 @@ EXPECTED_COMPARISONS = {
     "relation_laws": 8,
     "friction_stat_dyna": 6,
     "anti_sism_device": 6,
+    "cracked_rotor": 6,
 }
 
 
