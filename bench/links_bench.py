@@ -3,7 +3,8 @@
 Run: ``python -m bench.links_bench [--quick]``. Cases: chains of 10 and 100 modes with
 10 links struck at 10 m/s (``baselines/scheme_references.py``'s dry chains), half of
 them FLAMBAGE stops that buckle and keep crushing, the other half CHOC with
-FROTTEMENT='COULOMB_STAT_DYNA' (μ_s = 0.3, μ_d = 0.2); EULER, DEVOGE and ADAPT_ORDRE2.
+FROTTEMENT='COULOMB_STAT_DYNA' (μ_s = 0.3, μ_d = 0.2; the chain moves along their
+normals, so they strike and stick); EULER, DEVOGE and ADAPT_ORDRE2.
 The C loops (``baselines/c/``, whose ``forces.h`` carries the same laws) must reproduce
 the kernel's last archived row bit for bit before and during the timing; kernel and C
 are timed in turns (CPU time of this thread), the median reported in ns per accepted
