@@ -79,12 +79,9 @@ _NOT_YET = {"ITMI": "ITMI needs a fluid-elastic modal basis (CALC_FLUI_STRU), wh
                       "the reference; use NEWMARK",
             "DIFF_CENTRE": "DIFF_CENTRE is refused on a generalized basis "
                            "(BASE_CALCUL='GENE'), as by the reference; use EULER"}
-_SUPPORT_MOTION = "imposed support motion (multi-support excitation) is not supported"
-_STATIC_CORRECTION = "static correction modes are not supported"
 _ROTOR = "rotor dynamics (gyroscopic coupling, cracked rotors, EDYOS bearings) is not " \
          "supported"
 _RELATIONS = "nonlinear force relations are not supported"
-_SUBSTRUCTURES = "dynamic substructuring is not supported"
 
 TRAN_MODAL_SCHEMES = ("NEWMARK", "EULER", "DEVOGE", "ADAPT_ORDRE1", "ADAPT_ORDRE2", "ITMI",
                       "RUNGE_KUTTA_54", "RUNGE_KUTTA_32")
@@ -135,8 +132,9 @@ def _choc() -> Factor:
         Simple("JEU", REAL, default=1.0, doc="gap (single-node obstacles)"),
         Simple("DIST_1", REAL, val_min=0.0, doc="half-thickness on the side of node 1"),
         Simple("DIST_2", REAL, val_min=0.0, doc="half-thickness on the side of node 2"),
-        Simple("SOUS_STRUC_1", TEXT, unsupported=_SUBSTRUCTURES),
-        Simple("SOUS_STRUC_2", TEXT, unsupported=_SUBSTRUCTURES),
+        Simple("SOUS_STRUC_1", TEXT, doc="sub-structure of node 1 (modes of a generalized "
+               "model)"),
+        Simple("SOUS_STRUC_2", TEXT, doc="sub-structure of node 2"),
         Simple("REPERE", TEXT, default="GLOBAL"),
         Simple("RIGI_NOR", REAL, doc="normal contact stiffness"),
         Simple("AMOR_NOR", REAL, default=0.0, doc="normal contact damping"),
@@ -184,7 +182,7 @@ def _transient_keywords(schemes: tuple[str, ...], increments: int | None) -> tup
         Simple("MATR_RIGI", "matr_asse_gene_r", mandatory=True, doc="generalized stiffness"),
         Simple("MATR_AMOR", "matr_asse_gene_r", doc="generalized damping matrix"),
         Simple("VITESSE_VARIABLE", TEXT, default="NON", into=("OUI", "NON"),
-               unsupported={"OUI": _ROTOR}),
+               doc="OUI: gyroscopic terms Ω(t)·MATR_GYRO, Ω̇(t)·MATR_RIGY (NEWMARK, MATR_AMOR)"),
         Block(Eq("VITESSE_VARIABLE", "OUI"),
               Simple("MATR_GYRO", "matr_asse_gene_r", mandatory=True),
               Simple("VITE_ROTA", ("fonction", "formule"), mandatory=True),
@@ -263,15 +261,19 @@ def _transient_keywords(schemes: tuple[str, ...], increments: int | None) -> tup
                                                      "supported"),
                Simple("FONC_MULT", FUNCTION_TYPES, doc="time function g_e(t)"),
                Simple("COEF_MULT", REAL, doc="constant factor"),
-               Simple("ACCE", FUNCTION_TYPES, unsupported=_SUPPORT_MOTION),
-               Simple("VITE", FUNCTION_TYPES, unsupported=_SUPPORT_MOTION),
-               Simple("DEPL", FUNCTION_TYPES, unsupported=_SUPPORT_MOTION),
-               Simple("MULT_APPUI", TEXT, into=("OUI",), unsupported=_SUPPORT_MOTION),
+               Simple("ACCE", FUNCTION_TYPES,
+                      doc="support acceleration: the load's multiplier (as FONC_MULT)"),
+               Simple("VITE", FUNCTION_TYPES, doc="support velocity (absolute motion)"),
+               Simple("DEPL", FUNCTION_TYPES, doc="support displacement (absolute motion)"),
+               Simple("MULT_APPUI", TEXT, into=("OUI",),
+                      doc="one support of a multi-support excitation (seismic.md)"),
                Block(Eq("MULT_APPUI", "OUI"),
-                     Simple("DIRECTION", REAL, max=MANY),
+                     Simple("DIRECTION", REAL, max=MANY,
+                            doc="direction of this support's motion (3 or 6 values; needed)"),
                      Simple("NOEUD", NODE, max=MANY), Simple("GROUP_NO", NODE_GROUP, max=MANY),
                      rules=(EXCLUS("NOEUD", "GROUP_NO"),)),
-               Simple("CORR_STAT", TEXT, into=("OUI",), unsupported=_STATIC_CORRECTION),
+               Simple("CORR_STAT", TEXT, into=("OUI",),
+                      doc="add the residual static correction of this load (MODE_CORR)"),
                Block(Eq("CORR_STAT", "OUI"),
                      Simple("D_FONC_DT", FUNCTION_TYPES, mandatory=True),
                      Simple("D_FONC_DT2", FUNCTION_TYPES, mandatory=True)),
@@ -282,8 +284,10 @@ def _transient_keywords(schemes: tuple[str, ...], increments: int | None) -> tup
                       EXCLUS("MULT_APPUI", "CORR_STAT"),
                       PRESENT_PRESENT("MULT_APPUI", "ACCE")),
                doc="external forces g_e(t)·F_e"),
-        Simple("MODE_STAT", "mode_meca", unsupported=_STATIC_CORRECTION),
-        Simple("MODE_CORR", ("mult_elas", "mode_meca"), unsupported=_STATIC_CORRECTION),
+        Simple("MODE_STAT", "mode_meca",
+               doc="static modes of the supports (MODE_STATIQUE), for MULT_APPUI"),
+        Simple("MODE_CORR", ("mult_elas", "mode_meca"),
+               doc="static response to each EXCIT's load, in EXCIT order (CORR_STAT)"),
         Factor("EXCIT_RESU",
                Simple("RESULTAT", "tran_gene", mandatory=True),
                Simple("COEF_MULT", REAL, default=1.0),
@@ -353,6 +357,22 @@ def _occurrences(value: Any) -> list[dict]:
 def _number(value: Any) -> float | None:
     return float(value) if isinstance(value, int | float) and not isinstance(value, bool) \
         else None
+
+
+def rotor_checks(bound: dict, report) -> None:
+    """VITESSE_VARIABLE='OUI' with MATR_AMOR (where it acts, commands/rotor_transient.py):
+    NEWMARK only, and NEWMARK needs ACCE_ROTA — said by ``check`` before anything runs."""
+    if bound.get("VITESSE_VARIABLE") != "OUI" or bound.get("MATR_AMOR") is None:
+        return
+    schema = _occurrences(bound.get("SCHEMA_TEMPS"))
+    scheme = schema[0].get("SCHEMA") if schema else None
+    if isinstance(scheme, str) and scheme != "NEWMARK":
+        report("E-ROTOR-SCHEME", f"VITESSE_VARIABLE='OUI' is integrated by NEWMARK only, not "
+               f"{scheme}", ("SCHEMA_TEMPS", "SCHEMA"), "SCHEMA_TEMPS=_F(SCHEMA='NEWMARK')")
+    elif scheme == "NEWMARK" and "ACCE_ROTA" not in bound:
+        report("E-ROTOR-ACCE", "VITESSE_VARIABLE='OUI' with NEWMARK needs ACCE_ROTA (the "
+               "reference evaluates it at every step)", ("ACCE_ROTA",),
+               "give ACCE_ROTA, the derivative of VITE_ROTA (a FORMULE of INST)")
 
 
 def scheme_checks(bound: dict, report) -> None:
@@ -428,7 +448,7 @@ DYNA_TRAN_MODAL = Command(
     result="tran_gene",
     reuse="optional",
     rules=_TRANSIENT_RULES,
-    checks=(scheme_checks,),
+    checks=(scheme_checks, rotor_checks),
     doc="Transient response in generalized (modal) coordinates, with localised "
         "nonlinearities (CHOC, LAME_FLUIDE).")
 
@@ -448,7 +468,7 @@ DYNA_VIBRA = Command(
     Block(AnyOf(Not(Eq("TYPE_CALCUL", "TRAN")), Not(Eq("BASE_CALCUL", "GENE"))), open=True,
           doc="other branches: not supported, their keywords are not checked"),
     kind="macro",
-    checks=(scheme_checks,),
+    checks=(scheme_checks, rotor_checks),
     result=ByCondition((
         (All(Eq("BASE_CALCUL", "PHYS"), Eq("TYPE_CALCUL", "TRAN")), "dyna_trans"),
         (All(Eq("BASE_CALCUL", "PHYS"), Eq("TYPE_CALCUL", "HARM")), "dyna_harmo"),

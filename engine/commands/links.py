@@ -319,3 +319,15 @@ def yield_to_flambage(chocs: list[Choc], ctx: RunContext) -> list[Choc]:
             choc = dataclasses.replace(choc, rigi_nor=0.0, rigi_tan=0.0)
         changed.append(choc)
     return changed
+
+
+def device_description(link: Choc, basis: ModalBasis) -> Any:
+    """What the result keeps of an ANTI_SISM or FLAMBAGE link: its title (the NOEUD_1
+    name), node names, obstacle, law."""
+    from ressort.base.concepts import ChocDescription
+
+    names = basis.numbering.model.mesh.node_names
+    node_1, node_2 = link.nodes
+    return ChocDescription(label=link.name, node_1=names[node_1],
+                           node_2="" if node_2 is None else names[node_2],
+                           obstacle=link.obstacle, fluid=False, friction=False, law=link.law)

@@ -35,7 +35,7 @@ from ressort.base.concepts import (
     PhysicalTransient,
     Table,
 )
-from ressort.commands import implements
+from ressort.commands import implements, seismic
 from ressort.commands.context import RunContext
 from ressort.commands.flambage_table import flambage_rows
 from ressort.commands.functions import did_you_mean
@@ -276,7 +276,14 @@ def _from_generalized(args: dict[str, Any], ctx: RunContext) -> Function:
                              float(args.get("PRECISION", 1e-6)), ctx, path)
     else:
         x, y = instants[rows], series[rows]
-    return Function(parameter="INST", result=field[:4], abscissae=np.asarray(x, dtype=float),
+    node = None
+    if ("MULT_APPUI" in args or "CORR_STAT" in args or "ACCE_MONO_APPUI" in args) and (
+            "NOEUD" in args or "GROUP_NO" in args):
+        node = _node_index(result.basis.numbering.model.mesh, args, ctx, path)
+    y, label = seismic.extracted_support_motion(args, result, field, np.asarray(x, dtype=float),
+                                                np.asarray(y, dtype=float), node, ctx)
+    return Function(parameter="INST", result=label or field[:4],
+                    abscissae=np.asarray(x, dtype=float),
                     ordinates=np.asarray(y, dtype=float), interpolation=("NON", "NON"))
 
 

@@ -23,6 +23,8 @@ EXPECTED_COMPARISONS = {
     "sdnd111_2012": 27,
     "mass_spring_1dof": 8,
     "chain_2dof": 18,
+    "damped_modes": 12,  # (cases of the rotors and damping work, apart from the others')
+    "rotor_spin_up": 12,
     "choc_bounce": 8,
     "two_masses_choc": 10,
     "free_vibration_film": 8,
@@ -46,6 +48,9 @@ EXPECTED_COMPARISONS = {
     "friction_stat_dyna": 6,
     "anti_sism_device": 6,
     "cracked_rotor": 6,
+    "seismic_oscillator": 34,
+    "seismic_two_supports": 12,
+    "substructured_chain": 31,
 }
 
 

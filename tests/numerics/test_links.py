@@ -279,7 +279,7 @@ def crack_rhs(t: float, y: np.ndarray) -> list[float]:
 
 def test_a_breathing_crack_against_scipy() -> None:
     records = run(crack_problem(20000, 2.0e-5))
-    exact = solve_ivp(crack_rhs, (0.0, 0.4), [0.01, 0.004, 0.0, 0.0, 0, 0, 0, 0],
+    exact = solve_ivp(crack_rhs, (0.0, records["t"][-1]), [0.01, 0.004, 0.0, 0.0, 0, 0, 0, 0],
                       t_eval=records["t"], rtol=1e-10, atol=1e-13, method="DOP853")
     assert records["q"] == pytest.approx(exact.y[:4].T, abs=2.0e-5)  # EULER: first order
     # the crack only couples the lips: the total angular momentum stays zero
