@@ -62,6 +62,15 @@ class ProblemArrays(NamedTuple):
     choc_geometry: np.ndarray  # (nc, N_GEOMETRY, 3): frame P, X1, X2, ORIG_OBST, and the
     # support motion at the nodes, rewritten by each load evaluation (layout.G_DRIVE)
     added_mass_shape: np.ndarray  # (nc, n): λ Σ_c (Φ1 − Φ2)², zero for non-fluid chocs
+    rel_table: np.ndarray  # (nr, N_REL) int64: RELA_EFFO_DEPL/VITE (links/relations.py)
+    rel_shapes: np.ndarray  # (nr, n): ψ_j, mode j at the relation's dof
+    rel_x: np.ndarray  # the relations' tabulated functions: abscissae, back to back
+    rel_y: np.ndarray  # and ordinates
+    rel_program: np.ndarray  # int64: the relations' formulas (formula.py), back to back
+    rel_constants: np.ndarray  # and their values (they share exc_stack)
+    rotor_table: np.ndarray  # (nk, 2) int64: rel_table rows of each crack's K_PHI, DK_DPHI
+    rotor_params: np.ndarray  # (nk, N_ROTOR_PARAMS): α, β, θ(0), Ω (links/rotor_fiss.py)
+    rotor_modes: np.ndarray  # (nk, 2, 3, n): rotations DRX..DRZ at NOEUD_D, NOEUD_G
     t0: float
     dt: float
     n_steps: int

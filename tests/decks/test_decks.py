@@ -43,6 +43,11 @@ EXPECTED_COMPARISONS = {
     "steady_sliding": 14,
     "session_numpy": 6,  # all in its second command file: a skipped .com1 fails here
     "restitution_part": 55,
+    "flambage_stop": 8,
+    "relation_laws": 8,
+    "friction_stat_dyna": 6,
+    "anti_sism_device": 6,
+    "cracked_rotor": 6,
     "seismic_oscillator": 34,
     "seismic_two_supports": 12,
     "substructured_chain": 31,

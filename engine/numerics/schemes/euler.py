@@ -53,7 +53,19 @@ from ..evaluation import (
     sums_of_squares,
 )
 from ..forces import reset_choc_states
+from ..links.rotor_fiss import rotor_forces
 from . import codes as S
+
+
+@kernel
+def crack_moments(t, q, problem, work, fext):
+    """The ROTOR_FISS moments at (t, q), added to the load of the step: EULER evaluates
+    once per step (a crack excludes every choc, hence any fixed point), so the load is
+    where they belong (longtail_nonlinear.md §7; the kin rows serve as the crack frame)."""
+    if problem.rotor_table.shape[0]:
+        rotor_forces(t, q, problem.rotor_table, problem.rotor_params, problem.rotor_modes,
+                     problem.rel_table, problem.rel_x, problem.rel_y, problem.rel_program,
+                     problem.rel_constants, problem.exc_stack, work.kin, fext)
 
 
 @kernel
@@ -94,11 +106,12 @@ def advance(problem, scheme, state, work, archive, max_steps, max_evaluations):
     if progress[S.P_STARTED] == 0:
         t = t0
         state.clock[S.T_NOW] = t0
-        reset_choc_states(q, v, problem.choc_flags, problem.choc_modes,
+        reset_choc_states(q, v, problem.choc_flags, problem.choc_params, problem.choc_modes,
                           problem.choc_geometry, chocs, work.kin)
         bad = excitation_force(t, problem, fext)
         if bad >= 0:
             return rows, L.STATUS_OUT_OF_RANGE, t, bad, 0.0
+        crack_moments(t, q, problem, work, fext)
         for j in range(n):
             a[j] = 0.0
         evaluate(problem, modal_diag, modal_full, q, v, a, fext, chocs, work, a_new)
@@ -132,6 +145,7 @@ def advance(problem, scheme, state, work, archive, max_steps, max_evaluations):
         bad = excitation_force(t, problem, fext)
         if bad >= 0:
             return rows, L.STATUS_OUT_OF_RANGE, t, bad, 0.0
+        crack_moments(t, q, problem, work, fext)
         iterations = nmax_iter if fluid else 1
         converged = not fluid
         change = 0.0
