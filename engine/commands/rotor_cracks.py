@@ -46,10 +46,13 @@ def cracks(args: dict[str, Any], basis: ModalBasis, ctx: RunContext) -> list[Any
     """Every ROTOR_FISS occurrence as a ``numerics.problem.Crack`` (§7)."""
     from ressort.numerics.problem import Crack
 
+    occurrences = args.get("ROTOR_FISS", []) or []
+    if not occurrences:  # VITE_ROTA may then be a function of a variable speed rotor
+        return []
     mesh = basis.numbering.model.mesh
     speed = float(args.get("VITE_ROTA", 0.0) or 0.0)
     found = []
-    for index, occurrence in enumerate(args.get("ROTOR_FISS", []) or []):
+    for index, occurrence in enumerate(occurrences):
         path = f"{ctx.current_command} / ROTOR_FISS[{index + 1}]"
         right = link_node(occurrence, "D", basis, path, ctx)
         left = link_node(occurrence, "G", basis, path, ctx)
