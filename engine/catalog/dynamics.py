@@ -98,6 +98,10 @@ def _schemes(schemes: tuple[str, ...]) -> Factor:
               Simple("BETA", REAL, default=0.25), Simple("GAMMA", REAL, default=0.5)),
         Block(In("SCHEMA", ("RUNGE_KUTTA_54", "RUNGE_KUTTA_32")),
               Simple("TOLERANCE", REAL, default=1.0e-3)),
+        # 2015 driver only (dialect_modern.md §2.8): adaptive DEVOGE; refused otherwise
+        Block(Eq("SCHEMA", "DEVOGE"),
+              Simple("TOLERANCE", REAL, doc="DEVOGE error tolerance (2015 driver; 1e-5)"),
+              Simple("ALPHA", REAL, doc="DEVOGE error-scale shift (2015 driver; 0)")),
         Block(Eq("SCHEMA", "ITMI"),
               Simple("BASE_ELAS_FLUI", "melasflu"), Simple("NUME_VITE_FLUI", INT),
               yes_no("ETAT_STAT", "NON"), Simple("PREC_DUREE", REAL, default=1.0e-2),
@@ -238,8 +242,9 @@ def _transient_keywords(schemes: tuple[str, ...], increments: int | None) -> tup
                Simple("INST", REAL, max=MANY),
                Simple("PAS_ARCH", INT, doc="archive every PAS_ARCH steps"),
                *criterion(),
-               rules=(EXCLUS("PAS_ARCH", "LIST_INST", "INST"),),
-               doc="which instants are stored"),
+               rules=(EXCLUS("LIST_INST", "INST"),),
+               doc="which instants are stored (PAS_ARCH with INST or LIST_INST: 2015 "
+                   "driver only)"),
         Factor("EXCIT",
                Simple("VECT_ASSE_GENE", "vect_asse_gene", doc="projected force F_e"),
                Simple("NUME_ORDRE", INT, unsupported="excitation by mode number is not "
@@ -322,6 +327,7 @@ def _transient_keywords(schemes: tuple[str, ...], increments: int | None) -> tup
 
 
 _TRANSIENT_RULES = (EXCLUS("AMOR_MODAL", "MATR_AMOR"), PRESENT_ABSENT("MODE_STAT", "MODE_CORR"))
+DRIVERS = ("2013", "2015")
 ADAPTIVE = ("ADAPT_ORDRE2", "ADAPT_ORDRE1", "RUNGE_KUTTA_54", "RUNGE_KUTTA_32")
 
 
@@ -348,6 +354,19 @@ def scheme_checks(bound: dict, report) -> None:
     scheme = schema[0].get("SCHEMA") if schema else None
     if not isinstance(scheme, str):
         return
+    if bound.get("DRIVER") == "2015":
+        driver_2015_checks(bound, scheme, schema[0], report)
+        return
+    archive = _occurrences(bound.get("ARCHIVAGE"))
+    if archive and "PAS_ARCH" in archive[0] and ({"INST", "LIST_INST"} & set(archive[0])):
+        report("E-CATALOG-RULE", "PAS_ARCH and INST / LIST_INST exclude each other (before "
+               "the 2015 driver)", ("ARCHIVAGE", "PAS_ARCH"),
+               "keep one of them, or run the 2015 driver (DRIVER='2015'), which archives "
+               "both")
+    if scheme == "DEVOGE" and schema[0].get("TOLERANCE") is not None:
+        report("E-CATALOG-UNKNOWN-KEYWORD", "DEVOGE takes TOLERANCE only in the 2015 driver "
+               "(adaptive DEVOGE)", ("SCHEMA_TEMPS", "TOLERANCE"),
+               "remove TOLERANCE, or run the 2015 driver (DRIVER='2015')")
     chocs = _occurrences(bound.get("CHOC"))
     increment = _occurrences(bound.get("INCREMENT"))
     if scheme == "NEWMARK" and chocs:
@@ -388,6 +407,20 @@ def scheme_checks(bound: dict, report) -> None:
                    "give PAS <= PAS_MAXI, or use NEWMARK, whose step is fixed")
 
 
+def driver_2015_checks(bound: dict, scheme: str, schema: dict, report) -> None:
+    """What the 2015 driver refuses (dialect_modern.md §1.2 row 24: the scheme refusals of
+    2013 are gone); the schemes it runs differently from 2013 that Ressort lacks."""
+    if scheme in ("RUNGE_KUTTA_54", "RUNGE_KUTTA_32", "ADAPT_ORDRE1", "ADAPT_ORDRE2",
+                  "DEVOGE"):
+        report("E-NOT-SUPPORTED", f"{scheme} of the 2015 driver (its own error control and "
+               "archiving, dialect_modern.md §2.8–§2.10) is not supported yet",
+               ("SCHEMA_TEMPS", "SCHEMA"),
+               "use SCHEMA='DIFF_CENTRE' or 'NEWMARK', or run the deck as 2013 (--era 2013)")
+    if scheme == "NEWMARK" and _occurrences(bound.get("CHOC")):
+        report("E-NOT-SUPPORTED", "NEWMARK with chocs (the 2015 driver's explicit lag) is "
+               "not supported yet", ("CHOC",), "use SCHEMA='DIFF_CENTRE'")
+
+
 DYNA_TRAN_MODAL = Command(
     "DYNA_TRAN_MODAL",
     *_transient_keywords(TRAN_MODAL_SCHEMES, MANY),
@@ -409,8 +442,13 @@ DYNA_VIBRA = Command(
     Simple("TYPE_CALCUL", TEXT, mandatory=True, into=("HARM", "TRAN"),
            unsupported={"HARM": "harmonic analysis is not supported"},
            doc="TRAN: transient; HARM: harmonic"),
-    Block(_GENE_TRAN, *_transient_keywords(VIBRA_SCHEMES, 1), rules=_TRANSIENT_RULES,
-          doc="the DYNA_TRAN_MODAL keywords"),
+    Block(_GENE_TRAN, *_transient_keywords(VIBRA_SCHEMES, 1),
+          Simple("DRIVER", TEXT, default="2013", into=DRIVERS,
+                 doc="Ressort's own: the reference's transient driver of that year "
+                     "(2015: NEWMARK load at the step start, archive instants with "
+                     "PAS_ARCH, adaptive DEVOGE; dialect_modern.md §2); the driver-2015 "
+                     "dialect rule writes it for decks of 2015 and later"),
+          rules=_TRANSIENT_RULES, doc="the DYNA_TRAN_MODAL keywords"),
     Block(AnyOf(Not(Eq("TYPE_CALCUL", "TRAN")), Not(Eq("BASE_CALCUL", "GENE"))), open=True,
           doc="other branches: not supported, their keywords are not checked"),
     kind="macro",

@@ -81,6 +81,10 @@ FORMULE = Command(
     Simple("VALE", TEXT, doc="the expression, e.g. 'AMPL*sin(OMEGA*INST)'"),
     Simple("VALE_C", TEXT, unsupported="complex formulas are not supported"),
     Simple("NOM_PARA", TEXT, mandatory=True, max=MANY, doc="parameter name(s)"),
+    Factor("CONTEXTE", open=True,
+           doc="the values the formula sees besides its parameters and the math names "
+               "(the internal form of the 2018 FORMULE(..., om=om); with it, the deck's "
+               "other variables are not seen, the 2020 rule)"),
     result=ByCondition(((Present("VALE_C"), "formule_c"),), otherwise="formule"),
     rules=(UN_PARMI("VALE", "VALE_C"),),
     doc="A formula of named parameters; it sees the deck's variables and the math names.")

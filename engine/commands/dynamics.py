@@ -101,6 +101,7 @@ def dyna_tran_modal(args: dict[str, Any], ctx: RunContext) -> GeneralizedTransie
         check_time_step(problem, args, ctx)
     else:
         settings = scheme_settings(scheme, problem, args, ctx)
+        settings.driver_2015 = args.get("DRIVER") == "2015"
         if scheme.startswith("RUNGE_KUTTA") or (scheme.startswith("ADAPT") and
                                                 chosen is not None):
             warn_archive_ignored(scheme, args, ctx)
@@ -162,6 +163,8 @@ def build_problem(args: dict[str, Any], basis: ModalBasis, ctx: RunContext,
     n_steps = (TransientProblem.steps_between(t0, t_end, dt) if scheme == "EULER"
                else int(math.floor((t_end - t0) / dt + 0.5)))  # NINT, halves away from 0
     chosen = _archived_steps(archive, t0, dt, n_steps, ctx)
+    if chosen is not None and args.get("DRIVER") == "2015":
+        chosen = archive_plan_2015(chosen, archive, n_steps)
     fluid = first(args, "PARA_LAME_FLUI")
     q0 = _initial(state, "DEPL", n, ctx) if previous is None else previous[1]
     v0 = _initial(state, "VITE", n, ctx) if previous is None else previous[2]
@@ -183,6 +186,19 @@ def build_problem(args: dict[str, Any], basis: ModalBasis, ctx: RunContext,
     except ProblemError as problem_error:
         ctx.error("E-DYNA-PROBLEM", str(problem_error))
     return problem, chosen
+
+
+def archive_plan_2015(chosen: np.ndarray, archive: dict[str, Any],
+                      n_steps: int) -> np.ndarray | None:
+    """The 2015 driver's archive of a fixed-step run (dialect_modern.md §2.3, §2.4): every
+    PAS_ARCH-th step (default 1: every step) and the listed instants, and the last one;
+    None when that is every step. Instants off the step grid are refused before
+    (``_archived_steps``): the 2015 driver would split the step there."""
+    every = int(archive.get("PAS_ARCH", 1))
+    if every <= 1:
+        return None
+    regular = np.arange(0, n_steps + 1, every, dtype=np.int64)
+    return np.unique(np.concatenate([chosen, regular]))
 
 
 def _archived_steps(archive: dict[str, Any], t0: float, dt: float, n_steps: int,

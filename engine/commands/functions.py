@@ -263,7 +263,13 @@ def formule(args: dict[str, Any], ctx: RunContext) -> Formula:
     # Like the reference code: the lines of a multi-line expression are joined.
     text = "".join(str(args["VALE"]).splitlines()).strip()
     expression = _parse_formula_text(text, ctx)
-    bound = _bind_names(expression, parameters, ctx.call.namespace, text, ctx)
+    context = args.get("CONTEXTE")
+    if isinstance(context, list | tuple):
+        context = context[0] if context else None
+    if isinstance(context, dict):  # 2018+: only these names, the 2020 rule (§1.8)
+        bound = _bind_names(expression, parameters, context, text, ctx, own_context=True)
+    else:
+        bound = _bind_names(expression, parameters, ctx.call.namespace, text, ctx)
     return Formula(parameters=parameters, expression=text,
                    evaluate=FormulaEvaluator(expression, parameters, bound, text))
 
@@ -335,8 +341,10 @@ def _formula_diagnostic(message: str) -> Diagnostic:
 
 
 def _bind_names(expression: ast.Expr, parameters: tuple[str, ...],
-                namespace: Mapping[str, Any], text: str, ctx: RunContext) -> dict[str, Any]:
-    """The deck values the expression uses; an unknown name is an error now."""
+                namespace: Mapping[str, Any], text: str, ctx: RunContext,
+                own_context: bool = False) -> dict[str, Any]:
+    """The deck values the expression uses; an unknown name is an error now.
+    ``own_context``: ``namespace`` is the formula's CONTEXTE, not the deck's names."""
     local = _comprehension_targets(expression)
     bound: dict[str, Any] = {}
     for node in ast.walk(expression):
@@ -350,6 +358,17 @@ def _bind_names(expression: ast.Expr, parameters: tuple[str, ...],
         else:
             known = list(parameters) + [k for k in namespace if isinstance(k, str)] + \
                 list(MATH_NAMES)
+            if own_context:
+                seen = name in ctx.call.namespace
+                ctx.error("E-FORMULA-NAME",
+                          f"the formula {text!r} uses '{name}', which is neither one of its "
+                          f"parameters {parameters} nor one of its context values "
+                          f"{tuple(k for k in namespace if isinstance(k, str))}"
+                          + (" (a deck variable is not seen by a formula given context "
+                             "values: the 2020 rule)" if seen else ""),
+                          hint=f"pass it to the formula: FORMULE(..., {name}={name})" if seen
+                          else did_you_mean(name, known) or "add it to NOM_PARA",
+                          path="FORMULE / VALE")
             ctx.error("E-FORMULA-NAME",
                       f"the formula {text!r} uses '{name}', which is neither one of its "
                       f"parameters {parameters} nor a variable defined before FORMULE",

@@ -52,7 +52,14 @@ VERSION_DATES: dict[str, str] = {
     "11.0.16": "2011-07-27", "11.0.17": "2011-08-18", "11.1.8": "2012-02-08",
     "11.1.9": "2012-02-14", "11.2.5": "2012-07-03", "11.2.6": "2012-07-11",
     "11.2.18": "2012-10-11", "11.2.19": "2012-10-17", "12.0.12": "2013-09-26",
+    # the lines after 2013 (dialect_modern.md §0): first commit of each line
+    "12.1": "2013-12-10", "12.2": "2014-06-11", "12.3": "2014-12-10", "13.0": "2015-06-16",
+    "13.1": "2015-12-14", "13.2": "2016-06-16", "13.3": "2016-12-14", "14.0": "2017-06-29",
+    "14.1": "2017-12-14", "14.2": "2018-06-21", "14.3": "2019-02-15", "14.4": "2019-06-28",
+    "15.0": "2019-06-28", "15.1": "2019-12-19", "15.2": "2020-06-16",
+    "13.0.10": "2015-10-29", "13.0.11": "2015-10-30",
 }
+NEWEST = "2020-11-09"  # the newest catalog whose changes Ressort knows
 
 # (command, keyword anywhere in its call or None, first date of the modern form)
 MODERN_FORMS: tuple[tuple[str, str | None, str], ...] = (
@@ -98,8 +105,13 @@ def era_date(text: str) -> str:
         return VERSION_DATES[line]
     if int(major) < 7:
         return OLDEST
-    if int(major) > 12 or (int(major) == 12 and int(minor) > 0):
-        return MODERN
+    if int(major) > 15 or (int(major) == 15 and int(minor) > 2):
+        return NEWEST
+    if 12 <= int(major) <= 15:  # a stable branch (12.4, 13.4 ...): its line's last start
+        lines = [v for v in VERSION_DATES if v.count(".") == 1
+                 and v.split(".")[0] == major and int(v.split(".")[1]) <= int(minor)]
+        if lines:
+            return VERSION_DATES[max(lines, key=lambda v: int(v.split(".")[1]))]
     raise EraError(f"unknown version '{text}'")
 
 
@@ -127,9 +139,21 @@ class Era:
             return False
         return _days(self.low, change) > _days(change, self.high)
 
+    def is_after(self, change: str) -> bool:
+        """True when the deck was written for a version at or after ``change``: given so,
+        or one of its modern forms appeared then or later (and no old form contradicts)."""
+        if self.given is not None:
+            return self.given >= change
+        if self.old_forms:
+            return False
+        return self.low >= change
+
     def describe(self) -> str:
         if self.given is not None:
             return f"the version given ({self.given})"
+        if not self.old_forms and self.low > MODERN:
+            return (f"written on or after {self.low} (dated by "
+                    f"{', '.join(sorted(set(self.modern_forms)))})")
         if not self.old_forms:
             return "a modern deck (no dated older construct)"
         return (f"written between {self.low} and {self.high} (dated by "

@@ -123,7 +123,9 @@ def estimate_era(module: ast.Module, rules: Sequence[Rule],
             era.old_forms.append(rule.name)
             era.low = max(era.low, rule.valid[0])
             era.high = min(era.high, rule.valid[1])
-    for form, first in modern_bounds(module, dry.nodes()):
+    from ressort.dialects.modern import modern_markers
+
+    for form, first in modern_bounds(module, dry.nodes()) + modern_markers(dry.nodes()):
         era.modern_forms.append(form)
         era.low = max(era.low, first)
     return era

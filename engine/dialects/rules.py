@@ -29,6 +29,7 @@ from ressort.dialects.dynamics import (
     PARA_LAME_FLUI_RULE,
     SCHEMA_RULE,
 )
+from ressort.dialects.modern import MODERN_RULES
 from ressort.dialects.renamed_commands import (
     AFFE_CHAM_NO_RULE,
     MACRO_MATR_ASSE_RULE,
@@ -80,6 +81,7 @@ def _dated(rule: Rule) -> Rule:
 
 RULES: tuple[Rule, ...] = tuple(_dated(rule) for rule in (
     DIVISION_RULE,
+    *MODERN_RULES,
     EVAL_RULE,
     DEFI_VALEUR_RULE,
     FORMULE_REEL_RULE,

@@ -16,8 +16,10 @@ a boolean array is its negation. The list is in docs/language.md ("numpy").
 
 from __future__ import annotations
 
+import contextvars
 import math
 from collections.abc import Callable
+from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -209,6 +211,40 @@ FUNCTIONS: dict[str, Callable[..., Any]] = {
     "diff": _wrap(np.diff, sizes=lambda a, n=1, *_, **k: _diff_size(a, k.get("n", n))),
 }
 FUNCTIONS["trapz"] = FUNCTIONS["trapezoid"]  # the name of 2013
+
+#: the folder a run's ``numpy.savetxt`` writes into (the run's output folder); None: the
+#: call is checked and writes nothing (``ressort check``, unit tests)
+SAVETXT_FOLDER: contextvars.ContextVar[Path | None] = contextvars.ContextVar(
+    "SAVETXT_FOLDER", default=None)
+
+
+def _savetxt(fname: Any, X: Any, fmt: Any = "%.18e", delimiter: Any = " ",  # noqa: N803
+             newline: Any = "\n", header: Any = "", footer: Any = "",
+             comments: Any = "# ") -> None:
+    """``numpy.savetxt`` of a modern deck (dialect_modern.md §3.3): output only, into the
+    run's output folder, under a plain file name (no folder, no '..'), never over a file
+    the run reads."""
+    if not isinstance(fname, str) or not fname or fname != Path(fname).name \
+            or fname.startswith(".") or "\\" in fname:
+        raise ArrayCapExceeded(f"savetxt writes a plain file name in the run's output "
+                               f"folder, not {fname!r}")
+    for name, value in (("fmt", fmt), ("delimiter", delimiter), ("newline", newline),
+                        ("header", header), ("footer", footer), ("comments", comments)):
+        if not isinstance(value, str):
+            raise ArrayCapExceeded(f"savetxt's {name} must be a text")
+    data = checked(np.asarray(X))
+    if data.dtype.kind not in _KINDS or data.ndim > 2:
+        raise ArrayCapExceeded("savetxt writes a 1-D or 2-D array of numbers")
+    folder = SAVETXT_FOLDER.get()
+    if folder is None:
+        return None
+    target = folder / fname
+    np.savetxt(target, data, fmt=fmt, delimiter=delimiter, newline=newline, header=header,
+               footer=footer, comments=comments)
+    return None
+
+
+FUNCTIONS["savetxt"] = _savetxt
 FUNCTIONS["concatenate"] = _concatenate
 CONSTANTS: dict[str, Any] = {"pi": math.pi, "e": math.e, "inf": math.inf, "nan": math.nan,
                              "newaxis": None}

@@ -20,6 +20,7 @@ from typing import Any
 from ressort.base.diagnostics import DeckError, Diagnostic, Span
 from ressort.expressions import arrays
 from ressort.expressions.arrays import ndarray as _ndarray
+from ressort.expressions.concept_methods import ConceptMethodError, concept_method
 from ressort.expressions.methods import method_of
 from ressort.expressions.modules import PRELOADED_MODULES
 from ressort.syntax import ast
@@ -372,6 +373,9 @@ class Evaluator:
                 return arrays.array_attribute(base, node.attr)
             if isinstance(base, list | dict | str):
                 return method_of(base, node.attr, _MAX_SEQUENCE, _too_large)
+            method = concept_method(base, node.attr)
+            if method is not None:
+                return _located(method, node)
         except AttributeError as error:
             raise fail("E-NOT-SUPPORTED", str(error), node.span,
                        hint="the names a deck may use are listed in docs/language.md"
@@ -514,6 +518,18 @@ class Evaluator:
             else:
                 values[keyword.name] = self(keyword.value)
         return values
+
+
+def _located(method: Any, node: ast.Attribute) -> Any:
+    """A concept method whose bad arguments are an E-EVAL at the call (not a traceback)."""
+    def call(*args: Any, **kwargs: Any) -> Any:
+        try:
+            return method(*args, **kwargs)
+        except (ConceptMethodError, TypeError) as error:
+            raise fail("E-EVAL", f"{node.attr}(): {error}", node.span,
+                       hint="the concept methods and their arguments are listed in "
+                            "docs/language.md") from None
+    return call
 
 
 def iterated(value: Any, what: str, span: Span | None) -> Any:

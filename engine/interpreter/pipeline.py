@@ -23,6 +23,7 @@ from ressort.base.records import record
 from ressort.catalog.static import Scope
 from ressort.commands.context import MeshCache, ProgressHook, RunContext, RunOptions
 from ressort.dialects import DialectOptions, parse_deck, rewrite
+from ressort.expressions.arrays import SAVETXT_FOLDER
 from ressort.host.stop import (
     TIME_LIMIT,
     RunStopped,
@@ -342,6 +343,7 @@ def _execute(checked: CheckResult, path: Path, units: dict[int, Path], results_p
                          on_message=keep_message, on_progress=on_progress, sources=sources,
                          mesh_cache=meshes, deadline=deadline)
         execution = DeckExecution(ctx, on_command=on_command)
+        SAVETXT_FOLDER.set(results_path.parent)  # numpy.savetxt of a modern deck
         error_text = None
         stopped_by = None
         run.ctx = ctx  # from the end of the deck on, a signal waits for the file's close

@@ -14,6 +14,7 @@ from dataclasses import dataclass, field
 from ressort.base.diagnostics import Diagnostic
 from ressort.catalog.static import DECK_BUILTINS, PYTHON_BUILTINS, bound_names
 from ressort.expressions import arrays
+from ressort.expressions.concept_methods import CONCEPT_METHOD_NAMES
 from ressort.expressions.evaluate import BUILTIN_FUNCTIONS, CONSTANT_NAMES, MATH_NAMES
 from ressort.expressions.methods import ALL_METHODS
 from ressort.expressions.modules import OPAQUE_MODULES, PRELOADED_MODULES
@@ -229,7 +230,7 @@ class _Walker:
                             hint="aster.getvectjev('NAME.VALE') of a function is the one "
                                  "such name a deck may use")
             return True
-        if node.attr in ALL_METHODS | arrays.ARRAY_ATTRIBUTES:
+        if node.attr in ALL_METHODS | arrays.ARRAY_ATTRIBUTES | CONCEPT_METHOD_NAMES:
             return False  # a method of the deck's own value: the run checks its type
         self.report("attribute access (methods of concepts or modules) is not supported",
                     node, hint="decks may call the methods of their own lists, dicts, "

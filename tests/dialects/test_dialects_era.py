@@ -31,7 +31,11 @@ def test_era_dates_from_dates_and_versions():
     assert era_date("11.0.8") == "2011-05-23"
     assert era_date("11.0.10") == "2011-04-13"  # an unlisted tag: its line's first date
     assert era_date("NEW11") == "2011-04-13"
-    assert era_date("14.2") == "2013-09-27"
+    # the lines after 2013 (dialect_modern.md §0), a stable branch, a version past 2020
+    assert era_date("14.2") == "2018-06-21"
+    assert era_date("13.4") == "2016-12-14"
+    assert era_date("15.2.12") == "2020-06-16"
+    assert era_date("16.1") == "2020-11-09"
     for bad in ("stable", "2008-13", "v"):
         with pytest.raises(EraError):
             era_date(bad)

@@ -68,6 +68,7 @@ I_ORDER1 = 3  # ADAPT_ORDRE1
 I_SLOTS = 4  # ADAPT: number of archive slots
 I_RK54 = 5  # 1: RUNGE_KUTTA_54, 0: RUNGE_KUTTA_32
 I_CAP = 6  # RK: PAS_MAXI was given
+I_DRIVER_2015 = 7  # 1: the 2015 driver's semantics (NEWMARK: load of the step start)
 N_INT = 8
 
 # ---------------------------------------------------------------- work rows (Workspace.vectors[k])

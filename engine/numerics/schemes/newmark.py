@@ -7,7 +7,9 @@ on one of three paths chosen by how the generalized mass is stored (§1.2):
 a0 = 1/(β h²)  a1 = γ/(β h)  a2 = 1/(β h)  a3 = 1/(2β) − 1  a4 = γ/β − 1
 a5 = (h/2)(γ/β − 2)  a6 = h(1 − γ)  a7 = γ h                      (setup.py)
 start: F0 = F(t0); a from the equilibrium equation (§1.6); archive order 0
-step n → n+1: F = F(T + n·h) with T = fl(t0 + h)   (the load at the END of the step)
+step n → n+1: F = F(T + n·h) with T = fl(t0 + h)   (the load at the END of the step;
+  the 2015 driver, iparams[I_DRIVER_2015]: F(t0 + n·h), the START, and the a5 term
+  with m_i — dialect_modern.md §2.7)
   diagonal, modal damping (c_i = 2 ξ_i ω_i):
       x1 = (a2 + a4 c_i) m_i ; x2 = (a0 + a1 c_i) m_i ; x3 = x2 + k_i
       q_i ← (F_i + x1 v_i + a3 m_i a_i + a5 c_i a_i + x2 q_i) / x3
@@ -59,8 +61,9 @@ def initial_acceleration(path, coef, mats, q, v, fext, tmp, a):
 
 
 @kernel
-def newmark_step(path, coef, mats, rparams, dt, fext, q, v, a, rhs, q_new):
-    """The displacement at the end of the step, into ``q_new``."""
+def newmark_step(path, coef, mats, rparams, dt, fext, q, v, a, rhs, q_new, a5_mass):
+    """The displacement at the end of the step, into ``q_new`` (``a5_mass``: 1 per mode
+    in the 2013 driver, m_i in the 2015 one)."""
     n = q.shape[0]
     a0 = rparams[S.R_A0]
     a1 = rparams[S.R_A0 + 1]
@@ -75,7 +78,9 @@ def newmark_step(path, coef, mats, rparams, dt, fext, q, v, a, rhs, q_new):
             x1 = (a2 + a4 * c) * m
             x2 = (a0 + a1 * c) * m
             x3 = x2 + coef[S.C_STIFF, i]
-            q_new[i] = (fext[i] + x1 * v[i] + a3 * m * a[i] + a5 * c * a[i] + x2 * q[i]) / x3
+            # 2013: the a5 term without m_i (the reference's quirk); 2015: with it (§2.7)
+            q_new[i] = (fext[i] + x1 * v[i] + a3 * m * a[i] + a5 * c * a5_mass[i] * a[i]
+                        + x2 * q[i]) / x3
         return
     if path == S.NEWMARK_DIAG_MATRIX:
         for i in range(n):
@@ -136,6 +141,13 @@ def advance(problem, scheme, state, work, archive, max_steps, max_evaluations):
         store_record(archive, rows, t0, 0, dt, q, v, a, work.choc_out)
         rows += 1
     start = t0 + dt
+    driver_2015 = scheme.iparams[S.I_DRIVER_2015] == 1
+    if driver_2015:  # 2015: F(t_n), the load of the START of the step n → n+1 (§2.7)
+        start = t0
+    a5_mass = coef[S.C_MASS] if driver_2015 else work.vectors[S.W_T2]
+    if not driver_2015:
+        for i in range(n):
+            a5_mass[i] = 1.0
     steps = 0
     while progress[S.P_STEPS] < n_steps and steps < max_steps and rows < capacity:
         step = progress[S.P_STEPS]  # n: this step goes from n to n + 1
@@ -143,7 +155,7 @@ def advance(problem, scheme, state, work, archive, max_steps, max_evaluations):
         bad = excitation_force(t_load, problem, fext)
         if bad >= 0:
             return rows, L.STATUS_OUT_OF_RANGE, t_load, bad, 0.0
-        newmark_step(path, coef, mats, rparams, dt, fext, q, v, a, rhs, q_new)
+        newmark_step(path, coef, mats, rparams, dt, fext, q, v, a, rhs, q_new, a5_mass)
         finite = True
         for i in range(n):
             a_new[i] = a0 * (q_new[i] - q[i] - dt * v[i]) - a3 * a[i]

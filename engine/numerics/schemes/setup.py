@@ -51,6 +51,7 @@ class SchemeSettings:
     vite_min: str = "NORM"
     pas_arch: int = 1
     limit_period: float = math.inf  # T_s (timestep.py)
+    driver_2015: bool = False  # the reference's 2015 driver semantics (dialect_modern.md §2)
     extra: dict = field(default_factory=dict)
 
 
@@ -158,6 +159,7 @@ def prepare(problem: TransientProblem, settings: SchemeSettings) -> SchemeConsta
     scheme = settings.scheme
     if scheme == "EULER":
         return SchemeConstants(np.zeros((0, n)), np.zeros((0, 0, 0)), rparams, iparams)
+    iparams[S.I_DRIVER_2015] = int(settings.driver_2015)
     if scheme == "NEWMARK":
         coef, mats = _newmark(problem, settings, rparams, iparams)
         return SchemeConstants(coef, mats, rparams, iparams)
