@@ -112,7 +112,7 @@ def _dispatch(args: argparse.Namespace, colour: bool) -> int:
         from ressort.cli.upgrade import upgrade_command
 
         return upgrade_command(args.deck, args.output, args.check, colour, args.verbose,
-                               dialect_options(args))
+                               dialect_options(args), to=args.to)
     return run_command(args, colour)
 
 

@@ -172,6 +172,9 @@ def add_upgrade(sub: Any) -> None:
                          help="only tell: exit 0 if the deck is modern, 1 if it is not")
     upgrade.add_argument("--verbose", action="store_true",
                          help="print a note for every rewrite rule applied")
+    upgrade.add_argument("--to", choices=("2013", "2020"), default="2013",
+                         help="2013 (default): the syntax Ressort validates against (decks of "
+                              "1990s-2020 read into it); 2020: the syntax of Code_Aster 15")
     reading_options(upgrade)
 
 

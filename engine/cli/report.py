@@ -368,6 +368,8 @@ def reading_summary(diagnostics: Iterable[Diagnostic], dialect: Any = None) -> d
     rules: list[dict[str, Any]] = []
     leniencies: list[dict[str, Any]] = []
     era = None
+    version = {"message": "a deck of the 2013 catalog or older (no construct of 2014-2020)",
+               "driver": "2013"}
     for diagnostic in diagnostics:
         where = str(diagnostic.span) if diagnostic.span else None
         if diagnostic.code == "I-DIALECT" and "rule '" in diagnostic.message:
@@ -377,10 +379,14 @@ def reading_summary(diagnostics: Iterable[Diagnostic], dialect: Any = None) -> d
             rules.append({"rule": name, "message": diagnostic.message, "places": places})
         elif diagnostic.code == "I-DIALECT-ERA":
             era = {"message": diagnostic.message, "at": where}
+        elif diagnostic.code == "I-DIALECT-VERSION":
+            version = {"message": diagnostic.message,
+                       "driver": "2015" if "2015 driver" in diagnostic.message else "2013"}
         elif diagnostic.code in LENIENCIES:
             leniencies.append({"code": diagnostic.code, "message": diagnostic.message,
                                "at": where})
-    summary: dict[str, Any] = {"rules": rules, "era": era, "leniencies": leniencies}
+    summary: dict[str, Any] = {"rules": rules, "era": era, "version": version,
+                               "leniencies": leniencies}
     if dialect is not None:
         summary["python"] = dialect.python
         summary["era_given"] = dialect.era

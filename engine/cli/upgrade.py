@@ -1,4 +1,5 @@
-"""``ressort upgrade DECK [-o OUT] [--check]``: a deck in the modern syntax.
+"""``ressort upgrade DECK [-o OUT] [--check] [--to 2013|2020]``: a deck in the modern syntax
+(``--to 2020``: in the syntax of Code_Aster 15, dialects/to2020.py).
 
 The modern text goes to OUT (or standard output); the rules that fired and the
 constructs that could not be rewritten go to standard error, located in the user's
@@ -14,16 +15,20 @@ import sys
 from pathlib import Path
 
 from ressort.base.diagnostics import ExitStatus, render
-from ressort.dialects import DialectOptions, upgrade_text
+from ressort.dialects import DialectOptions, upgrade_text, upgrade_to_2020
 from ressort.syntax.source import read_source
 
 
 def upgrade_command(deck: Path, output: Path | None = None, check: bool = False,
                     colour: bool = False, verbose: bool = False,
-                    options: DialectOptions | None = None) -> int:
-    """Run ``ressort upgrade``; see the module docstring. DeckError propagates (status 2)."""
+                    options: DialectOptions | None = None, to: str = "2013") -> int:
+    """Run ``ressort upgrade``; see the module docstring. DeckError propagates (status 2).
+    ``to='2020'``: the syntax of Code_Aster 15 instead of Ressort's internal (2013) one."""
     source = read_source(deck)
-    modern, notes = upgrade_text(source.text, str(deck), options=options)
+    if to == "2020":
+        modern, notes = upgrade_to_2020(source.text, str(deck), options=options)
+    else:
+        modern, notes = upgrade_text(source.text, str(deck), options=options)
     sources = {source.path: source}
     for note in notes:
         if verbose or note.severity != "info":  # which rules applied: only when asked

@@ -20,6 +20,7 @@ import dataclasses
 
 from ressort.base.diagnostics import DeckError, Diagnostic
 from ressort.dialects.edits import LineIndex
+from ressort.dialects.modern import DRIVER_CHANGE
 from ressort.dialects.passes import Outcome, remap_spans, run_rules
 from ressort.dialects.python2 import TEXT_RULES, Prepass, prepass
 from ressort.dialects.rule import DialectOptions, Rule
@@ -102,6 +103,18 @@ def upgrade_text(text: str, filename: str, rules: tuple[Rule, ...] = RULES,
     return outcome.text, notes_of(outcome, filename)
 
 
+def upgrade_to_2020(text: str, filename: str,
+                    options: DialectOptions | None = None) -> tuple[str, list[Diagnostic]]:
+    """The deck ``text`` in the syntax of Code_Aster 15 (2020): first our internal form
+    (every reading rule), then the 2020 forms (``to2020.py``); the notes of both."""
+    from ressort.dialects.to2020 import TO_2020_RULES
+
+    internal, notes = upgrade_text(text, filename, options=options)
+    module = parse(internal, filename)
+    outcome = run_rules(module, filename, TO_2020_RULES, options)
+    return outcome.text, notes + notes_of(outcome, filename)
+
+
 def notes_of(outcome: Outcome, filename: str, strict: bool = False) -> list[Diagnostic]:
     """One note per rule that fired (where first, the other places as notes), then losses;
     an I-DIALECT-ERA note says how the deck was dated when an old default was written."""
@@ -116,6 +129,14 @@ def notes_of(outcome: Outcome, filename: str, strict: bool = False) -> list[Diag
             lines.span(filename, *first), severity="info",
             hint="give the deck's version with --era (e.g. --era 11.2 or --era 2012-06) if "
                  "this guess is wrong"))
+    era = outcome.era
+    if era.modern_forms or era.given is not None:
+        driver = "2015" if era.is_after(DRIVER_CHANGE) else "2013"
+        notes.append(Diagnostic(
+            "I-DIALECT-VERSION", f"the deck is {era.describe()}: its generalized "
+            f"transients run the {driver} driver", lines.span(filename, 0, 0),
+            severity="info", hint="give the deck's version with --era (e.g. --era 15.2 or "
+                                  "--era 2013) if this guess is wrong"))
     for name, regions in outcome.fired.items():
         rule = _ALL_RULES.get(name)
         era = rule.era if rule else "older versions"
