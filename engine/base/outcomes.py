@@ -34,7 +34,12 @@ class TestOutcome:
     # keyword's name: ``ressort bless`` writes computed values there
     expected_span: Span | None = None
     expected_keyword: str | None = None
+    # a zero VALE_CALC without ORDRE_GRANDEUR in a deck of 2014 or later: not compared,
+    # reported SKIP (and not a failure), as the reference does since 2014-01-31
+    skipped: bool = False
 
     @property
     def status(self) -> str:
+        if self.skipped:
+            return "SKIP"
         return "OK" if self.ok else "NOOK"

@@ -68,6 +68,13 @@ def expected_values(*, integers: bool, complexes: bool, two_tolerances: bool,
     modern = (
         *calc,
         tolerance,
+        Simple("ORDRE_GRANDEUR", REAL, val_min=0.0,
+               doc="scale of a zero VALE_CALC: the test becomes absolute with TOLE_MACHINE "
+                   "times this (2014 and later)"),
+        Simple("VALE_CALC_ZERO", TEXT, default="TESTE", into=("TESTE", "SKIP"),
+               doc="Ressort's own: 'SKIP' reports a zero VALE_CALC SKIP instead of "
+                   "comparing it (what decks of 2014 and later get without "
+                   "ORDRE_GRANDEUR; the test-zero-skip dialect rule writes it)"),
         Simple("REFERENCE", TEXT, into=REFERENCES,
                doc="where VALE_REFE comes from; asks for a second test"),
         Block(Present("REFERENCE"),

@@ -87,7 +87,8 @@ def mode_iter_simult(args: dict[str, Any], ctx: RunContext) -> ModalBasis:
     veri = (args.get("VERI_MODE") or [{}])[0]
     _verify(k_free, m_free, spectrum.omega2[chosen], spectrum.vectors[:, chosen], veri, ctx)
     if veri.get("STURM", "OUI") == "OUI" and spectrum.complete:
-        _verify_sturm(k_free, m_free, spectrum.omega2, chosen, veri, ctx)
+        _verify_sturm(k_free, m_free, spectrum.omega2, chosen, veri, ctx,
+                      float(settings.get("SEUIL_FREQ", 1.0e-2)))
     ranks = chosen + 1 if spectrum.complete or option == "PLUS_PETITE" else \
         np.arange(1, len(chosen) + 1)
     return build_basis(stiffness, mass, free, spectrum.omega2[chosen],
@@ -127,15 +128,22 @@ def _effective_band(k: Any, m: Any, settings: dict[str, Any], args: dict[str, An
 
 
 def _verify_sturm(k: Any, m: Any, omega2: np.ndarray, chosen: np.ndarray,
-                  settings: dict[str, Any], ctx: RunContext) -> None:
+                  settings: dict[str, Any], ctx: RunContext, seuil_freq: float = 1.0e-2
+                  ) -> None:
     """VERI_MODE STURM='OUI': the Sturm count between the lowest and highest mode found,
-    widened by PREC_SHIFT, is the number of eigenvalues the solver found there."""
+    widened by PREC_SHIFT, is the number of eigenvalues the solver found there. A bound
+    within ω_c² = (2π SEUIL_FREQ)² of 0 becomes ∓ω_c², as the reference's check does (a
+    count at a shift of almost 0 on a nearly singular K decides nothing: a mode of 1e-8 Hz
+    from a 1e-12 N/m spring, sdnd125a of 2020)."""
     if chosen.size == 0:
         return
     widen = float(settings.get("PREC_SHIFT", 5.0e-3))
     low, high = omega2[chosen].min(), omega2[chosen].max()
     floor = 1e-12 * max(abs(low), abs(high), 1.0)
     low, high = low - widen * max(abs(low), floor), high + widen * max(abs(high), floor)
+    corner = sturm.omega2_of(seuil_freq)
+    low = -corner if abs(low) <= corner else low
+    high = corner if abs(high) <= corner else high
     below, above = (sturm.inertia(k, m, sigma) for sigma in (low, high))
     if below.singular or above.singular or min(below.negative, above.negative) < 0:
         return  # an eigenvalue on the widened bound: the count would not be decisive

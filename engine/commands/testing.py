@@ -56,6 +56,7 @@ DEFAULT_TOLE_MACHINE = 1e-6
 DEFAULT_PRECISION = 1e-3
 DEFAULT_MATCH_TOLERANCE = 1e-6
 ZERO_CALC = 1e-16  # below this |VALE_CALC|, ORDRE_GRANDEUR gives the scale of the test
+DBL_EPSILON = 2.220446049250313e-16  # |VALE_CALC| at most this: skipped (2014+, no scale)
 TYPE_TESTS = ("SOMM_ABS", "SOMM", "MAX", "MIN")
 
 
@@ -83,6 +84,7 @@ class Expectation:
     tolerance: float
     criterion: str
     keyword_path: str = ""  # e.g. "TEST_RESU / RESU[1] / VALE_CALC": where it is written
+    skipped: bool = False  # a zero VALE_CALC the deck's version does not compare
 
 
 @record
@@ -159,8 +161,10 @@ def read_expectations(occurrence: dict[str, Any], ctx: RunContext,
         scale = occurrence.get("ORDRE_GRANDEUR")
         if scale is not None and all(abs(v) < ZERO_CALC for v in calc):
             tolerance, test_criterion = tolerance * float(scale), "ABSOLU"
+        skipped = (scale is None and occurrence.get("VALE_CALC_ZERO") == "SKIP"
+                   and all(abs(v) <= DBL_EPSILON for v in calc))
         expectations.append(Expectation("NON_REGRESSION", calc, tolerance, test_criterion,
-                                        f"{path} / {calc_keyword}"))
+                                        f"{path} / {calc_keyword}", skipped=skipped))
 
     refe_keyword, refe = _expected_values(occurrence, "VALE_REFE", ctx, path)
     if refe is not None:
@@ -271,6 +275,8 @@ def record_comparisons(ctx: RunContext, command: str, extracted: Extracted,
                                              absolute_value)
         if math.isnan(_magnitude(value)):
             ok, error = False, math.nan
+        if expectation.skipped:
+            ok = True
         outcome = TestOutcome(
             span=ctx.current_span, command=command, what=extracted.describe(),
             extracted=dict(extracted.where), reference=expectation.reference, legend=legend,
@@ -278,6 +284,7 @@ def record_comparisons(ctx: RunContext, command: str, extracted: Extracted,
             tolerance=expectation.tolerance, criterion=expectation.criterion, ok=ok,
             expected_span=ctx.call.keyword_spans.get(expectation.keyword_path),
             expected_keyword=expectation.keyword_path.rsplit(" / ", 1)[-1] or None,
+            skipped=expectation.skipped,
         )
         ctx.tests.append(outcome)
         ctx.store.add_test(outcome)

@@ -513,6 +513,59 @@ RECU_FONCTION_VINT_RULE = Rule(
 )
 
 
+# ----------------------------------------------------------------------------- TEST_*
+
+ZERO_SKIP_CHANGE = "2014-01-31"
+_TEST_FACTORS = {"TEST_RESU": ("RESU", "GENE", "CHAM_NO", "CHAM_ELEM", "CARTE", "OBJET"),
+                 "TEST_FONCTION": ("VALEUR", "ATTRIBUT"), "TEST_TABLE": None}
+
+
+def _is_zero(value: ast.Expr) -> bool:
+    if isinstance(value, ast.UnaryOp) and value.op in ("-", "+"):
+        value = value.operand
+    return isinstance(value, ast.Constant) and isinstance(value.value, int | float) \
+        and not isinstance(value.value, bool) and abs(value.value) <= 2.220446049250313e-16
+
+
+def _test_zero_skip(step: Pass) -> None:
+    if not step.era.is_after(ZERO_SKIP_CHANGE):
+        return
+    for command, factors in _TEST_FACTORS.items():
+        for call in step.calls(command):
+            args = step.args(call)
+            occurrences = [args] if factors is None else [
+                o for name in factors if args.get(name) is not None
+                for o in step.occurrences(args.get(name).value)]
+            edits = []
+            for occurrence in occurrences:
+                calc = occurrence.get("VALE_CALC")
+                if calc is None or occurrence.has("ORDRE_GRANDEUR", "VALE_CALC_ZERO"):
+                    continue
+                if _is_zero(calc.value):
+                    edits.append(occurrence.insert_after(calc, occurrence.keyword(
+                        "VALE_CALC_ZERO", "'SKIP'")))
+            step.propose(edits, call)
+
+
+TEST_ZERO_SKIP_RULE = Rule(
+    name="test-zero-skip",
+    era="2014–2020 (versions 12.1.6–15)",
+    summary="TEST_RESU / TEST_FONCTION / TEST_TABLE in a deck dated after 2014-01-31: a "
+            "VALE_CALC of 0 without ORDRE_GRANDEUR is not compared but reported SKIP "
+            "(VALE_CALC_ZERO='SKIP'), as the reference does since then",
+    apply=_test_zero_skip,
+    before="M = CALC_MODES(MATR_RIGI=K, MATR_MASS=MA)\n"
+           "TEST_RESU(RESU=_F(RESULTAT=R, NUME_ORDRE=2, NOM_CHAM='DEPL', NOEUD='N1', "
+           "NOM_CMP='DY', VALE_CALC=0.))\n",
+    after="M = CALC_MODES(MATR_RIGI=K, MATR_MASS=MA)\n"
+          "TEST_RESU(RESU=_F(RESULTAT=R, NUME_ORDRE=2, NOM_CHAM='DEPL', NOEUD='N1', "
+          "NOM_CMP='DY', VALE_CALC=0., VALE_CALC_ZERO='SKIP'))\n",
+    valid=(ZERO_SKIP_CHANGE, LAST),
+    marker=False,
+    changed=ZERO_SKIP_CHANGE,
+)
+
+
 MODERN_RULES: tuple[Rule, ...] = (
     CALC_MODES_RULE,
     FORMULE_CONTEXT_RULE,
@@ -522,6 +575,7 @@ MODERN_RULES: tuple[Rule, ...] = (
     TRAITEMENT_NONL_RULE,
     DRIVER_RULE,
     RECU_FONCTION_VINT_RULE,
+    TEST_ZERO_SKIP_RULE,
 )
 
 
@@ -582,6 +636,9 @@ MODERN_MARKERS: tuple[tuple[str, str, Callable[[ast.Call], bool], str], ...] = (
     ("DYNA_VIBRA/ARCHIVAGE PAS_ARCH with INST", "DYNA_VIBRA", _archive_combined,
      DRIVER_CHANGE),
     ("FORMULE context values", "FORMULE", _formule_extra, "2018-04-02"),
+    ("TEST_*/ORDRE_GRANDEUR", "TEST_RESU",
+     lambda call: any(isinstance(k, ast.Keyword) and k.name == "ORDRE_GRANDEUR"
+                      for k in ast.walk(call)), ZERO_SKIP_CHANGE),
 )
 
 

@@ -86,6 +86,12 @@ DC = DYNA_VIBRA(TYPE_CALCUL='TRAN', BASE_CALCUL='GENE', SCHEMA_TEMPS=_F(SCHEMA='
 NM = DYNA_VIBRA(TYPE_CALCUL='TRAN', BASE_CALCUL='GENE', SCHEMA_TEMPS=_F(SCHEMA='NEWMARK'),
                 MATR_MASS=MGEN, MATR_RIGI=KGEN, EXCIT=_F(VECT_ASSE_GENE=FGEN, FONC_MULT=RAMP),
                 INCREMENT=_F(INST_FIN=1., PAS=1.E-3))
+# a zero VALE_CALC without ORDRE_GRANDEUR: reported SKIP since 2014 (the value is not 0)
+TEST_RESU(GENE=_F(RESU_GENE=NM, NOM_CHAM='DEPL', NUME_CMP_GENE=1, NUME_ORDRE=500,
+                  VALE_CALC=0.))
+# with ORDRE_GRANDEUR: an absolute test at TOLE_MACHINE x ORDRE_GRANDEUR (OK at 1e-6 x 1e4)
+TEST_RESU(GENE=_F(RESU_GENE=NM, NOM_CHAM='DEPL', NUME_CMP_GENE=1, NUME_ORDRE=500,
+                  VALE_CALC=0., ORDRE_GRANDEUR=1.E4))
 FIN()
 """
 
@@ -96,7 +102,7 @@ def _run(text: str, folder: Path) -> dict[str, dict[str, np.ndarray]]:
     result = run_deck(deck, {20: DECKS / "sdnd111a.mail"}, folder / "osc.h5")
     assert result.status == "ok", [m.message for m in result.check.diagnostics
                                    + result.messages if m.is_error]
-    found: dict[str, dict[str, np.ndarray]] = {}
+    found: dict[str, dict[str, np.ndarray]] = {"tests": [t.status for t in result.tests]}
     with h5py.File(folder / "osc.h5", "r") as store:
         for name in ("DC", "NM", "MGEN", "KGEN", "FGEN"):
             group = store["concepts"][name]
@@ -175,3 +181,8 @@ def test_each_deck_gets_its_own_newmark(runs):
     error_2015 = np.max(np.abs(got_2015 - exact))
     assert error_2013 < 1e-5 * np.max(np.abs(exact))  # second order in the load
     assert error_2013 < error_2015 < 5e-3 * np.max(np.abs(exact))  # first order: h·F0/(2k)
+
+
+def test_a_zero_value_is_skipped_in_a_2020_deck_unless_ordre_grandeur(runs):
+    _, new = runs
+    assert new["tests"] == ["SKIP", "OK"]
