@@ -20,6 +20,7 @@ import dataclasses
 
 from ressort.base.diagnostics import DeckError, Diagnostic
 from ressort.dialects.edits import LineIndex
+from ressort.dialects.era import MODERN
 from ressort.dialects.modern import DRIVER_CHANGE
 from ressort.dialects.passes import Outcome, remap_spans, run_rules
 from ressort.dialects.python2 import TEXT_RULES, Prepass, prepass
@@ -130,7 +131,8 @@ def notes_of(outcome: Outcome, filename: str, strict: bool = False) -> list[Diag
             hint="give the deck's version with --era (e.g. --era 11.2 or --era 2012-06) if "
                  "this guess is wrong"))
     era = outcome.era
-    if era.modern_forms or era.given is not None:
+    if (era.low > MODERN and not era.old_forms) or (era.given is not None
+                                                     and era.given > MODERN):
         driver = "2015" if era.is_after(DRIVER_CHANGE) else "2013"
         notes.append(Diagnostic(
             "I-DIALECT-VERSION", f"the deck is {era.describe()}: its generalized "

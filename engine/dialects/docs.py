@@ -29,8 +29,12 @@ def _dates(rule: Rule | TextRule) -> str:
 def _how(rule: Rule | TextRule) -> str:
     if isinstance(rule, TextRule):
         return "pre-pass (Python 2 text)"
+    newer = rule.valid[0] >= "2013-09-27"  # a 2014–2020 form read into the 2013 one
     if getattr(rule, "changed", None):
-        return "old default, if the deck is dated before the change"
+        return ("semantics of the deck's version, if dated after the change" if newer
+                else "old default, if the deck is dated before the change")
+    if newer:
+        return "newer form → internal (2013)"
     return "dates the deck" if rule.marker else "rewrite"
 
 
@@ -38,7 +42,7 @@ def rule_table(rules: tuple[Rule, ...] = RULES,
                text_rules: tuple[TextRule, ...] = TEXT_RULES) -> str:
     """The overview table, then one section per rule with its example before/after."""
     every: list[Rule | TextRule] = [*text_rules, *rules]
-    lines = [BEGIN, "", "| # | rule | era | valid (old form) | kind | what it does |",
+    lines = [BEGIN, "", "| # | rule | era | valid (form read) | kind | what it does |",
              "|---|---|---|---|---|---|"]
     for number, rule in enumerate(every, 1):
         lines.append(f"| {number} | `{rule.name}` | {_cell(rule.era)} | {_dates(rule)} | "
