@@ -150,3 +150,28 @@ def test_the_driver_follows_the_deck_era():
 def test_the_driver_rule_is_idempotent():
     text = f"T = DYNA_VIBRA({GENE}, SCHEMA_TEMPS=_F(SCHEMA='EULER'), DRIVER='2015')\n"
     assert one("driver-2015", text)[0] == text
+
+
+def _run_text(tmp_path, text: str):
+    from ressort.interpreter.pipeline import run_deck
+
+    deck = tmp_path / "deck.comm"
+    deck.write_text(text, encoding="utf-8")
+    return run_deck(deck, {}, tmp_path / "deck.h5")
+
+
+def test_a_formula_with_context_values_sees_only_them(tmp_path):
+    # the context value is the one passed (2 * 3 = 6, taken at the FORMULE), not a deck
+    # variable of the same name assigned later
+    ok = _run_text(tmp_path, "DEBUT()\nb = 3.\n"
+                   "F = FORMULE(VALE='a*INST', a=2.*b, NOM_PARA='INST')\n"
+                   "a = 100.\nassert F(1.5) == 9.\nFIN()\n")
+    assert ok.status == "ok", [d.message for d in ok.messages + ok.check.diagnostics
+                               if d.is_error]
+    # a deck variable the formula uses without passing it: the 2020 rule, located
+    bad = _run_text(tmp_path, "DEBUT()\nom = 3.\n"
+                    "F = FORMULE(VALE='A*sin(om*INST)', A=2., NOM_PARA='INST')\nFIN()\n")
+    errors = [d for d in bad.messages + bad.check.diagnostics if d.is_error]
+    assert bad.status == "error" and errors[0].code == "E-FORMULA-NAME"
+    assert errors[0].span.line == 3 and "2020 rule" in errors[0].message
+    assert "om=om" in errors[0].hint
