@@ -410,12 +410,15 @@ def scheme_checks(bound: dict, report) -> None:
 def driver_2015_checks(bound: dict, scheme: str, schema: dict, report) -> None:
     """What the 2015 driver refuses (dialect_modern.md §1.2 row 24: the scheme refusals of
     2013 are gone); the schemes it runs differently from 2013 that Ressort lacks."""
-    if scheme in ("RUNGE_KUTTA_54", "RUNGE_KUTTA_32", "ADAPT_ORDRE1", "ADAPT_ORDRE2",
-                  "DEVOGE"):
+    if scheme in ("RUNGE_KUTTA_54", "RUNGE_KUTTA_32", "ADAPT_ORDRE1", "ADAPT_ORDRE2"):
         report("E-NOT-SUPPORTED", f"{scheme} of the 2015 driver (its own error control and "
                "archiving, dialect_modern.md §2.8–§2.10) is not supported yet",
                ("SCHEMA_TEMPS", "SCHEMA"),
-               "use SCHEMA='DIFF_CENTRE' or 'NEWMARK', or run the deck as 2013 (--era 2013)")
+               "use SCHEMA='DIFF_CENTRE', 'NEWMARK' or 'DEVOGE', or run the deck as 2013 "
+               "(--era 2013)")
+    if scheme == "DEVOGE" and bound.get("MATR_AMOR") is not None:
+        report("E-NOT-SUPPORTED", "DEVOGE with MATR_AMOR (the 2015 driver's full M⁻¹C) is "
+               "not supported yet", ("MATR_AMOR",), "give AMOR_MODAL instead")
     if scheme == "NEWMARK" and _occurrences(bound.get("CHOC")):
         report("E-NOT-SUPPORTED", "NEWMARK with chocs (the 2015 driver's explicit lag) is "
                "not supported yet", ("CHOC",), "use SCHEMA='DIFF_CENTRE'")

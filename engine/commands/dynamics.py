@@ -102,6 +102,8 @@ def dyna_tran_modal(args: dict[str, Any], ctx: RunContext) -> GeneralizedTransie
     else:
         settings = scheme_settings(scheme, problem, args, ctx)
         settings.driver_2015 = args.get("DRIVER") == "2015"
+        if settings.driver_2015 and scheme == "DEVOGE":
+            devoge_2015_settings(settings, args, ctx)
         if scheme.startswith("RUNGE_KUTTA") or (scheme.startswith("ADAPT") and
                                                 chosen is not None):
             warn_archive_ignored(scheme, args, ctx)
@@ -162,7 +164,8 @@ def build_problem(args: dict[str, Any], basis: ModalBasis, ctx: RunContext,
     archive = first(args, "ARCHIVAGE")
     n_steps = (TransientProblem.steps_between(t0, t_end, dt) if scheme == "EULER"
                else int(math.floor((t_end - t0) / dt + 0.5)))  # NINT, halves away from 0
-    chosen = _archived_steps(archive, t0, dt, n_steps, ctx)
+    adaptive_2015 = args.get("DRIVER") == "2015" and scheme == "DEVOGE"
+    chosen = None if adaptive_2015 else _archived_steps(archive, t0, dt, n_steps, ctx)
     if chosen is not None and args.get("DRIVER") == "2015":
         chosen = archive_plan_2015(chosen, archive, n_steps)
     fluid = first(args, "PARA_LAME_FLUI")
@@ -186,6 +189,32 @@ def build_problem(args: dict[str, Any], basis: ModalBasis, ctx: RunContext,
     except ProblemError as problem_error:
         ctx.error("E-DYNA-PROBLEM", str(problem_error))
     return problem, chosen
+
+
+def devoge_2015_settings(settings: SchemeSettings, args: dict[str, Any],
+                         ctx: RunContext) -> None:
+    """DEVOGE of the 2015 driver (dialect_modern.md §2.8): TOLERANCE (1e-5), ALPHA (0),
+    PAS_MINI / PAS_MAXI, and the archive instants the steps are cut to land on. Diagonal
+    generalized matrices only (the reference's full path is not written)."""
+    schema = first(args, "SCHEMA_TEMPS")
+    increment = first(args, "INCREMENT")
+    archive = first(args, "ARCHIVAGE")
+    for keyword in ("MATR_MASS", "MATR_RIGI"):
+        if args[keyword].storage != "DIAG":
+            ctx.error("E-NOT-SUPPORTED", "DEVOGE of the 2015 driver on full generalized "
+                      "matrices is not supported yet", path=f"{ctx.current_command} / "
+                      f"{keyword}", hint="project with STOCKAGE='DIAG'")
+    if increment.get("INST_FIN") is not None:
+        settings.t_end = float(increment["INST_FIN"])
+    settings.tolerance = float(schema.get("TOLERANCE", 1.0e-5))
+    settings.extra["alpha"] = float(schema.get("ALPHA", 0.0))
+    for name, attribute in (("PAS_MINI", "dt_min"), ("PAS_MAXI", "dt_max")):
+        if increment.get(name) is not None:
+            setattr(settings, attribute, float(increment[name]))
+    if "LIST_INST" in archive:
+        settings.extra["instants"] = np.asarray(archive["LIST_INST"].values, dtype=float)
+    elif "INST" in archive:
+        settings.extra["instants"] = np.atleast_1d(np.asarray(archive["INST"], dtype=float))
 
 
 def archive_plan_2015(chosen: np.ndarray, archive: dict[str, Any],

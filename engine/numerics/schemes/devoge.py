@@ -24,6 +24,8 @@ reference does. Time is accumulated by half steps, the stored time too.
 
 from __future__ import annotations
 
+import math
+
 from .. import layout as L
 from .._jit import kernel
 from ..evaluation import commit, excitation_force, store_record
@@ -72,7 +74,11 @@ def total_force(t, q, v, problem, chocs, work, f_out):
 def advance(problem, scheme, state, work, archive, max_steps, max_evaluations):
     """Advance DEVOGE; the common scheme signature (``kernel_arrays.py``; two evaluations
     per step, ``max_evaluations`` is not read). ``state.q``, ``state.v`` are the current
-    level (index 2 of the module docstring)."""
+    level (index 2 of the module docstring). The 2015 driver's DEVOGE (iparams
+    I_DRIVER_2015) is ``advance_2015``, below."""
+    if scheme.iparams[S.I_DRIVER_2015] == 1:
+        return advance_2015(problem, scheme, state, work, archive, max_steps,
+                            max_evaluations)
     t0 = problem.t0
     n_steps = problem.n_steps
     progress = state.progress
@@ -176,5 +182,280 @@ def advance(problem, scheme, state, work, archive, max_steps, max_evaluations):
         t = t + h / 2.0
         clock[S.T_NOW] = t
     if progress[S.P_STEPS] >= n_steps:
+        progress[S.P_DONE] = 1
+    return rows, L.STATUS_OK, 0.0, 0, 0.0
+
+
+# ----------------------------------------------------------------------------- the 2015 driver
+# dialect_modern.md §2.4 (the driver loop), §2.8 with corrections C1, C2, C4: DEVOGE is
+# adaptive (error control on the half-step displacement), the start uses h/8 (a quirk),
+# steps are cut to land on the archive instants. Diagonal data only (M, K diagonal,
+# modal damping B = diag(c_i)); the full-matrix path of the reference is not written.
+
+# work rows (Workspace.vectors[k]) of the 2015 DEVOGE; level 1 is state.q, state.v
+E_Q2 = 0  # level 2: the half level behind
+E_V2 = 1
+E_G4 = 2
+E_F = 3  # forces of the last evaluation
+E_Q3 = 4
+E_V3 = 5
+E_G3 = 6
+E_Q4 = 7
+E_V4 = 8
+E_Q3E = 9  # the Taylor re-estimate of q3 (error estimate)
+E_VSTAR = 10
+E_G2 = 11
+E_G1 = 12
+E_Q2E = 13  # the remembered estimate of the previous half level
+E_Q1P = 14  # level 1 at the start of the previous accepted step
+E_V1P = 15
+E_G1P = 16
+EPS = 2.220446049250313e-16
+MAX_TRIES = 25  # the 25th try is accepted whatever its error (C1)
+
+
+@kernel
+def g_of(f, q, m, stiff, j):
+    """g = F/m − (k/m) q of mode j (the 2015 driver keeps the sign of k/m, §2.5)."""
+    return f[j] / m[j] - (stiff[j] / m[j]) * q[j]
+
+
+@kernel
+def advance_2015(problem, scheme, state, work, archive, max_steps, max_evaluations):
+    """DEVOGE of the 2015 driver; the common scheme signature. ``scheme.mats[0, 0]``: the
+    archive instants (t_fin last); rparams R_TOL τ, R_CMP α, R_DTMIN / R_DTMAX the step
+    bounds; iparams I_CAP: adaptive. Clock: T_NOW time, T_DT2 the next proposal, T_DT1
+    and T_ARCH the last two accepted half steps p₁, p₀. Progress: P_STEPS the step
+    counter, P_QUIET the next instant, P_SLOTS the 'forced' state, P_FORCED the steps
+    forced by an instant."""
+    t0 = problem.t0
+    h0 = problem.dt
+    progress = state.progress
+    clock = state.clock
+    q = state.q
+    v = state.v
+    a = state.a
+    chocs = state.chocs
+    n = q.shape[0]
+    capacity = archive.t.shape[0]
+    w = work.vectors
+    q2, v2, g2, g1 = w[E_Q2], w[E_V2], w[E_G2], w[E_G1]
+    q3, v3, g3, q4, v4, g4 = w[E_Q3], w[E_V3], w[E_G3], w[E_Q4], w[E_V4], w[E_G4]
+    q3e, vstar, f = w[E_Q3E], w[E_VSTAR], w[E_F]
+    q2e, q1p, v1p, g1p = w[E_Q2E], w[E_Q1P], w[E_V1P], w[E_G1P]
+    m = scheme.coef[S.C_MASS]
+    stiff = scheme.coef[S.C_STIFF]
+    b = scheme.coef[S.C_DAMP]
+    instants = scheme.mats[0, 0]
+    n_instants = instants.shape[0]
+    tau = scheme.rparams[S.R_TOL]
+    alpha = scheme.rparams[S.R_CMP]
+    pas_mini = scheme.rparams[S.R_DTMIN]
+    pas_maxi = scheme.rparams[S.R_DTMAX]
+    t_fin = scheme.rparams[S.R_TFIN]
+    adaptive = scheme.iparams[S.I_CAP] == 1
+    every = problem.archive_every
+    saved = chocs.copy()
+    rows = 0
+    if progress[S.P_STARTED] == 0:
+        reset_choc_states(q, v, problem.choc_flags, problem.choc_modes,
+                          problem.choc_geometry, chocs, work.kin)
+        bad = total_force(t0, q, v, problem, chocs, work, f)
+        progress[S.P_EVALUATIONS] += 1
+        if bad >= 0:
+            return rows, L.STATUS_OUT_OF_RANGE, t0, bad, 0.0
+        h = h0
+        for j in range(n):
+            g1[j] = g_of(f, q, m, stiff, j)
+            # QUIRK (§2.8): h/8, not h²/8
+            q2[j] = q[j] - (h / 2.0) * v[j] + (h / 8.0) * (g1[j] - b[j] * v[j])
+        for j in range(n):
+            g2[j] = g_of(f, q2, m, stiff, j)  # the start load, reused
+            v2[j] = ((4.0 + h * b[j]) * v[j] - h * (g1[j] + g2[j])) / (4.0 - h * b[j])
+            q2e[j] = (2.0 * q2[j] - q[j]) + (h / 2.0) * (2.0 * v2[j] - v[j]) \
+                + ((h / 2.0) ** 2 / 24.0) * 13.0 * g1[j]
+            q1p[j] = q[j]
+            v1p[j] = v[j]
+            g1p[j] = f[j]  # QUIRK (C1): the raw force before the first accepted step
+            a[j] = g1[j] - b[j] * v[j]
+        clock[S.T_NOW] = t0
+        clock[S.T_DT2] = h0
+        clock[S.T_DT1] = h0 / 2.0
+        clock[S.T_ARCH] = h0 / 2.0
+        progress[S.P_QUIET] = 0
+        while progress[S.P_QUIET] < n_instants and abs(instants[progress[S.P_QUIET]] - t0) \
+                <= EPS:
+            progress[S.P_QUIET] += 1
+        progress[S.P_STARTED] = 1
+        store_record(archive, rows, t0, 0, h0, q, v, a, work.choc_out)
+        rows += 1
+    time = clock[S.T_NOW]
+    steps = 0
+    while steps < max_steps and rows < capacity:
+        i = progress[S.P_STEPS] + 1
+        tol = i * 10.0 * EPS
+        if not t_fin - time > tol:
+            progress[S.P_DONE] = 1
+            break
+        h = clock[S.T_DT2]
+        h_cut = h
+        k = progress[S.P_QUIET]
+        forced = progress[S.P_SLOTS]
+        if k < n_instants:
+            if time + h - instants[k] > tol:
+                h_cut = instants[k] - time
+                forced = 1
+            elif abs(time + h - instants[k]) < tol:
+                forced = 1
+        p1 = clock[S.T_DT1]
+        p0 = clock[S.T_ARCH]
+        hh = h_cut
+        h_next = hh
+        commit(chocs, saved)  # the choc states of the step's start, restored per try
+        tries = 0
+        while True:
+            tries += 1
+            # the choc states are restored before a retry from those saved when the
+            # previous step was accepted; QUIRK: before the first accepted step nothing
+            # is saved, so the retries of step 1 start from what the last try left
+            # (sdnd100b of 2020 needs it: 4/4 values to 1e-12; restoring: 1.5e-5 off)
+            if tries > 1 and i > 1:
+                commit(saved, chocs)
+            half = hh / 2.0
+            for j in range(n):
+                q3[j] = q[j] + half * v[j] + (hh * hh / 24.0) * (
+                    4.0 * g1[j] - g2[j] - b[j] * (4.0 * v[j] - v2[j]))
+                vstar[j] = (q3[j] - q[j]) / half
+            bad = total_force(time + half, q3, vstar, problem, chocs, work, f)
+            progress[S.P_EVALUATIONS] += 1
+            if bad >= 0:
+                return rows, L.STATUS_OUT_OF_RANGE, time + half, bad, 0.0
+            for j in range(n):
+                g3[j] = g_of(f, q3, m, stiff, j)
+                v3[j] = 4.0 * (v[j] + (hh / 4.0) * (g1[j] + g3[j] - b[j] * v[j])) / (
+                    4.0 + hh * b[j])
+                q4[j] = q[j] + hh * v[j] + (hh * hh / 6.0) * (
+                    g1[j] + 2.0 * g3[j] - b[j] * (v[j] + 2.0 * v3[j]))
+                vstar[j] = (q4[j] - q3[j]) / half
+            bad = total_force(time + hh, q4, vstar, problem, chocs, work, f)
+            progress[S.P_EVALUATIONS] += 1
+            if bad >= 0:
+                return rows, L.STATUS_OUT_OF_RANGE, time + hh, bad, 0.0
+            for j in range(n):
+                g4[j] = g_of(f, q4, m, stiff, j)
+                v4[j] = 6.0 * (v[j] + (hh / 6.0) * (
+                    g4[j] + 4.0 * g3[j] + g1[j] - b[j] * (4.0 * v3[j] + v[j]))) / (
+                    6.0 + hh * b[j])
+            if not adaptive:
+                break
+            if tries == 2:  # C1: the memory, recomputed on the first retry only
+                for j in range(n):
+                    q2e[j] = q1p[j] + p1 * v1p[j] + (p1 * p1 / 24.0) * (
+                        7.0 * g1p[j] + 6.0 * g2[j] - g1[j])
+            same_step = abs(hh - 2.0 * p1) <= EPS
+            same_before = abs(p1 - p0) <= EPS
+            case = 0  # also h = 2p₁ with p₁ ≠ p₀: the unreachable case (§2.8 QUIRK)
+            if not same_step and same_before:
+                case = 1
+            elif not same_step and not same_before:
+                case = 3
+            c1 = half / p1
+            a1 = c1 ** 3 * (2.0 + c1) / 3.0
+            if case == 0:
+                beta = 45.0 * half / 4.0
+            elif case == 1:
+                beta = 5.0 * p1 * (12.0 + 7.0 * c1 - c1 * c1) / (8.0 * c1)
+            else:
+                c0 = p1 / p0
+                a2 = (1.0 + 2.0 / c0) / 3.0
+                beta = 5.0 * half * (c0 * c0 * (12.0 + 7.0 * c1 - c1 * c1)
+                                     + c0 * (20.0 + 12.0 * c1 - 2.0 * c1 * c1)
+                                     + 2.0 * c1 + 4.0) / (24.0 * c0 * c0 * c1 * c1)
+            norm_e = 0.0
+            norm_s = 0.0
+            for j in range(n):
+                if case == 0:
+                    q3e[j] = q4[j] - half * v4[j] + (half * half / 24.0) * (
+                        7.0 * g4[j] + 6.0 * g3[j] - g1[j])
+                else:
+                    q3e[j] = q[j] + half * v[j] + (half * half / 24.0) * (
+                        7.0 * g1[j] + 6.0 * g3[j] - g4[j])
+                d3 = q3e[j] - q3[j]
+                d2 = q2e[j] - q2[j]
+                if case == 0:
+                    e_j = (d3 - d2) / beta
+                elif case == 1:
+                    e_j = (d3 - a1 * d2) / beta
+                else:
+                    e_j = (a2 * d3 - a1 * d2) / beta
+                norm_e += e_j * e_j
+                s_j = max(abs(q3[j]), abs(v3[j]) * hh)
+                norm_s += s_j * s_j
+            error = math.sqrt(norm_e) * half / n
+            scale = tau * (math.sqrt(norm_s) / n + alpha)
+            ratio = error / scale if scale > EPS else 0.9 ** 4
+            if ratio < (0.9 / 1.5) ** 4:
+                factor = 1.5
+            elif ratio > (0.9 / 0.5) ** 4:
+                factor = 0.5
+            else:
+                factor = 0.9 * ratio ** (-0.25)
+            h_next = min(max(factor * hh, pas_mini), pas_maxi)
+            factor = h_next / hh
+            if ratio < 1.0 and abs(factor - 1.0) < 0.15:
+                h_next = hh
+            if ratio > 1.0 and tries < MAX_TRIES:
+                progress[S.P_REJECTED] += 1
+                for j in range(n):  # C2: level 2 toward level 1, on a retry only
+                    q2[j] = q[j] + factor * (q2[j] - q[j])
+                    v2[j] = v[j] + factor * (v2[j] - v[j])
+                    g2[j] = g1[j] + factor * (g2[j] - g1[j])
+                hh = h_next
+                continue
+            break
+        finite = True
+        for j in range(n):
+            q1p[j] = q[j]
+            v1p[j] = v[j]
+            g1p[j] = g1[j]
+            q2e[j] = q3e[j]
+            q2[j] = q3[j]
+            v2[j] = v3[j]
+            g2[j] = g3[j]
+            q[j] = q4[j]
+            v[j] = v4[j]
+            g1[j] = g4[j]
+            a[j] = g4[j] - b[j] * v4[j]
+            if not (abs(q[j]) < 1.0e300 and abs(v[j]) < 1.0e300):
+                finite = False
+        time = time + hh
+        if not finite:
+            return rows, L.STATUS_NON_FINITE, time, 0, 0.0
+        clock[S.T_ARCH] = p1
+        clock[S.T_DT1] = hh / 2.0
+        clock[S.T_DT2] = h_next if adaptive else h0
+        progress[S.P_STEPS] = i
+        steps += 1
+        if forced == 2:
+            forced = 0
+            if not adaptive:
+                clock[S.T_DT2] = h0
+        if forced == 1 and abs(time - instants[k]) <= tol:
+            store_record(archive, rows, time, i, hh, q, v, a, work.choc_out)
+            rows += 1
+            progress[S.P_QUIET] = k + 1
+            forced = 0
+            if abs(h - h_cut) > tol:
+                progress[S.P_FORCED] += 1
+                clock[S.T_DT2] = h - h_cut
+                forced = 2
+            elif not adaptive:
+                clock[S.T_DT2] = h0
+        elif forced == 0 and (i - progress[S.P_FORCED]) % every == 0:
+            store_record(archive, rows, time, i, hh, q, v, a, work.choc_out)
+            rows += 1
+        progress[S.P_SLOTS] = forced
+        clock[S.T_NOW] = time
+    if not t_fin - clock[S.T_NOW] > (progress[S.P_STEPS] + 1) * 10.0 * EPS:
         progress[S.P_DONE] = 1
     return rows, L.STATUS_OK, 0.0, 0, 0.0

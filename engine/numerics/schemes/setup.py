@@ -196,5 +196,33 @@ def prepare(problem: TransientProblem, settings: SchemeSettings) -> SchemeConsta
         m, k, omega2, c = modal_rates(problem, settings)
         coef = np.zeros((S.N_COEF, n))
         coef[S.C_MASS], coef[S.C_STIFF], coef[S.C_DAMP], coef[S.C_OMEGA2] = m, k, c, omega2
+        if settings.driver_2015:
+            return _devoge_2015(problem, settings, coef, rparams, iparams)
         return SchemeConstants(coef, np.zeros((0, 0, 0)), rparams, iparams)
     raise ProblemError(f"unknown scheme {scheme}")
+
+
+def _devoge_2015(problem: TransientProblem, settings: SchemeSettings, coef: np.ndarray,
+                 rparams: np.ndarray, iparams: np.ndarray) -> SchemeConstants:
+    """The 2015 driver's DEVOGE (dialect_modern.md §2.3, §2.8, C4): τ (1e-5), α (0), the
+    step bounds (1e-10·h0, 1e10·h0 when not given), adaptive unless PAS_MINI = PAS_MAXI
+    (tested with the driver's defaults 1e-6·h0, 1e6·h0), and the archive instants with
+    INST_FIN last in ``mats[0, 0]``."""
+    h0, t0, t_end = problem.dt, problem.t0, settings.t_end
+    rparams[S.R_TOL] = settings.tolerance
+    rparams[S.R_CMP] = float(settings.extra.get("alpha", 0.0))
+    rparams[S.R_DTMIN] = settings.dt_min if settings.dt_min is not None else 1.0e-10 * h0
+    rparams[S.R_DTMAX] = settings.dt_max if settings.dt_max is not None else 1.0e10 * h0
+    mini = settings.dt_min if settings.dt_min is not None else 1.0e-6 * h0
+    maxi = settings.dt_max if settings.dt_max is not None else 1.0e6 * h0
+    iparams[S.I_CAP] = int(abs(maxi / mini - 1.0) > 100.0 * EPS)
+    wanted = [float(t) for t in settings.extra.get("instants", ())
+              if abs(float(t) - t0) > EPS]
+    if not wanted or abs(wanted[-1] - t_end) > EPS:
+        wanted.append(t_end)
+    instants = np.asarray(wanted, dtype=np.float64)
+    if np.any(np.diff(instants) <= 0.0) or instants[0] < t0 - EPS \
+            or instants[-1] > t_end + EPS:
+        raise ProblemError("the archive instants must increase and lie in the computed "
+                           "interval")
+    return SchemeConstants(coef, instants.reshape(1, 1, -1), rparams, iparams)
