@@ -8,6 +8,8 @@ forms, not by the engine:
 - DIFF_CENTRE (2020) is the former EULER, the symplectic Euler step; under a step load
   F its displacement is exactly q_n = (F/k)(1 − cos nθ − B sin nθ) with
   cos θ = 1 − h²ω²/2, B = −(h²ω²/2)/sin θ (the central-difference recurrence);
+- DEVOGE of the 2015 driver is adaptive (TOLERANCE): its step response stays within
+  1e-5 of the exact (1/k)(1 − cos ωt), its steps vary, and it lands on the instants;
 - NEWMARK (β = 1/4, γ = 1/2) under a ramp F0·t: the 2013 driver takes the load of the
   END of each step, the 2015 driver the load of its START (dialect_modern.md §2.7): two
   different recurrences, each deck must follow its own, and both converge to the exact
@@ -86,6 +88,10 @@ DC = DYNA_VIBRA(TYPE_CALCUL='TRAN', BASE_CALCUL='GENE', SCHEMA_TEMPS=_F(SCHEMA='
 NM = DYNA_VIBRA(TYPE_CALCUL='TRAN', BASE_CALCUL='GENE', SCHEMA_TEMPS=_F(SCHEMA='NEWMARK'),
                 MATR_MASS=MGEN, MATR_RIGI=KGEN, EXCIT=_F(VECT_ASSE_GENE=FGEN, FONC_MULT=RAMP),
                 INCREMENT=_F(INST_FIN=1., PAS=1.E-3))
+DV = DYNA_VIBRA(TYPE_CALCUL='TRAN', BASE_CALCUL='GENE',
+                SCHEMA_TEMPS=_F(SCHEMA='DEVOGE', TOLERANCE=1.E-8),
+                MATR_MASS=MGEN, MATR_RIGI=KGEN, EXCIT=_F(VECT_ASSE_GENE=FGEN, FONC_MULT=STEP),
+                INCREMENT=_F(INST_FIN=1., PAS=1.E-3), ARCHIVAGE=_F(INST=(0.0123, 0.5)))
 # a zero VALE_CALC without ORDRE_GRANDEUR: reported SKIP since 2014 (the value is not 0)
 TEST_RESU(GENE=_F(RESU_GENE=NM, NOM_CHAM='DEPL', NUME_CMP_GENE=1, NUME_ORDRE=500,
                   VALE_CALC=0.))
@@ -104,7 +110,9 @@ def _run(text: str, folder: Path) -> dict[str, dict[str, np.ndarray]]:
                                    + result.messages if m.is_error]
     found: dict[str, dict[str, np.ndarray]] = {"tests": [t.status for t in result.tests]}
     with h5py.File(folder / "osc.h5", "r") as store:
-        for name in ("DC", "NM", "MGEN", "KGEN", "FGEN"):
+        for name in ("DC", "NM", "DV", "MGEN", "KGEN", "FGEN"):
+            if name not in store["concepts"]:
+                continue
             group = store["concepts"][name]
             found[name] = {key: group[key][()] for key in group if isinstance(
                 group[key], h5py.Dataset)}
@@ -186,3 +194,18 @@ def test_each_deck_gets_its_own_newmark(runs):
 def test_a_zero_value_is_skipped_in_a_2020_deck_unless_ordre_grandeur(runs):
     _, new = runs
     assert new["tests"] == ["SKIP", "OK"]
+
+
+def test_devoge_2015_is_adaptive_and_lands_on_the_archive_instants(runs):
+    _, new = runs
+    dv = new["DV"]
+    t, q = dv["INST"], dv["DEPL"][:, 0]
+    # every accepted step is archived (INST alone: PAS_ARCH 1), and the steps are cut to
+    # land exactly on 0.0123 (off the 1e-3 grid) and 0.5
+    assert np.min(np.abs(t - 0.0123)) < 1e-15 and np.min(np.abs(t - 0.5)) < 1e-15
+    assert abs(t[-1] - 1.0) < 1e-12 and np.all(np.diff(t) > 0.0)
+    steps = np.diff(t)
+    assert steps.max() / steps.min() > 2.0  # the step adapts (not a fixed 1e-3 grid)
+    # an error-controlled step response: close to the exact (1/k)(1 - cos ωt)
+    exact = (1.0 - np.cos(OMEGA * t)) / K
+    assert np.max(np.abs(q - exact)) < 1e-5 * (2.0 / K)
