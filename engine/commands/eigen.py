@@ -68,6 +68,14 @@ def _zero_rigid(omega2: np.ndarray, scale: float, ctx: RunContext, command: str)
     return np.where(rigid, 0.0, omega2)
 
 
+def _definite(matrix: np.ndarray) -> bool:
+    try:
+        scipy.linalg.cholesky(matrix, lower=True)
+    except np.linalg.LinAlgError:
+        return False
+    return True
+
+
 def dense_spectrum(k: np.ndarray, m: np.ndarray, ctx: RunContext, command: str,
                    start: np.ndarray | None = None) -> Spectrum:
     """Every finite eigenpair of a small problem; ``start`` (M times the start vector,
@@ -84,6 +92,10 @@ def dense_spectrum(k: np.ndarray, m: np.ndarray, ctx: RunContext, command: str,
     if definite:
         mu, vectors = _eigh(m, k, ctx)
         keep = mu > RIGID * mu.max(initial=0.0)
+        if not keep.all() and _definite(m):
+            # a definite mass has no infinite eigenvalue: a tiny μ comes from a nearly
+            # singular K (a 1e-12 N/m spring beside 1e3 N/m ones, sdnd125a of 2020)
+            keep[:] = True
         if (~keep).any():
             ctx.info(f"{command}: the mass is singular on the free dofs; "
                      f"{int((~keep).sum())} infinite eigenvalue(s) dropped", code="I-MODES")

@@ -284,3 +284,22 @@ def test_veri_mode_sturm_reports_a_missed_mode(monkeypatch):
     ctx = context()
     _modes(stiffness, mass, ctx, VERI_MODE=[{"STURM": "NON"}])
     assert "W-MODES-STURM" not in codes(ctx)
+
+
+def test_a_nearly_singular_stiffness_keeps_every_mode_of_a_definite_mass():
+    """Three masses, the middle one held by 1e-12 N/m springs only (sdnd125a of 2020):
+    three modes, ω² = k/m for the two outer ones to the coupling's order, ~0 in the
+    middle — none is an 'infinite eigenvalue' (the mass is definite)."""
+    from support.context import context
+
+    from ressort.commands import eigen
+
+    k = np.array([[1.0e3, -1.0e-12, 0.0], [-1.0e-12, 2.0e-12, -1.0e-12],
+                  [0.0, -1.0e-12, 1.0e3]])
+    m = np.diag([4.5, 10.0, 3.7])
+    spectrum = eigen.dense_spectrum(k, m, context(), "MODE_ITER_SIMULT")
+    assert spectrum.available == 3 and len(spectrum.omega2) == 3
+    omega2 = np.sort(spectrum.omega2)
+    assert omega2[0] == 0.0 or abs(omega2[0]) < 1e-12
+    assert omega2[1] == pytest.approx(1.0e3 / 4.5, rel=1e-12)
+    assert omega2[2] == pytest.approx(1.0e3 / 3.7, rel=1e-12)
