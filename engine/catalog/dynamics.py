@@ -177,9 +177,11 @@ def _relation(name: str) -> Factor:
                   max=MANY, unsupported=_RELATIONS)
 
 
-def _transient_keywords(schemes: tuple[str, ...], increments: int | None) -> tuple:
+def _transient_keywords(schemes: tuple[str, ...], increments: int | None,
+                        driver_2015: bool = False) -> tuple:
     """The keywords of a generalized (modal) transient, shared by DYNA_TRAN_MODAL and the
-    TYPE_CALCUL='TRAN', BASE_CALCUL='GENE' branch of DYNA_VIBRA."""
+    TYPE_CALCUL='TRAN', BASE_CALCUL='GENE' branch of DYNA_VIBRA (``driver_2015``: the one
+    that may run the 2015 driver, where PAS_ARCH combines with archive instants)."""
     return (
         _schemes(schemes),
         Simple("MATR_MASS", "matr_asse_gene_r", mandatory=True, doc="generalized mass"),
@@ -242,9 +244,10 @@ def _transient_keywords(schemes: tuple[str, ...], increments: int | None) -> tup
                Simple("INST", REAL, max=MANY),
                Simple("PAS_ARCH", INT, doc="archive every PAS_ARCH steps"),
                *criterion(),
-               rules=(EXCLUS("LIST_INST", "INST"),),
-               doc="which instants are stored (PAS_ARCH with INST or LIST_INST: 2015 "
-                   "driver only)"),
+               rules=(EXCLUS("LIST_INST", "INST") if driver_2015 else
+                      EXCLUS("PAS_ARCH", "LIST_INST", "INST"),),
+               doc="which instants are stored" + (" (PAS_ARCH with INST or LIST_INST: "
+                                                  "2015 driver only)" if driver_2015 else "")),
         Factor("EXCIT",
                Simple("VECT_ASSE_GENE", "vect_asse_gene", doc="projected force F_e"),
                Simple("NUME_ORDRE", INT, unsupported="excitation by mode number is not "
@@ -358,11 +361,12 @@ def scheme_checks(bound: dict, report) -> None:
         driver_2015_checks(bound, scheme, schema[0], report)
         return
     archive = _occurrences(bound.get("ARCHIVAGE"))
-    if archive and "PAS_ARCH" in archive[0] and ({"INST", "LIST_INST"} & set(archive[0])):
+    if "DRIVER" in bound and archive and "PAS_ARCH" in archive[0] \
+            and ({"INST", "LIST_INST"} & set(archive[0])):
         report("E-CATALOG-RULE", "PAS_ARCH and INST / LIST_INST exclude each other (before "
                "the 2015 driver)", ("ARCHIVAGE", "PAS_ARCH"),
-               "keep one of them, or run the 2015 driver (DRIVER='2015'), which archives "
-               "both")
+               "rule EXCLUS(PAS_ARCH, LIST_INST, INST): keep one of them, or run the 2015 "
+               "driver (DRIVER='2015'), which archives both")
     if scheme == "DEVOGE" and schema[0].get("TOLERANCE") is not None:
         report("E-CATALOG-UNKNOWN-KEYWORD", "DEVOGE takes TOLERANCE only in the 2015 driver "
                "(adaptive DEVOGE)", ("SCHEMA_TEMPS", "TOLERANCE"),
@@ -445,7 +449,7 @@ DYNA_VIBRA = Command(
     Simple("TYPE_CALCUL", TEXT, mandatory=True, into=("HARM", "TRAN"),
            unsupported={"HARM": "harmonic analysis is not supported"},
            doc="TRAN: transient; HARM: harmonic"),
-    Block(_GENE_TRAN, *_transient_keywords(VIBRA_SCHEMES, 1),
+    Block(_GENE_TRAN, *_transient_keywords(VIBRA_SCHEMES, 1, driver_2015=True),
           Simple("DRIVER", TEXT, default="2013", into=DRIVERS,
                  doc="Ressort's own: the reference's transient driver of that year "
                      "(2015: NEWMARK load at the step start, archive instants with "
