@@ -131,6 +131,7 @@ class DiscreteCharacteristic:
     cara: str  # 'K_T_D_N', 'M_T_D_N', ...
     values: tuple[float, ...]
     repere: str = "GLOBAL"
+    hysteretic: float = 0.0  # AMOR_HYST η of a K_* occurrence (RIGI_MECA_HYST: (1 + iη)K)
 
 
 @record
@@ -234,6 +235,13 @@ class ElementaryMatrices(Concept):
                       arrays={"n_elements": np.asarray(len(self.element_matrices))})
 
 
+class ComplexElementaryMatrices(ElementaryMatrices):
+    """CALC_MATR_ELEM RIGI_MECA_HYST: complex element matrices (1 + iη)K_e, a distinct
+    type so that the catalog refuses them where only real ones are allowed."""
+
+    type_name: ClassVar[str] = "matr_elem_depl_c"
+
+
 @record
 class ElementaryVectors(Concept):
     type_name: ClassVar[str] = "vect_elem_depl_r"
@@ -334,6 +342,32 @@ class NodalField(Concept):
         return Stored(attrs={"quantity": self.quantity}, arrays={"values": self.values})
 
 
+@record
+class LoadCases(Concept):
+    """A MULT_ELAS result (CREA_RESU): one nodal field per order, orders 1, 2, ... in
+    the order they were given, each with its load case name (NOM_CAS, '' when none).
+    The fields keep their own numbering: two orders may lie on different dofs."""
+
+    type_name: ClassVar[str] = "mult_elas"
+    field_name: str
+    fields: list[NodalField] = field(default_factory=list)
+    cases: list[str] = field(default_factory=list)
+
+    @property
+    def n_orders(self) -> int:
+        return len(self.fields)
+
+    def to_store(self) -> Stored:
+        arrays: dict[str, Any] = {
+            "NUME_ORDRE": np.arange(1, self.n_orders + 1, dtype=np.int64),
+            "NOM_CAS": list(self.cases),
+        }
+        for order, nodal in enumerate(self.fields, start=1):
+            arrays[f"{self.field_name}_{order}"] = nodal.values
+        return Stored(attrs={"field": self.field_name, "n_orders": self.n_orders},
+                      arrays=arrays)
+
+
 # ----------------------------------------------------------------------------- modes & projection
 
 
@@ -390,6 +424,13 @@ class ModalBasis(Concept):
                 **{k: v for k, v in self.extra.items() if k != "NUME_MODE"},
             },
         )
+
+
+class ComplexModalBasis(ModalBasis):
+    """MODE_ITER_SIMULT with MATR_AMOR (or a complex K): damped modes, complex shapes;
+    FREQ = |Im λ|/2π, and AMOR_REDUIT = −Re λ/|λ| among the parameters (``extra``)."""
+
+    type_name: ClassVar[str] = "mode_meca_c"
 
 
 @record
@@ -683,6 +724,9 @@ class GeneralizedTransient(Concept):
     columns: dict[str, np.ndarray] | None = None
     reader: Any = None  # ressort.store StoredConcept of this result, when streamed
     streamed: bool = False
+    # EXCIT occurrences with MULT_APPUI='OUI' (commands/seismic.SupportMotion): the static
+    # vector and motion functions that restitution adds back (absolute motion)
+    support_motion: list[Any] = field(default_factory=list)
 
     @property
     def instants(self) -> np.ndarray:

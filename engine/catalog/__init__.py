@@ -26,6 +26,7 @@ from ressort.catalog import (
     fields,
     files,
     functions,
+    load_cases,
     material,
     mesh,
     modal,
@@ -35,8 +36,10 @@ from ressort.catalog import (
     projection,
     restitution,
     results,
+    seismic,
     session,
     stresses,
+    substructuring,
     tables,
     testing,
     transfer,
@@ -47,8 +50,8 @@ from ressort.catalog.schema import Command
 from ressort.catalog.values import Output
 
 FAMILIES = (session, mesh, material, model, assembly, modal, fields, projection, functions,
-            dynamics, restitution, results, testing, output, calculus, postpro, energies,
-            extraction, transfer, stresses, tables, files)
+            dynamics, seismic, restitution, results, testing, output, calculus, postpro, energies,
+            extraction, transfer, stresses, tables, files, load_cases, substructuring)
 
 
 def _build() -> tuple[dict[str, Command], dict[str, str]]:

@@ -36,7 +36,6 @@ from ressort.catalog.schema import (
 )
 
 CHOC_PARAMETERS = ("INST", "FN", "FT1", "FT2", "VN", "VT1", "VT2", "DXLOC", "DYLOC", "DZLOC")
-_MULTI = "multi-support excitations are not supported by Ressort"
 
 
 def _table_filter() -> Factor:
@@ -93,16 +92,21 @@ RECU_FONCTION = Command(
                  doc="ordinate: a choc quantity"),
           Simple("LIST_PARA", "listr8", doc="instants at which to interpolate"),
           Simple("INTITULE", TEXT, doc="the choc's INTITULE"),
-          Simple("SOUS_STRUC", TEXT, unsupported="sub-structuring is not supported")),
+          Simple("SOUS_STRUC", TEXT, doc="sub-structure of NOEUD_CHOC (generalized model); "
+                 "the choc is found by its node name and INTITULE")),
     Block(Present("RESU_GENE"),
           Simple("NOM_CHAM", TEXT, into=("DEPL", "VITE", "ACCE", "PTEM"),
                  doc="generalized field"),
           Simple("NUME_CMP_GENE", INT, doc="generalized coordinate (from 1)"),
+          Simple("NOM_PARA_RESU", TEXT, unsupported="a function of a mode_gene's parameters "
+                                                    "(MASS_GENE...) is not supported"),
           Simple("NOEUD", NODE, doc="node of the physical projection"),
           Simple("GROUP_NO", NODE_GROUP, doc="node group (its first node)"),
           Simple("NOM_CMP", TEXT, doc="component of the physical projection"),
-          yes_no("MULT_APPUI", unsupported=_MULTI), yes_no("CORR_STAT", unsupported=_MULTI),
-          Simple("ACCE_MONO_APPUI", ("fonction", "formule"), unsupported=_MULTI),
+          yes_no("MULT_APPUI", doc="add the support motion back (absolute motion)"),
+          yes_no("CORR_STAT", doc="add the residual static correction (CORR_STAT loads)"),
+          Simple("ACCE_MONO_APPUI", ("fonction", "formule"),
+                 doc="ground acceleration added as is to NOM_CHAM='ACCE'"),
           *_orders()),
     Block(Present("RESULTAT"),
           Simple("NOM_CHAM", TEXT, mandatory=True, doc="field (DEPL, VITE, ACCE...)"),

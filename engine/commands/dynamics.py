@@ -29,7 +29,7 @@ from ressort.base.concepts import (
     ModalBasis,
     Obstacle,
 )
-from ressort.commands import implements
+from ressort.commands import implements, seismic
 from ressort.commands.context import RunContext
 from ressort.commands.transient_time import (
     as_storage,
@@ -46,7 +46,7 @@ from ressort.numerics import layout
 from ressort.numerics.driver import ArchiveChunk, initial_distances, integrate
 from ressort.numerics.errors import ProblemError, TransientError
 from ressort.numerics.obstacle_frame import local_frame
-from ressort.numerics.problem import Choc, Excitation, TransientProblem
+from ressort.numerics.problem import Choc, Excitation, SupportDrive, TransientProblem
 from ressort.numerics.schemes.setup import SchemeSettings
 
 SUPPORTED_SCHEMES = ("EULER", "NEWMARK", "ADAPT_ORDRE2", "ADAPT_ORDRE1", "RUNGE_KUTTA_54",
@@ -93,9 +93,14 @@ def dyna_tran_modal(args: dict[str, Any], ctx: RunContext) -> GeneralizedTransie
         ctx.error("E-NOT-SUPPORTED", f"time scheme {scheme} is not supported yet",
                   hint="use SCHEMA_TEMPS=_F(SCHEMA='EULER')",
                   path=f"{ctx.current_command} / SCHEMA_TEMPS / SCHEMA")
+    if not isinstance(args["MATR_MASS"], GeneralizedMatrix):  # a generalized model's
+        from ressort.commands.substructuring.gene_transient import prepare
+
+        args = prepare(args, ctx, scheme)
     mass: GeneralizedMatrix = args["MATR_MASS"]
     basis = mass.basis
-    problem, chosen = build_problem(args, basis, ctx, scheme)
+    support = seismic.support_motions(args, basis, ctx)
+    problem, chosen = build_problem(args, basis, ctx, scheme, support)
     settings = None
     if scheme == "EULER":
         check_time_step(problem, args, ctx)
@@ -108,8 +113,13 @@ def dyna_tran_modal(args: dict[str, Any], ctx: RunContext) -> GeneralizedTransie
                                                 chosen is not None):
             warn_archive_ignored(scheme, args, ctx)
             chosen = None
+    from ressort.commands import rotor_transient  # VITESSE_VARIABLE's gyroscopic terms
+
+    rotor_transient.attach(args, problem, settings, scheme, ctx)
     _check_initial_gaps(problem, ctx)
-    chocs = [_description(choc, basis) for choc in problem.chocs]
+    chocs = [_description(choc, basis, occurrence, ctx) for choc, (_, occurrence) in
+             zip(problem.chocs, choc_occurrences(args.get("CHOC", []),
+                                                 basis.numbering.model.mesh, ctx), strict=True)]
     # one occurrence by cells gives several links of one INTITULE on purpose: count the
     # occurrences, not the links
     labels = [str(o.get("INTITULE", f"CHOC_{i + 1}")) for i, o in enumerate(args.get("CHOC", []))]
@@ -118,7 +128,7 @@ def dyna_tran_modal(args: dict[str, Any], ctx: RunContext) -> GeneralizedTransie
                  f"'{label}': their results are told apart by position only",
                  hint="give each CHOC its own INTITULE")
     result = GeneralizedTransient(basis=basis, chocs=chocs, scheme=scheme, step=problem.dt,
-                                  n_steps=problem.n_steps)
+                                  n_steps=problem.n_steps, support_motion=support)
     _check_output_size(problem, chosen, ctx)
     _integrate(problem, result, ctx, chosen, settings)
     return result
@@ -128,7 +138,8 @@ def dyna_tran_modal(args: dict[str, Any], ctx: RunContext) -> GeneralizedTransie
 
 
 def build_problem(args: dict[str, Any], basis: ModalBasis, ctx: RunContext,
-                  scheme: str = "EULER") -> tuple[TransientProblem, np.ndarray | None]:
+                  scheme: str = "EULER", support: list | None = None
+                  ) -> tuple[TransientProblem, np.ndarray | None]:
     """Validated keywords → arrays of the transient (generalized matrices, loads, chocs),
     and the steps to archive when ARCHIVAGE names instants (None: every PAS_ARCH steps)."""
     command = ctx.current_command
@@ -169,6 +180,14 @@ def build_problem(args: dict[str, Any], basis: ModalBasis, ctx: RunContext,
     if chosen is not None and args.get("DRIVER") == "2015":
         chosen = archive_plan_2015(chosen, archive, n_steps)
     fluid = first(args, "PARA_LAME_FLUI")
+    chocs = [_choc(occurrence, i, basis, ctx,
+                   lambda rigi_tan: default_amor_tan(rigi_tan, args, m, k, c, ctx))
+             for i, occurrence in choc_occurrences(args.get("CHOC", []),
+                                                   basis.numbering.model.mesh, ctx)]
+    zero = np.zeros(n)
+    drives = [SupportDrive(*(multiplier(f, zero, 1.0, f"{command} / EXCIT[{i + 1}] / {key}",
+                                        ctx) for key, f in functions))
+              for i, functions in seismic.drive_functions(support or [], chocs)]
     q0 = _initial(state, "DEPL", n, ctx) if previous is None else previous[1]
     v0 = _initial(state, "VITE", n, ctx) if previous is None else previous[2]
     try:
@@ -177,10 +196,7 @@ def build_problem(args: dict[str, Any], basis: ModalBasis, ctx: RunContext,
             n_steps=n_steps,
             archive_every=1 if chosen is not None else int(archive.get("PAS_ARCH", 1)),
             excitations=[_excitation(e, i, n, ctx) for i, e in enumerate(args.get("EXCIT", []))],
-            chocs=[_choc(occurrence, i, basis, ctx,
-                         lambda rigi_tan: default_amor_tan(rigi_tan, args, m, k, c, ctx))
-                   for i, occurrence in choc_occurrences(args.get("CHOC", []),
-                                                         basis.numbering.model.mesh, ctx)],
+            chocs=chocs, drives=drives,
             q0=q0, v0=v0,
             lam=float(fluid["LAMBDA"]),
             nmax_iter=int(fluid["NMAX_ITER"]),
@@ -292,19 +308,30 @@ def _excitation(occurrence: dict[str, Any], index: int, n: int, ctx: RunContext)
         ctx.error("E-DYNA-SHAPE", f"the excitation vector has {vector.size} components, "
                   f"the basis {n} modes", path=path)
     coef = float(occurrence.get("COEF_MULT", 1.0))
-    function = occurrence.get("FONC_MULT")
+    # ACCE (support motion) plays the role of FONC_MULT (seismic_phys_harm.md §1.5)
+    keyword = "FONC_MULT" if "FONC_MULT" in occurrence else "ACCE"
+    function = occurrence.get(keyword)
     if function is None:
         return Excitation(vector=vector, coef=coef)
+    return multiplier(function, vector, coef, f"{path} / {keyword}", ctx)
+
+
+def multiplier(function: Any, vector: np.ndarray, coef: float, path: str,
+               ctx: RunContext) -> Excitation:
+    """``coef · function(t) · vector`` as the time loop evaluates it: a tabulated
+    function (linear interpolation) or a FORMULE of INST."""
+    keyword = path.rsplit(" / ", 1)[-1]
     if function.type_name == "formule":
         return Excitation(vector=vector, coef=coef,
-                          program=formula_program(function, f"{path} / FONC_MULT", ctx))
+                          program=formula_program(function, path, ctx))
     if function.type_name != "fonction":
-        ctx.error("E-NOT-SUPPORTED", f"FONC_MULT must be a function or a formula of INST, "
-                  f"not a {function.type_name}", path=f"{path} / FONC_MULT")
+        ctx.error("E-NOT-SUPPORTED", f"{keyword} must be a function or a formula of INST, "
+                  f"not a {function.type_name}", path=path)
     if tuple(function.interpolation) != ("LIN", "LIN"):
-        ctx.error("E-NOT-SUPPORTED", f"FONC_MULT interpolation {function.interpolation} "
-                  "is not supported (LIN only)", path=f"{path} / FONC_MULT")
-    return Excitation(vector=vector, abscissae=np.asarray(function.abscissae, dtype=float),
+        ctx.error("E-NOT-SUPPORTED", f"{keyword} interpolation {function.interpolation} "
+                  "is not supported (LIN only)", path=path)
+    return Excitation(vector=vector, coef=coef,
+                      abscissae=np.asarray(function.abscissae, dtype=float),
                       ordinates=np.asarray(function.ordinates, dtype=float),
                       left=function.left, right=function.right)
 
@@ -447,12 +474,18 @@ def _modal_displacements(basis: ModalBasis, node: int) -> np.ndarray:
     return rows
 
 
-def _description(choc: Choc, basis: ModalBasis) -> ChocDescription:
+def _description(choc: Choc, basis: ModalBasis, occurrence: dict[str, Any],
+                 ctx: RunContext) -> ChocDescription:
     """What the result keeps of a choc: its label, node names, obstacle, fluid or not."""
-    names = basis.numbering.model.mesh.node_names
     node_1, node_2 = choc.nodes
-    return ChocDescription(label=choc.name, node_1=names[node_1],
-                           node_2="" if node_2 is None else names[node_2],
+    if basis.numbering.model.mesh is None:  # nodes on the sub-structures' meshes
+        from ressort.commands.substructuring import gene_chocs
+
+        name_1, name_2 = gene_chocs.locate(occurrence, 0, basis, False, ctx).names
+    else:
+        names = basis.numbering.model.mesh.node_names
+        name_1, name_2 = names[node_1], "" if node_2 is None else names[node_2]
+    return ChocDescription(label=choc.name, node_1=name_1, node_2=name_2,
                            obstacle=choc.obstacle, fluid=choc.fluid, friction=choc.friction)
 
 
@@ -492,16 +525,18 @@ def _choc(occurrence: dict[str, Any], index: int, basis: ModalBasis, ctx: RunCon
     if kind not in layout.OBSTACLE_CODES:
         ctx.error("E-NOT-SUPPORTED", f"obstacle type {kind} is not supported",
                   hint=f"supported: {', '.join(layout.OBSTACLE_CODES)}", path=f"{path} / OBSTACLE")
-    n1 = _node(occurrence, 1, index, basis, ctx)
-    n2 = _node(occurrence, 2, index, basis, ctx)
     two_nodes = kind in layout.TWO_NODE_OBSTACLES
+    located = _on_substructures(occurrence, index, basis, two_nodes, ctx)
+    n1, n2 = located.nodes if located is not None else (
+        _node(occurrence, 1, index, basis, ctx), _node(occurrence, 2, index, basis, ctx))
     if two_nodes and n2 is None:
         ctx.error("E-CATALOG-MISSING", f"obstacle {kind} needs a second node",
                   hint="give NOEUD_2 or GROUP_NO_2", path=path)
     # A second node on a one-node obstacle is kept (it names the link in the results)
     # but takes no part in the force: the reference reads node 2's motion only for BI_*
     # obstacles (mdfcho, 2013), and sdnl32a gives NOEUD_2 = NOEUD_1 on a PLAN_Y.
-    normal = np.asarray(occurrence["NORM_OBST"], dtype=np.float64)
+    normal = np.asarray(occurrence["NORM_OBST"], dtype=np.float64) if located is None \
+        else located.normal
     if not np.all(np.isfinite(normal)) or not np.any(normal):
         ctx.error("E-DYNA-NORM", f"NORM_OBST must be a finite, non-zero vector, not "
                   f"{tuple(float(c) for c in normal)}", hint="give the obstacle's axis, "
@@ -510,12 +545,15 @@ def _choc(occurrence: dict[str, Any], index: int, basis: ModalBasis, ctx: RunCon
     friction = occurrence.get("FROTTEMENT", "NON") == "COULOMB"
     return Choc(
         obstacle=kind,
-        phi1=_modal_displacements(basis, n1),
-        phi2=_modal_displacements(basis, n2) if two_nodes else None,
-        frame=local_frame(occurrence["NORM_OBST"], float(occurrence.get("ANGL_VRIL", 0.0))),
-        x1=mesh.coords[n1].astype(np.float64),
-        x2=mesh.coords[n2].astype(np.float64) if two_nodes else None,
-        origin=np.asarray(occurrence.get("ORIG_OBST", (0.0, 0.0, 0.0)), dtype=np.float64),
+        phi1=_modal_displacements(basis, n1) if located is None else located.phi1,
+        phi2=(_modal_displacements(basis, n2) if located is None else located.phi2)
+        if two_nodes else None,
+        frame=local_frame(tuple(normal), float(occurrence.get("ANGL_VRIL", 0.0))),
+        x1=mesh.coords[n1].astype(np.float64) if located is None else located.x1,
+        x2=(mesh.coords[n2].astype(np.float64) if located is None else located.x2)
+        if two_nodes else None,
+        origin=np.asarray(occurrence.get("ORIG_OBST", (0.0, 0.0, 0.0)), dtype=np.float64)
+        if located is None else located.origin,
         jeu=float(occurrence.get("JEU", 1.0)),
         dist_1=float(occurrence.get("DIST_1", 0.0)),
         dist_2=float(occurrence.get("DIST_2", 0.0)),
@@ -532,6 +570,20 @@ def _choc(occurrence: dict[str, Any], index: int, basis: ModalBasis, ctx: RunCon
         name=str(occurrence.get("INTITULE", f"CHOC_{index + 1}")),
         nodes=(n1, n2),
     )
+
+
+def _on_substructures(occurrence: dict[str, Any], index: int, basis: ModalBasis,
+                      two_nodes: bool, ctx: RunContext) -> Any:
+    """A CHOC on the modes of a generalized model: its nodes are on sub-structures
+    (substructuring.md §11); None on an ordinary modal basis."""
+    if basis.numbering.model.mesh is not None:  # an ordinary basis, on a mesh
+        if occurrence.get("SOUS_STRUC_1") is not None:
+            ctx.error("E-DYNA-SOUS-STRUC", "SOUS_STRUC_1 needs the modes of a generalized "
+                      "model", path=f"{ctx.current_command} / CHOC[{index + 1}]")
+        return None
+    from ressort.commands.substructuring import gene_chocs
+
+    return gene_chocs.locate(occurrence, index, basis, two_nodes, ctx)
 
 
 def _amor_tan(occurrence: dict[str, Any], path: str,
@@ -718,7 +770,9 @@ def _integrate(problem: TransientProblem, result: GeneralizedTransient, ctx: Run
                  f"({'compiled' if summary.compiled else 'interpreted'} time loop)",
                  code="I-DYNA-STEPS")
     except TransientError as failure:
-        ctx.error(FAILURE_CODES.get(type(failure).__name__, "E-DYNA-FAILURE"), str(failure),
+        message = seismic.out_of_range_message(failure, len(problem.excitations),
+                                               result.support_motion)
+        ctx.error(FAILURE_CODES.get(type(failure).__name__, "E-DYNA-FAILURE"), message,
                   hint="the instants archived before this one are saved in the results file")
     finally:
         writer.close(complete=complete)

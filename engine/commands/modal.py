@@ -44,7 +44,7 @@ from typing import Any
 import numpy as np
 
 from ressort.base.concepts import AssembledMatrix, ComplexAssembledMatrix, ModalBasis
-from ressort.commands import eigen, implements, static_modes, sturm
+from ressort.commands import eigen, implements, quadratic_modes, static_modes, sturm
 from ressort.commands import info_mode as _info_mode  # noqa: F401  (registers INFO_MODE)
 from ressort.commands.context import RunContext
 from ressort.commands.free_dofs import free_matrices
@@ -65,6 +65,12 @@ BAND = 1e-10
 
 @implements("MODE_ITER_SIMULT")
 def mode_iter_simult(args: dict[str, Any], ctx: RunContext) -> ModalBasis:
+    if _on_generalized_model(args):
+        from ressort.commands.substructuring.gene_modes import generalized_modes
+
+        return generalized_modes(args, ctx, select=_select, pivots=largest_components)
+    if quadratic_modes.is_quadratic(args):  # MATR_AMOR or a complex K: damped modes
+        return quadratic_modes.damped_modes(args, ctx)
     stiffness, mass = _matrices(args, ctx, CMD)
     method = require_choice(ctx, args.get("METHODE", "SORENSEN"), ("SORENSEN", "JACOBI",
                             "TRI_DIAG", "QZ"), f"{CMD} / METHODE", "METHODE")
@@ -93,6 +99,13 @@ def mode_iter_simult(args: dict[str, Any], ctx: RunContext) -> ModalBasis:
         np.arange(1, len(chosen) + 1)
     return build_basis(stiffness, mass, free, spectrum.omega2[chosen],
                        _expand(transform, spectrum.vectors[:, chosen]), ranks, ctx, CMD)
+
+
+def _on_generalized_model(args: dict[str, Any]) -> bool:
+    """MATR_RIGI assembled on a generalized model (ASSE_MATR_GENE): its own solver."""
+    from ressort.base.substructures import SubstructuredMatrix
+
+    return isinstance(args.get("MATR_RIGI"), SubstructuredMatrix)
 
 
 def start_dual(mass: AssembledMatrix, free: np.ndarray,
@@ -376,6 +389,11 @@ def mode_iter_inv(args: dict[str, Any], ctx: RunContext) -> ModalBasis:
     The modes are the exact eigenpairs of the solver (the reference's inverse iterations
     converge to them: its frequencies are Rayleigh quotients accurate far below 1e-6).
     """
+    if _on_generalized_model(args):
+        from ressort.commands.substructuring.gene_modes import generalized_modes
+
+        return generalized_modes(args, ctx, command=INV, select=_select,
+                                 pivots=largest_components)
     stiffness, mass = _matrices(args, ctx, INV)
     require_choice(ctx, args.get("TYPE_RESU", "DYNAMIQUE"), ("DYNAMIQUE",),
                    f"{INV} / TYPE_RESU", "TYPE_RESU")
@@ -532,7 +550,8 @@ def extr_mode(args: dict[str, Any], ctx: RunContext) -> ModalBasis:
     for i, occ in enumerate(args.get("FILTRE_MODE", [])):
         where = f"EXTR_MODE / FILTRE_MODE[{i + 1}]"
         basis: ModalBasis = occ["MODE"]
-        if picked and basis.numbering.dofs != picked[0][0].numbering.dofs:
+        if picked and basis.numbering is not picked[0][0].numbering and \
+                basis.numbering.dofs != picked[0][0].numbering.dofs:
             ctx.error("E-MODES-NUMBERING", "the modes come from different numberings",
                       path=f"{where} / MODE")
         picked += [(basis, j) for j in _filtered(basis, occ, ctx, where)]
@@ -544,7 +563,8 @@ def extr_mode(args: dict[str, Any], ctx: RunContext) -> ModalBasis:
                  path="EXTR_MODE")
     first = picked[0][0]
     keys = [k for k in first.extra if all(k in b.extra for b, _ in picked)]
-    return ModalBasis(
+    kind = type(first) if type(first).type_name == "mode_gene" else ModalBasis
+    return kind(
         numbering=first.numbering,
         frequencies=np.array([b.frequencies[j] for b, j in picked]),
         omega2=np.array([b.omega2[j] for b, j in picked]),

@@ -304,10 +304,8 @@ def test_unsupported_features_of_the_transient():
     found = codes("DYNA_TRAN_MODAL", **transient(RELA_EFFO_DEPL=relation,
                                                  FLAMBAGE={"NOEUD_1": "N1",
                                                            "OBSTACLE": concept("table_fonction"),
-                                                           "NORM_OBST": (1, 0, 0)},
-                                                 MODE_STAT=concept("mode_meca")))
+                                                           "NORM_OBST": (1, 0, 0)}))
     assert sorted(found) == [("E-NOT-SUPPORTED", "DYNA_TRAN_MODAL / FLAMBAGE"),
-                             ("E-NOT-SUPPORTED", "DYNA_TRAN_MODAL / MODE_STAT"),
                              ("E-NOT-SUPPORTED", "DYNA_TRAN_MODAL / RELA_EFFO_DEPL")]
 
 
@@ -347,8 +345,8 @@ def test_unknown_command():
     with pytest.raises(DeckError) as caught:
         catalog.bind("DYNA_TRAN_MODALE", {}, span=SPAN)
     (found,) = caught.value.diagnostics
-    assert found.code == "E-CATALOG-UNKNOWN-COMMAND" and found.hint == \
-        "did you mean DYNA_TRAN_MODAL?"
+    assert found.code == "E-CATALOG-UNKNOWN-COMMAND"
+    assert found.hint.startswith("did you mean DYNA_TRAN_MODAL")  # the closest first
 
 
 def test_test_resu_has_the_modern_form_only():
