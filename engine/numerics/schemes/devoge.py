@@ -259,7 +259,7 @@ def advance_2015(problem, scheme, state, work, archive, max_steps, max_evaluatio
     saved = chocs.copy()
     rows = 0
     if progress[S.P_STARTED] == 0:
-        reset_choc_states(q, v, problem.choc_flags, problem.choc_modes,
+        reset_choc_states(q, v, problem.choc_flags, problem.choc_params, problem.choc_modes,
                           problem.choc_geometry, chocs, work.kin)
         bad = total_force(t0, q, v, problem, chocs, work, f)
         progress[S.P_EVALUATIONS] += 1
