@@ -216,6 +216,9 @@ FUNCTIONS["trapz"] = FUNCTIONS["trapezoid"]  # the name of 2013
 #: call is checked and writes nothing (``ressort check``, unit tests)
 SAVETXT_FOLDER: contextvars.ContextVar[Path | None] = contextvars.ContextVar(
     "SAVETXT_FOLDER", default=None)
+#: the files the run reads (its deck parts and units), which savetxt never writes over
+SAVETXT_INPUTS: contextvars.ContextVar[frozenset[Path]] = contextvars.ContextVar(
+    "SAVETXT_INPUTS", default=frozenset())
 
 
 def _savetxt(fname: Any, X: Any, fmt: Any = "%.18e", delimiter: Any = " ",  # noqa: N803
@@ -239,6 +242,8 @@ def _savetxt(fname: Any, X: Any, fmt: Any = "%.18e", delimiter: Any = " ",  # no
     if folder is None:
         return None
     target = folder / fname
+    if target.resolve() in SAVETXT_INPUTS.get():
+        raise ArrayCapExceeded(f"savetxt does not write over {fname!r}: the run reads it")
     np.savetxt(target, data, fmt=fmt, delimiter=delimiter, newline=newline, header=header,
                footer=footer, comments=comments)
     return None

@@ -23,7 +23,7 @@ from ressort.base.records import record
 from ressort.catalog.static import Scope
 from ressort.commands.context import MeshCache, ProgressHook, RunContext, RunOptions
 from ressort.dialects import DialectOptions, parse_deck, rewrite
-from ressort.expressions.arrays import SAVETXT_FOLDER
+from ressort.expressions.arrays import SAVETXT_FOLDER, SAVETXT_INPUTS
 from ressort.host.stop import (
     TIME_LIMIT,
     RunStopped,
@@ -344,6 +344,8 @@ def _execute(checked: CheckResult, path: Path, units: dict[int, Path], results_p
                          mesh_cache=meshes, deadline=deadline)
         execution = DeckExecution(ctx, on_command=on_command)
         SAVETXT_FOLDER.set(results_path.parent)  # numpy.savetxt of a modern deck
+        SAVETXT_INPUTS.set(frozenset(Path(p).resolve() for p in
+                                     [path, *sources, *units.values()]))
         error_text = None
         stopped_by = None
         run.ctx = ctx  # from the end of the deck on, a signal waits for the file's close

@@ -23,7 +23,7 @@ the argument kinds the kernels take — arrays, scalars and the NamedTuples of
 ``kernel_arrays.py``, field by field), and a call that matches none goes to the JIT
 kernel. ``RESSORT_AOT=0`` never loads the module (tests of the JIT
 path); ``RESSORT_AOT=strict`` makes a call that matches no signature an error, to find
-the signatures the install-time warm-up misses.
+the signatures the install-time warm-up misses, and so is a missing module.
 """
 
 from __future__ import annotations
@@ -215,6 +215,9 @@ def entry_kernels(name: str) -> AotKernels | None:
         return None
     if _loaded is _NOT_LOADED:
         _loaded = _load()
+    if _loaded is None and aot_setting() == "strict":
+        raise RuntimeError(f"{ENV_SWITCH}=strict but no ahead-of-time module is built for "
+                           "these sources: run python -m ressort.numerics.aot_build")
     return None if _loaded is None else _loaded.get(name)
 
 

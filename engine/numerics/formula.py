@@ -61,10 +61,13 @@ from .formula_codes import (
 )
 
 
-@kernel
+@kernel(inline=False)
 def run_program(codes, values, start, stop, t, stack):
     """The value at instant ``t`` of the program ``codes[start:stop]``; ``stack`` has at
-    least the program's depth (the kernels allocate nothing)."""
+    least the program's depth (the kernels allocate nothing). Compiled as a function of
+    its own: excitations, relations and cracks call it from many places, and a copy
+    inlined at each made a scheme's compilation several times longer (EULER: 112 s →
+    43 s)."""
     top = -1
     for i in range(start, stop):
         op = codes[i]

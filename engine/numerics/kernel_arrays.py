@@ -113,6 +113,8 @@ class Workspace(NamedTuple):
     trial: np.ndarray  # (nc, N_STATE): the choc states of the last evaluation
     choc_out: np.ndarray  # (nc, N_OUT): the choc columns of the last evaluation
     choc_saved: np.ndarray  # (nc, N_OUT): the choc columns of the current state (ADAPT)
+    choc_backup: np.ndarray  # (nc, N_STATE): the choc states of a step's start (DEVOGE
+    # of 2015 restores them before a retry)
 
 
 class Archive(NamedTuple):
@@ -136,7 +138,7 @@ def allocate(q0: np.ndarray, v0: np.ndarray, n_chocs: int,
                   np.zeros(n), np.zeros((n_chocs, L.N_STATE)))
     work = Workspace(np.zeros((S.N_WORK, n)), np.zeros((SCRATCH_ROWS, n)), np.zeros((5, 3)),
                      np.zeros((n_chocs, L.N_STATE)), np.zeros((n_chocs, L.N_OUT)),
-                     np.zeros((n_chocs, L.N_OUT)))
+                     np.zeros((n_chocs, L.N_OUT)), np.zeros((n_chocs, L.N_STATE)))
     archive = Archive(np.zeros(capacity), np.zeros(capacity, dtype=np.int64),
                       np.zeros(capacity), np.zeros((capacity, n)), np.zeros((capacity, n)),
                       np.zeros((capacity, n)), np.zeros((capacity, n_chocs, L.N_OUT)))

@@ -21,6 +21,7 @@ EXPECTED_COMPARISONS = {
     "sdnd111_2008": 27,
     "sdnd111_2011": 27,
     "sdnd111_2012": 27,
+    "sdnd111_2020": 18,
     "mass_spring_1dof": 8,
     "chain_2dof": 18,
     "damped_modes": 12,  # (cases of the rotors and damping work, apart from the others')

@@ -121,3 +121,14 @@ def test_transient_methods_refuse_bad_indices_and_savetxt_paths(tmp_path: Path) 
             assert found[0].code == code
         assert not (folder / "escape.csv").exists() and not (folder.parent / "escape.csv"
                                                               ).exists()
+
+
+def test_savetxt_never_writes_over_a_file_the_run_reads(tmp_path: Path) -> None:
+    # the results go beside the deck: savetxt aimed at the deck's own name is refused
+    deck = tmp_path / "deck.comm"
+    text = "DEBUT()\nimport numpy as np\nnp.savetxt('deck.comm', np.zeros(3))\nFIN()\n"
+    deck.write_text(text)
+    result = run_deck(deck, {}, tmp_path / "deck.h5")
+    assert result.status == "error"
+    assert "the run reads it" in errors(result)[0].message
+    assert deck.read_text() == text

@@ -224,14 +224,14 @@ def test_argument_descriptions_match_numba_typeof():
     values = [np.zeros((2, 3)), np.zeros((2, 3), order="F"), np.zeros((4, 4))[:, ::2],
               np.zeros((3, 0, 0)), np.zeros(3, dtype=np.int64), readonly, 3, 2.5, True,
               np.int64(7), np.float64(1.5), np.int32(2), mixed_problem(n_steps=2).arrays,
-              Workspace(*(np.zeros((k, 3)) for k in range(1, 7)))]
+              Workspace(*(np.zeros((k, 3)) for k in range(1, 8)))]
     for value in values:
         recorded = json.loads(json.dumps(describe_type(numba.typeof(value))))  # as stored
         assert _aot._describe(value) == _aot._frozen(recorded), value
 
 
 def test_a_namedtuple_export_takes_its_class_with_every_field_accepted():
-    arrays = Workspace(*(np.zeros((k, 3)) for k in range(1, 7)))
+    arrays = Workspace(*(np.zeros((k, 3)) for k in range(1, 8)))
     exported = _aot._describe(arrays)
     assert _aot._accepts(exported, _aot._describe(arrays._replace(kin=np.zeros((5, 3)))))
     assert not _aot._accepts(exported, _aot._describe(tuple(arrays)))  # a plain tuple

@@ -51,10 +51,12 @@ D_R4 = 14  # 4/(4 + h c), per mode (a constant of the run)
 D_R6 = 15  # 6/(6 + h c)
 
 
-@kernel
+@kernel(inline=False)
 def total_force(t, q, v, problem, chocs, work, f_out):
     """F(t) + F_NL(q, v) into ``f_out``; the choc history advances. Returns the index of
-    an excitation out of its range, or −1."""
+    an excitation out of its range, or −1. Compiled as a function of its own: both
+    drivers call it at several places, and inlining each copy of the link laws made
+    numba's compilation of this module take tens of minutes and gigabytes."""
     n = q.shape[0]
     bad = excitation_force(t, problem, f_out)
     if bad >= 0:
@@ -256,7 +258,7 @@ def advance_2015(problem, scheme, state, work, archive, max_steps, max_evaluatio
     t_fin = scheme.rparams[S.R_TFIN]
     adaptive = scheme.iparams[S.I_CAP] == 1
     every = problem.archive_every
-    saved = chocs.copy()
+    saved = work.choc_backup
     rows = 0
     if progress[S.P_STARTED] == 0:
         reset_choc_states(q, v, problem.choc_flags, problem.choc_params, problem.choc_modes,
