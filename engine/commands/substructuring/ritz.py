@@ -28,6 +28,12 @@ def ritz_basis(args: dict[str, Any], ctx: RunContext) -> ReducedBasis:
             continue
         sources = occurrence.get("MODE_MECA") or occurrence.get("MODE_INTF")
         sources = as_list(sources) if sources is not None else []
+        for source in sources:
+            if not isinstance(source, ModalBasis):
+                ctx.error("E-NOT-SUPPORTED", f"a {type(source).__name__} result (CREA_RESU "
+                          "MULT_ELAS) as a source of a RITZ basis is not supported",
+                          hint="give MODE_MECA or MODE_INTF a mode_meca result",
+                          path=f"{where}[{i + 1}]")
         counts = occurrence.get("NMAX_MODE")
         counts = [int(c) for c in np.atleast_1d(counts)] if counts is not None else \
             [s.n_modes for s in sources]
