@@ -19,6 +19,7 @@ from support.diagnostics import error_of
 from support.structure import assembled, context, dis_t, mesh, run
 
 import ressort.commands.substructuring  # noqa: F401  (registers the commands)
+from ressort.base.concepts import LoadCases
 from ressort.base.substructures import SubstructuredMatrix
 from ressort.commands.substructuring.gene_transient import augmented, prepare, pulsations
 
@@ -259,6 +260,11 @@ def test_ritz_basis_concatenates_and_types_the_second_occurrence_static():
     grown = run("DEFI_BASE_MODALE", ctx, NUME_REF=modes.numbering, RITZ=[
         {"BASE_MODALE": ritz}, {"MODE_INTF": modes, "NMAX_MODE": 1}])
     assert grown.n_modes == 4 and grown.mode_types[:3] == ritz.mode_types
+    # a MULT_ELAS result (CREA_RESU) is not a mode_meca: a located refusal, not a crash
+    cases = LoadCases(field_name="DEPL")
+    code, _, _ = error_of(lambda: run("DEFI_BASE_MODALE", ctx, NUME_REF=modes.numbering,
+                                      RITZ=[{"MODE_MECA": (modes,)}, {"MODE_INTF": cases}]))
+    assert code == "E-NOT-SUPPORTED"
 
 
 def test_complex_stiffness_assembles_with_rigi_gene_c_only():
