@@ -33,6 +33,34 @@ from ressort.catalog.schema import (
     Simple,
 )
 
+
+def increment_instants() -> tuple:
+    """INCREMENT's instants, shared by the transients of both bases: a list of instants
+    (cut at NUME_FIN or INST_FIN) or a step PAS from INST_INIT to INST_FIN."""
+    return (
+        Simple("LIST_INST", "listr8", doc="the instants"),
+        Block(Present("LIST_INST"),
+              Simple("NUME_FIN", INT), Simple("INST_FIN", REAL),
+              rules=(EXCLUS("NUME_FIN", "INST_FIN"),)),
+        Simple("PAS", REAL, doc="time step"),
+        Block(Present("PAS"),
+              Simple("INST_INIT", REAL, doc="first instant (0 or the initial state's)"),
+              Simple("INST_FIN", REAL, mandatory=True, doc="last instant")),
+    )
+
+
+def adaptive_step_keywords() -> tuple:
+    """INCREMENT's step-control keywords of ADAPT_ORDRE2 (both bases), with the 2013
+    catalog's defaults."""
+    return (
+        Simple("VITE_MIN", TEXT, default="NORM", into=("MAXI", "NORM")),
+        Simple("COEF_MULT_PAS", REAL, default=1.1),
+        Simple("COEF_DIVI_PAS", REAL, default=1.3333334),
+        Simple("PAS_LIMI_RELA", REAL, default=1.0e-6),
+        Simple("NB_POIN_PERIODE", INT, default=50),
+        Simple("NMAX_ITER_PAS", INT, default=16),
+    )
+
 PHYS_SCHEMES = ("NEWMARK", "WILSON", "DIFF_CENTRE", "ADAPT_ORDRE2")
 _SUPPORT_MOTION = "imposed support motion on the physical basis (MULT_APPUI) is not " \
                   "supported"
@@ -106,19 +134,8 @@ def physical_transient_keywords() -> tuple:
                Simple("COEF_MULT", REAL, mandatory=True), max=MANY,
                unsupported="excitation by a previous transient is not supported"),
         Factor("INCREMENT",
-               Simple("LIST_INST", "listr8", doc="the instants"),
-               Block(Present("LIST_INST"),
-                     Simple("NUME_FIN", INT), Simple("INST_FIN", REAL),
-                     rules=(EXCLUS("NUME_FIN", "INST_FIN"),)),
-               Simple("PAS", REAL, doc="time step"),
-               Block(Present("PAS"),
-                     Simple("INST_INIT", REAL), Simple("INST_FIN", REAL, mandatory=True)),
-               Simple("VITE_MIN", TEXT, default="NORM", into=("MAXI", "NORM")),
-               Simple("COEF_MULT_PAS", REAL, default=1.1),
-               Simple("COEF_DIVI_PAS", REAL, default=1.3333334),
-               Simple("PAS_LIMI_RELA", REAL, default=1.0e-6),
-               Simple("NB_POIN_PERIODE", INT, default=50),
-               Simple("NMAX_ITER_PAS", INT, default=16),
+               *increment_instants(),
+               *adaptive_step_keywords(),
                Simple("PAS_MINI", REAL),
                status="o", rules=(UN_PARMI("LIST_INST", "PAS"),),
                doc="time stepping (ADAPT_ORDRE2 uses the COEF_*, PAS_* keywords)"),
