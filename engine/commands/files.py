@@ -221,8 +221,10 @@ def impr_gene(args: dict[str, Any], ctx: RunContext) -> None:
         path = f"IMPR_GENE / GENE[{number}]"
         concept = occurrence["RESU_GENE"]
         name = getattr(concept, "name", "") or ""
+        # the concept's title (irtitr): its TITRE lines, else its name and type
         lines += ["", " " + "-" * 80,
-                  f" CONCEPT  {name:<19}  DE TYPE  {concept.type_name.upper()}"]
+                  *([f" {line}" for line in concept.title] if concept.title else
+                    [f" CONCEPT  {name:<19}  DE TYPE  {concept.type_name.upper()}"])]
         on_model = _on_generalized_model(concept, occurrence)
         if on_model is not None:
             lines += on_model

@@ -314,12 +314,14 @@ def _impr_med(args: dict[str, Any], ctx: RunContext) -> None:
     stale file from an earlier run behind.
     """
     unit = args.get("UNITE", 80)
+    if unit not in ctx.units:
+        # as the reference: a unit nothing is attached to is the working file fort.<unit>
+        # of the run's folder, which a later LIRE_RESU / LIRE_MAILLAGE of the unit reads
+        from ressort.commands.files import run_folder
+
+        ctx.units[unit] = run_folder(ctx) / f"fort.{unit}"
     target = ctx.output_path(unit)
-    if target is None:
-        ctx.warn("W-IMPR-MED-UNIT", f"no file is attached to unit {unit}: nothing is written "
-                 "in MED", hint=f"attach one: --unit {unit}=FILE, or an .export line "
-                 f"'F rmed FILE R {unit}'; the results are in the HDF5 results file")
-        return
+    assert target is not None
     content = ctx.med_files.setdefault(Path(target), {})
     for index, occurrence in enumerate(args.get("RESU", []), start=1):
         _collect(occurrence, content, ctx, keyword_path("IMPR_RESU", "RESU", index))

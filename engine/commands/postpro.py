@@ -273,12 +273,12 @@ def _from_generalized(args: dict[str, Any], ctx: RunContext) -> Function:
     series = values @ weights
     if wanted is not None:
         x = wanted
-        # the reference's quirk (postpro.md §2.1): PTEM interpolates on the first N−2
-        # archived instants only; beyond them the instant is outside the range
-        kept = max(instants.size - 2, 1) if field == "PTEM" else instants.size
-        y = interpolate_rows(instants[:kept], series[:kept], wanted,
-                             str(args.get("CRITERE", "RELATIF")),
-                             float(args.get("PRECISION", 1e-6)), ctx, path)
+        criterion = str(args.get("CRITERE", "RELATIF"))
+        precision = float(args.get("PRECISION", 1e-6))
+        if field == "PTEM":
+            y = _time_steps_at(instants, series, wanted, criterion, precision, ctx, path)
+        else:
+            y = interpolate_rows(instants, series, wanted, criterion, precision, ctx, path)
     else:
         x, y = instants[rows], series[rows]
     node = None
@@ -290,6 +290,34 @@ def _from_generalized(args: dict[str, Any], ctx: RunContext) -> Function:
     return Function(parameter="INST", result=label or field[:4],
                     abscissae=np.asarray(x, dtype=float),
                     ordinates=np.asarray(y, dtype=float), interpolation=("NON", "NON"))
+
+
+def _time_steps_at(instants: np.ndarray, steps: np.ndarray, wanted: np.ndarray,
+                   criterion: str, precision: float, ctx: RunContext, path: str) -> np.ndarray:
+    """PTEM at requested instants, as the reference's rfrgen/extrac give it (postpro.md
+    §2.1): interpolated on the first N−2 archived instants only; a requested instant
+    past them (but inside the archive) keeps the value of the instant before it (the
+    first one: 0), the reference's extrac leaving its output untouched there. An
+    instant outside the archive itself is an error, as for the other fields."""
+    interpolate_rows(instants, steps, wanted, criterion, precision, ctx, path)  # the range
+    kept = max(instants.size - 2, 1)
+    last = float(instants[kept - 1])
+    tolerance = abs(precision * last) if criterion == "RELATIF" else precision
+    out = np.zeros((wanted.size, *steps.shape[1:]))
+    held = [k for k, tau in enumerate(wanted.tolist()) if tau > last + tolerance]
+    inside = np.setdiff1d(np.arange(wanted.size), held)
+    if inside.size:
+        out[inside] = interpolate_rows(instants[:kept], steps[:kept], wanted[inside],
+                                       criterion, precision, ctx, path)
+    for k in held:
+        out[k] = out[k - 1] if k > 0 else 0.0
+    if held:
+        ctx.warn("W-RECU-PTEM-HELD", f"{len(held)} requested instant(s) from "
+                 f"{wanted[held[0]]:.10g} lie past the archived instant {last:.10g}, the "
+                 "last one PTEM interpolates on (the reference's N−2): each keeps the value "
+                 "of the instant before it, as the reference gives", path=f"{path} / INST",
+                 hint="request instants up to that one, or read PTEM without INTERP_NUME")
+    return out
 
 
 def choc_index(result: Any, node: str, label: str | None, ctx: RunContext,

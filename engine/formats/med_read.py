@@ -21,7 +21,7 @@ from pathlib import Path
 import numpy as np
 
 from ressort.base.concepts import Mesh
-from ressort.formats.med_write import CELL_KINDS
+from ressort.formats.med_write import CELL_KINDS, hdf5_unlocked
 
 MED_ORDER = ("POI1", "SEG2", "SEG3", "SEG4", "TRIA3", "QUAD4", "TRIA6", "TRIA7", "QUAD8",
              "QUAD9", "TETRA4", "PYRAM5", "PENTA6", "HEXA8", "TETRA10", "PYRAM13", "PENTA15",
@@ -45,6 +45,11 @@ def read_med_mesh(path: Path, mesh_name: str | None = None) -> Mesh:
         import medcoupling as mc
     except ImportError as exc:  # pragma: no cover - medcoupling is a dependency
         raise MedReadError(f"medcoupling is not installed ({exc})") from exc
+    with hdf5_unlocked():
+        return _read_mesh(mc, path, mesh_name)
+
+
+def _read_mesh(mc, path: Path, mesh_name: str | None) -> Mesh:
     try:
         names = list(mc.GetMeshNames(str(path)))
     except mc.InterpKernelException as exc:
@@ -142,6 +147,12 @@ def read_nodal_steps(path: Path, field_name: str, n_nodes: int
         raise MedReadError(f"{Path(path).name} is not a MED file")
     import medcoupling as mc
 
+    with hdf5_unlocked():
+        return _read_steps(mc, path, field_name, n_nodes)
+
+
+def _read_steps(mc, path: Path, field_name: str, n_nodes: int
+                ) -> list[tuple[int, float, tuple[str, ...], np.ndarray]]:
     try:
         names = list(mc.GetAllFieldNames(str(path)))
         if field_name not in names:

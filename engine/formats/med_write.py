@@ -25,7 +25,9 @@ here reads like one written there:
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+import contextlib
+import os
+from collections.abc import Iterator, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -34,6 +36,29 @@ import numpy as np
 from ressort.base.concepts import COMPONENTS, DofNumbering, Mesh
 
 NO_STEP = -1  # MED's "no time step / no iteration" (MED_NO_DT, MED_NO_IT)
+
+
+@contextlib.contextmanager
+def hdf5_unlocked() -> Iterator[None]:
+    """Inside the block, medcoupling's HDF5 opens files without its own file lock.
+
+    A run holds an exclusive ``flock`` on each file it writes (host/run_lock.py); HDF5's
+    own lock on the same file, taken through a second descriptor, would then fail
+    ("error on attempt to write in file"), as it would on a MED file another process
+    reads. The run's lock already keeps two writers apart, as for the HDF5 results file
+    (opened with ``locking=False``). HDF5 reads the variable at each file opening."""
+    previous = os.environ.get(_LOCKING)
+    os.environ[_LOCKING] = "FALSE"
+    try:
+        yield
+    finally:
+        if previous is None:
+            os.environ.pop(_LOCKING, None)
+        else:
+            os.environ[_LOCKING] = previous
+
+
+_LOCKING = "HDF5_USE_FILE_LOCKING"
 
 
 class MedWriteError(Exception):
@@ -141,7 +166,8 @@ def write_med(path: Path | str, mesh: Mesh, fields: Sequence[NodalSeries], *,
     except ImportError as exc:
         raise MedWriteError(f"medcoupling is not installed ({exc})") from exc
     try:
-        _write(mc, path, mesh, fields, append)
+        with hdf5_unlocked():
+            _write(mc, path, mesh, fields, append)
     except (mc.InterpKernelException, OSError) as exc:
         raise MedWriteError(str(exc).strip()) from exc
 

@@ -439,6 +439,10 @@ class DeckExecution:
         self.ctx.in_command = True  # left True if the command fails: the run ends there
         result = implementation(arguments, self.ctx)
         seconds = time.perf_counter() - started
+        if isinstance(result, Concept) and arguments.get("TITRE"):
+            # the title lines the reference's title routine keeps with the concept (.TITR)
+            titles = arguments["TITRE"]
+            result.title = (titles,) if isinstance(titles, str) else tuple(titles)
         produced = self._publish(name, node, target, result)
         # the command's concepts, messages and comparisons reach the disk before the next
         # command starts

@@ -7,7 +7,11 @@ import math
 import shutil
 from pathlib import Path
 
+import h5py
+import pytest
+
 from ressort.commands.files import file_numbers
+from ressort.formats.export import read_export
 from ressort.interpreter.pipeline import run_deck
 
 DECKS = Path(__file__).resolve().parents[2] / "decks"
@@ -75,3 +79,47 @@ FIN()""")
     nodal = next(t.value for t in result.tests if t.extracted.get("RESULTAT") == "PNERKU")
     assert "INSTANT:  5.00000D-01" in printed and "SYMBOLIQUE  DEPL" in printed
     assert f"{nodal:12.5E}".replace("E", "D") in printed
+
+
+def test_modes_of_a_generalized_model_print_their_parameters_and_structure(tmp_path: Path
+                                                                          ) -> None:
+    """A mode_gene printed as the reference's irgene/irpara/rsinfo do, counted by hand.
+
+    One order with every parameter and no vector: the order, NUME_MODE, then the twelve
+    reals MODE_ITER_SIMULT defines on a generalized numbering (FREQ, AMOR_GENE,
+    AMOR_REDUIT, FACT_PARTICI_D*, MASS_EFFE_D* — 0 there: no DX dof —, MASS_GENE,
+    OMEGA2, RIGI_GENE) and the 2 of the name OMEGA2: 15 numbers. The structure of the
+    result (INFO_GENE) for its five orders: the count 5, the stored-field table (rows 1,
+    '...', 5), 16 from 'DE TYPE K16' (NOEUD_CMP), the parameter table (rows 1, '...', 5,
+    each with its order, K8 x3, K24 x2, K16 x2) and the 2 of its OMEGA2 column; then
+    order 2 with FREQ alone: 23 numbers."""
+    case = read_export(DECKS / "substructured_chain.export")
+    text = case.comm_files[0].read_text().replace("FIN()", """
+DEFI_FICHIER(UNITE=37, FICHIER='./REPE_OUT/MODES.gene')
+IMPR_GENE(UNITE=37, GENE=(_F(RESU_GENE=MODES_G, NUME_ORDRE=3, TOUT_CHAM='NON',
+                             TOUT_PARA='OUI'),
+                          _F(RESU_GENE=MODES_G, NUME_ORDRE=2, TOUT_CHAM='NON',
+                             NOM_PARA='FREQ', INFO_GENE='OUI')))
+DEFI_FICHIER(ACTION='LIBERER', UNITE=37)
+FIN()""")
+    comm = tmp_path / "case.comm"
+    comm.write_text(text)
+    result = run_deck(comm, case.units, tmp_path / "case.h5")
+    assert result.status == "ok", [d for d in result.messages if d.is_error]
+    with h5py.File(result.results_path, "r") as store:
+        modes = store["concepts/MODES_G"]
+        f, w2, m, k = (float(modes[name][i]) for name, i in
+                       (("FREQ", 2), ("OMEGA2", 2), ("MASS_GENE", 2), ("RIGI_GENE", 2)))
+        f2 = float(modes["FREQ"][1])
+    omega = [2 * math.sqrt(1000.) * math.sin(j * math.pi / 12) for j in (2, 3)]
+    assert (f2, f) == pytest.approx([w / (2 * math.pi) for w in omega], rel=1e-9)
+    five_sig = [float(f"{v:.5E}") for v in (f, m, w2, k, f2)]
+    first = 3 + 3 + sum(five_sig[:4]) + 2
+    tables = 5 + (1 + 5) + 16 + (1 + 104) + (5 + 104) + 2
+    second = tables + 2 + five_sig[4]
+    printed = (tmp_path / "REPE_OUT" / "MODES.gene").read_text()
+    numbers, _ = file_numbers(printed, [])
+    assert len(numbers) == 15 + 23
+    assert sum(numbers) == pytest.approx(first + second, rel=1e-12)
+    assert "STRUCTURE DU CONCEPT MODES_G" in printed and "NORME            SANS_CMP: LAGR" \
+        in printed

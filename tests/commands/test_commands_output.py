@@ -12,7 +12,7 @@ from ressort.interpreter.pipeline import run_deck
 DECKS = Path(__file__).resolve().parents[2] / "decks"
 
 
-def test_listings_go_to_the_attached_unit_and_med_without_a_file_warns(tmp_path: Path) -> None:
+def test_listings_go_to_the_attached_unit_and_med_without_a_unit_to_fort_80(tmp_path: Path) -> None:
     text = (DECKS / "mass_spring_1dof.comm").read_text().replace("FIN()", """
 IMPR_RESU(FORMAT='RESULTAT', UNITE=8, RESU=_F(RESULTAT=MODES))
 IMPR_RESU(FORMAT='MED', RESU=_F(RESULTAT=MODES))
@@ -29,7 +29,10 @@ FIN()""")
     assert "MODES (mode_meca)" in listing and "3.18309886183791E+00" in listing
     printed = (tmp_path / "f.txt").read_text()
     assert "INST" in printed and " 2.00000E+00  3.00000E+00" in printed
-    assert any(d.code == "W-IMPR-MED-UNIT" for d in result.messages)
+    # no unit attached for the MED file: written on the working file fort.80, as the
+    # reference does
+    assert any(d.code == "I-IMPR-MED" for d in result.messages)
+    assert (tmp_path / "fort.80").is_file()
 
 
 def test_impr_co_lists_the_values_of_a_list_and_changes_nothing(tmp_path: Path) -> None:

@@ -287,8 +287,10 @@ STEPS = RECU_FONCTION(RESU_GENE=TRAN, NOM_CHAM='PTEM')
 def test_recu_fonction_ptem_interpolates_on_the_first_n_minus_2_instants(tmp_path: Path
                                                                         ) -> None:
     """The reference's quirk (postpro.md §2.1): with INTERP_NUME='LIN', PTEM is
-    interpolated on the archive without its last two instants, so an instant between
-    them is outside the range, while DEPL there interpolates."""
+    interpolated on the archive without its last two instants; an instant past them
+    (still inside the archive) keeps the value of the instant requested before it (0 for
+    the first), as the reference's extrac leaves its output there, with a warning; an
+    instant outside the archive is an error. DEPL there interpolates."""
     first = transient("RUNGE_KUTTA_54", "PAS=1.E-3", ", TOLERANCE=1.E-6")
     path = deck(tmp_path, first, name="probe")
     assert run(path).status == "ok"
@@ -297,17 +299,25 @@ def test_recu_fonction_ptem_interpolates_on_the_first_n_minus_2_instants(tmp_pat
     inside = 0.5 * float(t[3] + t[4])
     late = 0.5 * float(t[-2] + t[-1])
     body = first + f"""
-STEPS = RECU_FONCTION(RESU_GENE=TRAN, NOM_CHAM='PTEM', INST={inside!r}, INTERP_NUME='LIN')
+STEPS = RECU_FONCTION(RESU_GENE=TRAN, NOM_CHAM='PTEM', INST=({inside!r}, {late!r}),
+                      INTERP_NUME='LIN')
+ALONE = RECU_FONCTION(RESU_GENE=TRAN, NOM_CHAM='PTEM', INST={late!r}, INTERP_NUME='LIN')
 LATE = RECU_FONCTION(RESU_GENE=TRAN, NOM_CHAM='DEPL', NUME_CMP_GENE=1, INST={late!r},
                      INTERP_NUME='LIN')
 """
     path = deck(tmp_path, body, name="inside")
-    assert run(path).status == "ok"
+    result = run(path)
+    assert result.status == "ok"
+    assert [d.code for d in result.messages if d.code.startswith("W-RECU")] == \
+        ["W-RECU-PTEM-HELD"] * 2
     with h5py.File(path.with_suffix(".h5"), "r") as f:
-        value = float(f["concepts/STEPS"]["ordinates"][0])
-    assert value == pytest.approx(0.5 * (dt[3] + dt[4]), rel=1e-12)
+        values = f["concepts/STEPS"]["ordinates"][:]
+        alone = float(f["concepts/ALONE"]["ordinates"][0])
+    assert values[0] == pytest.approx(0.5 * (dt[3] + dt[4]), rel=1e-12)
+    assert values[1] == values[0] and alone == 0.0
     body = first + f"""
-STEPS = RECU_FONCTION(RESU_GENE=TRAN, NOM_CHAM='PTEM', INST={late!r}, INTERP_NUME='LIN')
+STEPS = RECU_FONCTION(RESU_GENE=TRAN, NOM_CHAM='PTEM', INST={float(t[-1]) + 1.0!r},
+                      INTERP_NUME='LIN')
 """
     path = deck(tmp_path, body, name="late")
     result = run(path)

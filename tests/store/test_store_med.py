@@ -15,7 +15,7 @@ import h5py
 import medcoupling as mc
 import numpy as np
 import pytest
-from support.context import context
+from support.context import context, memory_store
 
 from ressort.base.concepts import (
     DofNumbering,
@@ -277,11 +277,15 @@ def test_bad_selections_and_unwritable_files(tmp_path: Path) -> None:
     assert code == "E-IMPR-MED-WRITE"
 
 
-def test_warnings_no_unit_no_nodal_field_subset(tmp_path: Path) -> None:
+def test_no_unit_writes_fort_80_and_warnings_no_nodal_field_subset(tmp_path: Path) -> None:
     _, modes, _ = chain(tmp_path)
-    ctx = run_impr({"RESU": [{"RESULTAT": modes}]}, {})
-    assert [d.code for d in ctx.messages] == ["W-IMPR-MED-UNIT"]
-    assert "--unit 80=FILE" in ctx.messages[0].hint
+    # no file attached to unit 80: the reference's working file fort.80 of the run's
+    # folder (the results file's), attached to the unit from then on
+    ctx = context(units={}, store=memory_store(str(tmp_path / "case.h5")))
+    run_impr({"RESU": [{"RESULTAT": modes}]}, {}, ctx)
+    assert [d.code for d in ctx.messages] == ["I-IMPR-MED"]
+    assert ctx.units[80] == tmp_path / "fort.80"
+    assert mc.MEDFileFields(str(tmp_path / "fort.80")).getFieldsNames() == ("MODES___DEPL",)
     gene = GeneralizedTransient(modes, [], columns={"INST": np.zeros(1)})
     gene.name = "TRAN"
     out = tmp_path / "w.rmed"
@@ -393,3 +397,34 @@ FIN()"""))
     assert len(read_back_tests) == 8 and all(t.ok for t in read_back_tests)
     errors = [d for d in result.messages if d.is_error]
     assert [d.code for d in errors] == ["E-LIRE-RESU"] and "MODES___DEPL" in errors[0].message
+
+
+ROUND_TRIP = """
+IMPR_RESU(FORMAT='MED', UNITE=81, RESU=_F(MAILLAGE=MESH, RESULTAT=MODES, NOM_CHAM='DEPL'))
+BACK = LIRE_RESU(FORMAT='MED', UNITE=81, TYPE_RESU='MODE_MECA', MAILLAGE=MESH,
+                 MATR_RIGI=K, MATR_MASS=M, TOUT_ORDRE='OUI',
+                 FORMAT_MED=_F(NOM_CHAM='DEPL', NOM_CHAM_MED='MODES___DEPL'))
+TEST_RESU(RESU=_F(RESULTAT=BACK, NUME_ORDRE=1, NOM_CHAM='DEPL', NOEUD='N1', NOM_CMP='DX',
+                  VALE_CALC=0.61803398875, REFERENCE='ANALYTIQUE',
+                  VALE_REFE=2. / (1. + 5.**0.5), PRECISION=1.E-9))
+FIN()"""
+
+
+@pytest.mark.parametrize("attached", [False, True], ids=["fort.81", "export-result-file"])
+def test_a_med_file_written_on_a_unit_is_read_back_from_it(tmp_path: Path, attached: bool
+                                                           ) -> None:
+    """IMPR_RESU then LIRE_RESU on one unit (sdll113b): without a file attached, on the
+    working file fort.81 of the run's folder, as the reference; listed in the .export as
+    a result file, on that file, which the run holds locked while it writes and reads
+    it (HDF5's own lock must not refuse it)."""
+    from ressort.cli import main as cli
+
+    deck = tmp_path / "case.comm"
+    deck.write_text((DECKS / "chain_2dof.comm").read_text().replace("\nFIN()", ROUND_TRIP))
+    shutil.copy(DECKS / "chain_2dof.mail", tmp_path / "case.mail")
+    export = tmp_path / "case.export"
+    export.write_text("F comm case.comm D 1\nF mail case.mail D 20\n"
+                      + ("F rmed modes.rmed R 81\n" if attached else ""))
+    assert cli.main(["run", str(export), "--out", str(tmp_path / "out"), "--quiet"]) == 0
+    written = tmp_path / "modes.rmed" if attached else tmp_path / "out" / "fort.81"
+    assert mc.MEDFileFields(str(written)).getFieldsNames() == ("MODES___DEPL",)
