@@ -283,6 +283,19 @@ class DofNumbering(Concept):
             self.__dict__["_lookup"] = lookup
         return lookup.get((node, component))
 
+    def transferred(self, values: np.ndarray, target: DofNumbering) -> np.ndarray:
+        """``values`` (rows: this numbering's dofs) on ``target``'s dofs, dof by dof
+        (node, component): 0 where this numbering lacks a dof of ``target``; a dof
+        ``target`` lacks is dropped. The numberings must be on one mesh."""
+        if target is self or target.dofs == self.dofs:
+            return values
+        out = np.zeros((len(target.dofs), *values.shape[1:]), dtype=values.dtype)
+        for row, dof in enumerate(self.dofs):
+            index = target.index(*dof)
+            if index is not None:
+                out[index] = values[row]
+        return out
+
     def to_store(self) -> Stored:
         return Stored(
             arrays={

@@ -43,7 +43,12 @@ from typing import Any
 
 import numpy as np
 
-from ressort.base.concepts import AssembledMatrix, ComplexAssembledMatrix, ModalBasis
+from ressort.base.concepts import (
+    AssembledMatrix,
+    ComplexAssembledMatrix,
+    GeneralizedMatrix,
+    ModalBasis,
+)
 from ressort.commands import eigen, implements, quadratic_modes, static_modes, sturm
 from ressort.commands import info_mode as _info_mode  # noqa: F401  (registers INFO_MODE)
 from ressort.commands.context import RunContext
@@ -73,6 +78,10 @@ def mode_iter_simult(args: dict[str, Any], ctx: RunContext) -> ModalBasis:
         from ressort.commands.substructuring.gene_modes import generalized_modes
 
         return generalized_modes(args, ctx, select=_select, pivots=largest_components)
+    if isinstance(args.get("MATR_RIGI"), GeneralizedMatrix):
+        from ressort.commands.substructuring.gene_modes import projected_modes
+
+        return projected_modes(args, ctx, select=_select, pivots=largest_components)
     if quadratic_modes.is_quadratic(args):  # MATR_AMOR or a complex K: damped modes
         return quadratic_modes.damped_modes(args, ctx)
     stiffness, mass = _matrices(args, ctx, CMD)
@@ -398,6 +407,11 @@ def mode_iter_inv(args: dict[str, Any], ctx: RunContext) -> ModalBasis:
 
         return generalized_modes(args, ctx, command=INV, select=_select,
                                  pivots=largest_components)
+    if isinstance(args.get("MATR_RIGI"), GeneralizedMatrix):
+        from ressort.commands.substructuring.gene_modes import projected_modes
+
+        return projected_modes(args, ctx, command=INV, select=_select,
+                               pivots=largest_components)
     stiffness, mass = _matrices(args, ctx, INV)
     require_choice(ctx, args.get("TYPE_RESU", "DYNAMIQUE"), ("DYNAMIQUE",),
                    f"{INV} / TYPE_RESU", "TYPE_RESU")

@@ -68,10 +68,12 @@ def project_matrix(matrix: Any, numbering: GeneralizedNumbering, ctx: RunContext
         ctx.error("E-NOT-SUPPORTED", "complex matrices (COMB_MATR_ASSE COMB_C) are not "
                   "projected: generalized complex matrices are not supported", path=path)
     basis = numbering.basis
-    if matrix.numbering is not basis.numbering and matrix.numbering.dofs != basis.numbering.dofs:
-        ctx.error("E-PROJ-NUMBERING", "the matrix and the basis have different dof "
-                  "numberings", path=path, hint="assemble with the NUME_DDL of the modes")
-    phi = basis.shapes
+    if matrix.numbering.model.mesh is not basis.numbering.model.mesh:
+        ctx.error("E-PROJ-NUMBERING", "the matrix and the basis are on different meshes",
+                  path=path, hint="assemble on the mesh of the modes")
+    # a matrix on another numbering of the mesh: each vector copied onto it dof by dof,
+    # as the reference does (a dof of the matrix the basis lacks counts as 0)
+    phi = basis.numbering.transferred(basis.shapes, matrix.numbering)
     full = phi.T @ (matrix.sparse @ phi)
     values = full
     if numbering.storage == "DIAG":

@@ -28,6 +28,7 @@ import numpy as np
 from ressort.base.concepts import (
     COMPONENTS,
     DofNumbering,
+    GeneralizedNumbering,
     GeneralizedTransient,
     ModalBasis,
     PhysicalTransient,
@@ -40,12 +41,14 @@ _PART = ("NOEUD", "GROUP_NO", "MAILLE", "GROUP_MA")
 
 
 @implements("REST_GENE_PHYS")
-def rest_gene_phys(args: dict[str, Any], ctx: RunContext) -> PhysicalTransient:
+def rest_gene_phys(args: dict[str, Any], ctx: RunContext) -> PhysicalTransient | ModalBasis:
     result: GeneralizedTransient = args["RESU_GENE"]
     if getattr(result, "type_name", "") == "harm_gene":
         from ressort.commands.harmonic_results import rest_harmonic
 
         return rest_harmonic(args, ctx, part_of_numbering)
+    if getattr(result, "type_name", "") == "mode_gene":
+        return _restored_modes(args, result, ctx)
     basis: ModalBasis = args.get("MODE_MECA") or result.basis
     if basis.n_modes != result.basis.n_modes:
         ctx.error("E-REST-BASIS", f"MODE_MECA has {basis.n_modes} modes, the transient "
@@ -85,6 +88,42 @@ def rest_gene_phys(args: dict[str, Any], ctx: RunContext) -> PhysicalTransient:
     first_order = 0 if picked and len(lower) and int(lower[0]) == 0 else 1
     return PhysicalTransient(numbering=numbering, instants=instants, fields=restored,
                              outside=tuple(outside), first_order=first_order)
+
+
+def _restored_modes(args: dict[str, Any], modes: Any, ctx: RunContext) -> ModalBasis:
+    """A mode_gene of matrices projected on a modal basis → physical modes φ = Φ q
+    (mode_meca), with the frequencies and the generalized masses and stiffnesses of the
+    mode_gene; every order (TOUT_ORDRE) or those of NUME_ORDRE; DEPL only."""
+    command = ctx.current_command
+    if not isinstance(modes.numbering, GeneralizedNumbering):
+        ctx.error("E-REST-BASIS", f"{modes.name} holds modes of a generalized model: "
+                  "REST_SOUS_STRUC restores them (on a sub-structure or a skeleton)",
+                  path=f"{command} / RESU_GENE")
+    basis: ModalBasis = args.get("MODE_MECA") or modes.numbering.basis
+    if basis.n_modes != modes.shapes.shape[0]:
+        ctx.error("E-REST-BASIS", f"MODE_MECA has {basis.n_modes} vectors, the modes "
+                  f"{modes.shapes.shape[0]} coordinates", path=f"{command} / MODE_MECA")
+    fields = args.get("NOM_CHAM", "DEPL")
+    if tuple(np.atleast_1d(fields)) != ("DEPL",):
+        ctx.error("E-REST-FIELD", "a mode_gene holds displacements: NOM_CHAM='DEPL'",
+                  path=f"{command} / NOM_CHAM")
+    orders = args.get("NUME_ORDRE")
+    chosen = np.arange(modes.n_modes) if orders is None else \
+        np.asarray([int(o) - 1 for o in np.atleast_1d(orders)], dtype=np.int64)
+    if chosen.size and (chosen.min() < 0 or chosen.max() >= modes.n_modes):
+        ctx.error("E-REST-ORDER", f"{modes.name} has the orders 1 to {modes.n_modes}",
+                  path=f"{command} / NUME_ORDRE")
+    numbering, shapes = basis.numbering, basis.shapes @ modes.shapes[:, chosen]
+    if has_any(args, _PART):
+        numbering, rows = part_of_numbering(basis.numbering, args, ctx)
+        shapes = shapes[rows]
+    return ModalBasis(
+        numbering=numbering, frequencies=modes.frequencies[chosen],
+        omega2=modes.omega2[chosen], shapes=shapes, mass_gene=modes.mass_gene[chosen],
+        stiffness_gene=modes.stiffness_gene[chosen], normalisation=modes.normalisation,
+        stiffness=basis.stiffness, mass=basis.mass,
+        extra={"NUME_MODE": np.asarray(modes.extra.get(
+            "NUME_MODE", np.arange(1, modes.n_modes + 1)), dtype=np.float64)[chosen]})
 
 
 def part_of_numbering(whole: DofNumbering, args: dict[str, Any], ctx: RunContext
@@ -142,7 +181,7 @@ def _requested(args: dict[str, Any], result: GeneralizedTransient, archived: Sor
         return archived.all(), np.arange(count), np.zeros(count)
     path = f"{command} / {keyword}"
     if args.get("INTERPOL", "NON") == "LIN":
-        return _interpolation_points(wanted, archived, ctx, path, outside)
+        return _interpolation_points(wanted, archived, args, ctx, path, outside)
     return _matching_points(wanted, archived, args, ctx, path, outside)
 
 
@@ -177,17 +216,28 @@ def _sample(column: SortedColumn) -> str:
     return ", ".join(str(int(v)) for v in column.all())
 
 
-def _interpolation_points(wanted: np.ndarray, archived: SortedColumn, ctx: RunContext,
-                          path: str, outside: list[float]
+def _interpolation_points(wanted: np.ndarray, archived: SortedColumn, args: dict[str, Any],
+                          ctx: RunContext, path: str, outside: list[float]
                           ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    tolerance = 1e-12 * max(abs(archived.first), abs(archived.last))
-    _outside_interval(wanted, archived, ctx, path, outside, np.full(len(wanted), tolerance))
+    """INTERPOL='LIN', as the reference's extrac: an instant within PRECISION (CRITERE) of
+    the first or the last archived instant takes that record (relative: of that
+    instant, so 0 needs an exact 0); any other one inside is interpolated linearly."""
+    precision = float(args.get("PRECISION", 1.0e-6))
+    relative = args.get("CRITERE", "RELATIF") == "RELATIF"
+    first, last = archived.first, archived.last
+    p_first = precision * abs(first) if relative else precision
+    p_last = precision * abs(last) if relative else precision
+    at_first, at_last = np.abs(wanted - first) <= p_first, np.abs(wanted - last) <= p_last
+    tolerance = np.where(wanted < first, p_first, p_last)
+    _outside_interval(wanted, archived, ctx, path, outside, tolerance)
     lower = np.clip(archived.searchsorted(wanted, "right") - 1, 0, len(archived) - 1)
+    lower = np.where(at_first, 0, np.where(at_last, len(archived) - 1, lower))
     upper = np.minimum(lower + 1, len(archived) - 1)
     at_lower, at_upper = archived.at(lower), archived.at(upper)
     span = at_upper - at_lower
     with np.errstate(invalid="ignore", divide="ignore"):
         weight = np.where(span > 0, (wanted - at_lower) / span, 0.0)
+    weight = np.where(at_first | at_last, 0.0, weight)
     return wanted, lower, np.clip(weight, 0.0, 1.0)
 
 

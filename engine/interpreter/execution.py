@@ -204,6 +204,19 @@ class DeckExecution:
                            "or one item of a list", node.span)
             self.run_command(value, target=node.targets[0].id)
             return
+        if isinstance(value, ast.Tuple) and len(value.elts) == 1 and len(node.targets) == 1 \
+                and isinstance(node.targets[0], ast.Name) \
+                and isinstance(value.elts[0], ast.Call) and self._command_name(value.elts[0]):
+            # ``X = CMD(...),`` (a trailing comma, sdnl105c): Python makes X a tuple holding
+            # the result; the reference's supervisor still names the concept X
+            name = node.targets[0].id
+            self.run_command(value.elts[0], target=name)
+            self.namespace[name] = (self.namespace[name],)
+            self.ctx.warn("W-RESULT-TUPLE", f"'{name} = {self._command_name(value.elts[0])}"
+                          "(...),' ends with a comma: the concept is named "
+                          f"{name}, and {name} is a tuple holding it", hint="drop the comma "
+                          f"unless {name} is meant as a tuple (a list of one concept)")
+            return
         result = self.evaluator()(value)
         for target in node.targets:
             bind_target(target, result, self.namespace, self.evaluator())

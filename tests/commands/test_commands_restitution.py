@@ -119,6 +119,24 @@ def test_instant_outside_the_computed_interval_restores_the_nearest_end(interpol
     assert error.value.diagnostics[0].code == "E-REST-INST"
 
 
+def test_linear_interpolation_takes_an_end_within_precision_as_the_reference() -> None:
+    """extrac (2013): with INTERPOL='LIN', an instant within PRECISION of the last (or the
+    first) archived instant takes that record as it is — not interpolated, not outside
+    (sdnl105c asks 1.0 of a transient whose summed steps end at 1 - 4e-11)."""
+    ctx = context(command="REST_GENE_PHYS")
+    result = restore(ctx, INST=(1.0 - 1e-7, 1.0 + 5e-7, 0.5), INTERPOL="LIN")
+    assert dx_of_no1(result).tolist() == [1.0, 1.0, 0.25]  # q = t²: the record at 1.0
+    assert result.outside == () and not ctx.messages
+    ctx = context(command="REST_GENE_PHYS")
+    result = restore(ctx, INST=(1.05, -0.03), INTERPOL="LIN", CRITERE="ABSOLU",
+                     PRECISION=0.06)
+    assert dx_of_no1(result).tolist() == [1.0, 0.0] and not ctx.messages
+    ctx = context(command="REST_GENE_PHYS")
+    result = restore(ctx, INST=(1.0 + 2e-6,), INTERPOL="LIN")  # beyond 1e-6 relative
+    assert result.outside == (1.0 + 2e-6,)
+    assert [m.code for m in ctx.messages] == ["W-REST-INST-OUTSIDE"]
+
+
 def test_a_stored_column_is_searched_block_by_block_as_numpy_would(tmp_path, monkeypatch):
     from ressort.commands import restitution
     from ressort.store.hdf5 import ResultsStore

@@ -52,6 +52,7 @@ EXPECTED_COMPARISONS = {
     "seismic_oscillator": 34,
     "seismic_two_supports": 12,
     "substructured_chain": 31,
+    "ritz_static_shapes": 14,
     "beam_phys_newmark": 8,
 }
 

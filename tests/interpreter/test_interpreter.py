@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
+import h5py
 import pytest
 
 from ressort.interpreter.pipeline import check_deck, run_deck
@@ -121,3 +122,24 @@ def test_runaway_expressions_are_user_errors(tmp_path: Path, text: str, words: s
     result = run_text(tmp_path, "DEBUT()\n" + text + "FIN()\n")
     (error,) = errors(result)
     assert error.code == "E-EVAL" and words in error.message
+
+
+def test_a_command_assigned_with_a_trailing_comma_is_named_and_held_in_a_tuple(
+        tmp_path: Path) -> None:
+    """``X = CMD(...),`` (sdnl105c): Python makes X a one-item tuple; the concept is still
+    named X, as the reference's supervisor names it, and a keyword taking a list takes X."""
+    result = run_text(tmp_path, """
+DEBUT()
+L = DEFI_LIST_REEL(VALE=(0., 1., 2.)),
+count = len(L)
+F = DEFI_FONCTION(NOM_PARA='INST', VALE=(0., 0., 2., 4.))
+G = CALC_FONCTION(COMB=_F(FONCTION=F, COEF=1.), LIST_PARA=L[0])
+TEST_FONCTION(VALEUR=_F(FONCTION=G, VALE_PARA=1., VALE_CALC=2.))
+assert count == 1, 'a tuple of one concept'
+FIN()
+""")
+    assert result.status == "ok", errors(result)
+    warnings = [d for d in result.messages if d.code == "W-RESULT-TUPLE"]
+    assert len(warnings) == 1 and "L is a tuple" in warnings[0].message
+    with h5py.File(tmp_path / "deck.h5", "r") as store:
+        assert "L" in store["concepts"]

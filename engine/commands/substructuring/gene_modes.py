@@ -106,6 +106,49 @@ def generalized_modes(args: dict[str, Any], ctx: RunContext, *, select: Callable
         extra={"NUME_MODE": (np.asarray(chosen) + 1).astype(np.float64)})
 
 
+def projected_modes(args: dict[str, Any], ctx: RunContext, *, select: Callable[..., Any],
+                    pivots: Callable[[np.ndarray], np.ndarray],
+                    command: str = CMD) -> GeneralizedModes:
+    """MODE_ITER_SIMULT (and MODE_ITER_INV) on matrices projected on a modal basis
+    (PROJ_MATR_BASE, or their COMB_MATR_ASSE, sdnl105c): a mode_gene whose vectors are
+    coordinates on that basis — every eigenpair of the dense problem, chosen by
+    CALC_FREQ, each normalised to +1 on its component of largest magnitude (the basis
+    numbering has no Lagrange unknown). REST_GENE_PHYS turns them into physical modes."""
+    stiffness, mass = args["MATR_RIGI"], args["MATR_MASS"]
+    if not isinstance(mass, GeneralizedMatrix) or mass.basis is not stiffness.basis:
+        ctx.error("E-MODES-NUMBERING", "MATR_RIGI and MATR_MASS must be projected on the "
+                  "same modal basis", path=f"{command} / MATR_MASS")
+    if args.get("MATR_AMOR") is not None:
+        ctx.error("E-NOT-SUPPORTED", "quadratic (damped) modes are not supported",
+                  path=f"{command} / MATR_AMOR")
+    if np.iscomplexobj(stiffness.values) or np.iscomplexobj(mass.values):
+        ctx.error("E-NOT-SUPPORTED", "complex generalized matrices have no real modes",
+                  path=f"{command} / MATR_RIGI")
+    k = 0.5 * (stiffness.values + stiffness.values.T)
+    m = 0.5 * (mass.values + mass.values.T)
+    settings = (args.get("CALC_FREQ") or [{}])[0]
+    spectrum = eigen.dense_spectrum(k, m, ctx, command)
+    if command == CMD:
+        chosen = select(spectrum.omega2, settings, args, ctx, spectrum.available)
+    else:
+        chosen = _inverse_iteration_choice(spectrum.omega2, settings, ctx, command)
+    omega2 = spectrum.omega2[chosen]
+    shapes = spectrum.vectors[:, chosen]
+    largest = pivots(shapes)
+    shapes = shapes / np.where(largest == 0.0, 1.0, largest)
+    frequencies = np.sign(omega2) * np.sqrt(np.abs(omega2)) / (2.0 * np.pi)
+    if len(omega2):
+        ctx.info(f"{command}: {len(omega2)} mode(s) of the projected matrices, from "
+                 f"{frequencies.min():.6g} to {frequencies.max():.6g} Hz", code="I-MODES")
+    return GeneralizedModes(
+        numbering=GeneralizedNumbering(basis=stiffness.basis, storage=stiffness.storage),
+        frequencies=frequencies, omega2=omega2, shapes=shapes,
+        mass_gene=np.einsum("ij,ij->j", shapes, m @ shapes),
+        stiffness_gene=np.einsum("ij,ij->j", shapes, k @ shapes),
+        normalisation="SANS_CMP: LAGR",
+        extra={"NUME_MODE": (np.asarray(chosen) + 1).astype(np.float64)})
+
+
 def _inverse_iteration_choice(omega2: np.ndarray, settings: dict[str, Any], ctx: RunContext,
                               command: str) -> np.ndarray:
     """MODE_ITER_INV: the mode nearest each FREQ (PROCHE), or every mode between the
