@@ -40,7 +40,7 @@ class Concept:
 
     type_name: ClassVar[str] = "concept"
     name: str = ""
-    title: tuple[str, ...] = ()  # TITRE of the producing command, when it had one
+    title_lines: tuple[str, ...] = ()  # TITRE of the producing command, when it had one
 
     def to_store(self) -> Stored:
         return Stored()

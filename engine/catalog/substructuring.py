@@ -17,11 +17,13 @@ from ressort.catalog.schema import (
     REAL,
     TEXT,
     UN_PARMI,
+    Block,
     ByType,
     ByValue,
     Command,
     Factor,
     Simple,
+    TypeIs,
 )
 
 _KINDS = ("MNEAL", "CRAIGB", "CB_HARMO", "AUCUN")
@@ -273,6 +275,23 @@ ASSE_ELEM_SSD = Command(
     doc="DEFI_MODELE_GENE + NUME_DDL_GENE + ASSE_MATR_GENE RIGI_GENE and MASS_GENE in one "
         "call (§15).")
 
+GENE_MATR_ALEA = Command(
+    "GENE_MATR_ALEA",
+    Simple("MATR_MOYEN", ("matr_asse_gene_r", "macr_elem_dyna"), mandatory=True,
+           doc="the mean: a full generalized matrix, or a macro-element"),
+    Block(TypeIs("MATR_MOYEN", ("matr_asse_gene_r",)),
+          Simple("COEF_VAR", REAL, default=0.1, doc="dispersion of the matrix")),
+    Block(TypeIs("MATR_MOYEN", ("macr_elem_dyna",)),
+          Simple("COEF_VAR_RIGI", REAL, default=0.1, doc="dispersion of the stiffness"),
+          Simple("COEF_VAR_MASS", REAL, default=0.0, doc="dispersion of the mass (0: kept)"),
+          Simple("COEF_VAR_AMOR", REAL, default=0.0,
+                 doc="dispersion of the damping (0: kept)")),
+    Simple("INIT_ALEA", INT, doc="restart the run's stream, moved by this jump"),
+    result=ByType("MATR_MOYEN", {"matr_asse_gene_r": "matr_asse_gene_r",
+                                 "macr_elem_dyna": "macr_elem_dyna"}),
+    doc="One realisation of a random matrix (nonparametric model), drawn with the "
+        "reference's generator (§ GENE_MATR_ALEA of docs/substructuring.md).")
+
 COMMANDS = (CREA_ELEM_SSD, ASSE_ELEM_SSD, DEFI_INTERF_DYNA, DEFI_BASE_MODALE,
             MACR_ELEM_DYNA, IMPR_MACR_ELEM, DEFI_MODELE_GENE, ASSE_MATR_GENE,
-            ASSE_VECT_GENE, DEFI_SQUELETTE, REST_SOUS_STRUC)
+            ASSE_VECT_GENE, DEFI_SQUELETTE, REST_SOUS_STRUC, GENE_MATR_ALEA)

@@ -112,6 +112,8 @@ class RunContext:
     # which command file of the session runs (an .export's ``F comm`` lines, from 0):
     # POURSUITE in a later one goes on with what the ones before left
     session_part: int = 0
+    # the run's stream of pseudo-random numbers (GENE_MATR_ALEA), made at its first draw
+    random_stream: Any = None
 
     @property
     def current_command(self) -> str:
@@ -139,6 +141,11 @@ class RunContext:
     def stop_if_interrupted(self) -> None:
         if self.should_stop():
             raise RunStopped(self.stop_reason or "SIGINT")
+
+    def run_folder(self) -> Path:
+        """The folder a deck's relative paths and working files (``fort.n``) start from:
+        the results file's."""
+        return self.store.path.parent.resolve()
 
     def unit_path(self, unit: int, what: str = "file") -> Path:
         path = self.units.get(unit)

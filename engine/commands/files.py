@@ -34,14 +34,9 @@ _INTEGER = re.compile(r"[0-9]+")
 _CHUNK = 1000
 
 
-def run_folder(ctx: RunContext) -> Path:
-    """The folder a deck's relative paths start from: the results file's."""
-    return ctx.store.path.parent.resolve()
-
-
 def deck_file(ctx: RunContext, text: str, path: str) -> Path:
     """The file a deck names (FICHIER=): inside the run's folder, else refused."""
-    folder = run_folder(ctx)
+    folder = ctx.run_folder()
     given = Path(text)
     if given.is_absolute():
         ctx.error("E-FILE-OUTSIDE", f"'{text}' is an absolute path: a deck's files stay "
@@ -188,7 +183,7 @@ def pre_ideas(args: dict[str, Any], ctx: RunContext) -> None:
         if ctx.on_message is not None:
             ctx.on_message(warning)
     if mesh_unit not in ctx.units:
-        ctx.units[mesh_unit] = run_folder(ctx) / f"fort.{mesh_unit}"
+        ctx.units[mesh_unit] = ctx.run_folder() / f"fort.{mesh_unit}"
     target = ctx.output_path(mesh_unit)
     assert target is not None
     Path(target).write_text(native_text(mesh), encoding="utf-8")
@@ -223,7 +218,7 @@ def impr_gene(args: dict[str, Any], ctx: RunContext) -> None:
         name = getattr(concept, "name", "") or ""
         # the concept's title (irtitr): its TITRE lines, else its name and type
         lines += ["", " " + "-" * 80,
-                  *([f" {line}" for line in concept.title] if concept.title else
+                  *([f" {line}" for line in concept.title_lines] if concept.title_lines else
                     [f" CONCEPT  {name:<19}  DE TYPE  {concept.type_name.upper()}"])]
         on_model = _on_generalized_model(concept, occurrence)
         if on_model is not None:

@@ -317,9 +317,7 @@ def _impr_med(args: dict[str, Any], ctx: RunContext) -> None:
     if unit not in ctx.units:
         # as the reference: a unit nothing is attached to is the working file fort.<unit>
         # of the run's folder, which a later LIRE_RESU / LIRE_MAILLAGE of the unit reads
-        from ressort.commands.files import run_folder
-
-        ctx.units[unit] = run_folder(ctx) / f"fort.{unit}"
+        ctx.units[unit] = ctx.run_folder() / f"fort.{unit}"
     target = ctx.output_path(unit)
     assert target is not None
     content = ctx.med_files.setdefault(Path(target), {})

@@ -116,3 +116,24 @@ def concept_method(value: Any, name: str) -> Callable[..., Any] | None:
 def method_names_of(value: Any) -> list[str]:
     return sorted({name for kind, methods in _BY_TYPE if isinstance(value, kind)
                    for name in methods})
+
+
+def table_cell(table: Any, key: Any) -> Any:
+    """``TAB['PARA', row]`` (the reference's table_sdaster.__getitem__): the cell of
+    column PARA in row ``row``, rows numbered from 1; ConceptMethodError when the key is
+    not such a pair, the column does not exist, the row is beyond the table or the cell
+    is empty."""
+    if not (isinstance(key, tuple) and len(key) == 2 and isinstance(key[0], str)
+            and isinstance(key[1], int | np.integer) and not isinstance(key[1], bool)):
+        raise ConceptMethodError(f"a table is read as TABLE['PARA', row], not with {key!r}")
+    name, row = key[0], int(key[1])
+    if name not in table.types:
+        raise ConceptMethodError(f"the table has no column {name!r} (it has: "
+                                 f"{', '.join(table.columns)})")
+    if not 1 <= row <= len(table.rows):
+        raise ConceptMethodError(f"row {row} does not exist: the table has "
+                                 f"{len(table.rows)} row(s), numbered from 1")
+    value = table.rows[row - 1].get(name)
+    if value is None:
+        raise ConceptMethodError(f"the cell {name!r} of row {row} is empty")
+    return value

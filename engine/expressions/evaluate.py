@@ -17,10 +17,11 @@ from collections.abc import Callable, Mapping
 from types import MappingProxyType
 from typing import Any
 
+from ressort.base.concepts import Table
 from ressort.base.diagnostics import DeckError, Diagnostic, Span
 from ressort.expressions import arrays
 from ressort.expressions.arrays import ndarray as _ndarray
-from ressort.expressions.concept_methods import ConceptMethodError, concept_method
+from ressort.expressions.concept_methods import ConceptMethodError, concept_method, table_cell
 from ressort.expressions.methods import method_of
 from ressort.expressions.modules import PRELOADED_MODULES
 from ressort.syntax import ast
@@ -448,6 +449,11 @@ class Evaluator:
         if isinstance(base, _ndarray):
             arrays.check_subscript(base, index)
             return arrays.checked(base[index])
+        if isinstance(base, Table):
+            try:
+                return table_cell(base, index)
+            except ConceptMethodError as error:
+                raise fail("E-TABLE-CELL", str(error), node.span) from None
         return base[index]
 
     def eval_Slice(self, node: ast.Slice) -> slice:

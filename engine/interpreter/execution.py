@@ -455,7 +455,7 @@ class DeckExecution:
         if isinstance(result, Concept) and arguments.get("TITRE"):
             # the title lines the reference's title routine keeps with the concept (.TITR)
             titles = arguments["TITRE"]
-            result.title = (titles,) if isinstance(titles, str) else tuple(titles)
+            result.title_lines = (titles,) if isinstance(titles, str) else tuple(titles)
         produced = self._publish(name, node, target, result)
         # the command's concepts, messages and comparisons reach the disk before the next
         # command starts

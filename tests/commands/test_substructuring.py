@@ -19,7 +19,7 @@ from support.diagnostics import error_of
 from support.structure import assembled, context, dis_t, mesh, run
 
 import ressort.commands.substructuring  # noqa: F401  (registers the commands)
-from ressort.base.concepts import LoadCases
+from ressort.base.concepts import LoadCases, NodalField
 from ressort.base.substructures import SubstructuredMatrix
 from ressort.commands.substructuring.gene_transient import augmented, prepare, pulsations
 
@@ -260,11 +260,18 @@ def test_ritz_basis_concatenates_and_types_the_second_occurrence_static():
     grown = run("DEFI_BASE_MODALE", ctx, NUME_REF=modes.numbering, RITZ=[
         {"BASE_MODALE": ritz}, {"MODE_INTF": modes, "NMAX_MODE": 1}])
     assert grown.n_modes == 4 and grown.mode_types[:3] == ritz.mode_types
-    # a MULT_ELAS result (CREA_RESU) is not a mode_meca: a located refusal, not a crash
-    cases = LoadCases(field_name="DEPL")
+    # a MULT_ELAS result (CREA_RESU, sdnl105c) as MODE_INTF: its fields are static
+    # vectors (MODE_STA, FREQ 0), in order; as MODE_MECA it is refused, located
+    shape = NodalField(numbering=modes.numbering, values=2.0 * modes.shapes[:, 1])
+    cases = LoadCases(field_name="DEPL", fields=[shape, shape], cases=["A", "A"])
+    static = run("DEFI_BASE_MODALE", ctx, NUME_REF=modes.numbering, RITZ=[
+        {"MODE_MECA": (modes,), "NMAX_MODE": 1}, {"MODE_INTF": cases, "NMAX_MODE": 1}])
+    assert static.mode_types == ("MODE_DYN", "MODE_STA")
+    np.testing.assert_allclose(static.shapes[:, 1], 2.0 * modes.shapes[:, 1])
+    assert static.frequencies[1] == 0.0 and static.mass_gene[1] == 0.0
     code, _, _ = error_of(lambda: run("DEFI_BASE_MODALE", ctx, NUME_REF=modes.numbering,
-                                      RITZ=[{"MODE_MECA": (modes,)}, {"MODE_INTF": cases}]))
-    assert code == "E-NOT-SUPPORTED"
+                                      RITZ=[{"MODE_MECA": (cases,)}, {"MODE_INTF": modes}]))
+    assert code == "E-BASE-SOURCE"
 
 
 def test_complex_stiffness_assembles_with_rigi_gene_c_only():
