@@ -143,3 +143,19 @@ FIN()
     assert len(warnings) == 1 and "L is a tuple" in warnings[0].message
     with h5py.File(tmp_path / "deck.h5", "r") as store:
         assert "L" in store["concepts"]
+
+
+def test_a_table_cell_is_read_by_column_and_row(tmp_path: Path) -> None:
+    """``TABLE['PARA', row]`` (rows from 1), as sdnl105d reads INFO_FONCTION's RMS."""
+    result = run_text(tmp_path, """
+DEBUT()
+T = CREA_TABLE(LISTE=(_F(PARA='X', LISTE_R=(1.5, 2.5)), _F(PARA='N', LISTE_K=('a', 'b'))))
+x = T['X', 2]
+name = T['N', 1]
+assert x == 2.5 and name == 'a', 'cells'
+y = T['Y', 1]
+FIN()
+""")
+    (error,) = errors(result)
+    assert error.code == "E-TABLE-CELL" and "no column 'Y'" in error.message
+    assert "X, N" in error.message
