@@ -103,14 +103,10 @@ def _physical(field: NodalField, basis: ModalBasis, ctx: RunContext, path: str) 
     if field.numbering.model.mesh is not target.model.mesh:
         ctx.error("E-PROJ-NUMBERING", "the vector lives on another mesh than the basis",
                   path=path)
-    out = np.zeros(len(target.dofs))
-    lost = 0.0
-    for dof, value in zip(field.numbering.dofs, field.values, strict=True):
-        index = target.index(*dof)
-        if index is None:
-            lost = max(lost, abs(float(value)))
-        else:
-            out[index] = value
+    values = np.asarray(field.values, dtype=np.float64)
+    out = field.numbering.transferred(values, target)
+    missing = [row for row, dof in enumerate(field.numbering.dofs) if target.index(*dof) is None]
+    lost = float(np.abs(values[missing]).max(initial=0.0))
     if lost > 0.0:
         ctx.warn("W-PROJ-DROPPED", f"the vector has values (up to {lost:.3g}) on dofs the "
                  "basis does not have; they are dropped", path=path)
