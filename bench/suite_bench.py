@@ -7,8 +7,10 @@ processes, interleaved, best of N (the machine is shared: the best run is the on
 disturbed), CPU counted over every process of the run (the server and its children
 included: each is waited for). Targets (issue 22): the CPU of ``--jobs 2`` at most 1.2×
 the serial run's, its wall time at most 0.6× on two idle cores, and the overhead a
-suite adds per case (fork, files, report) under 20 ms, measured on a suite of tiny
-cases run with ``--jobs 1`` against the same cases serially.
+suite adds per case (fork, files, report) under 20 ms. That overhead is a slope: tiny
+cases run with ``--jobs 1`` and serially, N of them and then 2N, the difference of the
+two modes' extra time per added case; the fork server's start-up (imports, warm-up run),
+paid once per suite whatever its size, is reported apart.
 
     python bench/suite_bench.py [REPEATS]
 """
@@ -83,22 +85,31 @@ def main(argv: list[str]) -> int:
         print(f"  --jobs 2 / serial: CPU {cpu_ratio:.2f}× (target ≤ 1.2), wall "
               f"{wall_ratio:.2f}× (target ≤ 0.6 on two idle cores)")
         failures += cpu_ratio > 1.2
-        # -- per-case overhead: tiny cases, --jobs 1 against serial
+        # -- per-case overhead: tiny cases, --jobs 1 against serial, N then 2N cases
         tiny = folder / "tiny"
         tiny.mkdir()
         decks = []
-        for index in range(TINY_CASES):
-            deck = tiny / f"tiny{index:02d}.comm"
+        for index in range(2 * TINY_CASES):
+            deck = tiny / f"tiny{index:03d}.comm"
             deck.write_text(TINY.format(x=float(index % 10), calc=1. + 2. * (index % 10)))
             decks.append(str(deck))
-        best = best_of(repeats, {"serial": [*base, *decks],
-                                 "jobs 1": [*base, *decks, "--jobs", "1"]}, folder, out)
-        overhead_wall = (best["jobs 1"][0] - best["serial"][0]) / TINY_CASES
-        overhead_cpu = (best["jobs 1"][1] - best["serial"][1]) / TINY_CASES
-        print(f"{TINY_CASES} tiny cases: serial {best['serial'][0]:.2f} s wall, --jobs 1 "
-              f"{best['jobs 1'][0]:.2f} s wall: overhead per case {overhead_wall * 1e3:.1f} ms "
-              f"wall, {overhead_cpu * 1e3:.1f} ms CPU (target < 20 ms)")
-        failures += overhead_wall > 0.020
+        half = decks[:TINY_CASES]
+        best = best_of(repeats, {"serial N": [*base, *half],
+                                 "jobs 1 N": [*base, *half, "--jobs", "1"],
+                                 "serial 2N": [*base, *decks],
+                                 "jobs 1 2N": [*base, *decks, "--jobs", "1"]}, folder, out)
+        serial_slope = (best["serial 2N"][0] - best["serial N"][0]) / TINY_CASES
+        jobs_slope = (best["jobs 1 2N"][0] - best["jobs 1 N"][0]) / TINY_CASES
+        overhead = jobs_slope - serial_slope
+        start_up = best["jobs 1 N"][0] - best["serial N"][0] - TINY_CASES * overhead
+        print(f"tiny cases (N = {TINY_CASES}), wall: serial {best['serial N'][0]:.2f} s / "
+              f"{best['serial 2N'][0]:.2f} s, --jobs 1 {best['jobs 1 N'][0]:.2f} s / "
+              f"{best['jobs 1 2N'][0]:.2f} s (N / 2N cases)")
+        print(f"  per case: serial {serial_slope * 1e3:.1f} ms, --jobs 1 "
+              f"{jobs_slope * 1e3:.1f} ms: overhead per case {overhead * 1e3:.1f} ms "
+              f"(target < 20 ms); the fork server's start-up, once per suite: "
+              f"{start_up:.2f} s")
+        failures += overhead > 0.020
     if hasattr(os, "getloadavg"):
         print(f"load average {os.getloadavg()[0]:.1f} at the end (two cores)")
     return 1 if failures else 0

@@ -28,9 +28,10 @@ HERE = Path(__file__).resolve().parent
 def records(problem: TransientProblem) -> dict[str, np.ndarray]:
     parts: list[tuple[np.ndarray, ...]] = []
     integrate(problem, lambda c: parts.append((c.t.copy(), c.q.copy(), c.v.copy(),
-                                              c.choc.copy())) is None, interpreted=True)
-    t, q, v, choc = (np.concatenate([p[k] for p in parts]) for k in range(4))
-    return {"t": t, "q": q[:, 0], "v": v[:, 0], "choc": choc}
+                                              c.a.copy(), c.choc.copy())) is None,
+              interpreted=True)
+    t, q, v, a, choc = (np.concatenate([p[k] for p in parts]) for k in range(5))
+    return {"t": t, "q": q[:, 0], "v": v[:, 0], "a": a[:, 0], "choc": choc}
 
 
 def unit_x() -> np.ndarray:
@@ -95,15 +96,18 @@ def draw() -> None:
     axes[0, 1].plot(run["choc"][:, 0, L.O_DISTANCE], run["choc"][:, 0, L.O_FORCE_NORMAL])
     axes[0, 1].set(title="ANTI_SISM: smoothed bilinear spring + viscous term",
                    xlabel="elongation d (m)", ylabel="device force F (N)")
-    run = dashpot()
-    axes[1, 0].plot(run["v"], -4.0 * run["v"])
-    axes[1, 0].set(title="RELA_EFFO_VITE f(v) = -4 v along the run",
+    run = dashpot()  # no other force than the spring's: the relation's is m a + k q
+    axes[1, 0].plot(run["v"], 2.0 * run["a"] + 800.0 * run["q"], label="run: m a + k q")
+    axes[1, 0].plot(run["v"], -4.0 * run["v"], "--", label="the law: −4 v")
+    axes[1, 0].legend()
+    axes[1, 0].set(title="RELA_EFFO_VITE f(v) = −4 v: a viscous dashpot",
                    xlabel="velocity (m/s)", ylabel="relation force (N)")
     run = friction()
-    axes[1, 1].plot(run["choc"][:, 0, L.O_POSITION_1 + 2],
+    axes[1, 1].plot(1.0e3 * run["choc"][:, 0, L.O_POSITION_1 + 2],
                     run["choc"][:, 0, L.O_FORCE_TANG])
-    axes[1, 1].set(title="COULOMB_STAT_DYNA: sticks to 0.3 N, slides at 0.2 N",
-                   xlabel="tangential position (m)", ylabel="friction force (N)")
+    axes[1, 1].set(title="COULOMB_STAT_DYNA, pressed by 100 N:\nsticks below 30 N, "
+                         "slides at 20 N", xlabel="tangential position (mm)",
+                   ylabel="friction force (N)")
     for axis in axes.flat:
         axis.grid(True, alpha=0.3)
     figure.tight_layout()
