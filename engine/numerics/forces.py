@@ -341,12 +341,14 @@ def choc_contribution(i, q, v, a, flags, params, modes, geometry, added_mass_sha
     out[i, L.O_CONTACT] = 1.0 if in_contact else 0.0
 
 
-@kernel
+@kernel(inline=False)
 def link_contribution(i, d, vn, cos_t, sin_t, flags, params, modes, geometry, state, trial,
                       r, kin, out):
     """Link ``i`` under the FLAMBAGE or ANTI_SISM law (links/): its normal force into
     ``r``, its archive row into ``out[i]``. The crush of FLAMBAGE is written to the state
-    the scheme passes as well as to the trial state: it is never rolled back (§2.4)."""
+    the scheme passes as well as to the trial state: it is never rolled back (§2.4).
+    Not inlined: a scheme's compilation took twice as long with it, for a call that
+    costs some 10 % of a step with links (``bench/links_bench.py``: ≤ 1.3× C)."""
     fn = 0.0
     in_contact = True
     if flags[i, L.F_LAW] == L.LAW_FLAMBAGE:

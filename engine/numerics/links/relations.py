@@ -26,9 +26,11 @@ from ..formula import run_program
 from ..interpolation import interpolate
 
 
-@kernel
+@kernel(inline=False)
 def relation_value(e, x, table, rel_x, rel_y, program, constants, stack):
-    """RELATION of relation ``e`` at ``x`` (NaN outside an EXCLU function's range)."""
+    """RELATION of relation ``e`` at ``x`` (NaN outside an EXCLU function's range).
+    A compiled function of its own: relations and cracks call it from four places in
+    a scheme, and inlined copies doubled EULER's compilation time."""
     start = table[e, L.R_START]
     stop = table[e, L.R_STOP]
     if table[e, L.R_FUNCTION] == L.EXC_FORMULA:
