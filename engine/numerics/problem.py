@@ -249,6 +249,24 @@ def _sign(value: float) -> float:
     return -1.0 if value < 0.0 else 1.0
 
 
+def _checked_function(label: str, abscissae: object, ordinates: object, left: str,
+                      right: str) -> tuple[np.ndarray, np.ndarray, int, int]:
+    """A tabulated function as the kernels read it (abscissae, ordinates, the codes of
+    its prolongations), or a ProblemError naming ``label``: excitations and relations
+    are interpolated by the same kernel, so they are checked by the same rules."""
+    x = np.ascontiguousarray(abscissae, dtype=np.float64)
+    y = np.ascontiguousarray(ordinates, dtype=np.float64)
+    if x.ndim != 1 or x.shape != y.shape or x.size == 0:
+        raise ProblemError(f"{label}: abscissae and ordinates must be non-empty 1-D "
+                           "arrays of the same length")
+    if np.any(np.diff(x) <= 0.0):
+        raise ProblemError(f"{label}: abscissae must increase strictly")
+    try:
+        return x, y, L.PROLONGATION_CODES[left], L.PROLONGATION_CODES[right]
+    except KeyError as missing:
+        raise ProblemError(f"{label}: unknown prolongation {missing}") from None
+
+
 def _pack_excitations(excitations: list[Excitation], n: int):
     ne = len(excitations)
     table = np.zeros((ne, L.N_EXC), dtype=np.int64)
@@ -275,18 +293,8 @@ def _pack_excitations(excitations: list[Excitation], n: int):
         if not exc.tabulated:
             table[e, L.E_KIND] = L.EXC_CONSTANT
             continue
-        x = np.ascontiguousarray(exc.abscissae, dtype=np.float64)
-        y = np.ascontiguousarray(exc.ordinates, dtype=np.float64)
-        if x.ndim != 1 or x.shape != y.shape or x.size == 0:
-            raise ProblemError(f"excitation {e + 1}: abscissae and ordinates must be "
-                               "non-empty 1-D arrays of the same length")
-        if np.any(np.diff(x) <= 0.0):
-            raise ProblemError(f"excitation {e + 1}: abscissae must increase strictly")
-        try:
-            left = L.PROLONGATION_CODES[exc.left]
-            right = L.PROLONGATION_CODES[exc.right]
-        except KeyError as missing:
-            raise ProblemError(f"excitation {e + 1}: unknown prolongation {missing}") from None
+        x, y, left, right = _checked_function(f"excitation {e + 1}", exc.abscissae,
+                                              exc.ordinates, exc.left, exc.right)
         position += x.size
         table[e] = (L.EXC_FUNCTION, position - x.size, position, left, right)
         xs.append(x)
@@ -381,18 +389,9 @@ def _pack_relations(relations: list[Relation], n: int):
             continue
         if relation.abscissae is None or relation.ordinates is None:
             raise ProblemError(f"{label}: a relation needs a function or a formula")
-        x = np.ascontiguousarray(relation.abscissae, dtype=np.float64)
-        y = np.ascontiguousarray(relation.ordinates, dtype=np.float64)
-        if x.ndim != 1 or x.shape != y.shape or x.size == 0:
-            raise ProblemError(f"{label}: abscissae and ordinates must be non-empty 1-D "
-                               "arrays of the same length")
-        if np.any(np.diff(x) <= 0.0):
-            raise ProblemError(f"{label}: abscissae must increase strictly")
-        try:
-            left = L.PROLONGATION_CODES[relation.left]
-            right = L.PROLONGATION_CODES[relation.right]
-        except KeyError as missing:
-            raise ProblemError(f"{label}: unknown prolongation {missing}") from None
+        x, y, left, right = _checked_function(label, relation.abscissae,
+                                              relation.ordinates, relation.left,
+                                              relation.right)
         position += x.size
         table[e] = (kind, L.EXC_FUNCTION, position - x.size, position, left, right)
         xs.append(x)

@@ -291,3 +291,20 @@ def test_only_euler_takes_a_crack() -> None:
 
     with pytest.raises(ProblemError):
         run(crack_problem(10, 1.0e-4), "DEVOGE")
+
+
+def test_a_bad_function_of_an_excitation_or_a_relation_is_refused_by_name() -> None:
+    from ressort.numerics.problem import Excitation, ProblemError, Relation
+
+    base = dict(mass=np.ones(1), stiffness=np.ones(1), damping=np.zeros(1), t0=0.0,
+                dt=1.0e-3, n_steps=2)
+    decreasing = Relation("DEPL", np.ones(1), abscissae=np.array([0.0, -1.0]),
+                          ordinates=np.zeros(2), name="RELA_EFFO_DEPL 1")
+    unknown = Excitation(vector=np.ones(1), abscissae=np.array([0.0, 1.0]),
+                         ordinates=np.zeros(2), left="LOIN")
+    for extra, expected in (({"relations": [decreasing]},
+                             "RELA_EFFO_DEPL 1: abscissae must increase strictly"),
+                            ({"excitations": [unknown]},
+                             "excitation 1: unknown prolongation 'LOIN'")):
+        with pytest.raises(ProblemError, match=expected):
+            TransientProblem(**base, **extra).arrays  # noqa: B018 — packing checks them
