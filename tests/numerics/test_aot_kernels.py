@@ -44,12 +44,13 @@ def pycc_usable() -> bool:
 def aot(monkeypatch):
     """The AOT module in strict mode: a call that no export takes fails the test."""
     monkeypatch.delenv("RESSORT_INTERPRETED", raising=False)
-    monkeypatch.setenv(_aot.ENV_SWITCH, "strict")
+    monkeypatch.setenv(_aot.ENV_SWITCH, "")
     if _aot.entry_kernels("schemes.euler") is None:
         if not pycc_usable():
             pytest.skip("numba.pycc or a C compiler is missing: runs use the JIT kernels")
         pytest.fail("no AOT module for these sources: run `make` "
                     "(python -m ressort.numerics.aot_build)")
+    monkeypatch.setenv(_aot.ENV_SWITCH, "strict")
 
 
 def assert_identical(first, second, fields):
@@ -176,6 +177,10 @@ def test_a_module_built_from_other_sources_is_not_loaded(aot, monkeypatch):
     assert module.__name__ == "ressort.numerics.schemes.euler" and hasattr(module.advance,
                                                                       "py_func")
     assert run_in_memory(seed_problem(1, t_end=1.0e-4)).summary.compiled
+    monkeypatch.setattr(_aot, "_loaded", _aot._NOT_LOADED)
+    monkeypatch.setenv(_aot.ENV_SWITCH, "strict")  # strict: no silent fall-back to the JIT
+    with pytest.raises(RuntimeError, match="no ahead-of-time module is built"):
+        _aot.entry_kernels("schemes.euler")
 
 
 def test_a_half_written_module_is_not_loaded(aot, monkeypatch, tmp_path):
