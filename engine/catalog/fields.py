@@ -1,10 +1,13 @@
-"""Fields: CREA_CHAMP (OPERATION 'AFFE', 'ASSE', 'EXTR' of a NOEU_DEPL_R field).
+"""Fields: CREA_CHAMP (OPERATION 'AFFE', 'ASSE', 'EXTR', 'R2C', 'C2R' of nodal
+displacement fields).
 
 Facts from the reference code's version 11 stable catalog (2013, ``cataSTA11``). The
 reference's TYPE_CHAM list is every location (CART_, NOEU_, ELEM_, ELNO_, ELGA_) of
 every physical quantity; here it is the locations of the common quantities. Ressort
-creates NOEU_DEPL_R fields by OPERATION='AFFE', 'ASSE' (pieces of other fields) and
-'EXTR' (a field of a result); the rest is valid and not supported.
+creates NOEU_DEPL_R fields by OPERATION='AFFE', 'ASSE' (pieces of other fields),
+'EXTR' (a field of a result) and 'C2R' (a part of a complex field), and NOEU_DEPL_C
+fields by 'R2C' (a real field made complex) and 'ASSE' (COEF_C); the rest is valid and
+not supported.
 """
 
 from __future__ import annotations
@@ -40,13 +43,14 @@ LOCATIONS = ("CART_", "NOEU_", "ELEM_", "ELNO_", "ELGA_")
 FIELD_KINDS = tuple(location + quantity for location in LOCATIONS for quantity in QUANTITIES
                     if not (quantity == "VARI_R" and location in ("CART_", "NOEU_")))
 OPERATIONS = ("AFFE", "ASSE", "EVAL", "EXTR", "DISC", "NORMALE", "R2C", "C2R", "COMB")
-_DONE = ("AFFE", "ASSE", "EXTR")
+_DONE = ("AFFE", "ASSE", "EXTR", "R2C", "C2R")
+_KINDS_DONE = ("NOEU_DEPL_R", "NOEU_DEPL_C")
 
 CREA_CHAMP = Command(
     "CREA_CHAMP",
     Simple("TYPE_CHAM", TEXT, mandatory=True, into=FIELD_KINDS,
-           unsupported={kind: "Ressort creates NOEU_DEPL_R fields only"
-                        for kind in FIELD_KINDS if kind != "NOEU_DEPL_R"},
+           unsupported={kind: "Ressort creates NOEU_DEPL_R and NOEU_DEPL_C fields only"
+                        for kind in FIELD_KINDS if kind not in _KINDS_DONE},
            doc="location and quantity of the field"),
     Simple("NUME_DDL", "nume_ddl", doc="dof numbering to use"),
     Simple("CHAM_NO", "cham_no", doc="a field whose dof layout to use"),
@@ -57,8 +61,8 @@ CREA_CHAMP = Command(
     Factor("AFFE_SP", Simple("CARA_ELEM", "cara_elem", mandatory=True),
            unsupported="sub-point fields are not supported"),
     Simple("OPERATION", TEXT, mandatory=True, into=OPERATIONS,
-           unsupported={op: "Ressort creates fields by OPERATION='AFFE', 'ASSE' or 'EXTR'"
-                        for op in OPERATIONS if op not in _DONE}),
+           unsupported={op: "Ressort creates fields by OPERATION='AFFE', 'ASSE', 'EXTR', "
+                            "'R2C' or 'C2R'" for op in OPERATIONS if op not in _DONE}),
     Block(
         Eq("OPERATION", "AFFE"),
         Simple("MAILLAGE", "maillage"),
@@ -88,7 +92,8 @@ CREA_CHAMP = Command(
                Simple("NOM_CMP_RESU", TEXT, max=MANY, doc="renamed to these"),
                yes_no("CUMUL", "NON", doc="add to the values of earlier occurrences"),
                Simple("COEF_R", REAL, default=1.0, doc="factor on the values taken"),
-               Simple("COEF_C", COMPLEX, unsupported="complex fields are not supported"),
+               Simple("COEF_C", COMPLEX, doc="complex factor on the values taken "
+                                             "(NOEU_DEPL_C)"),
                status="o", max=MANY,
                rules=(AU_MOINS_UN("TOUT", "GROUP_MA", "GROUP_NO", "MAILLE", "NOEUD"),
                       PRESENT_PRESENT("NOM_CMP_RESU", "NOM_CMP")),
@@ -110,6 +115,12 @@ CREA_CHAMP = Command(
                unsupported={"LIN": "interpolating between orders is not supported"}),
         rules=(PRESENT_PRESENT("RESULTAT", "NOM_CHAM"),
                EXCLUS("NUME_ORDRE", "NUME_MODE", "INST", "FREQ"))),
+    Block(Eq("OPERATION", "R2C"),
+          Simple("CHAM_GD", "cham_no", mandatory=True, doc="the real field")),
+    Block(Eq("OPERATION", "C2R"),
+          Simple("CHAM_GD", "cham_no", mandatory=True, doc="the complex field"),
+          Simple("PARTIE", TEXT, mandatory=True, into=("REEL", "IMAG", "MODULE", "PHASE"),
+                 doc="the part kept (PHASE in degrees)")),
     Block(In("OPERATION", tuple(op for op in OPERATIONS if op not in _DONE)), open=True),
     info(),
     title(),
@@ -117,6 +128,7 @@ CREA_CHAMP = Command(
     reuse="optional",
     rules=(EXCLUS("NUME_DDL", "CHAM_NO"),),
     doc="Create a nodal displacement field (cham_no): by assigning values (AFFE), from "
-        "pieces of other fields (ASSE) or as a field of a result (EXTR).")
+        "pieces of other fields (ASSE), as a field of a result (EXTR), or by turning a real "
+        "field complex (R2C) and a complex one real (C2R).")
 
 COMMANDS = (CREA_CHAMP,)

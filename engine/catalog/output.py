@@ -2,7 +2,8 @@
 
 Facts from the reference code's catapy catalogs (IMPR_RESU 2013, IMPR_FONCTION 2004,
 IMPR_TABLE, keywords of its version 10–11 era). Ressort writes FORMAT='MED' (HDF5, read
-by ParaView and Salome), 'GMSH' (Gmsh's MSH 2.2) and 'RESULTAT' (text) for IMPR_RESU,
+by ParaView and Salome), 'GMSH' (Gmsh's MSH 2.2), 'IDEAS' (the nodal fields of a
+universal file) and 'RESULTAT' (text) for IMPR_RESU,
 and tables of values for IMPR_FONCTION / IMPR_TABLE (FORMAT='TABLEAU'); the other
 formats are valid and reported as not supported.
 """
@@ -42,8 +43,9 @@ IMPR_RESU = Command(
     "IMPR_RESU",
     Simple("FORMAT", TEXT, default="RESULTAT",
            into=("RESULTAT", "IDEAS", "ASTER", "CASTEM", "MED", "GMSH"),
-           unsupported={f: _FORMAT for f in ("IDEAS", "ASTER", "CASTEM")},
-           doc="MED (HDF5), GMSH (Gmsh MSH 2.2) or RESULTAT (text)"),
+           unsupported={f: _FORMAT for f in ("ASTER", "CASTEM")},
+           doc="MED (HDF5), GMSH (Gmsh MSH 2.2), IDEAS (universal file: nodal fields "
+               "as dataset 55) or RESULTAT (text)"),
     Block(ne("FORMAT", "MED"), Simple("MODELE", "modele")),
     Block(Eq("FORMAT", "RESULTAT"), Simple("UNITE", INT, default=8)),
     Block(Eq("FORMAT", "IDEAS"), Simple("UNITE", INT, default=30),

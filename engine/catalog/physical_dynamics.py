@@ -62,8 +62,6 @@ def adaptive_step_keywords() -> tuple:
     )
 
 PHYS_SCHEMES = ("NEWMARK", "WILSON", "DIFF_CENTRE", "ADAPT_ORDRE2")
-_SUPPORT_MOTION = "imposed support motion on the physical basis (MULT_APPUI) is not " \
-                  "supported"
 _MATRICES = ("matr_asse_depl_r",)
 _HARM_MATRICES = ("matr_asse_depl_r", "matr_asse_depl_c", "matr_asse_gene_r",
                   "matr_asse_gene_c", "matr_asse_pres_r", "matr_asse_pres_c")
@@ -121,7 +119,8 @@ def physical_transient_keywords() -> tuple:
                Simple("ACCE", FUNCTION_TYPES, doc="time multiplier when FONC_MULT is absent"),
                Simple("VITE", FUNCTION_TYPES), Simple("DEPL", FUNCTION_TYPES),
                Simple("MULT_APPUI", TEXT, default="NON", into=("OUI", "NON"),
-                      unsupported={"OUI": _SUPPORT_MOTION}),
+                      doc="a support's drive (CALC_CHAR_SEISME MODE_STAT vector × ACCE): "
+                          "the unknowns are relative to the supports' motion"),
                Block(Eq("MULT_APPUI", "OUI"),
                      Simple("DIRECTION", REAL, max=MANY),
                      Simple("NOEUD", NODE, max=MANY), Simple("GROUP_NO", NODE_GROUP, max=MANY)),
@@ -129,7 +128,8 @@ def physical_transient_keywords() -> tuple:
                rules=(UN_PARMI("VECT_ASSE", "CHARGE"), EXCLUS("FONC_MULT", "COEF_MULT", "ACCE"),
                       PRESENT_PRESENT("ACCE", "VITE", "DEPL")),
                doc="loads g(t)·F"),
-        Simple("MODE_STAT", "mode_meca", unsupported=_SUPPORT_MOTION),
+        Simple("MODE_STAT", "mode_meca",
+               doc="static modes of the supports (MODE_STATIQUE), needed by MULT_APPUI"),
         Factor("EXCIT_RESU", Simple("RESULTAT", "dyna_trans", mandatory=True),
                Simple("COEF_MULT", REAL, mandatory=True), max=MANY,
                unsupported="excitation by a previous transient is not supported"),

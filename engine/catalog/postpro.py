@@ -98,8 +98,8 @@ RECU_FONCTION = Command(
           Simple("NOM_CHAM", TEXT, into=("DEPL", "VITE", "ACCE", "PTEM"),
                  doc="generalized field"),
           Simple("NUME_CMP_GENE", INT, doc="generalized coordinate (from 1)"),
-          Simple("NOM_PARA_RESU", TEXT, unsupported="a function of a mode_gene's parameters "
-                                                    "(MASS_GENE...) is not supported"),
+          Simple("NOM_PARA_RESU", TEXT,
+                 doc="a parameter of each mode of a mode_gene (MASS_GENE...), of FREQ"),
           Simple("NOEUD", NODE, doc="node of the physical projection"),
           Simple("GROUP_NO", NODE_GROUP, doc="node group (its first node)"),
           Simple("NOM_CMP", TEXT, doc="component of the physical projection"),

@@ -26,7 +26,6 @@ from ressort.catalog.schema import (
 
 _KINDS = ("MNEAL", "CRAIGB", "CB_HARMO", "AUCUN")
 _COMPONENTS = ("DX", "DY", "DZ", "DRX", "DRY", "DRZ", "GRX", "GLIS", "PRES", "PRE1")
-_HARM = "harmonic sub-structuring results are not supported"
 
 DEFI_INTERF_DYNA = Command(
     "DEFI_INTERF_DYNA",
@@ -189,8 +188,8 @@ REST_SOUS_STRUC = Command(
     Simple("TOUT_INST", TEXT, into=("OUI",)),
     Simple("INST", REAL, max=MANY),
     Simple("LIST_INST", "listr8"),
-    Simple("FREQ", REAL, max=MANY, unsupported=_HARM),
-    Simple("LIST_FREQ", "listr8", unsupported=_HARM),
+    Simple("FREQ", REAL, max=MANY, doc="frequencies of a harm_gene"),
+    Simple("LIST_FREQ", "listr8", doc="frequencies of a harm_gene"),
     *criterion(),
     Simple("INTERPOL", TEXT, default="NON", into=("NON", "LIN")),
     Simple("TOUT_CHAM", TEXT, into=("OUI",)),

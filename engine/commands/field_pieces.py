@@ -95,14 +95,25 @@ def _order_row(values: np.ndarray, orders: np.ndarray, args: dict[str, Any],
     return int(hits[0])
 
 
-def assemble_pieces(args: dict[str, Any], ctx: RunContext) -> NodalField:
-    """OPERATION='ASSE': the occurrences' pieces combined, on the chosen numbering."""
+def assemble_pieces(args: dict[str, Any], ctx: RunContext,
+                    complex_field: bool = False) -> NodalField:
+    """OPERATION='ASSE': the occurrences' pieces combined, on the chosen numbering. A
+    complex field (NOEU_DEPL_C) takes complex pieces, each times COEF_C (else COEF_R);
+    a real one takes real pieces and COEF_R only."""
     mesh = args["MODELE"].mesh if args.get("MODELE") is not None else args.get("MAILLAGE")
-    total: dict[tuple[int, str], float] = {}
+    total: dict[tuple[int, str], Any] = {}
     for index, occurrence in enumerate(args.get("ASSE", [])):
         where = keyword_path(CMD, "ASSE", index)
-        piece = _piece(occurrence, mesh, ctx, where)
-        coefficient = float(occurrence.get("COEF_R", 1.0))
+        piece = _piece(occurrence, mesh, ctx, where, complex_field)
+        if "COEF_C" in occurrence:
+            if not complex_field:
+                ctx.error("E-CHAMP-TYPE", "COEF_C multiplies the pieces of a complex field",
+                          path=f"{where} / COEF_C", hint="TYPE_CHAM='NOEU_DEPL_C', or COEF_R")
+            from ressort.commands.harmonic import complex_coefficient
+
+            coefficient: Any = complex_coefficient(occurrence["COEF_C"])
+        else:
+            coefficient = float(occurrence.get("COEF_R", 1.0))
         add = index > 0 and occurrence.get("CUMUL", "NON") == "OUI"
         for dof, value in piece.items():
             total[dof] = total.get(dof, 0.0) + coefficient * value if add \
@@ -114,7 +125,7 @@ def assemble_pieces(args: dict[str, Any], ctx: RunContext) -> NodalField:
     elif layout.model.mesh is not mesh:
         ctx.error("E-MESH-MISMATCH", "NUME_DDL / CHAM_NO is not on the mesh of the pieces",
                   path=CMD)
-    values = np.zeros(len(layout.dofs))
+    values = np.zeros(len(layout.dofs), dtype=np.complex128 if complex_field else np.float64)
     fill = args.get("PROL_ZERO", "NON") == "OUI"
     for row, dof in enumerate(layout.dofs):
         if dof in total:
@@ -124,15 +135,22 @@ def assemble_pieces(args: dict[str, Any], ctx: RunContext) -> NodalField:
             ctx.error("E-CHAMP-ASSE", f"no piece gives {component} on node "
                       f"{mesh.node_names[node]}, a dof of the numbering",
                       hint="PROL_ZERO='OUI' sets such dofs to 0", path=CMD)
-    return NodalField(numbering=layout, values=values, quantity="DEPL_R")
+    return NodalField(numbering=layout, values=values,
+                      quantity="DEPL_C" if complex_field else "DEPL_R")
 
 
 def _piece(occurrence: dict[str, Any], mesh: Any, ctx: RunContext,
-           where: str) -> dict[tuple[int, str], float]:
+           where: str, complex_field: bool) -> dict[tuple[int, str], Any]:
     field: NodalField = read_back(occurrence["CHAM_GD"], ctx.store)
     if field.numbering.model.mesh is not mesh:
         ctx.error("E-MESH-MISMATCH", f"{field.name} is not on the mesh of the result",
                   path=f"{where} / CHAM_GD")
+    if np.iscomplexobj(field.values) != complex_field:
+        ctx.error("E-CHAMP-TYPE", f"{field.name} is a "
+                  f"{'complex' if np.iscomplexobj(field.values) else 'real'} field and the "
+                  f"result a {'complex' if complex_field else 'real'} one",
+                  path=f"{where} / CHAM_GD",
+                  hint="CREA_CHAMP OPERATION='R2C' or 'C2R' converts a field")
     components = as_names(occurrence.get("NOM_CMP"))
     renamed = as_names(occurrence.get("NOM_CMP_RESU")) or components
     if len(renamed) != len(components):
@@ -147,7 +165,7 @@ def _piece(occurrence: dict[str, Any], mesh: Any, ctx: RunContext,
     piece: dict[tuple[int, str], float] = {}
     for row, (node, component) in enumerate(field.numbering.dofs):
         if node in chosen and (not components or component in rename):
-            piece[(node, rename.get(component, component))] = float(values[row])
+            piece[(node, rename.get(component, component))] = values[row].item()
     return piece
 
 

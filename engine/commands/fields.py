@@ -1,6 +1,7 @@
-"""CREA_CHAMP(TYPE_CHAM='NOEU_DEPL_R'): a nodal displacement field.
+"""CREA_CHAMP(TYPE_CHAM='NOEU_DEPL_R' or 'NOEU_DEPL_C'): a nodal displacement field.
 
-OPERATION='ASSE' and 'EXTR' are in ``field_pieces``; 'AFFE' is here.
+OPERATION='ASSE' and 'EXTR' are in ``field_pieces``; 'AFFE', 'R2C' (a real field made
+complex) and 'C2R' (a part of a complex field) are here.
 
 Layout (which dofs the field has), first found of: CHAM_NO (the dofs of that field),
 NUME_DDL, MODELE (every dof of the model), else the (node, component) pairs the AFFE
@@ -29,21 +30,52 @@ from ressort.commands.selection import (
     select_nodes,
     unknown_name,
 )
+from ressort.store.views import read_back
 
 CMD = "CREA_CHAMP"
+#: the operations Ressort carries out (the catalog refuses the others before a run)
+OPERATIONS = ("AFFE", "ASSE", "EXTR", "R2C", "C2R")
 
 
 @implements("CREA_CHAMP")
 def crea_champ(args: dict[str, Any], ctx: RunContext) -> NodalField:
-    operation = require_choice(ctx, args.get("OPERATION", ""), ("AFFE", "ASSE", "EXTR"),
+    operation = require_choice(ctx, args.get("OPERATION", ""), OPERATIONS,
                                f"{CMD} / OPERATION", "OPERATION")
-    require_choice(ctx, args.get("TYPE_CHAM", ""), ("NOEU_DEPL_R",), f"{CMD} / TYPE_CHAM",
-                   "TYPE_CHAM")
+    kind = require_choice(ctx, args.get("TYPE_CHAM", ""), ("NOEU_DEPL_R", "NOEU_DEPL_C"),
+                          f"{CMD} / TYPE_CHAM", "TYPE_CHAM")
+    wanted = {"R2C": "NOEU_DEPL_C", "C2R": "NOEU_DEPL_R", "AFFE": "NOEU_DEPL_R",
+              "EXTR": "NOEU_DEPL_R"}.get(operation)
+    if wanted is not None and kind != wanted:
+        ctx.error("E-CHAMP-TYPE", f"OPERATION='{operation}' makes a {wanted} field, not "
+                  f"{kind}", path=f"{CMD} / TYPE_CHAM", hint=f"TYPE_CHAM='{wanted}'")
     if operation == "EXTR":
         return field_of_result(args, ctx)
     if operation == "ASSE":
-        return assemble_pieces(args, ctx)
+        return assemble_pieces(args, ctx, complex_field=kind == "NOEU_DEPL_C")
+    if operation in ("R2C", "C2R"):
+        return _converted(args, ctx, operation)
     return _assign(args, ctx)
+
+
+def _converted(args: dict[str, Any], ctx: RunContext, operation: str) -> NodalField:
+    """R2C: the real field as complex values (imaginary parts 0); C2R: one part of a
+    complex field — PARTIE REEL, IMAG, MODULE or PHASE (atan2(imag, real) in degrees, as
+    the reference's CHRECO). Either keeps the field's dof layout."""
+    source: NodalField = read_back(args["CHAM_GD"], ctx.store)
+    values = np.asarray(source.values)
+    if (operation == "R2C") == np.iscomplexobj(values):
+        have, need = ("complex", "real") if operation == "R2C" else ("real", "complex")
+        ctx.error("E-CHAMP-TYPE", f"{source.name} is a {have} field: OPERATION="
+                  f"'{operation}' takes a {need} one", path=f"{CMD} / CHAM_GD")
+    if operation == "R2C":
+        return NodalField(numbering=source.numbering, values=values.astype(np.complex128),
+                          quantity="DEPL_C")
+    part = str(args["PARTIE"])
+    converted = {"REEL": lambda v: v.real, "IMAG": lambda v: v.imag, "MODULE": np.abs,
+                 "PHASE": lambda v: np.degrees(np.arctan2(v.imag, v.real))}[part](values)
+    return NodalField(numbering=source.numbering,
+                      values=np.ascontiguousarray(converted, dtype=np.float64),
+                      quantity="DEPL_R")
 
 
 def _assign(args: dict[str, Any], ctx: RunContext) -> NodalField:

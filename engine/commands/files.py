@@ -57,8 +57,9 @@ def deck_file(ctx: RunContext, text: str, path: str) -> Path:
 @implements("DEFI_FICHIER")
 def defi_fichier(args: dict[str, Any], ctx: RunContext) -> None:
     """ASSOCIER: unit → file for the rest of the run (its folder made; emptied with
-    ACCES='NEW', kept with 'APPEND' and 'OLD'); LIBERER: the unit forgotten (the file
-    stays)."""
+    ACCES='NEW', kept with 'APPEND' and 'OLD'); without FICHIER, the file the run
+    attached to that unit, else ``fort.<unit>`` in the run's folder, as the reference
+    names it; LIBERER: the unit forgotten (the file stays)."""
     action = args.get("ACTION", "ASSOCIER")
     unit, text = args.get("UNITE"), args.get("FICHIER")
     if action == "RESERVER":
@@ -78,11 +79,12 @@ def defi_fichier(args: dict[str, Any], ctx: RunContext) -> None:
         ctx.error("E-NOT-SUPPORTED", "DEFI_FICHIER without UNITE (a free unit number returned "
                   "as a concept) is not supported", hint="give UNITE=n",
                   path="DEFI_FICHIER / FICHIER")
-    if text is None:
-        ctx.error("E-NOT-SUPPORTED", "DEFI_FICHIER without FICHIER (a file named by the unit "
-                  "alone) is not supported", hint="give FICHIER='./name'",
-                  path="DEFI_FICHIER / UNITE")
-    where = deck_file(ctx, str(text), "DEFI_FICHIER / FICHIER")
+    if text is None:  # the unit alone: the file the run already gives it, else fort.n
+        attached = ctx.units.get(unit)
+        where = Path(attached).resolve() if attached is not None \
+            else run_folder(ctx) / f"fort.{unit}"
+    else:
+        where = deck_file(ctx, str(text), "DEFI_FICHIER / FICHIER")
     if args.get("ACCES") == "OLD" and not where.exists():
         ctx.error("E-UNIT", f"DEFI_FICHIER ACCES='OLD': '{text}' does not exist",
                   path="DEFI_FICHIER / FICHIER")

@@ -36,10 +36,12 @@ from ressort.base.concepts import (
     NodalField,
     PhysicalHarmonic,
 )
+from ressort.base.substructures import SubstructuredMatrix, SubstructuredVector
 from ressort.commands.context import RunContext
 from ressort.commands.functions import tabulate
 from ressort.commands.physical_transient import charge_vector, check_numbering
 from ressort.commands.selection import as_list
+from ressort.commands.substructuring.gene_transient import numbering_basis
 from ressort.commands.transient_time import reduced_damping
 from ressort.functions.evaluate import evaluate_tabulated
 from ressort.numerics.linear.constrained import ConstrainedSolver, Constraints, SingularSystem
@@ -120,7 +122,7 @@ def _derived(name: str, depl: np.ndarray, f: float) -> np.ndarray:
 
 def harmonic_response(args: dict[str, Any], ctx: RunContext) -> Any:
     mass = args["MATR_MASS"]
-    if isinstance(mass, GeneralizedMatrix):
+    if isinstance(mass, GeneralizedMatrix | SubstructuredMatrix):
         return _generalized(args, ctx)
     return _physical(args, ctx)
 
@@ -228,19 +230,28 @@ def _physical(args: dict[str, Any], ctx: RunContext) -> PhysicalHarmonic:
 
 
 def _generalized(args: dict[str, Any], ctx: RunContext) -> GeneralizedHarmonic:
-    mass: GeneralizedMatrix = args["MATR_MASS"]
+    mass = args["MATR_MASS"]
     stiffness = args["MATR_RIGI"]
     damping = args.get("MATR_AMOR")
-    basis = mass.basis
+    # on a generalized model's own numbering (ASSE_MATR_GENE) the unknowns are the
+    # sub-structures' coordinates and the liaisons' Lagrange multipliers, solved together
+    on_model = isinstance(mass, SubstructuredMatrix)
+    kind = SubstructuredMatrix if on_model else GeneralizedMatrix
+    basis = numbering_basis(mass, stiffness) if on_model else mass.basis
     size = np.asarray(mass.values).shape[0]
     matrices = {}
     for keyword, matrix in (("MATR_MASS", mass), ("MATR_RIGI", stiffness),
                             ("MATR_AMOR", damping)):
         if matrix is None:
             continue
-        if not isinstance(matrix, GeneralizedMatrix):
-            ctx.error("E-HARM-KIND", f"{keyword} is assembled and MATR_MASS is generalized",
+        if not isinstance(matrix, kind):
+            ctx.error("E-HARM-KIND", f"{keyword} is assembled and MATR_MASS is generalized"
+                      if not isinstance(matrix, GeneralizedMatrix | SubstructuredMatrix) else
+                      f"{keyword} and MATR_MASS are not on the same generalized numbering",
                       path=_path(ctx, keyword), hint="give matrices of one kind")
+        if on_model and matrix.numbering is not mass.numbering:
+            ctx.error("E-HARM-SHAPE", f"{keyword} is not assembled on the numbering of "
+                      "MATR_MASS", path=_path(ctx, keyword))
         values = np.asarray(matrix.values)
         if values.ndim == 1:
             values = np.diag(values)
@@ -259,7 +270,12 @@ def _generalized(args: dict[str, Any], ctx: RunContext) -> GeneralizedHarmonic:
     for i, occ in enumerate(occurrences):
         where = f"EXCIT[{i + 1}]"
         vector = occ.get("VECT_ASSE_GENE")
-        if not isinstance(vector, GeneralizedVector):
+        if on_model and not (isinstance(vector, SubstructuredVector)
+                             and vector.numbering is mass.numbering):
+            ctx.error("E-HARM-SHAPE", "the load is not on the numbering of MATR_MASS",
+                      path=_path(ctx, where, "VECT_ASSE_GENE"),
+                      hint="assemble it with ASSE_VECT_GENE on that NUME_DDL_GENE")
+        if not isinstance(vector, GeneralizedVector | SubstructuredVector):
             ctx.error("E-HARM-KIND", "generalized matrices take VECT_ASSE_GENE loads",
                       path=_path(ctx, where), hint="project the load with PROJ_BASE")
         values = np.asarray(vector.values)

@@ -25,6 +25,7 @@ from ressort.base.concepts import (
     ModalBasis,
     Nappe,
     NodalField,
+    PhysicalHarmonic,
     PhysicalTransient,
     RealList,
 )
@@ -40,7 +41,7 @@ from ressort.commands.selection import (
     select_nodes,
     stored_fields,
 )
-from ressort.formats import grace
+from ressort.formats import grace, ideas_write
 from ressort.formats import med_write as med
 from ressort.functions import operations as function_ops
 from ressort.functions.evaluate import FunctionDomainError
@@ -56,12 +57,67 @@ def impr_resu(args: dict[str, Any], ctx: RunContext) -> None:
 
         impr_gmsh(args, ctx, _orders)
         return
+    if args.get("FORMAT") == "IDEAS":
+        _impr_ideas(args, ctx)
+        return
     lines: list[str] = []
-    for occurrence in args.get("RESU", []):
+    for index, occurrence in enumerate(args.get("RESU", [])):
         for key in ("RESULTAT", "CHAM_GD", "MAILLAGE"):
-            if key in occurrence:
-                lines += listing(occurrence[key])
+            if key not in occurrence:
+                continue
+            concept = occurrence[key]
+            if isinstance(concept, NodalField):
+                lines += nodal_field_lines(concept, occurrence, ctx,
+                                           keyword_path("IMPR_RESU", "RESU", index))
+            else:
+                lines += listing(concept)
     write_unit(args.get("UNITE"), lines, ctx)
+
+
+def nodal_field_lines(field: NodalField, occurrence: dict[str, Any], ctx: RunContext,
+                      path: str) -> list[str]:
+    """A cham_no printed as the reference's IMPR_RESU FORMAT='RESULTAT' prints it
+    (IRTITR, IRECRI, IRCNRL / IRCNC8): its title, the sub-title, then per node its name and
+    the values of its components in FORMAT_R (a complex value: the real parts on the
+    node's line, the imaginary parts on the next), a header of component names each time
+    the node's set of components changes, six values to a line. So the digits of the
+    file are those of the values alone (TEST_FICHIER counts them)."""
+    from ressort.commands.tables import fortran_format
+
+    spec = str(occurrence.get("FORMAT_R", "1PE21.14"))
+    number = fortran_format(spec)
+    width = int(number[1:].split(".")[0])
+    mesh = field.numbering.model.mesh
+    wanted = set(as_names(occurrence.get("NOM_CMP")))
+    chosen = _printed_nodes(mesh, occurrence, ctx, path)
+    kept = None if chosen is None else set(chosen.tolist())
+    per_node: dict[int, list[tuple[str, int]]] = {}
+    for dof, (node, component) in enumerate(field.numbering.dofs):
+        if (kept is None or node in kept) and (not wanted or component in wanted):
+            per_node.setdefault(node, []).append((component, dof))
+    values = np.asarray(field.values)
+    parts = (values.real, values.imag) if np.iscomplexobj(values) else (values,)
+
+    def rows(first: str, cells: list[str]) -> list[str]:
+        return [(first if k == 0 else " " * 9) + "".join(f" {c}" for c in cells[k:k + 6])
+                for k in range(0, len(cells), 6)]
+
+    lines = [f" CONCEPT   {field.name or '':<8}  DE TYPE   CHAM_NO_SDASTER", "", " ------>",
+             " CHAMP AUX NOEUDS"]
+    previous = None
+    for node in sorted(per_node):
+        entries = sorted(per_node[node], key=lambda e: COMPONENTS.index(e[0])
+                         if e[0] in COMPONENTS else len(COMPONENTS))
+        names = [c for c, _ in entries]
+        if names != previous:
+            lines += rows(" NOEUD   ", [f"{c:<{width}}" for c in names])
+            previous = names
+        label = f" {mesh.node_names[node]:<8}"
+        for k, part in enumerate(parts):
+            lines += rows(label if k == 0 else " " * 9,
+                          [number % float(part[d]) for _, d in entries])
+    lines.append(" ")
+    return lines
 
 
 @implements("IMPR_CO")
@@ -299,6 +355,82 @@ def write_unit(unit: int | None, lines: list[str], ctx: RunContext) -> None:
         return
     with path.open("a", encoding="utf-8") as out:
         out.write("\n".join(lines) + "\n")
+
+
+# ----------------------------------------------------------------------------- IDEAS
+
+
+def _impr_ideas(args: dict[str, Any], ctx: RunContext) -> None:
+    """FORMAT='IDEAS': each field of each selected order as a dataset 55 of UNITE
+    (engine/formats/ideas_write.py). The mesh itself is not written."""
+    lines: list[str] = []
+    for index, occurrence in enumerate(args.get("RESU", [])):
+        path = keyword_path("IMPR_RESU", "RESU", index)
+        concept = occurrence.get("RESULTAT", occurrence.get("CHAM_GD"))
+        if concept is None:
+            ctx.warn("W-IMPR-IDEAS-MESH", "a mesh alone is not written in the I-DEAS format",
+                     path=path, hint="FORMAT='MED' or 'GMSH' writes meshes")
+            continue
+        if not isinstance(concept, ModalBasis | PhysicalTransient | PhysicalHarmonic
+                          | NodalField):
+            ctx.warn("W-IMPR-IDEAS-TYPE", f"{concept.name} ({concept.type_name}) has no nodal "
+                     "field to write in the I-DEAS format; skipped", path=path)
+            continue
+        for data in _ideas_data(concept, occurrence, ctx, path):
+            lines += ideas_write.dataset_55(data)
+    write_unit(args.get("UNITE", 30), lines, ctx)
+
+
+def _ideas_data(concept: Any, occurrence: dict[str, Any], ctx: RunContext,
+                path: str) -> list[ideas_write.NodalData]:
+    numbering = concept.numbering
+    mesh = numbering.model.mesh
+    carried = {c for _, c in numbering.dofs}
+    components = ideas_write.components_of(carried)
+    chosen = _printed_nodes(mesh, occurrence, ctx, path)
+    nodes = sorted({n for n, _ in numbering.dofs})
+    if chosen is not None:
+        nodes = [n for n in nodes if n in set(chosen.tolist())]
+    place = {n: k for k, n in enumerate(nodes)}
+    rows_of, columns_of = [], []
+    for dof, (node, component) in enumerate(numbering.dofs):
+        if node in place and component in components:
+            rows_of.append(dof)
+            columns_of.append((place[node], components.index(component)))
+    title = concept.name or "RESU"
+    if isinstance(concept, NodalField):
+        steps = [("DEPL", ideas_write.STATIC, 1, (0.0,), concept.values)]
+    else:
+        if isinstance(concept, PhysicalHarmonic):
+            names = as_names(occurrence.get("NOM_CHAM")) or tuple(concept.fields)
+            times, orders, available = concept.frequencies, concept.order_numbers, \
+                concept.fields
+            analysis = ideas_write.FREQUENCY_RESPONSE
+        else:
+            names, times, orders, available = stored_fields(concept, occurrence, ctx, path,
+                                                            "E-IMPR-IDEAS-FIELD")
+            analysis = (ideas_write.NORMAL_MODE if isinstance(concept, ModalBasis)
+                        else ideas_write.TRANSIENT)
+        steps = []
+        for name in names:
+            if name not in available:
+                ctx.error("E-IMPR-IDEAS-FIELD", f"{concept.name} holds no field {name}",
+                          hint=f"fields: {', '.join(available)}", path=f"{path} / NOM_CHAM")
+            for r in _orders(occurrence, np.asarray(times), orders, ctx, path):
+                reals = ((float(times[r]), float(concept.mass_gene[r]), 0.0, 0.0)
+                         if analysis == ideas_write.NORMAL_MODE else (float(times[r]),))
+                steps.append((name, analysis, int(orders[r]), reals, available[name][r]))
+    out = []
+    for name, analysis, order, reals, vector in steps:
+        vector = np.asarray(vector)
+        values = np.zeros((len(nodes), len(components)), dtype=vector.dtype)
+        for dof, (k, c) in zip(rows_of, columns_of, strict=True):
+            values[k, c] = vector[dof]
+        out.append(ideas_write.NodalData(title=title, field=name, analysis=analysis,
+                                         step=order, reals=reals, components=components,
+                                         nodes=np.asarray(nodes, dtype=np.int64) + 1,
+                                         values=values))
+    return out
 
 
 # ----------------------------------------------------------------------------- MED

@@ -448,6 +448,24 @@ def _modal_damping(args: dict[str, Any], numbering: DofNumbering, ctx: RunContex
     return force
 
 
+def _check_support_motion(args: dict[str, Any], ctx: RunContext) -> None:
+    """MULT_APPUI='OUI' (§1.10): the load stays VECT_ASSE × ACCE(t) and the unknowns are
+    relative to the supports, so the drive changes nothing the transient integrates; its
+    data are checked as the modal transient checks them (MODE_STAT holding the static
+    mode of each support node in DIRECTION). The reference's absolute fields are never
+    filled (§1.10), and none are made here. AMOR_MODAL, whose damping would act on the
+    absolute velocity, is refused with it."""
+    from ressort.commands.seismic import support_motions
+
+    if not any(o.get("MULT_APPUI") == "OUI" for o in args.get("EXCIT") or []):
+        return
+    if args.get("AMOR_MODAL"):
+        ctx.error("E-NOT-SUPPORTED", "AMOR_MODAL with MULT_APPUI on the physical basis (a "
+                  "modal damping on the absolute velocity) is not supported",
+                  path=_path(ctx, "AMOR_MODAL"), hint="give the damping as MATR_AMOR")
+    support_motions(args, None, ctx)
+
+
 def physical_transient(args: dict[str, Any], ctx: RunContext) -> PhysicalTransient:
     mass: AssembledMatrix = args["MATR_MASS"]
     stiffness: AssembledMatrix = args["MATR_RIGI"]
@@ -475,6 +493,7 @@ def physical_transient(args: dict[str, Any], ctx: RunContext) -> PhysicalTransie
             ctx.error("E-DYNA-RELATIONS", f"{scheme} does not take linear relations "
                       "(LIAISON_DDL)", path=_path(ctx, "MATR_RIGI"), hint="use NEWMARK")
     load = physical_load(args, numbering, ctx, scheme)
+    _check_support_motion(args, ctx)
     system = PhysicalSystem(
         mass=mass.sparse.tocsr(), stiffness=stiffness.sparse.tocsr(),
         damping=damping.sparse.tocsr() if damping is not None else None,

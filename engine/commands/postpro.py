@@ -178,6 +178,8 @@ def recu_fonction(args: dict[str, Any], ctx: RunContext) -> Function:
         return _finish(recu_harmonic(args, ctx), args, ctx)
     if "NOEUD_CHOC" in args or "GROUP_NO_CHOC" in args:
         function = _from_chocs(args, ctx)
+    elif getattr(args.get("RESU_GENE"), "type_name", "") == "mode_gene":
+        function = _from_generalized_modes(args, ctx)
     elif "RESU_GENE" in args:
         function = _from_generalized(args, ctx)
     elif "RESULTAT" in args:
@@ -290,6 +292,53 @@ def _from_generalized(args: dict[str, Any], ctx: RunContext) -> Function:
     return Function(parameter="INST", result=label or field[:4],
                     abscissae=np.asarray(x, dtype=float),
                     ordinates=np.asarray(y, dtype=float), interpolation=("NON", "NON"))
+
+
+def _from_generalized_modes(args: dict[str, Any], ctx: RunContext) -> Function:
+    """RECU_FONCTION on a mode_gene (the reference's RFMGE1), a function of FREQ:
+    NOM_PARA_RESU gives a parameter of each mode (MASS_GENE...) against its frequency,
+    NUME_CMP_GENE the k-th modal (non-Lagrange) coordinate of each mode. The reference
+    writes both with its ordinates one place off (its ordinate block starts at n − 1, not
+    n, and the two branches index it from 0 and from 1), and the decks test those values:
+    NOM_PARA_RESU gives the points (f_1, p_2) ... (f_n−1, p_n), (f_n, 0); NUME_CMP_GENE
+    the points (0, f_n), (f_1, v_2) ... (f_n−1, v_n)."""
+    from ressort.commands.harmonic_results import _frequency_rows
+
+    path = "RECU_FONCTION"
+    modes = args["RESU_GENE"]
+    frequencies = np.asarray(modes.frequencies, dtype=np.float64)
+    orders = np.arange(1, modes.n_modes + 1)
+    rows = _frequency_rows(frequencies, args, ctx, path, orders)
+    x = frequencies[rows]
+    if "NOM_PARA_RESU" in args:
+        name = str(args["NOM_PARA_RESU"])
+        if name not in modes.parameter_names():
+            ctx.error("E-RECU-PARA", f"{modes.name} has no parameter '{name}'",
+                      hint=f"it has {', '.join(modes.parameter_names())}",
+                      path=f"{path} / NOM_PARA_RESU")
+        y = np.asarray([modes.parameter(name, int(r) + 1) for r in rows], dtype=np.float64)
+        return Function(parameter="FREQ", result=name, abscissae=x,
+                        ordinates=np.concatenate((y[1:], [0.0])), interpolation=("NON", "NON"))
+    if "NUME_CMP_GENE" not in args:
+        ctx.error("E-RECU-GENE", "on a mode_gene, give NOM_PARA_RESU or NUME_CMP_GENE",
+                  path=path)
+    field = str(args.get("NOM_CHAM", "DEPL"))
+    if field != "DEPL":
+        ctx.error("E-RECU-FIELD", f"{modes.name} holds the field DEPL only",
+                  path=f"{path} / NOM_CHAM")
+    modal = getattr(modes.numbering, "modal", None)
+    equations = (np.flatnonzero(modal) if modal is not None
+                 else np.arange(modes.shapes.shape[0]))
+    number = int(args["NUME_CMP_GENE"])
+    if not 1 <= number <= equations.size:
+        ctx.error("E-RECU-GENE", f"NUME_CMP_GENE={number} does not exist: {modes.name} has "
+                  f"generalized coordinates 1 to {equations.size}",
+                  path=f"{path} / NUME_CMP_GENE")
+    values = np.asarray(modes.shapes, dtype=np.float64)[equations[number - 1], rows]
+    shifted_x = np.concatenate(([0.0], x[:-1]))
+    shifted_y = np.concatenate((x[-1:], values[1:]))
+    return Function(parameter="FREQ", result=field, abscissae=shifted_x,
+                    ordinates=shifted_y, interpolation=("NON", "NON"))
 
 
 def choc_index(result: Any, node: str, label: str | None, ctx: RunContext,

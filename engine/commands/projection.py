@@ -24,6 +24,7 @@ import numpy as np
 
 from ressort.base.concepts import (
     AssembledMatrix,
+    ComplexGeneralizedMatrix,
     GeneralizedMatrix,
     GeneralizedNumbering,
     GeneralizedVector,
@@ -64,9 +65,6 @@ def project_matrix(matrix: Any, numbering: GeneralizedNumbering, ctx: RunContext
     if not isinstance(matrix, AssembledMatrix):
         ctx.error("E-NOT-SUPPORTED", "only assembled matrices on physical dofs (MATR_ASSE) "
                   "are projected", path=path)
-    if np.iscomplexobj(matrix.sparse.data):
-        ctx.error("E-NOT-SUPPORTED", "complex matrices (COMB_MATR_ASSE COMB_C) are not "
-                  "projected: generalized complex matrices are not supported", path=path)
     basis = numbering.basis
     if matrix.numbering is not basis.numbering and matrix.numbering.dofs != basis.numbering.dofs:
         ctx.error("E-PROJ-NUMBERING", "the matrix and the basis have different dof "
@@ -77,7 +75,9 @@ def project_matrix(matrix: Any, numbering: GeneralizedNumbering, ctx: RunContext
     if numbering.storage == "DIAG":
         values = np.diag(np.diag(full))
         _check_dropped(full, ctx, path)
-    return GeneralizedMatrix(basis=basis, values=values, storage=numbering.storage)
+    # a complex matrix (RIGI_MECA_HYST, COMB_C) projects on the real modes as Φᵀ A Φ
+    kind = ComplexGeneralizedMatrix if np.iscomplexobj(full) else GeneralizedMatrix
+    return kind(basis=basis, values=values, storage=numbering.storage)
 
 
 def _check_dropped(full: np.ndarray, ctx: RunContext, path: str) -> None:
@@ -96,17 +96,19 @@ def _check_dropped(full: np.ndarray, ctx: RunContext, path: str) -> None:
 def _physical(field: NodalField, basis: ModalBasis, ctx: RunContext, path: str) -> np.ndarray:
     """The field's values on the basis' numbering (dof by dof when the layouts differ)."""
     target = basis.numbering
+    values = np.asarray(field.values)
+    dtype = np.complex128 if np.iscomplexobj(values) else np.float64  # NOEU_DEPL_C: Φᵀ F_c
     if field.numbering is target or field.numbering.dofs == target.dofs:
-        return np.asarray(field.values, dtype=np.float64)
+        return np.asarray(values, dtype=dtype)
     if field.numbering.model.mesh is not target.model.mesh:
         ctx.error("E-PROJ-NUMBERING", "the vector lives on another mesh than the basis",
                   path=path)
-    out = np.zeros(len(target.dofs))
+    out = np.zeros(len(target.dofs), dtype=dtype)
     lost = 0.0
     for dof, value in zip(field.numbering.dofs, field.values, strict=True):
         index = target.index(*dof)
         if index is None:
-            lost = max(lost, abs(float(value)))
+            lost = max(lost, float(abs(value)))
         else:
             out[index] = value
     if lost > 0.0:

@@ -37,7 +37,7 @@ def test_other_reasons_and_other_codes_stay_apart():
     assert one_per_wall(given) == given
 
 
-def test_a_function_of_mode_gene_parameters_is_a_refusal_not_an_unknown_keyword():
+def test_a_function_of_mode_gene_parameters_is_a_known_keyword():
     from ressort import catalog
     from ressort.syntax.parser import parse
 
@@ -47,5 +47,4 @@ MASSES = RECU_FONCTION(RESU_GENE=GENMODES, NOM_PARA_RESU='MASS_GENE')
 FIN()
 """
     found = [(d.code, d.span.line, d.path) for d in catalog.validate(parse(text, "d.comm"))]
-    assert found == [("E-CATALOG-UNKNOWN-COMMAND", 2, "MAKE_MODES"),
-                     ("E-NOT-SUPPORTED", 3, "RECU_FONCTION / NOM_PARA_RESU")]
+    assert found == [("E-CATALOG-UNKNOWN-COMMAND", 2, "MAKE_MODES")]

@@ -204,3 +204,55 @@ def test_refusals():
                                             NOM_CHAM="DEPL", NOEUD="N2", NOM_CMP="DX",
                                             FREQ=(0.2,)))
     assert code == "E-HARM-FREQ" and "0.2" in message
+
+
+def test_complex_matrix_and_complex_vector_project_on_the_real_modes():
+    """C8: PROJ_MATR_BASE of (1 + iη) K is (1 + iη) ΦᵀKΦ, PROJ_VECT_BASE of a complex
+    load is Φᵀ F_c; the harmonic response on the complete basis is then the physical one,
+    (1 + i) times the chain's transfer function."""
+    ctx, numbering, stiffness, mass, force, x1, x2 = chain()
+    hysteretic = run("COMB_MATR_ASSE", ctx, COMB_C=[
+        {"MATR_ASSE": stiffness, "COEF_C": ("RI", 1.0, ETA)}])
+    basis, mg, kg, fg = _generalized(ctx, stiffness, mass, force)
+    gene = run("NUME_DDL_GENE", ctx, BASE=basis, STOCKAGE="PLEIN")
+    kc = run("PROJ_MATR_BASE", ctx, BASE=basis, NUME_DDL_GENE=gene, MATR_ASSE=hysteretic)
+    assert kc.type_name == "matr_asse_gene_c"
+    np.testing.assert_allclose(kc.values, (1 + 1j * ETA) * kg.values, rtol=1e-12, atol=1e-14)
+    complex_force = NodalField(numbering=numbering, values=(1 + 1j) * force.values,
+                               quantity="DEPL_C")
+    fc = run("PROJ_VECT_BASE", ctx, BASE=basis, NUME_DDL_GENE=gene, VECT_ASSE=complex_force,
+             TYPE_VECT="FORC")
+    np.testing.assert_allclose(fc.values, (1 + 1j) * fg.values, rtol=1e-12)
+    f = 0.1
+    result = run("DYNA_VIBRA", ctx, TYPE_CALCUL="HARM", BASE_CALCUL="GENE", MATR_MASS=mg,
+                 MATR_RIGI=kc, FREQ=(f,), EXCIT=[{"VECT_ASSE_GENE": fc, "COEF_MULT": 1.0}])
+    back = run("REST_GENE_PHYS", ctx, RESU_GENE=result, NOM_CHAM=("DEPL",))
+    expected = (1 + 1j) * closed_form(2 * math.pi * f, ETA)[1]
+    assert back.fields["DEPL"][0, x2] == pytest.approx(expected, rel=1e-12)
+
+
+def test_ideas_writes_a_frequency_response_per_frequency(tmp_path):
+    """IMPR_RESU FORMAT='IDEAS' of a dyna_harmo: one dataset 55 per field and frequency,
+    analysis type 5 (frequency response) with the frequency as its real parameter, the
+    complex DX of each node as (real, imaginary) — the chain's transfer function."""
+    import ressort.commands.output  # noqa: F401  (registers IMPR_RESU)
+
+    ctx, numbering, stiffness, mass, force, x1, x2 = chain()
+    hysteretic = run("COMB_MATR_ASSE", ctx, COMB_C=[
+        {"MATR_ASSE": stiffness, "COEF_C": ("RI", 1.0, ETA)}])
+    result = harm(ctx, mass, hysteretic, FREQ=(0.05, 0.1), NOM_CHAM=("DEPL",),
+                  EXCIT=[{"VECT_ASSE": force, "COEF_MULT": 1.0}])
+    result.name = "H"
+    ctx.units[30] = tmp_path / "h.unv"
+    run("IMPR_RESU", ctx, FORMAT="IDEAS", UNITE=30, RESU=[{"RESULTAT": result}])
+    lines = (tmp_path / "h.unv").read_text().splitlines()
+    assert lines.count("    55") == 2
+    for k, f in enumerate((0.05, 0.1)):
+        start = [i for i, line in enumerate(lines) if line == "    55"][k] - 1
+        record6 = [int(lines[start + 7][i:i + 10]) for i in range(0, 60, 10)]
+        assert record6 == [1, 5, 2, 8, 5, 3]  # frequency response, 3 dof, complex
+        assert float(lines[start + 9]) == pytest.approx(f)
+        assert lines[start + 12] == f"{2:10d}"  # node N2, after N1's label and values
+        real, imag = (float(lines[start + 13][i:i + 13]) for i in (0, 13))
+        expected = closed_form(2 * math.pi * f, ETA)[1]
+        assert complex(real, imag) == pytest.approx(expected, rel=1e-5)  # E13.5

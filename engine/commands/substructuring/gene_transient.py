@@ -67,6 +67,16 @@ def pulsations(mass: np.ndarray, stiffness: np.ndarray,
     return omega
 
 
+def numbering_basis(mass: SubstructuredMatrix, stiffness: SubstructuredMatrix) -> ModalBasis:
+    """The basis a result on a generalized model's own numbering is written on: one unit
+    vector per equation (Lagrange ones included), so that its generalized fields are the
+    model's unknowns themselves."""
+    n = mass.numbering.size
+    return ModalBasis(numbering=mass.numbering, frequencies=np.zeros(n), omega2=np.zeros(n),
+                      shapes=np.eye(n), mass_gene=np.diag(mass.values).copy(),
+                      stiffness_gene=np.diag(stiffness.values).copy())
+
+
 def prepare(args: dict[str, Any], ctx: RunContext, scheme: str) -> dict[str, Any]:
     """The transient's keywords with the matrices the ordinary path integrates, and the
     pulsations that limit its step (under ``GENERALIZED_PULSATIONS``)."""
@@ -102,10 +112,7 @@ def prepare(args: dict[str, Any], ctx: RunContext, scheme: str) -> dict[str, Any
     damping = args.get("MATR_AMOR")
     m_eff, c_tmp = augmented(mass.values, stiffness.values,
                              None if damping is None else damping.values, lagrange)
-    n = numbering.size
-    basis = ModalBasis(numbering=numbering, frequencies=np.zeros(n), omega2=np.zeros(n),
-                       shapes=np.eye(n), mass_gene=np.diag(mass.values).copy(),
-                       stiffness_gene=np.diag(stiffness.values).copy())
+    basis = numbering_basis(mass, stiffness)
     prepared = dict(args)
     prepared["MATR_MASS"] = GeneralizedMatrix(basis=basis, values=m_eff, storage="PLEIN")
     prepared["MATR_RIGI"] = GeneralizedMatrix(basis=basis, values=stiffness.values,

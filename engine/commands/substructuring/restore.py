@@ -15,7 +15,13 @@ from typing import Any
 
 import numpy as np
 
-from ressort.base.concepts import DofNumbering, GeneralizedTransient, ModalBasis, Model
+from ressort.base.concepts import (
+    DofNumbering,
+    GeneralizedHarmonic,
+    GeneralizedTransient,
+    ModalBasis,
+    Model,
+)
 from ressort.base.substructures import (
     GeneralizedModel,
     GeneralizedModes,
@@ -184,10 +190,20 @@ def rest_sous_struc(args: dict[str, Any], ctx: RunContext) -> Any:
     result = args["RESU_GENE"]
     if isinstance(result, GeneralizedModes):
         return _modes(result, args, ctx)
-    if not isinstance(result, GeneralizedTransient):
+    if not isinstance(result, GeneralizedTransient | GeneralizedHarmonic):
         ctx.error("E-NOT-SUPPORTED", f"REST_SOUS_STRUC of a {result.type_name} is not "
                   "supported", path=f"{command} / RESU_GENE")
     from ressort.commands.restitution import rest_gene_phys
+
+    if isinstance(result, GeneralizedHarmonic):
+        from ressort.commands.harmonic_results import rest_harmonic
+        from ressort.commands.restitution import part_of_numbering
+
+        def restore(kept: dict[str, Any], _ctx: RunContext) -> Any:
+            return rest_harmonic(kept, _ctx, part_of_numbering)
+    else:
+        def restore(kept: dict[str, Any], _ctx: RunContext) -> Any:
+            return rest_gene_phys(_fields(kept), _ctx)
 
     numbering = result.basis.numbering
     if isinstance(numbering, SubstructureNumbering) and \
@@ -205,12 +221,12 @@ def rest_sous_struc(args: dict[str, Any], ctx: RunContext) -> Any:
         kept = {k: v for k, v in args.items() if k not in ("NOEUD", "GROUP_NO", "MAILLE",
                                                              "GROUP_MA")}  # quirk 10
         kept["MODE_MECA"] = restored
-        return rest_gene_phys(_fields(kept), ctx)
+        return restore(kept, ctx)
     if args.get("MODE_MECA") is None:
         ctx.error("E-REST-MODE-MECA", "a transient on the modes of a generalized model needs "
                   "MODE_MECA (its modes restored by REST_SOUS_STRUC)",
                   path=f"{command} / MODE_MECA")
-    return rest_gene_phys(_fields(dict(args)), ctx)
+    return restore(dict(args), ctx)
 
 
 def _fields(args: dict[str, Any]) -> dict[str, Any]:
