@@ -23,6 +23,7 @@ import numpy as np
 from ressort.base.concepts import COMPONENTS, DofNumbering, ModalBasis, Model, NodalField
 from ressort.commands.assembly import numbering as model_numbering
 from ressort.commands.context import RunContext
+from ressort.commands.harmonic import complex_coefficient
 from ressort.commands.selection import as_names, keyword_path, select_nodes, unknown_name
 from ressort.store.views import read_back
 
@@ -109,8 +110,6 @@ def assemble_pieces(args: dict[str, Any], ctx: RunContext,
             if not complex_field:
                 ctx.error("E-CHAMP-TYPE", "COEF_C multiplies the pieces of a complex field",
                           path=f"{where} / COEF_C", hint="TYPE_CHAM='NOEU_DEPL_C', or COEF_R")
-            from ressort.commands.harmonic import complex_coefficient
-
             coefficient: Any = complex_coefficient(occurrence["COEF_C"])
         else:
             coefficient = float(occurrence.get("COEF_R", 1.0))

@@ -9,8 +9,9 @@ At each frequency f (ω² = f²(2π)², the sign of f kept):
 
 On the physical basis Z is sparse, factorised once per frequency with the blocked dofs
 eliminated (``ressort.numerics.linear.constrained``); on the generalized basis it is a
-small dense matrix. AMOR_MODAL (generalized matrices only) adds C_ii = 2 ξ_i sqrt(|K_ii
-M_ii|).
+small dense matrix — on a generalized model's own numbering (ASSE_MATR_GENE) the full
+one, the liaisons' Lagrange multipliers solved with the sub-structures' coordinates.
+AMOR_MODAL (generalized matrices only) adds C_ii = 2 ξ_i sqrt(|K_ii M_ii|).
 
 Decisions where the spec is silent: an imposed (DDL_IMPO) value of a CHARGE excitation
 moves with that excitation's μ(f), as its Dirichlet vector does in the reference; with
@@ -245,9 +246,10 @@ def _generalized(args: dict[str, Any], ctx: RunContext) -> GeneralizedHarmonic:
         if matrix is None:
             continue
         if not isinstance(matrix, kind):
-            ctx.error("E-HARM-KIND", f"{keyword} is assembled and MATR_MASS is generalized"
-                      if not isinstance(matrix, GeneralizedMatrix | SubstructuredMatrix) else
-                      f"{keyword} and MATR_MASS are not on the same generalized numbering",
+            mixed = isinstance(matrix, GeneralizedMatrix | SubstructuredMatrix)
+            ctx.error("E-HARM-KIND", f"{keyword} and MATR_MASS are not on the same "
+                      "generalized numbering" if mixed else
+                      f"{keyword} is assembled and MATR_MASS is generalized",
                       path=_path(ctx, keyword), hint="give matrices of one kind")
         if on_model and matrix.numbering is not mass.numbering:
             ctx.error("E-HARM-SHAPE", f"{keyword} is not assembled on the numbering of "

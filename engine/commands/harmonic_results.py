@@ -23,7 +23,7 @@ from ressort.commands.selection import as_list, has_any
 FIELDS = ("DEPL", "VITE", "ACCE")
 
 
-def _frequency_rows(stored: np.ndarray, args: dict[str, Any], ctx: RunContext,
+def frequency_rows(stored: np.ndarray, args: dict[str, Any], ctx: RunContext,
                     path: str, orders: np.ndarray) -> np.ndarray:
     """Rows of FREQ / LIST_FREQ (CRITERE, PRECISION), NUME_ORDRE, or every row."""
     if "NUME_ORDRE" in args:
@@ -71,7 +71,7 @@ def rest_harmonic(args: dict[str, Any], ctx: RunContext,
                   f"{result.basis.n_modes}", path=f"{path} / MODE_MECA")
     names = ("DEPL", "VITE", "ACCE") if args.get("TOUT_CHAM") == "OUI" else \
         tuple(str(n) for n in as_list(args.get("NOM_CHAM", "ACCE")))
-    rows = _frequency_rows(np.asarray(result.frequencies), args, ctx, path,
+    rows = frequency_rows(np.asarray(result.frequencies), args, ctx, path,
                            result.order_numbers)
     numbering, shapes = basis.numbering, np.asarray(basis.shapes)
     if has_any(args, ("NOEUD", "GROUP_NO", "MAILLE", "GROUP_MA")):
@@ -137,7 +137,7 @@ def recu_harmonic(args: dict[str, Any], ctx: RunContext) -> ComplexFunction:
                   hint=f"it holds {', '.join(source.fields)}", path=f"{path} / NOM_CHAM")
     values = np.asarray(source.fields[field])
     freqs = np.asarray(source.frequencies, dtype=np.float64)
-    rows = _frequency_rows(freqs, args, ctx, path, source.order_numbers)
+    rows = frequency_rows(freqs, args, ctx, path, source.order_numbers)
     if isinstance(source, GeneralizedHarmonic):
         if "NUME_CMP_GENE" in args:
             k = int(args["NUME_CMP_GENE"])
@@ -163,7 +163,7 @@ def recu_gene_harmonic(args: dict[str, Any], ctx: RunContext) -> GeneralizedVect
     if field not in result.fields:
         ctx.error("E-RECU-FIELD", f"{result.name} holds no field '{field}'",
                   path="RECU_GENE / NOM_CHAM")
-    rows = _frequency_rows(np.asarray(result.frequencies), args, ctx, "RECU_GENE",
+    rows = frequency_rows(np.asarray(result.frequencies), args, ctx, "RECU_GENE",
                            result.order_numbers)
     return GeneralizedVector(basis=result.basis,
                              values=np.asarray(result.fields[field])[rows[0]].copy(), kind=field)
@@ -179,7 +179,7 @@ def harmonic_value(result: Any, occurrence: dict[str, Any], ctx: RunContext,
         if parameter != "FREQ":
             ctx.error("E-TEST-PARA", f"a harmonic result has no parameter '{parameter}'",
                       hint="it has FREQ", path=f"{path} / PARA")
-        rows = _frequency_rows(np.asarray(result.frequencies), occurrence, ctx, path,
+        rows = frequency_rows(np.asarray(result.frequencies), occurrence, ctx, path,
                                result.order_numbers)
         where["PARA"] = parameter
         return float(result.frequencies[int(rows[0])]), where
@@ -187,7 +187,7 @@ def harmonic_value(result: Any, occurrence: dict[str, Any], ctx: RunContext,
     if field not in result.fields:
         ctx.error("E-TEST-FIELD", f"{result.name} holds no field '{field}'",
                   hint=f"it holds {', '.join(result.fields)}", path=f"{path} / NOM_CHAM")
-    rows = _frequency_rows(np.asarray(result.frequencies), occurrence, ctx, path,
+    rows = frequency_rows(np.asarray(result.frequencies), occurrence, ctx, path,
                            result.order_numbers)
     if "FREQ" not in occurrence and "NUME_ORDRE" not in occurrence:
         ctx.error("E-TEST-ORDER", "say which frequency to test: FREQ or NUME_ORDRE", path=path)

@@ -392,30 +392,21 @@ def _ideas_data(concept: Any, occurrence: dict[str, Any], ctx: RunContext,
     if chosen is not None:
         nodes = [n for n in nodes if n in set(chosen.tolist())]
     place = {n: k for k, n in enumerate(nodes)}
-    rows_of, columns_of = [], []
-    for dof, (node, component) in enumerate(numbering.dofs):
-        if node in place and component in components:
-            rows_of.append(dof)
-            columns_of.append((place[node], components.index(component)))
+    dofs, at_node, at_component = np.asarray(
+        [(dof, place[node], components.index(component))
+         for dof, (node, component) in enumerate(numbering.dofs)
+         if node in place and component in components], dtype=np.int64).reshape(-1, 3).T
     title = concept.name or "RESU"
     if isinstance(concept, NodalField):
         steps = [("DEPL", ideas_write.STATIC, 1, (0.0,), concept.values)]
     else:
-        if isinstance(concept, PhysicalHarmonic):
-            names = as_names(occurrence.get("NOM_CHAM")) or tuple(concept.fields)
-            times, orders, available = concept.frequencies, concept.order_numbers, \
-                concept.fields
-            analysis = ideas_write.FREQUENCY_RESPONSE
-        else:
-            names, times, orders, available = stored_fields(concept, occurrence, ctx, path,
-                                                            "E-IMPR-IDEAS-FIELD")
-            analysis = (ideas_write.NORMAL_MODE if isinstance(concept, ModalBasis)
-                        else ideas_write.TRANSIENT)
+        names, times, orders, available = stored_fields(concept, occurrence, ctx, path,
+                                                        "E-IMPR-IDEAS-FIELD")
+        analysis = (ideas_write.NORMAL_MODE if isinstance(concept, ModalBasis) else
+                    ideas_write.FREQUENCY_RESPONSE if isinstance(concept, PhysicalHarmonic)
+                    else ideas_write.TRANSIENT)
         steps = []
         for name in names:
-            if name not in available:
-                ctx.error("E-IMPR-IDEAS-FIELD", f"{concept.name} holds no field {name}",
-                          hint=f"fields: {', '.join(available)}", path=f"{path} / NOM_CHAM")
             for r in _orders(occurrence, np.asarray(times), orders, ctx, path):
                 reals = ((float(times[r]), float(concept.mass_gene[r]), 0.0, 0.0)
                          if analysis == ideas_write.NORMAL_MODE else (float(times[r]),))
@@ -424,8 +415,7 @@ def _ideas_data(concept: Any, occurrence: dict[str, Any], ctx: RunContext,
     for name, analysis, order, reals, vector in steps:
         vector = np.asarray(vector)
         values = np.zeros((len(nodes), len(components)), dtype=vector.dtype)
-        for dof, (k, c) in zip(rows_of, columns_of, strict=True):
-            values[k, c] = vector[dof]
+        values[at_node, at_component] = vector[dofs]
         out.append(ideas_write.NodalData(title=title, field=name, analysis=analysis,
                                          step=order, reals=reals, components=components,
                                          nodes=np.asarray(nodes, dtype=np.int64) + 1,

@@ -302,13 +302,13 @@ def _from_generalized_modes(args: dict[str, Any], ctx: RunContext) -> Function:
     n, and the two branches index it from 0 and from 1), and the decks test those values:
     NOM_PARA_RESU gives the points (f_1, p_2) ... (f_n−1, p_n), (f_n, 0); NUME_CMP_GENE
     the points (0, f_n), (f_1, v_2) ... (f_n−1, v_n)."""
-    from ressort.commands.harmonic_results import _frequency_rows
+    from ressort.commands.harmonic_results import frequency_rows
 
     path = "RECU_FONCTION"
     modes = args["RESU_GENE"]
     frequencies = np.asarray(modes.frequencies, dtype=np.float64)
     orders = np.arange(1, modes.n_modes + 1)
-    rows = _frequency_rows(frequencies, args, ctx, path, orders)
+    rows = frequency_rows(frequencies, args, ctx, path, orders)
     x = frequencies[rows]
     if "NOM_PARA_RESU" in args:
         name = str(args["NOM_PARA_RESU"])

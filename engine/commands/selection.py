@@ -254,11 +254,13 @@ def stored_fields(concept: Any, occurrence: dict[str, Any], ctx: Any, path: str,
     instants (frequencies), order numbers and arrays per field."""
     import numpy as np
 
-    from ressort.base.concepts import ModalBasis
+    from ressort.base.concepts import ModalBasis, PhysicalHarmonic
 
     if isinstance(concept, ModalBasis):
         times, available = concept.frequencies, {"DEPL": concept.shapes.T}
         orders = np.arange(1, concept.n_modes + 1)
+    elif isinstance(concept, PhysicalHarmonic):
+        times, available, orders = concept.frequencies, concept.fields, concept.order_numbers
     else:
         times, available, orders = concept.instants, concept.fields, concept.order_numbers
     names = as_names(occurrence.get("NOM_CHAM")) or tuple(available)

@@ -139,3 +139,50 @@ def test_wall_fixed_in_the_absolute_frame(results) -> None:
     assert np.abs(absolute[:, 1]).max() > JEU and results["FORCE"].max() > 0.0  # it hits
     wrong = wall_relative(t, wall_sees_absolute=False)
     assert np.abs(results["WREL"][:, :2] - wrong).max() > 0.1 * scale
+
+
+def _physical_deck(tmp_path: Path, extra: str) -> tuple:
+    """The deck's model, static modes and seismic loads, then a direct (PHYS) transient
+    driven by the same two supports."""
+    case = read_export(DECK)
+    text = Path(case.comm_files[0]).read_text()
+    head = text[:text.index("TRAN = DYNA_VIBRA")]
+    comm = tmp_path / "phys.comm"
+    comm.write_text(head + """
+PHYS = DYNA_VIBRA(TYPE_CALCUL='TRAN', BASE_CALCUL='PHYS', SCHEMA_TEMPS=_F(SCHEMA='NEWMARK'),
+                  MATR_MASS=M, MATR_RIGI=K, EXTRA
+                  EXCIT=(_F(VECT_ASSE=LOAD_A, ACCE=ACC_A, VITE=VIT_A, DEPL=DEP_A,
+                            MULT_APPUI='OUI', DIRECTION=(1., 0., 0.), NOEUD='A'),
+                         _F(VECT_ASSE=LOAD_B, ACCE=ACC_B, VITE=VIT_B, DEPL=DEP_B,
+                            MULT_APPUI='OUI', DIRECTION=(1., 0., 0.), NOEUD='B')),
+                  INCREMENT=_F(INST_FIN=1., PAS=1.E-4), ARCHIVAGE=_F(PAS_ARCH=100))
+FIN()
+""".replace("EXTRA", extra))
+    return run_deck(comm, case.units, tmp_path / "phys.h5")
+
+
+def test_physical_transient_with_mult_appui_integrates_the_relative_motion(tmp_path) -> None:
+    """§1.10: the direct transient's unknowns are the motion relative to the supports,
+    under the loads −M Ψ a(t): the direct solution minus Ψ d(t)."""
+    run = _physical_deck(tmp_path, "MODE_STAT=STATIC,")
+    assert run.status in ("ok", "no-test"), [d.message for d in run.messages if d.is_error]
+    with h5py.File(run.results_path, "r") as f:
+        concepts = f["concepts"]
+        names = [n.decode() for n in concepts["MESH/node_names"][:]]
+        nodes = concepts["NUM/dof_node"][:]
+        components = [c.decode() for c in concepts["NUM/dof_component"][:]]
+        dx = {names[n]: i for i, (n, c) in enumerate(zip(nodes, components, strict=True))
+              if c == "DX"}
+        t = concepts["PHYS/INST"][:]
+        relative = concepts["PHYS/DEPL"][:][:, [dx["P1"], dx["P2"]]]
+    d = np.array([support(tau)[0] for tau in t])
+    expected = absolute_undamped(t) - d @ PSI.T
+    assert np.abs(relative - expected).max() < 1e-4 * np.abs(expected).max()
+
+
+def test_physical_transient_with_mult_appui_needs_the_static_modes(tmp_path) -> None:
+    run = _physical_deck(tmp_path, "")
+    assert [d.code for d in run.messages if d.is_error] == ["E-SEISME-MODE-STAT"]
+    damped = _physical_deck(tmp_path, "MODE_STAT=STATIC, AMOR_MODAL=_F(MODE_MECA=MODES, "
+                                      "AMOR_REDUIT=0.02),")
+    assert [d.code for d in damped.messages if d.is_error] == ["E-NOT-SUPPORTED"]

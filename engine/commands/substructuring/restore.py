@@ -4,9 +4,9 @@ on the skeleton (substructuring.md §12–§13).
 Every restitution is linear in the generalized vector: U = R q, R the restoration
 operator of the target (a sub-structure: its basis vectors at its equations, in its own
 frame, quirk 9; the skeleton: those vectors copied to the skeleton nodes and turned by
-Rx·Ry·Rz, quirk 8). Modes are restored as R Ψ; a transient on the model's numbering is
-restored by REST_GENE_PHYS's own instant selection and interpolation with R as the
-modal basis, so both commands read instants the same way.
+Rx·Ry·Rz, quirk 8). Modes are restored as R Ψ; a transient (or a harmonic response) on
+the model's numbering is restored by REST_GENE_PHYS's own instant (frequency) selection
+and interpolation with R as the modal basis, so both commands read them the same way.
 """
 
 from __future__ import annotations
@@ -193,17 +193,14 @@ def rest_sous_struc(args: dict[str, Any], ctx: RunContext) -> Any:
     if not isinstance(result, GeneralizedTransient | GeneralizedHarmonic):
         ctx.error("E-NOT-SUPPORTED", f"REST_SOUS_STRUC of a {result.type_name} is not "
                   "supported", path=f"{command} / RESU_GENE")
-    from ressort.commands.restitution import rest_gene_phys
+    from ressort.commands.harmonic_results import rest_harmonic
+    from ressort.commands.restitution import part_of_numbering, rest_gene_phys
 
-    if isinstance(result, GeneralizedHarmonic):
-        from ressort.commands.harmonic_results import rest_harmonic
-        from ressort.commands.restitution import part_of_numbering
-
-        def restore(kept: dict[str, Any], _ctx: RunContext) -> Any:
-            return rest_harmonic(kept, _ctx, part_of_numbering)
-    else:
-        def restore(kept: dict[str, Any], _ctx: RunContext) -> Any:
-            return rest_gene_phys(_fields(kept), _ctx)
+    def restore(kept: dict[str, Any]) -> Any:
+        """REST_GENE_PHYS's restitution of the result, harmonic or transient."""
+        if isinstance(result, GeneralizedHarmonic):
+            return rest_harmonic(kept, ctx, part_of_numbering)
+        return rest_gene_phys(_fields(kept), ctx)
 
     numbering = result.basis.numbering
     if isinstance(numbering, SubstructureNumbering) and \
@@ -221,12 +218,12 @@ def rest_sous_struc(args: dict[str, Any], ctx: RunContext) -> Any:
         kept = {k: v for k, v in args.items() if k not in ("NOEUD", "GROUP_NO", "MAILLE",
                                                              "GROUP_MA")}  # quirk 10
         kept["MODE_MECA"] = restored
-        return restore(kept, ctx)
+        return restore(kept)
     if args.get("MODE_MECA") is None:
-        ctx.error("E-REST-MODE-MECA", "a transient on the modes of a generalized model needs "
+        ctx.error("E-REST-MODE-MECA", "a result on the modes of a generalized model needs "
                   "MODE_MECA (its modes restored by REST_SOUS_STRUC)",
                   path=f"{command} / MODE_MECA")
-    return restore(dict(args), ctx)
+    return restore(dict(args))
 
 
 def _fields(args: dict[str, Any]) -> dict[str, Any]:
