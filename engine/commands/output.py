@@ -43,6 +43,7 @@ from ressort.commands.selection import (
 )
 from ressort.formats import grace, ideas_write
 from ressort.formats import med_write as med
+from ressort.formats.fortran import fortran_format
 from ressort.functions import operations as function_ops
 from ressort.functions.evaluate import FunctionDomainError
 
@@ -82,8 +83,6 @@ def nodal_field_lines(field: NodalField, occurrence: dict[str, Any], ctx: RunCon
     node's line, the imaginary parts on the next), a header of component names each time
     the node's set of components changes, six values to a line. So the digits of the
     file are those of the values alone (TEST_FICHIER counts them)."""
-    from ressort.commands.tables import fortran_format
-
     spec = str(occurrence.get("FORMAT_R", "1PE21.14"))
     number = fortran_format(spec)
     width = int(number[1:].split(".")[0])

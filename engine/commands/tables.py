@@ -32,6 +32,7 @@ from ressort.commands.testing import (
     read_expectations,
     record_comparisons,
 )
+from ressort.formats.fortran import fortran_format
 
 NUMERIC = ("I", "R")
 
@@ -346,17 +347,6 @@ def _operate(table: Table, action: dict[str, Any], ctx: RunContext, path: str) -
 
 
 # ----------------------------------------------------------------------------- IMPR_TABLE
-
-
-def fortran_format(spec: str) -> str:
-    """A Fortran real format ([kP]Ew.d, Dw.d, Fw.d, Gw.d) as a Python %-format."""
-    text = spec.upper().strip()
-    if "P" in text:
-        text = text.split("P", 1)[1]
-    letter, rest = text[0], text[1:]
-    width, _, decimals = rest.partition(".")
-    letter = {"D": "E"}.get(letter, letter)
-    return f"%{int(width)}.{int(decimals or 0)}{letter}"
 
 
 def table_lines(table: Table, rows: list[dict[str, Any]], columns: list[str],
