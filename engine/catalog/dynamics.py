@@ -174,10 +174,13 @@ def _choc() -> Factor:
 
 def _relation(name: str) -> Factor:
     return Factor(name,
-                  Simple("NOEUD", NODE, mandatory=True), Simple("SOUS_STRUC", TEXT),
+                  Simple("NOEUD", NODE), Simple("GROUP_NO", NODE_GROUP,
+                                                doc="the node as a group (since 2015-12-01)"),
+                  Simple("SOUS_STRUC", TEXT),
                   Simple("NOM_CMP", TEXT),
                   Simple("RELATION", FUNCTION_TYPES, mandatory=True),
-                  max=MANY, **({"unsupported": _RELATIONS} if name == "RELA_TRANSIS" else {}),
+                  max=MANY, rules=(UN_PARMI("NOEUD", "GROUP_NO"),),
+                  **({"unsupported": _RELATIONS} if name == "RELA_TRANSIS" else {}),
                   doc="a force law of one nodal dof, of its displacement (RELA_EFFO_DEPL) or "
                       "velocity (RELA_EFFO_VITE); NOM_CMP is needed")
 
@@ -312,6 +315,7 @@ def _transient_keywords(schemes: tuple[str, ...], increments: int | None,
                Simple("ANGL_VRIL", REAL), Simple("JEU", REAL, default=1.0),
                Simple("DIST_1", REAL), Simple("DIST_2", REAL),
                Simple("REPERE", TEXT, default="GLOBAL"), Simple("RIGI_NOR", REAL),
+               Simple("INTITULE", TEXT, doc="label of the link in the results"),
                Simple("FNOR_CRIT", REAL), Simple("FNOR_POST_FL", REAL),
                Simple("RIGI_NOR_POST_FL", REAL),
                max=MANY, rules=(UN_PARMI("NOEUD_1", "GROUP_NO_1"),

@@ -1,8 +1,10 @@
-"""Functions and lists: DEFI_LIST_REEL, DEFI_FONCTION, FORMULE, CALC_FONC_INTERP.
+"""Functions and lists: DEFI_LIST_REEL, DEFI_FONCTION, DEFI_CONSTANTE, FORMULE,
+CALC_FONC_INTERP.
 
 Facts from the reference code's catalogs: DEFI_LIST_REEL, DEFI_FONCTION and
 CALC_FONC_INTERP from the version 11 stable catalog (2013, ``cataSTA11``); FORMULE from
-the 2010 catalog. DEFI_FONCTION's NOM_PARA has a long list of parameter names in the
+the 2010 catalog; DEFI_CONSTANTE (VALE, NOM_RESU default TOUTRESU) from the 2020 one,
+unchanged since 2002. DEFI_FONCTION's NOM_PARA has a long list of parameter names in the
 reference (``C_PARA_FONCTION``); it is free text here. CALC_FONC_INTERP has no
 defaults for INTERPOL / PROL_* in the catalog: the implementation chooses them.
 The pre-2003 FORMULE(REEL=...) form is a dialect rule, not a keyword.
@@ -76,6 +78,15 @@ DEFI_FONCTION = Command(
     rules=(UN_PARMI("VALE", "VALE_C", "VALE_PARA", "NOEUD_PARA", "ABSCISSE"),),
     doc="A tabulated function of one variable.")
 
+DEFI_CONSTANTE = Command(
+    "DEFI_CONSTANTE",
+    Simple("VALE", REAL, mandatory=True, doc="the constant value"),
+    Simple("NOM_RESU", TEXT, default="TOUTRESU", doc="name of the result"),
+    title(),
+    result="fonction",
+    doc="A function that has the same value for any parameter (NOM_PARA 'TOUTPARA', "
+        "constant on both sides).")
+
 FORMULE = Command(
     "FORMULE",
     Simple("VALE", TEXT, doc="the expression, e.g. 'AMPL*sin(OMEGA*INST)'"),
@@ -120,4 +131,4 @@ CALC_FONC_INTERP = Command(
     rules=(UN_PARMI("VALE_PARA", "LIST_PARA"),),
     doc="Tabulate a formula at a list of abscissae (then used by linear interpolation).")
 
-COMMANDS = (DEFI_LIST_REEL, DEFI_FONCTION, FORMULE, CALC_FONC_INTERP)
+COMMANDS = (DEFI_LIST_REEL, DEFI_FONCTION, DEFI_CONSTANTE, FORMULE, CALC_FONC_INTERP)

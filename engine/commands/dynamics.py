@@ -144,7 +144,8 @@ def dyna_tran_modal(args: dict[str, Any], ctx: RunContext) -> GeneralizedTransie
                  hint="give each CHOC its own INTITULE")
     result = GeneralizedTransient(basis=basis, chocs=chocs, scheme=scheme, step=problem.dt,
                                   n_steps=problem.n_steps, support_motion=support,
-                                  relations=relation_descriptions(args, problem.relations))
+                                  relations=relation_descriptions(
+                                      args, problem.relations, basis.numbering.model.mesh, ctx))
     _check_output_size(problem, chosen, ctx)
     kept = kept_records(first(args, "ETAT_INIT").get("RESULTAT"),
                         ctx.call.namespace.get(ctx.call.target) if ctx.call.target else None,

@@ -200,6 +200,24 @@ def defi_fonction(args: dict[str, Any], ctx: RunContext) -> Function:
     )
 
 
+# The parameter name the reference gives a constant function: it accepts any parameter.
+CONSTANT_PARAMETER = "TOUTPARA"
+
+
+@implements("DEFI_CONSTANTE")
+def defi_constante(args: dict[str, Any], ctx: RunContext) -> Function:
+    """A constant as a one-point table extended constantly on both sides, so every user
+    of a tabulated function (FONC_MULT, CALC_FONCTION, TEST_FONCTION) reads it unchanged."""
+    value = float(args["VALE"])
+    if not math.isfinite(value):
+        ctx.error("E-FUNCTION-TABLE", "DEFI_CONSTANTE / VALE must be a finite number",
+                  path="DEFI_CONSTANTE / VALE")
+    return Function(parameter=CONSTANT_PARAMETER,
+                    result=str(args.get("NOM_RESU", "TOUTRESU")),
+                    abscissae=np.zeros(1), ordinates=np.array([value]),
+                    interpolation=("LIN", "LIN"), left="CONSTANT", right="CONSTANT")
+
+
 def _complex_function(args: dict[str, Any], ctx: RunContext) -> ComplexFunction:
     """VALE_C = (x1, Re y1, Im y1, x2, ...): a complex function (fonction_c)."""
     triples = np.asarray(_as_tuple(args["VALE_C"]), dtype=np.float64)

@@ -237,6 +237,33 @@ def relation_program(formula: Formula, parameter: str, path: str, ctx: RunContex
                        "parameter, or tabulate it", path=path)
 
 
+def relation_node(occurrence: dict[str, Any], mesh: Any, path: str, ctx: RunContext) -> str:
+    """The node name of a relation: NOEUD, or the first node of GROUP_NO (the 2015 form,
+    dialect_modern.md §1.2 row 15; a group of several nodes is warned about, as for
+    the chocs' GROUP_NO_1)."""
+    if "NOEUD" in occurrence:
+        value = occurrence["NOEUD"]
+        name = value if isinstance(value, str) else value[0]
+        if name not in mesh.node_names:
+            close = difflib.get_close_matches(name, mesh.node_names, n=1)
+            ctx.error("E-DYNA-NODE", f"node '{name}' is not in the mesh",
+                      hint=f"did you mean '{close[0]}'?" if close else None,
+                      path=f"{path} / NOEUD")
+        return name
+    value = occurrence.get("GROUP_NO")
+    group = value if isinstance(value, str) or value is None else value[0]
+    members = mesh.groups_no.get(group) if group is not None else None
+    if not members:
+        close = difflib.get_close_matches(str(group), list(mesh.groups_no), n=1)
+        ctx.error("E-DYNA-NODE", f"node group '{group}' is not in the mesh or is empty",
+                  hint=f"did you mean '{close[0]}'?" if close else "give NOEUD or GROUP_NO",
+                  path=f"{path} / GROUP_NO")
+    if len(members) > 1:
+        ctx.warn("W-DYNA-NODE-GROUP", f"node group '{group}' has {len(members)} nodes: "
+                 "the first one is used", path=f"{path} / GROUP_NO")
+    return mesh.node_names[int(members[0])]
+
+
 def relations(args: dict[str, Any], basis: ModalBasis, ctx: RunContext) -> list[Relation]:
     """Every RELA_EFFO_DEPL then every RELA_EFFO_VITE occurrence (§5)."""
     mesh = basis.numbering.model.mesh
@@ -255,13 +282,7 @@ def relations(args: dict[str, Any], basis: ModalBasis, ctx: RunContext) -> list[
             if component not in COMPONENTS:
                 ctx.error("E-DYNA-RELATION-CMP", f"NOM_CMP = {component!r} is not a dof "
                           f"component ({', '.join(COMPONENTS)})", path=f"{path} / NOM_CMP")
-            name = occurrence["NOEUD"]
-            name = name if isinstance(name, str) else name[0]
-            if name not in mesh.node_names:
-                close = difflib.get_close_matches(name, mesh.node_names, n=1)
-                ctx.error("E-DYNA-NODE", f"node '{name}' is not in the mesh",
-                          hint=f"did you mean '{close[0]}'?" if close else None,
-                          path=f"{path} / NOEUD")
+            name = relation_node(occurrence, mesh, path, ctx)
             dof = basis.numbering.index(mesh.node_index(name), component)
             if dof is None:
                 ctx.error("E-DYNA-RELATION-DOF", f"the basis has no dof {component} at node "
@@ -287,13 +308,15 @@ def relations(args: dict[str, Any], basis: ModalBasis, ctx: RunContext) -> list[
 
 
 
-def relation_descriptions(args: dict[str, Any], built: list[Relation]) -> list[dict[str, Any]]:
+def relation_descriptions(args: dict[str, Any], built: list[Relation], mesh: Any,
+                          ctx: RunContext) -> list[dict[str, Any]]:
     """What the result keeps of each relation (for POST_DYNA_MODA_T RELA_EFFO_DEPL), in
     the order of ``relations``: kind, node, component, the RELATION, ψ."""
     found: list[dict[str, Any]] = []
     for keyword, kind in (("RELA_EFFO_DEPL", "DEPL"), ("RELA_EFFO_VITE", "VITE")):
         for occurrence in args.get(keyword, []) or []:
-            node = occurrence["NOEUD"]
+            node = (occurrence["NOEUD"] if "NOEUD" in occurrence
+                    else relation_node(occurrence, mesh, keyword, ctx))
             found.append({"kind": kind, "node": node if isinstance(node, str) else node[0],
                           "component": occurrence.get("NOM_CMP"),
                           "function": occurrence["RELATION"],

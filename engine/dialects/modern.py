@@ -224,6 +224,8 @@ _RELATIONS = {"DIS_CHOC": "CHOC", "FLAMBAGE": "FLAMBAGE", "ANTI_SISM": "ANTI_SIS
               "ROTOR_FISS": "ROTOR_FISS", "PALIER_EDYOS": "PALIER_EDYOS",
               "LAME_FLUIDE": "CHOC"}
 _NO_2013_FACTOR = ("DIS_VISC", "DIS_ECRO_TRAC", "YACS")
+# relations whose 2013 law keyword RELATION became FONCTION in 2016
+_FUNCTION_RENAMED = ("RELA_EFFO_DEPL", "RELA_EFFO_VITE")
 
 
 def _comportement(step: Pass) -> None:
@@ -254,7 +256,14 @@ def _comportement(step: Pass) -> None:
                           hint="write RELATION='DIS_CHOC'")
                 bad = True
                 continue
-            inner = _pieces(occurrence, skip=("RELATION", "UNIDIRECTIONNEL"))
+            inner = _pieces(occurrence, skip=("RELATION", "UNIDIRECTIONNEL", "FONCTION"))
+            function = occurrence.get("FONCTION")
+            if function is not None and relation in _FUNCTION_RENAMED:
+                # the 2013 factor named its law RELATION; the 2016 move gave that name
+                # to the relation's kind and called the law FONCTION
+                inner.append(f"RELATION={occurrence.value_text(function)}")
+            elif function is not None:
+                inner.append(occurrence.text(function))
             if relation == "LAME_FLUIDE":
                 inner.insert(0, "LAME_FLUIDE='OUI'")
             if occurrence.literal("UNIDIRECTIONNEL") == "OUI":

@@ -285,3 +285,25 @@ def test_calc_fonc_interp_reports_the_point_where_a_formula_fails():
     code, message, _ = error_of(lambda: functions.calc_fonc_interp(
         {"FONCTION": inverse, "VALE_PARA": (-1.0, 0.0, 1.0), "NOM_PARA": "X"}, ctx))
     assert code == "E-FORMULA" and "INV" in message and "X = 0" in message
+
+
+# ----------------------------------------------------------------------------- DEFI_CONSTANTE
+
+
+def test_defi_constante_has_its_value_at_any_parameter():
+    ctx = make_ctx("DEFI_CONSTANTE")
+    constant = functions.defi_constante({"VALE": -7.25}, ctx)
+    assert constant.parameter == "TOUTPARA" and constant.result == "TOUTRESU"
+    points = np.array([-1.0e6, -3.0, 0.0, 0.4, 2.0e9])
+    assert evaluate_function(constant, points).tolist() == [-7.25] * 5
+    assert evaluate_function(constant, 11.0) == -7.25
+    assert not ctx.messages
+
+
+def test_defi_constante_keeps_its_result_name_and_refuses_a_non_finite_value():
+    named = functions.defi_constante({"VALE": 3.0, "NOM_RESU": "FORC"},
+                                     make_ctx("DEFI_CONSTANTE"))
+    assert named.result == "FORC"
+    code, message, _ = error_of(lambda: functions.defi_constante({"VALE": math.inf},
+                                                                make_ctx("DEFI_CONSTANTE")))
+    assert code == "E-FUNCTION-TABLE" and "finite" in message

@@ -120,3 +120,40 @@ def test_a_choc_on_the_nodes_of_a_flambage_yields_to_it() -> None:
                               link("FLAMBAGE", (3, None))], ctx)
     assert [(c.rigi_nor, c.rigi_tan) for c in done] == [(0.0, 0.0), (5.0, 2.0), (5.0, 2.0)]
     assert [d.code for d in ctx.messages] == ["W-DYNA-CHOC-FLAMBAGE"]
+
+
+def _modern_relation(tmp_path: Path, where: str) -> list:
+    """relation_laws.comm with its dashpot written as a 2016 COMPORTEMENT on ``where``
+    (NOEUD='N1' or GROUP_NO='...' on a mesh whose group GN holds N1)."""
+    head, _, tail = RELATIONS.partition("DEVOGE = DYNA_VIBRA(")
+    runs = "DEVOGE = DYNA_VIBRA(" + tail
+    # a modern deck runs the 2015 driver: keep the two EULER (DIFF_CENTRE) runs only
+    text = (head + "X_MODAL = RECU_FONCTION(RESU_GENE=MODAL, NOM_CHAM='DEPL', NUME_CMP_GENE=1)\n"
+            "X_VISC = RECU_FONCTION(RESU_GENE=VISCOUS, NOM_CHAM='DEPL', NUME_CMP_GENE=1)\n"
+            + runs[runs.index("TEST_FONCTION"):runs.index("    _F(FONCTION=X_DEVO")]
+            + "))\nFIN()\n")
+    text = text.replace(
+        "RELA_EFFO_VITE=_F(NOEUD='N1', NOM_CMP='DX', RELATION=DASHPOT),",
+        f"COMPORTEMENT=_F(RELATION='RELA_EFFO_VITE', {where}, NOM_CMP='DX', FONCTION=DASHPOT),",
+        1).replace("SCHEMA='EULER'", "SCHEMA='DIFF_CENTRE'")
+    path = tmp_path / "case.comm"
+    path.write_text(text)
+    mesh = (DECKS / "relation_laws.mail").read_text().replace(
+        "FIN\n", "GROUP_NO\nGN N1\nFINSF\nFIN\n")
+    (tmp_path / "case.mail").write_text(mesh)
+    result = run_deck(path, {20: tmp_path / "case.mail"}, tmp_path / "case.h5")
+    return result
+
+
+def test_a_modern_relation_on_a_node_group_is_the_2013_one(tmp_path) -> None:
+    # the deck's TEST_FONCTION holds the dashpot run to the AMOR_MODAL run (1e-12): the
+    # COMPORTEMENT form on a group of N1 must give that run
+    result = _modern_relation(tmp_path, "GROUP_NO='GN'")
+    assert [d for d in result.check.diagnostics + result.messages if d.is_error] == []
+    assert result.status == "ok" and len(result.tests) == 4  # 2 tests: calc and refe
+
+
+def test_a_modern_relation_on_an_unknown_group_is_refused(tmp_path) -> None:
+    result = _modern_relation(tmp_path, "GROUP_NO='GX'")
+    errors = [d for d in result.check.diagnostics + result.messages if d.is_error]
+    assert [e.code for e in errors] == ["E-MESH-UNKNOWN-GROUP"] and "GX" in errors[0].message

@@ -53,6 +53,12 @@ CASES = [
      " ALPHA=0.5)))\n",
      f"T = DYNA_VIBRA({GENE}, CHOC=(_F(NOEUD_1='A', OBSTACLE=O, NORM_OBST=(1., 0., 0.)), "
      "_F(LAME_FLUIDE='OUI', NOEUD_1='B', OBSTACLE=O, NORM_OBST=(1., 0., 0.), ALPHA=0.5),))\n"),
+    # the 2016 law keyword FONCTION of a force relation is the 2013 RELATION
+    ("comportement",
+     f"T = DYNA_VIBRA({GENE}, COMPORTEMENT=_F(RELATION='RELA_EFFO_VITE', GROUP_NO='G',"
+     " FONCTION=LAW, NOM_CMP='DY'))\n",
+     f"T = DYNA_VIBRA({GENE}, RELA_EFFO_VITE=_F(GROUP_NO='G', NOM_CMP='DY', "
+     "RELATION=LAW))\n"),
     ("schema-temps-steps",
      f"T = DYNA_VIBRA({GENE}, SCHEMA_TEMPS=_F(SCHEMA='RUNGE_KUTTA_54', PAS_MINI=1.E-6,\n"
      "               TOLERANCE=1.E-6, PAS_MAXI=1.E-3), INCREMENT=_F(PAS=1.E-4, INST_FIN=1.))\n",
