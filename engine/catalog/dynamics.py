@@ -94,6 +94,13 @@ VIBRA_SCHEMES = ("NEWMARK", "WILSON", "ADAPT_ORDRE2", "DIFF_CENTRE", "ADAPT_ORDR
                  "EULER", "ITMI", "RUNGE_KUTTA_54", "RUNGE_KUTTA_32")
 
 
+# DIS_CHOC's 2016 friction along the first tangent only (dialect_modern.md §1.2 row 11);
+# a 2013 CHOC may give it too: the internal form of COMPORTEMENT keeps it
+_UNIDIRECTIONNEL = Simple(
+    "UNIDIRECTIONNEL", TEXT, default="NON", into=("OUI", "NON"),
+    doc="OUI: friction acts along the first tangent of the obstacle only (since 2016-10-06)")
+
+
 def _schemes(schemes: tuple[str, ...]) -> Factor:
     blocks = [
         Block(Eq("SCHEMA", "NEWMARK"),
@@ -153,10 +160,11 @@ def _choc() -> Factor:
                doc="COULOMB: one coefficient; COULOMB_STAT_DYNA: the stick threshold "
                    "COULOMB_STAT and the sliding force COULOMB_DYNA"),
         Block(Eq("FROTTEMENT", "COULOMB"),
-              Simple("COULOMB", REAL, mandatory=True, doc="friction coefficient")),
+              Simple("COULOMB", REAL, mandatory=True, doc="friction coefficient"),
+              _UNIDIRECTIONNEL),
         Block(Eq("FROTTEMENT", "COULOMB_STAT_DYNA"),
               Simple("COULOMB_STAT", REAL, mandatory=True),
-              Simple("COULOMB_DYNA", REAL, mandatory=True)),
+              Simple("COULOMB_DYNA", REAL, mandatory=True), _UNIDIRECTIONNEL),
         Simple("LAME_FLUIDE", TEXT, default="NON", into=("OUI", "NON"),
                doc="fluid-film force while the gap is open (versions 7–11)"),
         Block(Eq("LAME_FLUIDE", "OUI"),

@@ -592,6 +592,7 @@ def _choc(occurrence: dict[str, Any], index: int, basis: ModalBasis, ctx: RunCon
         rigi_tan=float(occurrence.get("RIGI_TAN", 0.0)),
         amor_tan=_amor_tan(occurrence, path, computed_amor_tan, ctx),
         coulomb=coulomb, coulomb_stat=coulomb_stat,
+        unidirectional=occurrence.get("UNIDIRECTIONNEL", "NON") == "OUI",
         fluid=fluid,
         alpha=float(occurrence.get("ALPHA", 0.0)),
         beta=float(occurrence.get("BETA", 0.0)),

@@ -256,7 +256,7 @@ def _comportement(step: Pass) -> None:
                           hint="write RELATION='DIS_CHOC'")
                 bad = True
                 continue
-            inner = _pieces(occurrence, skip=("RELATION", "UNIDIRECTIONNEL", "FONCTION"))
+            inner = _pieces(occurrence, skip=("RELATION", "FONCTION"))
             function = occurrence.get("FONCTION")
             if function is not None and relation in _FUNCTION_RENAMED:
                 # the 2013 factor named its law RELATION; the 2016 move gave that name
@@ -266,11 +266,6 @@ def _comportement(step: Pass) -> None:
                 inner.append(occurrence.text(function))
             if relation == "LAME_FLUIDE":
                 inner.insert(0, "LAME_FLUIDE='OUI'")
-            if occurrence.literal("UNIDIRECTIONNEL") == "OUI":
-                step.loss("DIS_CHOC / UNIDIRECTIONNEL='OUI' is not supported",
-                          occurrence.get("UNIDIRECTIONNEL").value, "UNIDIRECTIONNEL",
-                          hint="remove it (the default 'NON' is the 2013 friction)")
-                bad = True
             groups.setdefault(_RELATIONS[relation], []).append(f"_F({', '.join(inner)})")
         if bad:
             continue

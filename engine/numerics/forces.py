@@ -185,13 +185,17 @@ def reset_friction(trial_row, rel):
 
 
 @kernel
-def friction_force(fn, mu, mu_stat, kt, ct, rel, vel, cos_t, sin_t, state_row, trial_row):
+def friction_force(fn, mu, mu_stat, kt, ct, rel, vel, cos_t, sin_t, state_row, trial_row,
+                   t1_only):
     """Coulomb friction with stick/slip; returns (F_t1, F_t2) along (t1, t2): ``mu``
     is the sliding (dynamic) coefficient, ``mu_stat`` the stick threshold's (static;
-    both the same for FROTTEMENT='COULOMB', longtail_nonlinear.md §6)."""
+    both the same for FROTTEMENT='COULOMB', longtail_nonlinear.md §6). ``t1_only``
+    (UNIDIRECTIONNEL='OUI', 2016): the law acts along t1 alone, F_t2 = 0, the sliding
+    speed is |v_t1|; the reversal test still reads both components, as the reference's
+    does (dialect_modern.md §1.2 row 11)."""
     vt1 = -sin_t * vel[1] + cos_t * vel[2]
     vt2 = vel[0]
-    speed = math.sqrt(vt1 * vt1 + vt2 * vt2)
+    speed = abs(vt1) if t1_only else math.sqrt(vt1 * vt1 + vt2 * vt2)
     reversal = vt1 * state_row[L.S_VT_PREV] + vt2 * state_row[L.S_VT_PREV + 1] < 0.0
     limit = mu * fn
     sticking = state_row[L.S_STICK] == 1.0
@@ -205,7 +209,7 @@ def friction_force(fn, mu, mu_stat, kt, ct, rel, vel, cos_t, sin_t, state_row, t
         dt1 = -sin_t * dy + cos_t * dz
         dt2 = dx
         ft1 = state_row[L.S_PRELOAD] - kt * dt1 - ct * vt1
-        ft2 = state_row[L.S_PRELOAD + 1] - kt * dt2 - ct * vt2
+        ft2 = 0.0 if t1_only else state_row[L.S_PRELOAD + 1] - kt * dt2 - ct * vt2
         if math.sqrt(ft1 * ft1 + ft2 * ft2) <= mu_stat * fn:
             trial_row[L.S_STICK] = 1.0
             for k in range(3):
@@ -217,7 +221,7 @@ def friction_force(fn, mu, mu_stat, kt, ct, rel, vel, cos_t, sin_t, state_row, t
     if sliding:
         if speed > 0.0:
             ft1 = -limit * vt1 / speed
-            ft2 = -limit * vt2 / speed
+            ft2 = 0.0 if t1_only else -limit * vt2 / speed
         else:
             ft1 = 0.0
             ft2 = 0.0
@@ -312,11 +316,12 @@ def choc_contribution(i, q, v, a, flags, params, modes, geometry, added_mass_sha
     fx = 0.0
     ft1 = 0.0
     ft2 = 0.0
-    if in_contact and d <= 0.0 and flags[i, L.F_FRICTION] == 1:
+    if in_contact and d <= 0.0 and flags[i, L.F_FRICTION] != 0:
         ft1, ft2 = friction_force(f_contact, params[i, L.P_MU], params[i, L.P_MU_STAT],
                                   params[i, L.P_KT],
                                   params[i, L.P_CT], kin[2], kin[3], cos_t, sin_t,
-                                  state[i], trial[i])
+                                  state[i], trial[i],
+                                  flags[i, L.F_FRICTION] == L.FRICTION_T1_ONLY)
         fx = ft2
         fy = fy - ft1 * sin_t
         fz = fz + ft1 * cos_t

@@ -68,10 +68,12 @@ N_GEOMETRY = 12
 F_TYPE = 0
 F_TWO_NODES = 1
 F_FLUID = 2
-F_FRICTION = 3
+F_FRICTION = 3  # 0: none, 1: Coulomb in the tangent plane, FRICTION_T1_ONLY: along t1
 F_NODE2_MOVES = 4  # node 2 has a non-zero modal displacement (else its terms are skipped)
 F_LAW = 5  # the link's law (LAW_*): CHOC, FLAMBAGE or ANTI_SISM (links/__init__.py)
 N_FLAGS = 6
+
+FRICTION_T1_ONLY = 2  # UNIDIRECTIONNEL='OUI' (2016): no friction along t2 (local x)
 
 # ---------------------------------------------------------------- link laws (flag F_LAW)
 LAW_CHOC = 0

@@ -98,6 +98,7 @@ class Choc:
     nodes: tuple[int, int | None] = (0, None)  # mesh node indices, for reports only
     law: str = "CHOC"  # or FLAMBAGE, ANTI_SISM (links/__init__.py)
     coulomb_stat: float | None = None  # COULOMB_STAT_DYNA's static coefficient (None: = coulomb)
+    unidirectional: bool = False  # UNIDIRECTIONNEL='OUI': friction along t1 only (2016)
     crush_init: float = 0.0  # FLAMBAGE: DEFPLA of the initial state (ETAT_INIT / RESULTAT)
     fnor_crit: float = 0.0  # FLAMBAGE: F_c, F_p, k_p
     fnor_post: float = 0.0
@@ -312,7 +313,8 @@ def _pack_chocs(chocs: list[Choc], n: int, lam: float):
         flags[i, L.F_TYPE] = L.OBSTACLE_CODES[choc.obstacle]
         flags[i, L.F_TWO_NODES] = int(choc.two_nodes)
         flags[i, L.F_FLUID] = int(choc.fluid)
-        flags[i, L.F_FRICTION] = int(choc.friction)
+        flags[i, L.F_FRICTION] = (0 if not choc.friction else
+                                  L.FRICTION_T1_ONLY if choc.unidirectional else 1)
         modes[i, 0] = _array(choc.phi1, (3, n), f"{label}: phi1")
         frame = _array(choc.frame, (3, 3), f"{label}: frame")
         geometry[i, L.G_FRAME:L.G_FRAME + 3] = frame

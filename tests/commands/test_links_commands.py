@@ -157,3 +157,14 @@ def test_a_modern_relation_on_an_unknown_group_is_refused(tmp_path) -> None:
     result = _modern_relation(tmp_path, "GROUP_NO='GX'")
     errors = [d for d in result.check.diagnostics + result.messages if d.is_error]
     assert [e.code for e in errors] == ["E-MESH-UNKNOWN-GROUP"] and "GX" in errors[0].message
+
+
+def test_unidirectionnel_belongs_to_a_friction() -> None:
+    # the catalog offers UNIDIRECTIONNEL under FROTTEMENT COULOMB / COULOMB_STAT_DYNA only
+    deck = ("T = DYNA_VIBRA(BASE_CALCUL='GENE', TYPE_CALCUL='TRAN', MATR_MASS=M, MATR_RIGI=K,"
+            " INCREMENT=_F(PAS=1.E-4, INST_FIN=1.), CHOC=_F(NOEUD_1='N1', OBSTACLE=O, "
+            "NORM_OBST=(0., 1., 0.), RIGI_NOR=1.E4, {friction}UNIDIRECTIONNEL='OUI'))\n")
+    assert "E-CATALOG-UNKNOWN-KEYWORD" in [e.code for e in check(deck.format(friction=""))]
+    assert [e.code for e in check(deck.format(
+        friction="FROTTEMENT='COULOMB', COULOMB=0.1, "))
+        if e.code.startswith("E-CATALOG-UNKNOWN")] == []

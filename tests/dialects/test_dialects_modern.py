@@ -53,6 +53,12 @@ CASES = [
      " ALPHA=0.5)))\n",
      f"T = DYNA_VIBRA({GENE}, CHOC=(_F(NOEUD_1='A', OBSTACLE=O, NORM_OBST=(1., 0., 0.)), "
      "_F(LAME_FLUIDE='OUI', NOEUD_1='B', OBSTACLE=O, NORM_OBST=(1., 0., 0.), ALPHA=0.5),))\n"),
+    # the 2016 one-tangent friction is kept in the internal CHOC
+    ("comportement",
+     f"T = DYNA_VIBRA({GENE}, COMPORTEMENT=_F(RELATION='DIS_CHOC', NOEUD_1='A', OBSTACLE=O,"
+     " NORM_OBST=(0., 1., 0.), FROTTEMENT='COULOMB', COULOMB=0.1, UNIDIRECTIONNEL='OUI'))\n",
+     f"T = DYNA_VIBRA({GENE}, CHOC=_F(NOEUD_1='A', OBSTACLE=O, NORM_OBST=(0., 1., 0.), "
+     "FROTTEMENT='COULOMB', COULOMB=0.1, UNIDIRECTIONNEL='OUI'))\n"),
     # the 2016 law keyword FONCTION of a force relation is the 2013 RELATION
     ("comportement",
      f"T = DYNA_VIBRA({GENE}, COMPORTEMENT=_F(RELATION='RELA_EFFO_VITE', GROUP_NO='G',"

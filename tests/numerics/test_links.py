@@ -232,11 +232,11 @@ def test_static_and_dynamic_coefficients() -> None:
     rel = np.array([0.0, 0.0, 2.5e-4])  # the spring's extension along t1 (= local z)
     still = np.zeros(3)
     ft1, _ = forces.friction_force(100.0, 0.2, 0.3, 1.0e5, 0.0, rel, still, 1.0, 0.0, state,
-                                   trial)
+                                   trial, False)
     assert ft1 == pytest.approx(-25.0) and trial[L.S_STICK] == 1.0  # 25 < μ_s F_n = 30
     rel = np.array([0.0, 0.0, 3.5e-4])
     ft1, _ = forces.friction_force(100.0, 0.2, 0.3, 1.0e5, 0.0, rel, np.array([0, 0, 0.1]),
-                                   1.0, 0.0, state, trial)
+                                   1.0, 0.0, state, trial, False)
     assert ft1 == pytest.approx(-20.0) and trial[L.S_STICK] == 0.0  # slides: μ_d F_n
     assert trial[L.S_PRELOAD] == pytest.approx(-20.0)  # the next stick starts from it
 

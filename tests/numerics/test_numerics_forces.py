@@ -155,10 +155,10 @@ def test_dry_contact_with_damping(d, vn, expected):
 COS, SIN = 0.6, 0.8  # a generic normal: t1 = (0, −0.8, 0.6), t2 = local x
 
 
-def friction(state, rel, vel, fn=100.0, mu=0.3, kt=1e4, ct=5.0):
+def friction(state, rel, vel, fn=100.0, mu=0.3, kt=1e4, ct=5.0, t1_only=False):
     trial = state.copy()
     ft = F.friction_force(fn, mu, mu, kt, ct, np.asarray(rel, float), np.asarray(vel, float),
-                          COS, SIN, state, trial)
+                          COS, SIN, state, trial, t1_only)
     return ft, trial
 
 
@@ -204,6 +204,39 @@ def test_sticking_contact_slips_above_the_coulomb_limit():
 def test_slow_contact_without_history_sticks():
     (ft1, ft2), trial = friction(fresh_state(), (0.0, 0.0, 0.0), (1e-7, 0.0, 0.0))
     assert (ft1, ft2) == pytest.approx((0.0, -5.0 * 1e-7))
+    assert trial[L.S_STICK] == 1.0
+
+
+def test_unidirectional_sliding_opposes_the_first_tangent_speed_alone():
+    # vt1 = 2, vt2 = 0.5: the 2016 UNIDIRECTIONNEL law slides with μ Fn = 30 N along t1
+    # (not 30·2/|vt|), and nothing along t2
+    vel = (0.5, -0.8 * 2.0, 0.6 * 2.0)
+    (ft1, ft2), trial = friction(fresh_state(vt_prev=(1.0, 0.0)), (0.1, 0.2, 0.3), vel,
+                                 t1_only=True)
+    assert (ft1, ft2) == pytest.approx((-30.0, 0.0))
+    assert trial[L.S_STICK] == 0.0
+    assert list(trial[L.S_VT_PREV:L.S_VT_PREV + 2]) == pytest.approx([2.0, 0.5])
+
+
+def test_unidirectional_stick_ignores_the_second_tangent_and_its_reversal_counts():
+    anchor = (0.01, 0.02, 0.03)
+    # Δt1 = 1 mm, Δt2 = 5 mm: the t2 spring (50 N) would make the plane law slide, the
+    # t1-only law keeps the t1 spring 10 N + dashpot and sticks
+    rel = (0.015, 0.02 - 0.8 * 0.001, 0.03 + 0.6 * 0.001)
+    vel = (-0.3, -0.8 * 0.2, 0.6 * 0.2)  # vt1 = 0.2 with vt_prev = (1, 1): v·v_prev < 0
+    (ft1, ft2), trial = friction(fresh_state(anchor, vt_prev=(1.0, 1.0)), rel, vel,
+                                 t1_only=True)
+    assert ft1 == pytest.approx(-1e4 * 0.001 - 5.0 * 0.2) and ft2 == 0.0
+    assert trial[L.S_STICK] == 1.0
+    (pt1, pt2), plane = friction(fresh_state(anchor, vt_prev=(1.0, 1.0)), rel, vel)
+    assert plane[L.S_STICK] == 0.0 and pt2 != 0.0
+
+
+def test_unidirectional_slow_t1_motion_sticks_whatever_the_t2_speed():
+    # |vt1| = 1e-7 is below the sliding speed even though vt2 = 1 m/s
+    (ft1, ft2), trial = friction(fresh_state(), (0.0, 0.0, 0.0),
+                                 (1.0, -0.8 * 1e-7, 0.6 * 1e-7), t1_only=True)
+    assert ft1 == pytest.approx(-5.0 * 1e-7) and ft2 == 0.0
     assert trial[L.S_STICK] == 1.0
 
 
