@@ -163,13 +163,27 @@ def _round(number: Any, ndigits: Any = None) -> Any:
     return round(number, ndigits)
 
 
+def _map(function: Any, *iterables: Any) -> list:
+    """``map`` as a list, the same in the deck's Python 2 and 3 (the decks wrap it in
+    ``list(...)`` anyway, dialect_modern.md §3.1); each iterable is bounded."""
+    if not iterables:
+        raise TypeError("map() needs a function and at least one iterable")
+    return [function(*items) for items in zip(*(_bounded(i) for i in iterables))]
+
+
+def _filter(function: Any, iterable: Any) -> list:
+    """``filter`` as a list (``None``: keep the true items), bounded like ``map``."""
+    test = bool if function is None else function
+    return [item for item in _bounded(iterable) if test(item)]
+
+
 BUILTIN_FUNCTIONS: dict[str, Callable[..., Any]] = {
     "abs": abs, "min": _consumer(min), "max": _consumer(max), "int": int, "float": float,
     "len": len, "range": range, "round": _round, "sum": _consumer(sum), "str": str,
     "bool": bool, "list": _consumer(list), "tuple": _consumer(tuple), "dict": _consumer(dict),
     "zip": zip, "enumerate": enumerate, "sorted": _consumer(sorted), "reversed": reversed,
     "complex": complex, "divmod": divmod, "any": _consumer(any), "all": _consumer(all),
-    "set": _consumer(set), "repr": repr,
+    "set": _consumer(set), "repr": repr, "map": _map, "filter": _filter,
 }
 
 CONSTANT_NAMES: dict[str, Any] = {"True": True, "False": False, "None": None}
