@@ -168,7 +168,9 @@ def _map(function: Any, *iterables: Any) -> list:
     ``list(...)`` anyway, dialect_modern.md §3.1); each iterable is bounded."""
     if not iterables:
         raise TypeError("map() needs a function and at least one iterable")
-    return [function(*items) for items in zip(*(_bounded(i) for i in iterables))]
+    # map stops at the shortest iterable, as Python 3's does
+    columns = [_bounded(i) for i in iterables]
+    return [function(*items) for items in zip(*columns, strict=False)]
 
 
 def _filter(function: Any, iterable: Any) -> list:
