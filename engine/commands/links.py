@@ -148,7 +148,8 @@ def device_links(args: dict[str, Any], basis: ModalBasis, ctx: RunContext, first
             obstacle="BI_PLAN_Y", phi1=modal_rows(basis, n1, COMPONENTS[:3]),
             phi2=modal_rows(basis, n2, COMPONENTS[:3]), frame=frame, x1=x1, x2=x2,
             origin=0.5 * (x1 + x2), dist_1=0.5 * length, dist_2=0.5 * length,
-            name=mesh.node_names[n1], nodes=(n1, n2), law="ANTI_SISM",
+            name=str(occurrence.get("INTITULE", mesh.node_names[n1])), nodes=(n1, n2),
+            law="ANTI_SISM",
             rigi_k1=float(occurrence.get("RIGI_K1", 0.0)),
             rigi_k2=float(occurrence.get("RIGI_K2", 0.0)),
             seuil_fx=float(occurrence.get("SEUIL_FX", 0.0)), c=float(occurrence.get("C", 0.0)),
@@ -206,7 +207,8 @@ def _flambage(occurrence: dict[str, Any], index: int, basis: ModalBasis, ctx: Ru
         x1=x1, x2=x2 if two_nodes else None, origin=origin,
         jeu=float(occurrence.get("JEU", 1.0)), dist_1=float(occurrence.get("DIST_1", 0.0)),
         dist_2=float(occurrence.get("DIST_2", 0.0)), rigi_nor=k,
-        name=mesh.node_names[n1], nodes=(n1, n2 if two_nodes else None), law="FLAMBAGE",
+        name=str(occurrence.get("INTITULE", mesh.node_names[n1])),
+        nodes=(n1, n2 if two_nodes else None), law="FLAMBAGE",
         crush_init=crush, fnor_crit=f_crit, fnor_post=f_post, rigi_nor_post=k_post)
 
 
@@ -345,8 +347,8 @@ def yield_to_flambage(chocs: list[Choc], ctx: RunContext) -> list[Choc]:
 
 
 def device_description(link: Choc, basis: ModalBasis) -> Any:
-    """What the result keeps of an ANTI_SISM or FLAMBAGE link: its title (the NOEUD_1
-    name), node names, obstacle, law."""
+    """What the result keeps of an ANTI_SISM or FLAMBAGE link: its title (INTITULE, else
+    the NOEUD_1 name), node names, obstacle, law."""
     from ressort.base.concepts import ChocDescription
 
     names = basis.numbering.model.mesh.node_names

@@ -224,6 +224,18 @@ _RELATIONS = {"DIS_CHOC": "CHOC", "FLAMBAGE": "FLAMBAGE", "ANTI_SISM": "ANTI_SIS
               "ROTOR_FISS": "ROTOR_FISS", "PALIER_EDYOS": "PALIER_EDYOS",
               "LAME_FLUIDE": "CHOC"}
 _NO_2013_FACTOR = ("DIS_VISC", "DIS_ECRO_TRAC", "YACS")
+# relations that a 2016+ deck names by a default title when it gives no INTITULE
+_DEFAULT_TITLED = ("DIS_CHOC", "FLAMBAGE", "ANTI_SISM")
+
+
+def default_title(relation: str, number: int) -> str:
+    """The title the 2015 driver gives a nonlinearity without INTITULE: its type on 16
+    characters, then its number among all COMPORTEMENT occurrences on 8 digits
+    (reference routines dtmprep_noli_choc/_flam/_ants (2020)); decks of 2016–2020
+    name links so in RECU_FONCTION(INTITULE=...)."""
+    return f"{relation:<16}{number:08d}"
+
+
 # relations whose 2013 law keyword RELATION became FONCTION in 2016
 _FUNCTION_RENAMED = ("RELA_EFFO_DEPL", "RELA_EFFO_VITE")
 
@@ -241,7 +253,7 @@ def _comportement(step: Pass) -> None:
             continue
         groups: dict[str, list[str]] = {}
         bad = False
-        for occurrence in occurrences:
+        for number, occurrence in enumerate(occurrences, start=1):
             relation = occurrence.literal("RELATION")
             if relation in _NO_2013_FACTOR:
                 step.loss(f"COMPORTEMENT / RELATION='{relation}' is not supported by "
@@ -266,6 +278,8 @@ def _comportement(step: Pass) -> None:
                 inner.append(occurrence.text(function))
             if relation == "LAME_FLUIDE":
                 inner.insert(0, "LAME_FLUIDE='OUI'")
+            if relation in _DEFAULT_TITLED and not occurrence.has("INTITULE"):
+                inner.insert(0, f"INTITULE='{default_title(relation, number)}'")
             groups.setdefault(_RELATIONS[relation], []).append(f"_F({', '.join(inner)})")
         if bad:
             continue

@@ -24,7 +24,8 @@ from ressort.base.concepts import ComplexFunction, Function, GeneralizedTransien
 
 #: names a static check accepts after a dot (the run checks the receiver's type)
 CONCEPT_METHOD_NAMES = frozenset({"LIST_ARCH", "FORCE_NORMALE", "VARI_INTERNE", "Absc",
-                                  "Ordo", "Valeurs", "getValues"})
+                                  "Ordo", "Valeurs", "getValues", "FORCE_AXIALE",
+                                  "INFO_NONL"})
 
 
 class ConceptMethodError(ValueError):
@@ -53,21 +54,73 @@ def _list_arch(result: GeneralizedTransient) -> list[float]:
 
 
 def _force_normale(result: GeneralizedTransient, index: Any = 1) -> np.ndarray:
-    return _column(result, "FORCE_NORMALE")[:, _choc_index(result, index)].copy()
+    """The normal force of a DIS_CHOC or FLAMBAGE (the reference refuses the others)."""
+    choc = _choc_index(result, index)
+    if result.chocs[choc].law not in ("CHOC", "FLAMBAGE"):
+        raise ConceptMethodError(f"nonlinearity {choc + 1} is a "
+                                 f"{_TYPE_NAMES.get(result.chocs[choc].law)}: FORCE_NORMALE "
+                                 "is the force of a DIS_CHOC or a FLAMBAGE")
+    return _column(result, "FORCE_NORMALE")[:, choc].copy()
+
+
+# the stored columns making each law's internal variables, in the reference's order
+# (dtmforc_choc, dtmforc_flam, dtmforc_ants (2020)): (column, width)
+_VARIABLES = {
+    "CHOC": (("FORCE_NORMALE", 1), ("FORCE_TANGENTIELLE", 2), ("POSITION_1", 3),
+             ("POSITION_2", 3), ("VITESSE_NORMALE", 1), ("VITESSE_TANGENTIELLE", 2),
+             ("ADHERENCE", 1)),
+    "FLAMBAGE": (("FORCE_NORMALE", 1), ("POSITION_1", 3), ("POSITION_2", 3),
+                 ("VITESSE_NORMALE", 1), ("DEFPLA", 1)),
+    "ANTI_SISM": (("FORCE_NORMALE", 1), ("POSITION_1", 3), ("POSITION_2", 3),
+                  ("VITESSE_NORMALE", 1)),
+}
+# the reference's name of each law (INFO_NONL's first field)
+_TYPE_NAMES = {"CHOC": "DIS_CHOC", "FLAMBAGE": "FLAMBAGE", "ANTI_SISM": "ANTI_SISM"}
 
 
 def _vari_interne(result: GeneralizedTransient, index: Any = 1,
                   describe: Any = True) -> np.ndarray:
     choc = _choc_index(result, index)
     rows = len(result.instants)
-    parts = [_column(result, "FORCE_NORMALE")[:, choc].reshape(rows, 1),
-             _column(result, "FORCE_TANGENTIELLE")[:, choc, :].reshape(rows, 2),
-             _column(result, "POSITION_1")[:, choc, :].reshape(rows, 3),
-             _column(result, "POSITION_2")[:, choc, :].reshape(rows, 3),
-             _column(result, "VITESSE_NORMALE")[:, choc].reshape(rows, 1),
-             _column(result, "VITESSE_TANGENTIELLE")[:, choc, :].reshape(rows, 2),
-             _column(result, "ADHERENCE")[:, choc].reshape(rows, 1)]
+    parts = []
+    for name, width in _VARIABLES.get(result.chocs[choc].law, _VARIABLES["CHOC"]):
+        column = _column(result, name)
+        parts.append((column[:, choc, :] if width > 1 else column[:, choc]).reshape(rows, width))
     return np.hstack(parts)
+
+
+def _force_axiale(result: GeneralizedTransient, index: Any = 1) -> np.ndarray:
+    """The device force of an ANTI_SISM link (its first internal variable)."""
+    choc = _choc_index(result, index)
+    if result.chocs[choc].law != "ANTI_SISM":
+        raise ConceptMethodError(f"nonlinearity {choc + 1} is a "
+                                 f"{_TYPE_NAMES.get(result.chocs[choc].law)}: FORCE_AXIALE "
+                                 "is the force of an ANTI_SISM (DIS_VISC, DIS_ECRO_TRAC)")
+    return _column(result, "FORCE_NORMALE")[:, choc].copy()
+
+
+def info_nonl(result: GeneralizedTransient) -> list[list[str]]:
+    """What the 2020 ``INFO_NONL()`` returns: per nonlinearity its type, then five text
+    fields (title, node 1, node 2, and two sub-structure names) — read, as the
+    reference's does, from the record of the *previous* nonlinearity, so the first
+    entry holds its type alone (dialect_modern.md §3.2, a quirk kept)."""
+    rows = []
+    for i, choc in enumerate(result.chocs):
+        row = [_TYPE_NAMES.get(choc.law, choc.law)]
+        if i > 0:
+            before = result.chocs[i - 1]
+            row += [before.label, before.node_1, before.node_2, "", ""]
+        rows.append(row)
+    return rows
+
+
+def info_nonl_text(result: GeneralizedTransient) -> str:
+    """The printed table of ``INFO_NONL()``: one line per nonlinearity, its own fields."""
+    lines = [f"{result.name}: {len(result.chocs)} nonlinearities"]
+    for i, choc in enumerate(result.chocs, start=1):
+        lines.append(f"  {i:3d}  {_TYPE_NAMES.get(choc.law, choc.law):<10s}  "
+                     f"{choc.label:<24s}  {choc.node_1:<8s}  {choc.node_2:<8s}")
+    return "\n".join(lines)
 
 
 def _valeurs(function: Function) -> tuple[Any, ...]:
@@ -98,7 +151,8 @@ def _list_values(values: RealList) -> list[float]:
 
 _BY_TYPE: tuple[tuple[type, dict[str, Callable[..., Any]]], ...] = (
     (GeneralizedTransient, {"LIST_ARCH": _list_arch, "FORCE_NORMALE": _force_normale,
-                            "VARI_INTERNE": _vari_interne}),
+                            "VARI_INTERNE": _vari_interne, "FORCE_AXIALE": _force_axiale,
+                            "INFO_NONL": info_nonl}),
     (Function, {"Absc": _absc, "Ordo": _ordo, "Valeurs": _valeurs,
                 "getValues": _get_values_function}),
     (RealList, {"getValues": _list_values, "Valeurs": _list_values}),

@@ -17,13 +17,14 @@ from types import MappingProxyType
 from typing import Any
 
 from ressort import catalog
-from ressort.base.concepts import Concept, Function
+from ressort.base.concepts import Concept, Function, GeneralizedTransient
 from ressort.base.diagnostics import DeckError, Diagnostic, Span
 from ressort.base.records import record
 from ressort.commands import implementation_of
 from ressort.commands.context import CommandCall, RunContext
 from ressort.dialects import DialectOptions
 from ressort.expressions import arrays
+from ressort.expressions.concept_methods import info_nonl, info_nonl_text
 from ressort.expressions.evaluate import (
     MATH_MODULE,
     MATH_NAMES,
@@ -313,6 +314,12 @@ class DeckExecution:
             if isinstance(node.func, ast.Attribute) and \
                     evaluator(node.func.value) is ASTER_MODULE:
                 return self._aster(node, evaluator)
+            if isinstance(node.func, ast.Attribute) and node.func.attr == "INFO_NONL":
+                receiver = evaluator(node.func.value)
+                if isinstance(receiver, GeneralizedTransient) and not node.args \
+                        and not node.keywords:  # printed for the deck's author
+                    self.ctx.info_at(node.span, "I-PRINT", info_nonl_text(receiver))
+                    return info_nonl(receiver)
             return NotImplemented  # the evaluator's allow-lists decide (methods, numpy)
         name = node.func.id
         if name in evaluator.names:

@@ -51,14 +51,27 @@ CASES = [
      "    _F(RELATION='DIS_CHOC', NOEUD_1='A', OBSTACLE=O, NORM_OBST=(1., 0., 0.)),\n"
      "    _F(RELATION='LAME_FLUIDE', NOEUD_1='B', OBSTACLE=O, NORM_OBST=(1., 0., 0.),"
      " ALPHA=0.5)))\n",
-     f"T = DYNA_VIBRA({GENE}, CHOC=(_F(NOEUD_1='A', OBSTACLE=O, NORM_OBST=(1., 0., 0.)), "
+     f"T = DYNA_VIBRA({GENE}, CHOC=(_F(INTITULE='DIS_CHOC        00000001', NOEUD_1='A', "
+     "OBSTACLE=O, NORM_OBST=(1., 0., 0.)), "
      "_F(LAME_FLUIDE='OUI', NOEUD_1='B', OBSTACLE=O, NORM_OBST=(1., 0., 0.), ALPHA=0.5),))\n"),
     # the 2016 one-tangent friction is kept in the internal CHOC
     ("comportement",
      f"T = DYNA_VIBRA({GENE}, COMPORTEMENT=_F(RELATION='DIS_CHOC', NOEUD_1='A', OBSTACLE=O,"
      " NORM_OBST=(0., 1., 0.), FROTTEMENT='COULOMB', COULOMB=0.1, UNIDIRECTIONNEL='OUI'))\n",
-     f"T = DYNA_VIBRA({GENE}, CHOC=_F(NOEUD_1='A', OBSTACLE=O, NORM_OBST=(0., 1., 0.), "
-     "FROTTEMENT='COULOMB', COULOMB=0.1, UNIDIRECTIONNEL='OUI'))\n"),
+     f"T = DYNA_VIBRA({GENE}, CHOC=_F(INTITULE='DIS_CHOC        00000001', NOEUD_1='A', "
+     "OBSTACLE=O, NORM_OBST=(0., 1., 0.), FROTTEMENT='COULOMB', COULOMB=0.1, "
+     "UNIDIRECTIONNEL='OUI'))\n"),
+    # a link without INTITULE gets the 2015 driver's title: type, then its number among
+    # all the occurrences; a given INTITULE is kept
+    ("comportement",
+     f"T = DYNA_VIBRA({GENE}, COMPORTEMENT=(_F(RELATION='DIS_CHOC', INTITULE='STOP', "
+     "NOEUD_1='A', OBSTACLE=O, NORM_OBST=(1., 0., 0.)),\n"
+     "    _F(RELATION='ANTI_SISM', NOEUD_1='A', NOEUD_2='B'),\n"
+     "    _F(RELATION='FLAMBAGE', NOEUD_1='B', OBSTACLE=O, NORM_OBST=(1., 0., 0.))))\n",
+     f"T = DYNA_VIBRA({GENE}, CHOC=_F(INTITULE='STOP', NOEUD_1='A', OBSTACLE=O, "
+     "NORM_OBST=(1., 0., 0.)), ANTI_SISM=_F(INTITULE='ANTI_SISM       00000002', "
+     "NOEUD_1='A', NOEUD_2='B'), FLAMBAGE=_F(INTITULE='FLAMBAGE        00000003', "
+     "NOEUD_1='B', OBSTACLE=O, NORM_OBST=(1., 0., 0.)))\n"),
     # the 2016 law keyword FONCTION of a force relation is the 2013 RELATION
     ("comportement",
      f"T = DYNA_VIBRA({GENE}, COMPORTEMENT=_F(RELATION='RELA_EFFO_VITE', GROUP_NO='G',"

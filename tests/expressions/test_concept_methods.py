@@ -7,6 +7,7 @@ same quantity (RECU_FONCTION of the choc force).
 
 from __future__ import annotations
 
+import shutil
 from pathlib import Path
 
 from ressort.interpreter.pipeline import run_deck
@@ -132,3 +133,65 @@ def test_savetxt_never_writes_over_a_file_the_run_reads(tmp_path: Path) -> None:
     assert result.status == "error"
     assert "the run reads it" in errors(result)[0].message
     assert deck.read_text() == text
+
+
+def _modern_device(tmp_path: Path, tail: str):
+    """anti_sism_device.comm's EULER run written as a 2016+ deck (COMPORTEMENT, no
+    INTITULE: the link is titled 'ANTI_SISM       00000001'), then ``tail``."""
+    text = (DECKS / "anti_sism_device.comm").read_text()
+    head = text[:text.index("DEVICE = ")]
+    run = ("T = DYNA_VIBRA(TYPE_CALCUL='TRAN', BASE_CALCUL='GENE',\n"
+           "               SCHEMA_TEMPS=_F(SCHEMA='DIFF_CENTRE'), MATR_MASS=MGEN,\n"
+           "               MATR_RIGI=KGEN, ETAT_INIT=_F(DEPL=UGEN),\n"
+           "               INCREMENT=_F(INST_FIN=t1, PAS=1.E-5), ARCHIVAGE=_F(PAS_ARCH=100),\n"
+           "               COMPORTEMENT=_F(RELATION='ANTI_SISM', NOEUD_1='N1', NOEUD_2='N2',\n"
+           "                               RIGI_K1=k1, RIGI_K2=0.1 * k1, SEUIL_FX=1.E3))\n"
+           "import numpy as np\n")
+    deck = tmp_path / "deck.comm"
+    deck.write_text(head + run + tail)
+    shutil.copy(DECKS / "anti_sism_device.mail", tmp_path / "deck.mail")
+    return run_deck(deck, {20: tmp_path / "deck.mail"}, tmp_path / "out" / "deck.h5")
+
+
+def test_device_methods_and_the_2016_default_title(tmp_path: Path) -> None:
+    # the device force starts at k1 u0 = 1 N (its spring), and RECU_FONCTION by the
+    # reference's default title reads the same force as FORCE_AXIALE
+    result = _modern_device(tmp_path, """
+info = T.INFO_NONL()
+assert info == [['ANTI_SISM']]
+f = T.FORCE_AXIALE(1)
+assert abs(f[0] - k1 * u0) < 1.E-5 * k1 * u0
+v = T.VARI_INTERNE(1)
+assert v.shape == (len(T.LIST_ARCH()), 8)
+assert np.sum(np.abs(v[:, 0] - f)) == 0.
+assert abs(v[0, 0] - k1 * u0) < 1.E-5
+FD = RECU_FONCTION(RESU_GENE=T, NOEUD_CHOC='N1', INTITULE='ANTI_SISM       00000001',
+                   PARA_X='INST', PARA_Y='VINT1')
+assert list(FD.Ordo()) == list(f)
+FIN()
+""")
+    assert result.status == "ok", [d.message for d in errors(result)]
+
+
+def test_a_device_has_no_normal_force(tmp_path: Path) -> None:
+    result = _modern_device(tmp_path, "x = T.FORCE_NORMALE(1)\nFIN()\n")
+    assert result.status == "error"
+    [error] = errors(result)
+    assert error.code == "E-EVAL" and "FORCE_NORMALE" in error.message
+
+
+def test_info_nonl_reads_the_fields_of_the_previous_nonlinearity() -> None:
+    # the 2020 quirk: entry i holds its own type and the fields of entry i - 1
+    from types import SimpleNamespace
+
+    from ressort.base.concepts import ChocDescription
+    from ressort.expressions.concept_methods import info_nonl, info_nonl_text
+
+    links = [ChocDescription("STOP", "A", "B", "BI_PLAN_Z", False),
+             ChocDescription("DEV", "C", "D", "", False, law="ANTI_SISM"),
+             ChocDescription("FL", "E", "", "PLAN_Y", False, law="FLAMBAGE")]
+    result = SimpleNamespace(name="T", chocs=links)
+    assert info_nonl(result) == [["DIS_CHOC"], ["ANTI_SISM", "STOP", "A", "B", "", ""],
+                                 ["FLAMBAGE", "DEV", "C", "D", "", ""]]
+    printed = info_nonl_text(result).splitlines()
+    assert len(printed) == 4 and "FLAMBAGE" in printed[3] and "FL" in printed[3]
