@@ -16,6 +16,7 @@ two texts shown in the report's description.
 
 from __future__ import annotations
 
+import re
 from typing import Any
 
 import numpy as np
@@ -126,8 +127,32 @@ def _filter_rows(rows: list[dict[str, Any]], name: str, kind: str, criterion: st
     wanted = _filter_values(occurrence, kind, name, ctx, where)
     crit = str(occurrence.get("CRITERE", "RELATIF"))
     precision = float(occurrence.get("PRECISION", 1e-3))
-    return [row for row in rows if _passes(row.get(name), kind, criterion, wanted, crit,
+    kept = [row for row in rows if _passes(row.get(name), kind, criterion, wanted, crit,
                                            precision)]
+    if not kept and criterion == "EQ" and kind.startswith("K"):
+        return _internal_name_rows(rows, name, wanted, ctx, where)
+    return kept
+
+
+# the 2020 supervisor names every object by an 8-hex-digit counter ('0000002a'); a
+# deck's own concept names are identifiers, which never start with a digit
+_INTERNAL_NAME = re.compile(r"[0-9a-f]{8}")
+
+
+def _internal_name_rows(rows: list[dict[str, Any]], name: str, wanted: list[Any],
+                        ctx: RunContext, where: str) -> list[dict[str, Any]]:
+    """A 2020 deck filters the FONCTION column of an INFO_FONCTION table by the internal
+    name the reference gave the function (a counter Ressort does not reproduce); when
+    the table holds one function only, the filter can mean nothing but it."""
+    names = {row.get(name) for row in rows}
+    if name != "FONCTION" or len(names) != 1 or not wanted or not all(
+            isinstance(v, str) and _INTERNAL_NAME.fullmatch(v.strip()) for v in wanted):
+        return []
+    ctx.warn("W-TABLE-INTERNAL-NAME", f"FONCTION = {wanted[0]!r} is the reference's "
+             f"internal name of a function; the table holds the one function "
+             f"{next(iter(names))!r}: its rows are kept",
+             hint="filter on the deck's own name of the function", path=where)
+    return rows
 
 
 def _filter_values(occurrence: dict[str, Any], kind: str, name: str, ctx: RunContext,
