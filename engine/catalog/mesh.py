@@ -39,13 +39,19 @@ _GEOMETRIC = "geometric group definitions (OPTION=...) are not supported yet; li
 LIRE_MAILLAGE = Command(
     "LIRE_MAILLAGE",
     Simple("UNITE", INT, default=20, doc="logical unit of the mesh file"),
-    Simple("FORMAT", TEXT, default="ASTER", into=("ASTER", "MED"),
-           doc="file format: ASTER (native .mail) or MED"),
+    Simple("FORMAT", TEXT, default="ASTER", into=("ASTER", "MED", "IDEAS"),
+           doc="file format: ASTER (native .mail), MED, or IDEAS (an I-DEAS universal "
+               "file, read directly since 2018-07-27 as PRE_IDEAS converts it)"),
     Factor("VERI_MAIL", yes_no("VERIF", "OUI"), Simple("APLAT", REAL, default=1.0e-3),
            status="d", doc="mesh checks"),
     Block(Eq("FORMAT", "MED"),
           Simple("NOM_MED", TEXT, doc="mesh name inside the MED file"),
           Simple("INFO_MED", INT, default=1, into=(1, 2, 3))),
+    Block(Eq("FORMAT", "IDEAS"),
+          Simple("CREA_GROUP_COUL", TEXT, default="NON", into=("OUI", "NON"),
+                 unsupported={"OUI": "groups by colour of an I-DEAS file are not "
+                                     "supported"},
+                 doc="OUI: one group per colour of the cells")),
     info(),
     result="maillage",
     doc="Read a mesh from the file attached to UNITE.")

@@ -15,12 +15,13 @@ from pathlib import Path
 from typing import Any
 
 from ressort.base.concepts import Mesh
-from ressort.base.diagnostics import DeckError
+from ressort.base.diagnostics import DeckError, SourceText
 from ressort.commands import implements
 from ressort.commands.context import RunContext
 from ressort.commands.selection import as_names, unique_in_order
-from ressort.formats.mail import CELL_SHAPES, read_mesh
-from ressort.formats.text import suggest
+from ressort.formats.ideas import native_text, read_universal
+from ressort.formats.mail import CELL_SHAPES, parse_mesh, read_mesh
+from ressort.formats.text import read_source, suggest
 
 _CELL_DIMENSION = {"POI": 0, "SEG": 1, "TRI": 2, "QUA": 2, "TET": 3, "PEN": 3, "HEX": 3,
                    "PYR": 3}
@@ -117,7 +118,10 @@ def lire_maillage(args: dict[str, Any], ctx: RunContext) -> Mesh:
         return _read_med(args, ctx)
     unit = int(args.get("UNITE", 20))
     path = ctx.unit_path(unit, "mesh file")
-    mesh, warnings = _read_native(path, ctx)
+    if args.get("FORMAT") == "IDEAS":
+        mesh, warnings = read_ideas(path, ctx)
+    else:
+        mesh, warnings = _read_native(path, ctx)
     for warning in warnings:
         where = f"{warning.span}: " if warning.span else ""
         ctx.warn(warning.code, where + warning.message, hint=warning.hint)
@@ -149,6 +153,18 @@ def _read_native(path: Path, ctx: RunContext) -> tuple[Mesh, list]:
     if key is not None:
         cache[key] = (copy.deepcopy(mesh), list(warnings), read_sources)
     return mesh, warnings
+
+
+def read_ideas(path: Path, ctx: RunContext) -> tuple[Mesh, list]:
+    """An I-DEAS universal file read as PRE_IDEAS converts it (the same datasets, names
+    and orders: ``ressort.formats.ideas``), without writing the native file: the 2018
+    LIRE_MAILLAGE(FORMAT='IDEAS') is that conversion followed by the native reading."""
+    source = read_source(path, "E-MESH-IO", "I-DEAS universal file")
+    ctx.sources[source.path] = source
+    universal = read_universal(source)
+    warnings: list = list(universal.warnings)
+    native = SourceText(f"{source.path} (as a native mesh)", native_text(universal))
+    return parse_mesh(native, warnings=warnings), warnings
 
 
 def _file_key(path: Path) -> tuple | None:

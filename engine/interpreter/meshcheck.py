@@ -216,8 +216,8 @@ class _MeshCheck:
             mesh.name = target
             self.meshes[target] = _MeshState(mesh, groups_certain=not self.nested_defi_group)
             return
-        if args.get("FORMAT", "ASTER") != "ASTER" or not isinstance(unit, int) \
-                or unit in self.produced:
+        if args.get("FORMAT", "ASTER") not in ("ASTER", "IDEAS") \
+                or not isinstance(unit, int) or unit in self.produced:
             return  # a MED mesh is read by the run; nothing to check names against
         self.meshes[target] = _MeshState(lire_maillage(args, self.ctx),
                                          groups_certain=not self.nested_defi_group)

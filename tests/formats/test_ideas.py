@@ -152,3 +152,67 @@ def test_the_check_knows_the_names_of_the_mesh_pre_ideas_makes(tmp_path: Path) -
     assert error.code == "E-MESH-UNKNOWN-GROUP" and error.span.line == 4
     assert "MASSES" in (error.hint or "")
     assert not (tmp_path / "fort.21").exists()  # the check writes nothing
+
+
+def test_lire_maillage_reads_a_universal_file_directly(tmp_path: Path) -> None:
+    # the 2018 form: LIRE_MAILLAGE(FORMAT='IDEAS') on the universal file's unit, no native
+    # file written; the same spring-mass as through PRE_IDEAS: f = sqrt(k/m)/2pi
+    (tmp_path / "case.unv").write_text(universal())
+    (tmp_path / "deck.comm").write_text("""DEBUT()
+k = 400.
+m = 1.
+MESH = LIRE_MAILLAGE(FORMAT='IDEAS', UNITE=19)
+MODEL = AFFE_MODELE(MAILLAGE=MESH, AFFE=_F(GROUP_MA='MASSES', PHENOMENE='MECANIQUE',
+                                           MODELISATION='DIS_T'))
+CARA = AFFE_CARA_ELEM(MODELE=MODEL,
+                      DISCRET=(_F(GROUP_MA='MASSES', CARA='K_T_D_N', VALE=(k, k, k)),
+                               _F(GROUP_MA='MASSES', CARA='M_T_D_N', VALE=m)))
+FIXED = AFFE_CHAR_MECA(MODELE=MODEL, DDL_IMPO=_F(GROUP_NO='MASSES', DY=0., DZ=0.))
+ASSEMBLAGE(MODELE=MODEL, CARA_ELEM=CARA, CHARGE=FIXED, NUME_DDL=CO('NUM'),
+           MATR_ASSE=(_F(MATRICE=CO('K'), OPTION='RIGI_MECA'),
+                      _F(MATRICE=CO('M'), OPTION='MASS_MECA')))
+MODES = MODE_ITER_SIMULT(MATR_RIGI=K, MATR_MASS=M,
+                         CALC_FREQ=_F(OPTION='PLUS_PETITE', NMAX_FREQ=1))
+TEST_RESU(RESU=_F(RESULTAT=MODES, NUME_ORDRE=1, PARA='FREQ', VALE_CALC=3.183098861837907,
+                  REFERENCE='ANALYTIQUE', VALE_REFE=sqrt(k / m) / (2. * pi), PRECISION=1.E-9))
+FIN()
+""")
+    result = run_deck(tmp_path / "deck.comm", {19: tmp_path / "case.unv"},
+                      tmp_path / "deck.h5")
+    problems = [d for d in result.check.diagnostics + result.messages if d.is_error]
+    assert result.status == "ok" and len(result.tests) == 2, problems
+    assert sorted(p.name for p in tmp_path.iterdir() if p.name.startswith("fort")) == []
+
+
+def test_the_check_reads_a_universal_file_for_its_names(tmp_path: Path) -> None:
+    from ressort.interpreter.pipeline import check_deck
+
+    (tmp_path / "case.unv").write_text(universal())
+    (tmp_path / "deck.comm").write_text(
+        "DEBUT()\nMESH = LIRE_MAILLAGE(FORMAT='IDEAS', UNITE=19)\n"
+        "MODEL = AFFE_MODELE(MAILLAGE=MESH, AFFE=_F(GROUP_MA='MASSEZ', PHENOMENE='MECANIQUE',"
+        " MODELISATION='DIS_T'))\nFIN()\n")
+    checked = check_deck(tmp_path / "deck.comm", units={19: tmp_path / "case.unv"})
+    [error] = [d for d in checked.diagnostics if d.is_error]
+    assert error.code == "E-MESH-UNKNOWN-GROUP" and error.span.line == 3
+
+
+def test_a_broken_universal_file_is_located_in_it(tmp_path: Path) -> None:
+    (tmp_path / "case.unv").write_text(universal().replace("  2411", "  2411\nnot a node"))
+    (tmp_path / "deck.comm").write_text(
+        "DEBUT()\nMESH = LIRE_MAILLAGE(FORMAT='IDEAS', UNITE=19)\nFIN()\n")
+    result = run_deck(tmp_path / "deck.comm", {19: tmp_path / "case.unv"},
+                      tmp_path / "deck.h5")
+    errors = [d for d in result.check.diagnostics + result.messages if d.is_error]
+    assert result.status == "error" and errors
+    assert errors[0].code.startswith("E-IDEAS") and errors[0].span.file.endswith("case.unv")
+
+
+def test_groups_by_colour_are_refused() -> None:
+    from ressort import catalog
+    from ressort.syntax.parser import parse
+
+    found = [d for d in catalog.validate(parse(
+        "M = LIRE_MAILLAGE(FORMAT='IDEAS', CREA_GROUP_COUL='OUI')\n", "case.comm"))
+        if d.is_error]
+    assert [d.code for d in found] == ["E-NOT-SUPPORTED"]
