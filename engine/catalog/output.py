@@ -44,6 +44,9 @@ IMPR_RESU = Command(
            into=("RESULTAT", "IDEAS", "ASTER", "CASTEM", "MED", "GMSH"),
            unsupported={f: _FORMAT for f in ("IDEAS", "ASTER", "CASTEM")},
            doc="MED (HDF5), GMSH (Gmsh MSH 2.2) or RESULTAT (text)"),
+    Simple("PROC0", TEXT, default="OUI", into=("OUI", "NON"),
+           doc="print from the first process only (since 2016-08-29); no effect: "
+               "Ressort runs one process"),
     Block(ne("FORMAT", "MED"), Simple("MODELE", "modele")),
     Block(Eq("FORMAT", "RESULTAT"), Simple("UNITE", INT, default=8)),
     Block(Eq("FORMAT", "IDEAS"), Simple("UNITE", INT, default=30),

@@ -95,6 +95,8 @@ FIN = Command(
     yes_no("RETASSAGE", "NON", doc="compact the database; " + _NO_EFFECT),
     yes_no("INFO_RESU", "OUI", doc="print a summary of the results; " + _NO_EFFECT),
     Simple("UNITE", INT, default=6, doc="unit of that summary"),
+    yes_no("PROC0", "OUI", doc="close from the first process only (since 2016-09-08); "
+                               + _NO_EFFECT),
     kind="procedure",
     doc="End of the study; anything after FIN() is ignored.")
 
