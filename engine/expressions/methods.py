@@ -8,6 +8,8 @@ apart). Methods that grow a container are capped as the rest of the language is.
 
 from __future__ import annotations
 
+import re
+import string
 from collections.abc import Callable
 from typing import Any
 
@@ -18,7 +20,8 @@ DICT_METHODS = frozenset({"keys", "values", "items", "get", "copy", "update", "p
                           "setdefault"})
 STR_METHODS = frozenset({"join", "split", "strip", "lstrip", "rstrip", "upper", "lower",
                          "replace", "startswith", "endswith", "find", "ljust", "rjust",
-                         "center", "zfill", "count", "index", "isdigit", "isalpha"})
+                         "center", "zfill", "count", "index", "isdigit", "isalpha",
+                         "format"})
 ALL_METHODS = LIST_METHODS | DICT_METHODS | STR_METHODS
 
 
@@ -37,7 +40,43 @@ def method_of(value: Any, name: str, max_items: int,
     if isinstance(value, str) and name in ("ljust", "rjust", "center", "zfill", "join",
                                            "replace"):
         return _bounded_text(value, name, max_items, too_large)
+    if isinstance(value, str) and name == "format":
+        return _safe_format(value, max_items, too_large)
     return getattr(value, name)
+
+
+# the widest field a deck's format may ask for ('{:>80}' yes, '{:>99999999}' no)
+_MAX_FIELD_WIDTH = 1000
+
+
+def _safe_format(text: str, max_items: int,
+                 too_large: Callable[[str], Exception]) -> Callable[..., Any]:
+    """``str.format`` on plain fields only: ``{}``, ``{0}``, ``{name}`` with a format
+    spec of bounded widths. A field that reaches into its value (``{0.attr}``,
+    ``{0[key]}``) would let the text walk the engine's objects, and a nested spec
+    (``{:{w}}``) would hide a width: both are refused before anything is formatted."""
+    def formatted(*args: Any, **kwargs: Any) -> str:
+        try:
+            fields = list(string.Formatter().parse(text))
+        except ValueError as error:
+            raise ValueError(f"format(): {error}") from None
+        for _, name, spec, _ in fields:
+            if name is None:
+                continue
+            if "." in name or "[" in name:
+                raise ValueError(f"format(): the field {{{name}}} reaches into its value; "
+                                 "a deck's fields name a value only ({}, {0}, {name})")
+            if "{" in (spec or ""):
+                raise ValueError("format(): a nested format spec is not supported")
+            widths = [int(w) for w in re.findall(r"\d+", spec or "")]
+            if any(w > _MAX_FIELD_WIDTH for w in widths):
+                raise too_large(f"a formatted field of {max(widths):,} characters is")
+        result = text.format(*args, **kwargs)
+        if len(result) > max_items:
+            raise too_large(f"a string of {len(result):,} characters is")
+        return result
+
+    return formatted
 
 
 def _growing(items: list, name: str, max_items: int,
