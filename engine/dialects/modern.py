@@ -297,15 +297,18 @@ COMPORTEMENT_RULE = Rule(
     era="2016–2020 (versions 13.3–15)",
     summary="DYNA_VIBRA/COMPORTEMENT=_F(RELATION='DIS_CHOC', ...) becomes CHOC=_F(...) "
             "(FLAMBAGE, ANTI_SISM, RELA_EFFO_DEPL/VITE, ROTOR_FISS, PALIER_EDYOS: the factor "
-            "of that name), in the order of the occurrences; RELATION='LAME_FLUIDE' is "
-            "Ressort's own extension: a CHOC with LAME_FLUIDE='OUI'",
+            "of that name), in the order of the occurrences; a DIS_CHOC, FLAMBAGE or "
+            "ANTI_SISM without INTITULE gets the 2015 driver's title (its type on 16 "
+            "characters, its number on 8); RELA_EFFO_*'s FONCTION is the 2013 RELATION; "
+            "RELATION='LAME_FLUIDE' is Ressort's own extension: a CHOC with "
+            "LAME_FLUIDE='OUI'",
     apply=_comportement,
     before="T = DYNA_VIBRA(BASE_CALCUL='GENE', TYPE_CALCUL='TRAN',\n"
            "               COMPORTEMENT=_F(RELATION='DIS_CHOC', GROUP_NO_1='P', "
            "OBSTACLE=OBS, NORM_OBST=(0., 0., 1.), RIGI_NOR=1.E6))\n",
     after="T = DYNA_VIBRA(BASE_CALCUL='GENE', TYPE_CALCUL='TRAN',\n"
-          "               CHOC=_F(GROUP_NO_1='P', OBSTACLE=OBS, NORM_OBST=(0., 0., 1.), "
-          "RIGI_NOR=1.E6))\n",
+          "               CHOC=_F(INTITULE='DIS_CHOC        00000001', GROUP_NO_1='P', "
+          "OBSTACLE=OBS, NORM_OBST=(0., 0., 1.), RIGI_NOR=1.E6))\n",
     valid=("2016-08-22", LAST),
     marker=False,
 )
@@ -454,6 +457,41 @@ DRIVER_RULE = Rule(
 )
 
 
+def _archive_phys(step: Pass) -> None:
+    if not step.era.is_after(DRIVER_CHANGE):
+        return
+    for call in step.calls("DYNA_VIBRA"):
+        args = step.args(call)
+        if args.literal("BASE_CALCUL") != "PHYS" or args.literal("TYPE_CALCUL") != "TRAN":
+            continue
+        arg = args.get("ARCHIVAGE")
+        found = step.occurrences(arg.value) if arg is not None else []
+        if len(found) != 1:
+            continue
+        archive = found[0]
+        step_arg = archive.get("PAS_ARCH")
+        if step_arg is not None and archive.has("INST", "LIST_INST"):
+            step.propose(archive.delete([step_arg]), step_arg.value)
+
+
+ARCHIVE_PHYS_RULE = Rule(
+    name="archivage-phys-2015",
+    era="2015–2020 (versions 13.1–15)",
+    summary="DYNA_VIBRA PHYS TRAN in a deck dated after 2015-10-30: ARCHIVAGE may give "
+            "PAS_ARCH with INST or LIST_INST, and the physical driver then archives the "
+            "listed instants only (reference routine dyarch: the instants come first, "
+            "PAS_ARCH is not read); PAS_ARCH goes",
+    apply=_archive_phys,
+    before="T = DYNA_VIBRA(BASE_CALCUL='PHYS', TYPE_CALCUL='TRAN',\n"
+           "               ARCHIVAGE=_F(PAS_ARCH=10**6, INST=(0.1, 0.2)))\n",
+    after="T = DYNA_VIBRA(BASE_CALCUL='PHYS', TYPE_CALCUL='TRAN',\n"
+          "               ARCHIVAGE=_F(INST=(0.1, 0.2)))\n",
+    valid=(DRIVER_CHANGE, LAST),
+    marker=False,
+    changed=DRIVER_CHANGE,
+)
+
+
 # ----------------------------------------------------------------------------- FORMULE
 
 _FORMULE_KEYWORDS = ("VALE", "VALE_C", "NOM_PARA", "CONTEXTE")
@@ -592,6 +630,7 @@ MODERN_RULES: tuple[Rule, ...] = (
     DIFF_CENTRE_RULE,
     TRAITEMENT_NONL_RULE,
     DRIVER_RULE,
+    ARCHIVE_PHYS_RULE,
     RECU_FONCTION_VINT_RULE,
     TEST_ZERO_SKIP_RULE,
 )

@@ -200,3 +200,20 @@ def test_a_formula_with_context_values_sees_only_them(tmp_path):
     assert bad.status == "error" and errors[0].code == "E-FORMULA-NAME"
     assert errors[0].span.line == 3 and "2020 rule" in errors[0].message
     assert "om=om" in errors[0].hint
+
+
+def test_physical_archives_follow_the_deck_era():
+    # PAS_ARCH with INST: read as a 2013 deck (--era 2013) both stay (the catalog then
+    # refuses them together); the combination itself dates a deck after 2015-10-30,
+    # and so does DIFF_CENTRE on GENE: PAS_ARCH goes, which the physical driver of then
+    # does not read beside the instants
+    phys = ("P = DYNA_VIBRA(BASE_CALCUL='PHYS', TYPE_CALCUL='TRAN',\n"
+            "               ARCHIVAGE=_F(PAS_ARCH=10**6, INST=(0.1, 0.2)))\n")
+    assert upgrade_text(phys, "c.comm", options=DialectOptions(era="2013"))[0] == phys
+    assert "PAS_ARCH" not in upgrade_text(phys, "c.comm")[0]
+    modern = f"U = DYNA_VIBRA({GENE}, SCHEMA_TEMPS=_F(SCHEMA='DIFF_CENTRE'))\n"
+    out = upgrade_text(modern + phys, "c.comm")[0]
+    assert "ARCHIVAGE=_F(INST=(0.1, 0.2))" in out and "PAS_ARCH" not in out
+    # PAS_ARCH alone is every PAS_ARCH-th step in both eras
+    alone = phys.replace(", INST=(0.1, 0.2)", "")
+    assert "PAS_ARCH=10**6" in upgrade_text(modern + alone, "c.comm")[0]
