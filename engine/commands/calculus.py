@@ -547,7 +547,12 @@ def lire_fonction(args: dict[str, Any], ctx: RunContext) -> Function:
 def _orders_in_interval(args: dict[str, Any], ctx: RunContext) -> IntegerList:
     result = args["RESULTAT"]
     parameter = str(args["PARAMETRE"])
-    low, high = (float(v) for v in args["INTERV_R"])
+    if "INTERV_R" in args:
+        intervals = [tuple(float(v) for v in args["INTERV_R"])]
+        where = "DEFI_LIST_ENTI / INTERV_R"
+    else:  # the 2015 form: several intervals, an order in any of them (reference dliext)
+        intervals = [tuple(float(v) for v in o["VALE"]) for o in args["INTERVALLE"]]
+        where = "DEFI_LIST_ENTI / INTERVALLE"
     if isinstance(result, ModalBasis) and parameter == "FREQ":
         values = np.asarray(result.frequencies, dtype=np.float64)
         orders = np.arange(1, values.size + 1)
@@ -558,10 +563,14 @@ def _orders_in_interval(args: dict[str, Any], ctx: RunContext) -> IntegerList:
         ctx.error("E-LIST-EMPTY", f"{result.name} has no access parameter '{parameter}'",
                   hint="INST for a transient, FREQ for modes",
                   path="DEFI_LIST_ENTI / PARAMETRE")
-    chosen = np.unique(orders[(values >= low) & (values <= high)])
+    inside = np.zeros(values.shape, dtype=bool)
+    for low, high in intervals:
+        inside |= (values >= low) & (values <= high)
+    chosen = np.unique(orders[inside])
     if chosen.size == 0:
-        ctx.error("E-LIST-EMPTY", f"no order of {result.name} has {parameter} in "
-                  f"[{low:.10g}, {high:.10g}]", path="DEFI_LIST_ENTI / INTERV_R")
+        spans = ", ".join(f"[{low:.10g}, {high:.10g}]" for low, high in intervals)
+        ctx.error("E-LIST-EMPTY", f"no order of {result.name} has {parameter} in {spans}",
+                  path=where)
     return IntegerList(values=chosen.astype(np.int64))
 
 

@@ -492,6 +492,30 @@ ARCHIVE_PHYS_RULE = Rule(
 )
 
 
+# ----------------------------------------------------------------------------- POURSUITE
+
+
+def _poursuite_code(step: Pass) -> None:
+    for call in step.calls("POURSUITE"):
+        args = step.args(call)
+        arg = args.get("CODE")
+        if arg is not None and args.literal("CODE") in ("OUI", "NON"):
+            step.propose(args.delete([arg]), arg.value)
+
+
+POURSUITE_CODE_RULE = Rule(
+    name="poursuite-code",
+    era="2013–2020 (versions 12.0.14–15)",
+    summary="POURSUITE(CODE='OUI'): since 2013-10-16 CODE is a simple keyword of "
+            "POURSUITE (the run belongs to the test suite; no effect on results) and goes",
+    apply=_poursuite_code,
+    before="POURSUITE(CODE='OUI')\n",
+    after="POURSUITE()\n",
+    valid=("2013-10-16", LAST),
+    marker=False,
+)
+
+
 # ----------------------------------------------------------------------------- FORMULE
 
 _FORMULE_KEYWORDS = ("VALE", "VALE_C", "NOM_PARA", "CONTEXTE")
@@ -631,6 +655,7 @@ MODERN_RULES: tuple[Rule, ...] = (
     TRAITEMENT_NONL_RULE,
     DRIVER_RULE,
     ARCHIVE_PHYS_RULE,
+    POURSUITE_CODE_RULE,
     RECU_FONCTION_VINT_RULE,
     TEST_ZERO_SKIP_RULE,
 )
@@ -693,6 +718,8 @@ MODERN_MARKERS: tuple[tuple[str, str, Callable[[ast.Call], bool], str], ...] = (
     ("DYNA_VIBRA/ARCHIVAGE PAS_ARCH with INST", "DYNA_VIBRA", _archive_combined,
      DRIVER_CHANGE),
     ("FORMULE context values", "FORMULE", _formule_extra, "2018-04-02"),
+    ("POURSUITE/CODE='OUI'", "POURSUITE",
+     lambda call: _literal_keyword(call, "CODE") in ("OUI", "NON"), "2013-10-16"),
     ("TEST_*/ORDRE_GRANDEUR", "TEST_RESU",
      lambda call: any(isinstance(k, ast.Keyword) and k.name == "ORDRE_GRANDEUR"
                       for k in ast.walk(call)), ZERO_SKIP_CHANGE),

@@ -217,3 +217,12 @@ def test_physical_archives_follow_the_deck_era():
     # PAS_ARCH alone is every PAS_ARCH-th step in both eras
     alone = phys.replace(", INST=(0.1, 0.2)", "")
     assert "PAS_ARCH=10**6" in upgrade_text(modern + alone, "c.comm")[0]
+
+
+def test_poursuite_code_text_dates_the_deck_and_goes():
+    text = "POURSUITE(CODE='OUI')\nX = 1\n"
+    assert upgrade_text(text, "c.comm")[0] == "POURSUITE()\nX = 1\n"
+    assert _era(text).is_after("2013-10-16")
+    # the 2013 factor form is another thing: left to the catalog
+    old = "POURSUITE(CODE=_F(NIV_PUB_WEB='INTERNET'))\n"
+    assert upgrade_text(old, "c.comm")[0] == old
