@@ -8,7 +8,7 @@ import pytest
 from support.context import context
 from support.diagnostics import error_of
 
-from ressort.base.concepts import DofNumbering, Mesh, Model, ModalBasis
+from ressort.base.concepts import DofNumbering, Mesh, ModalBasis, Model
 from ressort.commands.calculus import defi_list_enti
 
 
