@@ -139,8 +139,12 @@ CALC_FONCTION = Command(
            Block(TypeIs("FONCTION", ("fonction_c",)),
                  Simple("SYME", TEXT, default="OUI", into=("OUI", "NON"))),
            doc="discrete Fourier transform"),
+    Factor("COMPOSE",
+           Simple("FONC_RESU", ("fonction",), mandatory=True, doc="f, applied second"),
+           Simple("FONC_PARA", ("fonction",), mandatory=True, doc="g, applied first"),
+           doc="f∘g on the abscissae of g: f evaluated at g's ordinates"),
     *[Factor(name, max=MANY, open=True, unsupported=_NOT_DONE)
-      for name in ("INVERSE", "COMPOSE", "ASSE", "MULT", "FRACTILE", "CORR_ACCE",
+      for name in ("INVERSE", "ASSE", "MULT", "FRACTILE", "CORR_ACCE",
                    "LISS_ENVELOP", "REGR_POLYNOMIALE", "DSP", "MOYENNE", "LISS_ENVELOPPE")],
     Simple("LIST_PARA", "listr8", doc="abscissae at which the result is tabulated"),
     Simple("NOM_PARA", TEXT), Simple("NOM_RESU", TEXT), Simple("NOM_PARA_FONC", TEXT),

@@ -30,7 +30,11 @@ from ressort.commands.context import RunContext
 from ressort.commands.functions import tabulate
 from ressort.commands.selection import as_tuple
 from ressort.functions import operations as ops
-from ressort.functions.evaluate import FunctionDomainError, normalise_interpolation
+from ressort.functions.evaluate import (
+    FunctionDomainError,
+    evaluate_function,
+    normalise_interpolation,
+)
 from ressort.host.inputs import MESH_LIMIT, read_bounded
 
 
@@ -52,7 +56,7 @@ def _located(ctx: RunContext, path: str):
 # ----------------------------------------------------------------------------- CALC_FONCTION
 
 _OPERATIONS = ("COMB", "COMB_C", "PUISSANCE", "ENVELOPPE", "EXTRACTION", "INTEGRE", "DERIVE", "ABS",
-               "SPEC_OSCI", "FFT")
+               "SPEC_OSCI", "FFT", "COMPOSE")
 
 
 @implements("CALC_FONCTION")
@@ -202,6 +206,24 @@ def _integre(occurrences, args, ctx, path):
                       result=ops.renamed_after_integration(source.result))
 
 
+def _compose(occurrences, args, ctx, path):
+    """f∘g as the reference builds it: g's abscissae, f at g's ordinates, f's
+    interpolation, extensions and result name, g's parameter; g's result must be f's
+    parameter (the reference: FONCT0_28)."""
+    outer: Function = occurrences[0]["FONC_RESU"]
+    inner: Function = occurrences[0]["FONC_PARA"]
+    if inner.result != outer.parameter:
+        ctx.error("E-CALC-FONCTION", f"COMPOSE: FONC_PARA's result is {inner.result!r} but "
+                  f"FONC_RESU is a function of {outer.parameter!r}: they must be the same "
+                  "quantity", hint="give FONC_PARA a NOM_RESU equal to FONC_RESU's NOM_PARA",
+                  path=path)
+    values = evaluate_function(outer, np.asarray(inner.ordinates, dtype=np.float64))
+    return Function(parameter=inner.parameter, result=outer.result,
+                    abscissae=np.asarray(inner.abscissae, dtype=np.float64).copy(),
+                    ordinates=np.asarray(values, dtype=np.float64),
+                    interpolation=outer.interpolation, left=outer.left, right=outer.right)
+
+
 def _derive(occurrences, args, ctx, path):
     source: Function = occurrences[0]["FONCTION"]
     return _real_copy(source, ops.derive(source), left="EXCLU", right="EXCLU",
@@ -289,7 +311,7 @@ def _fft(occurrences, args, ctx, path):
 
 _OPERATION = {"COMB": _comb, "COMB_C": _comb_c, "PUISSANCE": _puissance, "ENVELOPPE": _enveloppe,
               "EXTRACTION": _extraction, "INTEGRE": _integre, "DERIVE": _derive, "ABS": _abs,
-              "SPEC_OSCI": _spec_osci, "FFT": _fft}
+              "SPEC_OSCI": _spec_osci, "FFT": _fft, "COMPOSE": _compose}
 
 
 # ----------------------------------------------------------------------------- INFO_FONCTION

@@ -307,3 +307,39 @@ def test_defi_constante_keeps_its_result_name_and_refuses_a_non_finite_value():
     code, message, _ = error_of(lambda: functions.defi_constante({"VALE": math.inf},
                                                                 make_ctx("DEFI_CONSTANTE")))
     assert code == "E-FUNCTION-TABLE" and "finite" in message
+
+
+# ----------------------------------------------------------------------------- COMPOSE
+
+
+def test_compose_evaluates_f_at_the_ordinates_of_g():
+    from ressort.commands.calculus import calc_fonction
+
+    # g(t) = 2t on [0, 3] (result X), f(x) = x² tabulated on [0, 6]: (f∘g)(t) = 4t²
+    g = Function(parameter="INST", result="X", abscissae=np.array([0.0, 1.0, 2.0, 3.0]),
+                 ordinates=np.array([0.0, 2.0, 4.0, 6.0]), interpolation=("LIN", "LIN"))
+    xs = np.linspace(0.0, 6.0, 13)
+    f = Function(parameter="X", result="E", abscissae=xs, ordinates=xs ** 2,
+                 interpolation=("LIN", "LIN"), left="CONSTANT", right="EXCLU")
+    h = calc_fonction({"COMPOSE": [{"FONC_RESU": f, "FONC_PARA": g}]},
+                      make_ctx("CALC_FONCTION"))
+    assert h.parameter == "INST" and h.result == "E"
+    assert h.abscissae.tolist() == [0.0, 1.0, 2.0, 3.0]
+    assert h.ordinates.tolist() == [0.0, 4.0, 16.0, 36.0]  # on f's points: exact
+    assert (h.left, h.right) == ("CONSTANT", "EXCLU")
+
+
+def test_compose_needs_matching_quantities_and_g_inside_f():
+    from ressort.commands.calculus import calc_fonction
+
+    g = Function(parameter="INST", result="X", abscissae=np.array([0.0, 1.0]),
+                 ordinates=np.array([0.0, 9.0]), interpolation=("LIN", "LIN"))
+    f = Function(parameter="FREQ", result="E", abscissae=np.array([0.0, 5.0]),
+                 ordinates=np.array([1.0, 2.0]), interpolation=("LIN", "LIN"))
+    code, message, _ = error_of(lambda: calc_fonction(
+        {"COMPOSE": [{"FONC_RESU": f, "FONC_PARA": g}]}, make_ctx("CALC_FONCTION")))
+    assert code == "E-CALC-FONCTION" and "'X'" in message
+    f.parameter = "X"  # now 9 lies beyond f's last point, with EXCLU
+    code, _, _ = error_of(lambda: calc_fonction(
+        {"COMPOSE": [{"FONC_RESU": f, "FONC_PARA": g}]}, make_ctx("CALC_FONCTION")))
+    assert code == "E-FUNCTION-DOMAIN"
