@@ -268,6 +268,14 @@ def _comportement(step: Pass) -> None:
                           hint="write RELATION='DIS_CHOC'")
                 bad = True
                 continue
+            if relation == "FLAMBAGE" and not occurrence.has("RIGI_NOR_POST_FL"):
+                step.loss("FLAMBAGE without RIGI_NOR_POST_FL is the law of 2018-04-10 "
+                          "(ENFO_FL, LARG_PLAT, DEPL_POST_FL / RIGI_POST_FL lists), which "
+                          "Ressort does not compute", occurrence.owner, "RELATION",
+                          hint="the 2013 law needs RIGI_NOR_POST_FL (its post-buckling "
+                               "stiffness)")
+                bad = True
+                continue
             inner = _pieces(occurrence, skip=("RELATION", "FONCTION"))
             function = occurrence.get("FONCTION")
             if function is not None and relation in _FUNCTION_RENAMED:

@@ -67,11 +67,12 @@ CASES = [
      f"T = DYNA_VIBRA({GENE}, COMPORTEMENT=(_F(RELATION='DIS_CHOC', INTITULE='STOP', "
      "NOEUD_1='A', OBSTACLE=O, NORM_OBST=(1., 0., 0.)),\n"
      "    _F(RELATION='ANTI_SISM', NOEUD_1='A', NOEUD_2='B'),\n"
-     "    _F(RELATION='FLAMBAGE', NOEUD_1='B', OBSTACLE=O, NORM_OBST=(1., 0., 0.))))\n",
+     "    _F(RELATION='FLAMBAGE', NOEUD_1='B', OBSTACLE=O, NORM_OBST=(1., 0., 0.),"
+     " RIGI_NOR_POST_FL=2.)))\n",
      f"T = DYNA_VIBRA({GENE}, CHOC=_F(INTITULE='STOP', NOEUD_1='A', OBSTACLE=O, "
      "NORM_OBST=(1., 0., 0.)), ANTI_SISM=_F(INTITULE='ANTI_SISM       00000002', "
      "NOEUD_1='A', NOEUD_2='B'), FLAMBAGE=_F(INTITULE='FLAMBAGE        00000003', "
-     "NOEUD_1='B', OBSTACLE=O, NORM_OBST=(1., 0., 0.)))\n"),
+     "NOEUD_1='B', OBSTACLE=O, NORM_OBST=(1., 0., 0.), RIGI_NOR_POST_FL=2.))\n"),
     # the 2016 law keyword FONCTION of a force relation is the 2013 RELATION
     ("comportement",
      f"T = DYNA_VIBRA({GENE}, COMPORTEMENT=_F(RELATION='RELA_EFFO_VITE', GROUP_NO='G',"
@@ -120,6 +121,8 @@ LOSSES = [
      ("1:69", "RELATION")),
     ("comportement", f"T = DYNA_VIBRA({GENE}, COMPORTEMENT=_F(RELATION=R, NOEUD_1='A'))\n",
      ("1:69", "RELATION")),
+    ("comportement", f"T = DYNA_VIBRA({GENE}, COMPORTEMENT=_F(RELATION='FLAMBAGE', "
+     "NOEUD_1='A', FNOR_CRIT=1., FNOR_POST_FL=.5, ENFO_FL=1.E-3))\n", ("1:69", "RELATION")),
     ("traitement-nonl", f"T = DYNA_VIBRA({GENE}, TRAITEMENT_NONL='IMPLICITE')\n",
      ("1:72", "TRAITEMENT_NONL")),
     ("recu-fonction-vint",
