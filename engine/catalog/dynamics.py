@@ -94,6 +94,13 @@ VIBRA_SCHEMES = ("NEWMARK", "WILSON", "ADAPT_ORDRE2", "DIFF_CENTRE", "ADAPT_ORDR
                  "EULER", "ITMI", "RUNGE_KUTTA_54", "RUNGE_KUTTA_32")
 
 
+# DIS_CHOC's 2016 friction along the first tangent only (dialect_modern.md §1.2 row 11);
+# a 2013 CHOC may give it too: the internal form of COMPORTEMENT keeps it
+_UNIDIRECTIONNEL = Simple(
+    "UNIDIRECTIONNEL", TEXT, default="NON", into=("OUI", "NON"),
+    doc="OUI: friction acts along the first tangent of the obstacle only (since 2016-10-06)")
+
+
 def _schemes(schemes: tuple[str, ...]) -> Factor:
     blocks = [
         Block(Eq("SCHEMA", "NEWMARK"),
@@ -153,10 +160,11 @@ def _choc() -> Factor:
                doc="COULOMB: one coefficient; COULOMB_STAT_DYNA: the stick threshold "
                    "COULOMB_STAT and the sliding force COULOMB_DYNA"),
         Block(Eq("FROTTEMENT", "COULOMB"),
-              Simple("COULOMB", REAL, mandatory=True, doc="friction coefficient")),
+              Simple("COULOMB", REAL, mandatory=True, doc="friction coefficient"),
+              _UNIDIRECTIONNEL),
         Block(Eq("FROTTEMENT", "COULOMB_STAT_DYNA"),
               Simple("COULOMB_STAT", REAL, mandatory=True),
-              Simple("COULOMB_DYNA", REAL, mandatory=True)),
+              Simple("COULOMB_DYNA", REAL, mandatory=True), _UNIDIRECTIONNEL),
         Simple("LAME_FLUIDE", TEXT, default="NON", into=("OUI", "NON"),
                doc="fluid-film force while the gap is open (versions 7–11)"),
         Block(Eq("LAME_FLUIDE", "OUI"),
@@ -174,10 +182,13 @@ def _choc() -> Factor:
 
 def _relation(name: str) -> Factor:
     return Factor(name,
-                  Simple("NOEUD", NODE, mandatory=True), Simple("SOUS_STRUC", TEXT),
+                  Simple("NOEUD", NODE), Simple("GROUP_NO", NODE_GROUP,
+                                                doc="the node as a group (since 2015-12-01)"),
+                  Simple("SOUS_STRUC", TEXT),
                   Simple("NOM_CMP", TEXT),
                   Simple("RELATION", FUNCTION_TYPES, mandatory=True),
-                  max=MANY, **({"unsupported": _RELATIONS} if name == "RELA_TRANSIS" else {}),
+                  max=MANY, rules=(UN_PARMI("NOEUD", "GROUP_NO"),),
+                  **({"unsupported": _RELATIONS} if name == "RELA_TRANSIS" else {}),
                   doc="a force law of one nodal dof, of its displacement (RELA_EFFO_DEPL) or "
                       "velocity (RELA_EFFO_VITE); NOM_CMP is needed")
 
@@ -312,6 +323,7 @@ def _transient_keywords(schemes: tuple[str, ...], increments: int | None,
                Simple("ANGL_VRIL", REAL), Simple("JEU", REAL, default=1.0),
                Simple("DIST_1", REAL), Simple("DIST_2", REAL),
                Simple("REPERE", TEXT, default="GLOBAL"), Simple("RIGI_NOR", REAL),
+               Simple("INTITULE", TEXT, doc="label of the link in the results"),
                Simple("FNOR_CRIT", REAL), Simple("FNOR_POST_FL", REAL),
                Simple("RIGI_NOR_POST_FL", REAL),
                max=MANY, rules=(UN_PARMI("NOEUD_1", "GROUP_NO_1"),
@@ -320,6 +332,7 @@ def _transient_keywords(schemes: tuple[str, ...], increments: int | None,
         Factor("ANTI_SISM",
                Simple("NOEUD_1", NODE), Simple("NOEUD_2", NODE),
                Simple("GROUP_NO_1", NODE_GROUP), Simple("GROUP_NO_2", NODE_GROUP),
+               Simple("INTITULE", TEXT, doc="label of the link in the results"),
                Simple("RIGI_K1", REAL, default=0.0), Simple("RIGI_K2", REAL, default=0.0),
                Simple("SEUIL_FX", REAL, default=0.0), Simple("C", REAL, default=0.0),
                Simple("PUIS_ALPHA", REAL, default=0.0), Simple("DX_MAX", REAL, default=1.0),

@@ -30,7 +30,11 @@ from ressort.commands.context import RunContext
 from ressort.commands.functions import tabulate
 from ressort.commands.selection import as_tuple
 from ressort.functions import operations as ops
-from ressort.functions.evaluate import FunctionDomainError, normalise_interpolation
+from ressort.functions.evaluate import (
+    FunctionDomainError,
+    evaluate_function,
+    normalise_interpolation,
+)
 from ressort.host.inputs import MESH_LIMIT, read_bounded
 
 
@@ -52,7 +56,7 @@ def _located(ctx: RunContext, path: str):
 # ----------------------------------------------------------------------------- CALC_FONCTION
 
 _OPERATIONS = ("COMB", "COMB_C", "PUISSANCE", "ENVELOPPE", "EXTRACTION", "INTEGRE", "DERIVE", "ABS",
-               "SPEC_OSCI", "FFT")
+               "SPEC_OSCI", "FFT", "COMPOSE")
 
 
 @implements("CALC_FONCTION")
@@ -202,6 +206,24 @@ def _integre(occurrences, args, ctx, path):
                       result=ops.renamed_after_integration(source.result))
 
 
+def _compose(occurrences, args, ctx, path):
+    """f∘g as the reference builds it: g's abscissae, f at g's ordinates, f's
+    interpolation, extensions and result name, g's parameter; g's result must be f's
+    parameter (the reference: FONCT0_28)."""
+    outer: Function = occurrences[0]["FONC_RESU"]
+    inner: Function = occurrences[0]["FONC_PARA"]
+    if inner.result != outer.parameter:
+        ctx.error("E-CALC-FONCTION", f"COMPOSE: FONC_PARA's result is {inner.result!r} but "
+                  f"FONC_RESU is a function of {outer.parameter!r}: they must be the same "
+                  "quantity", hint="give FONC_PARA a NOM_RESU equal to FONC_RESU's NOM_PARA",
+                  path=path)
+    values = evaluate_function(outer, np.asarray(inner.ordinates, dtype=np.float64))
+    return Function(parameter=inner.parameter, result=outer.result,
+                    abscissae=np.asarray(inner.abscissae, dtype=np.float64).copy(),
+                    ordinates=np.asarray(values, dtype=np.float64),
+                    interpolation=outer.interpolation, left=outer.left, right=outer.right)
+
+
 def _derive(occurrences, args, ctx, path):
     source: Function = occurrences[0]["FONCTION"]
     return _real_copy(source, ops.derive(source), left="EXCLU", right="EXCLU",
@@ -289,7 +311,7 @@ def _fft(occurrences, args, ctx, path):
 
 _OPERATION = {"COMB": _comb, "COMB_C": _comb_c, "PUISSANCE": _puissance, "ENVELOPPE": _enveloppe,
               "EXTRACTION": _extraction, "INTEGRE": _integre, "DERIVE": _derive, "ABS": _abs,
-              "SPEC_OSCI": _spec_osci, "FFT": _fft}
+              "SPEC_OSCI": _spec_osci, "FFT": _fft, "COMPOSE": _compose}
 
 
 # ----------------------------------------------------------------------------- INFO_FONCTION
@@ -547,7 +569,12 @@ def lire_fonction(args: dict[str, Any], ctx: RunContext) -> Function:
 def _orders_in_interval(args: dict[str, Any], ctx: RunContext) -> IntegerList:
     result = args["RESULTAT"]
     parameter = str(args["PARAMETRE"])
-    low, high = (float(v) for v in args["INTERV_R"])
+    if "INTERV_R" in args:
+        intervals = [tuple(float(v) for v in args["INTERV_R"])]
+        where = "DEFI_LIST_ENTI / INTERV_R"
+    else:  # the 2015 form: several intervals, an order in any of them (reference dliext)
+        intervals = [tuple(float(v) for v in o["VALE"]) for o in args["INTERVALLE"]]
+        where = "DEFI_LIST_ENTI / INTERVALLE"
     if isinstance(result, ModalBasis) and parameter == "FREQ":
         values = np.asarray(result.frequencies, dtype=np.float64)
         orders = np.arange(1, values.size + 1)
@@ -558,10 +585,14 @@ def _orders_in_interval(args: dict[str, Any], ctx: RunContext) -> IntegerList:
         ctx.error("E-LIST-EMPTY", f"{result.name} has no access parameter '{parameter}'",
                   hint="INST for a transient, FREQ for modes",
                   path="DEFI_LIST_ENTI / PARAMETRE")
-    chosen = np.unique(orders[(values >= low) & (values <= high)])
+    inside = np.zeros(values.shape, dtype=bool)
+    for low, high in intervals:
+        inside |= (values >= low) & (values <= high)
+    chosen = np.unique(orders[inside])
     if chosen.size == 0:
-        ctx.error("E-LIST-EMPTY", f"no order of {result.name} has {parameter} in "
-                  f"[{low:.10g}, {high:.10g}]", path="DEFI_LIST_ENTI / INTERV_R")
+        spans = ", ".join(f"[{low:.10g}, {high:.10g}]" for low, high in intervals)
+        ctx.error("E-LIST-EMPTY", f"no order of {result.name} has {parameter} in {spans}",
+                  path=where)
     return IntegerList(values=chosen.astype(np.int64))
 
 

@@ -224,6 +224,20 @@ _RELATIONS = {"DIS_CHOC": "CHOC", "FLAMBAGE": "FLAMBAGE", "ANTI_SISM": "ANTI_SIS
               "ROTOR_FISS": "ROTOR_FISS", "PALIER_EDYOS": "PALIER_EDYOS",
               "LAME_FLUIDE": "CHOC"}
 _NO_2013_FACTOR = ("DIS_VISC", "DIS_ECRO_TRAC", "YACS")
+# relations that a 2016+ deck names by a default title when it gives no INTITULE
+_DEFAULT_TITLED = ("DIS_CHOC", "FLAMBAGE", "ANTI_SISM")
+
+
+def default_title(relation: str, number: int) -> str:
+    """The title the 2015 driver gives a nonlinearity without INTITULE: its type on 16
+    characters, then its number among all COMPORTEMENT occurrences on 8 digits
+    (reference routines dtmprep_noli_choc/_flam/_ants (2020)); decks of 2016–2020
+    name links so in RECU_FONCTION(INTITULE=...)."""
+    return f"{relation:<16}{number:08d}"
+
+
+# relations whose 2013 law keyword RELATION became FONCTION in 2016
+_FUNCTION_RENAMED = ("RELA_EFFO_DEPL", "RELA_EFFO_VITE")
 
 
 def _comportement(step: Pass) -> None:
@@ -239,7 +253,7 @@ def _comportement(step: Pass) -> None:
             continue
         groups: dict[str, list[str]] = {}
         bad = False
-        for occurrence in occurrences:
+        for number, occurrence in enumerate(occurrences, start=1):
             relation = occurrence.literal("RELATION")
             if relation in _NO_2013_FACTOR:
                 step.loss(f"COMPORTEMENT / RELATION='{relation}' is not supported by "
@@ -254,14 +268,26 @@ def _comportement(step: Pass) -> None:
                           hint="write RELATION='DIS_CHOC'")
                 bad = True
                 continue
-            inner = _pieces(occurrence, skip=("RELATION", "UNIDIRECTIONNEL"))
+            if relation == "FLAMBAGE" and not occurrence.has("RIGI_NOR_POST_FL"):
+                step.loss("FLAMBAGE without RIGI_NOR_POST_FL is the law of 2018-04-10 "
+                          "(ENFO_FL, LARG_PLAT, DEPL_POST_FL / RIGI_POST_FL lists), which "
+                          "Ressort does not compute", occurrence.owner, "RELATION",
+                          hint="the 2013 law needs RIGI_NOR_POST_FL (its post-buckling "
+                               "stiffness)")
+                bad = True
+                continue
+            inner = _pieces(occurrence, skip=("RELATION", "FONCTION"))
+            function = occurrence.get("FONCTION")
+            if function is not None and relation in _FUNCTION_RENAMED:
+                # the 2013 factor named its law RELATION; the 2016 move gave that name
+                # to the relation's kind and called the law FONCTION
+                inner.append(f"RELATION={occurrence.value_text(function)}")
+            elif function is not None:
+                inner.append(occurrence.text(function))
             if relation == "LAME_FLUIDE":
                 inner.insert(0, "LAME_FLUIDE='OUI'")
-            if occurrence.literal("UNIDIRECTIONNEL") == "OUI":
-                step.loss("DIS_CHOC / UNIDIRECTIONNEL='OUI' is not supported",
-                          occurrence.get("UNIDIRECTIONNEL").value, "UNIDIRECTIONNEL",
-                          hint="remove it (the default 'NON' is the 2013 friction)")
-                bad = True
+            if relation in _DEFAULT_TITLED and not occurrence.has("INTITULE"):
+                inner.insert(0, f"INTITULE='{default_title(relation, number)}'")
             groups.setdefault(_RELATIONS[relation], []).append(f"_F({', '.join(inner)})")
         if bad:
             continue
@@ -279,15 +305,18 @@ COMPORTEMENT_RULE = Rule(
     era="2016–2020 (versions 13.3–15)",
     summary="DYNA_VIBRA/COMPORTEMENT=_F(RELATION='DIS_CHOC', ...) becomes CHOC=_F(...) "
             "(FLAMBAGE, ANTI_SISM, RELA_EFFO_DEPL/VITE, ROTOR_FISS, PALIER_EDYOS: the factor "
-            "of that name), in the order of the occurrences; RELATION='LAME_FLUIDE' is "
-            "Ressort's own extension: a CHOC with LAME_FLUIDE='OUI'",
+            "of that name), in the order of the occurrences; a DIS_CHOC, FLAMBAGE or "
+            "ANTI_SISM without INTITULE gets the 2015 driver's title (its type on 16 "
+            "characters, its number on 8); RELA_EFFO_*'s FONCTION is the 2013 RELATION; "
+            "RELATION='LAME_FLUIDE' is Ressort's own extension: a CHOC with "
+            "LAME_FLUIDE='OUI'",
     apply=_comportement,
     before="T = DYNA_VIBRA(BASE_CALCUL='GENE', TYPE_CALCUL='TRAN',\n"
            "               COMPORTEMENT=_F(RELATION='DIS_CHOC', GROUP_NO_1='P', "
            "OBSTACLE=OBS, NORM_OBST=(0., 0., 1.), RIGI_NOR=1.E6))\n",
     after="T = DYNA_VIBRA(BASE_CALCUL='GENE', TYPE_CALCUL='TRAN',\n"
-          "               CHOC=_F(GROUP_NO_1='P', OBSTACLE=OBS, NORM_OBST=(0., 0., 1.), "
-          "RIGI_NOR=1.E6))\n",
+          "               CHOC=_F(INTITULE='DIS_CHOC        00000001', GROUP_NO_1='P', "
+          "OBSTACLE=OBS, NORM_OBST=(0., 0., 1.), RIGI_NOR=1.E6))\n",
     valid=("2016-08-22", LAST),
     marker=False,
 )
@@ -436,6 +465,65 @@ DRIVER_RULE = Rule(
 )
 
 
+def _archive_phys(step: Pass) -> None:
+    if not step.era.is_after(DRIVER_CHANGE):
+        return
+    for call in step.calls("DYNA_VIBRA"):
+        args = step.args(call)
+        if args.literal("BASE_CALCUL") != "PHYS" or args.literal("TYPE_CALCUL") != "TRAN":
+            continue
+        arg = args.get("ARCHIVAGE")
+        found = step.occurrences(arg.value) if arg is not None else []
+        if len(found) != 1:
+            continue
+        archive = found[0]
+        step_arg = archive.get("PAS_ARCH")
+        if step_arg is not None and archive.has("INST", "LIST_INST"):
+            step.propose(archive.delete([step_arg]), step_arg.value)
+
+
+ARCHIVE_PHYS_RULE = Rule(
+    name="archivage-phys-2015",
+    era="2015–2020 (versions 13.1–15)",
+    summary="DYNA_VIBRA PHYS TRAN in a deck dated after 2015-10-30: ARCHIVAGE may give "
+            "PAS_ARCH with INST or LIST_INST, and the physical driver then archives the "
+            "listed instants only (reference routine dyarch: the instants come first, "
+            "PAS_ARCH is not read); PAS_ARCH goes",
+    apply=_archive_phys,
+    before="T = DYNA_VIBRA(BASE_CALCUL='PHYS', TYPE_CALCUL='TRAN',\n"
+           "               ARCHIVAGE=_F(PAS_ARCH=10**6, INST=(0.1, 0.2)))\n",
+    after="T = DYNA_VIBRA(BASE_CALCUL='PHYS', TYPE_CALCUL='TRAN',\n"
+          "               ARCHIVAGE=_F(INST=(0.1, 0.2)))\n",
+    valid=(DRIVER_CHANGE, LAST),
+    marker=False,
+    changed=DRIVER_CHANGE,
+)
+
+
+# ----------------------------------------------------------------------------- POURSUITE
+
+
+def _poursuite_code(step: Pass) -> None:
+    for call in step.calls("POURSUITE"):
+        args = step.args(call)
+        arg = args.get("CODE")
+        if arg is not None and args.literal("CODE") in ("OUI", "NON"):
+            step.propose(args.delete([arg]), arg.value)
+
+
+POURSUITE_CODE_RULE = Rule(
+    name="poursuite-code",
+    era="2013–2020 (versions 12.0.14–15)",
+    summary="POURSUITE(CODE='OUI'): since 2013-10-16 CODE is a simple keyword of "
+            "POURSUITE (the run belongs to the test suite; no effect on results) and goes",
+    apply=_poursuite_code,
+    before="POURSUITE(CODE='OUI')\n",
+    after="POURSUITE()\n",
+    valid=("2013-10-16", LAST),
+    marker=False,
+)
+
+
 # ----------------------------------------------------------------------------- FORMULE
 
 _FORMULE_KEYWORDS = ("VALE", "VALE_C", "NOM_PARA", "CONTEXTE")
@@ -574,6 +662,8 @@ MODERN_RULES: tuple[Rule, ...] = (
     DIFF_CENTRE_RULE,
     TRAITEMENT_NONL_RULE,
     DRIVER_RULE,
+    ARCHIVE_PHYS_RULE,
+    POURSUITE_CODE_RULE,
     RECU_FONCTION_VINT_RULE,
     TEST_ZERO_SKIP_RULE,
 )
@@ -636,6 +726,8 @@ MODERN_MARKERS: tuple[tuple[str, str, Callable[[ast.Call], bool], str], ...] = (
     ("DYNA_VIBRA/ARCHIVAGE PAS_ARCH with INST", "DYNA_VIBRA", _archive_combined,
      DRIVER_CHANGE),
     ("FORMULE context values", "FORMULE", _formule_extra, "2018-04-02"),
+    ("POURSUITE/CODE='OUI'", "POURSUITE",
+     lambda call: _literal_keyword(call, "CODE") in ("OUI", "NON"), "2013-10-16"),
     ("TEST_*/ORDRE_GRANDEUR", "TEST_RESU",
      lambda call: any(isinstance(k, ast.Keyword) and k.name == "ORDRE_GRANDEUR"
                       for k in ast.walk(call)), ZERO_SKIP_CHANGE),

@@ -285,3 +285,61 @@ def test_calc_fonc_interp_reports_the_point_where_a_formula_fails():
     code, message, _ = error_of(lambda: functions.calc_fonc_interp(
         {"FONCTION": inverse, "VALE_PARA": (-1.0, 0.0, 1.0), "NOM_PARA": "X"}, ctx))
     assert code == "E-FORMULA" and "INV" in message and "X = 0" in message
+
+
+# ----------------------------------------------------------------------------- DEFI_CONSTANTE
+
+
+def test_defi_constante_has_its_value_at_any_parameter():
+    ctx = make_ctx("DEFI_CONSTANTE")
+    constant = functions.defi_constante({"VALE": -7.25}, ctx)
+    assert constant.parameter == "TOUTPARA" and constant.result == "TOUTRESU"
+    points = np.array([-1.0e6, -3.0, 0.0, 0.4, 2.0e9])
+    assert evaluate_function(constant, points).tolist() == [-7.25] * 5
+    assert evaluate_function(constant, 11.0) == -7.25
+    assert not ctx.messages
+
+
+def test_defi_constante_keeps_its_result_name_and_refuses_a_non_finite_value():
+    named = functions.defi_constante({"VALE": 3.0, "NOM_RESU": "FORC"},
+                                     make_ctx("DEFI_CONSTANTE"))
+    assert named.result == "FORC"
+    code, message, _ = error_of(lambda: functions.defi_constante({"VALE": math.inf},
+                                                                make_ctx("DEFI_CONSTANTE")))
+    assert code == "E-FUNCTION-TABLE" and "finite" in message
+
+
+# ----------------------------------------------------------------------------- COMPOSE
+
+
+def test_compose_evaluates_f_at_the_ordinates_of_g():
+    from ressort.commands.calculus import calc_fonction
+
+    # g(t) = 2t on [0, 3] (result X), f(x) = x² tabulated on [0, 6]: (f∘g)(t) = 4t²
+    g = Function(parameter="INST", result="X", abscissae=np.array([0.0, 1.0, 2.0, 3.0]),
+                 ordinates=np.array([0.0, 2.0, 4.0, 6.0]), interpolation=("LIN", "LIN"))
+    xs = np.linspace(0.0, 6.0, 13)
+    f = Function(parameter="X", result="E", abscissae=xs, ordinates=xs ** 2,
+                 interpolation=("LIN", "LIN"), left="CONSTANT", right="EXCLU")
+    h = calc_fonction({"COMPOSE": [{"FONC_RESU": f, "FONC_PARA": g}]},
+                      make_ctx("CALC_FONCTION"))
+    assert h.parameter == "INST" and h.result == "E"
+    assert h.abscissae.tolist() == [0.0, 1.0, 2.0, 3.0]
+    assert h.ordinates.tolist() == [0.0, 4.0, 16.0, 36.0]  # on f's points: exact
+    assert (h.left, h.right) == ("CONSTANT", "EXCLU")
+
+
+def test_compose_needs_matching_quantities_and_g_inside_f():
+    from ressort.commands.calculus import calc_fonction
+
+    g = Function(parameter="INST", result="X", abscissae=np.array([0.0, 1.0]),
+                 ordinates=np.array([0.0, 9.0]), interpolation=("LIN", "LIN"))
+    f = Function(parameter="FREQ", result="E", abscissae=np.array([0.0, 5.0]),
+                 ordinates=np.array([1.0, 2.0]), interpolation=("LIN", "LIN"))
+    code, message, _ = error_of(lambda: calc_fonction(
+        {"COMPOSE": [{"FONC_RESU": f, "FONC_PARA": g}]}, make_ctx("CALC_FONCTION")))
+    assert code == "E-CALC-FONCTION" and "'X'" in message
+    f.parameter = "X"  # now 9 lies beyond f's last point, with EXCLU
+    code, _, _ = error_of(lambda: calc_fonction(
+        {"COMPOSE": [{"FONC_RESU": f, "FONC_PARA": g}]}, make_ctx("CALC_FONCTION")))
+    assert code == "E-FUNCTION-DOMAIN"

@@ -51,8 +51,34 @@ CASES = [
      "    _F(RELATION='DIS_CHOC', NOEUD_1='A', OBSTACLE=O, NORM_OBST=(1., 0., 0.)),\n"
      "    _F(RELATION='LAME_FLUIDE', NOEUD_1='B', OBSTACLE=O, NORM_OBST=(1., 0., 0.),"
      " ALPHA=0.5)))\n",
-     f"T = DYNA_VIBRA({GENE}, CHOC=(_F(NOEUD_1='A', OBSTACLE=O, NORM_OBST=(1., 0., 0.)), "
+     f"T = DYNA_VIBRA({GENE}, CHOC=(_F(INTITULE='DIS_CHOC        00000001', NOEUD_1='A', "
+     "OBSTACLE=O, NORM_OBST=(1., 0., 0.)), "
      "_F(LAME_FLUIDE='OUI', NOEUD_1='B', OBSTACLE=O, NORM_OBST=(1., 0., 0.), ALPHA=0.5),))\n"),
+    # the 2016 one-tangent friction is kept in the internal CHOC
+    ("comportement",
+     f"T = DYNA_VIBRA({GENE}, COMPORTEMENT=_F(RELATION='DIS_CHOC', NOEUD_1='A', OBSTACLE=O,"
+     " NORM_OBST=(0., 1., 0.), FROTTEMENT='COULOMB', COULOMB=0.1, UNIDIRECTIONNEL='OUI'))\n",
+     f"T = DYNA_VIBRA({GENE}, CHOC=_F(INTITULE='DIS_CHOC        00000001', NOEUD_1='A', "
+     "OBSTACLE=O, NORM_OBST=(0., 1., 0.), FROTTEMENT='COULOMB', COULOMB=0.1, "
+     "UNIDIRECTIONNEL='OUI'))\n"),
+    # a link without INTITULE gets the 2015 driver's title: type, then its number among
+    # all the occurrences; a given INTITULE is kept
+    ("comportement",
+     f"T = DYNA_VIBRA({GENE}, COMPORTEMENT=(_F(RELATION='DIS_CHOC', INTITULE='STOP', "
+     "NOEUD_1='A', OBSTACLE=O, NORM_OBST=(1., 0., 0.)),\n"
+     "    _F(RELATION='ANTI_SISM', NOEUD_1='A', NOEUD_2='B'),\n"
+     "    _F(RELATION='FLAMBAGE', NOEUD_1='B', OBSTACLE=O, NORM_OBST=(1., 0., 0.),"
+     " RIGI_NOR_POST_FL=2.)))\n",
+     f"T = DYNA_VIBRA({GENE}, CHOC=_F(INTITULE='STOP', NOEUD_1='A', OBSTACLE=O, "
+     "NORM_OBST=(1., 0., 0.)), ANTI_SISM=_F(INTITULE='ANTI_SISM       00000002', "
+     "NOEUD_1='A', NOEUD_2='B'), FLAMBAGE=_F(INTITULE='FLAMBAGE        00000003', "
+     "NOEUD_1='B', OBSTACLE=O, NORM_OBST=(1., 0., 0.), RIGI_NOR_POST_FL=2.))\n"),
+    # the 2016 law keyword FONCTION of a force relation is the 2013 RELATION
+    ("comportement",
+     f"T = DYNA_VIBRA({GENE}, COMPORTEMENT=_F(RELATION='RELA_EFFO_VITE', GROUP_NO='G',"
+     " FONCTION=LAW, NOM_CMP='DY'))\n",
+     f"T = DYNA_VIBRA({GENE}, RELA_EFFO_VITE=_F(GROUP_NO='G', NOM_CMP='DY', "
+     "RELATION=LAW))\n"),
     ("schema-temps-steps",
      f"T = DYNA_VIBRA({GENE}, SCHEMA_TEMPS=_F(SCHEMA='RUNGE_KUTTA_54', PAS_MINI=1.E-6,\n"
      "               TOLERANCE=1.E-6, PAS_MAXI=1.E-3), INCREMENT=_F(PAS=1.E-4, INST_FIN=1.))\n",
@@ -95,6 +121,8 @@ LOSSES = [
      ("1:69", "RELATION")),
     ("comportement", f"T = DYNA_VIBRA({GENE}, COMPORTEMENT=_F(RELATION=R, NOEUD_1='A'))\n",
      ("1:69", "RELATION")),
+    ("comportement", f"T = DYNA_VIBRA({GENE}, COMPORTEMENT=_F(RELATION='FLAMBAGE', "
+     "NOEUD_1='A', FNOR_CRIT=1., FNOR_POST_FL=.5, ENFO_FL=1.E-3))\n", ("1:69", "RELATION")),
     ("traitement-nonl", f"T = DYNA_VIBRA({GENE}, TRAITEMENT_NONL='IMPLICITE')\n",
      ("1:72", "TRAITEMENT_NONL")),
     ("recu-fonction-vint",
@@ -175,3 +203,29 @@ def test_a_formula_with_context_values_sees_only_them(tmp_path):
     assert bad.status == "error" and errors[0].code == "E-FORMULA-NAME"
     assert errors[0].span.line == 3 and "2020 rule" in errors[0].message
     assert "om=om" in errors[0].hint
+
+
+def test_physical_archives_follow_the_deck_era():
+    # PAS_ARCH with INST: read as a 2013 deck (--era 2013) both stay (the catalog then
+    # refuses them together); the combination itself dates a deck after 2015-10-30,
+    # and so does DIFF_CENTRE on GENE: PAS_ARCH goes, which the physical driver of then
+    # does not read beside the instants
+    phys = ("P = DYNA_VIBRA(BASE_CALCUL='PHYS', TYPE_CALCUL='TRAN',\n"
+            "               ARCHIVAGE=_F(PAS_ARCH=10**6, INST=(0.1, 0.2)))\n")
+    assert upgrade_text(phys, "c.comm", options=DialectOptions(era="2013"))[0] == phys
+    assert "PAS_ARCH" not in upgrade_text(phys, "c.comm")[0]
+    modern = f"U = DYNA_VIBRA({GENE}, SCHEMA_TEMPS=_F(SCHEMA='DIFF_CENTRE'))\n"
+    out = upgrade_text(modern + phys, "c.comm")[0]
+    assert "ARCHIVAGE=_F(INST=(0.1, 0.2))" in out and "PAS_ARCH" not in out
+    # PAS_ARCH alone is every PAS_ARCH-th step in both eras
+    alone = phys.replace(", INST=(0.1, 0.2)", "")
+    assert "PAS_ARCH=10**6" in upgrade_text(modern + alone, "c.comm")[0]
+
+
+def test_poursuite_code_text_dates_the_deck_and_goes():
+    text = "POURSUITE(CODE='OUI')\nX = 1\n"
+    assert upgrade_text(text, "c.comm")[0] == "POURSUITE()\nX = 1\n"
+    assert _era(text).is_after("2013-10-16")
+    # the 2013 factor form is another thing: left to the catalog
+    old = "POURSUITE(CODE=_F(NIV_PUB_WEB='INTERNET'))\n"
+    assert upgrade_text(old, "c.comm")[0] == old
