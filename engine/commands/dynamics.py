@@ -50,7 +50,7 @@ from ressort.commands.transient_time import (
     time_grid,
     warn_archive_ignored,
 )
-from ressort.expressions.postfix import NotKernel, Program, postfix_program
+from ressort.expressions.postfix import Program
 from ressort.numerics import layout
 from ressort.numerics.driver import ArchiveChunk, initial_distances, integrate
 from ressort.numerics.errors import ProblemError, TransientError
@@ -426,28 +426,14 @@ def formula_program(formula: Formula, path: str, ctx: RunContext) -> Program:
     its instants (expressions/postfix.py), or E-DYNA-FORMULA for what it cannot run —
     the refusal ``check`` gives when it can read the formula (catalog/kernel_formulas.py).
     """
-    from ressort.commands.functions import FormulaEvaluator
+    from ressort.commands.functions import kernel_program
 
-    def inline(value: Any) -> tuple[Any, tuple[str, ...], Any] | None:
-        if isinstance(value, Formula) and isinstance(value.evaluate, FormulaEvaluator):
-            return value.evaluate.expression, value.parameters, value.evaluate.bound
-        return None
-
-    hint = ("write the load with the arithmetic and math functions of INST, or tabulate "
-            "it first with CALC_FONC_INTERP")
+    hint = ("write the load with the arithmetic and math functions of INST (a def it calls "
+            "with if/elif/else and return), or tabulate it first with CALC_FONC_INTERP")
     if tuple(formula.parameters) != ("INST",):
         ctx.error("E-DYNA-FORMULA", f"FONC_MULT formula of {tuple(formula.parameters)}: a "
                   "load multiplier is a formula of INST alone", hint=hint, path=path)
-    found = inline(formula)
-    if found is None:
-        ctx.error("E-DYNA-FORMULA", "FONC_MULT: this formula has no expression the time "
-                  "loop can read", hint=hint, path=path)
-    expression, parameters, bound = found
-    try:
-        return postfix_program(expression, parameters, bound, inline)
-    except NotKernel as error:
-        ctx.error("E-DYNA-FORMULA", f"FONC_MULT formula {formula.expression!r}: {error}",
-                  hint=hint, path=path)
+    return kernel_program(formula, "E-DYNA-FORMULA", "FONC_MULT", hint, path, ctx)
 
 
 def _node(occurrence: dict[str, Any], which: int, index: int, basis: ModalBasis,

@@ -32,6 +32,7 @@ from ressort.commands import implements
 from ressort.commands.context import RunContext
 from ressort.expressions.compile import compile_expression
 from ressort.expressions.evaluate import BUILTIN_FUNCTIONS, CONSTANT_NAMES, MATH_NAMES, evaluate
+from ressort.expressions.postfix import Definition, NotKernel, Program, postfix_program
 from ressort.functions.evaluate import (
     EXTRAPOLATIONS,
     FunctionDomainError,
@@ -334,6 +335,35 @@ class FormulaEvaluator:
         names = dict(self.bound)
         names.update(params)
         return evaluate(self.expression, names)
+
+
+def kernel_inline(value: Any) -> tuple[ast.Expr, tuple[str, ...], Any] | Definition | None:
+    """What the time loop's formula compiler (expressions/postfix.py) reads of a value a
+    formula calls: a FORMULE's tree, parameters and frozen names; a deck ``def``'s tree
+    and the names its body would see if called now; None for anything else."""
+    from ressort.interpreter.execution import DeckFunction
+
+    if isinstance(value, Formula) and isinstance(value.evaluate, FormulaEvaluator):
+        return value.evaluate.expression, value.parameters, value.evaluate.bound
+    if isinstance(value, DeckFunction):
+        return Definition(value.node, value.execution.namespace)
+    return None
+
+
+def kernel_program(formula: Formula, code: str, label: str, hint: str, path: str,
+                   ctx: RunContext) -> Program:
+    """The postfix program of ``formula`` that a time loop runs, or the error ``code``
+    saying what it cannot run (``label``: the keyword, FONC_MULT or RELATION)."""
+    found = kernel_inline(formula)
+    if not isinstance(found, tuple):
+        ctx.error(code, f"{label}: this formula has no expression the time loop can read",
+                  hint=hint, path=path)
+    expression, parameters, bound = found
+    try:
+        return postfix_program(expression, parameters, bound, kernel_inline)
+    except NotKernel as error:
+        ctx.error(code, f"{label} formula {formula.expression!r}: {error}", hint=hint,
+                  path=path)
 
 
 def _formula_diagnostic(message: str) -> Diagnostic:

@@ -19,7 +19,7 @@ import numpy as np
 
 from ressort.base.concepts import COMPONENTS, Formula, GeneralizedTransient, ModalBasis
 from ressort.commands.context import RunContext
-from ressort.expressions.postfix import NotKernel, Program, postfix_program
+from ressort.expressions.postfix import Program
 from ressort.numerics import layout
 from ressort.numerics.obstacle_frame import local_frame
 from ressort.numerics.problem import Choc, Relation
@@ -213,28 +213,15 @@ def _flambage(occurrence: dict[str, Any], index: int, basis: ModalBasis, ctx: Ru
 def relation_program(formula: Formula, parameter: str, path: str, ctx: RunContext) -> Program:
     """The postfix program of a RELATION formula of one parameter, which must be the
     relation's NOM_CMP: the reference calls it with that name, for a velocity too (§5.3)."""
-    from ressort.commands.functions import FormulaEvaluator
+    from ressort.commands.functions import kernel_program
 
-    def inline(value: Any) -> tuple[Any, tuple[str, ...], Any] | None:
-        if isinstance(value, Formula) and isinstance(value.evaluate, FormulaEvaluator):
-            return value.evaluate.expression, value.parameters, value.evaluate.bound
-        return None
-
+    hint = ("write the law with the arithmetic and math functions of its parameter (a def "
+            "it calls with if/elif/else and return: docs/language.md), or tabulate it")
     if tuple(formula.parameters) != (parameter,):
         ctx.error("E-DYNA-RELATION", f"RELATION formula of {tuple(formula.parameters)}: the "
                   f"relation calls it with the one parameter NOM_CMP = '{parameter}'",
                   hint=f"write FORMULE(NOM_PARA='{parameter}', ...)", path=path)
-    found = inline(formula)
-    if found is None:
-        ctx.error("E-DYNA-RELATION", "RELATION: this formula has no expression the time "
-                  "loop can read", path=path)
-    expression, parameters, bound = found
-    try:
-        return postfix_program(expression, parameters, bound, inline)
-    except NotKernel as error:
-        ctx.error("E-DYNA-RELATION", f"RELATION formula {formula.expression!r}: {error}",
-                  hint="write the law with the arithmetic and math functions of its "
-                       "parameter, or tabulate it", path=path)
+    return kernel_program(formula, "E-DYNA-RELATION", "RELATION", hint, path, ctx)
 
 
 def relations(args: dict[str, Any], basis: ModalBasis, ctx: RunContext) -> list[Relation]:

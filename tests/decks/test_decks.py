@@ -45,7 +45,7 @@ EXPECTED_COMPARISONS = {
     "session_numpy": 6,  # all in its second command file: a skipped .com1 fails here
     "restitution_part": 55,
     "flambage_stop": 8,
-    "relation_laws": 8,
+    "relation_laws": 12,
     "friction_stat_dyna": 6,
     "anti_sism_device": 6,
     "cracked_rotor": 6,
