@@ -300,7 +300,14 @@ def _archived_steps(archive: dict[str, Any], t0: float, dt: float, n_steps: int,
 
 def _damping(args: dict[str, Any], m: np.ndarray, k: np.ndarray, n: int, diagonal: bool,
              ctx: RunContext) -> np.ndarray:
-    """Generalized damping: MATR_AMOR, or c_j = 2 ξ_j ω_j m_j from AMOR_MODAL, or none."""
+    """Generalized damping: MATR_AMOR, or modal damping from AMOR_MODAL, or none.
+
+    Modal damping is c_j = 2 ξ_j ω_j per unit mass: C = diag(c_j m_j) on diagonal
+    matrices, and C = diag(c_j)·M on full ones — the damping force of mode j is c_j times
+    row j of M v, as the reference's acceleration computes it (schemes.md §1.6), not
+    c_j M_jj v_j (sdnl133b: its Ritz basis couples the modes through M, and the
+    diagonal form loses the lag of the response, 1.4 % at INST 0.9). NEWMARK's steps use
+    diag(c_j M_jj) on full matrices (schemes.md §2.3): its kernel builds that from ξ."""
     if args.get("MATR_AMOR") is not None:
         return as_storage(args["MATR_AMOR"].values, diagonal)
     ratios = reduced_damping(args, n, ctx)
@@ -308,8 +315,8 @@ def _damping(args: dict[str, Any], m: np.ndarray, k: np.ndarray, n: int, diagona
         return np.zeros_like(m)
     m_j = m if diagonal else np.diag(m)
     k_j = k if diagonal else np.diag(k)
-    c_j = 2.0 * ratios * np.sqrt(np.maximum(k_j, 0.0) / m_j) * m_j
-    return c_j if diagonal else np.diag(c_j)
+    rates = 2.0 * ratios * np.sqrt(np.abs(k_j / m_j))
+    return rates * m_j if diagonal else rates[:, np.newaxis] * m
 
 
 def _initial(state: dict[str, Any], keyword: str, n: int, ctx: RunContext) -> np.ndarray:

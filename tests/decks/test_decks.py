@@ -46,6 +46,7 @@ EXPECTED_COMPARISONS = {
     "restitution_part": 55,
     "flambage_stop": 8,
     "relation_laws": 12,
+    "ritz_modal_damping": 8,
     "friction_stat_dyna": 6,
     "anti_sism_device": 6,
     "cracked_rotor": 6,
