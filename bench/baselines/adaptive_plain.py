@@ -73,6 +73,7 @@ def run(data, q0, v0, extra):
             q2 = [q[j] + dt2 * v2[j] for j in range(n)]
             vp2 = v2 if order1 else [v2[j] + pas2 * a[j] for j in range(n)]
             a2, trial, outs = accelerations(q2, vp2, a, model.forces(t + dt2), states, fluid)
+            states = trial  # every attempt moves the choc history, a rejected one too
             ratio = EPS  # the apparent frequency
             for j in range(n):
                 b = max(vmin[j] * dt2, abs(q2[j] - q[j]))
@@ -90,7 +91,6 @@ def run(data, q0, v0, extra):
             nr += 1
         if err > 1.0 and nr == nrmax:
             forced += 1
-        states = trial
         dt1 = dt2
         t2 = t + dt2
         if err < 0.75:

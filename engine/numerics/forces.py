@@ -30,8 +30,11 @@ keeps the previous tangential velocity out of contact; we do not (fluid and dry 
 share one friction law; no deck of the 2013 suite depends on either, issue 19).
 
 State discipline: an evaluation reads the committed choc state (``state``) and writes
-the trial state (``trial``); the caller commits the trial once the time step is
-accepted. Repeated fixed-point evaluations of one step therefore see the same state.
+the trial state (``trial``); the caller commits the trial as the reference moves its
+state: after each step's evaluation (EULER: the fluid-film fixed point's repeated
+evaluations of one step see the same state), after each of DEVOGE's two evaluations,
+after each stage (RUNGE_KUTTA), after each attempt, a rejected one too (ADAPT): nothing is
+rolled back (the 2015 driver's adaptive DEVOGE restarts each try from the step's start).
 """
 
 from __future__ import annotations

@@ -110,6 +110,8 @@ int adaptive_reference(SCHEME_ARGS)
             status = fixed_point(&p, diag, q2, vp2, a, fext, state, trial, r, mass, out,
                                  a_new, fluid, nmax_iter, resi_rela, a2, &evaluations);
             if (status) goto done;
+            /* every attempt moves the choc history, a rejected one too */
+            memcpy(state, trial, nc * N_STATE * sizeof(double));
             err = nper * apparent_frequency(n, q, q2, a, a2, vmin, dt2) * dt2;
             if (err > 1.0) {
                 dt2 = dt2 / cdp;
@@ -121,7 +123,6 @@ int adaptive_reference(SCHEME_ARGS)
             }
             nr++;
         }
-        memcpy(state, trial, nc * N_STATE * sizeof(double));
         dt1 = dt2;
         double t2 = t + dt2;
         if (err < 0.75) {

@@ -27,10 +27,10 @@ slots still empty at the end get the final state (time = final t)
 The archived velocity is the predicted one (vp). The order number of a record is the
 number of accepted steps that led to its state (our choice: the reference numbers its
 slots, and a slot's state is one of the two ends of a step). Choc states are committed
-once per accepted step (rejected attempts all start from the same committed state),
-except the FLAMBAGE crush, which every evaluation mutates, and which the trial state
-restarts at zero in every run; the accepted state's archive columns take only the
-reference's 14-real copy of the trial ones (``links/save_slots.py``).
+after every attempt, a rejected one too (the reference never rolls its friction memory
+or its trial save array back: sdnd104a's wear power depends on it); the FLAMBAGE crush
+of the trial state restarts at zero in every run; the accepted state's archive columns
+take only the reference's 14-real copy of the trial ones (``links/save_slots.py``).
 """
 
 from __future__ import annotations
@@ -199,6 +199,10 @@ def advance(problem, scheme, state, work, archive, max_steps, max_evaluations):
                 return rows, status, t_new, nmax_iter, residual
             if status != L.STATUS_OK:
                 return rows, status, t_new, 0, 0.0
+            # every attempt moves the choc history, a rejected one too: the reference
+            # keeps one global friction memory and one trial save array, and never
+            # rolls them back (longtail_nonlinear.md §2.4, trap 1)
+            commit(work.trial, chocs)
             err = nper * apparent_frequency(q, q2, a, a2, vmin, dt2) * dt2
             if err > 1.0:
                 dt2 = dt2 / cdp
@@ -209,7 +213,6 @@ def advance(problem, scheme, state, work, archive, max_steps, max_evaluations):
             nr += 1
         if err > 1.0 and nr == nrmax:
             progress[S.P_FORCED] += 1
-        commit(work.trial, chocs)
         dt1 = dt2
         t2 = t + dt2
         if err < 0.75:
