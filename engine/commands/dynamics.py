@@ -50,7 +50,7 @@ from ressort.commands.transient_time import (
     time_grid,
     warn_archive_ignored,
 )
-from ressort.expressions.postfix import NotKernel, Program, postfix_program
+from ressort.expressions.postfix import Program
 from ressort.numerics import layout
 from ressort.numerics.driver import ArchiveChunk, initial_distances, integrate
 from ressort.numerics.errors import ProblemError, TransientError
@@ -301,7 +301,14 @@ def _archived_steps(archive: dict[str, Any], t0: float, dt: float, n_steps: int,
 
 def _damping(args: dict[str, Any], m: np.ndarray, k: np.ndarray, n: int, diagonal: bool,
              ctx: RunContext) -> np.ndarray:
-    """Generalized damping: MATR_AMOR, or c_j = 2 ξ_j ω_j m_j from AMOR_MODAL, or none."""
+    """Generalized damping: MATR_AMOR, or modal damping from AMOR_MODAL, or none.
+
+    Modal damping is c_j = 2 ξ_j ω_j per unit mass: C = diag(c_j m_j) on diagonal
+    matrices, and C = diag(c_j)·M on full ones — the damping force of mode j is c_j times
+    row j of M v, as the reference's acceleration computes it (schemes.md §1.6), not
+    c_j M_jj v_j (sdnl133b: its Ritz basis couples the modes through M, and the
+    diagonal form loses the lag of the response, 1.4 % at INST 0.9). NEWMARK's steps use
+    diag(c_j M_jj) on full matrices (schemes.md §2.3): its kernel builds that from ξ."""
     if args.get("MATR_AMOR") is not None:
         return as_storage(args["MATR_AMOR"].values, diagonal)
     ratios = reduced_damping(args, n, ctx)
@@ -309,8 +316,8 @@ def _damping(args: dict[str, Any], m: np.ndarray, k: np.ndarray, n: int, diagona
         return np.zeros_like(m)
     m_j = m if diagonal else np.diag(m)
     k_j = k if diagonal else np.diag(k)
-    c_j = 2.0 * ratios * np.sqrt(np.maximum(k_j, 0.0) / m_j) * m_j
-    return c_j if diagonal else np.diag(c_j)
+    rates = 2.0 * ratios * np.sqrt(np.abs(k_j / m_j))
+    return rates * m_j if diagonal else rates[:, np.newaxis] * m
 
 
 def _initial(state: dict[str, Any], keyword: str, n: int, ctx: RunContext) -> np.ndarray:
@@ -427,28 +434,14 @@ def formula_program(formula: Formula, path: str, ctx: RunContext) -> Program:
     its instants (expressions/postfix.py), or E-DYNA-FORMULA for what it cannot run —
     the refusal ``check`` gives when it can read the formula (catalog/kernel_formulas.py).
     """
-    from ressort.commands.functions import FormulaEvaluator
+    from ressort.commands.functions import kernel_program
 
-    def inline(value: Any) -> tuple[Any, tuple[str, ...], Any] | None:
-        if isinstance(value, Formula) and isinstance(value.evaluate, FormulaEvaluator):
-            return value.evaluate.expression, value.parameters, value.evaluate.bound
-        return None
-
-    hint = ("write the load with the arithmetic and math functions of INST, or tabulate "
-            "it first with CALC_FONC_INTERP")
+    hint = ("write the load with the arithmetic and math functions of INST (a def it calls "
+            "with if/elif/else and return), or tabulate it first with CALC_FONC_INTERP")
     if tuple(formula.parameters) != ("INST",):
         ctx.error("E-DYNA-FORMULA", f"FONC_MULT formula of {tuple(formula.parameters)}: a "
                   "load multiplier is a formula of INST alone", hint=hint, path=path)
-    found = inline(formula)
-    if found is None:
-        ctx.error("E-DYNA-FORMULA", "FONC_MULT: this formula has no expression the time "
-                  "loop can read", hint=hint, path=path)
-    expression, parameters, bound = found
-    try:
-        return postfix_program(expression, parameters, bound, inline)
-    except NotKernel as error:
-        ctx.error("E-DYNA-FORMULA", f"FONC_MULT formula {formula.expression!r}: {error}",
-                  hint=hint, path=path)
+    return kernel_program(formula, "E-DYNA-FORMULA", "FONC_MULT", hint, path, ctx)
 
 
 def _node(occurrence: dict[str, Any], which: int, index: int, basis: ModalBasis,
