@@ -98,8 +98,11 @@ def _schemes(schemes: tuple[str, ...]) -> Factor:
     blocks = [
         Block(Eq("SCHEMA", "NEWMARK"),
               Simple("BETA", REAL, default=0.25), Simple("GAMMA", REAL, default=0.5)),
+        # the default is the era's (1e-3 in 2013, 1e-5 in the 2015 driver: §2.9), applied
+        # by the command; ALPHA is the 2015 driver's only
         Block(In("SCHEMA", ("RUNGE_KUTTA_54", "RUNGE_KUTTA_32")),
-              Simple("TOLERANCE", REAL, default=1.0e-3)),
+              Simple("TOLERANCE", REAL, doc="error tolerance (1e-3; 2015 driver: 1e-5)"),
+              Simple("ALPHA", REAL, doc="error-scale shift (2015 driver; 0)")),
         # 2015 driver only (dialect_modern.md §2.8): adaptive DEVOGE; refused otherwise
         Block(Eq("SCHEMA", "DEVOGE"),
               Simple("TOLERANCE", REAL, doc="DEVOGE error tolerance (2015 driver; 1e-5)"),
@@ -397,6 +400,10 @@ def scheme_checks(bound: dict, report) -> None:
                "the 2015 driver)", ("ARCHIVAGE", "PAS_ARCH"),
                "rule EXCLUS(PAS_ARCH, LIST_INST, INST): keep one of them, or run the 2015 "
                "driver (DRIVER='2015'), which archives both")
+    if scheme.startswith("RUNGE_KUTTA") and schema[0].get("ALPHA") is not None:
+        report("E-CATALOG-UNKNOWN-KEYWORD", f"{scheme} takes ALPHA only in the 2015 driver",
+               ("SCHEMA_TEMPS", "ALPHA"),
+               "remove ALPHA, or run the 2015 driver (DRIVER='2015')")
     if scheme == "DEVOGE" and schema[0].get("TOLERANCE") is not None:
         report("E-CATALOG-UNKNOWN-KEYWORD", "DEVOGE takes TOLERANCE only in the 2015 driver "
                "(adaptive DEVOGE)", ("SCHEMA_TEMPS", "TOLERANCE"),
@@ -461,12 +468,6 @@ def scheme_checks(bound: dict, report) -> None:
 def driver_2015_checks(bound: dict, scheme: str, schema: dict, report) -> None:
     """What the 2015 driver refuses (dialect_modern.md §1.2 row 24: the scheme refusals of
     2013 are gone); the schemes it runs differently from 2013 that Ressort lacks."""
-    if scheme in ("RUNGE_KUTTA_54", "RUNGE_KUTTA_32", "ADAPT_ORDRE1", "ADAPT_ORDRE2"):
-        report("E-NOT-SUPPORTED", f"{scheme} of the 2015 driver (its own error control and "
-               "archiving, dialect_modern.md §2.8–§2.10) is not supported yet",
-               ("SCHEMA_TEMPS", "SCHEMA"),
-               "use SCHEMA='DIFF_CENTRE', 'NEWMARK' or 'DEVOGE', or run the deck as 2013 "
-               "(--era 2013)")
     if scheme == "DEVOGE" and bound.get("MATR_AMOR") is not None:
         report("E-NOT-SUPPORTED", "DEVOGE with MATR_AMOR (the 2015 driver's full M⁻¹C) is "
                "not supported yet", ("MATR_AMOR",), "give AMOR_MODAL instead")

@@ -123,8 +123,12 @@ def dyna_tran_modal(args: dict[str, Any], ctx: RunContext) -> GeneralizedTransie
         settings.driver_2015 = args.get("DRIVER") == "2015"
         if settings.driver_2015 and scheme == "DEVOGE":
             devoge_2015_settings(settings, args, ctx)
-        if scheme.startswith("RUNGE_KUTTA") or (scheme.startswith("ADAPT") and
-                                                chosen is not None):
+        elif settings.driver_2015 and scheme.startswith("ADAPT"):
+            settings.extra.update(archive_instants_2015(args))
+        elif settings.driver_2015 and scheme.startswith("RUNGE_KUTTA"):
+            runge_kutta_2015_settings(settings, args)
+        elif scheme.startswith("RUNGE_KUTTA") or (scheme.startswith("ADAPT") and
+                                                  chosen is not None):
             warn_archive_ignored(scheme, args, ctx)
             chosen = None
     from ressort.commands import rotor_transient  # VITESSE_VARIABLE's gyroscopic terms
@@ -175,6 +179,8 @@ def build_problem(args: dict[str, Any], basis: ModalBasis, ctx: RunContext,
         # the reference picks the path from the storage of the MASS alone (schemes.md
         # §1.2); DEVOGE keeps the diagonals whatever the storage; a MATR_AMOR is dense
         diagonal = mass.storage == "DIAG" or scheme == "DEVOGE"
+        if scheme == "DEVOGE" and args.get("DRIVER") == "2015":
+            diagonal = all(m.storage == "DIAG" for m in (mass, stiffness))  # §2.1
         if (args.get("MATR_AMOR") is not None and scheme != "NEWMARK"
                 and args["MATR_AMOR"].storage != "DIAG"):
             diagonal = False
@@ -194,7 +200,8 @@ def build_problem(args: dict[str, Any], basis: ModalBasis, ctx: RunContext,
     archive = first(args, "ARCHIVAGE")
     n_steps = (TransientProblem.steps_between(t0, t_end, dt) if scheme == "EULER"
                else int(math.floor((t_end - t0) / dt + 0.5)))  # NINT, halves away from 0
-    adaptive_2015 = args.get("DRIVER") == "2015" and scheme == "DEVOGE"
+    adaptive_2015 = args.get("DRIVER") == "2015" and (
+        scheme == "DEVOGE" or scheme.startswith(("ADAPT", "RUNGE_KUTTA")))
     chosen = None if adaptive_2015 else _archived_steps(archive, t0, dt, n_steps, ctx)
     if chosen is not None and args.get("DRIVER") == "2015":
         chosen = archive_plan_2015(chosen, archive, n_steps)
@@ -232,16 +239,10 @@ def build_problem(args: dict[str, Any], basis: ModalBasis, ctx: RunContext,
 def devoge_2015_settings(settings: SchemeSettings, args: dict[str, Any],
                          ctx: RunContext) -> None:
     """DEVOGE of the 2015 driver (dialect_modern.md §2.8): TOLERANCE (1e-5), ALPHA (0),
-    PAS_MINI / PAS_MAXI, and the archive instants the steps are cut to land on. Diagonal
-    generalized matrices only (the reference's full path is not written)."""
+    PAS_MINI / PAS_MAXI, and the archive instants the steps are cut to land on. Full
+    generalized matrices take the full path (``setup.devoge_full_operators``)."""
     schema = first(args, "SCHEMA_TEMPS")
     increment = first(args, "INCREMENT")
-    archive = first(args, "ARCHIVAGE")
-    for keyword in ("MATR_MASS", "MATR_RIGI"):
-        if args[keyword].storage != "DIAG":
-            ctx.error("E-NOT-SUPPORTED", "DEVOGE of the 2015 driver on full generalized "
-                      "matrices is not supported yet", path=f"{ctx.current_command} / "
-                      f"{keyword}", hint="project with STOCKAGE='DIAG'")
     if increment.get("INST_FIN") is not None:
         settings.t_end = float(increment["INST_FIN"])
     settings.tolerance = float(schema.get("TOLERANCE", 1.0e-5))
@@ -249,10 +250,27 @@ def devoge_2015_settings(settings: SchemeSettings, args: dict[str, Any],
     for name, attribute in (("PAS_MINI", "dt_min"), ("PAS_MAXI", "dt_max")):
         if increment.get(name) is not None:
             setattr(settings, attribute, float(increment[name]))
+    settings.extra.update(archive_instants_2015(args))
+
+
+def runge_kutta_2015_settings(settings: SchemeSettings, args: dict[str, Any]) -> None:
+    """RUNGE_KUTTA of the 2015 driver (dialect_modern.md §2.9): TOLERANCE 1e-5 by default
+    (2013: 1e-3), ALPHA (0), and the archive instants the steps are cut to land on."""
+    schema = first(args, "SCHEMA_TEMPS")
+    settings.tolerance = float(schema.get("TOLERANCE", 1.0e-5))
+    settings.extra["alpha"] = float(schema.get("ALPHA", 0.0))
+    settings.extra.update(archive_instants_2015(args))
+
+
+def archive_instants_2015(args: dict[str, Any]) -> dict[str, np.ndarray]:
+    """The instants the 2015 driver cuts its steps to land on (dialect_modern.md §2.3):
+    ARCHIVAGE's LIST_INST or INST, as ``SchemeSettings.extra``'s "instants"."""
+    archive = first(args, "ARCHIVAGE")
     if "LIST_INST" in archive:
-        settings.extra["instants"] = np.asarray(archive["LIST_INST"].values, dtype=float)
-    elif "INST" in archive:
-        settings.extra["instants"] = np.atleast_1d(np.asarray(archive["INST"], dtype=float))
+        return {"instants": np.asarray(archive["LIST_INST"].values, dtype=float)}
+    if "INST" in archive:
+        return {"instants": np.atleast_1d(np.asarray(archive["INST"], dtype=float))}
+    return {}
 
 
 def archive_plan_2015(chosen: np.ndarray, archive: dict[str, Any],

@@ -110,7 +110,8 @@ class RunSummary:
 def expected_rows(problem: TransientProblem, settings: SchemeSettings,
                   constants: SchemeConstants) -> int | None:
     """Records the run will archive when known in advance (None for RUNGE_KUTTA)."""
-    if settings.scheme == "DEVOGE" and settings.driver_2015:
+    if settings.driver_2015 and (settings.scheme == "DEVOGE"
+                                 or settings.scheme.startswith("ADAPT")):
         return None  # adaptive, and cut at the archive instants: not known in advance
     if settings.scheme in ("EULER", "NEWMARK", "DEVOGE"):
         return problem.n_archives

@@ -98,7 +98,11 @@ def apparent_frequency(q, q2, a, a2, vmin, dt2):
 @kernel
 def advance(problem, scheme, state, work, archive, max_steps, max_evaluations):
     """Advance ADAPT_ORDRE2/1; the common scheme signature (``kernel_arrays.py``;
-    ``max_evaluations`` is not read: each attempt's fixed point is bounded by NMAX_ITER)."""
+    ``max_evaluations`` is not read: each attempt's fixed point is bounded by NMAX_ITER).
+    The 2015 driver's ADAPT (iparams I_DRIVER_2015) is ``advance_2015``, below."""
+    if scheme.iparams[S.I_DRIVER_2015] == 1:
+        return advance_2015(problem, scheme, state, work, archive, max_steps,
+                            max_evaluations)
     t0 = problem.t0
     dt = problem.dt
     nmax_iter = problem.nmax_iter
@@ -261,4 +265,213 @@ def advance(problem, scheme, state, work, archive, max_steps, max_evaluations):
             progress[S.P_SLOTS] += 1
         if progress[S.P_SLOTS] >= slots:
             progress[S.P_DONE] = 1
+    return rows, L.STATUS_OK, 0.0, 0, 0.0
+
+
+# ----------------------------------------------------------------------------- the 2015 driver
+# dialect_modern.md §2.4 (the driver loop), §2.10 with corrections C3, C4: the same centred
+# step and apparent-frequency test, a growth counter of its own, PAS_MAXI 1e6·PAS by
+# default, and the archive of the driver (every PAS_ARCH-th step and the listed instants,
+# the steps cut to land on them) instead of the nearest-state grid of 2013.
+
+
+@kernel(inline=False)
+def advance_2015(problem, scheme, state, work, archive, max_steps, max_evaluations):
+    """ADAPT_ORDRE2/1 of the 2015 driver; the common scheme signature. rparams from
+    R_INSTANTS on: the archive instants (INST_FIN last); iparams I_CAP: the driver's
+    adaptive flag (it keeps the scheme's proposal after a cut). Clock: T_NOW the time,
+    T_DT2 the step proposed for the next step. Progress: P_STEPS the step counter, P_QUIET the next
+    instant, P_SLOTS the driver's 'forced' state, P_FORCED the sub-steps a cut added,
+    P_STABLE the growth counter. State: q, v the carried level (v the centred velocity),
+    a; W_VP the predicted velocity of the carried level (the archived one)."""
+    t0 = problem.t0
+    h0 = problem.dt
+    nmax_iter = problem.nmax_iter
+    rparams = scheme.rparams
+    iparams = scheme.iparams
+    progress = state.progress
+    clock = state.clock
+    q = state.q
+    v = state.v
+    a = state.a
+    chocs = state.chocs
+    n = q.shape[0]
+    capacity = archive.t.shape[0]
+    dtmax = rparams[S.R_DTMAX]
+    dtmin = rparams[S.R_DTMIN]
+    cmult = rparams[S.R_CMP]
+    cdivi = rparams[S.R_CDP]
+    nper = rparams[S.R_NPER]
+    t_fin = rparams[S.R_TFIN]
+    nrmax = iparams[S.I_NRMAX]
+    order1 = iparams[S.I_ORDER1] == 1
+    vmin_maxi = iparams[S.I_VMIN_MAXI] == 1
+    driver_adaptive = iparams[S.I_CAP] == 1
+    epsi = 100.0 * EPS
+    controlled = abs(dtmax / dtmin - 1.0) >= epsi  # the integrator's own test
+    instants = rparams[S.R_INSTANTS:]
+    n_instants = instants.shape[0]
+    every = problem.archive_every
+    fext = work.scratch[0]
+    q2 = work.vectors[S.W_Q2]
+    vmid = work.vectors[S.W_V2]
+    vp2 = work.vectors[S.W_VP2]
+    a2 = work.vectors[S.W_A2]
+    vp = work.vectors[S.W_VP]
+    vmin = work.vectors[S.W_VMIN]
+    saved = work.choc_backup
+    fluid = has_fluid_choc(problem)
+    rows = 0
+    if progress[S.P_STARTED] == 0:
+        reset_choc_states(q, v, problem.choc_flags, problem.choc_params, problem.choc_modes,
+                          problem.choc_geometry, chocs, work.kin)
+        bad = excitation_force(t0, problem, fext)
+        if bad >= 0:
+            return rows, L.STATUS_OUT_OF_RANGE, t0, bad, 0.0
+        for j in range(n):
+            a[j] = 0.0
+            vp[j] = v[j]
+            vmin[j] = 1.0e-15
+        # the initial acceleration (§2.2): one evaluation, its choc state kept (C7)
+        count, status, residual = fixed_point(problem, q, v, a, fext, chocs, work, False, 1,
+                                              a2)
+        progress[S.P_EVALUATIONS] += count
+        if status != L.STATUS_OK:
+            return rows, status, t0, 0, 0.0
+        for j in range(n):
+            a[j] = a2[j]
+        commit(work.trial, chocs)
+        clock[S.T_NOW] = t0
+        clock[S.T_DT2] = h0
+        progress[S.P_STABLE] = 1
+        progress[S.P_QUIET] = 0
+        while progress[S.P_QUIET] < n_instants and abs(instants[progress[S.P_QUIET]] - t0) \
+                <= EPS:
+            progress[S.P_QUIET] += 1
+        progress[S.P_STARTED] = 1
+        store_record(archive, rows, t0, 0, h0, q, v, a, work.choc_out)
+        rows += 1
+    time = clock[S.T_NOW]
+    steps = 0
+    while steps < max_steps and rows < capacity:
+        i = progress[S.P_STEPS] + 1
+        tol = i * 10.0 * EPS
+        if not t_fin - time > tol:
+            progress[S.P_DONE] = 1
+            break
+        h = clock[S.T_DT2]
+        h_cut = h
+        k = progress[S.P_QUIET]
+        forced = progress[S.P_SLOTS]
+        if k < n_instants:
+            if time + h - instants[k] > tol:
+                h_cut = instants[k] - time
+                forced = 1
+            elif abs(time + h - instants[k]) < tol:
+                forced = 1
+        # the step: h_entry is the step on entry (the cut one), zero on the very first
+        # step of ADAPT_ORDRE2 (C3); h_try the step of the current try
+        h_entry = h_cut
+        if i == 1 and not order1:
+            h_entry = 0.0
+        h_try = h_cut
+        h_next = h_cut
+        commit(chocs, saved)  # the choc states of the step's start, restored per try
+        tries = 1
+        while True:
+            commit(saved, chocs)
+            pas1 = 0.5 * (h_entry + h_try)
+            if order1 and h_try <= 1.0e-13:
+                pas1 = h_try  # QUIRK of ADAPT_ORDRE1: a test on the try step, not the first
+            for j in range(n):
+                vmid[j] = v[j] + a[j] * pas1
+                q2[j] = q[j] + vmid[j] * h_try
+                vp2[j] = vmid[j] if order1 else vmid[j] + 0.5 * h_try * a[j]
+            t_new = time + h_try
+            bad = excitation_force(t_new, problem, fext)
+            if bad >= 0:
+                return rows, L.STATUS_OUT_OF_RANGE, t_new, bad, 0.0
+            count, status, residual = fixed_point(problem, q2, vp2, a, fext, chocs, work,
+                                                  fluid, nmax_iter, a2)
+            progress[S.P_EVALUATIONS] += count
+            if status == L.STATUS_DIVERGED:
+                return rows, status, t_new, nmax_iter, residual
+            if status != L.STATUS_OK:
+                return rows, status, t_new, 0, 0.0
+            if not controlled:
+                h_next = h_try
+                break
+            err = max(nper * apparent_frequency(q, q2, a, a2, vmin, h_try) * h_try, epsi)
+            if order1 and i <= 5:
+                err = 0.0  # ADAPT_ORDRE1 never rejects its first five steps
+            factor = 1.0
+            if err >= 1.0:
+                factor = 1.0 / cdivi
+            elif progress[S.P_STABLE] > 4:
+                if err < 0.75:
+                    factor = cmult
+                    progress[S.P_STABLE] = 1
+            else:
+                progress[S.P_STABLE] += 1
+            h_next = min(dtmax, h_try * factor)
+            if err >= 1.0 and h_next >= dtmin and tries < nrmax:
+                tries += 1
+                progress[S.P_REJECTED] += 1
+                h_try = h_next
+                continue
+            if h_next < dtmin:
+                clock[S.T_NOW] = time
+                return rows, S.STATUS_STEP_TOO_SMALL, time, tries, h_next
+            if err >= 1.0:
+                progress[S.P_REJECTED] += 1  # NMAX_ITER_PAS tries: accepted (DYNAMIQUE_18)
+            break
+        commit(work.trial, chocs)
+        if controlled:
+            if vmin_maxi:
+                for j in range(n):
+                    vmin[j] = max(abs(vmid[j] * 0.01), vmin[j])
+            else:
+                norm = 0.0
+                for j in range(n):
+                    norm += vmid[j] * vmid[j]
+                norm = math.sqrt(norm) * 0.01
+                for j in range(n):
+                    vmin[j] = norm
+        finite = True
+        for j in range(n):
+            q[j] = q2[j]
+            v[j] = vmid[j]
+            vp[j] = vp2[j]
+            a[j] = a2[j]
+            if not (abs(q[j]) < 1.0e300 and abs(v[j]) < 1.0e300 and abs(a[j]) < 1.0e300):
+                finite = False
+        time = time + h_try
+        if not finite:
+            return rows, L.STATUS_NON_FINITE, time, 0, 0.0
+        clock[S.T_DT2] = h_next
+        progress[S.P_STEPS] = i
+        steps += 1
+        if forced == 2:
+            forced = 0
+            if not driver_adaptive:
+                clock[S.T_DT2] = h0
+        if forced == 1:
+            if abs(time - instants[k]) <= tol:
+                store_record(archive, rows, time, i, h_try, q, vp, a, work.choc_out)
+                rows += 1
+                progress[S.P_QUIET] = k + 1
+                forced = 0
+                if abs(h - h_cut) > tol:
+                    progress[S.P_FORCED] += 1
+                    clock[S.T_DT2] = h - h_cut
+                    forced = 2
+                elif not driver_adaptive:
+                    clock[S.T_DT2] = h0
+        elif (i - progress[S.P_FORCED]) % every == 0:
+            store_record(archive, rows, time, i, h_try, q, vp, a, work.choc_out)
+            rows += 1
+        progress[S.P_SLOTS] = forced
+        clock[S.T_NOW] = time
+    if not t_fin - clock[S.T_NOW] > (progress[S.P_STEPS] + 1) * 10.0 * EPS:
+        progress[S.P_DONE] = 1
     return rows, L.STATUS_OK, 0.0, 0, 0.0

@@ -17,7 +17,8 @@ P_SLOTS = 6  # ADAPT: archive slots filled so far
 P_FORCED = 7  # ADAPT: steps accepted after NMAX_ITER_PAS reductions
 P_RESUME = 8  # EULER: 0 for a fresh step, 1 + k when a call paused after k fixed-point
 # iterations of the step (its evaluation budget spent), resumed there by the next call
-N_PROGRESS = 9
+P_STABLE = 9  # ADAPT of the 2015 driver: its step-growth counter (stabstep, starts at 1)
+N_PROGRESS = 10
 
 # ---------------------------------------------------------------- float state (State.clock)
 T_NOW = 0  # current instant
@@ -66,6 +67,7 @@ R_TFIN = 14
 R_TOL = 15  # RUNGE_KUTTA TOLERANCE
 N_REAL = 16
 R_SPEEDS = N_REAL  # rotor path: (Ω, Ω̇) at t0 then at each step's end, appended here
+R_INSTANTS = N_REAL  # the 2015 driver's DEVOGE and ADAPT: its archive instants, appended here
 
 # ---------------------------------------------------------------- integer parameters (iparams)
 I_PATH = 0  # NEWMARK path
@@ -74,7 +76,7 @@ I_VMIN_MAXI = 2  # VITE_MIN='MAXI'
 I_ORDER1 = 3  # ADAPT_ORDRE1
 I_SLOTS = 4  # ADAPT: number of archive slots
 I_RK54 = 5  # 1: RUNGE_KUTTA_54, 0: RUNGE_KUTTA_32
-I_CAP = 6  # RK: PAS_MAXI was given
+I_CAP = 6  # RK: PAS_MAXI was given; 2015 driver: its adaptive flag (C4)
 I_DRIVER_2015 = 7  # 1: the 2015 driver's semantics (NEWMARK: load of the step start)
 N_INT = 8
 

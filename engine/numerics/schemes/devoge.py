@@ -192,8 +192,8 @@ def advance(problem, scheme, state, work, archive, max_steps, max_evaluations):
 # ----------------------------------------------------------------------------- the 2015 driver
 # dialect_modern.md §2.4 (the driver loop), §2.8 with corrections C1, C2, C4: DEVOGE is
 # adaptive (error control on the half-step displacement), the start uses h/8 (a quirk),
-# steps are cut to land on the archive instants. Diagonal data only (M, K diagonal,
-# modal damping B = diag(c_i)); the full-matrix path of the reference is not written.
+# steps are cut to land on the archive instants. M and K diagonal, or both full (§2.1);
+# modal damping B = diag(c_i) (a full MATR_AMOR, M⁻¹C, is not written).
 
 # work rows (Workspace.vectors[k]) of the 2015 DEVOGE; level 1 is state.q, state.v
 E_Q2 = 0  # level 2: the half level behind
@@ -218,19 +218,30 @@ MAX_TRIES = 25  # the 25th try is accepted whatever its error (C1)
 
 
 @kernel
-def g_of(f, q, m, stiff, j):
-    """g = F/m − (k/m) q of mode j (the 2015 driver keeps the sign of k/m, §2.5)."""
-    return f[j] / m[j] - (stiff[j] / m[j]) * q[j]
+def g_into(f, q, m, stiff, full, operators, g):
+    """g = M⁻¹F − A q into ``g``: per mode F/m − (k/m) q on the diagonal path (the 2015
+    driver keeps the sign of k/m, §2.5), G·F − A·q on the full one (``operators`` G, A:
+    ``setup.devoge_full_operators``, with the reference's unfactorized-mass quirk)."""
+    n = q.shape[0]
+    if not full:
+        for j in range(n):
+            g[j] = f[j] / m[j] - (stiff[j] / m[j]) * q[j]
+        return
+    for j in range(n):
+        total = 0.0
+        for col in range(n):
+            total += operators[0, j, col] * f[col] - operators[1, j, col] * q[col]
+        g[j] = total
 
 
 @kernel
 def advance_2015(problem, scheme, state, work, archive, max_steps, max_evaluations):
-    """DEVOGE of the 2015 driver; the common scheme signature. ``scheme.mats[0, 0]``: the
-    archive instants (t_fin last); rparams R_TOL τ, R_CMP α, R_DTMIN / R_DTMAX the step
-    bounds; iparams I_CAP: adaptive. Clock: T_NOW time, T_DT2 the next proposal, T_DT1
-    and T_ARCH the last two accepted half steps p₁, p₀. Progress: P_STEPS the step
-    counter, P_QUIET the next instant, P_SLOTS the 'forced' state, P_FORCED the steps
-    forced by an instant."""
+    """DEVOGE of the 2015 driver; the common scheme signature. rparams from R_INSTANTS on:
+    the archive instants (t_fin last); ``scheme.mats``: G and A of the full path, or
+    none; rparams R_TOL τ, R_CMP α, R_DTMIN / R_DTMAX the step bounds; iparams I_CAP:
+    adaptive. Clock: T_NOW time, T_DT2 the next proposal, T_DT1 and T_ARCH the last two
+    accepted half steps p₁, p₀. Progress: P_STEPS the step counter, P_QUIET the next
+    instant, P_SLOTS the 'forced' state, P_FORCED the steps forced by an instant."""
     t0 = problem.t0
     h0 = problem.dt
     progress = state.progress
@@ -249,7 +260,9 @@ def advance_2015(problem, scheme, state, work, archive, max_steps, max_evaluatio
     m = scheme.coef[S.C_MASS]
     stiff = scheme.coef[S.C_STIFF]
     b = scheme.coef[S.C_DAMP]
-    instants = scheme.mats[0, 0]
+    instants = scheme.rparams[S.R_INSTANTS:]
+    full = scheme.mats.shape[0] > 0
+    operators = scheme.mats
     n_instants = instants.shape[0]
     tau = scheme.rparams[S.R_TOL]
     alpha = scheme.rparams[S.R_CMP]
@@ -268,12 +281,12 @@ def advance_2015(problem, scheme, state, work, archive, max_steps, max_evaluatio
         if bad >= 0:
             return rows, L.STATUS_OUT_OF_RANGE, t0, bad, 0.0
         h = h0
+        g_into(f, q, m, stiff, full, operators, g1)
         for j in range(n):
-            g1[j] = g_of(f, q, m, stiff, j)
             # QUIRK (§2.8): h/8, not h²/8
             q2[j] = q[j] - (h / 2.0) * v[j] + (h / 8.0) * (g1[j] - b[j] * v[j])
+        g_into(f, q2, m, stiff, full, operators, g2)  # the start load, reused
         for j in range(n):
-            g2[j] = g_of(f, q2, m, stiff, j)  # the start load, reused
             v2[j] = ((4.0 + h * b[j]) * v[j] - h * (g1[j] + g2[j])) / (4.0 - h * b[j])
             q2e[j] = (2.0 * q2[j] - q[j]) + (h / 2.0) * (2.0 * v2[j] - v[j]) \
                 + ((h / 2.0) ** 2 / 24.0) * 13.0 * g1[j]
@@ -333,8 +346,8 @@ def advance_2015(problem, scheme, state, work, archive, max_steps, max_evaluatio
             progress[S.P_EVALUATIONS] += 1
             if bad >= 0:
                 return rows, L.STATUS_OUT_OF_RANGE, time + half, bad, 0.0
+            g_into(f, q3, m, stiff, full, operators, g3)
             for j in range(n):
-                g3[j] = g_of(f, q3, m, stiff, j)
                 v3[j] = 4.0 * (v[j] + (hh / 4.0) * (g1[j] + g3[j] - b[j] * v[j])) / (
                     4.0 + hh * b[j])
                 q4[j] = q[j] + hh * v[j] + (hh * hh / 6.0) * (
@@ -344,8 +357,8 @@ def advance_2015(problem, scheme, state, work, archive, max_steps, max_evaluatio
             progress[S.P_EVALUATIONS] += 1
             if bad >= 0:
                 return rows, L.STATUS_OUT_OF_RANGE, time + hh, bad, 0.0
+            g_into(f, q4, m, stiff, full, operators, g4)
             for j in range(n):
-                g4[j] = g_of(f, q4, m, stiff, j)
                 v4[j] = 6.0 * (v[j] + (hh / 6.0) * (
                     g4[j] + 4.0 * g3[j] + g1[j] - b[j] * (4.0 * v3[j] + v[j]))) / (
                     6.0 + hh * b[j])

@@ -60,6 +60,10 @@ BS_E = (7.0 / 24.0 - 2.0 / 9.0, 1.0 / 4.0 - 1.0 / 3.0, 1.0 / 3.0 - 4.0 / 9.0, 1.
 TABLE_A = np.array([BS_A, DP_A])
 TABLE_C = np.array([BS_C, DP_C])
 TABLE_E = np.array([BS_E, DP_E])
+# the 2015 routine writes the Bogacki–Shampine error weights as literals (5/72, −1/12,
+# −1/9, 1/8), which differ from the 2013 differences in the last bit
+TABLE_E_2015 = np.array([(5.0 / 72.0, -1.0 / 12.0, -1.0 / 9.0, 1.0 / 8.0, 0.0, 0.0, 0.0),
+                         DP_E])
 
 
 @kernel
@@ -84,7 +88,11 @@ def advance(problem, scheme, state, work, archive, max_steps, max_evaluations):
 
     ``scheme.coef`` and ``scheme.mats`` are the matrices of the initial acceleration only
     (``modal_diag``/``modal_full`` layout, the damping actually used): see ``setup.py``.
+    The 2015 driver's RUNGE_KUTTA (iparams I_DRIVER_2015) is ``advance_2015``, below.
     """
+    if scheme.iparams[S.I_DRIVER_2015] == 1:
+        return advance_2015(problem, scheme, state, work, archive, max_steps,
+                            max_evaluations)
     t0 = problem.t0
     rparams = scheme.rparams
     iparams = scheme.iparams
@@ -207,5 +215,185 @@ def advance(problem, scheme, state, work, archive, max_steps, max_evaluations):
             h = dtmax
         clock[S.T_DT2] = h
     if t >= tfin:
+        progress[S.P_DONE] = 1
+    return rows, L.STATUS_OK, 0.0, 0, 0.0
+
+
+# ----------------------------------------------------------------------------- the 2015 driver
+# dialect_modern.md §2.4 (the driver loop), §2.9: the same tableaux, a new error scale
+# max(τ|q1 + α|, τ(|Δq| + α), 100 eps) (QUIRK: α inside the absolute value), the guard
+# against a retry that does not help, the proposal capped by PAS_MAXI, a step below
+# PAS_MINI fatal, no error control when PAS_MINI = PAS_MAXI, and the driver's archive.
+
+
+@kernel(inline=False)
+def advance_2015(problem, scheme, state, work, archive, max_steps, max_evaluations):
+    """RUNGE_KUTTA_54/32 of the 2015 driver; the common scheme signature. rparams R_TOL τ,
+    R_CMP α, R_DTMIN / R_DTMAX the step bounds (1e-10·h0, 1e10·h0), from R_INSTANTS on
+    the archive instants (INST_FIN last); iparams I_CAP: the driver's adaptive flag.
+    Clock: T_NOW the time, T_DT2 the next proposal. Progress: P_STEPS the step counter,
+    P_QUIET the next instant, P_SLOTS the driver's 'forced' state, P_FORCED the
+    sub-steps a cut added. The initial acceleration takes the real damping (§2.2)."""
+    t0 = problem.t0
+    h0 = problem.dt
+    rparams = scheme.rparams
+    iparams = scheme.iparams
+    progress = state.progress
+    clock = state.clock
+    q = state.q
+    v = state.v
+    a = state.a
+    chocs = state.chocs
+    vectors = work.vectors
+    n = q.shape[0]
+    capacity = archive.t.shape[0]
+    rk54 = iparams[S.I_RK54] == 1
+    pair = 1 if rk54 else 0
+    coef_a = TABLE_A[pair]
+    coef_c = TABLE_C[pair]
+    coef_e = TABLE_E_2015[pair]
+    stages = 6 if rk54 else 3
+    power = 1.0 / 6.0 if rk54 else 0.25
+    tau = rparams[S.R_TOL]
+    alpha = rparams[S.R_CMP]
+    dtmax = rparams[S.R_DTMAX]
+    dtmin = rparams[S.R_DTMIN]
+    t_fin = rparams[S.R_TFIN]
+    instants = rparams[S.R_INSTANTS:]
+    n_instants = instants.shape[0]
+    every = problem.archive_every
+    driver_adaptive = iparams[S.I_CAP] == 1
+    epsi = 100.0 * EPS
+    controlled = abs(dtmax / dtmin - 1.0) >= epsi
+    low = (0.9 / 5.0) ** (1.0 / power)
+    high = (0.9 / 0.2) ** (1.0 / power)
+    qs = vectors[S.W_Q2]
+    vs = vectors[S.W_V2]
+    saved = work.choc_backup
+    rows = 0
+    if progress[S.P_STARTED] == 0:
+        reset_choc_states(q, v, problem.choc_flags, problem.choc_params, problem.choc_modes,
+                          problem.choc_geometry, chocs, work.kin)
+        bad = stage_accelerations(problem, t0, q, v, chocs, work, a)
+        progress[S.P_EVALUATIONS] += 1
+        if bad >= 0:
+            return rows, L.STATUS_OUT_OF_RANGE, t0, bad, 0.0
+        clock[S.T_NOW] = t0
+        clock[S.T_DT2] = h0
+        progress[S.P_QUIET] = 0
+        while progress[S.P_QUIET] < n_instants and abs(instants[progress[S.P_QUIET]] - t0) \
+                <= EPS:
+            progress[S.P_QUIET] += 1
+        progress[S.P_STARTED] = 1
+        store_record(archive, rows, t0, 0, h0, q, v, a, work.choc_out)
+        rows += 1
+    time = clock[S.T_NOW]
+    steps = 0
+    while steps < max_steps and rows < capacity:
+        i = progress[S.P_STEPS] + 1
+        tol = i * 10.0 * EPS
+        if not t_fin - time > tol:
+            progress[S.P_DONE] = 1
+            break
+        h = clock[S.T_DT2]
+        h_cut = h
+        k = progress[S.P_QUIET]
+        forced = progress[S.P_SLOTS]
+        if k < n_instants:
+            if time + h - instants[k] > tol:
+                h_cut = instants[k] - time
+                forced = 1
+            elif abs(time + h - instants[k]) < tol:
+                forced = 1
+        hh = h_cut
+        h_next = hh
+        previous = 1.7976931348623157e308  # the error of the last rejected try
+        commit(chocs, saved)  # the choc states of the step's start, restored per try
+        while True:
+            commit(saved, chocs)
+            for j in range(n):
+                vectors[S.W_KQ, j] = v[j]
+                vectors[S.W_KV, j] = a[j]
+            for st in range(1, stages + 1):
+                for j in range(n):  # summed onto q, v term by term, as the reference
+                    qs[j] = q[j]
+                    vs[j] = v[j]
+                    for kk in range(st):
+                        c = coef_a[st, kk]
+                        qs[j] += hh * c * vectors[S.W_KQ + kk, j]
+                        vs[j] += hh * c * vectors[S.W_KV + kk, j]
+                t_stage = time + hh * coef_c[st]
+                bad = stage_accelerations(problem, t_stage, qs, vs, chocs, work,
+                                          vectors[S.W_KV + st])
+                progress[S.P_EVALUATIONS] += 1
+                if bad >= 0:
+                    return rows, L.STATUS_OUT_OF_RANGE, t_stage, bad, 0.0
+                for j in range(n):
+                    vectors[S.W_KQ + st, j] = vs[j]
+            if not controlled:
+                h_next = hh
+                break
+            total = 0.0
+            for j in range(n):
+                eq = 0.0
+                ev = 0.0
+                for kk in range(stages + 1):
+                    e = coef_e[kk]
+                    eq += e * vectors[S.W_KQ + kk, j]
+                    ev += e * vectors[S.W_KV + kk, j]
+                sq = max(tau * abs(q[j] + alpha), tau * (abs(qs[j] - q[j]) + alpha), epsi)
+                sv = max(tau * abs(v[j] + alpha), tau * (abs(vs[j] - v[j]) + alpha), epsi)
+                total += (eq / sq) ** 2 + (ev / sv) ** 2
+            err = max(hh * math.sqrt(total / (2.0 * n)), epsi)
+            if not math.isfinite(err):
+                return rows, L.STATUS_NON_FINITE, time + hh, 0, 0.0
+            if err * 1.01 > previous:
+                err = 0.99  # refining does not help: accept
+            if err < low:
+                factor = 5.0
+            elif err > high:
+                factor = 0.2
+            else:
+                factor = 0.9 * err ** (-power)
+            h_next = min(dtmax, hh * factor)
+            if err >= 1.0 and h_next >= dtmin:
+                progress[S.P_REJECTED] += 1
+                previous = err
+                hh = h_next
+                continue
+            if h_next < dtmin:
+                clock[S.T_NOW] = time
+                return rows, S.STATUS_STEP_TOO_SMALL, time, 0, h_next
+            break
+        for j in range(n):
+            q[j] = qs[j]
+            v[j] = vs[j]
+            a[j] = vectors[S.W_KV + stages, j]
+        time = time + hh
+        clock[S.T_DT2] = h_next
+        progress[S.P_STEPS] = i
+        steps += 1
+        if forced == 2:
+            forced = 0
+            if not driver_adaptive:
+                clock[S.T_DT2] = h0
+        if forced == 1:
+            if abs(time - instants[k]) <= tol:
+                store_record(archive, rows, time, i, hh, q, v, a, work.choc_out)
+                rows += 1
+                progress[S.P_QUIET] = k + 1
+                forced = 0
+                if abs(h - h_cut) > tol:
+                    progress[S.P_FORCED] += 1
+                    clock[S.T_DT2] = h - h_cut
+                    forced = 2
+                elif not driver_adaptive:
+                    clock[S.T_DT2] = h0
+        elif (i - progress[S.P_FORCED]) % every == 0:
+            store_record(archive, rows, time, i, hh, q, v, a, work.choc_out)
+            rows += 1
+        progress[S.P_SLOTS] = forced
+        clock[S.T_NOW] = time
+    if not t_fin - clock[S.T_NOW] > (progress[S.P_STEPS] + 1) * 10.0 * EPS:
         progress[S.P_DONE] = 1
     return rows, L.STATUS_OK, 0.0, 0, 0.0

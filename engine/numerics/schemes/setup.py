@@ -189,6 +189,8 @@ def prepare(problem: TransientProblem, settings: SchemeSettings) -> SchemeConsta
         if iparams[S.I_PATH] == S.NEWMARK_FULL_ROTOR:
             rparams = rotor_parameters(rparams, settings)
         return SchemeConstants(coef, mats, rparams, iparams)
+    if scheme.startswith("ADAPT") and settings.driver_2015:
+        return _adapt_2015(problem, settings, rparams, iparams)
     if scheme.startswith("ADAPT"):
         dtmax = settings.dt_max if settings.dt_max is not None else settings.limit_period / 20.0
         if not math.isfinite(dtmax):
@@ -205,6 +207,8 @@ def prepare(problem: TransientProblem, settings: SchemeSettings) -> SchemeConsta
         iparams[S.I_ORDER1] = int(scheme == "ADAPT_ORDRE1")
         iparams[S.I_SLOTS] = archive_slots(problem.t0, settings.t_end, rparams[S.R_DTARCH])
         return SchemeConstants(np.zeros((0, n)), np.zeros((0, 0, 0)), rparams, iparams)
+    if scheme.startswith("RUNGE_KUTTA") and settings.driver_2015:
+        return _runge_kutta_2015(problem, settings, rparams, iparams)
     if scheme.startswith("RUNGE_KUTTA"):
         rparams[S.R_TOL] = settings.tolerance
         rparams[S.R_DTMAX] = settings.dt_max if settings.dt_max is not None else math.inf
@@ -232,16 +236,93 @@ def _devoge_2015(problem: TransientProblem, settings: SchemeSettings, coef: np.n
                  rparams: np.ndarray, iparams: np.ndarray) -> SchemeConstants:
     """The 2015 driver's DEVOGE (dialect_modern.md §2.3, §2.8, C4): τ (1e-5), α (0), the
     step bounds (1e-10·h0, 1e10·h0 when not given), adaptive unless PAS_MINI = PAS_MAXI
-    (tested with the driver's defaults 1e-6·h0, 1e6·h0), and the archive instants with
-    INST_FIN last in ``mats[0, 0]``."""
+    (tested with the driver's defaults 1e-6·h0, 1e6·h0), the archive instants with
+    INST_FIN last at rparams[R_INSTANTS:], the full-matrix operators in ``mats``."""
     h0, t0, t_end = problem.dt, problem.t0, settings.t_end
     rparams[S.R_TOL] = settings.tolerance
     rparams[S.R_CMP] = float(settings.extra.get("alpha", 0.0))
     rparams[S.R_DTMIN] = settings.dt_min if settings.dt_min is not None else 1.0e-10 * h0
     rparams[S.R_DTMAX] = settings.dt_max if settings.dt_max is not None else 1.0e10 * h0
+    iparams[S.I_CAP] = driver_adaptive(settings, h0)
+    rparams = np.concatenate([rparams, archive_instants(settings, t0, t_end)])
+    return SchemeConstants(coef, devoge_full_operators(problem), rparams, iparams)
+
+
+def devoge_full_operators(problem: TransientProblem) -> np.ndarray:
+    """DEVOGE of 2015 on full generalized matrices (dialect_modern.md §2.1, §2.8): the
+    operator G that the reference applies to the forces and A = M⁻¹K, as mats[0], mats[1];
+    an empty stack on the diagonal path (M and K both diagonal).
+
+    A is solved with the factorized M. G is a QUIRK: in g = G·F − A·q the reference applies
+    its LDLᵀ back-substitution to the UNFACTORIZED mass, i.e. L = the strict lower triangle
+    of M with a unit diagonal and D = diag(M): G = ((I + L) D (I + L)ᵀ)⁻¹, close to M⁻¹
+    only for a nearly diagonal M (a modal basis)."""
+    mass = np.asarray(problem.mass, dtype=np.float64)
+    stiffness = np.asarray(problem.stiffness, dtype=np.float64)
+    if mass.ndim == 1 and stiffness.ndim == 1:
+        return np.zeros((0, 0, 0))
+    mass = mass if mass.ndim == 2 else np.diag(mass)
+    stiffness = stiffness if stiffness.ndim == 2 else np.diag(stiffness)
+    unit_lower = np.tril(mass, -1) + np.eye(mass.shape[0])
+    quirk = unit_lower @ np.diag(np.diag(mass)) @ unit_lower.T
+    operators = np.stack([_inverse(quirk, "the generalized mass matrix"),
+                          _inverse(mass, "the generalized mass matrix") @ stiffness])
+    return np.ascontiguousarray(operators)
+
+
+def _adapt_2015(problem: TransientProblem, settings: SchemeSettings, rparams: np.ndarray,
+                iparams: np.ndarray) -> SchemeConstants:
+    """The 2015 driver's ADAPT_ORDRE2/1 (dialect_modern.md §2.10, C3, C4): PAS_MAXI 1e6·h0
+    and PAS_MINI PAS_LIMI_RELA·h0 when not given (T_s/20 no longer bounds the step), the
+    growth and reduction factors, the driver's archive instants at rparams[R_INSTANTS:]."""
+    h0 = problem.dt
+    rparams[S.R_DTMAX] = settings.dt_max if settings.dt_max is not None else 1.0e6 * h0
+    rparams[S.R_DTMIN] = (settings.dt_min if settings.dt_min is not None
+                          else settings.pas_limi_rela * h0)
+    rparams[S.R_CMP] = settings.coef_mult
+    rparams[S.R_CDP] = settings.coef_divi
+    rparams[S.R_NPER] = float(settings.points_per_period)
+    iparams[S.I_NRMAX] = settings.max_reductions
+    iparams[S.I_VMIN_MAXI] = int(settings.vite_min == "MAXI")
+    iparams[S.I_ORDER1] = int(settings.scheme == "ADAPT_ORDRE1")
+    iparams[S.I_CAP] = driver_adaptive(settings, h0)
+    coef = np.zeros((0, problem.n_modes))
+    rparams = np.concatenate([rparams, archive_instants(settings, problem.t0,
+                                                        settings.t_end)])
+    return SchemeConstants(coef, np.zeros((0, 0, 0)), rparams, iparams)
+
+
+def _runge_kutta_2015(problem: TransientProblem, settings: SchemeSettings,
+                      rparams: np.ndarray, iparams: np.ndarray) -> SchemeConstants:
+    """The 2015 driver's RUNGE_KUTTA_54/32 (dialect_modern.md §2.9, C4): τ (1e-5 unless
+    given, the command's default), α (0), PAS_MINI 1e-10·h0 and PAS_MAXI 1e10·h0 when not
+    given, the driver's archive instants at rparams[R_INSTANTS:]. Its stages evaluate
+    with the problem's own damping: no start matrices."""
+    h0 = problem.dt
+    rparams[S.R_TOL] = settings.tolerance
+    rparams[S.R_CMP] = float(settings.extra.get("alpha", 0.0))
+    rparams[S.R_DTMIN] = settings.dt_min if settings.dt_min is not None else 1.0e-10 * h0
+    rparams[S.R_DTMAX] = settings.dt_max if settings.dt_max is not None else 1.0e10 * h0
+    iparams[S.I_RK54] = int(settings.scheme == "RUNGE_KUTTA_54")
+    iparams[S.I_CAP] = driver_adaptive(settings, h0)
+    rparams = np.concatenate([rparams, archive_instants(settings, problem.t0,
+                                                        settings.t_end)])
+    return SchemeConstants(np.zeros((0, problem.n_modes)), np.zeros((0, 0, 0)), rparams,
+                           iparams)
+
+
+def driver_adaptive(settings: SchemeSettings, h0: float) -> int:
+    """The 2015 driver's "adaptive scheme" flag (dialect_modern.md C4): it keeps the
+    scheme's proposal after a step cut at an archive instant. Its own defaults (1e-6·h0,
+    1e6·h0), not the integrators'."""
     mini = settings.dt_min if settings.dt_min is not None else 1.0e-6 * h0
     maxi = settings.dt_max if settings.dt_max is not None else 1.0e6 * h0
-    iparams[S.I_CAP] = int(abs(maxi / mini - 1.0) > 100.0 * EPS)
+    return int(abs(maxi / mini - 1.0) > 100.0 * EPS)
+
+
+def archive_instants(settings: SchemeSettings, t0: float, t_end: float) -> np.ndarray:
+    """The 2015 driver's archive instants (dialect_modern.md §2.3), appended to rparams at
+    R_INSTANTS: those of ARCHIVAGE other than t0, then INST_FIN unless it is the last."""
     wanted = [float(t) for t in settings.extra.get("instants", ())
               if abs(float(t) - t0) > EPS]
     if not wanted or abs(wanted[-1] - t_end) > EPS:
@@ -251,4 +332,4 @@ def _devoge_2015(problem: TransientProblem, settings: SchemeSettings, coef: np.n
             or instants[-1] > t_end + EPS:
         raise ProblemError("the archive instants must increase and lie in the computed "
                            "interval")
-    return SchemeConstants(coef, instants.reshape(1, 1, -1), rparams, iparams)
+    return instants
