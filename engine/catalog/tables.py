@@ -144,6 +144,12 @@ TEST_TABLE = Command(
     Simple("VALE_CALC_K", TEXT, doc="text value of the cell"),
     Simple("VALE_CALC_C", "C", max=MANY, unsupported="complex table cells are not tested"),
     Simple("TOLE_MACHINE", REAL, default=1.0e-6, doc="tolerance of VALE_CALC"),
+    Simple("ORDRE_GRANDEUR", REAL, val_min=0.0,
+           doc="scale of a zero VALE_CALC: the test becomes absolute with TOLE_MACHINE "
+               "times this (2014 and later)"),
+    Simple("VALE_CALC_ZERO", TEXT, default="TESTE", into=("TESTE", "SKIP"),
+           doc="Ressort's own: 'SKIP' reports a zero VALE_CALC SKIP (the test-zero-skip "
+               "dialect rule writes it for decks of 2014 and later)"),
     Simple("CRITERE", TEXT, default="RELATIF", into=("RELATIF", "ABSOLU")),
     Simple("VALE_ABS", TEXT, default="NON", into=("OUI", "NON")),
     Simple("LEGENDE", TEXT, doc="free label of the test"),

@@ -250,3 +250,17 @@ TEST_TABLE(TABLE=TAB, NOM_PARA='NAMES', VALE_CALC_K='a')"""
     errors = [(d.code, d.span.line) for d in checked.diagnostics if d.is_error]
     assert errors == [("E-TABLE-TYPE", line_of(body, "TEST_TABLE(TABLE=TAB, NOM_PARA='N'")),
                       ("E-TABLE-COLUMN", line_of(body, "TEST_TABLE(TABLE=TAB, NOM_PARA='NAMES'"))]
+
+
+def test_test_table_takes_the_scale_of_a_zero_value(tmp_path: Path) -> None:
+    """ORDRE_GRANDEUR (2014 and later): a zero VALE_CALC is tested absolutely at
+    TOLE_MACHINE × ORDRE_GRANDEUR = 1e-11 — 2e-12 passes, 5e-11 does not."""
+    table = "TAB = CREA_TABLE(LISTE=(_F(PARA='N', LISTE_I=(1, 2)), " \
+            "_F(PARA='V', LISTE_R=(2.E-12, 5.E-11))))\n"
+    test = "TEST_TABLE(TABLE=TAB, NOM_PARA='V', FILTRE=_F(NOM_PARA='N', VALE_I={}), " \
+           "VALE_CALC=0., ORDRE_GRANDEUR=1.E-5)"
+    passed = run(tmp_path, table + test.format(1))
+    assert passed.status == "ok", passed.messages
+    failed = run(tmp_path, table + test.format(2))
+    assert failed.status != "ok"
+    assert [t.status for t in failed.tests] == ["NOOK"]
