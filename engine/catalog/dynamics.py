@@ -468,9 +468,6 @@ def scheme_checks(bound: dict, report) -> None:
 def driver_2015_checks(bound: dict, scheme: str, schema: dict, report) -> None:
     """What the 2015 driver refuses (dialect_modern.md §1.2 row 24: the scheme refusals of
     2013 are gone); the schemes it runs differently from 2013 that Ressort lacks."""
-    if scheme == "DEVOGE" and bound.get("MATR_AMOR") is not None:
-        report("E-NOT-SUPPORTED", "DEVOGE with MATR_AMOR (the 2015 driver's full M⁻¹C) is "
-               "not supported yet", ("MATR_AMOR",), "give AMOR_MODAL instead")
     if scheme == "NEWMARK" and _occurrences(bound.get("CHOC")):
         report("E-NOT-SUPPORTED", "NEWMARK with chocs (the 2015 driver's explicit lag) is "
                "not supported yet", ("CHOC",), "use SCHEMA='DIFF_CENTRE'")

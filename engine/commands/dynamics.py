@@ -179,11 +179,12 @@ def build_problem(args: dict[str, Any], basis: ModalBasis, ctx: RunContext,
         # the reference picks the path from the storage of the MASS alone (schemes.md
         # §1.2); DEVOGE keeps the diagonals whatever the storage; a MATR_AMOR is dense
         diagonal = mass.storage == "DIAG" or scheme == "DEVOGE"
-        if scheme == "DEVOGE" and args.get("DRIVER") == "2015":
-            diagonal = all(m.storage == "DIAG" for m in (mass, stiffness))  # §2.1
         if (args.get("MATR_AMOR") is not None and scheme != "NEWMARK"
                 and args["MATR_AMOR"].storage != "DIAG"):
             diagonal = False
+        if scheme == "DEVOGE" and args.get("DRIVER") == "2015":
+            # M and K both full when either is (§2.1); a full C is the scheme's own path
+            diagonal = all(m.storage == "DIAG" for m in (mass, stiffness))
     m = as_storage(mass.values, diagonal)
     k = as_storage(stiffness.values, diagonal)
     c = _damping(args, m, k, n, diagonal, ctx)
@@ -240,13 +241,15 @@ def devoge_2015_settings(settings: SchemeSettings, args: dict[str, Any],
                          ctx: RunContext) -> None:
     """DEVOGE of the 2015 driver (dialect_modern.md §2.8): TOLERANCE (1e-5), ALPHA (0),
     PAS_MINI / PAS_MAXI, and the archive instants the steps are cut to land on. Full
-    generalized matrices take the full path (``setup.devoge_full_operators``)."""
+    generalized matrices and a full MATR_AMOR take the full path (``devoge_full``)."""
     schema = first(args, "SCHEMA_TEMPS")
     increment = first(args, "INCREMENT")
     if increment.get("INST_FIN") is not None:
         settings.t_end = float(increment["INST_FIN"])
     settings.tolerance = float(schema.get("TOLERANCE", 1.0e-5))
     settings.extra["alpha"] = float(schema.get("ALPHA", 0.0))
+    damping = args.get("MATR_AMOR")
+    settings.extra["damping_diagonal"] = damping is not None and damping.storage == "DIAG"
     for name, attribute in (("PAS_MINI", "dt_min"), ("PAS_MAXI", "dt_max")):
         if increment.get(name) is not None:
             setattr(settings, attribute, float(increment[name]))

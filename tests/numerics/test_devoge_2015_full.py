@@ -15,6 +15,7 @@ import numpy as np
 
 from ressort.numerics.driver import run_in_memory
 from ressort.numerics.problem import Excitation, TransientProblem
+from ressort.numerics.schemes import devoge_full
 from ressort.numerics.schemes.setup import SchemeSettings
 
 MASS = np.array([[2.0, 0.3], [0.3, 1.0]])
@@ -55,3 +56,46 @@ def test_coupled_matrices_settle_where_the_unfactorized_mass_puts_them() -> None
     static = np.linalg.solve(STIFFNESS, FORCE)
     np.testing.assert_allclose(run.q[-1], settled, rtol=1.0e-8)
     assert np.max(np.abs(settled - static) / np.abs(static)) > 0.1  # the quirk shows
+
+
+def test_the_reference_ldu_solves_a_non_symmetric_system() -> None:
+    matrix = np.array([[4.0, 1.0, 0.5], [0.2, 3.0, -1.0], [0.7, 0.4, 5.0]])
+    rhs = np.array([1.0, -2.0, 0.5])
+    factors = devoge_full.ldu_factors(matrix)
+    np.testing.assert_allclose(devoge_full.ldu_solve(factors, rhs),
+                               np.linalg.solve(matrix, rhs), rtol=1.0e-13)
+    lower = np.tril(factors, -1) + np.eye(3)
+    upper = np.triu(factors, 1) + np.eye(3)
+    np.testing.assert_allclose(lower @ np.diag(np.diag(factors)) @ upper, matrix,
+                               rtol=1.0e-13)
+
+
+def damped(damping: np.ndarray, stored_diagonal: bool, adaptive: bool,
+           t_end: float = 0.5) -> SchemeSettings:
+    chosen = SchemeSettings(scheme="DEVOGE", t_end=t_end, driver_2015=True,
+                            damping_matrix=damping,
+                            **({} if adaptive else {"dt_min": 1.0e-3, "dt_max": 1.0e-3}))
+    chosen.extra["damping_diagonal"] = stored_diagonal
+    return chosen
+
+
+def test_a_diagonal_matr_amor_stored_full_gives_the_diagonal_path() -> None:
+    """The full M⁻¹C path (LDU solves of H1, H2 rescaled to each step) on a diagonal C:
+    the numbers of the per-mode path, fixed step and adaptive."""
+    m, k, c = np.array([2.0, 1.0]), np.array([800.0, 500.0]), np.diag([3.0, 2.0])
+    for adaptive in (False, True):
+        diagonal = run_in_memory(problem(m, k, 0.5, force=FORCE), damped(c, True, adaptive))
+        full = run_in_memory(problem(m, k, 0.5, force=FORCE), damped(c, False, adaptive))
+        assert full.summary.steps_done == diagonal.summary.steps_done
+        np.testing.assert_allclose(full.q, diagonal.q, rtol=0.0, atol=1.0e-13)
+        np.testing.assert_allclose(full.a, diagonal.a, rtol=0.0, atol=1.0e-9)
+
+
+def test_a_coupled_matr_amor_damps_to_the_static_equilibrium() -> None:
+    """A coupled C (M, K diagonal; fixed step): the motion is damped out, and the load is
+    then held by the springs alone, q = K⁻¹F (C takes no part in the equilibrium)."""
+    m, k = np.array([2.0, 1.0]), np.array([800.0, 500.0])
+    c = np.array([[60.0, 15.0], [15.0, 40.0]])
+    run = run_in_memory(problem(m, k, 3.0, force=FORCE), damped(c, False, False, 3.0))
+    np.testing.assert_allclose(run.q[-1], FORCE / k, rtol=1.0e-9)
+    np.testing.assert_allclose(run.v[-1], 0.0, atol=1.0e-9)

@@ -213,6 +213,8 @@ E_Q2E = 13  # the remembered estimate of the previous half level
 E_Q1P = 14  # level 1 at the start of the previous accepted step
 E_V1P = 15
 E_G1P = 16
+E_X = 17  # a combination of velocities, before B is applied
+E_BX = 18  # B times it
 EPS = 2.220446049250313e-16
 MAX_TRIES = 25  # the 25th try is accepted whatever its error (C1)
 
@@ -221,7 +223,7 @@ MAX_TRIES = 25  # the 25th try is accepted whatever its error (C1)
 def g_into(f, q, m, stiff, full, operators, g):
     """g = M⁻¹F − A q into ``g``: per mode F/m − (k/m) q on the diagonal path (the 2015
     driver keeps the sign of k/m, §2.5), G·F − A·q on the full one (``operators`` G, A:
-    ``setup.devoge_full_operators``, with the reference's unfactorized-mass quirk)."""
+    ``devoge_full.operators``, with the reference's unfactorized-mass quirk)."""
     n = q.shape[0]
     if not full:
         for j in range(n):
@@ -232,6 +234,45 @@ def g_into(f, q, m, stiff, full, operators, g):
         for col in range(n):
             total += operators[0, j, col] * f[col] - operators[1, j, col] * q[col]
         g[j] = total
+
+
+DEVOGE_FULL_MK = 1  # iparams I_PATH bits: g = G·F − A·q (M or K stored full)
+DEVOGE_FULL_C = 2  # B = M⁻¹C full (MATR_AMOR stored full): H1, H2 as LDU factors
+
+
+@kernel
+def damp_into(b, full_c, operators, x, out):
+    """B·x into ``out``: per mode b∘x, or the full M⁻¹C of ``operators[2]``."""
+    n = x.shape[0]
+    if not full_c:
+        for j in range(n):
+            out[j] = b[j] * x[j]
+        return
+    for j in range(n):
+        total = 0.0
+        for col in range(n):
+            total += operators[2, j, col] * x[col]
+        out[j] = total
+
+
+@kernel
+def solve_scaled_ldu(factors, ratio, shift, x):
+    """The reference's LDU back-substitution (unit L in the strict lower triangle, D on the
+    diagonal, unit U in the strict upper one) on x, in place, with the factors of
+    shift·I + h0·B rescaled to the step h = ratio·h0 as the reference rescales them
+    (QUIRK, dialect_modern.md C2): the diagonal to (d − shift)·ratio + shift, the rest
+    times ratio — the factors treated as if they were the matrix."""
+    n = x.shape[0]
+    for k in range(n - 1):
+        r = -x[k]
+        for i in range(k + 1, n):
+            x[i] = x[i] + r * (factors[i, k] * ratio)
+    for k in range(n):
+        x[k] = x[k] / ((factors[k, k] - shift) * ratio + shift)
+    for k in range(n - 1, 0, -1):
+        r = -x[k]
+        for i in range(k):
+            x[i] = x[i] + r * (factors[i, k] * ratio)
 
 
 @kernel
@@ -261,8 +302,10 @@ def advance_2015(problem, scheme, state, work, archive, max_steps, max_evaluatio
     stiff = scheme.coef[S.C_STIFF]
     b = scheme.coef[S.C_DAMP]
     instants = scheme.rparams[S.R_INSTANTS:]
-    full = scheme.mats.shape[0] > 0
+    full = scheme.iparams[S.I_PATH] & DEVOGE_FULL_MK != 0
+    full_c = scheme.iparams[S.I_PATH] & DEVOGE_FULL_C != 0
     operators = scheme.mats
+    x, bx = w[E_X], w[E_BX]
     n_instants = instants.shape[0]
     tau = scheme.rparams[S.R_TOL]
     alpha = scheme.rparams[S.R_CMP]
@@ -282,18 +325,29 @@ def advance_2015(problem, scheme, state, work, archive, max_steps, max_evaluatio
             return rows, L.STATUS_OUT_OF_RANGE, t0, bad, 0.0
         h = h0
         g_into(f, q, m, stiff, full, operators, g1)
+        damp_into(b, full_c, operators, v, bx)
         for j in range(n):
             # QUIRK (§2.8): h/8, not h²/8
-            q2[j] = q[j] - (h / 2.0) * v[j] + (h / 8.0) * (g1[j] - b[j] * v[j])
+            q2[j] = q[j] - (h / 2.0) * v[j] + (h / 8.0) * (g1[j] - bx[j])
         g_into(f, q2, m, stiff, full, operators, g2)  # the start load, reused
+        if full_c:
+            # QUIRK: H1·v0 with H1's LDU factors taken as the matrix, then H0⁻¹
+            for j in range(n):
+                total = 0.0
+                for col in range(n):
+                    total += operators[3, j, col] * v[col]
+                v2[j] = total - h * (g1[j] + g2[j])
+            solve_scaled_ldu(operators[5], 1.0, 4.0, v2)
+        else:
+            for j in range(n):
+                v2[j] = ((4.0 + h * b[j]) * v[j] - h * (g1[j] + g2[j])) / (4.0 - h * b[j])
         for j in range(n):
-            v2[j] = ((4.0 + h * b[j]) * v[j] - h * (g1[j] + g2[j])) / (4.0 - h * b[j])
             q2e[j] = (2.0 * q2[j] - q[j]) + (h / 2.0) * (2.0 * v2[j] - v[j]) \
                 + ((h / 2.0) ** 2 / 24.0) * 13.0 * g1[j]
             q1p[j] = q[j]
             v1p[j] = v[j]
             g1p[j] = f[j]  # QUIRK (C1): the raw force before the first accepted step
-            a[j] = g1[j] - b[j] * v[j]
+            a[j] = g1[j] - bx[j]
         clock[S.T_NOW] = t0
         clock[S.T_DT2] = h0
         clock[S.T_DT1] = h0 / 2.0
@@ -339,19 +393,32 @@ def advance_2015(problem, scheme, state, work, archive, max_steps, max_evaluatio
                 commit(saved, chocs)
             half = hh / 2.0
             for j in range(n):
+                x[j] = 4.0 * v[j] - v2[j]
+            damp_into(b, full_c, operators, x, bx)
+            for j in range(n):
                 q3[j] = q[j] + half * v[j] + (hh * hh / 24.0) * (
-                    4.0 * g1[j] - g2[j] - b[j] * (4.0 * v[j] - v2[j]))
+                    4.0 * g1[j] - g2[j] - bx[j])
                 vstar[j] = (q3[j] - q[j]) / half
             bad = total_force(time + half, q3, vstar, problem, chocs, work, f)
             progress[S.P_EVALUATIONS] += 1
             if bad >= 0:
                 return rows, L.STATUS_OUT_OF_RANGE, time + half, bad, 0.0
             g_into(f, q3, m, stiff, full, operators, g3)
+            damp_into(b, full_c, operators, v, bx)
+            if full_c:
+                for j in range(n):
+                    v3[j] = 4.0 * (v[j] + (hh / 4.0) * (g1[j] + g3[j] - bx[j]))
+                solve_scaled_ldu(operators[3], hh / h0, 4.0, v3)
+            else:
+                for j in range(n):
+                    v3[j] = 4.0 * (v[j] + (hh / 4.0) * (g1[j] + g3[j] - bx[j])) / (
+                        4.0 + hh * b[j])
             for j in range(n):
-                v3[j] = 4.0 * (v[j] + (hh / 4.0) * (g1[j] + g3[j] - b[j] * v[j])) / (
-                    4.0 + hh * b[j])
+                x[j] = v[j] + 2.0 * v3[j]
+            damp_into(b, full_c, operators, x, bx)
+            for j in range(n):
                 q4[j] = q[j] + hh * v[j] + (hh * hh / 6.0) * (
-                    g1[j] + 2.0 * g3[j] - b[j] * (v[j] + 2.0 * v3[j]))
+                    g1[j] + 2.0 * g3[j] - bx[j])
                 vstar[j] = (q4[j] - q3[j]) / half
             bad = total_force(time + hh, q4, vstar, problem, chocs, work, f)
             progress[S.P_EVALUATIONS] += 1
@@ -359,9 +426,17 @@ def advance_2015(problem, scheme, state, work, archive, max_steps, max_evaluatio
                 return rows, L.STATUS_OUT_OF_RANGE, time + hh, bad, 0.0
             g_into(f, q4, m, stiff, full, operators, g4)
             for j in range(n):
-                v4[j] = 6.0 * (v[j] + (hh / 6.0) * (
-                    g4[j] + 4.0 * g3[j] + g1[j] - b[j] * (4.0 * v3[j] + v[j]))) / (
-                    6.0 + hh * b[j])
+                x[j] = 4.0 * v3[j] + v[j]
+            damp_into(b, full_c, operators, x, bx)
+            if full_c:
+                for j in range(n):
+                    v4[j] = 6.0 * (v[j] + (hh / 6.0) * (
+                        g4[j] + 4.0 * g3[j] + g1[j] - bx[j]))
+                solve_scaled_ldu(operators[4], hh / h0, 6.0, v4)
+            else:
+                for j in range(n):
+                    v4[j] = 6.0 * (v[j] + (hh / 6.0) * (
+                        g4[j] + 4.0 * g3[j] + g1[j] - bx[j])) / (6.0 + hh * b[j])
             if not adaptive:
                 break
             if tries == 2:  # C1: the memory, recomputed on the first retry only
@@ -429,6 +504,7 @@ def advance_2015(problem, scheme, state, work, archive, max_steps, max_evaluatio
                 hh = h_next
                 continue
             break
+        damp_into(b, full_c, operators, v4, bx)
         finite = True
         for j in range(n):
             q1p[j] = q[j]
@@ -441,7 +517,7 @@ def advance_2015(problem, scheme, state, work, archive, max_steps, max_evaluatio
             q[j] = q4[j]
             v[j] = v4[j]
             g1[j] = g4[j]
-            a[j] = g4[j] - b[j] * v4[j]
+            a[j] = g4[j] - bx[j]
             if not (abs(q[j]) < 1.0e300 and abs(v[j]) < 1.0e300):
                 finite = False
         time = time + hh

@@ -27,6 +27,7 @@ from ..errors import ProblemError
 from ..kernel_arrays import SchemeConstants
 from ..problem import TransientProblem
 from . import codes as S
+from . import devoge_full
 
 EPS = 2.220446049250313e-16
 
@@ -237,7 +238,8 @@ def _devoge_2015(problem: TransientProblem, settings: SchemeSettings, coef: np.n
     """The 2015 driver's DEVOGE (dialect_modern.md §2.3, §2.8, C4): τ (1e-5), α (0), the
     step bounds (1e-10·h0, 1e10·h0 when not given), adaptive unless PAS_MINI = PAS_MAXI
     (tested with the driver's defaults 1e-6·h0, 1e6·h0), the archive instants with
-    INST_FIN last at rparams[R_INSTANTS:], the full-matrix operators in ``mats``."""
+    INST_FIN last at rparams[R_INSTANTS:], the full-matrix operators in ``mats``
+    (``devoge_full``)."""
     h0, t0, t_end = problem.dt, problem.t0, settings.t_end
     rparams[S.R_TOL] = settings.tolerance
     rparams[S.R_CMP] = float(settings.extra.get("alpha", 0.0))
@@ -245,29 +247,19 @@ def _devoge_2015(problem: TransientProblem, settings: SchemeSettings, coef: np.n
     rparams[S.R_DTMAX] = settings.dt_max if settings.dt_max is not None else 1.0e10 * h0
     iparams[S.I_CAP] = driver_adaptive(settings, h0)
     rparams = np.concatenate([rparams, archive_instants(settings, t0, t_end)])
-    return SchemeConstants(coef, devoge_full_operators(problem), rparams, iparams)
-
-
-def devoge_full_operators(problem: TransientProblem) -> np.ndarray:
-    """DEVOGE of 2015 on full generalized matrices (dialect_modern.md §2.1, §2.8): the
-    operator G that the reference applies to the forces and A = M⁻¹K, as mats[0], mats[1];
-    an empty stack on the diagonal path (M and K both diagonal).
-
-    A is solved with the factorized M. G is a QUIRK: in g = G·F − A·q the reference applies
-    its LDLᵀ back-substitution to the UNFACTORIZED mass, i.e. L = the strict lower triangle
-    of M with a unit diagonal and D = diag(M): G = ((I + L) D (I + L)ᵀ)⁻¹, close to M⁻¹
-    only for a nearly diagonal M (a modal basis)."""
     mass = np.asarray(problem.mass, dtype=np.float64)
     stiffness = np.asarray(problem.stiffness, dtype=np.float64)
-    if mass.ndim == 1 and stiffness.ndim == 1:
-        return np.zeros((0, 0, 0))
-    mass = mass if mass.ndim == 2 else np.diag(mass)
-    stiffness = stiffness if stiffness.ndim == 2 else np.diag(stiffness)
-    unit_lower = np.tril(mass, -1) + np.eye(mass.shape[0])
-    quirk = unit_lower @ np.diag(np.diag(mass)) @ unit_lower.T
-    operators = np.stack([_inverse(quirk, "the generalized mass matrix"),
-                          _inverse(mass, "the generalized mass matrix") @ stiffness])
-    return np.ascontiguousarray(operators)
+    damping = settings.damping_matrix
+    if damping is not None and settings.extra.get("damping_diagonal", False):
+        coef[S.C_DAMP] = np.diag(damping) / coef[S.C_MASS]  # per unit mass (§2.1)
+        damping = None
+    mass_diagonal = mass.ndim == 1 and stiffness.ndim == 1
+    mats, iparams[S.I_PATH] = devoge_full.operators(
+        mass if mass.ndim == 2 else np.diag(mass),
+        stiffness if stiffness.ndim == 2 else np.diag(stiffness),
+        None if damping is None else np.asarray(damping, dtype=np.float64),
+        mass_diagonal, h0)
+    return SchemeConstants(coef, mats, rparams, iparams)
 
 
 def _adapt_2015(problem: TransientProblem, settings: SchemeSettings, rparams: np.ndarray,
