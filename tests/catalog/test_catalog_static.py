@@ -400,3 +400,15 @@ FIN()""")
     found = [(d.code, d.message) for d in check(text)]
     assert found == [("E-CATALOG-UNKNOWN-COMMAND", "unknown command BUILD_GENE"),
                      ("E-NAME-UNDEFINED", "name NOWHERE is not defined")], describe(check(text))
+
+
+def test_runge_kutta_takes_alpha_in_the_2015_driver_only():
+    """ALPHA shifts RUNGE_KUTTA's error scale in the 2015 driver (dialect_modern.md §2.9);
+    before it the keyword does not exist."""
+    old = "SCHEMA_TEMPS=_F(SCHEMA='EULER'),\n                      MATR"
+    new = "SCHEMA_TEMPS=_F(SCHEMA='RUNGE_KUTTA_54', ALPHA=0.1),\n                      MATR"
+    before = [d for d in check(mutate(old, new)) if d.path.endswith("ALPHA")]
+    assert [d.code for d in before] == ["E-CATALOG-UNKNOWN-KEYWORD"]
+    assert "DRIVER='2015'" in before[0].hint
+    modern = new.replace("ALPHA=0.1),", "ALPHA=0.1), DRIVER='2015',")
+    assert check(mutate(old, modern)) == []
