@@ -77,7 +77,7 @@ def defi_fichier(args: dict[str, Any], ctx: RunContext) -> None:
     if text is None:  # the unit alone: the file the run already gives it, else fort.n
         attached = ctx.units.get(unit)
         where = Path(attached).resolve() if attached is not None \
-            else run_folder(ctx) / f"fort.{unit}"
+            else ctx.run_folder() / f"fort.{unit}"
     else:
         where = deck_file(ctx, str(text), "DEFI_FICHIER / FICHIER")
     if args.get("ACCES") == "OLD" and not where.exists():
