@@ -60,6 +60,9 @@ _EXPRESSIONS_NOT_SUPPORTED = {
 HINT = ("Ressort runs a safe subset of the deck language: assignments, arithmetic, "
         "for-loops over ranges or lists, if/else, simple functions; see README")
 
+#: Python 2 dict methods (sdnl105d): refused with their own reason, the dict order
+_PYTHON2_DICT_METHODS = frozenset({"iteritems", "iterkeys", "itervalues", "has_key"})
+
 
 @dataclass
 class ModuleAliases:
@@ -232,6 +235,14 @@ class _Walker:
             return True
         if node.attr in ALL_METHODS | arrays.ARRAY_ATTRIBUTES | CONCEPT_METHOD_NAMES:
             return False  # a method of the deck's own value: the run checks its type
+        if node.attr in _PYTHON2_DICT_METHODS:
+            self.report(f"'{node.attr}' is a Python 2 dict method: Python 2 iterated a dict "
+                        "in the order of its hash table, which Ressort's dicts (insertion "
+                        "order) do not reproduce", node,
+                        hint="iterate the keys in an order the deck fixes (a list), or use "
+                             "items() / keys() / values() / 'in' where the order does not "
+                             "matter")
+            return True
         self.report("attribute access (methods of concepts or modules) is not supported",
                     node, hint="decks may call the methods of their own lists, dicts, "
                                "strings and arrays listed in docs/language.md")

@@ -159,3 +159,16 @@ FIN()
     (error,) = errors(result)
     assert error.code == "E-TABLE-CELL" and "no column 'Y'" in error.message
     assert "X, N" in error.message
+
+
+def test_python2_dict_methods_are_refused_for_their_order(tmp_path: Path) -> None:
+    """iteritems() & co. (sdnl105d): Python 2 iterated a dict in its hash table's order,
+    which insertion-ordered dicts do not give; refused at the check, with that reason."""
+    result = run_text(tmp_path, """
+DEBUT()
+d = dict([(g, 0.) for g in ['ACCE', 'VITE', 'DEPL']])
+values = [y for x, y in d.iteritems()]
+FIN()
+""")
+    (error,) = errors(result)
+    assert error.code == "E-NOT-SUPPORTED" and "Python 2 dict method" in error.message

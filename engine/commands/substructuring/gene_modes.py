@@ -81,29 +81,13 @@ def generalized_modes(args: dict[str, Any], ctx: RunContext, *, select: Callable
     numbering: SubstructureNumbering = stiffness.numbering
     modal = np.flatnonzero(numbering.modal)
     kr, mr, t = reduced_pencil(stiffness, mass)
-    settings = (args.get("CALC_FREQ") or [{}])[0]
-    spectrum = eigen.dense_spectrum(kr, mr, ctx, command)
-    if command == CMD:
-        chosen = select(spectrum.omega2, settings, args, ctx, spectrum.available)
-    else:
-        chosen = _inverse_iteration_choice(spectrum.omega2, settings, ctx, command)
-    omega2 = spectrum.omega2[chosen]
-    coordinates = t @ spectrum.vectors[:, chosen]
-    largest = pivots(coordinates)
-    coordinates = coordinates / np.where(largest == 0.0, 1.0, largest)
+    omega2, vectors, chosen = _chosen(kr, mr, args, ctx, command, select)
+    coordinates = _normalised(t @ vectors, pivots)
     shapes = np.zeros((numbering.size, len(chosen)))
     shapes[modal] = coordinates
     _multipliers(stiffness.values, mass.values, shapes, omega2, numbering)
-    frequencies = np.sign(omega2) * np.sqrt(np.abs(omega2)) / (2.0 * np.pi)
-    if len(omega2):
-        ctx.info(f"{command}: {len(omega2)} mode(s) of the generalized model, from "
-                 f"{frequencies.min():.6g} to {frequencies.max():.6g} Hz", code="I-MODES")
-    return GeneralizedModes(
-        numbering=numbering, frequencies=frequencies, omega2=omega2, shapes=shapes,
-        mass_gene=np.einsum("ij,ij->j", shapes, mass.values @ shapes),
-        stiffness_gene=np.einsum("ij,ij->j", shapes, stiffness.values @ shapes),
-        normalisation="SANS_CMP: LAGR",
-        extra={"NUME_MODE": (np.asarray(chosen) + 1).astype(np.float64)})
+    return _modes(numbering, omega2, shapes, stiffness.values, mass.values, chosen, ctx,
+                  f"{command}: {len(omega2)} mode(s) of the generalized model")
 
 
 def projected_modes(args: dict[str, Any], ctx: RunContext, *, select: Callable[..., Any],
@@ -126,23 +110,41 @@ def projected_modes(args: dict[str, Any], ctx: RunContext, *, select: Callable[.
                   path=f"{command} / MATR_RIGI")
     k = 0.5 * (stiffness.values + stiffness.values.T)
     m = 0.5 * (mass.values + mass.values.T)
+    omega2, vectors, chosen = _chosen(k, m, args, ctx, command, select)
+    numbering = GeneralizedNumbering(basis=stiffness.basis, storage=stiffness.storage)
+    return _modes(numbering, omega2, _normalised(vectors, pivots), k, m, chosen, ctx,
+                  f"{command}: {len(omega2)} mode(s) of the projected matrices")
+
+
+def _chosen(k: np.ndarray, m: np.ndarray, args: dict[str, Any], ctx: RunContext,
+            command: str, select: Callable[..., Any]
+            ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(ω², vectors, indices) of the modes CALC_FREQ chooses among every eigenpair of the
+    dense problem: MODE_ITER_SIMULT's selection, or MODE_ITER_INV's."""
     settings = (args.get("CALC_FREQ") or [{}])[0]
     spectrum = eigen.dense_spectrum(k, m, ctx, command)
     if command == CMD:
         chosen = select(spectrum.omega2, settings, args, ctx, spectrum.available)
     else:
         chosen = _inverse_iteration_choice(spectrum.omega2, settings, ctx, command)
-    omega2 = spectrum.omega2[chosen]
-    shapes = spectrum.vectors[:, chosen]
-    largest = pivots(shapes)
-    shapes = shapes / np.where(largest == 0.0, 1.0, largest)
+    return spectrum.omega2[chosen], spectrum.vectors[:, chosen], chosen
+
+
+def _normalised(vectors: np.ndarray, pivots: Callable[[np.ndarray], np.ndarray]
+                ) -> np.ndarray:
+    """Each vector divided by its component of largest magnitude (§9.1)."""
+    largest = pivots(vectors)
+    return vectors / np.where(largest == 0.0, 1.0, largest)
+
+
+def _modes(numbering: Any, omega2: np.ndarray, shapes: np.ndarray, k: np.ndarray,
+           m: np.ndarray, chosen: np.ndarray, ctx: RunContext, what: str) -> GeneralizedModes:
     frequencies = np.sign(omega2) * np.sqrt(np.abs(omega2)) / (2.0 * np.pi)
     if len(omega2):
-        ctx.info(f"{command}: {len(omega2)} mode(s) of the projected matrices, from "
-                 f"{frequencies.min():.6g} to {frequencies.max():.6g} Hz", code="I-MODES")
+        ctx.info(f"{what}, from {frequencies.min():.6g} to {frequencies.max():.6g} Hz",
+                 code="I-MODES")
     return GeneralizedModes(
-        numbering=GeneralizedNumbering(basis=stiffness.basis, storage=stiffness.storage),
-        frequencies=frequencies, omega2=omega2, shapes=shapes,
+        numbering=numbering, frequencies=frequencies, omega2=omega2, shapes=shapes,
         mass_gene=np.einsum("ij,ij->j", shapes, m @ shapes),
         stiffness_gene=np.einsum("ij,ij->j", shapes, k @ shapes),
         normalisation="SANS_CMP: LAGR",
