@@ -54,30 +54,30 @@ def run(data, q0, v0, extra):
             row = coef_a[s]
             qs, vs = [0.0] * n, [0.0] * n
             for j in range(n):
-                qj, vj = q[j], v[j]
-                for k in range(s):  # one slope at a time, as the reference
-                    c = h * row[k]
-                    qj += c * kq[k][j]
-                    vj += c * kv[k][j]
-                qs[j], vs[j] = qj, vj
+                dq = dv = 0.0
+                for k in range(s):
+                    c = row[k]
+                    dq += c * kq[k][j]
+                    dv += c * kv[k][j]
+                qs[j] = q[j] + h * dq
+                vs[j] = v[j] + h * dv
             accelerations, states, outs = model.evaluate(qs, vs, vs,
                                                          model.forces(t + coef_c[s] * h), states)
             kq.append(vs)
             kv.append(accelerations)
-        total_q = total_v = 0.0
+        total = 0.0
         for j in range(n):
             eq = ev = 0.0
             for k in range(stages + 1):
                 e = coef_e[k]
                 eq += e * kq[k][j]
                 ev += e * kv[k][j]
-            eq = eq * h
-            ev = ev * h
+            eq = h * eq
+            ev = h * ev
             sq = tol * max(abs(qs[j]), abs(q[j]), floor)
             sv = tol * max(abs(vs[j]), abs(v[j]), floor)
-            total_q += (eq / sq) * (eq / sq)
-            total_v += (ev / sv) * (ev / sv)
-        err = max(math.sqrt((total_q + total_v) / (2.0 * n)), floor)
+            total += (eq / sq) * (eq / sq) + (ev / sv) * (ev / sv)
+        err = max(math.sqrt(total / (2.0 * n)), floor)
         if not math.isfinite(err):
             raise ArithmeticError(f"non-finite state at t = {t + h}")
         if err < 1.0 or h <= dtmin:

@@ -32,7 +32,7 @@ from ressort.commands import implements
 from ressort.commands.context import RunContext
 from ressort.expressions.compile import compile_expression
 from ressort.expressions.evaluate import BUILTIN_FUNCTIONS, CONSTANT_NAMES, MATH_NAMES, evaluate
-from ressort.expressions.postfix import Definition, NotKernel, Program, postfix_program
+from ressort.expressions.postfix import Defined, Definition, NotKernel, Program, postfix_program
 from ressort.functions.evaluate import (
     EXTRAPOLATIONS,
     FunctionDomainError,
@@ -341,12 +341,10 @@ def kernel_inline(value: Any) -> tuple[ast.Expr, tuple[str, ...], Any] | Definit
     """What the time loop's formula compiler (expressions/postfix.py) reads of a value a
     formula calls: a FORMULE's tree, parameters and frozen names; a deck ``def``'s tree
     and the names its body would see if called now; None for anything else."""
-    from ressort.interpreter.execution import DeckFunction
-
     if isinstance(value, Formula) and isinstance(value.evaluate, FormulaEvaluator):
         return value.evaluate.expression, value.parameters, value.evaluate.bound
-    if isinstance(value, DeckFunction):
-        return Definition(value.node, value.execution.namespace)
+    if isinstance(value, Defined):
+        return value.definition()
     return None
 
 

@@ -90,6 +90,14 @@ class Definition:
     names: Mapping[str, Any]
 
 
+class Defined:
+    """A ``def`` of the deck as a value: the interpreter's functions derive from it
+    (``interpreter/execution.py``) and give the compiler their Definition."""
+
+    def definition(self) -> Definition:
+        raise NotImplementedError
+
+
 #: a formula the expression calls → (its expression, its parameters, its frozen names),
 #: a deck function it calls → its Definition, or None for any other value
 Inline = Callable[

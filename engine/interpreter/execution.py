@@ -35,6 +35,7 @@ from ressort.expressions.evaluate import (
     store_item,
 )
 from ressort.expressions.modules import ASTER_MODULE, OPAQUE_MODULES, OpaqueModule
+from ressort.expressions.postfix import Defined, Definition
 from ressort.interpreter.include import MAX_INCLUDE_DEPTH, include_unit, read_included
 from ressort.interpreter.support import ModuleAliases, import_problem
 from ressort.syntax import ast
@@ -92,11 +93,16 @@ class _Return(Exception):
         self.value = value
 
 
-class DeckFunction:
-    """A ``def`` of the deck: runs its body with the interpreter, in a local scope."""
+class DeckFunction(Defined):
+    """A ``def`` of the deck: runs its body with the interpreter, in a local scope (and,
+    called by a formula of a time loop, is compiled with it: ``definition``)."""
 
     def __init__(self, node: ast.FunctionDef, execution: DeckExecution):
         self.node, self.execution = node, execution
+
+    def definition(self) -> Definition:
+        """Its tree and the names its body would see if called now."""
+        return Definition(self.node, self.execution.namespace)
 
     def __call__(self, *args: Any, **kwargs: Any) -> Any:
         params = self.node.params.params

@@ -86,6 +86,20 @@ def test_a_relation_formula_takes_the_component_name(tmp_path) -> None:
     assert [e.code for e in errors] == ["E-DYNA-RELATION"] and "NOM_PARA='DX'" in errors[0].hint
 
 
+def test_a_def_the_time_loop_cannot_run_is_refused_at_its_line(tmp_path) -> None:
+    """The play law of decks/relation_laws with a loop in it: refused before the run,
+    the message naming the def and the loop's line, the diagnostic at the RELATION."""
+    text = RELATIONS.replace("    sign = X / abs(X)\n",
+                             "    sign = X / abs(X)\n    for i in range(2):\n        X = X\n", 1)
+    assert "for i in range(2)" in text
+    def_line = text.splitlines().index("def play_law(X):") + 1
+    errors = run(tmp_path, text, "relation_laws")
+    assert [e.code for e in errors] == ["E-DYNA-RELATION"]
+    (error,) = errors
+    assert f"def play_law (line {def_line}), line {def_line + 4}: a 'for' loop" in error.message
+    assert error.path.endswith("RELA_EFFO_DEPL[1] / RELATION") and "if/elif/else" in error.hint
+
+
 def test_a_relation_on_a_missing_dof(tmp_path) -> None:
     text = RELATIONS.replace("RELA_EFFO_VITE=_F(NOEUD='N1', NOM_CMP='DX', RELATION=DASHPOT),",
                              "RELA_EFFO_VITE=_F(NOEUD='N1', NOM_CMP='DRZ', RELATION=DASHPOT),", 1)

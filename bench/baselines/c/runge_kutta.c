@@ -80,14 +80,14 @@ int runge_kutta_reference(SCHEME_ARGS)
         memcpy(kv, a, n * sizeof(double));
         for (int s = 1; s <= stages; s++) {
             for (int j = 0; j < n; j++) {
-                double qj = q[j], vj = v[j];
-                for (int k = 0; k < s; k++) {  /* one slope at a time, as the reference */
-                    double c = h * ca[s][k];
-                    qj += c * kq[k * n + j];
-                    vj += c * kv[k * n + j];
+                double dq = 0.0, dv = 0.0;
+                for (int k = 0; k < s; k++) {
+                    double c = ca[s][k];
+                    dq += c * kq[k * n + j];
+                    dv += c * kv[k * n + j];
                 }
-                qs[j] = qj;
-                vs[j] = vj;
+                qs[j] = q[j] + h * dq;
+                vs[j] = v[j] + h * dv;
             }
             double t_stage = t + cc[s] * h;
             evaluations++;
@@ -97,7 +97,7 @@ int runge_kutta_reference(SCHEME_ARGS)
             memcpy(kq + s * n, vs, n * sizeof(double));
         }
         if (status) break;
-        double total_q = 0.0, total_v = 0.0;
+        double total = 0.0;
         for (int j = 0; j < n; j++) {
             double eq = 0.0, ev = 0.0;
             for (int k = 0; k <= stages; k++) {
@@ -105,14 +105,13 @@ int runge_kutta_reference(SCHEME_ARGS)
                 eq += e * kq[k * n + j];
                 ev += e * kv[k * n + j];
             }
-            eq = eq * h;
-            ev = ev * h;
+            eq = h * eq;
+            ev = h * ev;
             double sq = tol * max3(fabs(qs[j]), fabs(q[j]), floor_);
             double sv = tol * max3(fabs(vs[j]), fabs(v[j]), floor_);
-            total_q += (eq / sq) * (eq / sq);
-            total_v += (ev / sv) * (ev / sv);
+            total += (eq / sq) * (eq / sq) + (ev / sv) * (ev / sv);
         }
-        double err = sqrt((total_q + total_v) / (2.0 * n));
+        double err = sqrt(total / (2.0 * n));
         if (floor_ > err) err = floor_;
         if (!isfinite(err)) { status = STATUS_NON_FINITE; break; }
         if (err < 1.0 || h <= dtmin) {

@@ -145,18 +145,15 @@ def advance(problem, scheme, state, work, archive, max_steps, max_evaluations):
             vectors[S.W_KQ, j] = v[j]
             vectors[S.W_KV, j] = a[j]
         for s in range(1, stages + 1):
-            # each slope is added to the state on its own, h·a_sk·k_k after h·a_s(k−1)·…,
-            # as the reference accumulates its stage states (mddp54, mdbs32): the rounding
-            # decides the steps a stick-slip contact takes (sdnd104a)
             for j in range(n):
-                qj = q[j]
-                vj = v[j]
+                dq = 0.0
+                dv = 0.0
                 for k in range(s):
-                    c = h * coef_a[s, k]
-                    qj += c * vectors[S.W_KQ + k, j]
-                    vj += c * vectors[S.W_KV + k, j]
-                qs[j] = qj
-                vs[j] = vj
+                    c = coef_a[s, k]
+                    dq += c * vectors[S.W_KQ + k, j]
+                    dv += c * vectors[S.W_KV + k, j]
+                qs[j] = q[j] + h * dq
+                vs[j] = v[j] + h * dv
             t_stage = t + coef_c[s] * h
             bad = stage_accelerations(problem, t_stage, qs, vs, chocs, work,
                                       vectors[S.W_KV + s])
@@ -165,8 +162,7 @@ def advance(problem, scheme, state, work, archive, max_steps, max_evaluations):
                 return rows, L.STATUS_OUT_OF_RANGE, t_stage, bad, 0.0
             for j in range(n):
                 vectors[S.W_KQ + s, j] = vs[j]
-        total_q = 0.0
-        total_v = 0.0
+        total = 0.0
         for j in range(n):
             eq = 0.0
             ev = 0.0
@@ -174,13 +170,12 @@ def advance(problem, scheme, state, work, archive, max_steps, max_evaluations):
                 e = coef_e[k]
                 eq += e * vectors[S.W_KQ + k, j]
                 ev += e * vectors[S.W_KV + k, j]
-            eq = eq * h
-            ev = ev * h
+            eq = h * eq
+            ev = h * ev
             sq = tol * max(abs(qs[j]), abs(q[j]), floor)
             sv = tol * max(abs(vs[j]), abs(v[j]), floor)
-            total_q += (eq / sq) * (eq / sq)
-            total_v += (ev / sv) * (ev / sv)
-        err = max(math.sqrt((total_q + total_v) / (2.0 * n)), floor)
+            total += (eq / sq) * (eq / sq) + (ev / sv) * (ev / sv)
+        err = max(math.sqrt(total / (2.0 * n)), floor)
         if not math.isfinite(err):
             return rows, L.STATUS_NON_FINITE, t + h, 0, 0.0
         accepted = err < 1.0 or h <= dtmin
