@@ -170,8 +170,6 @@ class _Scope:
         return float(value)
 
     def node_Name(self, node: ast.Name) -> Program:
-        if node.id not in self.arguments:
-            raise NotKernel(f"{_describe(node)} is not a real number")
         return self.arguments[node.id]
 
     def node_UnaryOp(self, node: ast.UnaryOp) -> Program:
