@@ -39,7 +39,7 @@ $(TOOLS): $(STAMP)
 # JIT warm-ups, then ahead-of-time kernels (says so and leaves the JIT when it cannot)
 $(AOT): $(STAMP) $(NUMERICS)
 	$(call step,"compiling every time scheme (numba JIT warm-ups; cached for every run)",$(BIN)/python -m ressort.numerics.warm_up)
-	$(call step,"building the ahead-of-time kernels (runs then start without numba; about 80 s)",$(BIN)/python -m ressort.numerics.aot_build)
+	$(call step,"building the ahead-of-time kernels (runs then start without numba; about 3 min)",$(BIN)/python -m ressort.numerics.aot_build)
 	@touch $(AOT)
 
 # the seed case first; what only makes later runs faster is built after it
