@@ -50,6 +50,7 @@ from ..evaluation import (
 from ..forces import reset_choc_states
 from ..links.save_slots import copy_saved_slots
 from . import codes as S
+from .archive_instants import archive_step, cut_to_instant, mark_done, skip_instants_at_start
 
 EPS = 2.220446049250313e-16  # DBL_EPSILON, the reference's r8prem
 TINY = 2.2250738585072014e-308  # the reference's r8miem
@@ -313,7 +314,6 @@ def advance_2015(problem, scheme, state, work, archive, max_steps, max_evaluatio
     epsi = 100.0 * EPS
     controlled = abs(dtmax / dtmin - 1.0) >= epsi  # the integrator's own test
     instants = rparams[S.R_INSTANTS:]
-    n_instants = instants.shape[0]
     every = problem.archive_every
     fext = work.scratch[0]
     q2 = work.vectors[S.W_Q2]
@@ -347,10 +347,7 @@ def advance_2015(problem, scheme, state, work, archive, max_steps, max_evaluatio
         clock[S.T_NOW] = t0
         clock[S.T_DT2] = h0
         progress[S.P_STABLE] = 1
-        progress[S.P_QUIET] = 0
-        while progress[S.P_QUIET] < n_instants and abs(instants[progress[S.P_QUIET]] - t0) \
-                <= EPS:
-            progress[S.P_QUIET] += 1
+        skip_instants_at_start(instants, t0, progress)
         progress[S.P_STARTED] = 1
         store_record(archive, rows, t0, 0, h0, q, v, a, work.choc_out)
         rows += 1
@@ -363,15 +360,7 @@ def advance_2015(problem, scheme, state, work, archive, max_steps, max_evaluatio
             progress[S.P_DONE] = 1
             break
         h = clock[S.T_DT2]
-        h_cut = h
-        k = progress[S.P_QUIET]
-        forced = progress[S.P_SLOTS]
-        if k < n_instants:
-            if time + h - instants[k] > tol:
-                h_cut = instants[k] - time
-                forced = 1
-            elif abs(time + h - instants[k]) < tol:
-                forced = 1
+        h_cut, forced = cut_to_instant(time, h, instants, progress, tol)
         # the step: h_entry is the step on entry (the cut one), zero on the very first
         # step of ADAPT_ORDRE2 (C3); h_try the step of the current try
         h_entry = h_cut
@@ -454,27 +443,8 @@ def advance_2015(problem, scheme, state, work, archive, max_steps, max_evaluatio
         clock[S.T_DT2] = h_next
         progress[S.P_STEPS] = i
         steps += 1
-        if forced == 2:
-            forced = 0
-            if not driver_adaptive:
-                clock[S.T_DT2] = h0
-        if forced == 1:
-            if abs(time - instants[k]) <= tol:
-                store_record(archive, rows, time, i, h_try, q, vp, a, work.choc_out)
-                rows += 1
-                progress[S.P_QUIET] = k + 1
-                forced = 0
-                if abs(h - h_cut) > tol:
-                    progress[S.P_FORCED] += 1
-                    clock[S.T_DT2] = h - h_cut
-                    forced = 2
-                elif not driver_adaptive:
-                    clock[S.T_DT2] = h0
-        elif (i - progress[S.P_FORCED]) % every == 0:
-            store_record(archive, rows, time, i, h_try, q, vp, a, work.choc_out)
-            rows += 1
-        progress[S.P_SLOTS] = forced
-        clock[S.T_NOW] = time
-    if not t_fin - clock[S.T_NOW] > (progress[S.P_STEPS] + 1) * 10.0 * EPS:
-        progress[S.P_DONE] = 1
+        rows = archive_step(archive, rows, time, i, h_try, h, h_cut, forced, tol, h0,
+                            not driver_adaptive, every, instants, q, vp, a, work.choc_out,
+                            progress, clock)
+    mark_done(t_fin, progress, clock)
     return rows, L.STATUS_OK, 0.0, 0, 0.0

@@ -31,6 +31,7 @@ from .._jit import kernel
 from ..evaluation import commit, excitation_force, nonlinear_forces, store_record
 from ..forces import reset_choc_states
 from . import codes as S
+from .archive_instants import archive_step, cut_to_instant, mark_done, skip_instants_at_start
 
 # work rows of DEVOGE (Workspace.vectors[k])
 D_Q1 = 0
@@ -306,7 +307,6 @@ def advance_2015(problem, scheme, state, work, archive, max_steps, max_evaluatio
     full_c = scheme.iparams[S.I_PATH] & DEVOGE_FULL_C != 0
     operators = scheme.mats
     x, bx = w[E_X], w[E_BX]
-    n_instants = instants.shape[0]
     tau = scheme.rparams[S.R_TOL]
     alpha = scheme.rparams[S.R_CMP]
     pas_mini = scheme.rparams[S.R_DTMIN]
@@ -352,10 +352,7 @@ def advance_2015(problem, scheme, state, work, archive, max_steps, max_evaluatio
         clock[S.T_DT2] = h0
         clock[S.T_DT1] = h0 / 2.0
         clock[S.T_ARCH] = h0 / 2.0
-        progress[S.P_QUIET] = 0
-        while progress[S.P_QUIET] < n_instants and abs(instants[progress[S.P_QUIET]] - t0) \
-                <= EPS:
-            progress[S.P_QUIET] += 1
+        skip_instants_at_start(instants, t0, progress)
         progress[S.P_STARTED] = 1
         store_record(archive, rows, t0, 0, h0, q, v, a, work.choc_out)
         rows += 1
@@ -368,15 +365,7 @@ def advance_2015(problem, scheme, state, work, archive, max_steps, max_evaluatio
             progress[S.P_DONE] = 1
             break
         h = clock[S.T_DT2]
-        h_cut = h
-        k = progress[S.P_QUIET]
-        forced = progress[S.P_SLOTS]
-        if k < n_instants:
-            if time + h - instants[k] > tol:
-                h_cut = instants[k] - time
-                forced = 1
-            elif abs(time + h - instants[k]) < tol:
-                forced = 1
+        h_cut, forced = cut_to_instant(time, h, instants, progress, tol)
         p1 = clock[S.T_DT1]
         p0 = clock[S.T_ARCH]
         hh = h_cut
@@ -528,26 +517,8 @@ def advance_2015(problem, scheme, state, work, archive, max_steps, max_evaluatio
         clock[S.T_DT2] = h_next if adaptive else h0
         progress[S.P_STEPS] = i
         steps += 1
-        if forced == 2:
-            forced = 0
-            if not adaptive:
-                clock[S.T_DT2] = h0
-        if forced == 1 and abs(time - instants[k]) <= tol:
-            store_record(archive, rows, time, i, hh, q, v, a, work.choc_out)
-            rows += 1
-            progress[S.P_QUIET] = k + 1
-            forced = 0
-            if abs(h - h_cut) > tol:
-                progress[S.P_FORCED] += 1
-                clock[S.T_DT2] = h - h_cut
-                forced = 2
-            elif not adaptive:
-                clock[S.T_DT2] = h0
-        elif forced == 0 and (i - progress[S.P_FORCED]) % every == 0:
-            store_record(archive, rows, time, i, hh, q, v, a, work.choc_out)
-            rows += 1
-        progress[S.P_SLOTS] = forced
-        clock[S.T_NOW] = time
-    if not t_fin - clock[S.T_NOW] > (progress[S.P_STEPS] + 1) * 10.0 * EPS:
-        progress[S.P_DONE] = 1
+        rows = archive_step(archive, rows, time, i, hh, h, h_cut, forced, tol, h0,
+                            not adaptive, every, instants, q, v, a, work.choc_out,
+                            progress, clock)
+    mark_done(t_fin, progress, clock)
     return rows, L.STATUS_OK, 0.0, 0, 0.0

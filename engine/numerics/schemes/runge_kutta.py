@@ -29,6 +29,7 @@ from .._jit import kernel
 from ..evaluation import commit, evaluate, excitation_force, store_record
 from ..forces import reset_choc_states
 from . import codes as S
+from .archive_instants import archive_step, cut_to_instant, mark_done, skip_instants_at_start
 
 EPS = 2.220446049250313e-16
 
@@ -260,7 +261,6 @@ def advance_2015(problem, scheme, state, work, archive, max_steps, max_evaluatio
     dtmin = rparams[S.R_DTMIN]
     t_fin = rparams[S.R_TFIN]
     instants = rparams[S.R_INSTANTS:]
-    n_instants = instants.shape[0]
     every = problem.archive_every
     driver_adaptive = iparams[S.I_CAP] == 1
     epsi = 100.0 * EPS
@@ -280,10 +280,7 @@ def advance_2015(problem, scheme, state, work, archive, max_steps, max_evaluatio
             return rows, L.STATUS_OUT_OF_RANGE, t0, bad, 0.0
         clock[S.T_NOW] = t0
         clock[S.T_DT2] = h0
-        progress[S.P_QUIET] = 0
-        while progress[S.P_QUIET] < n_instants and abs(instants[progress[S.P_QUIET]] - t0) \
-                <= EPS:
-            progress[S.P_QUIET] += 1
+        skip_instants_at_start(instants, t0, progress)
         progress[S.P_STARTED] = 1
         store_record(archive, rows, t0, 0, h0, q, v, a, work.choc_out)
         rows += 1
@@ -296,15 +293,7 @@ def advance_2015(problem, scheme, state, work, archive, max_steps, max_evaluatio
             progress[S.P_DONE] = 1
             break
         h = clock[S.T_DT2]
-        h_cut = h
-        k = progress[S.P_QUIET]
-        forced = progress[S.P_SLOTS]
-        if k < n_instants:
-            if time + h - instants[k] > tol:
-                h_cut = instants[k] - time
-                forced = 1
-            elif abs(time + h - instants[k]) < tol:
-                forced = 1
+        h_cut, forced = cut_to_instant(time, h, instants, progress, tol)
         hh = h_cut
         h_next = hh
         previous = 1.7976931348623157e308  # the error of the last rejected try
@@ -373,27 +362,8 @@ def advance_2015(problem, scheme, state, work, archive, max_steps, max_evaluatio
         clock[S.T_DT2] = h_next
         progress[S.P_STEPS] = i
         steps += 1
-        if forced == 2:
-            forced = 0
-            if not driver_adaptive:
-                clock[S.T_DT2] = h0
-        if forced == 1:
-            if abs(time - instants[k]) <= tol:
-                store_record(archive, rows, time, i, hh, q, v, a, work.choc_out)
-                rows += 1
-                progress[S.P_QUIET] = k + 1
-                forced = 0
-                if abs(h - h_cut) > tol:
-                    progress[S.P_FORCED] += 1
-                    clock[S.T_DT2] = h - h_cut
-                    forced = 2
-                elif not driver_adaptive:
-                    clock[S.T_DT2] = h0
-        elif (i - progress[S.P_FORCED]) % every == 0:
-            store_record(archive, rows, time, i, hh, q, v, a, work.choc_out)
-            rows += 1
-        progress[S.P_SLOTS] = forced
-        clock[S.T_NOW] = time
-    if not t_fin - clock[S.T_NOW] > (progress[S.P_STEPS] + 1) * 10.0 * EPS:
-        progress[S.P_DONE] = 1
+        rows = archive_step(archive, rows, time, i, hh, h, h_cut, forced, tol, h0,
+                            not driver_adaptive, every, instants, q, v, a, work.choc_out,
+                            progress, clock)
+    mark_done(t_fin, progress, clock)
     return rows, L.STATUS_OK, 0.0, 0, 0.0
