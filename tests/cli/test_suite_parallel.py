@@ -161,6 +161,11 @@ _DASK = pytest.mark.skipif(importlib.util.find_spec("distributed") is None,
                                   "is not installed")
 
 
+def _default_stop_signals() -> None:
+    for number in (signal.SIGINT, signal.SIGTERM):
+        signal.signal(number, signal.SIG_DFL)
+
+
 @pytest.mark.parametrize(("number", "status", "said", "where"), [
     (signal.SIGTERM, 143, "stopped by SIGTERM", ["--jobs", "2"]),
     (signal.SIGINT, 130, "interrupted by the user", ["--jobs", "2"]),
@@ -172,8 +177,11 @@ def test_a_stop_signal_to_the_parent_stops_every_case_at_once(tmp_path, number, 
     worker) close their files as interrupted and the suite ends with 143 (SIGTERM) or
     130 (Ctrl-C) — it does not wait for them to finish."""
     decks = [_deck(tmp_path, name, LOOP) for name in ("first", "second")]
+    # a SIGINT ignored by the test's own process would be inherited, and honoured (as a
+    # background job's is): the suite gets the default disposition a terminal gives it
     parent = subprocess.Popen([sys.executable, "-m", "ressort", "run", *map(str, decks),
-                               *where], stdout=subprocess.PIPE, stderr=subprocess.PIPE)
+                               *where], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                              preexec_fn=_default_stop_signals)
     files = [tmp_path / f"{name}.h5" for name in ("first", "second")]
     _wait_until(lambda: all(f.exists() and f.stat().st_size for f in files))
     time.sleep(0.5)  # both cases are in their loops once their files are written
