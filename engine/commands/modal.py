@@ -49,7 +49,14 @@ from ressort.base.concepts import (
     GeneralizedMatrix,
     ModalBasis,
 )
-from ressort.commands import eigen, implements, quadratic_modes, static_modes, sturm
+from ressort.commands import (
+    eigen,
+    implements,
+    inverse_iteration,
+    quadratic_modes,
+    static_modes,
+    sturm,
+)
 from ressort.commands import info_mode as _info_mode  # noqa: F401  (registers INFO_MODE)
 from ressort.commands.context import RunContext
 from ressort.commands.free_dofs import free_matrices
@@ -400,7 +407,9 @@ def mode_iter_inv(args: dict[str, Any], ctx: RunContext) -> ModalBasis:
     """Every mode of a band (AJUSTE, SEPARE) or the one nearest each FREQ (PROCHE).
 
     The modes are the exact eigenpairs of the solver (the reference's inverse iterations
-    converge to them: its frequencies are Rayleigh quotients accurate far below 1e-6).
+    converge to them: its frequencies are Rayleigh quotients accurate far below 1e-6), but
+    for AJUSTE's vectors: they are re-run as the reference's secant and inverse iteration
+    leave them (inverse_iteration.py), since a singular trial shift leaves a mode 1e-7 off.
     """
     if _on_generalized_model(args):
         from ressort.commands.substructuring.gene_modes import generalized_modes
@@ -450,8 +459,37 @@ def mode_iter_inv(args: dict[str, Any], ctx: RunContext) -> ModalBasis:
     if count > 0:
         chosen = chosen[:count]
     ranks = chosen + 1 if spectrum.complete else np.arange(1, len(chosen) + 1)
+    vectors = spectrum.vectors[:, chosen]
+    if option == "AJUSTE" and transform is None and spectrum.complete:
+        vectors = _as_the_reference_iterates(args, stiffness, mass, k_free, m_free, spectrum,
+                                             chosen, shifts)
     return build_basis(stiffness, mass, free, spectrum.omega2[chosen],
-                       _expand(transform, spectrum.vectors[:, chosen]), ranks, ctx, INV)
+                       _expand(transform, vectors), ranks, ctx, INV)
+
+
+def _as_the_reference_iterates(args: dict[str, Any], stiffness: AssembledMatrix,
+                               mass: AssembledMatrix, k_free: Any, m_free: Any,
+                               spectrum: eigen.Spectrum, chosen: np.ndarray,
+                               bounds: list[float]) -> np.ndarray:
+    """The AJUSTE vectors as the reference's secant and inverse iteration leave them
+    (inverse_iteration.py: a singular trial shift leaves a 1e-7 contamination)."""
+    freq = args["CALC_FREQ"][0]
+    mode = (args.get("CALC_MODE") or [{}])[0]
+    if mode.get("OPTION", "DIRECT") == "RAYLEIGH":  # Rayleigh shifts converge to the exact
+        return spectrum.vectors[:, chosen]
+    solver = (args.get("SOLVEUR") or [{}])[0]
+    settings = inverse_iteration.Settings(
+        prec_separe=float(freq.get("PREC_SEPARE", 1.0e-4)),
+        nmax_iter_separe=int(freq.get("NMAX_ITER_SEPARE", 30)),
+        prec_ajuste=float(freq.get("PREC_AJUSTE", 1.0e-4)),
+        nmax_iter_ajuste=int(freq.get("NMAX_ITER_AJUSTE", 15)),
+        nmax_freq=int(freq.get("NMAX_FREQ", 0)),
+        prec=float(mode.get("PREC", 1.0e-5)), nmax_iter=int(mode.get("NMAX_ITER", 30)),
+        nprec=int(solver.get("NPREC", 8)))
+    numbering = stiffness.numbering
+    return inverse_iteration.reference_vectors(
+        numbering.dofs, numbering.blocked, mass.sparse, k_free.toarray(), m_free.toarray(),
+        spectrum.omega2, spectrum.vectors, chosen, bounds, settings)
 
 
 # ----------------------------------------------------------------------------- NORM_MODE
