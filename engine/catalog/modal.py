@@ -32,6 +32,8 @@ from ressort.catalog.schema import (
 )
 
 _NO_EFFECT = "the eigensolver parameter of the reference code; no effect in Ressort"
+_AJUSTE = ("AJUSTE: read by the re-run of the reference's secant and inverse iteration "
+           "(inverse_iteration.py)")
 
 MODE_ITER_SIMULT = Command(
     "MODE_ITER_SIMULT",
@@ -160,21 +162,21 @@ MODE_ITER_INV = Command(
         Simple("AMOR_REDUIT", REAL, max=MANY),
         Simple("NMAX_FREQ", INT, default=0, val_min=0,
                doc="AJUSTE / SEPARE: keep the lowest NMAX_FREQ (0: all)"),
-        Simple("NMAX_ITER_SEPARE", INT, default=30, val_min=1, doc=_NO_EFFECT),
-        Simple("PREC_SEPARE", REAL, default=1.0e-4, val_min=1.0e-70, doc=_NO_EFFECT),
-        Simple("NMAX_ITER_AJUSTE", INT, default=15, val_min=1, doc=_NO_EFFECT),
-        Simple("PREC_AJUSTE", REAL, default=1.0e-4, val_min=1.0e-70, doc=_NO_EFFECT),
+        Simple("NMAX_ITER_SEPARE", INT, default=30, val_min=1, doc=_AJUSTE),
+        Simple("PREC_SEPARE", REAL, default=1.0e-4, val_min=1.0e-70, doc=_AJUSTE),
+        Simple("NMAX_ITER_AJUSTE", INT, default=15, val_min=1, doc=_AJUSTE),
+        Simple("PREC_AJUSTE", REAL, default=1.0e-4, val_min=1.0e-70, doc=_AJUSTE),
         Simple("NMAX_ITER_SHIFT", INT, default=3, val_min=0, doc=_NO_EFFECT),
         Simple("PREC_SHIFT", REAL, default=5.0e-2, val_min=0.0, doc=_NO_EFFECT),
         Simple("SEUIL_FREQ", REAL, default=1.0e-2, val_min=0.0, doc=_NO_EFFECT),
         status="o", doc="where the modes are searched"),
     Factor("CALC_MODE",
            Simple("OPTION", TEXT, default="AUTO", into=("DIRECT", "RAYLEIGH", "AUTO"),
-                  doc=_NO_EFFECT),
-           Simple("PREC", REAL, default=1.0e-5, val_min=1.0e-70, doc=_NO_EFFECT),
-           Simple("NMAX_ITER", INT, default=30, val_min=1, doc=_NO_EFFECT),
-           status="d", doc="the inverse iterations (Ressort's modes are converged to "
-                           "machine precision)"),
+                  doc="RAYLEIGH: exact AJUSTE vectors; DIRECT, AUTO: " + _AJUSTE),
+           Simple("PREC", REAL, default=1.0e-5, val_min=1.0e-70, doc=_AJUSTE),
+           Simple("NMAX_ITER", INT, default=30, val_min=1, doc=_AJUSTE),
+           status="d", doc="the inverse iterations (Ressort's SEPARE and PROCHE modes are "
+                           "converged to machine precision; AJUSTE's are re-run)"),
     solver(methods=("MULT_FRONT", "LDLT", "MUMPS")),
     Factor("VERI_MODE",
            yes_no("STOP_ERREUR", "OUI"), Simple("SEUIL", REAL, default=1.0e-2, val_min=0.0),
