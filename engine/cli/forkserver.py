@@ -12,7 +12,8 @@ The next child is forked ahead (the *spare*) and prepares what every case does t
 way while the current one runs, so that a case starts at once.
 
 The protocol, on a Unix socket, one connection per case (lines of JSON):
-``{"argv": [...], "cwd": ..., "stdout": FILE, "stderr": FILE}`` → ``{"pid": N}`` when the
+``{"argv": [...], "cwd": ..., "stdout": FILE, "stderr": FILE, "ignore": [SIGNAL...]}`` →
+``{"pid": N}`` when the
 child is forked → ``{"status": S}`` when it ended (its exit status, or minus the signal
 that killed it). The client may signal the child by its pid (it runs on the same host);
 a client that disconnects early has its child killed. The server ends when its standard
@@ -49,6 +50,7 @@ READY = "ressort-forkserver ready"
 #: children get a fresh process's handling back
 _STOP_SIGNALS = tuple(getattr(signal, name) for name in ("SIGINT", "SIGTERM", "SIGHUP")
                       if hasattr(signal, name))
+_STOP_SIGNAL_NAMES = frozenset(number.name for number in _STOP_SIGNALS)
 
 
 # ----------------------------------------------------------------------------- server
@@ -213,10 +215,13 @@ class _Server:
 def _child(request: dict[str, Any], entry: Callable[[list[str]], int]) -> None:
     """In the forked child: run the case as ``ressort ARGV`` and exit with its status."""
     status = 3
-    try:
-        signal.signal(signal.SIGINT, signal.default_int_handler)  # as a fresh process's
+    try:  # the dispositions of a fresh process started by the client
+        signal.signal(signal.SIGINT, signal.default_int_handler)
         for number in _STOP_SIGNALS[1:]:
             signal.signal(number, signal.SIG_DFL)
+        for name in request.get("ignore", ()):  # the client's own, left ignored (nohup)
+            if name in _STOP_SIGNAL_NAMES:
+                signal.signal(getattr(signal, name), signal.SIG_IGN)
         null = os.open(os.devnull, os.O_RDONLY)
         os.dup2(null, 0)
         for fd, path in ((1, request["stdout"]), (2, request["stderr"])):
@@ -321,13 +326,16 @@ class CaseProcess:
     ``kill``: the child is on this host) or wait until it has ended (``ended``)."""
 
     def __init__(self, server_address: str, argv: list[str], cwd: str, stdout: Path,
-                 stderr: Path) -> None:
+                 stderr: Path, ignore: tuple[str, ...] = ()) -> None:
+        """``ignore``: the stop signals (by name) the child leaves ignored, those its
+        client was started ignoring (a child is then as a process the client started)."""
         self.connection = socket.socket(socket.AF_UNIX, socket.SOCK_STREAM)
         self.ended = threading.Event()
         try:
             self.connection.connect(server_address)
-            self.connection.sendall(json.dumps({"argv": argv, "cwd": cwd, "stdout": str(stdout),
-                                                "stderr": str(stderr)}).encode() + b"\n")
+            self.connection.sendall(json.dumps({
+                "argv": argv, "cwd": cwd, "stdout": str(stdout), "stderr": str(stderr),
+                "ignore": list(ignore)}).encode() + b"\n")
             self._buffer = b""
             started = self._message(None)
         except BaseException:

@@ -102,7 +102,7 @@ def run_case(spec: CaseSpec, server: ForkServer | None = None) -> CaseOutcome:
     if server is not None:
         try:
             process = CaseProcess(server.address, list(spec.argv), spec.cwd or os.getcwd(),
-                                  *server.output_files())
+                                  *server.output_files(), ignore=tuple(stop.ignored_at_start()))
         except (OSError, ForkServerError):
             process = None  # the server is gone: a process of the case's own
     if process is None:
@@ -333,8 +333,11 @@ class _RunningCases:
     def stop_all(self, reason: str) -> None:
         """Pass the stop on (the same signal; SIGINT for a time limit), then wait for the
         cases to close their files, killing those still running after the grace period."""
+        passed_on = reason if reason in stop.STOP_SIGNALS else "SIGINT"
+        if passed_on in stop.ignored_at_start():  # the cases ignore it too (nohup, &)
+            passed_on = "SIGTERM"
         with self._lock:
-            self.stopping = reason if reason in stop.STOP_SIGNALS else "SIGINT"
+            self.stopping = passed_on
             processes = list(self._processes)
         for process in processes:
             _send(process, self.stopping)

@@ -7,7 +7,8 @@ results file is closed with its status marked, and the process exits with 128 + 
 signal's number (130, 143, 129). A second signal of the same run stops at once (the
 file is still closed by the store). The time limit (``P time_limit`` of the .export,
 ``--time-limit``) is checked at the same safe points and ends the run with status
-``time-limit`` (exit 124, as ``timeout(1)`` does).
+``time-limit`` (exit 124, as ``timeout(1)`` does). A stop signal the process was
+started ignoring (``nohup``'s SIGHUP, the SIGINT of a background job) stays ignored.
 """
 
 from __future__ import annotations
@@ -95,9 +96,20 @@ def soft_stop(request: Callable[[str], None], already: Callable[[], bool]) -> It
         yield
 
 
+def ignored_at_start() -> list[str]:
+    """The stop signals this process ignores (``nohup`` ignores SIGHUP; a shell without
+    job control starts a background command ``&`` with SIGINT ignored): a run leaves
+    them ignored, and the cases of a suite in parallel are started ignoring them too."""
+    return [name for name, number in STOP_SIGNALS.items()
+            if signal.getsignal(number) == signal.SIG_IGN]
+
+
 @contextlib.contextmanager
 def _handling(numbers: list[int], handler: Callable) -> Iterator[None]:
-    """``handler`` for the signals ``numbers`` during the block; the previous ones after."""
+    """``handler`` for the signals ``numbers`` during the block; the previous ones after.
+    A signal the process was started ignoring stays ignored, as the shell's ``trap``
+    does: whoever started the run asked for it (``nohup``, a background job)."""
+    numbers = [number for number in numbers if signal.getsignal(number) != signal.SIG_IGN]
     previous = {number: signal.getsignal(number) for number in numbers}
     for number in numbers:
         signal.signal(number, handler)

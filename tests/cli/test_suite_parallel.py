@@ -195,6 +195,40 @@ def test_a_stop_signal_to_the_parent_stops_every_case_at_once(tmp_path, number, 
     assert not _children(parent.pid)  # no case, no server left behind
 
 
+def _ignore_hangup() -> None:
+    """As ``nohup`` starts a command: SIGHUP ignored (the rest as a terminal gives it)."""
+    _default_stop_signals()
+    signal.signal(signal.SIGHUP, signal.SIG_IGN)
+
+
+@pytest.mark.parametrize("where", [[], ["--jobs", "2"]])
+def test_a_signal_ignored_at_start_stays_ignored_by_the_run_and_its_cases(tmp_path, where):
+    """Under ``nohup`` the hang-up of the terminal (SIGHUP to the whole process group)
+    stops neither the run nor, in parallel, its cases; SIGTERM still stops them all."""
+    decks = [_deck(tmp_path, name, LOOP) for name in ("first", "second")]
+    parent = subprocess.Popen([sys.executable, "-m", "ressort", "run", *map(str, decks),
+                               *where], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                              preexec_fn=_ignore_hangup, start_new_session=True)
+    files = [tmp_path / f"{name}.h5" for name in ("first", "second")[:1 + bool(where)]]
+    _wait_until(lambda: all(f.exists() and f.stat().st_size for f in files))
+    time.sleep(0.5)
+    os.killpg(parent.pid, signal.SIGHUP)  # the run, the server and every case
+    time.sleep(1.0)
+    assert parent.poll() is None  # still running, and so are the cases in parallel
+    if where:
+        [server] = _children(parent.pid)
+        running = [pid for pid in _children(server)
+                   if any(str(f) in _open_files(pid) for f in files)]
+        assert len(running) == 2
+    parent.send_signal(signal.SIGTERM)
+    _, err = parent.communicate(timeout=30)
+    assert parent.returncode == 143, err.decode()
+    for file in files:
+        with h5py.File(file, "r") as results:
+            assert results.attrs["status"] == "interrupted"
+    assert not _children(parent.pid)
+
+
 def test_a_killed_case_takes_only_itself_down(tmp_path):
     """A case's process killed from outside (the OOM killer, a user): that case is an
     internal error of its worker, the others run to their end, and the suite says 3."""
