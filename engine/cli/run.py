@@ -28,23 +28,21 @@ from ressort.host.run_lock import exclusive_writers
 
 def run_command(args: argparse.Namespace, colour: bool) -> int:
     """Run one deck, or a suite of decks one after the other (``ressort run a b c``)."""
-    from ressort.cli import report
-
-    if len(args.decks) > 1 and (args.mesh is not None or args.unit):
-        raise DeckError(Diagnostic("E-CLI", "--mesh and --unit apply to a single deck",
-                                   hint="run the decks of a suite from their .export files"))
-    case_timeout = getattr(args, "case_timeout", None)
-    if case_timeout is not None and not 0 < case_timeout < float("inf"):
-        raise DeckError(Diagnostic("E-CLI", f"--case-timeout must be a positive number of "
-                                   f"seconds, got {case_timeout:g}"))
-    if args.junit is not None:
-        output_paths.refuse_unwritable({"JUnit report": (args.junit, None)})
-    if len(args.decks) > 1 or args.junit is not None:
-        refuse_files_shared_in_suite(args)
     if parallel_wanted(args):  # parallel processes, here or on a Dask cluster
         from ressort.cli import suite
 
-        return suite.run_suite(args, colour)
+        # the fork server preloads (about a second) while the suite is checked
+        server = None if args.scheduler else suite.start_server()
+        try:
+            check_run_options(args)
+        except BaseException:
+            if server is not None:
+                server.close()
+            raise
+        return suite.run_suite(args, colour, server=server)
+    from ressort.cli import report
+
+    check_run_options(args)
     started = time.monotonic()
     runs = []
     taken: set[Path] = set()  # results files of the suite so far: each run gets its own
@@ -69,6 +67,21 @@ def run_command(args: argparse.Namespace, colour: bool) -> int:
                                          result.seconds) for _, _, result in runs]
         args.junit.write_text(report.junit_document(suites), encoding="utf-8")
     return exit_status
+
+
+def check_run_options(args: argparse.Namespace) -> None:
+    """What is refused before any case runs, serially or in parallel (DeckError)."""
+    if len(args.decks) > 1 and (args.mesh is not None or args.unit):
+        raise DeckError(Diagnostic("E-CLI", "--mesh and --unit apply to a single deck",
+                                   hint="run the decks of a suite from their .export files"))
+    case_timeout = getattr(args, "case_timeout", None)
+    if case_timeout is not None and not 0 < case_timeout < float("inf"):
+        raise DeckError(Diagnostic("E-CLI", f"--case-timeout must be a positive number of "
+                                   f"seconds, got {case_timeout:g}"))
+    if args.junit is not None:
+        output_paths.refuse_unwritable({"JUnit report": (args.junit, None)})
+    if len(args.decks) > 1 or args.junit is not None:
+        refuse_files_shared_in_suite(args)
 
 
 def refuse_files_shared_in_suite(args: argparse.Namespace) -> None:

@@ -442,17 +442,21 @@ def child_options(args) -> list[str]:
     return options
 
 
-def run_suite(args, colour: bool, emit: Callable[[str], None] = print) -> int:
+def run_suite(args, colour: bool, emit: Callable[[str], None] = print,
+              server: ForkServer | None = None) -> int:
     """Run ``args.decks`` in parallel; print a line per finished case (with its errors
-    and test table when it is not OK), then the reports of a sequential suite."""
+    and test table when it is not OK), then the reports of a sequential suite.
+    ``server``: a fork server already spawned (``start_server``), closed here; none: one
+    is started here (``--jobs``)."""
     from ressort.cli import report
 
     started = time.monotonic()
-    if args.case_timeout is not None and not args.case_timeout > 0:
-        raise DeckError(Diagnostic("E-CLI", f"--case-timeout must be positive, got "
-                                   f"{args.case_timeout}"))
-    server = None if args.scheduler else start_server()  # preloads while cases are read
+    if server is None and not args.scheduler:
+        server = start_server()  # it preloads while the cases are read
     try:
+        if args.case_timeout is not None and not args.case_timeout > 0:
+            raise DeckError(Diagnostic("E-CLI", f"--case-timeout must be positive, got "
+                                       f"{args.case_timeout}"))
         specs = case_specs(args.decks, child_options(args), args.out, args.case_timeout)
         if args.scheduler:
             outcomes_iter = run_on_dask(specs, args.scheduler, args.jobs)

@@ -9,6 +9,7 @@ import os
 import signal
 import subprocess
 import sys
+import tempfile
 import time
 import xml.etree.ElementTree as ET
 from pathlib import Path
@@ -109,6 +110,19 @@ def test_bad_suite_options_are_refused(tmp_path, capsys):
         main(["run", str(deck), "--jobs", "0"])
     assert main(["run", str(deck), "--jobs", "2", "--case-timeout", "-1"]) == 2
     assert "E-CLI" in capsys.readouterr().err
+
+
+def test_a_refused_suite_leaves_no_fork_server_behind(tmp_path, monkeypatch, capsys):
+    """The server is started before the suite is checked (it preloads meanwhile): a
+    suite refused then closes it, its folder removed."""
+    scratch = tmp_path / "scratch"
+    scratch.mkdir()
+    monkeypatch.setenv("TMPDIR", str(scratch))
+    monkeypatch.setattr(tempfile, "tempdir", None)  # TMPDIR read again
+    deck = _deck(tmp_path, "a", LINE.format(x=1., calc=3.))
+    assert main(["run", str(deck), str(deck), "--jobs", "2", "--junit", str(deck)]) == 2
+    assert "E-" in capsys.readouterr().err
+    assert not list(scratch.iterdir())
 
 
 @pytest.mark.skipif(importlib.util.find_spec("distributed") is None,
