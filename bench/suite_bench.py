@@ -12,11 +12,20 @@ cases run with ``--jobs 1`` and serially, N of them and then 2N, the difference 
 two modes' extra time per added case; the fork server's start-up (imports, warm-up run),
 paid once per suite whatever its size, is reported apart.
 
+The parallel runs start the longest cases first, as recorded by the runs before them
+(``ressort.cli.durations``; the bench keeps that record in its scratch folder, and a
+first untimed serial run fills it). The bench also prints the least wall time two
+workers could reach with the cases as they ran — the server's start-up plus half the
+sum of the cases' own times in their children (a bound: it leaves out the per-case
+overhead and any imbalance) — and the same with each case as fast as in the serial
+process, so that a missed target says where the time went.
+
     python bench/suite_bench.py [REPEATS]
 """
 
 from __future__ import annotations
 
+import json
 import os
 import resource
 import shutil
@@ -36,31 +45,53 @@ FIN()
 TINY_CASES = 40
 
 
-def timed(command: list[str], cwd: Path) -> tuple[float, float]:
-    """(wall, CPU) seconds of one command, CPU of it and every process it waited for."""
+def timed(command: list[str], cwd: Path) -> tuple[float, float, str]:
+    """(wall, CPU) seconds of one command, CPU of it and every process it waited for,
+    and what it printed."""
     before = resource.getrusage(resource.RUSAGE_CHILDREN)
     started = time.perf_counter()
-    done = subprocess.run(command, cwd=cwd, stdout=subprocess.DEVNULL,
-                          stderr=subprocess.PIPE, text=True)
+    done = subprocess.run(command, cwd=cwd, capture_output=True, text=True)
     wall = time.perf_counter() - started
     after = resource.getrusage(resource.RUSAGE_CHILDREN)
     if done.returncode != 0:
         raise SystemExit(f"{' '.join(command)} failed ({done.returncode}): {done.stderr}")
     cpu = (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
-    return wall, cpu
+    return wall, cpu, done.stdout
 
 
 def best_of(repeats: int, commands: dict[str, list[str]], cwd: Path,
-            out: Path) -> dict[str, tuple[float, float]]:
-    """Each command ``repeats`` times, interleaved; the best wall and best CPU of each."""
+            out: Path) -> tuple[dict[str, tuple[float, float]], dict[str, str]]:
+    """Each command ``repeats`` times, interleaved; the best wall and best CPU of each,
+    and what the run of the best wall printed."""
     best: dict[str, tuple[float, float]] = {}
+    printed: dict[str, str] = {}
     for _ in range(repeats):
         for name, command in commands.items():
             shutil.rmtree(out, ignore_errors=True)
-            wall, cpu = timed(command, cwd)
+            wall, cpu, stdout = timed(command, cwd)
             old = best.get(name, (float("inf"), float("inf")))
+            if wall < old[0]:
+                printed[name] = stdout
             best[name] = (min(old[0], wall), min(old[1], cpu))
+    return best, printed
+
+
+def server_start_up(repeats: int) -> float:
+    """Seconds from spawning a fork server to its being ready to fork (best of N)."""
+    from ressort.cli.forkserver import ForkServer
+
+    best = float("inf")
+    for _ in range(repeats):
+        started = time.perf_counter()
+        server = ForkServer().start()
+        best = min(best, time.perf_counter() - started)
+        server.close()
     return best
+
+
+def case_seconds(suite_json: str) -> list[float]:
+    """Each case's own ``seconds``, from a suite's ``--json`` record."""
+    return [float(run["seconds"]) for run in json.loads(suite_json)["runs"]]
 
 
 def main(argv: list[str]) -> int:
@@ -71,10 +102,14 @@ def main(argv: list[str]) -> int:
     with tempfile.TemporaryDirectory(prefix="ressort-suite-bench-") as scratch:
         folder = Path(scratch)
         out = folder / "out"
+        os.environ["RESSORT_SUITE_DURATIONS"] = str(folder / "suite-durations.json")
         base = [str(RESSORT), "run", "--quiet", "--out", str(out)]
-        # -- the decks of decks/, serially and with --jobs 2
-        best = best_of(repeats, {"serial": [*base, *cases],
-                                 "jobs 2": [*base, *cases, "--jobs", "2"]}, folder, out)
+        # -- the decks of decks/, serially and with --jobs 2 (the longest first, as the
+        # untimed first run recorded them)
+        timed([*base, *cases], folder)
+        best, printed = best_of(repeats, {"serial": [*base, *cases, "--json"],
+                                          "jobs 2": [*base, *cases, "--jobs", "2", "--json"]},
+                                folder, out)
         (serial_wall, serial_cpu), (jobs_wall, jobs_cpu) = best["serial"], best["jobs 2"]
         print(f"suite of {len(cases)} cases (decks/*.export), best of {repeats}, "
               f"load average {load:.1f} at the start:")
@@ -85,6 +120,8 @@ def main(argv: list[str]) -> int:
         print(f"  --jobs 2 / serial: CPU {cpu_ratio:.2f}× (target ≤ 1.2), wall "
               f"{wall_ratio:.2f}× (target ≤ 0.6 on two idle cores)")
         failures += cpu_ratio > 1.2
+        server_ready = server_start_up(repeats)
+        serial_cases, jobs_cases = case_seconds(printed["serial"]), case_seconds(printed["jobs 2"])
         # -- per-case overhead: tiny cases, --jobs 1 against serial, N then 2N cases
         tiny = folder / "tiny"
         tiny.mkdir()
@@ -110,6 +147,16 @@ def main(argv: list[str]) -> int:
               f"(target < 20 ms); the fork server's start-up, once per suite: "
               f"{start_up:.2f} s")
         failures += overhead > 0.020
+        # -- where the wall time of --jobs 2 goes: the least two workers could reach
+        least = server_ready + sum(jobs_cases) / 2
+        least_warm = server_ready + sum(serial_cases) / 2
+        print(f"the least wall of --jobs 2 with these cases: the server's start-up "
+              f"{server_ready:.2f} s + half of {sum(jobs_cases):.2f} s (the "
+              f"{len(jobs_cases)} cases' own times in their children) = {least:.2f} s, "
+              f"{least / serial_wall:.2f}× the serial run")
+        print(f"  were each case as fast as in the serial process ({sum(serial_cases):.2f} s "
+              f"in all, the first case's lazy imports included): {least_warm:.2f} s, "
+              f"{least_warm / serial_wall:.2f}×")
     if hasattr(os, "getloadavg"):
         print(f"load average {os.getloadavg()[0]:.1f} at the end (two cores)")
     return 1 if failures else 0

@@ -53,6 +53,10 @@ def run_command(args: argparse.Namespace, colour: bool) -> int:
             break
     exit_status = worst_status(status for status, _, _ in runs)
     records = [_run_record(case, result) for _, case, result in runs]
+    if len(args.decks) > 1:  # for a later suite in parallel to start the longest first
+        from ressort.cli import durations
+
+        durations.record((case, result.seconds) for _, case, result in runs)
     if args.json:
         if len(args.decks) == 1:
             print(json.dumps(records[0], indent=2))

@@ -51,6 +51,7 @@ from ressort.base.diagnostics import (
     render,
     worst_status,
 )
+from ressort.cli import durations
 from ressort.cli.forkserver import CaseProcess, ForkServer, ForkServerError
 from ressort.host import stop
 
@@ -458,10 +459,14 @@ def run_suite(args, colour: bool, emit: Callable[[str], None] = print,
             raise DeckError(Diagnostic("E-CLI", f"--case-timeout must be positive, got "
                                        f"{args.case_timeout}"))
         specs = case_specs(args.decks, child_options(args), args.out, args.case_timeout)
+        # the longest first, as the cases' last runs took (the reports keep the order given)
+        started_in_order = durations.longest_first(specs, lambda spec: spec.case,
+                                                   durations.recorded())
         if args.scheduler:
-            outcomes_iter = run_on_dask(specs, args.scheduler, args.jobs)
+            outcomes_iter = run_on_dask(started_in_order, args.scheduler, args.jobs)
         else:
-            outcomes_iter = run_locally(specs, args.jobs or os.cpu_count() or 1, ready(server))
+            outcomes_iter = run_locally(started_in_order, args.jobs or os.cpu_count() or 1,
+                                        ready(server))
         outcomes: list[CaseOutcome] = []
         try:
             for outcome in outcomes_iter:
@@ -481,6 +486,7 @@ def run_suite(args, colour: bool, emit: Callable[[str], None] = print,
         if server is not None:
             server.close()
     outcomes.sort(key=lambda o: o.spec.index)
+    durations.record((o.spec.case, o.seconds) for o in outcomes)
     records = [o.record for o in outcomes]
     for outcome in outcomes:
         outcome.record["case"] = outcome.spec.case

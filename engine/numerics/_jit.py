@@ -37,6 +37,8 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import Any, TypeVar
 
+from ressort.host.user_cache import user_cache_folder
+
 F = TypeVar("F", bound=Callable[..., Any])
 
 INTERPRETED_PACKAGE = "ressort.numerics._interpreted"
@@ -90,8 +92,7 @@ def candidate_folders(numba_version: str, digest: str | None = None) -> list[Pat
     sources, else in the user's cache directory."""
     name = f"numba-{digest or sources_digest(numba_version)}"
     here = Path(__file__).resolve().parent
-    user_cache = Path(os.environ.get("XDG_CACHE_HOME") or Path.home() / ".cache")
-    return [here / "__pycache__" / name, user_cache / "ressort" / name]
+    return [here / "__pycache__" / name, user_cache_folder() / name]
 
 
 def _cache_folder(numba_version: str) -> str:

@@ -46,6 +46,7 @@ from lark.parse_tree_builder import ChildFilter, ExpandSingleChild
 from lark.parsers.lalr_analysis import Shift
 
 from ressort.base.diagnostics import DeckError, Diagnostic, Span
+from ressort.host.user_cache import made_user_cache_folder
 from ressort.syntax import ast
 from ressort.syntax.build import AstBuilder
 from ressort.syntax.checks import check_module
@@ -193,15 +194,11 @@ def _cache_file() -> str | bool:
     """Where Lark keeps its grammar analysis; False (no cache) if there is no such place."""
     if os.environ.get(_NO_CACHE_VARIABLE):
         return False
-    try:
-        base = os.environ.get("XDG_CACHE_HOME") or os.path.join(os.path.expanduser("~"),
-                                                                ".cache")
-        folder = Path(base) / "ressort"
-        folder.mkdir(mode=0o700, parents=True, exist_ok=True)
-        version = f"{sys.version_info[0]}{sys.version_info[1]}"
-        return str(folder / f"aster-grammar-lark{lark.__version__}-py{version}.cache")
-    except OSError:
+    folder = made_user_cache_folder()
+    if folder is None:
         return False
+    version = f"{sys.version_info[0]}{sys.version_info[1]}"
+    return str(folder / f"aster-grammar-lark{lark.__version__}-py{version}.cache")
 
 
 def _build() -> _Machinery:
