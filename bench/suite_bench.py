@@ -131,10 +131,10 @@ def main(argv: list[str]) -> int:
             deck.write_text(TINY.format(x=float(index % 10), calc=1. + 2. * (index % 10)))
             decks.append(str(deck))
         half = decks[:TINY_CASES]
-        best = best_of(repeats, {"serial N": [*base, *half],
-                                 "jobs 1 N": [*base, *half, "--jobs", "1"],
-                                 "serial 2N": [*base, *decks],
-                                 "jobs 1 2N": [*base, *decks, "--jobs", "1"]}, folder, out)
+        best, _ = best_of(repeats, {"serial N": [*base, *half],
+                                    "jobs 1 N": [*base, *half, "--jobs", "1"],
+                                    "serial 2N": [*base, *decks],
+                                    "jobs 1 2N": [*base, *decks, "--jobs", "1"]}, folder, out)
         serial_slope = (best["serial 2N"][0] - best["serial N"][0]) / TINY_CASES
         jobs_slope = (best["jobs 1 2N"][0] - best["jobs 1 N"][0]) / TINY_CASES
         overhead = jobs_slope - serial_slope

@@ -21,6 +21,7 @@ import contextlib
 import gc
 import importlib
 import io
+import pkgutil
 from pathlib import Path
 
 from ressort.cli import forkserver
@@ -94,12 +95,14 @@ FIN()
 
 def preload(scratch: Path | None = None) -> None:
     """Import and load, once, everything a case needs before its deck runs: the run's
-    own modules and those it imports lazily, every command family (and the libraries
-    they import), the grammar, the compiled kernels, the MED reader and the command
-    line's parser; with ``scratch`` (a folder), run a small case of our own there, so
+    own modules and those it imports lazily, every command family and every module under
+    them (and the libraries they import), the grammar, the compiled kernels, the MED
+    reader and the command line's parser; with ``scratch`` (a folder), run a small case
+    of our own there, so
     that what a first run initialises lazily (numpy's and h5py's caches...) is done
     here, the same for every child. Then freeze the heap so that the children's garbage
     collections do not walk (and so copy) the server's pages."""
+    from ressort import commands
     from ressort.commands import load_all
     from ressort.numerics._jit import interpreted_module
     from ressort.numerics.kernel import kernel_module
@@ -109,6 +112,8 @@ def preload(scratch: Path | None = None) -> None:
     for name in LAZY_MODULES:
         importlib.import_module(name)
     load_all()
+    for module in pkgutil.walk_packages(commands.__path__, "ressort.commands."):
+        importlib.import_module(module.name)  # what a family imports only when it needs it
     parser._get_machinery()  # the Lark tables, for decks the fast parser gives up on
     for name in ENTRY_MODULES:
         kernel_module(name)

@@ -7,8 +7,11 @@ that a child can change the state it inherited, crash or hang on purpose.
 
 from __future__ import annotations
 
+import json
 import os
 import signal
+import subprocess
+import sys
 import time
 from pathlib import Path
 
@@ -88,3 +91,33 @@ def test_closing_the_server_kills_the_cases_it_still_runs(monkeypatch):
     with pytest.raises(ProcessLookupError):
         os.kill(hanging.pid, 0)
     assert not server.folder.exists()
+
+
+PRELOADED_ENOUGH = """
+import contextlib, io, json, os, sys, tempfile
+from pathlib import Path
+from ressort.cli import preload
+scratch = Path(tempfile.mkdtemp())
+preload.preload(scratch)
+from ressort.cli.main import main
+before = set(sys.modules)
+read, write = os.pipe()
+if os.fork() == 0:
+    with contextlib.redirect_stdout(io.StringIO()):
+        main(["run", sys.argv[1], "--json", "--out", str(scratch / "out")])
+    os.write(write, json.dumps(sorted(set(sys.modules) - before)).encode())
+    os._exit(0)
+os.close(write)
+print(os.read(read, 1 << 20).decode())
+"""
+
+
+def test_a_forked_case_imports_nothing_the_server_has_not(tmp_path):
+    """Every module a case needs is in the server (a module imported by the child would
+    be loaded again for every case): here the sub-structuring modules, which the
+    command family imports only when a deck needs them."""
+    deck = Path(__file__).resolve().parents[2] / "decks" / "substructured_chain.export"
+    done = subprocess.run([sys.executable, "-c", PRELOADED_ENOUGH, str(deck)],
+                          capture_output=True, text=True, timeout=300, cwd=tmp_path)
+    assert done.returncode == 0, done.stderr
+    assert [name for name in json.loads(done.stdout) if name.startswith("ressort")] == []
