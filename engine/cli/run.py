@@ -56,7 +56,8 @@ def run_command(args: argparse.Namespace, colour: bool) -> int:
     if len(args.decks) > 1:  # for a later suite in parallel to start the longest first
         from ressort.cli import durations
 
-        durations.record((case, result.seconds) for _, case, result in runs)
+        durations.record((case, result.seconds) for _, case, result in runs
+                         if result.stopped_by not in stop.STOP_SIGNALS)  # not cut short
     if args.json:
         if len(args.decks) == 1:
             print(json.dumps(records[0], indent=2))
