@@ -51,6 +51,7 @@ from ressort.base.diagnostics import (
     render,
     worst_status,
 )
+from ressort.cli import durations
 from ressort.cli.forkserver import CaseProcess, ForkServer, ForkServerError
 from ressort.host import stop
 
@@ -102,7 +103,7 @@ def run_case(spec: CaseSpec, server: ForkServer | None = None) -> CaseOutcome:
     if server is not None:
         try:
             process = CaseProcess(server.address, list(spec.argv), spec.cwd or os.getcwd(),
-                                  *server.output_files())
+                                  *server.output_files(), ignore=tuple(stop.ignored_at_start()))
         except (OSError, ForkServerError):
             process = None  # the server is gone: a process of the case's own
     if process is None:
@@ -333,8 +334,11 @@ class _RunningCases:
     def stop_all(self, reason: str) -> None:
         """Pass the stop on (the same signal; SIGINT for a time limit), then wait for the
         cases to close their files, killing those still running after the grace period."""
+        passed_on = reason if reason in stop.STOP_SIGNALS else "SIGINT"
+        if passed_on in stop.ignored_at_start():  # the cases ignore it too (nohup, &)
+            passed_on = "SIGTERM"
         with self._lock:
-            self.stopping = reason if reason in stop.STOP_SIGNALS else "SIGINT"
+            self.stopping = passed_on
             processes = list(self._processes)
         for process in processes:
             _send(process, self.stopping)
@@ -439,22 +443,30 @@ def child_options(args) -> list[str]:
     return options
 
 
-def run_suite(args, colour: bool, emit: Callable[[str], None] = print) -> int:
+def run_suite(args, colour: bool, emit: Callable[[str], None] = print,
+              server: ForkServer | None = None) -> int:
     """Run ``args.decks`` in parallel; print a line per finished case (with its errors
-    and test table when it is not OK), then the reports of a sequential suite."""
+    and test table when it is not OK), then the reports of a sequential suite.
+    ``server``: a fork server already spawned (``start_server``), closed here; none: one
+    is started here (``--jobs``)."""
     from ressort.cli import report
 
     started = time.monotonic()
-    if args.case_timeout is not None and not args.case_timeout > 0:
-        raise DeckError(Diagnostic("E-CLI", f"--case-timeout must be positive, got "
-                                   f"{args.case_timeout}"))
-    server = None if args.scheduler else start_server()  # preloads while cases are read
+    if server is None and not args.scheduler:
+        server = start_server()  # it preloads while the cases are read
     try:
+        if args.case_timeout is not None and not args.case_timeout > 0:
+            raise DeckError(Diagnostic("E-CLI", f"--case-timeout must be positive, got "
+                                       f"{args.case_timeout}"))
         specs = case_specs(args.decks, child_options(args), args.out, args.case_timeout)
+        # the longest first, as the cases' last runs took (the reports keep the order given)
+        started_in_order = durations.longest_first(specs, lambda spec: spec.case,
+                                                   durations.recorded())
         if args.scheduler:
-            outcomes_iter = run_on_dask(specs, args.scheduler, args.jobs)
+            outcomes_iter = run_on_dask(started_in_order, args.scheduler, args.jobs)
         else:
-            outcomes_iter = run_locally(specs, args.jobs or os.cpu_count() or 1, ready(server))
+            outcomes_iter = run_locally(started_in_order, args.jobs or os.cpu_count() or 1,
+                                        ready(server))
         outcomes: list[CaseOutcome] = []
         try:
             for outcome in outcomes_iter:
@@ -474,6 +486,7 @@ def run_suite(args, colour: bool, emit: Callable[[str], None] = print) -> int:
         if server is not None:
             server.close()
     outcomes.sort(key=lambda o: o.spec.index)
+    durations.record((o.spec.case, o.seconds) for o in outcomes)
     records = [o.record for o in outcomes]
     for outcome in outcomes:
         outcome.record["case"] = outcome.spec.case
