@@ -44,6 +44,10 @@ Decisions where the reference's data are out of reach:
 - The reference's equation numbering: nodes in mesh order; for each node, one Lagrange
   multiplier per blocked dof before its dofs and one after (DDL_IMPO dualised twice), its dofs in
   component order. With LIAISON_DDL relations (other multipliers) the chain is not re-run.
+- Only the modes whose secant stopped on a singular trial are re-run: from a shift the secant
+  converged on (|σ − λ| ≤ 1e-4 λ or far less) the inverse iteration meets its test with the
+  neighbours below round-off (checked on sdld103a's modes 1 and 3: 1e-16). A secant that ran
+  out of iterations (NMAX_ITER_AJUSTE) is not re-run either.
 - Only dense problems (up to eigen.DENSE_LIMIT free dofs) whose every interval isolates one
   eigenvalue are re-run; anything else keeps the exact vectors.
 """
@@ -54,10 +58,20 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
+import scipy.linalg
 
 SEED = 526815.0
 SINGULAR = 1.01  # the factor vpinte applies to a singular trial shift
 MARGIN = 2  # decimals beyond NPREC before a trial counts as singular (module docstring)
+
+
+@dataclass(frozen=True)
+class Shift:
+    """The shift the inverse iteration of one mode starts from; ``singular``: the secant
+    stopped on a singular trial (the shift is 1.01 × the trial)."""
+
+    value: float
+    singular: bool
 
 
 @dataclass(frozen=True)
@@ -170,7 +184,7 @@ def _bisect(pencil: _Pencil, valp: list[float], ieme: list[int], dets: list[tupl
 
 
 def _secant(pencil: _Pencil, f1: float, f2: float, det1: tuple[float, int],
-            det2: tuple[float, int], settings: Settings) -> float:
+            det2: tuple[float, int], settings: Settings) -> Shift:
     """vpinte, AJUSTE, one interval holding one eigenvalue: the shift it hands on."""
     scale = det2[1]
     d1, d2 = det1[0] * 10.0 ** (det1[1] - scale), det2[0]
@@ -186,9 +200,9 @@ def _secant(pencil: _Pencil, f1: float, f2: float, det1: tuple[float, int],
         while True:
             mantissa, exponent = pencil.det(trial)
             if pencil.singular(trial):
-                return SINGULAR * trial
+                return Shift(SINGULAR * trial, True)
             if abs(previous - trial) / previous <= settings.prec_ajuste:
-                return (w1 * f2 * d1 - w2 * f1 * d2) / (w1 * d1 - w2 * d2)
+                return Shift((w1 * f2 * d1 - w2 * f1 * d2) / (w1 * d1 - w2 * d2), False)
             previous = trial
             value = mantissa * 10.0 ** (exponent - scale)
             if mantissa * d1 >= 0.0:
@@ -206,11 +220,11 @@ def _secant(pencil: _Pencil, f1: float, f2: float, det1: tuple[float, int],
             break
         w1 = float(2 ** (((kept1 - 1) * (kept1 - 2)) // 2))
         w2 = float(2 ** (((kept2 - 1) * (kept2 - 2)) // 2))
-    return (w1 * f2 * d1 - w2 * f1 * d2) / (w1 * d1 - w2 * d2)
+    return Shift((w1 * f2 * d1 - w2 * f1 * d2) / (w1 * d1 - w2 * d2), False)
 
 
 def ajuste_shifts(omega2: np.ndarray, bounds: list[float],
-                  settings: Settings) -> dict[int, float] | None:
+                  settings: Settings) -> dict[int, Shift] | None:
     """{rank of the eigenvalue (0-based, in the sorted spectrum): shift of its inverse
     iteration} for the FREQ bounds given as ω² (every one is a bound, as in the reference), or
     None when an interval keeps several eigenvalues (tied modes: not re-run)."""
@@ -220,7 +234,7 @@ def ajuste_shifts(omega2: np.ndarray, bounds: list[float],
     dets = [pencil.det(b) for b in valp]
     wanted = settings.nmax_freq or (ieme[-1] - ieme[0])
     _bisect(pencil, valp, ieme, dets, settings, wanted)
-    shifts: dict[int, float] = {}
+    shifts: dict[int, Shift] = {}
     for j in range(len(valp) - 1):
         holds = ieme[j + 1] - ieme[j]
         if holds == 0:
@@ -240,14 +254,14 @@ def inverse_iteration(k: np.ndarray, m: np.ndarray, shift: float, x0: np.ndarray
     share of x₀ included); ``k``, ``m`` the dense free-dof matrices. Each pass solves with the
     normalised M xₙ₋₁ and stops when the old iterate, scaled by 1/‖xₙ‖_M, and M x̂ₙ have a
     product within PREC of ±1 — the reference's normalisations, step for step."""
-    matrix = k - shift * m
+    factors = scipy.linalg.lu_factor(k - shift * m)
     product = float(x0 @ mx0)
     coef = 1.0 / math.sqrt(abs(product))
     old = coef * np.asarray(x0, dtype=float)
     rhs = math.copysign(coef, product) * np.asarray(mx0, dtype=float)
     x = rhs
     for _ in range(settings.nmax_iter):
-        x = np.linalg.solve(matrix, rhs)
+        x = scipy.linalg.lu_solve(factors, rhs)
         mx = m @ x
         norm2 = float(x @ mx)
         coef = 1.0 / math.sqrt(abs(norm2))
@@ -280,9 +294,9 @@ def reference_vectors(dofs: list[tuple[int, str]], blocked: np.ndarray, mass: ob
     x0 = x0_full[free]
     for column, rank in enumerate(chosen):
         shift = shifts.get(int(rank))
-        if shift is None:
+        if shift is None or not shift.singular:  # a shift that close gives the exact vector
             continue
-        x = inverse_iteration(k_free, m_free, shift, x0, mx0, settings)
+        x = inverse_iteration(k_free, m_free, shift.value, x0, mx0, settings)
         exact = vectors[:, rank]
         overlap = float(x @ (m_free @ exact))
         if overlap == 0.0:

@@ -48,12 +48,15 @@ def test_a_trial_on_an_eigenvalue_hands_on_one_percent_more():
     shifts = ii.ajuste_shifts(LAMBDA, _band(), ii.Settings())
     assert sorted(shifts) == [0, 1, 2]
     # λ₂ = 2 k/m: the secant's fourth trial lands on it (4e-12), which is singular
-    assert shifts[1] == pytest.approx(1.01 * LAMBDA[1], rel=1e-9)
+    assert shifts[1].singular
+    assert shifts[1].value == pytest.approx(1.01 * LAMBDA[1], rel=1e-9)
     for rank in (0, 2):  # the others stop on PREC_AJUSTE, far closer than 1 %
-        assert abs(shifts[rank] - LAMBDA[rank]) < 1e-4 * LAMBDA[rank]
+        assert not shifts[rank].singular
+        assert abs(shifts[rank].value - LAMBDA[rank]) < 1e-4 * LAMBDA[rank]
     # with more decimals allowed, nothing is singular and the secant converges on λ₂
     loose = ii.ajuste_shifts(LAMBDA, _band(), ii.Settings(nprec=12))
-    assert loose[1] == pytest.approx(LAMBDA[1], rel=1e-9)
+    assert not any(shift.singular for shift in loose.values())
+    assert loose[1].value == pytest.approx(LAMBDA[1], rel=1e-9)
 
 
 def test_tied_eigenvalues_are_not_re_run():
