@@ -25,6 +25,7 @@ from pathlib import Path
 
 import numpy as np
 
+from ressort.numerics import layout
 from ressort.numerics.cases import chain_problem, seed_problem
 from ressort.numerics.driver import integrate
 from ressort.numerics.kernel import compiled_available
@@ -56,14 +57,21 @@ def _pointer(array: np.ndarray) -> ctypes.c_void_p:
     return ctypes.c_void_p(array.ctypes.data)
 
 
+def archive_buffers(n: int, nc: int) -> tuple[np.ndarray, ...]:
+    """The C loop's archive (t, order, q, v, a, choc rows), in the kernel's layout: the C
+    writes ``layout.N_OUT`` columns per choc (a buffer one column short is overrun)."""
+    return (np.zeros(CAPACITY), np.zeros(CAPACITY, dtype=np.int64), np.zeros((CAPACITY, n)),
+            np.zeros((CAPACITY, n)), np.zeros((CAPACITY, n)),
+            np.zeros((CAPACITY, nc, layout.N_OUT)))
+
+
 def run_c(library: ctypes.CDLL, problem) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """The whole transient in C; returns the final (q, v, a)."""
     data = problem.arrays
     q, v = initial_state(problem)
     n, nc = problem.n_modes, len(problem.chocs)
     a = np.zeros(n)
-    out = (np.zeros(CAPACITY), np.zeros(CAPACITY, dtype=np.int64), np.zeros((CAPACITY, n)),
-           np.zeros((CAPACITY, n)), np.zeros((CAPACITY, n)), np.zeros((CAPACITY, nc, 18)))
+    out = archive_buffers(n, nc)
     arrays = [np.ascontiguousarray(x) for x in (
         data.modal_diag, data.exc_table, data.exc_coef, data.exc_vectors, data.exc_x,
         data.exc_y, data.choc_flags, data.choc_params, data.choc_modes,

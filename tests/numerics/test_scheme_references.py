@@ -113,3 +113,20 @@ def test_baselines_refuse_full_matrices(compiled):
         R.run_c(compiled.function(entry), job)
     with pytest.raises(ValueError, match="diagonal matrices only"):
         R.run_plain(job)
+
+
+@pytest.mark.skipif(not HAS_COMPILER, reason="no C compiler (cc, gcc or clang) on this "
+                    "machine: the C baselines cannot be built")
+def test_the_kernel_bench_s_c_loop_reproduces_the_kernel(tmp_path):
+    """``bench/kernel_bench.py`` calls the EULER C loop with archive buffers of its own:
+    they must have the kernel's layout (a choc archive one column short had the C loop
+    write past its buffer, and the bench abort on a corrupted heap)."""
+    from bench import kernel_bench
+
+    assert kernel_bench.archive_buffers(3, 2)[-1].shape == (kernel_bench.CAPACITY, 2, L.N_OUT)
+    library, _ = kernel_bench.build_c(tmp_path)
+    assert library is not None
+    for problem in (chain_problem(4, 2, n_steps=200), chain_problem(3, 5, n_steps=200)):
+        assert all(np.array_equal(c, k) for c, k in zip(
+            kernel_bench.run_c(library, problem), kernel_bench.run_kernel(problem),
+            strict=True))
