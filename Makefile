@@ -39,7 +39,7 @@ $(TOOLS): $(STAMP)
 # JIT warm-ups, then ahead-of-time kernels (says so and leaves the JIT when it cannot)
 $(AOT): $(STAMP) $(NUMERICS)
 	$(call step,"compiling every time scheme (numba JIT warm-ups; cached for every run)",$(BIN)/python -m ressort.numerics.warm_up)
-	$(call step,"building the ahead-of-time kernels (runs then start without numba; about 3 min)",$(BIN)/python -m ressort.numerics.aot_build)
+	$(call step,"building the ahead-of-time kernels (runs then start without numba; about 4 min)",$(BIN)/python -m ressort.numerics.aot_build)
 	@touch $(AOT)
 
 # Ressort's sources compiled to bytecode once (an editable install compiles nothing, and

@@ -52,26 +52,38 @@ D_R4 = 14  # 4/(4 + h c), per mode (a constant of the run)
 D_R6 = 15  # 6/(6 + h c)
 
 
-@kernel(inline=False)
+@kernel
 def total_force(t, q, v, problem, chocs, work, f_out):
     """F(t) + F_NL(q, v) into ``f_out``; the choc history advances. Returns the index of
-    an excitation out of its range, or −1. Compiled as a function of its own: both
-    drivers call it at several places, and inlining each copy of the link laws made
-    numba's compilation of this module take tens of minutes and gigabytes."""
-    n = q.shape[0]
+    an excitation out of its range, or −1. The forces of the chocs and links compile as
+    a function of their own (``choc_forces``): both drivers call this at several places,
+    and inlining each copy of the link laws made numba's compilation of this module take
+    tens of minutes and gigabytes."""
     bad = excitation_force(t, problem, f_out)
     if bad >= 0:
         return bad
-    mass = work.scratch[2]
-    for j in range(n):
-        mass[j] = 1.0
-    nonlinear_forces(q, v, v, problem.choc_flags, problem.choc_params, problem.choc_modes,
-                     problem.choc_geometry, problem.added_mass_shape, problem.rel_table,
-                     problem.rel_shapes, problem.rel_x, problem.rel_y, problem.rel_program,
-                     problem.rel_constants, problem.exc_stack, chocs, work.trial, f_out, mass,
-                     work.kin, work.choc_out)
-    commit(work.trial, chocs)
+    choc_forces(q, v, problem.choc_flags, problem.choc_params, problem.choc_modes,
+                problem.choc_geometry, problem.added_mass_shape, problem.rel_table,
+                problem.rel_shapes, problem.rel_x, problem.rel_y, problem.rel_program,
+                problem.rel_constants, problem.exc_stack, chocs, work.trial, f_out,
+                work.scratch[2], work.kin, work.choc_out)
     return -1
+
+
+@kernel(inline=False)
+def choc_forces(q, v, flags, params, modes, geometry, shape, rel_table, rel_shapes, rel_x,
+                rel_y, rel_program, rel_constants, exc_stack, chocs, trial, f_out, mass, kin,
+                choc_out):
+    """The chocs' and links' forces added to ``f_out``, their history committed; its
+    arguments are the arrays it reads, not the whole problem: an out-of-line call passes
+    each array's descriptor, and the problem's thirty-odd cost more than the forces of a
+    small model."""
+    for j in range(q.shape[0]):
+        mass[j] = 1.0
+    nonlinear_forces(q, v, v, flags, params, modes, geometry, shape, rel_table, rel_shapes,
+                     rel_x, rel_y, rel_program, rel_constants, exc_stack, chocs, trial, f_out,
+                     mass, kin, choc_out)
+    commit(trial, chocs)
 
 
 @kernel
