@@ -37,6 +37,11 @@ from ressort.numerics import stoppable
 
 DENSE_LIMIT = 2500
 RIGID = 1e-12
+#: digits a pivot of K loses at a rigid-body mode (the shift-invert then starts below 0):
+#: a zero eigenvalue loses them all, where a long slender beam, definite but ill
+#: conditioned, loses 8 to 10 (flagged at the Sturm count's NPREC of 8, it moved the
+#: Lanczos shift to −1e-8 × scale and tripled the solves of 20 modes at 10⁵ dofs)
+RIGID_DIGITS = 12
 SHIFT = 1e-8
 
 
@@ -212,7 +217,7 @@ def shifted_spectrum(k: scipy.sparse.spmatrix, m: scipy.sparse.spmatrix, shift: 
     if scale == 0.0:
         ctx.error("E-MODES-NO-MASS", "the mass matrix is zero on the free dofs", path=command)
     sigma = shift
-    if abs(shift) <= RIGID * scale and sturm.inertia(k, m, shift).singular:
+    if abs(shift) <= RIGID * scale and sturm.inertia(k, m, shift, RIGID_DIGITS).singular:
         sigma = shift - SHIFT * scale  # at a rigid-body mode: shift-invert from below
     for attempt in range(4):
         try:

@@ -303,3 +303,46 @@ def test_a_nearly_singular_stiffness_keeps_every_mode_of_a_definite_mass():
     assert omega2[0] == 0.0 or abs(omega2[0]) < 1e-12
     assert omega2[1] == pytest.approx(1.0e3 / 4.5, rel=1e-12)
     assert omega2[2] == pytest.approx(1.0e3 / 3.7, rel=1e-12)
+
+
+def _shift_used(monkeypatch) -> list[float]:
+    used: list[float] = []
+    lanczos = eigen._lanczos
+
+    def recording(k, count, m, sigma, inverse):
+        used.append(sigma)
+        return lanczos(k, count, m, sigma, inverse)
+
+    monkeypatch.setattr(eigen, "_lanczos", recording)
+    return used
+
+
+def test_an_ill_conditioned_definite_k_keeps_the_shift_at_zero(monkeypatch):
+    """A stiff link (1e9 N/m) in series with a soft support (1 N/m): K is definite, its
+    factorisation loses 9 digits — a singular shift for the Sturm count's NPREC = 8, not
+    a rigid-body mode, so the shift-invert stays at 0 (moved below it, the Lanczos of a
+    long slender beam took three times the solves)."""
+    used = _shift_used(monkeypatch)
+    pair = np.array([[1.0e9 + 1.0, -1.0e9], [-1.0e9, 1.0e9]])
+    k = scipy.sparse.block_diag([pair, scipy.sparse.diags(np.arange(2.0, 30.0))]).tocsr()
+    m = scipy.sparse.identity(30, format="csr")
+    assert sturm.inertia(k, m, 0.0).singular  # at NPREC = 8
+    spectrum = eigen.shifted_spectrum(k, m, 0.0, 3, context(), "test")
+    assert used == [0.0]
+    lowest = np.linalg.eigvalsh(k.toarray())[:3]
+    np.testing.assert_allclose(spectrum.omega2[:3], lowest, rtol=1e-9)
+
+
+def test_a_rigid_body_mode_moves_the_shift_below_zero(monkeypatch):
+    """A free-free chain: K is singular at 0, the shift-invert starts just below it and
+    the rigid mode comes out at zero."""
+    used = _shift_used(monkeypatch)
+    n = 30
+    k = scipy.sparse.diags([-np.ones(n - 1), np.r_[1.0, 2.0 * np.ones(n - 2), 1.0],
+                            -np.ones(n - 1)], [-1, 0, 1]).tocsr()
+    m = scipy.sparse.identity(n, format="csr")
+    spectrum = eigen.shifted_spectrum(k, m, 0.0, 3, context(), "test")
+    assert len(used) == 1 and used[0] < 0.0
+    assert spectrum.omega2[0] == 0.0
+    np.testing.assert_allclose(spectrum.omega2[1:3],
+                               [2 - 2 * np.cos(np.pi * j / n) for j in (1, 2)], rtol=1e-9)
