@@ -161,9 +161,20 @@ def _check_deck(path: Path, syntax_only: bool, strict_dialect: bool,
         from ressort.interpreter.meshcheck import check_with_mesh
 
         diagnostics += check_with_mesh(module, units, mesh_cache, faulty=diagnostics)
-    diagnostics.sort(key=lambda d: (d.span.file != str(path), d.span.file, d.span.line,
-                                    d.span.col) if d.span else (False, "", 0, 0))
+    diagnostics.sort(key=lambda d: _in_deck_order(d, str(path)))
     return CheckResult(path, source, module, diagnostics, included=included)
+
+
+def _in_deck_order(diagnostic: Diagnostic, path: str) -> tuple:
+    """Diagnostics in the order of the deck's lines; on one line, what a dialect rule
+    says first: a construct a rule declined to rewrite (E-DIALECT-LOSS: an unsupported
+    law, say) also leaves a keyword the catalog does not know, and the rule's message is
+    the one that says why."""
+    span = diagnostic.span
+    if span is None:
+        return (False, "", 0, 0, 0)
+    return (span.file != path, span.file, span.line,
+            0 if diagnostic.code.startswith("E-DIALECT") else 1, span.col)
 
 
 STARTING_COMMANDS = ("DEBUT", "POURSUITE")

@@ -157,3 +157,16 @@ FIN()
         ("E-CATALOG-UNKNOWN-COMMAND", 15), ("E-CATALOG-UNKNOWN-COMMAND", 16),
         ("E-MESH-UNKNOWN-NODE", 21)]
     assert "node 'N8'" in found[2][2]
+
+
+def test_a_rule_s_refusal_comes_before_the_unknown_keyword_it_leaves(tmp_path):
+    """A 2018 law the dialect rule does not rewrite stays a COMPORTEMENT keyword the
+    catalog does not know: on that line, the rule's reason is said first (it is what a
+    one-line summary, a suite's first error, shows)."""
+    deck = tmp_path / "law.comm"
+    deck.write_text("DEBUT()\nT = DYNA_VIBRA(BASE_CALCUL='GENE', TYPE_CALCUL='TRAN', "
+                    "COMPORTEMENT=_F(RELATION='DIS_VISC', K1=1.))\nFIN()\n")
+    diagnostics = [d for d in check_deck(deck).diagnostics if d.is_error]
+    assert diagnostics[0].code == "E-DIALECT-LOSS" and "DIS_VISC" in diagnostics[0].message
+    same_line = [d.code for d in diagnostics if d.span.line == 2]
+    assert same_line.index("E-DIALECT-LOSS") < same_line.index("E-CATALOG-UNKNOWN-KEYWORD")
