@@ -174,7 +174,10 @@ def _in_deck_order(diagnostic: Diagnostic, path: str) -> tuple:
     if span is None:
         return (False, "", 0, 0, 0)
     return (span.file != path, span.file, span.line,
-            0 if diagnostic.code.startswith("E-DIALECT") else 1, span.col)
+            0 if diagnostic.code in _DIALECT_REFUSALS else 1, span.col)
+
+
+_DIALECT_REFUSALS = ("E-DIALECT-LOSS", "E-DIALECT-OLD")
 
 
 STARTING_COMMANDS = ("DEBUT", "POURSUITE")
