@@ -19,12 +19,33 @@ EPS = 2.220446049250313e-16  # DBL_EPSILON, the reference's r8prem
 
 
 @kernel
-def skip_instants_at_start(instants, t0, progress):
-    """The next instant to land on: the first one after ``t0``."""
+def first_record(archive, rows, t0, h0, q, v, a, choc_out, instants, progress):
+    """Archive the initial state at ``t0`` and mark the run started; the next instant to
+    land on is the first one after ``t0``. Returns the archive's new row count."""
     progress[S.P_QUIET] = 0
     while progress[S.P_QUIET] < instants.shape[0] and abs(
             instants[progress[S.P_QUIET]] - t0) <= EPS:
         progress[S.P_QUIET] += 1
+    progress[S.P_STARTED] = 1
+    store_record(archive, rows, t0, 0, h0, q, v, a, choc_out)
+    return rows + 1
+
+
+@kernel
+def step_tolerance(progress):
+    """The rounding the driver allows on the instants at the next step: ten ulps of 1
+    per step taken (the reference's)."""
+    return (progress[S.P_STEPS] + 1) * 10.0 * EPS
+
+
+@kernel
+def reached_end(t_fin, time, progress):
+    """Whether ``time`` has reached ``t_fin`` within ``step_tolerance``; the run is then
+    marked done."""
+    if not t_fin - time > step_tolerance(progress):
+        progress[S.P_DONE] = 1
+        return True
+    return False
 
 
 @kernel
@@ -73,10 +94,3 @@ def archive_step(archive, rows, time, i, h_step, h, h_cut, forced, tol, h0, fixe
     progress[S.P_SLOTS] = forced
     clock[S.T_NOW] = time
     return rows
-
-
-@kernel
-def mark_done(t_fin, progress, clock):
-    """The run is done once the time reaches ``t_fin`` (within the driver's rounding)."""
-    if not t_fin - clock[S.T_NOW] > (progress[S.P_STEPS] + 1) * 10.0 * EPS:
-        progress[S.P_DONE] = 1

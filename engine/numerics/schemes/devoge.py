@@ -31,7 +31,14 @@ from .._jit import kernel
 from ..evaluation import commit, excitation_force, nonlinear_forces, store_record
 from ..forces import reset_choc_states
 from . import codes as S
-from .archive_instants import archive_step, cut_to_instant, mark_done, skip_instants_at_start
+from .archive_instants import (
+    EPS,
+    archive_step,
+    cut_to_instant,
+    first_record,
+    reached_end,
+    step_tolerance,
+)
 
 # work rows of DEVOGE (Workspace.vectors[k])
 D_Q1 = 0
@@ -228,7 +235,6 @@ E_V1P = 15
 E_G1P = 16
 E_X = 17  # a combination of velocities, before B is applied
 E_BX = 18  # B times it
-EPS = 2.220446049250313e-16
 MAX_TRIES = 25  # the 25th try is accepted whatever its error (C1)
 
 
@@ -364,17 +370,14 @@ def advance_2015(problem, scheme, state, work, archive, max_steps, max_evaluatio
         clock[S.T_DT2] = h0
         clock[S.T_DT1] = h0 / 2.0
         clock[S.T_ARCH] = h0 / 2.0
-        skip_instants_at_start(instants, t0, progress)
-        progress[S.P_STARTED] = 1
-        store_record(archive, rows, t0, 0, h0, q, v, a, work.choc_out)
-        rows += 1
+        rows = first_record(archive, rows, t0, h0, q, v, a, work.choc_out, instants,
+                            progress)
     time = clock[S.T_NOW]
     steps = 0
     while steps < max_steps and rows < capacity:
         i = progress[S.P_STEPS] + 1
-        tol = i * 10.0 * EPS
-        if not t_fin - time > tol:
-            progress[S.P_DONE] = 1
+        tol = step_tolerance(progress)
+        if reached_end(t_fin, time, progress):
             break
         h = clock[S.T_DT2]
         h_cut, forced = cut_to_instant(time, h, instants, progress, tol)
@@ -532,5 +535,5 @@ def advance_2015(problem, scheme, state, work, archive, max_steps, max_evaluatio
         rows = archive_step(archive, rows, time, i, hh, h, h_cut, forced, tol, h0,
                             not adaptive, every, instants, q, v, a, work.choc_out,
                             progress, clock)
-    mark_done(t_fin, progress, clock)
+    reached_end(t_fin, clock[S.T_NOW], progress)
     return rows, L.STATUS_OK, 0.0, 0, 0.0

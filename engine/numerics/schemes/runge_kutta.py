@@ -29,9 +29,14 @@ from .._jit import kernel
 from ..evaluation import commit, evaluate, excitation_force, store_record
 from ..forces import reset_choc_states
 from . import codes as S
-from .archive_instants import archive_step, cut_to_instant, mark_done, skip_instants_at_start
-
-EPS = 2.220446049250313e-16
+from .archive_instants import (
+    EPS,
+    archive_step,
+    cut_to_instant,
+    first_record,
+    reached_end,
+    step_tolerance,
+)
 
 # Dormand–Prince 5(4): nodes, lower-triangular coefficients, error weights (schemes.md §4.2)
 DP_C = (0.0, 1.0 / 5.0, 3.0 / 10.0, 4.0 / 5.0, 8.0 / 9.0, 1.0, 1.0)
@@ -280,17 +285,14 @@ def advance_2015(problem, scheme, state, work, archive, max_steps, max_evaluatio
             return rows, L.STATUS_OUT_OF_RANGE, t0, bad, 0.0
         clock[S.T_NOW] = t0
         clock[S.T_DT2] = h0
-        skip_instants_at_start(instants, t0, progress)
-        progress[S.P_STARTED] = 1
-        store_record(archive, rows, t0, 0, h0, q, v, a, work.choc_out)
-        rows += 1
+        rows = first_record(archive, rows, t0, h0, q, v, a, work.choc_out, instants,
+                            progress)
     time = clock[S.T_NOW]
     steps = 0
     while steps < max_steps and rows < capacity:
         i = progress[S.P_STEPS] + 1
-        tol = i * 10.0 * EPS
-        if not t_fin - time > tol:
-            progress[S.P_DONE] = 1
+        tol = step_tolerance(progress)
+        if reached_end(t_fin, time, progress):
             break
         h = clock[S.T_DT2]
         h_cut, forced = cut_to_instant(time, h, instants, progress, tol)
@@ -365,5 +367,5 @@ def advance_2015(problem, scheme, state, work, archive, max_steps, max_evaluatio
         rows = archive_step(archive, rows, time, i, hh, h, h_cut, forced, tol, h0,
                             not driver_adaptive, every, instants, q, v, a, work.choc_out,
                             progress, clock)
-    mark_done(t_fin, progress, clock)
+    reached_end(t_fin, clock[S.T_NOW], progress)
     return rows, L.STATUS_OK, 0.0, 0, 0.0
