@@ -4,12 +4,12 @@ cannot interpret: each one that a clean run gives says why it is expected there.
 from __future__ import annotations
 
 import json
-from pathlib import Path
+
+from support.decks import DECKS, copied_case
 
 from ressort.cli.main import main
 from ressort.cli.report import LENIENCIES
 
-DECKS = Path(__file__).resolve().parents[2] / "decks"
 #: how a warning of a clean run says why it is expected (its message or its hint); the
 #: leniencies of the reference (docs/dialects.md) say what the reference did instead
 EXPLAINED = ("expected", "as the reference code did")
@@ -21,7 +21,7 @@ def _explained(diagnostic: dict) -> bool:
 
 
 def test_every_shipped_deck_runs_clean_and_explains_its_warnings(tmp_path, capsys):
-    cases = sorted(str(p) for p in DECKS.glob("*.export"))
+    cases = [str(copied_case(p, tmp_path / "cases")) for p in sorted(DECKS.glob("*.export"))]
     assert main(["run", *cases, "--jobs", "2", "--json", "--out", str(tmp_path)]) == 0
     record = json.loads(capsys.readouterr().out)
     assert record["exit_status"] == 0 and record["totals"]["cases"] == len(cases)

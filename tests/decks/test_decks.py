@@ -6,11 +6,11 @@ from pathlib import Path
 
 import h5py
 import pytest
+from support.decks import DECKS, copied_case
 
 from ressort.formats.export import read_export
 from ressort.interpreter.pipeline import run_deck
 
-DECKS = Path(__file__).resolve().parents[2] / "decks"
 EXPORTS = sorted(DECKS.glob("*.export"))
 
 # Comparisons each case must make: a deck that silently skipped a TEST_RESU would fail.
@@ -59,7 +59,7 @@ EXPECTED_COMPARISONS = {
 
 
 def run_case(export: Path, out: Path):
-    case = read_export(export)
+    case = read_export(copied_case(export, out / "case"))
     return run_deck(case.comm_files, case.units, out / (export.stem + ".h5"))
 
 

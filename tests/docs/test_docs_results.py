@@ -10,6 +10,7 @@ from pathlib import Path
 
 import h5py
 import pytest
+from support.decks import copied_case
 
 from ressort.cli.main import main
 
@@ -25,8 +26,8 @@ def folder(tmp_path_factory) -> Path:
     """A folder laid out as the examples expect: ``decks/<case>.h5``."""
     here = tmp_path_factory.mktemp("results")
     for case in CASES:
-        assert main(["run", str(ROOT / "decks" / f"{case}.export"), "--quiet",
-                     "--out", str(here / "decks")]) == 0
+        export = copied_case(ROOT / "decks" / f"{case}.export", here / "cases")
+        assert main(["run", str(export), "--quiet", "--out", str(here / "decks")]) == 0
     return here
 
 
